@@ -1,0 +1,132 @@
+#pragma once
+// ModelStore: everything Sightline keeps between requests — demonstrations,
+// versioned scene models and learning jobs — behind one small interface.
+// Backends are chosen by URL (see OpenModelStore). Every write is one
+// transaction: a crash leaves either the old or the new state, never a mix.
+// Implementations are safe to call from many threads at once.
+
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "sightline/v1/demonstration.pb.h"
+#include "sightline/v1/model.pb.h"
+#include "storage/status.h"
+
+namespace sightline::storage {
+
+// A request for one page of a listing. page_size <= 0 means 50; it is capped
+// at 1000. page_token is empty for the first page, else a token returned by
+// the previous page.
+struct PageRequest {
+  int page_size = 0;
+  std::string page_token;
+};
+
+template <typename T>
+struct Page {
+  std::vector<T> items;
+  std::string next_page_token;  // empty on the last page
+};
+
+class ModelStore {
+ public:
+  virtual ~ModelStore() = default;
+
+  // --- Demonstrations ---------------------------------------------------
+  // Stores `demo` (category, source, idempotency_key, object_types and
+  // snapshots) as a new demonstration and returns it with id, created_at,
+  // snapshot_count, object_count and sha256 filled and snapshots cleared.
+  // With a non-empty idempotency key that is already stored: returns the
+  // stored demonstration if its sha256 equals this one's, else ALREADY_EXISTS.
+  virtual StatusOr<v1::Demonstration> PutDemonstration(const v1::Demonstration& demo) = 0;
+
+  // NOT_FOUND if no demonstration has this id. Snapshots only if asked for.
+  virtual StatusOr<v1::Demonstration> GetDemonstration(std::string_view id,
+                                                       bool include_snapshots) = 0;
+
+  // Demonstrations (without snapshots), oldest first; all categories when
+  // `category` is empty.
+  virtual StatusOr<Page<v1::Demonstration>> ListDemonstrations(std::string_view category,
+                                                               const PageRequest& page) = 0;
+
+  // NOT_FOUND if no demonstration has this id.
+  virtual Status DeleteDemonstration(std::string_view id) = 0;
+
+  // Every demonstration of `category` with its snapshots, oldest first; an
+  // empty vector if there is none.
+  virtual StatusOr<std::vector<v1::Demonstration>> LoadCategory(std::string_view category) = 0;
+
+  // --- Models -----------------------------------------------------------
+  // Writes `model` as the next version of model.name() and returns it with
+  // version, created_at and sha256 set (full view).
+  virtual StatusOr<v1::SceneModel> PutModel(const v1::SceneModel& model) = 0;
+
+  // The given version, or the newest for version 0; NOT_FOUND if absent,
+  // DATA_LOSS if the stored bytes fail their checksum. `full` = false clears
+  // the stored relation poses (the BASIC view).
+  virtual StatusOr<v1::SceneModel> GetModel(std::string_view name, int64_t version,
+                                            bool full) = 0;
+
+  // BASIC views ordered by name; the newest version of every model when
+  // `name` is empty, else every version of that model, newest first.
+  virtual StatusOr<Page<v1::SceneModel>> ListModels(std::string_view name,
+                                                    const PageRequest& page) = 0;
+
+  // Deletes one version, or all versions for version 0. Returns how many
+  // were deleted; NOT_FOUND if none matched.
+  virtual StatusOr<int> DeleteModel(std::string_view name, int64_t version) = 0;
+
+  // Newest version per model name: a cheap query for cache invalidation.
+  virtual StatusOr<std::map<std::string, int64_t>> LatestModelVersions() = 0;
+
+  // --- Learning jobs ----------------------------------------------------
+  // Stores a new job (request and category from `job`) in state QUEUED and
+  // returns it with id and created_at set.
+  virtual StatusOr<v1::Job> CreateJob(const v1::Job& job) = 0;
+
+  // NOT_FOUND if no job has this id.
+  virtual StatusOr<v1::Job> GetJob(std::string_view id) = 0;
+
+  // Newest first; all categories when `category` is empty.
+  virtual StatusOr<Page<v1::Job>> ListJobs(std::string_view category, const PageRequest& page) = 0;
+
+  // Claims the oldest QUEUED job, or a RUNNING one whose lease has expired
+  // (its worker died), for `worker`: sets it RUNNING with a lease until
+  // now + lease. Returns nullopt when there is nothing to do.
+  virtual StatusOr<std::optional<v1::Job>> ClaimJob(std::string_view worker,
+                                                    std::chrono::seconds lease) = 0;
+
+  // Writes state and progress of a job this worker holds and extends its
+  // lease. FAILED_PRECONDITION if the job is no longer held by `worker`
+  // (cancelled, or taken over after the lease ran out).
+  virtual Status UpdateJob(std::string_view worker, const v1::Job& job,
+                           std::chrono::seconds lease) = 0;
+
+  // In one transaction: stores `model` as the next version and marks the job
+  // SUCCEEDED with that version and its summary. FAILED_PRECONDITION (and no
+  // model written) if the job is no longer held by `worker`.
+  virtual StatusOr<v1::SceneModel> CompleteJob(std::string_view worker, const v1::Job& job,
+                                               const v1::SceneModel& model) = 0;
+
+  // Marks a QUEUED or RUNNING job CANCELLED; a finished job is returned
+  // unchanged. NOT_FOUND if no job has this id.
+  virtual StatusOr<v1::Job> CancelJob(std::string_view id) = 0;
+
+  // Puts jobs held by `worker` back to QUEUED (graceful shutdown: another
+  // start resumes them).
+  virtual Status ReleaseJobs(std::string_view worker) = 0;
+};
+
+// Opens the store named by `url`:
+//   sqlite:///absolute/path.db   (sqlite://relative/path.db also accepted)
+// creating the database and running schema migrations as needed.
+// INVALID_ARGUMENT for an unknown scheme, UNAVAILABLE if it cannot be opened.
+StatusOr<std::unique_ptr<ModelStore>> OpenModelStore(std::string_view url);
+
+}  // namespace sightline::storage
