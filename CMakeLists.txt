@@ -36,6 +36,7 @@ find_package(CLI11 REQUIRED)
 
 add_subdirectory(proto)
 add_subdirectory(core)
+add_subdirectory(convert)
 add_subdirectory(formats)
 add_subdirectory(storage)
 add_subdirectory(server)

@@ -1,1 +1,21 @@
-# filled in by its component
+# The `sightline` CLI (docs/cli.md). Everything but main() is a library so
+# clients_tests can test it without a server.
+add_library(sightline_cli STATIC
+  sightline/run.cc
+  sightline/session.cc
+  sightline/topology_arg.cc
+  sightline/print.cc
+  sightline/progress.cc
+  sightline/upload_command.cc
+  sightline/demo_commands.cc
+  sightline/model_commands.cc
+  sightline/recognize_command.cc)
+target_include_directories(sightline_cli PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sightline_cli
+  PUBLIC sightline_proto sightline_formats gRPC::grpc++ protobuf::libprotobuf CLI11::CLI11
+         OpenSSL::Crypto Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE sightline_warnings)
+
+add_executable(sightline sightline/main.cc)
+target_link_libraries(sightline PRIVATE sightline_cli sightline_warnings)
+install(TARGETS sightline RUNTIME DESTINATION bin)

@@ -1,1 +1,6 @@
-# filled in by its component
+# The generator of the example demonstrations and queries in this folder
+# (README.md); tests/clients checks that it reproduces them byte for byte.
+add_executable(sightline-make-examples generator/make_examples.cc)
+target_link_libraries(sightline-make-examples
+  PRIVATE Eigen3::Eigen sightline_formats sightline_proto CLI11::CLI11 nlohmann_json::nlohmann_json
+          sightline_warnings)

@@ -1,1 +1,17 @@
-# filled in by its component
+# ModelStore and its backends. SQL stays inside storage/sqlite/.
+add_library(sightline_storage
+  open_model_store.cc
+  page_token.cc
+  records.cc
+  sqlite/connection.cc
+  sqlite/error.cc
+  sqlite/migrations.cc
+  sqlite/sqlite_demonstrations.cc
+  sqlite/sqlite_jobs.cc
+  sqlite/sqlite_model_store.cc
+  sqlite/sqlite_models.cc
+  sqlite/statement.cc)
+target_include_directories(sightline_storage PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sightline_storage
+  PUBLIC sightline_proto
+  PRIVATE SQLite::SQLite3 OpenSSL::Crypto sightline_warnings)

@@ -25,7 +25,7 @@ namespace sightline::storage {
 // the previous page.
 struct PageRequest {
   int page_size = 0;
-  std::string page_token;
+  std::string page_token = {};  // "= {}" keeps GCC's -Wextra quiet on {.page_size = n}
 };
 
 template <typename T>
@@ -46,7 +46,8 @@ class ModelStore {
   // stored demonstration if its sha256 equals this one's, else ALREADY_EXISTS.
   virtual StatusOr<v1::Demonstration> PutDemonstration(const v1::Demonstration& demo) = 0;
 
-  // NOT_FOUND if no demonstration has this id. Snapshots only if asked for.
+  // NOT_FOUND if no demonstration has this id. Snapshots only if asked for;
+  // DATA_LOSS if they then fail their checksum.
   virtual StatusOr<v1::Demonstration> GetDemonstration(std::string_view id,
                                                        bool include_snapshots) = 0;
 
@@ -59,22 +60,25 @@ class ModelStore {
   virtual Status DeleteDemonstration(std::string_view id) = 0;
 
   // Every demonstration of `category` with its snapshots, oldest first; an
-  // empty vector if there is none.
+  // empty vector if there is none. DATA_LOSS if any fails its checksum.
   virtual StatusOr<std::vector<v1::Demonstration>> LoadCategory(std::string_view category) = 0;
 
   // --- Models -----------------------------------------------------------
   // Writes `model` as the next version of model.name() and returns it with
-  // version, created_at and sha256 set (full view).
+  // version, created_at and sha256 set (full view); the values passed in for
+  // those are ignored. INVALID_ARGUMENT if the name is empty.
   virtual StatusOr<v1::SceneModel> PutModel(const v1::SceneModel& model) = 0;
 
   // The given version, or the newest for version 0; NOT_FOUND if absent,
-  // DATA_LOSS if the stored bytes fail their checksum. `full` = false clears
+  // DATA_LOSS if the stored bytes fail their checksum, INVALID_ARGUMENT for a
+  // negative version (also in DeleteModel). `full` = false clears
   // the stored relation poses (the BASIC view).
   virtual StatusOr<v1::SceneModel> GetModel(std::string_view name, int64_t version,
                                             bool full) = 0;
 
   // BASIC views ordered by name; the newest version of every model when
   // `name` is empty, else every version of that model, newest first.
+  // DATA_LOSS if a listed model fails its checksum.
   virtual StatusOr<Page<v1::SceneModel>> ListModels(std::string_view name,
                                                     const PageRequest& page) = 0;
 
@@ -86,8 +90,9 @@ class ModelStore {
   virtual StatusOr<std::map<std::string, int64_t>> LatestModelVersions() = 0;
 
   // --- Learning jobs ----------------------------------------------------
-  // Stores a new job (request and category from `job`) in state QUEUED and
-  // returns it with id and created_at set.
+  // Stores a new job (request and category from `job`; the category falls
+  // back to request.category) in state QUEUED and returns it with id and
+  // created_at set.
   virtual StatusOr<v1::Job> CreateJob(const v1::Job& job) = 0;
 
   // NOT_FOUND if no job has this id.
@@ -98,19 +103,25 @@ class ModelStore {
 
   // Claims the oldest QUEUED job, or a RUNNING one whose lease has expired
   // (its worker died), for `worker`: sets it RUNNING with a lease until
-  // now + lease. Returns nullopt when there is nothing to do.
+  // now + lease, started_at now and progress cleared (a taken-over job starts
+  // over). Returns nullopt when there is nothing to do. INVALID_ARGUMENT for
+  // an empty worker or a lease outside [0 s, 7 days].
   virtual StatusOr<std::optional<v1::Job>> ClaimJob(std::string_view worker,
                                                     std::chrono::seconds lease) = 0;
 
-  // Writes state and progress of a job this worker holds and extends its
-  // lease. FAILED_PRECONDITION if the job is no longer held by `worker`
-  // (cancelled, or taken over after the lease ran out).
+  // Writes progress of a job this worker holds and extends its lease; with
+  // job.state FAILED also error_code/error_message, finishing the job. Other
+  // states are INVALID_ARGUMENT. NOT_FOUND if no job has job.id();
+  // FAILED_PRECONDITION if the job is no longer held by `worker` (cancelled,
+  // or taken over after the lease ran out).
   virtual Status UpdateJob(std::string_view worker, const v1::Job& job,
                            std::chrono::seconds lease) = 0;
 
-  // In one transaction: stores `model` as the next version and marks the job
-  // SUCCEEDED with that version and its summary. FAILED_PRECONDITION (and no
-  // model written) if the job is no longer held by `worker`.
+  // In one transaction: stores `model` (job_id set to the job's) as the next
+  // version and marks the job SUCCEEDED with that version, job.progress and
+  // job.summary (the model's summary if the job has none). Returns the model.
+  // FAILED_PRECONDITION (and no model written) if the job is no longer held
+  // by `worker`.
   virtual StatusOr<v1::SceneModel> CompleteJob(std::string_view worker, const v1::Job& job,
                                                const v1::SceneModel& model) = 0;
 
@@ -119,14 +130,16 @@ class ModelStore {
   virtual StatusOr<v1::Job> CancelJob(std::string_view id) = 0;
 
   // Puts jobs held by `worker` back to QUEUED (graceful shutdown: another
-  // start resumes them).
+  // start resumes them). INVALID_ARGUMENT for an empty worker.
   virtual Status ReleaseJobs(std::string_view worker) = 0;
 };
 
 // Opens the store named by `url`:
 //   sqlite:///absolute/path.db   (sqlite://relative/path.db also accepted)
 // creating the database and running schema migrations as needed.
-// INVALID_ARGUMENT for an unknown scheme, UNAVAILABLE if it cannot be opened.
+// INVALID_ARGUMENT for an unknown scheme (postgresql:// is not implemented
+// yet), UNAVAILABLE if it cannot be opened, FAILED_PRECONDITION if its schema
+// is newer than this build.
 StatusOr<std::unique_ptr<ModelStore>> OpenModelStore(std::string_view url);
 
 }  // namespace sightline::storage

@@ -1,0 +1,236 @@
+// `learn`, `job`, `models`, `model`, `delete-model`.
+
+#include <unistd.h>
+
+#include <iostream>
+#include <memory>
+
+#include "clients/sightline/commands.h"
+#include "clients/sightline/print.h"
+#include "clients/sightline/progress.h"
+#include "clients/sightline/topology_arg.h"
+#include "sightline/v1/model.grpc.pb.h"
+
+namespace sightline::cli {
+namespace {
+
+struct ModelOptions {
+  std::string category;  // learn CATEGORY; the model name for the others
+  std::string topology;
+  double bin_size = 0;
+  double max_angle_deg = 0;
+  bool no_wait = false;
+  std::string job_id;
+  std::int64_t version = 0;
+};
+
+bool Finished(v1::JobState state) {
+  return state == v1::JOB_STATE_SUCCEEDED || state == v1::JOB_STATE_FAILED ||
+         state == v1::JOB_STATE_CANCELLED;
+}
+
+v1::Job GetJob(Session& session, v1::ModelService::Stub& stub, const std::string& id) {
+  grpc::ClientContext context;
+  session.SetDeadline(context);
+  v1::GetJobRequest request;
+  request.set_id(id);
+  v1::Job job;
+  if (const auto status = stub.GetJob(&context, request, &job); !status.ok())
+    throw RpcError(status);
+  return job;
+}
+
+// Follows the job until it ends, drawing its progress on stderr.
+v1::Job WaitForJob(Session& session, v1::ModelService::Stub& stub, v1::Job job) {
+  // With --json only a person at a terminal wants the bar.
+  const bool terminal = isatty(STDERR_FILENO) == 1;
+  const bool show = terminal || !session.options.json;
+  ProgressDisplay display(std::cerr, terminal);
+  if (show) display.Show(job.progress());
+
+  grpc::ClientContext context;
+  session.SetDeadline(context, /*bounded=*/false);
+  v1::WatchJobRequest request;
+  request.set_id(job.id());
+  auto reader = stub.WatchJob(&context, request);
+  v1::Job update;
+  while (!Finished(job.state()) && reader->Read(&update)) {
+    job = update;
+    if (show) display.Show(job.progress());
+  }
+  // The server ends the stream after the final state; do not wait for that.
+  if (Finished(job.state())) context.TryCancel();
+  const grpc::Status status = reader->Finish();
+  if (show) display.Close();
+  if (Finished(job.state())) return job;
+  if (!status.ok()) {
+    CommandError error = RpcError(status);
+    throw CommandError(error.exit_code(), error.code(),
+                       "waiting for job " + job.id() + ": " + error.what());
+  }
+  // The stream ended cleanly but early; the job itself has the last word.
+  job = GetJob(session, stub, job.id());
+  if (!Finished(job.state())) {
+    throw CommandError(kExitServerError, "UNKNOWN",
+                       "WatchJob ended while job " + job.id() + " is " +
+                           v1::JobState_Name(job.state()) + "; see `sightline job " + job.id() +
+                           "`");
+  }
+  return job;
+}
+
+void Learn(Session& session, const ModelOptions& options) {
+  v1::LearnRequest request;
+  request.set_category(options.category);
+  if (!options.topology.empty()) ApplyTopologyArgument(options.topology, &request);
+  request.mutable_parameters()->set_bin_size(options.bin_size);
+  request.mutable_parameters()->set_max_angle_deg(options.max_angle_deg);
+
+  auto stub = v1::ModelService::NewStub(session.Channel());
+  v1::Job job;
+  {
+    grpc::ClientContext context;
+    session.SetDeadline(context);
+    if (const auto status = stub->Learn(&context, request, &job); !status.ok())
+      throw RpcError(status);
+  }
+  if (options.no_wait) {
+    std::cout << (session.options.json ? ToJson(job)
+                                       : "started " + job.id() + "\n" + FormatJob(job));
+    return;
+  }
+
+  job = WaitForJob(session, *stub, std::move(job));
+  if (session.options.json) std::cout << ToJson(job);
+  if (job.state() == v1::JOB_STATE_SUCCEEDED) {
+    if (!session.options.json) {
+      std::cout << "learned " << job.category() << " version " << job.model_version() << " ("
+                << job.id() << ")\n"
+                << FormatLearnSummary(job.summary());
+    }
+    return;
+  }
+  const std::string code = job.state() == v1::JOB_STATE_CANCELLED
+                               ? "CANCELLED"
+                               : StatusCodeName(static_cast<grpc::StatusCode>(job.error_code()));
+  CommandError error(kExitJobFailed, code,
+                     "job " + job.id() + " " +
+                         (job.state() == v1::JOB_STATE_CANCELLED ? "cancelled" : "failed") +
+                         (job.error_message().empty() ? "" : ": " + job.error_message()));
+  if (session.options.json) error.set_json_printed();
+  throw error;
+}
+
+void ShowJob(Session& session, const ModelOptions& options) {
+  auto stub = v1::ModelService::NewStub(session.Channel());
+  const v1::Job job = GetJob(session, *stub, options.job_id);
+  std::cout << (session.options.json ? ToJson(job) : FormatJob(job));
+}
+
+void ListModels(Session& session, const ModelOptions& options) {
+  auto stub = v1::ModelService::NewStub(session.Channel());
+  v1::ListModelsResponse all;
+  v1::ListModelsRequest request;
+  request.set_name(options.category);
+  request.set_page_size(1000);
+  do {
+    grpc::ClientContext context;
+    session.SetDeadline(context);
+    v1::ListModelsResponse page;
+    if (const auto status = stub->ListModels(&context, request, &page); !status.ok())
+      throw RpcError(status);
+    for (auto& model : *page.mutable_models()) *all.add_models() = std::move(model);
+    request.set_page_token(page.next_page_token());
+  } while (!request.page_token().empty());
+  std::cout << (session.options.json
+                    ? ToJson(all)
+                    : FormatModelTable({all.models().begin(), all.models().end()}));
+}
+
+void ShowModel(Session& session, const ModelOptions& options) {
+  auto stub = v1::ModelService::NewStub(session.Channel());
+  grpc::ClientContext context;
+  session.SetDeadline(context);
+  v1::GetModelRequest request;
+  request.set_name(options.category);
+  request.set_version(options.version);
+  request.set_view(v1::MODEL_VIEW_BASIC);
+  v1::SceneModel model;
+  if (const auto status = stub->GetModel(&context, request, &model); !status.ok())
+    throw RpcError(status);
+  std::cout << (session.options.json ? ToJson(model) : FormatModel(model));
+}
+
+void DeleteModel(Session& session, const ModelOptions& options) {
+  auto stub = v1::ModelService::NewStub(session.Channel());
+  grpc::ClientContext context;
+  session.SetDeadline(context);
+  v1::DeleteModelRequest request;
+  request.set_name(options.category);
+  request.set_version(options.version);
+  v1::DeleteModelResponse response;
+  if (const auto status = stub->DeleteModel(&context, request, &response); !status.ok()) {
+    throw RpcError(status);
+  }
+  if (session.options.json) {
+    std::cout << ToJson(response);
+  } else {
+    std::cout << "deleted " << options.category << ": " << response.deleted_versions()
+              << (response.deleted_versions() == 1 ? " version" : " versions") << "\n";
+  }
+}
+
+CLI::App* AddCommand(CLI::App& app, Session& session, const std::string& name,
+                     const std::string& description, std::shared_ptr<ModelOptions> options,
+                     void (*run)(Session&, const ModelOptions&)) {
+  auto* command = app.add_subcommand(name, description);
+  command->callback([&session, name, options, run] {
+    session.command = name;
+    session.action = [&session, options, run] { run(session, *options); };
+  });
+  return command;
+}
+
+}  // namespace
+
+void AddModelCommands(CLI::App& app, Session& session) {
+  auto options = std::make_shared<ModelOptions>();
+
+  auto* learn = AddCommand(app, session, "learn",
+                           "Learn a new model version of a category from all its demonstrations",
+                           options, Learn);
+  learn->add_option("CATEGORY", options->category, "scene category")->required();
+  learn->add_option("--topology", options->topology,
+                    "star | complete | heuristic | optimized | PAIRS, a comma-separated list "
+                    "TYPE[#ID]:TYPE[#ID],... (default: the server's)");
+  learn->add_option("--bin-size", options->bin_size, "recognition bin size, metres (default 0.1)")
+      ->check(Positive());
+  learn
+      ->add_option("--max-angle", options->max_angle_deg,
+                   "recognition angle tolerance, degrees (default 30)")
+      ->check(Positive());
+  learn->add_flag("--no-wait", options->no_wait, "print the started job and return at once");
+
+  AddCommand(app, session, "job", "Show a learning job", options, ShowJob)
+      ->add_option("ID", options->job_id, "job id (job-…)")
+      ->required();
+
+  AddCommand(app, session, "models",
+             "List the newest version of every model, or all versions of NAME", options, ListModels)
+      ->add_option("NAME", options->category, "model name (= scene category)");
+
+  auto* model =
+      AddCommand(app, session, "model", "Show a model: objects, topology, ISM tree, summary",
+                 options, ShowModel);
+  model->add_option("NAME", options->category, "model name (= scene category)")->required();
+  model->add_option("--version", options->version, "version (default: the newest)")
+      ->check(Positive());
+
+  auto* remove = AddCommand(app, session, "delete-model",
+                            "Delete one version or every version of a model", options, DeleteModel);
+  remove->add_option("NAME", options->category, "model name (= scene category)")->required();
+  remove->add_option("--version", options->version, "only this version (default: every version)")
+      ->check(Positive());
+}
+
+}  // namespace sightline::cli

@@ -1,0 +1,404 @@
+#include "clients/sightline/print.h"
+
+#include <google/protobuf/util/time_util.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <set>
+#include <utility>
+
+#include "clients/sightline/session.h"
+#include "clients/sightline/topology_arg.h"
+
+namespace sightline::cli {
+namespace {
+
+using Rows = std::vector<std::vector<std::string>>;
+
+std::string Fixed(double value, int digits) {
+  // No "-0.0" for values that round to zero.
+  if (std::abs(value) < 0.5 * std::pow(10.0, -digits)) value = 0;
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*f", digits, value);
+  return text;
+}
+
+std::string Percent(double fraction) { return Fixed(100.0 * fraction, 1) + "%"; }
+
+std::string Time(const google::protobuf::Timestamp& time) {
+  if (time.seconds() == 0 && time.nanos() == 0) return "-";
+  return google::protobuf::util::TimeUtil::ToString(time);
+}
+
+// "TOPOLOGY_STRATEGY_STAR" -> "star"; the number when the enum value is
+// newer than this client.
+std::string EnumText(const std::string& name, const std::string& prefix, int value) {
+  if (name.empty()) return std::to_string(value);
+  std::string text = name.starts_with(prefix) ? name.substr(prefix.size()) : name;
+  std::transform(text.begin(), text.end(), text.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return text;
+}
+
+std::string StrategyText(v1::TopologyStrategy strategy) {
+  return EnumText(v1::TopologyStrategy_Name(strategy), "TOPOLOGY_STRATEGY_", strategy);
+}
+std::string OptimizerText(v1::Optimizer optimizer) {
+  return EnumText(v1::Optimizer_Name(optimizer), "OPTIMIZER_", optimizer);
+}
+std::string StateText(v1::JobState state) {
+  return EnumText(v1::JobState_Name(state), "JOB_STATE_", state);
+}
+std::string SymmetryText(v1::Symmetry symmetry) {
+  return EnumText(v1::Symmetry_Name(symmetry), "SYMMETRY_", symmetry);
+}
+
+std::string Plural(long long count, const std::string& singular, const std::string& plural) {
+  return std::to_string(count) + " " + (count == 1 ? singular : plural);
+}
+
+std::string ObjectText(const v1::ObjectObservation& object) {
+  v1::ObjectRef ref;
+  ref.set_type(object.type());
+  ref.set_id(object.id());
+  return ObjectRefText(ref);
+}
+
+// Columns padded to their widest cell; the last column is not padded.
+std::string Table(const Rows& rows, const std::string& indent = "") {
+  std::vector<std::size_t> widths;
+  for (const auto& row : rows) {
+    if (widths.size() < row.size()) widths.resize(row.size(), 0);
+    for (std::size_t c = 0; c < row.size(); ++c) widths[c] = std::max(widths[c], row[c].size());
+  }
+  std::string out;
+  for (const auto& row : rows) {
+    std::string line = indent;
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      line += row[c];
+      if (c + 1 < row.size()) line += std::string(widths[c] - row[c].size() + 2, ' ');
+    }
+    out += line + "\n";
+  }
+  return out;
+}
+
+std::string SymmetryDescription(v1::Symmetry symmetry, const v1::Vector3& axis) {
+  std::string text = SymmetryText(symmetry);
+  if (symmetry == v1::SYMMETRY_AXIAL) {
+    const bool unset = axis.x() == 0 && axis.y() == 0 && axis.z() == 0;
+    text += unset ? " about (0, 1, 0)"
+                  : " about (" + Fixed(axis.x(), 3) + ", " + Fixed(axis.y(), 3) + ", " +
+                        Fixed(axis.z(), 3) + ")";
+  }
+  return text;
+}
+
+std::string MeasuredPercent(double fraction) {
+  return fraction < 0 ? "not measured" : Percent(fraction);
+}
+
+class ModelPrinter {
+ public:
+  explicit ModelPrinter(const v1::SceneModel& model) : model_(model) {}
+
+  std::string ObjectName(int index) const {
+    if (index < 0 || index >= model_.objects_size())
+      return "<object " + std::to_string(index) + "?>";
+    v1::ObjectRef ref;
+    ref.set_type(model_.objects(index).type());
+    ref.set_id(model_.objects(index).id());
+    return ObjectRefText(ref);
+  }
+
+  std::string IsmHeader(const v1::Ism& ism) const {
+    std::string text = ism.name() + "  reference " + ObjectName(ism.reference_object());
+    if (ism.anchor_object() >= 0) text += "  anchor " + ObjectName(ism.anchor_object());
+    return text + "  " + Plural(ism.leaf_count(), "leaf", "leaves");
+  }
+
+  // The members of ISM `index` below `indent`, sub-ISMs recursively. A
+  // malformed tree (bad index, cycle) is shown as such, not followed.
+  void Members(int index, const std::string& indent, std::set<int>& shown, std::string& out) const {
+    const v1::Ism& ism = model_.isms(index);
+    for (int m = 0; m < ism.members_size(); ++m) {
+      const v1::IsmMember& member = ism.members(m);
+      const bool last = m + 1 == ism.members_size();
+      const std::string relations = "  " + Plural(member.relation_count(), "relation", "relations");
+      out += indent + (last ? "└─ " : "├─ ");
+      if (member.node_case() != v1::IsmMember::kSubIsm) {
+        out += ObjectName(member.object()) + relations + "\n";
+        continue;
+      }
+      const int sub = member.sub_ism();
+      if (sub < 0 || sub >= model_.isms_size()) {
+        out += "<ISM " + std::to_string(sub) + "?>" + relations + "\n";
+      } else if (!shown.insert(sub).second) {
+        out += model_.isms(sub).name() + relations + "  (already shown above)\n";
+      } else {
+        out += "sub-scene " + IsmHeader(model_.isms(sub)) + relations + "\n";
+        Members(sub, indent + (last ? "   " : "│  "), shown, out);
+      }
+    }
+  }
+
+  std::string Tree() const {
+    if (model_.isms_size() == 0) return "";
+    std::string out = "ISM tree (" + Plural(model_.isms_size(), "ISM", "ISMs") + "):\n";
+    out += "  " + IsmHeader(model_.isms(0)) + "\n";
+    std::set<int> shown = {0};
+    Members(0, "  ", shown, out);
+    return out;
+  }
+
+ private:
+  const v1::SceneModel& model_;
+};
+
+void AppendInstance(const v1::SceneInstance& instance, const std::string& indent, bool root,
+                    std::string& out) {
+  std::string header =
+      root ? instance.category() + "  version " + std::to_string(instance.model_version())
+           : "sub-scene " + instance.ism();
+  if (root && !instance.ism().empty() && instance.ism() != instance.category()) {
+    header += "  ISM " + instance.ism();
+  }
+  const int found = instance.matched_objects_size();
+  const int total = found + instance.missing_objects_size();
+  const std::string coverage = total > 0 ? std::to_string(found) + "/" + std::to_string(total)
+                                         : Percent(instance.coverage());
+  out += indent + header + "  confidence " + Percent(instance.confidence()) + "  coverage " +
+         coverage + "\n";
+  out += indent + "  reference  " + FormatPose(instance.reference_pose()) + "\n";
+
+  Rows matched;
+  for (const v1::MatchedObject& match : instance.matched_objects()) {
+    matched.push_back(
+        {ObjectRefText(match.model_object()), "← input [" + std::to_string(match.input_index()) +
+                                                  "] " + ObjectRefText(match.input_object())});
+  }
+  if (!matched.empty()) {
+    out += indent + "  matched\n" + Table(matched, indent + "    ");
+  }
+  if (instance.missing_objects_size() > 0) {
+    std::string missing;
+    for (const v1::ObjectRef& ref : instance.missing_objects()) {
+      missing += (missing.empty() ? "" : ", ") + ObjectRefText(ref);
+    }
+    out += indent + "  missing    " + missing + "\n";
+  }
+  for (const v1::SceneInstance& sub : instance.sub_instances())
+    AppendInstance(sub, indent + "    ", false, out);
+}
+
+}  // namespace
+
+std::string FormatDemonstrationLine(const v1::Demonstration& demonstration) {
+  return demonstration.id() + "  " + demonstration.category() + "  " +
+         Plural(demonstration.snapshot_count(), "snapshot", "snapshots") + ", " +
+         Plural(demonstration.object_count(), "object", "objects") + "\n";
+}
+
+std::string FormatDemonstrationTable(const std::vector<v1::Demonstration>& demonstrations) {
+  if (demonstrations.empty()) return "no demonstrations\n";
+  Rows rows = {{"ID", "CATEGORY", "SNAPSHOTS", "OBJECTS", "CREATED", "SOURCE"}};
+  for (const auto& d : demonstrations) {
+    rows.push_back({d.id(), d.category(), std::to_string(d.snapshot_count()),
+                    std::to_string(d.object_count()), Time(d.created_at()), d.source()});
+  }
+  return Table(rows);
+}
+
+std::string FormatDemonstration(const v1::Demonstration& d) {
+  Rows rows = {
+      {"id", d.id()},
+      {"category", d.category()},
+      {"source", d.source().empty() ? "-" : d.source()},
+      {"idempotency key", d.idempotency_key().empty() ? "-" : d.idempotency_key()},
+      {"snapshots", std::to_string(d.snapshot_count())},
+      {"objects", std::to_string(d.object_count())},
+      {"created", Time(d.created_at())},
+      {"sha256", d.sha256()},
+  };
+  std::string out = Table(rows);
+  if (d.object_types_size() > 0) {
+    Rows types;
+    for (const auto& type : d.object_types()) {
+      types.push_back({type.type(), SymmetryDescription(type.symmetry(), type.axis())});
+    }
+    out += "object types:\n" + Table(types, "  ");
+  }
+  for (int s = 0; s < d.snapshots_size(); ++s) {
+    out += "snapshot " + std::to_string(s) + ":\n";
+    Rows objects;
+    for (const auto& object : d.snapshots(s).objects()) {
+      objects.push_back({ObjectText(object), FormatPose(object.pose())});
+    }
+    out += Table(objects, "  ");
+  }
+  return out;
+}
+
+std::string FormatProgress(const v1::JobProgress& progress) {
+  constexpr int kWidth = 20;
+  const double fraction = std::clamp(progress.fraction(), 0.0, 1.0);
+  const int filled = static_cast<int>(std::lround(fraction * kWidth));
+  std::string stage = progress.stage().empty() ? "waiting" : progress.stage();
+  stage.resize(std::max<std::size_t>(stage.size(), 10), ' ');
+  std::string percent = std::to_string(static_cast<int>(std::lround(fraction * 100))) + "%";
+  percent.insert(0, 4 - std::min<std::size_t>(percent.size(), 4), ' ');
+  std::string line =
+      stage + "  [" + std::string(filled, '#') + std::string(kWidth - filled, '-') + "] " + percent;
+  if (progress.iteration() != 0) line += "  iteration " + std::to_string(progress.iteration());
+  if (progress.best_cost() != 0) line += "  best cost " + Fixed(progress.best_cost(), 4);
+  if (progress.false_positive_rate() != 0) {
+    line += "  false positives " + Percent(progress.false_positive_rate());
+  }
+  if (progress.mean_recognition_us() != 0) {
+    line += "  recognition " + Fixed(progress.mean_recognition_us(), 1) + " µs";
+  }
+  if (!progress.message().empty()) line += "  " + progress.message();
+  return line;
+}
+
+std::string FormatJob(const v1::Job& job) {
+  Rows rows = {
+      {"id", job.id()},
+      {"category", job.category()},
+      {"state", StateText(job.state())},
+      {"strategy", StrategyText(job.request().strategy())},
+      {"progress", FormatProgress(job.progress())},
+      {"created", Time(job.created_at())},
+      {"started", Time(job.started_at())},
+      {"finished", Time(job.finished_at())},
+  };
+  if (job.state() == v1::JOB_STATE_SUCCEEDED)
+    rows.push_back({"model version", std::to_string(job.model_version())});
+  if (job.error_code() != 0 || !job.error_message().empty()) {
+    rows.push_back({"error", StatusCodeName(static_cast<grpc::StatusCode>(job.error_code())) +
+                                 ": " + job.error_message()});
+  }
+  std::string out = Table(rows);
+  if (job.has_summary()) out += "summary:\n" + FormatLearnSummary(job.summary());
+  return out;
+}
+
+std::string FormatLearnSummary(const v1::LearnSummary& s) {
+  Rows rows = {
+      {"strategy", StrategyText(s.strategy())},
+  };
+  if (s.optimizer() != v1::OPTIMIZER_UNSPECIFIED)
+    rows.push_back({"optimizer", OptimizerText(s.optimizer())});
+  rows.insert(rows.end(), {
+                              {"snapshots", std::to_string(s.snapshot_count())},
+                              {"objects", std::to_string(s.object_count())},
+                              {"relations", std::to_string(s.relation_count())},
+                              {"ISMs", std::to_string(s.ism_count())},
+                              {"tree height", std::to_string(s.tree_height())},
+                              {"relation poses", std::to_string(s.stored_relation_poses())},
+                              {"false positives", MeasuredPercent(s.false_positive_rate())},
+                              {"false negatives", MeasuredPercent(s.false_negative_rate())},
+                              {"recognition", s.mean_recognition_us() < 0
+                                                  ? "not measured"
+                                                  : Fixed(s.mean_recognition_us(), 1) + " µs mean"},
+                              {"evaluations", std::to_string(s.evaluations())},
+                              {"duration", Fixed(s.duration_s(), 2) + " s"},
+                              {"termination", s.termination().empty() ? "-" : s.termination()},
+                          });
+  std::string out = Table(rows, "  ");
+  if (!s.brief_report().empty()) {
+    out += "  report:\n";
+    std::size_t start = 0;
+    while (start < s.brief_report().size()) {
+      const std::size_t end = s.brief_report().find('\n', start);
+      out += "    " + s.brief_report().substr(start, end - start) + "\n";
+      if (end == std::string::npos) break;
+      start = end + 1;
+    }
+  }
+  return out;
+}
+
+std::string FormatModelTable(const std::vector<v1::SceneModel>& models) {
+  if (models.empty()) return "no models\n";
+  Rows rows = {{"NAME", "VERSION", "OBJECTS", "ISMS", "STRATEGY", "CREATED"}};
+  for (const auto& m : models) {
+    rows.push_back({m.name(), std::to_string(m.version()), std::to_string(m.objects_size()),
+                    std::to_string(m.isms_size()), StrategyText(m.summary().strategy()),
+                    Time(m.created_at())});
+  }
+  return Table(rows);
+}
+
+std::string FormatModel(const v1::SceneModel& model) {
+  std::string demonstrations;
+  for (const auto& id : model.demonstration_ids())
+    demonstrations += (demonstrations.empty() ? "" : ", ") + id;
+  const double bin_size = model.parameters().bin_size() == 0 ? 0.1 : model.parameters().bin_size();
+  const double max_angle =
+      model.parameters().max_angle_deg() == 0 ? 30 : model.parameters().max_angle_deg();
+  Rows rows = {
+      {"model", model.name()},
+      {"version", std::to_string(model.version())},
+      {"created", Time(model.created_at())},
+      {"sha256", model.sha256()},
+      {"job", model.job_id().empty() ? "-" : model.job_id()},
+      {"demonstrations", demonstrations.empty() ? "-" : demonstrations},
+      {"bin size", Fixed(bin_size, 3) + " m"},
+      {"max angle", Fixed(max_angle, 1) + "°"},
+  };
+  std::string out = Table(rows);
+
+  const ModelPrinter printer(model);
+  Rows objects;
+  for (int i = 0; i < model.objects_size(); ++i) {
+    const auto& object = model.objects(i);
+    objects.push_back({"[" + std::to_string(i) + "]", printer.ObjectName(i),
+                       SymmetryDescription(object.symmetry(), object.axis())});
+  }
+  out += "objects (" + std::to_string(model.objects_size()) + "):\n" + Table(objects, "  ");
+
+  std::string pairs;
+  for (const auto& relation : model.topology()) {
+    pairs += (pairs.empty() ? "" : ",") + ObjectRefText(relation.a()) + ":" +
+             ObjectRefText(relation.b());
+  }
+  out += "topology (" + Plural(model.topology_size(), "pair", "pairs") +
+         "):" + (pairs.empty() ? "" : " " + pairs) + "\n";
+  out += printer.Tree();
+  if (model.has_summary()) out += "summary:\n" + FormatLearnSummary(model.summary());
+  return out;
+}
+
+std::string FormatPose(const v1::Pose& pose) {
+  const auto& p = pose.position();
+  const auto& q = pose.orientation();
+  std::string text =
+      "position (" + Fixed(p.x(), 3) + ", " + Fixed(p.y(), 3) + ", " + Fixed(p.z(), 3) + ") m";
+  const Eigen::Quaterniond rotation(q.w(), q.x(), q.y(), q.z());
+  if (rotation.norm() == 0 || !std::isfinite(rotation.norm())) return text + "  orientation unset";
+  // Z-Y-X (yaw, pitch, roll) read off the rotation matrix, each in (-180°, 180°].
+  const Eigen::Matrix3d R = rotation.normalized().toRotationMatrix();
+  constexpr double kToDeg = 180.0 / std::numbers::pi;
+  const double yaw = std::atan2(R(1, 0), R(0, 0)) * kToDeg;
+  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0)) * kToDeg;
+  const double roll = std::atan2(R(2, 1), R(2, 2)) * kToDeg;
+  return text + "  yaw " + Fixed(yaw, 1) + "°  pitch " + Fixed(pitch, 1) + "°  roll " +
+         Fixed(roll, 1) + "°";
+}
+
+std::string FormatRecognizeResponse(const v1::RecognizeResponse& response) {
+  if (response.instances_size() == 0) return "no scene recognized\n";
+  std::string out;
+  for (int i = 0; i < response.instances_size(); ++i) {
+    if (i > 0) out += "\n";
+    AppendInstance(response.instances(i), "", true, out);
+  }
+  return out;
+}
+
+}  // namespace sightline::cli

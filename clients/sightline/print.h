@@ -1,0 +1,40 @@
+#pragma once
+// Human-readable output of the CLI: plain functions from response messages
+// to text, so the wording is testable without a server. Every function
+// returns whole lines ending in '\n' unless it says otherwise.
+
+#include <string>
+#include <vector>
+
+#include "sightline/v1/demonstration.pb.h"
+#include "sightline/v1/model.pb.h"
+#include "sightline/v1/recognition.pb.h"
+
+namespace sightline::cli {
+
+// "demo-…  breakfast_setting  60 snapshots, 6 objects".
+std::string FormatDemonstrationLine(const v1::Demonstration& demonstration);
+// A table: id, category, snapshots, objects, created, source.
+std::string FormatDemonstrationTable(const std::vector<v1::Demonstration>& demonstrations);
+// Every field; the snapshots object by object when present.
+std::string FormatDemonstration(const v1::Demonstration& demonstration);
+
+std::string FormatJob(const v1::Job& job);
+// One line without '\n': stage, percent and the figures set, e.g.
+// "learning    [#######-------------]  35%  iteration 12  best cost 0.41".
+std::string FormatProgress(const v1::JobProgress& progress);
+std::string FormatLearnSummary(const v1::LearnSummary& summary);
+
+// A table: name, version, objects, ISMs, strategy, created.
+std::string FormatModelTable(const std::vector<v1::SceneModel>& models);
+// Metadata, objects with symmetry, topology pairs (in `--topology` PAIRS
+// syntax), the ISM tree indented, and the learning summary.
+std::string FormatModel(const v1::SceneModel& model);
+
+// Position and yaw/pitch/roll (Z-Y-X, degrees), without '\n'.
+std::string FormatPose(const v1::Pose& pose);
+// Every instance with its matched and missing objects, sub-instances
+// indented; "no scene recognized" when there is none.
+std::string FormatRecognizeResponse(const v1::RecognizeResponse& response);
+
+}  // namespace sightline::cli

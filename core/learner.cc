@@ -1,0 +1,125 @@
+#include "core/learner.h"
+
+#include <chrono>
+#include <sstream>
+
+#include "core/ism_tree_builder.h"
+#include "core/tracks.h"
+
+namespace sightline::core {
+namespace {
+
+LearnResult Fail(LearnSummary summary, std::string field, std::string message) {
+  summary.termination = "failed: " + message;
+  return {LearnError{std::move(field), std::move(message)}, std::move(summary)};
+}
+
+std::string Describe(const ObjectKey& key) {
+  return key.id.empty() ? key.type : key.type + "#" + key.id;
+}
+
+}  // namespace
+
+const char* ToString(TopologyStrategy strategy) {
+  switch (strategy) {
+    case TopologyStrategy::kStar:
+      return "star";
+    case TopologyStrategy::kComplete:
+      return "complete";
+    case TopologyStrategy::kExplicit:
+      return "explicit";
+  }
+  return "unknown";
+}
+
+std::string LearnSummary::BriefReport() const {
+  std::ostringstream out;
+  out << ToString(strategy) << " topology: " << relation_count << " relations over " << object_count
+      << " objects, " << ism_count << " ISMs (height " << tree_height << "), "
+      << stored_relation_poses << " relation poses from " << snapshot_count << " snapshots in "
+      << duration_s << " s; " << termination;
+  return out.str();
+}
+
+LearnResult Learn(const std::string& category, const std::vector<Snapshot>& snapshots,
+                  const LearnOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  LearnSummary summary;
+  summary.strategy = options.strategy;
+
+  const Tracks tracks = MakeTracks(snapshots);
+  summary.snapshot_count = tracks.snapshot_count;
+  summary.object_count = static_cast<int>(tracks.objects.size());
+  if (tracks.snapshot_count < options.min_snapshots) {
+    return Fail(summary, "snapshots",
+                "category '" + category + "' has " + std::to_string(tracks.snapshot_count) +
+                    " non-empty snapshot(s); at least " + std::to_string(options.min_snapshots) +
+                    " are needed to learn how the scene varies");
+  }
+  if (tracks.objects.size() < 2) {
+    return Fail(summary, "snapshots",
+                "category '" + category + "' has " + std::to_string(tracks.objects.size()) +
+                    " object(s); a scene needs at least 2 to have a relation");
+  }
+  const int n = static_cast<int>(tracks.objects.size());
+
+  RelationTopology topology;
+  switch (options.strategy) {
+    case TopologyStrategy::kStar: {
+      int center = ChooseReferenceObject(tracks);
+      if (options.star_center) {
+        center = tracks.Find(options.star_center->type, options.star_center->id);
+        if (center < 0) {
+          return Fail(summary, "star_center",
+                      "object " + Describe(*options.star_center) + " is not in category '" + category + "'");
+        }
+      }
+      topology = RelationTopology::Star(n, center);
+      break;
+    }
+    case TopologyStrategy::kComplete:
+      topology = RelationTopology::Complete(n);
+      break;
+    case TopologyStrategy::kExplicit: {
+      std::vector<Relation> relations;
+      for (size_t i = 0; i < options.relations.size(); ++i) {
+        const auto& [a_key, b_key] = options.relations[i];
+        const int a = tracks.Find(a_key.type, a_key.id);
+        const int b = tracks.Find(b_key.type, b_key.id);
+        const std::string field = "relations[" + std::to_string(i) + "]";
+        if (a < 0) return Fail(summary, field + ".a", "object " + Describe(a_key) + " is not in category '" + category + "'");
+        if (b < 0) return Fail(summary, field + ".b", "object " + Describe(b_key) + " is not in category '" + category + "'");
+        if (a == b) return Fail(summary, field, "relates " + Describe(a_key) + " to itself");
+        if (tracks.CoOccurrences(a, b) == 0) {
+          return Fail(summary, field,
+                      Describe(a_key) + " and " + Describe(b_key) + " are never seen together");
+        }
+        relations.push_back({a, b});
+      }
+      topology = RelationTopology(n, std::move(relations));
+      if (!topology.IsConnected()) {
+        return Fail(summary, "relations", "the relations do not connect all " + std::to_string(n) + " objects of category '" + category + "'");
+      }
+      break;
+    }
+  }
+
+  std::vector<ObjectSymmetry> symmetry(n);
+  for (int i = 0; i < n; ++i) {
+    if (auto it = options.symmetries.find(tracks.objects[i].type); it != options.symmetries.end()) {
+      symmetry[i] = it->second;
+    }
+  }
+
+  SceneModel model = BuildIsmTree(category, tracks, symmetry, topology, options.parameters);
+  summary.relation_count = static_cast<int>(topology.relations().size());
+  summary.ism_count = static_cast<int>(model.isms.size());
+  summary.tree_height = model.TreeHeight();
+  summary.stored_relation_poses = model.StoredRelationCount();
+  summary.termination = "converged";
+  summary.duration_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return {std::move(model), std::move(summary)};
+}
+
+}  // namespace sightline::core

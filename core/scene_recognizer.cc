@@ -1,0 +1,465 @@
+#include "core/scene_recognizer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <numbers>
+#include <numeric>
+#include <functional>
+#include <set>
+
+#include "core/symmetry.h"
+#include "core/voting_space.h"
+
+namespace sightline::core {
+namespace {
+
+constexpr double kPoseEpsilon = 1e-5;   // pose equality (ism.md §10)
+constexpr double kWeightEpsilon = 1e-9;
+
+bool IsSymmetric(const ObjectSymmetry& s) { return s.symmetry != Symmetry::kNone; }
+
+bool SamePose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  return (a.translation() - b.translation()).cwiseAbs().maxCoeff() < kPoseEpsilon &&
+         (a.linear() - b.linear()).cwiseAbs().maxCoeff() < kPoseEpsilon;
+}
+
+bool IdMatches(const std::string& model_id, const std::string& input_id) {
+  return model_id.empty() || input_id.empty() || model_id == input_id;
+}
+
+// Turns `frame` so its symmetry axis coincides with that of `object`, keeping
+// the spin, and moves it to the object's position: the hypothesis of a
+// symmetric reference is snapped onto the reference object it matched.
+Eigen::Isometry3d SnapToObject(const Eigen::Isometry3d& frame, const Eigen::Isometry3d& object,
+                               const ObjectSymmetry& symmetry) {
+  Eigen::Isometry3d snapped = frame;
+  snapped.translation() = object.translation();
+  if (symmetry.symmetry == Symmetry::kAxial) {
+    const Eigen::Quaterniond turn = Eigen::Quaterniond::FromTwoVectors(
+        frame.linear() * symmetry.axis, object.linear() * symmetry.axis);
+    snapped.linear() = turn.toRotationMatrix() * frame.linear();
+  }
+  return snapped;
+}
+
+}  // namespace
+
+// An object recognition works with: an input object or a recognized
+// sub-scene standing in for its reference object.
+struct WorkItem {
+  Eigen::Isometry3d pose;
+  double weight = 1.0;
+  int input_index = -1;  // for input objects
+  int result = -1;       // for sub-scenes: index into the results
+};
+
+struct IsmResult {
+  int ism = 0;
+  Eigen::Isometry3d pose;
+  double weight = 0.0;          // leaf slots explained
+  std::vector<int> assignment;  // work item per member, -1 if none
+};
+
+SceneRecognizer::SceneRecognizer(SceneModel model) : model_(std::move(model)) {
+  const int n_isms = static_cast<int>(model_.isms.size());
+  isms_.resize(n_isms);
+  // Children come after their parents, so walking backwards collects subtrees.
+  for (int i = n_isms - 1; i >= 0; --i) {
+    const Ism& ism = model_.isms[i];
+    CompiledIsm& compiled = isms_[i];
+    compiled.leaf_count = std::max(1, ism.leaf_count);
+    compiled.reference_symmetry = model_.objects[ism.reference_object].symmetry;
+    std::set<int> subtree;
+    for (size_t m = 0; m < ism.members.size(); ++m) {
+      const IsmMember& source = ism.members[m];
+      Member member;
+      member.object = source.object;
+      member.sub_ism = source.sub_ism;
+      if (source.is_sub_scene()) {
+        // A sub-scene's frame is fully determined, even for a symmetric reference.
+        subtree.insert(isms_[source.sub_ism].subtree_objects.begin(),
+                       isms_[source.sub_ism].subtree_objects.end());
+      } else {
+        member.compare = model_.objects[source.object].symmetry;
+        subtree.insert(source.object);
+      }
+      if (source.object == ism.reference_object && !source.is_sub_scene()) {
+        compiled.self_member = static_cast<int>(m);
+      }
+      member.casts_votes = !IsSymmetric(member.compare) &&
+                           !(static_cast<int>(m) == compiled.self_member &&
+                             source.object == ism.reference_object &&
+                             IsSymmetric(compiled.reference_symmetry));
+
+      // Identical relations (a reference's self-relations) vote once.
+      std::vector<Eigen::Isometry3d> relations;
+      for (const Eigen::Isometry3d& r : source.relations) {
+        if (std::none_of(relations.begin(), relations.end(),
+                         [&](const Eigen::Isometry3d& q) { return SamePose(q, r); })) {
+          relations.push_back(r);
+        }
+      }
+      std::sort(relations.begin(), relations.end(), [](const auto& a, const auto& b) {
+        return a.translation().x() < b.translation().x();
+      });
+      for (const Eigen::Isometry3d& r : relations) {
+        member.T_ref_member.push_back(r);
+        member.T_member_ref.push_back(r.inverse(Eigen::Isometry));
+        member.x.push_back(r.translation().x());
+        member.axis_in_ref.push_back(r.linear() * member.compare.axis);
+      }
+      compiled.members.push_back(std::move(member));
+    }
+    compiled.subtree_objects.assign(subtree.begin(), subtree.end());
+  }
+}
+
+// The state of one Recognize call.
+class SceneRecognizer::Evaluation {
+ public:
+  Evaluation(const SceneRecognizer& recognizer, const std::vector<ObjectObservation>& objects,
+             const RecognitionParameters& parameters, bool single_best)
+      : recognizer_(recognizer),
+        single_best_(single_best),
+        objects_(objects),
+        bin_size_(parameters.bin_size),
+        radius2_(0.75 * parameters.bin_size * parameters.bin_size),
+        radius_(std::sqrt(radius2_)),
+        cos_max_angle_(std::cos(parameters.max_angle_deg * std::numbers::pi / 180.0)),
+        min_trace_(1.0 + 2.0 * cos_max_angle_) {
+    for (size_t i = 0; i < objects.size(); ++i) {
+      items_.push_back({objects[i].pose, 1.0, static_cast<int>(i), -1});
+    }
+    used_.assign(items_.size(), 0);
+  }
+
+  // Recognizes every ISM bottom-up; returns the root's results.
+  std::vector<int> Run() {
+    const auto& isms = recognizer_.isms_;
+    std::vector<std::vector<int>> results_of(isms.size());
+    for (int i = static_cast<int>(isms.size()) - 1; i >= 0; --i) {
+      results_of[i] = RecognizeIsm(i, results_of);
+      if (recognizer_.model_.isms[i].parent >= 0) {
+        for (int r : results_of[i]) {
+          item_of_result_[r] = static_cast<int>(items_.size());
+          items_.push_back({results_[r].pose, results_[r].weight, -1, r});
+        }
+        used_.resize(items_.size(), 0);
+      }
+    }
+    return results_of.empty() ? std::vector<int>{} : results_of[0];
+  }
+
+  const IsmResult& result(int r) const { return results_[r]; }
+  const WorkItem& item(int i) const { return items_[i]; }
+
+ private:
+  struct Vote {
+    Eigen::Isometry3d pose;
+    int member;
+    int item;
+  };
+
+  std::vector<int> Candidates(const Member& member,
+                              const std::vector<std::vector<int>>& results_of) const {
+    std::vector<int> candidates;
+    if (member.sub_ism >= 0) {
+      for (int r : results_of[member.sub_ism]) candidates.push_back(item_of_result_.at(r));
+      return candidates;
+    }
+    const SceneObject& object = recognizer_.model_.objects[member.object];
+    for (size_t i = 0; i < objects_.size(); ++i) {
+      if (objects_[i].type == object.type && IdMatches(object.id, objects_[i].id)) {
+        candidates.push_back(static_cast<int>(i));
+      }
+    }
+    return candidates;
+  }
+
+  // Whether item `c` is where member `m` would be if the ISM's reference
+  // frame were `hypothesis` (ism.md §5.2). Everything is compared in the
+  // reference frame, so each stored relation costs a few multiplications:
+  // the orientation test angle(R_expected, R_observed) < max uses
+  // trace(R_expected^T R_observed) > 1 + 2 cos(max), the axis test a dot product.
+  bool Supports(const Member& m, int c, const Eigen::Isometry3d& hypothesis) const {
+    const Eigen::Isometry3d& pose = items_[c].pose;
+    const Eigen::Matrix3d R_ref_world = hypothesis.linear().transpose();
+    const Eigen::Vector3d offset = pose.translation() - hypothesis.translation();
+    const Eigen::Vector3d local = R_ref_world * offset;
+    const Eigen::Matrix3d R_ref_observed = R_ref_world * pose.linear();
+    const Eigen::Vector3d axis_observed = R_ref_observed * m.compare.axis;
+    // The member's own vote must land near the hypothesis too; a symmetric
+    // member's vote is a circle, which the position test already covers.
+    const Eigen::Vector3d vote_offset = pose.linear().transpose() * offset;
+    auto k = std::lower_bound(m.x.begin(), m.x.end(), local.x() - radius_) - m.x.begin();
+    const auto end = std::upper_bound(m.x.begin(), m.x.end(), local.x() + radius_) - m.x.begin();
+    for (; k < end; ++k) {
+      const Eigen::Isometry3d& relation = m.T_ref_member[k];
+      if ((relation.translation() - local).squaredNorm() > radius2_) continue;
+      switch (m.compare.symmetry) {
+        case Symmetry::kNone:
+          if (!(relation.linear().cwiseProduct(R_ref_observed).sum() > min_trace_)) continue;
+          break;
+        case Symmetry::kAxial:
+          if (!(m.axis_in_ref[k].dot(axis_observed) > cos_max_angle_)) continue;
+          break;
+        case Symmetry::kSpherical:
+          break;
+      }
+      if (m.casts_votes && (vote_offset + m.T_member_ref[k].translation()).squaredNorm() >= radius2_) {
+        continue;
+      }
+      return true;
+    }
+    return false;
+  }
+
+  std::vector<int> RecognizeIsm(int ism_index, const std::vector<std::vector<int>>& results_of) {
+    const CompiledIsm& ism = recognizer_.isms_[ism_index];
+    const int n_members = static_cast<int>(ism.members.size());
+    std::vector<std::vector<int>> candidates(n_members);
+    std::vector<double> best_weight(n_members, 0.0);
+    double bound = 0.0;
+    for (int m = 0; m < n_members; ++m) {
+      candidates[m] = Candidates(ism.members[m], results_of);
+      for (int c : candidates[m]) best_weight[m] = std::max(best_weight[m], items_[c].weight);
+      bound += best_weight[m];
+    }
+    // remaining[m]: the most members m.. can still add.
+    std::vector<double> remaining(n_members + 1, 0.0);
+    for (int m = n_members - 1; m >= 0; --m) remaining[m] = remaining[m + 1] + best_weight[m];
+
+    std::vector<Vote> votes = CastVotes(ism, candidates);
+    VotingSpace space(bin_size_);
+    for (size_t v = 0; v < votes.size(); ++v) space.Add(votes[v].pose.translation(), static_cast<int>(v));
+    const auto& bins = space.Bins();
+
+    // Members that can support a hypothesis in a bin: those that do not
+    // vote, and voters with a vote in the bin or a neighbour (a supporting
+    // vote lies within sqrt(3)/2 bins of the hypothesis).
+    const bool use_masks = n_members <= 64;
+    uint64_t always = 0;
+    for (int m = 0; m < n_members && use_masks; ++m) {
+      if (!ism.members[m].casts_votes) always |= uint64_t{1} << m;
+    }
+    std::vector<uint64_t> own(bins.size(), 0);
+    for (size_t b = 0; b < bins.size() && use_masks; ++b) {
+      for (int v : bins[b].votes) own[b] |= uint64_t{1} << votes[v].member;
+    }
+    std::vector<uint64_t> reach(bins.size(), ~uint64_t{0});
+    std::vector<double> bin_bound(bins.size(), bound);
+    for (size_t b = 0; b < bins.size() && use_masks; ++b) {
+      uint64_t mask = always;
+      for (int dx = -1; dx <= 1; ++dx) {
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dz = -1; dz <= 1; ++dz) {
+            const int n = space.Find(bins[b].index + Eigen::Vector3i(dx, dy, dz));
+            if (n >= 0) mask |= own[n];
+          }
+        }
+      }
+      reach[b] = mask;
+      bin_bound[b] = 0.0;
+      for (int m = 0; m < n_members; ++m) {
+        if (mask >> m & 1) bin_bound[b] += best_weight[m];
+      }
+    }
+    // The root needs only its best result when one instance is asked for:
+    // visit the most promising bins first and stop when none can do better.
+    std::vector<int> bin_order(bins.size());
+    std::iota(bin_order.begin(), bin_order.end(), 0);
+    const bool best_only = ism_index == 0 && single_best_;
+    if (best_only) {
+      std::stable_sort(bin_order.begin(), bin_order.end(),
+                       [&](int a, int b) { return bin_bound[a] > bin_bound[b]; });
+    }
+    double best_so_far = 0.0;
+
+    std::vector<int> produced;
+    std::vector<int> assignment(n_members);
+    for (int b : bin_order) {
+      if (best_only && bin_bound[b] <= best_so_far + kWeightEpsilon) break;
+      const uint64_t mask = reach[b];
+      IsmResult best;
+      best.ism = ism_index;
+      bool have_best = false;
+      const Eigen::Isometry3d* previous = nullptr;
+      for (int v : bins[b].votes) {
+        const Vote& origin = votes[v];
+        if (previous && SamePose(*previous, origin.pose)) continue;
+        previous = &origin.pose;
+        ++stamp_;
+        std::fill(assignment.begin(), assignment.end(), -1);
+        assignment[origin.member] = origin.item;
+        used_[origin.item] = stamp_;
+        double weight = items_[origin.item].weight;
+        double reachable = weight + bin_bound[b] - best_weight[origin.member];
+        for (int m = 0; m < n_members && (!have_best || reachable > best.weight + kWeightEpsilon);
+             ++m) {
+          if (m == origin.member || !(mask >> m & 1)) continue;
+          int chosen = -1;
+          double chosen_weight = 0.0;
+          for (int c : candidates[m]) {
+            if (used_[c] == stamp_ || items_[c].weight <= chosen_weight) continue;
+            if (Supports(ism.members[m], c, origin.pose)) {
+              chosen = c;
+              chosen_weight = items_[c].weight;
+            }
+          }
+          reachable -= best_weight[m] - chosen_weight;
+          if (chosen >= 0) {
+            assignment[m] = chosen;
+            used_[chosen] = stamp_;
+            weight += chosen_weight;
+          }
+        }
+        if (weight > 0.0 && (!have_best || weight > best.weight + kWeightEpsilon)) {
+          have_best = true;
+          best.pose = origin.pose;
+          best.weight = weight;
+          best.assignment = assignment;
+        }
+        if (have_best && best.weight >= bin_bound[b] - kWeightEpsilon) break;  // nothing can do better
+      }
+      if (have_best) best_so_far = std::max(best_so_far, best.weight);
+      if (!have_best) continue;
+      if (IsSymmetric(ism.reference_symmetry) && best.assignment[ism.self_member] >= 0) {
+        best.pose = SnapToObject(best.pose, items_[best.assignment[ism.self_member]].pose,
+                                 ism.reference_symmetry);
+      }
+      // One result per distinct pose (ism.md §6.3 c).
+      auto same = std::find_if(produced.begin(), produced.end(),
+                               [&](int r) { return SamePose(results_[r].pose, best.pose); });
+      if (same != produced.end()) {
+        if (best.weight > results_[*same].weight) results_[*same] = std::move(best);
+        continue;
+      }
+      produced.push_back(static_cast<int>(results_.size()));
+      results_.push_back(std::move(best));
+    }
+    return produced;
+  }
+
+  std::vector<Vote> CastVotes(const CompiledIsm& ism, const std::vector<std::vector<int>>& candidates) const {
+    std::vector<Vote> votes;
+    for (int m = 0; m < static_cast<int>(ism.members.size()); ++m) {
+      const Member& member = ism.members[m];
+      if (!member.casts_votes) continue;
+      for (int c : candidates[m]) {
+        for (const Eigen::Isometry3d& T_member_ref : member.T_member_ref) {
+          votes.push_back({items_[c].pose * T_member_ref, m, c});
+        }
+      }
+    }
+    // Nothing with a full orientation voted, but the reference is here and
+    // symmetric: each other member, through each of its relations, fixes the
+    // reference's spin so that the member lies where that relation says.
+    if (votes.empty() && IsSymmetric(ism.reference_symmetry)) {
+      const bool spherical = ism.reference_symmetry.symmetry == Symmetry::kSpherical;
+      const Eigen::Vector3d axis = spherical ? Eigen::Vector3d::UnitZ() : ism.reference_symmetry.axis;
+      const Eigen::Vector3d toward = spherical ? Eigen::Vector3d::UnitX() : axis.unitOrthogonal();
+      for (int c : candidates[ism.self_member]) {
+        for (int m = 0; m < static_cast<int>(ism.members.size()); ++m) {
+          if (m == ism.self_member) continue;
+          for (int p : candidates[m]) {
+            const auto frame = AnchoredFrame(items_[c].pose, ism.reference_symmetry,
+                                             items_[p].pose.translation());
+            if (!frame) continue;
+            for (const Eigen::Isometry3d& relation : ism.members[m].T_ref_member) {
+              const Eigen::Vector3d& t = relation.translation();
+              const double azimuth = std::atan2(axis.dot(toward.cross(t)), toward.dot(t));
+              votes.push_back({*frame * Eigen::AngleAxisd(-azimuth, axis), ism.self_member, c});
+            }
+          }
+        }
+      }
+    }
+    return votes;
+  }
+
+  const SceneRecognizer& recognizer_;
+  const bool single_best_;
+  const std::vector<ObjectObservation>& objects_;
+  const double bin_size_;
+  const double radius2_;
+  const double radius_;
+  const double cos_max_angle_;
+  const double min_trace_;
+  std::vector<WorkItem> items_;
+  std::vector<IsmResult> results_;
+  std::map<int, int> item_of_result_;
+  std::vector<unsigned> used_;
+  unsigned stamp_ = 0;
+};
+
+std::vector<SceneInstance> SceneRecognizer::Recognize(const std::vector<ObjectObservation>& objects,
+                                                      const RecognitionOptions& options) const {
+  if (isms_.empty()) return {};
+  Evaluation evaluation(*this, objects, options.parameters.value_or(model_.parameters),
+                        options.max_instances == 1);
+  std::vector<int> roots = evaluation.Run();
+
+  auto confidence = [&](int r) {
+    const IsmResult& result = evaluation.result(r);
+    return std::clamp(result.weight / isms_[result.ism].leaf_count, 0.0, 1.0);
+  };
+  std::stable_sort(roots.begin(), roots.end(),
+                   [&](int a, int b) { return confidence(a) > confidence(b); });
+
+  // Builds the instance of result r, its sub-instances, and the input objects it uses.
+  std::function<SceneInstance(int, std::set<int>&)> build = [&](int r, std::set<int>& inputs) {
+    const IsmResult& result = evaluation.result(r);
+    const CompiledIsm& ism = isms_[result.ism];
+    SceneInstance instance;
+    instance.category = model_.category;
+    instance.ism = model_.isms[result.ism].name;
+    instance.confidence = confidence(r);
+    instance.reference_pose = result.pose;
+    auto add_match = [&](int model_object, int input) {
+      const bool known = std::any_of(instance.matched.begin(), instance.matched.end(),
+                                     [&](const MatchedObject& m) { return m.model_object == model_object; });
+      if (!known) instance.matched.push_back({model_object, input});
+      inputs.insert(input);
+    };
+    for (size_t m = 0; m < ism.members.size(); ++m) {
+      const int item = result.assignment[m];
+      if (item < 0) continue;
+      const WorkItem& work = evaluation.item(item);
+      if (work.result >= 0) {
+        SceneInstance sub = build(work.result, inputs);
+        for (const MatchedObject& match : sub.matched) add_match(match.model_object, match.input_index);
+        instance.sub_instances.push_back(std::move(sub));
+      } else {
+        add_match(ism.members[m].object, work.input_index);
+      }
+    }
+    std::sort(instance.matched.begin(), instance.matched.end(),
+              [](const MatchedObject& a, const MatchedObject& b) { return a.model_object < b.model_object; });
+    for (int object : ism.subtree_objects) {
+      const bool found = std::any_of(instance.matched.begin(), instance.matched.end(),
+                                     [&](const MatchedObject& m) { return m.model_object == object; });
+      if (!found) instance.missing.push_back(object);
+    }
+    instance.coverage = static_cast<double>(instance.matched.size()) /
+                        static_cast<double>(std::max<size_t>(1, ism.subtree_objects.size()));
+    return instance;
+  };
+
+  std::vector<SceneInstance> instances;
+  std::set<int> taken;
+  for (int r : roots) {
+    if (options.max_instances >= 0 && static_cast<int>(instances.size()) >= options.max_instances) break;
+    if (confidence(r) < options.min_confidence) break;
+    std::set<int> inputs;
+    SceneInstance instance = build(r, inputs);
+    const bool overlaps = std::any_of(inputs.begin(), inputs.end(), [&](int i) { return taken.count(i) > 0; });
+    if (overlaps) continue;
+    taken.insert(inputs.begin(), inputs.end());
+    instances.push_back(std::move(instance));
+  }
+  return instances;
+}
+
+}  // namespace sightline::core

@@ -1,0 +1,63 @@
+#pragma once
+// Recognition of one scene category with its ISM tree (ism.md §4-§6):
+// every object votes for where the reference of each ISM it belongs to would
+// be, votes are binned by position, each vote of a bin is tried as the
+// hypothesis and verified by back-projecting every member, and sub-scene
+// results become objects of the parent ISM, bottom-up to the root.
+
+#include <optional>
+#include <vector>
+
+#include "core/scene_instance.h"
+#include "core/scene_model.h"
+#include "core/scene_object.h"
+
+namespace sightline::core {
+
+struct RecognitionOptions {
+  // Tolerances; the model's own (learned with it) when unset.
+  std::optional<RecognitionParameters> parameters;
+  double min_confidence = 0.0;  // instances below are dropped
+  int max_instances = 1;        // per category; -1 for all
+};
+
+// A model compiled for recognition. Immutable after construction, so one
+// instance serves many threads at once.
+class SceneRecognizer {
+ public:
+  explicit SceneRecognizer(SceneModel model);
+
+  const SceneModel& model() const { return model_; }
+
+  // Instances of the category among `objects`, best first. Objects of other
+  // types, and objects no geometrically consistent hypothesis explains, are
+  // ignored. Instances never share an input object: of two that do, only the
+  // more confident is returned.
+  std::vector<SceneInstance> Recognize(const std::vector<ObjectObservation>& objects,
+                                       const RecognitionOptions& options = {}) const;
+
+ private:
+  struct Member {
+    int object = -1;
+    int sub_ism = -1;
+    ObjectSymmetry compare;  // what of the member's orientation is observable
+    bool casts_votes = false;
+    std::vector<Eigen::Isometry3d> T_ref_member;  // sorted by translation x
+    std::vector<Eigen::Isometry3d> T_member_ref;
+    std::vector<double> x;  // T_ref_member[k].translation().x(), ascending
+    std::vector<Eigen::Vector3d> axis_in_ref;  // axial members: R_ref_member * axis
+  };
+  struct CompiledIsm {
+    std::vector<Member> members;
+    int leaf_count = 1;
+    int self_member = 0;
+    ObjectSymmetry reference_symmetry;
+    std::vector<int> subtree_objects;
+  };
+  class Evaluation;
+
+  SceneModel model_;
+  std::vector<CompiledIsm> isms_;
+};
+
+}  // namespace sightline::core

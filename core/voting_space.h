@@ -1,0 +1,43 @@
+#pragma once
+// The position accumulator of ISM voting (ism.md §4.2): a sparse 3-D grid of
+// cubic bins; only positions are binned, orientations are verified later.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <span>
+#include <utility>
+#include <vector>
+
+namespace sightline::core {
+
+class VotingSpace {
+ public:
+  explicit VotingSpace(double bin_size) : inverse_bin_size_(1.0 / bin_size) {}
+
+  // Bin i on an axis covers [(i - 1/2) b, (i + 1/2) b); values within 1e-6 b
+  // below a boundary already count to the upper bin.
+  Eigen::Vector3i BinOf(const Eigen::Vector3d& position) const;
+
+  void Add(const Eigen::Vector3d& position, int vote);
+
+  struct Bin {
+    Eigen::Vector3i index;
+    std::span<const int> votes;  // in insertion order
+  };
+
+  // The non-empty bins in a fixed order (by index), so results never depend
+  // on hashing. Call once, after all Add calls.
+  const std::vector<Bin>& Bins();
+
+  // Position of the bin with this index in Bins(), or -1 if it is empty.
+  int Find(const Eigen::Vector3i& index) const;
+
+ private:
+  double inverse_bin_size_;
+  std::vector<std::pair<int64_t, int>> entries_;
+  std::vector<int> sorted_votes_;
+  std::vector<int64_t> bin_keys_;
+  std::vector<Bin> bins_;
+};
+
+}  // namespace sightline::core

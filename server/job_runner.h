@@ -1,0 +1,65 @@
+#pragma once
+// Runs learning jobs. Jobs are rows in the store: Learn queues one, and a
+// worker thread of any server process sharing the store claims it under a
+// lease, learns, and writes the model and the job's success in one
+// transaction. On shutdown the worker stops at the next step boundary and
+// puts an unfinished job back in the queue, so it is resumed, never half
+// written.
+
+#include <atomic>
+#include <condition_variable>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/scene_object.h"
+#include "server/logger.h"
+#include "server/model_cache.h"
+#include "storage/model_store.h"
+
+namespace sightline::server {
+
+class JobRunner {
+ public:
+  struct Options {
+    std::string worker_id;
+    int threads = 1;
+    std::chrono::seconds lease{30};
+    std::chrono::milliseconds poll{500};
+    core::SymmetryTable symmetries;  // the server's object database
+  };
+
+  JobRunner(storage::ModelStore& store, ModelCache& cache, Logger& log, Options options);
+  ~JobRunner();
+
+  void Start();
+  // Stops claiming, lets a running job reach its next step, releases it.
+  void Stop();
+
+  // A job was queued or changed here; wakes workers and watchers.
+  void Notify();
+
+  // Blocks until Notify() or `timeout`; returns the change counter, which
+  // callers compare with the value they saw before.
+  uint64_t WaitForChange(uint64_t seen, std::chrono::milliseconds timeout);
+  uint64_t changes() const { return changes_.load(); }
+
+ private:
+  void WorkerLoop();
+  void Run(v1::Job job);
+  bool Progress(v1::Job& job, const std::string& stage, double fraction, const std::string& message);
+  void Fail(v1::Job& job, int code, const std::string& message);
+
+  storage::ModelStore& store_;
+  ModelCache& cache_;
+  Logger& log_;
+  Options options_;
+  std::atomic<bool> stopping_{false};
+  std::atomic<uint64_t> changes_{0};
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::vector<std::thread> workers_;
+};
+
+}  // namespace sightline::server

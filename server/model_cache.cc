@@ -1,0 +1,66 @@
+#include "server/model_cache.h"
+
+#include "convert/proto_conversion.h"
+
+namespace sightline::server {
+
+storage::StatusOr<std::map<std::string, int64_t>> ModelCache::Latest() {
+  {
+    std::lock_guard lock(mutex_);
+    if (latest_valid_ && std::chrono::steady_clock::now() - latest_at_ < refresh_) return latest_;
+  }
+  auto latest = store_.LatestModelVersions();
+  if (!latest.ok()) return latest.status();
+  std::lock_guard lock(mutex_);
+  latest_ = *latest;
+  latest_at_ = std::chrono::steady_clock::now();
+  latest_valid_ = true;
+  // Versions no longer in the store (deleted) leave the cache too.
+  std::erase_if(entries_, [&](const auto& entry) {
+    auto it = latest_.find(entry.first.first);
+    return it == latest_.end() || entry.first.second > it->second;
+  });
+  return latest_;
+}
+
+storage::StatusOr<std::shared_ptr<const ModelCache::Entry>> ModelCache::Get(const std::string& name,
+                                                                      int64_t version) {
+  if (version == 0) {
+    auto latest = Latest();
+    if (!latest.ok()) return latest.status();
+    auto it = latest->find(name);
+    if (it == latest->end()) {
+      return storage::Status(storage::Code::kNotFound, "model '" + name + "' does not exist");
+    }
+    version = it->second;
+  }
+  {
+    std::lock_guard lock(mutex_);
+    if (auto it = entries_.find({name, version}); it != entries_.end()) return it->second;
+  }
+  auto model = store_.GetModel(name, version, /*full=*/true);
+  if (!model.ok()) return model.status();
+  // Compiling happens outside the lock; two threads may race to compile the
+  // same model, and the first to finish wins.
+  auto entry = std::make_shared<Entry>(Entry{v1::SceneModel(), core::SceneRecognizer(convert::ToCore(*model))});
+  entry->info = *model;
+  for (auto& ism : *entry->info.mutable_isms()) {
+    for (auto& member : *ism.mutable_members()) member.clear_relations();
+  }
+  std::lock_guard lock(mutex_);
+  auto [it, inserted] = entries_.emplace(std::make_pair(name, version), std::move(entry));
+  return it->second;
+}
+
+void ModelCache::Invalidate() {
+  std::lock_guard lock(mutex_);
+  latest_valid_ = false;
+  entries_.clear();  // writes are rare; recompiling is cheap next to serving a deleted version
+}
+
+size_t ModelCache::size() const {
+  std::lock_guard lock(mutex_);
+  return entries_.size();
+}
+
+}  // namespace sightline::server

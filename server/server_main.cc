@@ -1,0 +1,148 @@
+// sightlined: the Sightline scene-understanding server.
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/grpcpp.h>
+#include <grpcpp/health_check_service_interface.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "convert/proto_conversion.h"
+#include "formats/demonstration_file.h"
+#include "server/job_runner.h"
+#include "server/logger.h"
+#include "server/model_cache.h"
+#include "server/services.h"
+#include "storage/model_store.h"
+
+namespace {
+
+using sightline::server::Logger;
+
+std::string DefaultWorkerId() {
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  return std::string(host) + "-" + std::to_string(getpid());
+}
+
+const char* EnvOr(const char* name, const char* fallback) {
+  const char* value = std::getenv(name);
+  return value != nullptr && *value != '\0' ? value : fallback;
+}
+
+int Serve(int argc, char** argv) {
+  CLI::App app{"sightlined: learns scene category models from demonstrations and recognizes scenes for robots"};
+  std::string listen = EnvOr("SIGHTLINE_LISTEN", "127.0.0.1:50051");
+  std::string store_url = EnvOr("SIGHTLINE_STORE", "sqlite://sightline.db");
+  std::string object_db;
+  std::string log_format = "json";
+  std::string worker_id = DefaultWorkerId();
+  int threads = static_cast<int>(std::max(2u, std::thread::hardware_concurrency()));
+  int learn_workers = 1;
+  double grace_s = 10.0;
+  double refresh_s = 1.0;
+  int max_message_mb = 64;
+  app.add_option("--listen", listen, "gRPC address host:port (env SIGHTLINE_LISTEN; port 0 picks a free one)");
+  app.add_option("--store", store_url, "model store URL, e.g. sqlite:///var/lib/sightline/sightline.db (env SIGHTLINE_STORE)");
+  app.add_option("--object-db", object_db, "object database JSON: symmetry of object types")->check(CLI::ExistingFile);
+  app.add_option("--threads", threads, "threads serving RPCs")->check(CLI::Range(1, 1024));
+  app.add_option("--learn-workers", learn_workers, "threads running learning jobs")->check(CLI::Range(1, 64));
+  app.add_option("--worker-id", worker_id, "this process's name in job leases");
+  app.add_option("--shutdown-grace", grace_s, "seconds in-flight RPCs get to finish on SIGTERM");
+  app.add_option("--model-refresh", refresh_s, "seconds between checks for model versions written elsewhere");
+  app.add_option("--max-message-mb", max_message_mb, "largest request accepted, MiB")->check(CLI::Range(1, 1024));
+  app.add_option("--log-format", log_format, "json | text")->check(CLI::IsMember({"json", "text"}));
+  CLI11_PARSE(app, argc, argv);
+
+  Logger log(log_format == "json" ? Logger::Format::kJson : Logger::Format::kText);
+
+  // Signals are taken by one thread with sigwait, never in a handler.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  sightline::core::SymmetryTable symmetries;
+  if (!object_db.empty()) {
+    std::ifstream in(object_db);
+    std::stringstream text;
+    text << in.rdbuf();
+    try {
+      google::protobuf::RepeatedPtrField<sightline::v1::ObjectType> types;
+      for (auto& type : sightline::formats::ParseObjectDatabaseJson(text.str())) *types.Add() = type;
+      sightline::convert::MergeSymmetries(types, symmetries);
+    } catch (const sightline::formats::FormatError& e) {
+      log.Error("startup.object_db_invalid", {{"file", object_db}, {"error", e.what()}});
+      return 2;
+    }
+  }
+
+  auto opened = sightline::storage::OpenModelStore(store_url);
+  if (!opened.ok()) {
+    log.Error("startup.store_unavailable", {{"store", store_url}, {"error", opened.status().message()}});
+    return 3;
+  }
+  std::unique_ptr<sightline::storage::ModelStore> store = std::move(*opened);
+  sightline::server::ModelCache cache(*store, std::chrono::milliseconds(static_cast<int>(refresh_s * 1000)));
+  sightline::server::JobRunner jobs(*store, cache, log,
+                                    {worker_id, learn_workers, std::chrono::seconds(30),
+                                     std::chrono::milliseconds(500), symmetries});
+  std::atomic<bool> shutting_down{false};
+  sightline::server::ServiceContext context{*store, cache, jobs, log, {}, shutting_down};
+  sightline::server::DemonstrationService demonstrations(context);
+  sightline::server::ModelService models(context);
+  sightline::server::RecognitionService recognition(context);
+  sightline::server::EnvironmentService environments;
+  sightline::server::SearchService search;
+  sightline::server::AdminService admin;
+
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  int port = 0;
+  builder.AddListeningPort(listen, grpc::InsecureServerCredentials(), &port);
+  builder.SetMaxReceiveMessageSize(max_message_mb * 1024 * 1024);
+  builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MAX_POLLERS, threads);
+  grpc::ResourceQuota quota("sightlined");
+  quota.SetMaxThreads(threads + 2);
+  builder.SetResourceQuota(quota);
+  for (grpc::Service* service : std::initializer_list<grpc::Service*>{
+           &demonstrations, &models, &recognition, &environments, &search, &admin}) {
+    builder.RegisterService(service);
+  }
+  std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
+  if (!server || port == 0) {
+    log.Error("startup.listen_failed", {{"listen", listen}});
+    return 4;
+  }
+  jobs.Start();
+  server->GetHealthCheckService()->SetServingStatus(true);
+  const std::string host = listen.substr(0, listen.rfind(':'));
+  log.Info("startup.serving", {{"listen", host + ":" + std::to_string(port)},
+                               {"port", port},
+                               {"store", store_url},
+                               {"worker", worker_id},
+                               {"threads", threads}});
+
+  int signal = 0;
+  sigwait(&signals, &signal);
+  log.Info("shutdown.begin", {{"signal", signal == SIGTERM ? "SIGTERM" : "SIGINT"}});
+  shutting_down = true;
+  server->GetHealthCheckService()->SetServingStatus(false);
+  jobs.Notify();
+  server->Shutdown(std::chrono::system_clock::now() +
+                   std::chrono::milliseconds(static_cast<int>(grace_s * 1000)));
+  jobs.Stop();
+  server->Wait();
+  log.Info("shutdown.done", {});
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return Serve(argc, argv); }

@@ -1,0 +1,117 @@
+#pragma once
+// The gRPC services of sightlined. Each method validates, converts, calls
+// core/ or storage/, converts back and maps errors; nothing else.
+
+#include <atomic>
+#include <string>
+
+#include "core/scene_object.h"
+#include "server/job_runner.h"
+#include "server/logger.h"
+#include "server/model_cache.h"
+#include "server/validation.h"
+#include "sightline/v1/admin.grpc.pb.h"
+#include "sightline/v1/demonstration.grpc.pb.h"
+#include "sightline/v1/model.grpc.pb.h"
+#include "sightline/v1/recognition.grpc.pb.h"
+#include "sightline/v1/search.grpc.pb.h"
+#include "storage/model_store.h"
+
+namespace sightline::server {
+
+// What the services share.
+struct ServiceContext {
+  storage::ModelStore& store;
+  ModelCache& cache;
+  JobRunner& jobs;
+  Logger& log;
+  Limits limits;
+  std::atomic<bool>& shutting_down;
+};
+
+class DemonstrationService final : public v1::DemonstrationService::Service {
+ public:
+  explicit DemonstrationService(ServiceContext context) : c_(context) {}
+  grpc::Status UploadDemonstration(grpc::ServerContext* context,
+                                   grpc::ServerReader<v1::UploadDemonstrationRequest>* reader,
+                                   v1::Demonstration* response) override;
+  grpc::Status ListDemonstrations(grpc::ServerContext* context, const v1::ListDemonstrationsRequest* request,
+                                  v1::ListDemonstrationsResponse* response) override;
+  grpc::Status GetDemonstration(grpc::ServerContext* context, const v1::GetDemonstrationRequest* request,
+                                v1::Demonstration* response) override;
+  grpc::Status DeleteDemonstration(grpc::ServerContext* context, const v1::DeleteDemonstrationRequest* request,
+                                   v1::DeleteDemonstrationResponse* response) override;
+
+ private:
+  ServiceContext c_;
+};
+
+class ModelService final : public v1::ModelService::Service {
+ public:
+  explicit ModelService(ServiceContext context) : c_(context) {}
+  grpc::Status Learn(grpc::ServerContext* context, const v1::LearnRequest* request, v1::Job* response) override;
+  grpc::Status GetJob(grpc::ServerContext* context, const v1::GetJobRequest* request, v1::Job* response) override;
+  grpc::Status WatchJob(grpc::ServerContext* context, const v1::WatchJobRequest* request,
+                        grpc::ServerWriter<v1::Job>* writer) override;
+  grpc::Status CancelJob(grpc::ServerContext* context, const v1::CancelJobRequest* request, v1::Job* response) override;
+  grpc::Status ListJobs(grpc::ServerContext* context, const v1::ListJobsRequest* request,
+                        v1::ListJobsResponse* response) override;
+  grpc::Status ListModels(grpc::ServerContext* context, const v1::ListModelsRequest* request,
+                          v1::ListModelsResponse* response) override;
+  grpc::Status GetModel(grpc::ServerContext* context, const v1::GetModelRequest* request,
+                        v1::SceneModel* response) override;
+  grpc::Status DeleteModel(grpc::ServerContext* context, const v1::DeleteModelRequest* request,
+                           v1::DeleteModelResponse* response) override;
+  grpc::Status ExportModel(grpc::ServerContext* context, const v1::ExportModelRequest* request,
+                           v1::SceneModel* response) override;
+  grpc::Status ImportModel(grpc::ServerContext* context, const v1::ImportModelRequest* request,
+                           v1::SceneModel* response) override;
+
+ private:
+  ServiceContext c_;
+};
+
+class RecognitionService final : public v1::RecognitionService::Service {
+ public:
+  explicit RecognitionService(ServiceContext context) : c_(context) {}
+  grpc::Status Recognize(grpc::ServerContext* context, const v1::RecognizeRequest* request,
+                         v1::RecognizeResponse* response) override;
+  grpc::Status PredictPoses(grpc::ServerContext* context, const v1::PredictPosesRequest* request,
+                            v1::PredictPosesResponse* response) override;
+  grpc::Status NextBestView(grpc::ServerContext* context, const v1::NextBestViewRequest* request,
+                            v1::NextBestViewResponse* response) override;
+
+ private:
+  ServiceContext c_;
+};
+
+// Services of later milestones: every method answers UNIMPLEMENTED and says
+// which piece of work brings it.
+class EnvironmentService final : public v1::EnvironmentService::Service {
+ public:
+  grpc::Status PutEnvironment(grpc::ServerContext*, const v1::PutEnvironmentRequest*, v1::Environment*) override;
+  grpc::Status GetEnvironment(grpc::ServerContext*, const v1::GetEnvironmentRequest*, v1::Environment*) override;
+  grpc::Status ListEnvironments(grpc::ServerContext*, const v1::ListEnvironmentsRequest*,
+                                v1::ListEnvironmentsResponse*) override;
+  grpc::Status DeleteEnvironment(grpc::ServerContext*, const v1::DeleteEnvironmentRequest*,
+                                 v1::DeleteEnvironmentResponse*) override;
+};
+
+class SearchService final : public v1::SearchService::Service {
+ public:
+  grpc::Status StartSearch(grpc::ServerContext*, const v1::StartSearchRequest*, v1::SearchSession*) override;
+  grpc::Status ReportDetections(grpc::ServerContext*, const v1::ReportDetectionsRequest*,
+                                v1::ReportDetectionsResponse*) override;
+  grpc::Status NextView(grpc::ServerContext*, const v1::NextViewRequest*, v1::NextBestViewResponse*) override;
+  grpc::Status GetSearch(grpc::ServerContext*, const v1::GetSearchRequest*, v1::SearchSession*) override;
+  grpc::Status EndSearch(grpc::ServerContext*, const v1::EndSearchRequest*, v1::SearchSession*) override;
+};
+
+class AdminService final : public v1::AdminService::Service {
+ public:
+  grpc::Status CreateToken(grpc::ServerContext*, const v1::CreateTokenRequest*, v1::CreateTokenResponse*) override;
+  grpc::Status ListTokens(grpc::ServerContext*, const v1::ListTokensRequest*, v1::ListTokensResponse*) override;
+  grpc::Status RevokeToken(grpc::ServerContext*, const v1::RevokeTokenRequest*, v1::RevokeTokenResponse*) override;
+};
+
+}  // namespace sightline::server

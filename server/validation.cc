@@ -1,0 +1,184 @@
+#include "server/validation.h"
+
+#include <cmath>
+#include <map>
+#include <utility>
+
+namespace sightline::server {
+namespace {
+
+grpc::Status Invalid(const std::string& field, const std::string& message) {
+  return {grpc::StatusCode::INVALID_ARGUMENT, field + ": " + message};
+}
+
+bool Finite(double v) { return std::isfinite(v); }
+
+grpc::Status ValidateObject(const v1::ObjectObservation& o, const std::string& field,
+                            const Limits& limits) {
+  if (o.type().empty()) return Invalid(field + ".type", "must not be empty");
+  if (static_cast<int>(o.type().size()) > limits.max_string_length) {
+    return Invalid(field + ".type", "longer than " + std::to_string(limits.max_string_length) + " characters");
+  }
+  if (static_cast<int>(o.id().size()) > limits.max_string_length) {
+    return Invalid(field + ".id", "longer than " + std::to_string(limits.max_string_length) + " characters");
+  }
+  if (!o.has_pose()) return Invalid(field + ".pose", "is required");
+  const auto& p = o.pose().position();
+  if (!o.pose().has_position()) return Invalid(field + ".pose.position", "is required");
+  if (!Finite(p.x()) || !Finite(p.y()) || !Finite(p.z())) {
+    return Invalid(field + ".pose.position", "must be finite (got NaN or infinity)");
+  }
+  const auto& q = o.pose().orientation();
+  if (!o.pose().has_orientation()) return Invalid(field + ".pose.orientation", "is required");
+  if (!Finite(q.w()) || !Finite(q.x()) || !Finite(q.y()) || !Finite(q.z())) {
+    return Invalid(field + ".pose.orientation", "must be finite (got NaN or infinity)");
+  }
+  const double norm = std::sqrt(q.w() * q.w() + q.x() * q.x() + q.y() * q.y() + q.z() * q.z());
+  if (!(norm > 1e-9)) return Invalid(field + ".pose.orientation", "quaternion has zero norm");
+  if (!Finite(o.confidence()) || o.confidence() < 0.0 || o.confidence() > 1.0) {
+    return Invalid(field + ".confidence", "must be in [0, 1]");
+  }
+  return grpc::Status::OK;
+}
+
+}  // namespace
+
+grpc::Status ValidateObjects(const google::protobuf::RepeatedPtrField<v1::ObjectObservation>& objects,
+                             const std::string& field, int max_objects, const Limits& limits) {
+  if (objects.size() > max_objects) {
+    return {grpc::StatusCode::RESOURCE_EXHAUSTED,
+            field + ": " + std::to_string(objects.size()) + " objects exceed the limit of " +
+                std::to_string(max_objects)};
+  }
+  std::map<std::pair<std::string, std::string>, int> seen;
+  for (int i = 0; i < objects.size(); ++i) {
+    const std::string path = field + "[" + std::to_string(i) + "]";
+    if (auto status = ValidateObject(objects[i], path, limits); !status.ok()) return status;
+    // Two objects claiming the same instance cannot both be right.
+    if (!objects[i].id().empty()) {
+      auto [it, inserted] = seen.emplace(std::make_pair(objects[i].type(), objects[i].id()), i);
+      if (!inserted) {
+        return Invalid(path + ".id", "duplicate of " + field + "[" + std::to_string(it->second) +
+                                         "] (" + objects[i].type() + "#" + objects[i].id() + ")");
+      }
+    }
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status ValidateName(const std::string& name, const std::string& field, const Limits& limits) {
+  if (name.empty()) return Invalid(field, "must not be empty");
+  if (static_cast<int>(name.size()) > limits.max_name_length) {
+    return Invalid(field, "longer than " + std::to_string(limits.max_name_length) + " characters");
+  }
+  for (char c : name) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '-' || c == '.';
+    if (!ok) return Invalid(field, "'" + name + "' may only contain letters, digits, '_', '-' and '.'");
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status ValidateId(const std::string& id, const std::string& field, const Limits& limits) {
+  if (id.empty()) return Invalid(field, "must not be empty");
+  if (static_cast<int>(id.size()) > limits.max_string_length) return Invalid(field, "too long");
+  return grpc::Status::OK;
+}
+
+grpc::Status ValidateHeader(const v1::DemonstrationHeader& header, const Limits& limits) {
+  if (auto s = ValidateName(header.category(), "header.category", limits); !s.ok()) return s;
+  if (static_cast<int>(header.idempotency_key().size()) > limits.max_name_length) {
+    return Invalid("header.idempotency_key", "longer than " + std::to_string(limits.max_name_length) + " characters");
+  }
+  if (header.snapshot_count() < 0) return Invalid("header.snapshot_count", "must not be negative");
+  for (int i = 0; i < header.object_types_size(); ++i) {
+    const auto& type = header.object_types(i);
+    const std::string path = "header.object_types[" + std::to_string(i) + "]";
+    if (type.type().empty()) return Invalid(path + ".type", "must not be empty");
+    const auto& a = type.axis();
+    if (!Finite(a.x()) || !Finite(a.y()) || !Finite(a.z())) return Invalid(path + ".axis", "must be finite");
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status ValidateParameters(const v1::RecognitionParameters& parameters, const std::string& field) {
+  if (!Finite(parameters.bin_size()) || parameters.bin_size() < 0.0 || parameters.bin_size() > 10.0) {
+    return Invalid(field + ".bin_size", "must be in (0, 10] metres (0 for the default)");
+  }
+  if (!Finite(parameters.max_angle_deg()) || parameters.max_angle_deg() < 0.0 ||
+      parameters.max_angle_deg() > 180.0) {
+    return Invalid(field + ".max_angle_deg", "must be in (0, 180] degrees (0 for the default)");
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status ValidateLearn(const v1::LearnRequest& request, const Limits& limits) {
+  if (auto s = ValidateName(request.category(), "category", limits); !s.ok()) return s;
+  switch (request.strategy()) {
+    case v1::TOPOLOGY_STRATEGY_UNSPECIFIED:
+    case v1::TOPOLOGY_STRATEGY_STAR:
+    case v1::TOPOLOGY_STRATEGY_COMPLETE:
+      if (request.relations_size() > 0) {
+        return Invalid("relations", "only allowed with strategy TOPOLOGY_STRATEGY_EXPLICIT");
+      }
+      break;
+    case v1::TOPOLOGY_STRATEGY_EXPLICIT:
+      if (request.relations_size() == 0) {
+        return Invalid("relations", "strategy TOPOLOGY_STRATEGY_EXPLICIT needs at least one relation");
+      }
+      break;
+    case v1::TOPOLOGY_STRATEGY_HEURISTIC:
+    case v1::TOPOLOGY_STRATEGY_OPTIMIZED:
+      return {grpc::StatusCode::UNIMPLEMENTED,
+              "strategy: " + v1::TopologyStrategy_Name(request.strategy()) +
+                  " is not available yet; it arrives with relation topology selection. Use STAR, "
+                  "COMPLETE or EXPLICIT"};
+    default:
+      return Invalid("strategy", "unknown value " + std::to_string(request.strategy()));
+  }
+  if (request.relations_size() > limits.max_relations) {
+    return {grpc::StatusCode::RESOURCE_EXHAUSTED, "relations: more than " + std::to_string(limits.max_relations)};
+  }
+  for (int i = 0; i < request.relations_size(); ++i) {
+    const std::string path = "relations[" + std::to_string(i) + "]";
+    if (request.relations(i).a().type().empty()) return Invalid(path + ".a.type", "must not be empty");
+    if (request.relations(i).b().type().empty()) return Invalid(path + ".b.type", "must not be empty");
+  }
+  if (request.has_star_center() && request.strategy() != v1::TOPOLOGY_STRATEGY_STAR) {
+    return Invalid("star_center", "only allowed with strategy TOPOLOGY_STRATEGY_STAR");
+  }
+  if (request.has_star_center() && request.star_center().type().empty()) {
+    return Invalid("star_center.type", "must not be empty");
+  }
+  if (auto s = ValidateParameters(request.parameters(), "parameters"); !s.ok()) return s;
+  for (int i = 0; i < request.object_types_size(); ++i) {
+    if (request.object_types(i).type().empty()) {
+      return Invalid("object_types[" + std::to_string(i) + "].type", "must not be empty");
+    }
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status ValidateRecognize(const v1::RecognizeRequest& request, const Limits& limits) {
+  if (auto s = ValidateObjects(request.objects(), "objects", limits.max_objects_per_request, limits); !s.ok()) {
+    return s;
+  }
+  for (int i = 0; i < request.categories_size(); ++i) {
+    if (auto s = ValidateName(request.categories(i), "categories[" + std::to_string(i) + "]", limits); !s.ok()) {
+      return s;
+    }
+  }
+  for (const auto& [name, version] : request.model_versions()) {
+    if (auto s = ValidateName(name, "model_versions", limits); !s.ok()) return s;
+    if (version < 0) return Invalid("model_versions[" + name + "]", "must not be negative");
+  }
+  if (!Finite(request.min_confidence()) || request.min_confidence() < 0.0 || request.min_confidence() > 1.0) {
+    return Invalid("min_confidence", "must be in [0, 1]");
+  }
+  if (request.max_instances_per_category() < -1) {
+    return Invalid("max_instances_per_category", "must be -1 (all), 0 (default 1) or positive");
+  }
+  return ValidateParameters(request.parameters(), "parameters");
+}
+
+}  // namespace sightline::server

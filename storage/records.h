@@ -1,0 +1,46 @@
+#pragma once
+// Rules every backend applies to the records it stores, kept in one place so
+// that ids, checksums and views agree whichever database holds the data.
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "google/protobuf/message_lite.h"
+#include "google/protobuf/timestamp.pb.h"
+#include "sightline/v1/demonstration.pb.h"
+#include "sightline/v1/model.pb.h"
+#include "storage/status.h"
+
+namespace sightline::storage {
+
+// `prefix` + 16 random hex digits from OpenSSL's CSPRNG, e.g. "demo-3f…".
+StatusOr<std::string> NewId(std::string_view prefix);
+
+// The deterministic serialization of `message` (map order fixed), so equal
+// messages give equal bytes and therefore equal checksums.
+// INVALID_ARGUMENT if the message is too large to serialize.
+StatusOr<std::string> DeterministicBytes(const google::protobuf::MessageLite& message);
+
+// Lower-case hex SHA-256 of `bytes`; INTERNAL only if OpenSSL cannot run.
+StatusOr<std::string> Sha256Hex(std::string_view bytes);
+
+// Microseconds since the Unix epoch, now (wall clock: leases are compared
+// across machines).
+int64_t NowMicros();
+google::protobuf::Timestamp MicrosToTimestamp(int64_t micros);
+
+// Distinct (type, id) pairs over all snapshots of `demo`.
+int32_t CountObjects(const v1::Demonstration& demo);
+
+// The bytes a model is stored as and checksummed over: its deterministic
+// serialization with sha256 and created_at cleared (name and version stay,
+// so a row cannot pass for another version). SceneModel.sha256 is Sha256Hex
+// of these bytes.
+StatusOr<std::string> ModelChecksumBytes(const v1::SceneModel& model);
+
+// Turns a full model into the BASIC view: every IsmMember.relations cleared,
+// relation_count kept.
+void ClearRelationPoses(v1::SceneModel& model);
+
+}  // namespace sightline::storage

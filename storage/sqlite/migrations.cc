@@ -1,0 +1,99 @@
+#include "storage/sqlite/migrations.h"
+
+#include <string>
+
+#include "storage/records.h"
+#include "storage/status_macros.h"
+
+namespace sightline::storage::sqlite {
+namespace {
+
+// Timestamps are INTEGER microseconds since the Unix epoch (UTC); protobuf
+// columns hold deterministic serializations.
+constexpr Migration kMigrations[] = {
+    {1, "demonstrations, models, jobs", R"sql(
+CREATE TABLE demonstrations (
+  seq             INTEGER PRIMARY KEY AUTOINCREMENT,  -- upload order, the paging key
+  id              TEXT NOT NULL UNIQUE,
+  category        TEXT NOT NULL,
+  source          TEXT NOT NULL,
+  idempotency_key TEXT UNIQUE,     -- NULL when the upload had none
+  object_types    BLOB NOT NULL,   -- v1.Demonstration with only object_types set
+  snapshot_count  INTEGER NOT NULL,
+  object_count    INTEGER NOT NULL,
+  sha256          TEXT NOT NULL,   -- hex SHA-256 of `snapshots`
+  created_at_us   INTEGER NOT NULL,
+  snapshots       BLOB NOT NULL    -- v1.SnapshotBatch
+);
+CREATE INDEX demonstrations_by_category ON demonstrations (category, seq);
+
+CREATE TABLE models (
+  name          TEXT NOT NULL,
+  version       INTEGER NOT NULL CHECK (version > 0),
+  created_at_us INTEGER NOT NULL,
+  sha256        TEXT NOT NULL,     -- hex SHA-256 of `bytes`
+  bytes         BLOB NOT NULL,     -- v1.SceneModel without sha256 and created_at
+  PRIMARY KEY (name, version)
+);
+
+CREATE TABLE jobs (
+  seq            INTEGER PRIMARY KEY AUTOINCREMENT,  -- creation order, the paging key
+  id             TEXT NOT NULL UNIQUE,
+  category       TEXT NOT NULL,
+  state          INTEGER NOT NULL,  -- v1.JobState number
+  worker         TEXT,              -- the holder while RUNNING, else NULL
+  lease_until_us INTEGER,           -- while RUNNING, else NULL
+  job            BLOB NOT NULL,     -- v1.Job; agrees with the columns above
+  created_at_us  INTEGER NOT NULL,
+  updated_at_us  INTEGER NOT NULL
+);
+CREATE INDEX jobs_by_state ON jobs (state, seq);
+CREATE INDEX jobs_by_category ON jobs (category, seq);
+CREATE INDEX jobs_by_worker ON jobs (worker) WHERE worker IS NOT NULL;
+)sql"},
+};
+
+StatusOr<int64_t> CurrentVersion(Connection& db) {
+  Statement query = db.Prepare("SELECT COALESCE(MAX(version), 0) FROM schema_version");
+  SIGHTLINE_ASSIGN_OR_RETURN(bool row, query.Step());
+  return row ? query.Int(0) : 0;
+}
+
+}  // namespace
+
+std::span<const Migration> Migrations() { return kMigrations; }
+
+Status Migrate(Connection& db) {
+  Transaction txn(db);
+  SIGHTLINE_RETURN_IF_ERROR(txn.Begin());
+  SIGHTLINE_RETURN_IF_ERROR(db.Exec(R"sql(
+CREATE TABLE IF NOT EXISTS schema_version (
+  version       INTEGER PRIMARY KEY,
+  description   TEXT NOT NULL,
+  applied_at_us INTEGER NOT NULL
+))sql"));
+
+  SIGHTLINE_ASSIGN_OR_RETURN(const int64_t current, CurrentVersion(db));
+  const int newest = kMigrations[std::size(kMigrations) - 1].version;
+  if (current > newest) {
+    return Status(Code::kFailedPrecondition, "database schema version " + std::to_string(current) +
+                                                 " is newer than this build supports (" +
+                                                 std::to_string(newest) + "); upgrade Sightline");
+  }
+
+  for (const Migration& migration : kMigrations) {
+    if (migration.version <= current) continue;
+    Status applied = db.Exec(std::string(migration.sql));
+    if (!applied.ok()) {
+      return Status(applied.code(), "schema migration " + std::to_string(migration.version) + ": " +
+                                        applied.message());
+    }
+    Statement record = db.Prepare(
+        "INSERT INTO schema_version (version, description, applied_at_us) VALUES (?1, ?2, ?3)");
+    record.Bind(1, int64_t{migration.version}).Bind(2, migration.description).Bind(3, NowMicros());
+    SIGHTLINE_RETURN_IF_ERROR(record.Run());
+  }
+  return txn.Commit();
+}
+
+}  // namespace sightline::storage::sqlite

@@ -1,0 +1,179 @@
+// SqliteModelStore: demonstrations. One row per upload, snapshots in one
+// BLOB, so an upload is visible entirely or not at all.
+
+#include <string>
+#include <utility>
+
+#include "storage/page_token.h"
+#include "storage/records.h"
+#include "storage/sqlite/connection.h"
+#include "storage/sqlite/read_page.h"
+#include "storage/sqlite/sqlite_model_store.h"
+#include "storage/status_macros.h"
+
+namespace sightline::storage::sqlite {
+namespace {
+
+constexpr std::string_view kListing = "demonstrations";
+
+// Selected by every query below, in this order; queries that need them add
+// `snapshots` (column 9) or `seq` (column 9) after.
+#define DEMONSTRATION_COLUMNS                                                           \
+  "id, category, source, idempotency_key, object_types, snapshot_count, object_count, " \
+  "sha256, created_at_us"
+constexpr int kExtraColumn = 9;
+
+Status DataLoss(const std::string& id, std::string_view what) {
+  return Status(Code::kDataLoss, "demonstration " + id + ": " + std::string(what));
+}
+
+// The metadata of a demonstration row, without snapshots.
+StatusOr<v1::Demonstration> ReadDemonstration(const Statement& row) {
+  v1::Demonstration demo;
+  // Parsed first: the blob is a Demonstration holding only object_types.
+  if (!demo.ParseFromString(row.Blob(4))) return DataLoss(row.Text(0), "unreadable object types");
+  demo.set_id(row.Text(0));
+  demo.set_category(row.Text(1));
+  demo.set_source(row.Text(2));
+  demo.set_idempotency_key(row.Text(3));  // NULL reads as ""
+  demo.set_snapshot_count(static_cast<int32_t>(row.Int(5)));
+  demo.set_object_count(static_cast<int32_t>(row.Int(6)));
+  demo.set_sha256(row.Text(7));
+  *demo.mutable_created_at() = MicrosToTimestamp(row.Int(8));
+  return demo;
+}
+
+// A demonstration row with its snapshots, checked against the stored sha256.
+StatusOr<v1::Demonstration> ReadDemonstrationWithSnapshots(const Statement& row) {
+  SIGHTLINE_ASSIGN_OR_RETURN(v1::Demonstration demo, ReadDemonstration(row));
+  const std::string bytes = row.Blob(kExtraColumn);
+  SIGHTLINE_ASSIGN_OR_RETURN(const std::string sha256, Sha256Hex(bytes));
+  if (sha256 != demo.sha256()) return DataLoss(demo.id(), "snapshots failed their checksum");
+  v1::SnapshotBatch batch;
+  if (!batch.ParseFromString(bytes)) return DataLoss(demo.id(), "unreadable snapshots");
+  demo.mutable_snapshots()->Swap(batch.mutable_snapshots());
+  return demo;
+}
+
+}  // namespace
+
+StatusOr<v1::Demonstration> SqliteModelStore::PutDemonstration(const v1::Demonstration& demo) {
+  // Serializing and hashing are the expensive part: done before the lock.
+  v1::SnapshotBatch batch;
+  *batch.mutable_snapshots() = demo.snapshots();
+  SIGHTLINE_ASSIGN_OR_RETURN(const std::string snapshots, DeterministicBytes(batch));
+  v1::Demonstration stored;
+  *stored.mutable_object_types() = demo.object_types();
+  SIGHTLINE_ASSIGN_OR_RETURN(const std::string object_types, DeterministicBytes(stored));
+  stored.set_category(demo.category());
+  stored.set_source(demo.source());
+  stored.set_idempotency_key(demo.idempotency_key());
+  stored.set_snapshot_count(demo.snapshots_size());
+  stored.set_object_count(CountObjects(demo));
+  SIGHTLINE_ASSIGN_OR_RETURN(*stored.mutable_sha256(), Sha256Hex(snapshots));
+  SIGHTLINE_ASSIGN_OR_RETURN(*stored.mutable_id(), NewId("demo-"));
+
+  std::lock_guard lock(mu_);
+  Transaction txn(*db_);
+  SIGHTLINE_RETURN_IF_ERROR(txn.Begin());
+  if (!demo.idempotency_key().empty()) {
+    Statement query = db_->Prepare("SELECT " DEMONSTRATION_COLUMNS
+                                   " FROM demonstrations WHERE idempotency_key = ?1");
+    query.Bind(1, demo.idempotency_key());
+    SIGHTLINE_ASSIGN_OR_RETURN(const bool found, query.Step());
+    if (found) {
+      SIGHTLINE_ASSIGN_OR_RETURN(v1::Demonstration existing, ReadDemonstration(query));
+      if (existing.sha256() != stored.sha256()) {
+        return Status(Code::kAlreadyExists, "idempotency_key '" + demo.idempotency_key() +
+                                                "' was used for demonstration " + existing.id() +
+                                                " with other snapshots");
+      }
+      return existing;  // a retried upload: nothing to write
+    }
+  }
+
+  const int64_t now = NowMicros();
+  *stored.mutable_created_at() = MicrosToTimestamp(now);
+  Statement insert = db_->Prepare("INSERT INTO demonstrations (" DEMONSTRATION_COLUMNS
+                                  ", snapshots) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
+  insert.Bind(1, stored.id()).Bind(2, stored.category()).Bind(3, stored.source());
+  if (stored.idempotency_key().empty()) {
+    insert.BindNull(4);  // NULLs do not collide under UNIQUE; "" would
+  } else {
+    insert.Bind(4, stored.idempotency_key());
+  }
+  insert.BindBlob(5, object_types)
+      .Bind(6, int64_t{stored.snapshot_count()})
+      .Bind(7, int64_t{stored.object_count()})
+      .Bind(8, stored.sha256())
+      .Bind(9, now)
+      .BindBlob(10, snapshots);
+  SIGHTLINE_RETURN_IF_ERROR(insert.Run());
+  SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
+  return stored;
+}
+
+StatusOr<v1::Demonstration> SqliteModelStore::GetDemonstration(std::string_view id,
+                                                               bool include_snapshots) {
+  std::lock_guard lock(mu_);
+  Statement query = db_->Prepare(include_snapshots ? "SELECT " DEMONSTRATION_COLUMNS
+                                                     ", snapshots FROM demonstrations WHERE id = ?1"
+                                                   : "SELECT " DEMONSTRATION_COLUMNS
+                                                     " FROM demonstrations WHERE id = ?1");
+  query.Bind(1, id);
+  SIGHTLINE_ASSIGN_OR_RETURN(const bool found, query.Step());
+  if (!found) {
+    return Status(Code::kNotFound, "demonstration '" + std::string(id) + "' not found");
+  }
+  return include_snapshots ? ReadDemonstrationWithSnapshots(query) : ReadDemonstration(query);
+}
+
+StatusOr<Page<v1::Demonstration>> SqliteModelStore::ListDemonstrations(std::string_view category,
+                                                                       const PageRequest& page) {
+  SIGHTLINE_ASSIGN_OR_RETURN(const std::optional<int64_t> after,
+                             DecodeIntPageToken(kListing, page.page_token));
+  const int size = EffectivePageSize(page);
+  std::lock_guard lock(mu_);
+  Statement query = db_->Prepare(
+      category.empty() ? "SELECT " DEMONSTRATION_COLUMNS
+                         ", seq FROM demonstrations WHERE seq > ?1 ORDER BY seq LIMIT ?2"
+                       : "SELECT " DEMONSTRATION_COLUMNS
+                         ", seq FROM demonstrations WHERE seq > ?1 AND category = ?3"
+                         " ORDER BY seq LIMIT ?2");
+  query.Bind(1, after.value_or(0)).Bind(2, int64_t{size} + 1);
+  if (!category.empty()) query.Bind(3, category);
+  return ReadPage<v1::Demonstration>(query, size, ReadDemonstration, [](const Statement& row) {
+    return EncodePageToken(kListing, row.Int(kExtraColumn));
+  });
+}
+
+Status SqliteModelStore::DeleteDemonstration(std::string_view id) {
+  std::lock_guard lock(mu_);
+  Transaction txn(*db_);
+  SIGHTLINE_RETURN_IF_ERROR(txn.Begin());
+  Statement remove = db_->Prepare("DELETE FROM demonstrations WHERE id = ?1");
+  remove.Bind(1, id);
+  SIGHTLINE_RETURN_IF_ERROR(remove.Run());
+  if (db_->Changes() == 0) {
+    return Status(Code::kNotFound, "demonstration '" + std::string(id) + "' not found");
+  }
+  return txn.Commit();
+}
+
+StatusOr<std::vector<v1::Demonstration>> SqliteModelStore::LoadCategory(std::string_view category) {
+  std::lock_guard lock(mu_);
+  Statement query = db_->Prepare("SELECT " DEMONSTRATION_COLUMNS
+                                 ", snapshots FROM demonstrations WHERE category = ?1"
+                                 " ORDER BY seq");
+  query.Bind(1, category);
+  std::vector<v1::Demonstration> demos;
+  while (true) {
+    SIGHTLINE_ASSIGN_OR_RETURN(const bool row, query.Step());
+    if (!row) break;
+    SIGHTLINE_ASSIGN_OR_RETURN(v1::Demonstration demo, ReadDemonstrationWithSnapshots(query));
+    demos.push_back(std::move(demo));
+  }
+  return demos;
+}
+
+}  // namespace sightline::storage::sqlite

@@ -1,0 +1,68 @@
+#pragma once
+// ModelStore on one SQLite database file: the embedded, zero-set-up backend.
+// Several processes may open the same file; SQLite's locking (WAL, busy
+// timeout, BEGIN IMMEDIATE) serializes their writes.
+
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "storage/model_store.h"
+
+namespace sightline::storage::sqlite {
+
+class Connection;
+
+class SqliteModelStore final : public ModelStore {
+ public:
+  // Opens or creates the database at `path` and migrates its schema.
+  // UNAVAILABLE if the file cannot be opened, DATA_LOSS if it is not a SQLite
+  // database, FAILED_PRECONDITION if its schema is newer than this build's.
+  static StatusOr<std::unique_ptr<ModelStore>> Open(const std::string& path);
+
+  ~SqliteModelStore() override;
+
+  StatusOr<v1::Demonstration> PutDemonstration(const v1::Demonstration& demo) override;
+  StatusOr<v1::Demonstration> GetDemonstration(std::string_view id,
+                                               bool include_snapshots) override;
+  StatusOr<Page<v1::Demonstration>> ListDemonstrations(std::string_view category,
+                                                       const PageRequest& page) override;
+  Status DeleteDemonstration(std::string_view id) override;
+  StatusOr<std::vector<v1::Demonstration>> LoadCategory(std::string_view category) override;
+
+  StatusOr<v1::SceneModel> PutModel(const v1::SceneModel& model) override;
+  StatusOr<v1::SceneModel> GetModel(std::string_view name, int64_t version, bool full) override;
+  StatusOr<Page<v1::SceneModel>> ListModels(std::string_view name,
+                                            const PageRequest& page) override;
+  StatusOr<int> DeleteModel(std::string_view name, int64_t version) override;
+  StatusOr<std::map<std::string, int64_t>> LatestModelVersions() override;
+
+  StatusOr<v1::Job> CreateJob(const v1::Job& job) override;
+  StatusOr<v1::Job> GetJob(std::string_view id) override;
+  StatusOr<Page<v1::Job>> ListJobs(std::string_view category, const PageRequest& page) override;
+  StatusOr<std::optional<v1::Job>> ClaimJob(std::string_view worker,
+                                            std::chrono::seconds lease) override;
+  Status UpdateJob(std::string_view worker, const v1::Job& job,
+                   std::chrono::seconds lease) override;
+  StatusOr<v1::SceneModel> CompleteJob(std::string_view worker, const v1::Job& job,
+                                       const v1::SceneModel& model) override;
+  StatusOr<v1::Job> CancelJob(std::string_view id) override;
+  Status ReleaseJobs(std::string_view worker) override;
+
+ private:
+  explicit SqliteModelStore(std::unique_ptr<Connection> db);
+
+  // The *Locked helpers run inside a caller's transaction, with mu_ held.
+  StatusOr<v1::SceneModel> InsertModelLocked(v1::SceneModel model);
+  StatusOr<v1::Job> LoadJobLocked(std::string_view id);
+  StatusOr<v1::Job> LoadHeldJobLocked(std::string_view worker, std::string_view id);
+  Status WriteJobLocked(const v1::Job& job, std::string_view worker, int64_t lease_until_us,
+                        int64_t now_us);
+
+  // One connection for all threads: SQLite serializes writers anyway, and
+  // readers are short.
+  std::mutex mu_;
+  std::unique_ptr<Connection> db_;  // guarded by mu_
+};
+
+}  // namespace sightline::storage::sqlite

@@ -1,0 +1,175 @@
+// SqliteModelStore: versioned scene models, each version one checksummed row.
+
+#include <limits>
+#include <string>
+#include <utility>
+
+#include "storage/page_token.h"
+#include "storage/records.h"
+#include "storage/sqlite/connection.h"
+#include "storage/sqlite/read_page.h"
+#include "storage/sqlite/sqlite_model_store.h"
+#include "storage/status_macros.h"
+
+namespace sightline::storage::sqlite {
+namespace {
+
+constexpr std::string_view kNamesListing = "models";
+constexpr std::string_view kVersionsListing = "model-versions";
+
+std::string Describe(std::string_view name, int64_t version) {
+  return "model '" + std::string(name) + "' version " + std::to_string(version);
+}
+
+Status CheckVersion(int64_t version) {
+  if (version >= 0) return Status::Ok();
+  return Status(Code::kInvalidArgument,
+                "version: must be 0 (newest) or positive, got " + std::to_string(version));
+}
+
+// A row of (name, version, created_at_us, sha256, bytes), verified: its
+// bytes must hash to its sha256 and parse to the model the row says it is.
+StatusOr<v1::SceneModel> ReadModel(const Statement& row, bool full) {
+  const std::string name = row.Text(0);
+  const int64_t version = row.Int(1);
+  const std::string bytes = row.Blob(4);
+  SIGHTLINE_ASSIGN_OR_RETURN(std::string sha256, Sha256Hex(bytes));
+  if (sha256 != row.Text(3)) {
+    return Status(Code::kDataLoss, Describe(name, version) + " failed its checksum");
+  }
+  v1::SceneModel model;
+  if (!model.ParseFromString(bytes) || model.name() != name || model.version() != version) {
+    return Status(Code::kDataLoss, Describe(name, version) + ": stored bytes are not this model");
+  }
+  model.set_sha256(std::move(sha256));
+  *model.mutable_created_at() = MicrosToTimestamp(row.Int(2));
+  if (!full) ClearRelationPoses(model);
+  return model;
+}
+
+StatusOr<v1::SceneModel> ReadBasicModel(const Statement& row) { return ReadModel(row, false); }
+
+}  // namespace
+
+StatusOr<v1::SceneModel> SqliteModelStore::InsertModelLocked(v1::SceneModel model) {
+  if (model.name().empty()) return Status(Code::kInvalidArgument, "model.name: required");
+  int64_t version = 0;
+  {
+    Statement next =
+        db_->Prepare("SELECT COALESCE(MAX(version), 0) + 1 FROM models WHERE name = ?1");
+    next.Bind(1, model.name());
+    SIGHTLINE_ASSIGN_OR_RETURN(const bool row, next.Step());
+    version = row ? next.Int(0) : 1;
+  }
+  model.set_version(version);
+  model.clear_sha256();
+  model.clear_created_at();
+  SIGHTLINE_ASSIGN_OR_RETURN(const std::string bytes, ModelChecksumBytes(model));
+  SIGHTLINE_ASSIGN_OR_RETURN(*model.mutable_sha256(), Sha256Hex(bytes));
+  const int64_t now = NowMicros();
+  *model.mutable_created_at() = MicrosToTimestamp(now);
+
+  Statement insert = db_->Prepare(
+      "INSERT INTO models (name, version, created_at_us, sha256, bytes)"
+      " VALUES (?1, ?2, ?3, ?4, ?5)");
+  insert.Bind(1, model.name()).Bind(2, version).Bind(3, now).Bind(4, model.sha256());
+  insert.BindBlob(5, bytes);
+  SIGHTLINE_RETURN_IF_ERROR(insert.Run());
+  return model;
+}
+
+StatusOr<v1::SceneModel> SqliteModelStore::PutModel(const v1::SceneModel& model) {
+  std::lock_guard lock(mu_);
+  Transaction txn(*db_);
+  SIGHTLINE_RETURN_IF_ERROR(txn.Begin());
+  SIGHTLINE_ASSIGN_OR_RETURN(v1::SceneModel stored, InsertModelLocked(model));
+  SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
+  return stored;
+}
+
+StatusOr<v1::SceneModel> SqliteModelStore::GetModel(std::string_view name, int64_t version,
+                                                    bool full) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckVersion(version));
+  std::lock_guard lock(mu_);
+  Statement query =
+      db_->Prepare(version == 0 ? "SELECT name, version, created_at_us, sha256, bytes FROM models"
+                                  " WHERE name = ?1 ORDER BY version DESC LIMIT 1"
+                                : "SELECT name, version, created_at_us, sha256, bytes FROM models"
+                                  " WHERE name = ?1 AND version = ?2");
+  query.Bind(1, name);
+  if (version != 0) query.Bind(2, version);
+  SIGHTLINE_ASSIGN_OR_RETURN(const bool found, query.Step());
+  if (!found) {
+    return Status(Code::kNotFound, version == 0 ? "model '" + std::string(name) + "' not found"
+                                                : Describe(name, version) + " not found");
+  }
+  return ReadModel(query, full);
+}
+
+StatusOr<Page<v1::SceneModel>> SqliteModelStore::ListModels(std::string_view name,
+                                                            const PageRequest& page) {
+  const int size = EffectivePageSize(page);
+  if (name.empty()) {
+    SIGHTLINE_ASSIGN_OR_RETURN(const std::optional<std::string> after,
+                               DecodePageToken(kNamesListing, page.page_token));
+    std::lock_guard lock(mu_);
+    // The newest version of each name after the token's name; names are
+    // never empty, so "" starts at the first.
+    Statement query = db_->Prepare(
+        "SELECT m.name, m.version, m.created_at_us, m.sha256, m.bytes FROM models AS m"
+        " JOIN (SELECT name, MAX(version) AS version FROM models WHERE name > ?1"
+        "       GROUP BY name ORDER BY name LIMIT ?2) AS newest"
+        " ON m.name = newest.name AND m.version = newest.version"
+        " ORDER BY m.name");
+    query.Bind(1, after.value_or("")).Bind(2, int64_t{size} + 1);
+    return ReadPage<v1::SceneModel>(query, size, ReadBasicModel, [](const Statement& row) {
+      return EncodePageToken(kNamesListing, row.Text(0));
+    });
+  }
+  SIGHTLINE_ASSIGN_OR_RETURN(const std::optional<int64_t> before,
+                             DecodeIntPageToken(kVersionsListing, page.page_token));
+  std::lock_guard lock(mu_);
+  Statement query = db_->Prepare(
+      "SELECT name, version, created_at_us, sha256, bytes FROM models"
+      " WHERE name = ?1 AND version < ?2 ORDER BY version DESC LIMIT ?3");
+  query.Bind(1, name)
+      .Bind(2, before.value_or(std::numeric_limits<int64_t>::max()))
+      .Bind(3, int64_t{size} + 1);
+  return ReadPage<v1::SceneModel>(query, size, ReadBasicModel, [](const Statement& row) {
+    return EncodePageToken(kVersionsListing, row.Int(1));
+  });
+}
+
+StatusOr<int> SqliteModelStore::DeleteModel(std::string_view name, int64_t version) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckVersion(version));
+  std::lock_guard lock(mu_);
+  Transaction txn(*db_);
+  SIGHTLINE_RETURN_IF_ERROR(txn.Begin());
+  Statement remove =
+      db_->Prepare(version == 0 ? "DELETE FROM models WHERE name = ?1"
+                                : "DELETE FROM models WHERE name = ?1 AND version = ?2");
+  remove.Bind(1, name);
+  if (version != 0) remove.Bind(2, version);
+  SIGHTLINE_RETURN_IF_ERROR(remove.Run());
+  const int deleted = db_->Changes();
+  if (deleted == 0) {
+    return Status(Code::kNotFound, version == 0 ? "model '" + std::string(name) + "' not found"
+                                                : Describe(name, version) + " not found");
+  }
+  SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
+  return deleted;
+}
+
+StatusOr<std::map<std::string, int64_t>> SqliteModelStore::LatestModelVersions() {
+  std::lock_guard lock(mu_);
+  Statement query = db_->Prepare("SELECT name, MAX(version) FROM models GROUP BY name");
+  std::map<std::string, int64_t> latest;
+  while (true) {
+    SIGHTLINE_ASSIGN_OR_RETURN(const bool row, query.Step());
+    if (!row) break;
+    latest.emplace(query.Text(0), query.Int(1));
+  }
+  return latest;
+}
+
+}  // namespace sightline::storage::sqlite

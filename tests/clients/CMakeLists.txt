@@ -1,0 +1,14 @@
+# The CLI's offline logic (no server needed) and the example data generator.
+add_executable(clients_tests
+  example_data_test.cc
+  topology_arg_test.cc
+  upload_test.cc
+  print_test.cc
+  session_test.cc
+  cli_test.cc)
+target_link_libraries(clients_tests PRIVATE sightline_cli sightline_formats GTest::gtest_main sightline_warnings)
+target_compile_definitions(clients_tests PRIVATE
+  SIGHTLINE_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
+  SIGHTLINE_MAKE_EXAMPLES="$<TARGET_FILE:sightline-make-examples>")
+add_dependencies(clients_tests sightline-make-examples)
+gtest_discover_tests(clients_tests)

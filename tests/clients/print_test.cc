@@ -1,0 +1,282 @@
+#include "clients/sightline/print.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "clients/sightline/progress.h"
+
+namespace sightline::cli {
+namespace {
+
+v1::ObjectRef Ref(const std::string& type, const std::string& id) {
+  v1::ObjectRef ref;
+  ref.set_type(type);
+  ref.set_id(id);
+  return ref;
+}
+
+void AddMatch(v1::SceneInstance* instance, const std::string& type, const std::string& id,
+              int index) {
+  auto* match = instance->add_matched_objects();
+  *match->mutable_model_object() = Ref(type, id);
+  match->set_input_index(index);
+  *match->mutable_input_object() = Ref(type, id);
+}
+
+// Yaw about world z by `yaw_deg`.
+v1::Pose Pose(double x, double y, double z, double yaw_deg) {
+  v1::Pose pose;
+  pose.mutable_position()->set_x(x);
+  pose.mutable_position()->set_y(y);
+  pose.mutable_position()->set_z(z);
+  const double half = yaw_deg * std::numbers::pi / 360;
+  pose.mutable_orientation()->set_w(std::cos(half));
+  pose.mutable_orientation()->set_z(std::sin(half));
+  return pose;
+}
+
+TEST(FormatRecognizeResponse, InstancesWithMatchesMissingAndSubInstances) {
+  v1::RecognizeResponse response;
+  auto* root = response.add_instances();
+  root->set_category("breakfast_setting");
+  root->set_model_version(3);
+  root->set_ism("breakfast_setting");
+  root->set_confidence(0.6667);
+  root->set_coverage(4.0 / 6);
+  *root->mutable_reference_pose() = Pose(-1.2, 3.4, 0.7556, 37);
+  AddMatch(root, "Plate", "1", 1);
+  AddMatch(root, "Knife", "1", 2);
+  AddMatch(root, "Fork", "1", 3);
+  AddMatch(root, "Placemat", "1", 0);
+  *root->add_missing_objects() = Ref("Cup", "1");
+  *root->add_missing_objects() = Ref("Spoon", "1");
+  auto* sub = root->add_sub_instances();
+  sub->set_category("breakfast_setting");
+  sub->set_model_version(3);
+  sub->set_ism("breakfast_setting_sub0");
+  sub->set_confidence(1);
+  sub->set_coverage(1);
+  *sub->mutable_reference_pose() = Pose(-1.07, 3.49, 0.751, -90);
+  AddMatch(sub, "Knife", "1", 2);
+  AddMatch(sub, "Fork", "", 3);
+
+  auto* coffee = response.add_instances();
+  coffee->set_category("coffee_corner");
+  coffee->set_model_version(1);
+  coffee->set_ism("coffee_corner");
+  coffee->set_confidence(0.25);
+  coffee->set_coverage(0.25);
+  *coffee->mutable_reference_pose() = Pose(0, 0, 0, 180);
+  AddMatch(coffee, "Cup", "2", 7);
+  *coffee->add_missing_objects() = Ref("CoffeeMachine", "1");
+  *coffee->add_missing_objects() = Ref("SugarBowl", "1");
+  *coffee->add_missing_objects() = Ref("MilkJug", "1");
+
+  EXPECT_EQ(
+      FormatRecognizeResponse(response),
+      "breakfast_setting  version 3  confidence 66.7%  coverage 4/6\n"
+      "  reference  position (-1.200, 3.400, 0.756) m  yaw 37.0°  pitch 0.0°  roll 0.0°\n"
+      "  matched\n"
+      "    Plate#1     ← input [1] Plate#1\n"
+      "    Knife#1     ← input [2] Knife#1\n"
+      "    Fork#1      ← input [3] Fork#1\n"
+      "    Placemat#1  ← input [0] Placemat#1\n"
+      "  missing    Cup#1, Spoon#1\n"
+      "    sub-scene breakfast_setting_sub0  confidence 100.0%  coverage 2/2\n"
+      "      reference  position (-1.070, 3.490, 0.751) m  yaw -90.0°  pitch 0.0°  roll 0.0°\n"
+      "      matched\n"
+      "        Knife#1  ← input [2] Knife#1\n"
+      "        Fork     ← input [3] Fork\n"
+      "\n"
+      "coffee_corner  version 1  confidence 25.0%  coverage 1/4\n"
+      "  reference  position (0.000, 0.000, 0.000) m  yaw 180.0°  pitch 0.0°  roll 0.0°\n"
+      "  matched\n"
+      "    Cup#2  ← input [7] Cup#2\n"
+      "  missing    CoffeeMachine#1, SugarBowl#1, MilkJug#1\n");
+}
+
+TEST(FormatRecognizeResponse, NoInstances) {
+  EXPECT_EQ(FormatRecognizeResponse({}), "no scene recognized\n");
+}
+
+TEST(FormatPose, ReadsZyxAnglesOffTheRotation) {
+  v1::Pose pose;
+  pose.mutable_position()->set_x(1);
+  // The symmetric-object convention: local Y along world -Z, a -90° roll.
+  const double half = -std::numbers::pi / 4;
+  pose.mutable_orientation()->set_w(std::cos(half));
+  pose.mutable_orientation()->set_x(std::sin(half));
+  EXPECT_EQ(FormatPose(pose),
+            "position (1.000, 0.000, 0.000) m  yaw 0.0°  pitch 0.0°  roll -90.0°");
+  EXPECT_EQ(FormatPose(v1::Pose()), "position (0.000, 0.000, 0.000) m  orientation unset");
+}
+
+v1::SceneModel BreakfastModel() {
+  v1::SceneModel model;
+  model.set_name("breakfast_setting");
+  model.set_version(2);
+  model.set_job_id("job-00000000000000ab");
+  model.add_demonstration_ids("demo-0000000000000001");
+  const char* types[] = {"Plate", "Cup", "Knife", "Fork"};
+  for (const char* type : types) {
+    auto* object = model.add_objects();
+    object->set_type(type);
+    object->set_id("1");
+    object->set_symmetry(std::string(type) == "Plate" || std::string(type) == "Cup"
+                             ? v1::SYMMETRY_AXIAL
+                             : v1::SYMMETRY_NONE);
+  }
+  auto* relation = model.add_topology();
+  *relation->mutable_a() = Ref("Plate", "1");
+  *relation->mutable_b() = Ref("Cup", "1");
+  relation = model.add_topology();
+  *relation->mutable_a() = Ref("Knife", "1");
+  *relation->mutable_b() = Ref("Fork", "1");
+
+  auto* root = model.add_isms();
+  root->set_name("breakfast_setting");
+  root->set_reference_object(0);
+  root->set_anchor_object(2);
+  root->set_parent(-1);
+  root->set_leaf_count(4);
+  auto* member = root->add_members();
+  member->set_object(1);
+  member->set_relation_count(58);
+  member = root->add_members();
+  member->set_sub_ism(1);
+  member->set_relation_count(57);
+  member = root->add_members();
+  member->set_object(0);
+  member->set_relation_count(60);
+  auto* sub = model.add_isms();
+  sub->set_name("breakfast_setting_sub0");
+  sub->set_reference_object(2);
+  sub->set_anchor_object(-1);
+  sub->set_parent(0);
+  sub->set_leaf_count(2);
+  member = sub->add_members();
+  member->set_object(2);
+  member->set_relation_count(60);
+  member = sub->add_members();
+  member->set_object(3);
+  member->set_relation_count(1);
+
+  auto* summary = model.mutable_summary();
+  summary->set_strategy(v1::TOPOLOGY_STRATEGY_EXPLICIT);
+  summary->set_snapshot_count(60);
+  summary->set_object_count(4);
+  summary->set_relation_count(2);
+  summary->set_ism_count(2);
+  summary->set_tree_height(2);
+  summary->set_stored_relation_poses(236);
+  summary->set_false_positive_rate(-1);
+  summary->set_false_negative_rate(0.05);
+  summary->set_mean_recognition_us(-1);
+  summary->set_duration_s(0.5);
+  summary->set_termination("done");
+  return model;
+}
+
+TEST(FormatModel, ObjectsTopologyTreeAndSummary) {
+  EXPECT_EQ(FormatModel(BreakfastModel()),
+            "model           breakfast_setting\n"
+            "version         2\n"
+            "created         -\n"
+            "sha256          \n"
+            "job             job-00000000000000ab\n"
+            "demonstrations  demo-0000000000000001\n"
+            "bin size        0.100 m\n"
+            "max angle       30.0°\n"
+            "objects (4):\n"
+            "  [0]  Plate#1  axial about (0, 1, 0)\n"
+            "  [1]  Cup#1    axial about (0, 1, 0)\n"
+            "  [2]  Knife#1  none\n"
+            "  [3]  Fork#1   none\n"
+            "topology (2 pairs): Plate#1:Cup#1,Knife#1:Fork#1\n"
+            "ISM tree (2 ISMs):\n"
+            "  breakfast_setting  reference Plate#1  anchor Knife#1  4 leaves\n"
+            "  ├─ Cup#1  58 relations\n"
+            "  ├─ sub-scene breakfast_setting_sub0  reference Knife#1  2 leaves  57 relations\n"
+            "  │  ├─ Knife#1  60 relations\n"
+            "  │  └─ Fork#1  1 relation\n"
+            "  └─ Plate#1  60 relations\n"
+            "summary:\n"
+            "  strategy         explicit\n"
+            "  snapshots        60\n"
+            "  objects          4\n"
+            "  relations        2\n"
+            "  ISMs             2\n"
+            "  tree height      2\n"
+            "  relation poses   236\n"
+            "  false positives  not measured\n"
+            "  false negatives  5.0%\n"
+            "  recognition      not measured\n"
+            "  evaluations      0\n"
+            "  duration         0.50 s\n"
+            "  termination      done\n");
+}
+
+TEST(FormatModel, MalformedTreesAreShownNotFollowed) {
+  v1::SceneModel model = BreakfastModel();
+  model.mutable_isms(1)->mutable_members(1)->set_sub_ism(0);  // a cycle back to the root
+  model.mutable_isms(0)->mutable_members(0)->set_object(9);   // no such object
+  const std::string text = FormatModel(model);
+  EXPECT_NE(text.find("├─ <object 9?>  58 relations\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("└─ breakfast_setting  1 relation  (already shown above)\n"),
+            std::string::npos)
+      << text;
+}
+
+v1::JobProgress Progress(const std::string& stage, double fraction, int iteration) {
+  v1::JobProgress progress;
+  progress.set_stage(stage);
+  progress.set_fraction(fraction);
+  progress.set_iteration(iteration);
+  return progress;
+}
+
+TEST(FormatProgress, BarPercentAndTheFiguresThatAreSet) {
+  EXPECT_EQ(FormatProgress(Progress("learning", 0.35, 0)),
+            "learning    [#######-------------]  35%");
+  v1::JobProgress progress = Progress("evaluating", 1, 12);
+  progress.set_best_cost(0.41);
+  progress.set_false_positive_rate(0.02);
+  progress.set_message("hill climbing");
+  EXPECT_EQ(
+      FormatProgress(progress),
+      "evaluating  [####################] 100%  iteration 12  best cost 0.4100  false positives "
+      "2.0%  hill climbing");
+  EXPECT_EQ(FormatProgress({}), "waiting     [--------------------]   0%");
+}
+
+TEST(ProgressDisplay, RedrawsInPlaceOnATerminal) {
+  std::ostringstream out;
+  ProgressDisplay display(out, /*terminal=*/true);
+  display.Show(Progress("evaluating", 0.5, 3));
+  display.Show(Progress("evaluating", 0.5, 3));
+  display.Show(Progress("writing", 1, 0));
+  display.Close();
+  // The shorter second line blanks the rest of the first: "  iteration 3".
+  EXPECT_EQ(out.str(),
+            "\revaluating  [##########----------]  50%  iteration 3"
+            "\rwriting     [####################] 100%" +
+                std::string(13, ' ') + "\n");
+}
+
+TEST(ProgressDisplay, OneLinePerChangeElsewhere) {
+  std::ostringstream out;
+  ProgressDisplay display(out, /*terminal=*/false);
+  display.Show(Progress("loading", 0, 0));
+  display.Show(Progress("loading", 0, 0));
+  display.Show(Progress("learning", 0.5, 0));
+  display.Close();
+  EXPECT_EQ(out.str(),
+            "loading     [--------------------]   0%\n"
+            "learning    [##########----------]  50%\n");
+}
+
+}  // namespace
+}  // namespace sightline::cli

@@ -1,0 +1,339 @@
+// Recognition on the demonstrations recorded on the real robot
+// (../shared/data): the acceptance tests of the foundation issue.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <memory>
+#include <numeric>
+#include <random>
+#include <set>
+
+#include "core/learner.h"
+#include "core/scene_recognizer.h"
+#include "tests/support/real_data.h"
+#include "tests/support/scene_data.h"
+
+namespace sightline::core {
+namespace {
+
+using testing::LoadCategories;
+using testing::LoadObjectDatabase;
+
+struct Learned {
+  std::vector<Snapshot> snapshots;
+  std::unique_ptr<SceneRecognizer> complete;
+  std::unique_ptr<SceneRecognizer> star;
+};
+
+// Learning takes a moment per category, so each model is learned once.
+class RealData : public ::testing::Test {
+ protected:
+  static std::map<std::string, Learned>& Models() {
+    static std::map<std::string, Learned> models;
+    return models;
+  }
+
+  // The learned models of `category` from demonstration file `file`.
+  static const Learned& Get(const std::filesystem::path& dir, const std::string& file,
+                            const std::string& category) {
+    auto& models = Models();
+    if (auto it = models.find(category); it != models.end()) return it->second;
+    const auto categories = LoadCategories(dir / "demonstrations" / file);
+    Learned learned;
+    learned.snapshots = categories.at(category).snapshots;
+    LearnOptions options;
+    options.symmetries = LoadObjectDatabase(dir / "env" / "object_database.json");
+    options.strategy = TopologyStrategy::kComplete;
+    LearnResult complete = Learn(category, learned.snapshots, options);
+    EXPECT_TRUE(complete.ok()) << (complete.ok() ? "" : complete.error().message);
+    options.strategy = TopologyStrategy::kStar;
+    LearnResult star = Learn(category, learned.snapshots, options);
+    EXPECT_TRUE(star.ok());
+    learned.complete = std::make_unique<SceneRecognizer>(std::move(complete.model()));
+    learned.star = std::make_unique<SceneRecognizer>(std::move(star.model()));
+    return models.emplace(category, std::move(learned)).first->second;
+  }
+
+  static double BestConfidence(const SceneRecognizer& recognizer,
+                               const std::vector<ObjectObservation>& objects) {
+    const auto instances = recognizer.Recognize(objects);
+    return instances.empty() ? 0.0 : instances.front().confidence;
+  }
+};
+
+// Leaf slots the given model objects fill in the tree.
+int SlotsFilledBy(const SceneModel& model, const std::set<int>& objects) {
+  int slots = 0;
+  for (const Ism& ism : model.isms) {
+    for (const IsmMember& member : ism.members) {
+      slots += !member.is_sub_scene() && objects.count(member.object) > 0;
+    }
+  }
+  return slots;
+}
+
+Eigen::Isometry3d RandomRigidMotion(std::mt19937& rng, bool yaw_only) {
+  std::uniform_real_distribution<double> offset(-3.0, 3.0);
+  std::uniform_real_distribution<double> angle(-3.14159, 3.14159);
+  Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
+  motion.translation() = Eigen::Vector3d(offset(rng), offset(rng), yaw_only ? 0.0 : offset(rng));
+  if (yaw_only) {
+    motion.linear() = Eigen::AngleAxisd(angle(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  } else {
+    Eigen::Quaterniond q(angle(rng), angle(rng), angle(rng), angle(rng));
+    motion.linear() = q.normalized().toRotationMatrix();
+  }
+  return motion;
+}
+
+std::vector<ObjectObservation> Moved(std::vector<ObjectObservation> objects,
+                                     const Eigen::Isometry3d& motion) {
+  for (auto& o : objects) o.pose = motion * o.pose;
+  return objects;
+}
+
+const std::vector<std::pair<std::string, std::string>> kAcceptanceCategories = {
+    {"story_1.json", "Gedeck_Ende"},           {"story_1.json", "gedeck"},
+    {"story_1.json", "Gedeck_Schrank_2"},      {"story_1.json", "Spuelkorb_3"},
+    {"scene_complex_ab.json", "Scene_Complex_A"}, {"scene_complex_ab.json", "Scene_Complex_B"}};
+
+TEST_F(RealData, EveryTrainingSnapshotIsRecognizedWithTheRightObjects) {
+  SIGHTLINE_REQUIRE_REAL_DATA(dir);
+  for (const auto& [file, category] : kAcceptanceCategories) {
+    const Learned& learned = Get(dir, file, category);
+    const SceneModel& model = learned.complete->model();
+    for (size_t t = 0; t < learned.snapshots.size(); ++t) {
+      const auto& objects = learned.snapshots[t].objects;
+      const auto instances = learned.complete->Recognize(objects);
+      ASSERT_FALSE(instances.empty()) << category << " snapshot " << t;
+      const SceneInstance& best = instances.front();
+      EXPECT_EQ(best.category, category);
+      EXPECT_GE(best.confidence, 0.99) << category << " snapshot " << t;
+      EXPECT_EQ(best.matched.size(), objects.size()) << category << " snapshot " << t;
+      for (const MatchedObject& match : best.matched) {
+        const SceneObject& slot = model.objects[match.model_object];
+        EXPECT_EQ(objects[match.input_index].type, slot.type);
+        EXPECT_EQ(objects[match.input_index].id, slot.id);
+      }
+    }
+  }
+}
+
+TEST_F(RealData, RemovingObjectsLowersConfidenceByTheSlotsTheyFill) {
+  SIGHTLINE_REQUIRE_REAL_DATA(dir);
+  std::mt19937 rng(7);
+  for (const auto& [file, category] : kAcceptanceCategories) {
+    const Learned& learned = Get(dir, file, category);
+    for (const SceneRecognizer* recognizer : {learned.star.get(), learned.complete.get()}) {
+      const SceneModel& model = recognizer->model();
+      for (size_t t = 0; t < learned.snapshots.size(); t += 17) {
+        const auto& full = learned.snapshots[t].objects;
+        const int n = static_cast<int>(full.size());
+        for (int k = 1; k < n; k += 2) {
+          std::vector<int> order(n);
+          std::iota(order.begin(), order.end(), 0);
+          std::shuffle(order.begin(), order.end(), rng);
+          std::vector<ObjectObservation> kept;
+          std::set<int> removed;  // model objects
+          for (int i = 0; i < n; ++i) {
+            const auto& o = full[order[i]];
+            const int slot = static_cast<int>(
+                std::find_if(model.objects.begin(), model.objects.end(),
+                             [&](const SceneObject& s) { return s.type == o.type && s.id == o.id; }) -
+                model.objects.begin());
+            if (i < k) {
+              removed.insert(slot);
+            } else {
+              kept.push_back(o);
+            }
+          }
+          const auto instances = recognizer->Recognize(kept);
+          ASSERT_FALSE(instances.empty()) << category << " snapshot " << t << " k=" << k
+                                          << " isms " << model.isms.size();
+          const double expected =
+              1.0 - static_cast<double>(SlotsFilledBy(model, removed)) / model.isms[0].leaf_count;
+          EXPECT_NEAR(instances.front().confidence, expected, 1e-9)
+              << category << " snapshot " << t << " k=" << k << " isms " << model.isms.size();
+          EXPECT_EQ(std::set<int>(instances.front().missing.begin(), instances.front().missing.end()),
+                    removed);
+          EXPECT_NEAR(instances.front().coverage, static_cast<double>(n - k) / n, 1e-12);
+        }
+      }
+    }
+  }
+}
+
+
+TEST_F(RealData, TranslationAndTurnAboutTheVerticalKeepConfidenceWithSymmetricObjects) {
+  SIGHTLINE_REQUIRE_REAL_DATA(dir);
+  std::mt19937 rng(11);
+  for (const auto& [file, category] : kAcceptanceCategories) {
+    const Learned& learned = Get(dir, file, category);
+    for (size_t t = 0; t < learned.snapshots.size(); t += 23) {
+      // Partial configurations too: confidence below 1 must be kept as well.
+      std::vector<ObjectObservation> objects = learned.snapshots[t].objects;
+      objects.erase(objects.begin() + static_cast<long>(t % objects.size()));
+      for (const SceneRecognizer* recognizer : {learned.star.get(), learned.complete.get()}) {
+        const double before = BestConfidence(*recognizer, objects);
+        for (int trial = 0; trial < 3; ++trial) {
+          const auto motion = RandomRigidMotion(rng, /*yaw_only=*/true);
+          EXPECT_NEAR(BestConfidence(*recognizer, Moved(objects, motion)), before, 1e-9)
+              << category << " snapshot " << t;
+        }
+      }
+    }
+  }
+}
+
+TEST_F(RealData, AnyRigidMotionKeepsConfidenceWithoutSymmetricObjects) {
+  SIGHTLINE_REQUIRE_REAL_DATA(dir);
+  std::mt19937 rng(13);
+  const Learned& learned = Get(dir, "office_markers.json", "office2016");
+  for (const auto& object : learned.complete->model().objects) {
+    ASSERT_EQ(object.symmetry.symmetry, Symmetry::kNone) << object.type;
+  }
+  for (size_t t = 0; t < learned.snapshots.size(); t += 5) {
+    std::vector<ObjectObservation> objects = learned.snapshots[t].objects;
+    for (const SceneRecognizer* recognizer : {learned.star.get(), learned.complete.get()}) {
+      const double full = BestConfidence(*recognizer, objects);
+      EXPECT_GE(full, 0.99);
+      std::vector<ObjectObservation> partial(objects.begin() + 1, objects.end());
+      const double part = BestConfidence(*recognizer, partial);
+      for (int trial = 0; trial < 3; ++trial) {
+        const auto motion = RandomRigidMotion(rng, /*yaw_only=*/false);
+        EXPECT_NEAR(BestConfidence(*recognizer, Moved(objects, motion)), full, 1e-9);
+        EXPECT_NEAR(BestConfidence(*recognizer, Moved(partial, motion)), part, 1e-9);
+      }
+    }
+  }
+}
+
+TEST_F(RealData, ClutterNeitherLowersTheTrueInstanceNorAddsAConfidentSecondOne) {
+  SIGHTLINE_REQUIRE_REAL_DATA(dir);
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> coordinate(-4.0, 4.0);
+  const std::vector<std::string> unrelated = {"Amicelli", "Margarine", "NutellaGo", "Sweetener",
+                                              "Burti", "Rusk", "Zwieback", "Granini"};
+  for (const auto& [file, category] : kAcceptanceCategories) {
+    const Learned& learned = Get(dir, file, category);
+    for (size_t t = 0; t < learned.snapshots.size(); t += 29) {
+      std::vector<ObjectObservation> objects = learned.snapshots[t].objects;
+      const double clean = BestConfidence(*learned.complete, objects);
+      // 20 objects of unrelated types anywhere, and a second copy of every
+      // scene object type (id unknown, so it may fill any slot) 3-5 m away,
+      // each at its own random spot.
+      for (int i = 0; i < 20; ++i) {
+        ObjectObservation o;
+        o.type = unrelated[i % unrelated.size()];
+        o.id = std::to_string(i);
+        o.pose = RandomRigidMotion(rng, false);
+        objects.push_back(o);
+      }
+      const size_t n = learned.snapshots[t].objects.size();
+      for (size_t i = 0; i < n; ++i) {
+        ObjectObservation extra = objects[i];
+        extra.id = "";
+        extra.pose = RandomRigidMotion(rng, true) * extra.pose;
+        extra.pose.translation() += Eigen::Vector3d(3.0 + static_cast<double>(i) * 0.25, 4.0, 0.0);
+        objects.push_back(extra);
+      }
+      RecognitionOptions all;
+      all.max_instances = -1;
+      for (const SceneRecognizer* recognizer : {learned.star.get(), learned.complete.get()}) {
+        const auto instances = recognizer->Recognize(objects, all);
+        ASSERT_FALSE(instances.empty());
+        EXPECT_NEAR(instances.front().confidence, BestConfidence(*recognizer, learned.snapshots[t].objects), 1e-9);
+        for (const MatchedObject& m : instances.front().matched) EXPECT_LT(m.input_index, static_cast<int>(n));
+        for (size_t i = 1; i < instances.size(); ++i) {
+          EXPECT_LE(instances[i].confidence, 0.5) << category << " snapshot " << t;
+        }
+      }
+      EXPECT_GE(clean, 0.99);
+    }
+  }
+}
+
+// "Away from its place": 30 cm horizontally outward from the scene's centre.
+// In a star every member has one relation, so it loses its slot for sure. In
+// the complete topology an object also keeps relations to objects that the
+// demonstrator moved a lot (breakfast items, cutlery), and the moved spot can
+// lie within one of those demonstrated variations; there it must still lose
+// at least one slot.
+TEST_F(RealData, MovingOneObject30cmCostsAtLeastItsShare) {
+  SIGHTLINE_REQUIRE_REAL_DATA(dir);
+  for (const auto& [file, category] : kAcceptanceCategories) {
+    const Learned& learned = Get(dir, file, category);
+    for (const SceneRecognizer* recognizer : {learned.star.get(), learned.complete.get()}) {
+      const SceneModel& model = recognizer->model();
+      const bool star = model.isms.size() == 1;
+      for (size_t t = 0; t < learned.snapshots.size(); t += 31) {
+        const auto& objects = learned.snapshots[t].objects;
+        Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+        for (const auto& o : objects) centre += o.pose.translation();
+        centre /= static_cast<double>(objects.size());
+        const double before = BestConfidence(*recognizer, objects);
+        for (size_t i = 0; i < objects.size(); ++i) {
+          std::vector<ObjectObservation> moved = objects;
+          Eigen::Vector3d outward = moved[i].pose.translation() - centre;
+          outward.z() = 0.0;
+          moved[i].pose.translation() += 0.3 * outward.normalized();
+          int slot = 0;
+          while (model.objects[slot].type != objects[i].type || model.objects[slot].id != objects[i].id) ++slot;
+          const double share = static_cast<double>(star ? SlotsFilledBy(model, {slot}) : 1) /
+                               model.isms[0].leaf_count;
+          EXPECT_LE(BestConfidence(*recognizer, moved), before - share + 1e-9)
+              << category << (star ? " star" : " complete") << " snapshot " << t << " moved "
+              << objects[i].type;
+        }
+      }
+    }
+  }
+}
+
+// The false positive that motivates ISM trees: every object placed as it was
+// once demonstrated relative to the star's centre, but taken from different
+// demonstrations, so the objects disagree with each other.
+TEST_F(RealData, StarAcceptsAMixedConfigurationThatTheCompleteTopologyRejects) {
+  SIGHTLINE_REQUIRE_REAL_DATA(dir);
+  std::mt19937 rng(19);
+  int found = 0;
+  for (const auto& [file, category] : kAcceptanceCategories) {
+    const Learned& learned = Get(dir, file, category);
+    const SceneModel& star = learned.star->model();
+    const Ism& root = star.isms[0];
+    const int center = root.reference_object;
+    for (int trial = 0; trial < 40; ++trial) {
+      std::uniform_int_distribution<size_t> pick(0, learned.snapshots.size() - 1);
+      const auto& base = learned.snapshots[pick(rng)].objects;
+      auto center_it = std::find_if(base.begin(), base.end(), [&](const ObjectObservation& o) {
+        return o.type == star.objects[center].type && o.id == star.objects[center].id;
+      });
+      if (center_it == base.end()) continue;
+      std::vector<ObjectObservation> mixed = {*center_it};
+      for (const IsmMember& member : root.members) {
+        if (member.object == center || member.relations.empty()) continue;
+        std::uniform_int_distribution<size_t> k(0, member.relations.size() - 1);
+        ObjectObservation o;
+        o.type = star.objects[member.object].type;
+        o.id = star.objects[member.object].id;
+        // Relations are stored in the centre's frame, which is the centre's
+        // pose unless it is symmetric (then the recognized frame is used).
+        const auto instances = learned.star->Recognize({*center_it});
+        if (instances.empty()) break;
+        o.pose = instances.front().reference_pose * member.relations[k(rng)];
+        mixed.push_back(o);
+      }
+      const double by_star = BestConfidence(*learned.star, mixed);
+      const double by_complete = BestConfidence(*learned.complete, mixed);
+      if (by_star >= 0.99 && by_complete < 0.99) {
+        ++found;
+        break;
+      }
+    }
+  }
+  EXPECT_GE(found, 3) << "a star false positive rejected by the complete topology, in at least 3 categories";
+}
+
+}  // namespace
+}  // namespace sightline::core

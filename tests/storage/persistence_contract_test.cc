@@ -1,0 +1,63 @@
+// ModelStore contract: what is written survives closing and reopening.
+
+#include <gtest/gtest.h>
+
+#include "assertions.h"
+#include "backends.h"
+#include "test_records.h"
+
+namespace sightline::storage::testing {
+namespace {
+
+using Persistence = StoreTest;
+
+TEST_P(Persistence, ReopenedStoreHasEverythingAndContinuesVersions) {
+  StatusOr<v1::Demonstration> demo = store_->PutDemonstration(Demo("breakfast", 2, 1, "k1"));
+  StatusOr<v1::SceneModel> model = store_->PutModel(Model("breakfast", 1));
+  StatusOr<v1::Job> job = store_->CreateJob(LearnJob("breakfast"));
+  ASSERT_TRUE(IsOk(demo));
+  ASSERT_TRUE(IsOk(model));
+  ASSERT_TRUE(IsOk(job));
+  store_.reset();
+
+  store_ = OpenAgain();
+  ASSERT_NE(store_, nullptr);
+  StatusOr<v1::Demonstration> demo_again = store_->GetDemonstration(demo->id(), false);
+  ASSERT_TRUE(IsOk(demo_again));
+  EXPECT_TRUE(ProtoEqual(*demo, *demo_again));
+  StatusOr<v1::SceneModel> model_again = store_->GetModel("breakfast", 1, true);
+  ASSERT_TRUE(IsOk(model_again));
+  EXPECT_TRUE(ProtoEqual(*model, *model_again));
+  StatusOr<v1::Job> job_again = store_->GetJob(job->id());
+  ASSERT_TRUE(IsOk(job_again));
+  EXPECT_TRUE(ProtoEqual(*job, *job_again));
+
+  // Unique keys and version counters carry over too.
+  EXPECT_TRUE(
+      HasCode(store_->PutDemonstration(Demo("breakfast", 2, 9, "k1")), Code::kAlreadyExists));
+  StatusOr<v1::SceneModel> next = store_->PutModel(Model("breakfast", 2));
+  ASSERT_TRUE(IsOk(next));
+  EXPECT_EQ(next->version(), 2);
+}
+
+TEST_P(Persistence, WritesThroughOneHandleAreSeenByAnother) {
+  std::unique_ptr<ModelStore> other = OpenAgain();
+  ASSERT_NE(other, nullptr);
+  ASSERT_TRUE(IsOk(store_->PutModel(Model("breakfast", 1))));
+  StatusOr<std::map<std::string, int64_t>> latest = other->LatestModelVersions();
+  ASSERT_TRUE(IsOk(latest));
+  EXPECT_EQ(latest->count("breakfast"), 1u);
+
+  ASSERT_TRUE(IsOk(other->CreateJob(LearnJob("breakfast"))));
+  StatusOr<std::optional<v1::Job>> claimed = store_->ClaimJob("w1", std::chrono::seconds(60));
+  ASSERT_TRUE(IsOk(claimed));
+  EXPECT_TRUE(claimed->has_value());
+  StatusOr<std::optional<v1::Job>> again = other->ClaimJob("w2", std::chrono::seconds(60));
+  ASSERT_TRUE(IsOk(again));
+  EXPECT_FALSE(again->has_value());
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, Persistence, ::testing::ValuesIn(AllBackends()), BackendName);
+
+}  // namespace
+}  // namespace sightline::storage::testing

@@ -1,0 +1,81 @@
+// The backend-independent record rules: ids, checksums, counts, views.
+
+#include "storage/records.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "assertions.h"
+#include "test_records.h"
+
+namespace sightline::storage::testing {
+namespace {
+
+using ::testing::MatchesRegex;
+
+TEST(Records, Sha256HexMatchesTheStandardVectors) {
+  EXPECT_EQ(*Sha256Hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_EQ(*Sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+}
+
+TEST(Records, NewIdsArePrefixedRandomHex) {
+  std::set<std::string> ids;
+  for (int i = 0; i < 100; ++i) {
+    StatusOr<std::string> id = NewId("job-");
+    ASSERT_TRUE(IsOk(id));
+    EXPECT_THAT(*id, MatchesRegex("job-[0-9a-f]{16}"));
+    ids.insert(*id);
+  }
+  EXPECT_EQ(ids.size(), 100u);
+}
+
+TEST(Records, EqualMessagesSerializeToEqualBytes) {
+  StatusOr<std::string> a = DeterministicBytes(Model("breakfast", 1));
+  StatusOr<std::string> b = DeterministicBytes(Model("breakfast", 1));
+  StatusOr<std::string> c = DeterministicBytes(Model("breakfast", 2));
+  ASSERT_TRUE(IsOk(a));
+  EXPECT_EQ(*a, *b);
+  EXPECT_NE(*a, *c);
+}
+
+TEST(Records, ObjectCountIsDistinctTypeAndId) {
+  EXPECT_EQ(CountObjects(Demo("breakfast", 1, 1)), 2);  // Cup/1, Plate/1
+  EXPECT_EQ(CountObjects(Demo("breakfast", 4, 1)), 3);  // + Cup/2
+  EXPECT_EQ(CountObjects(v1::Demonstration()), 0);
+}
+
+TEST(Records, ModelChecksumIgnoresShaAndCreatedAtOnly) {
+  v1::SceneModel model = Model("breakfast", 1);
+  StatusOr<std::string> plain = ModelChecksumBytes(model);
+  model.set_sha256("anything");
+  model.mutable_created_at()->set_seconds(123);
+  StatusOr<std::string> stamped = ModelChecksumBytes(model);
+  ASSERT_TRUE(IsOk(plain));
+  EXPECT_EQ(*plain, *stamped);
+  model.set_version(2);
+  EXPECT_NE(*ModelChecksumBytes(model), *plain);
+}
+
+TEST(Records, ClearRelationPosesKeepsEverythingElse) {
+  v1::SceneModel model = Model("breakfast", 1, 4);
+  ClearRelationPoses(model);
+  for (const v1::Ism& ism : model.isms()) {
+    for (const v1::IsmMember& member : ism.members()) {
+      EXPECT_EQ(member.relations_size(), 0);
+      EXPECT_EQ(member.relation_count(), 4);
+    }
+  }
+  EXPECT_EQ(model.objects_size(), 3);
+}
+
+TEST(Records, MicrosBecomeTimestamps) {
+  const google::protobuf::Timestamp t = MicrosToTimestamp(1'700'000'000'123'456);
+  EXPECT_EQ(t.seconds(), 1'700'000'000);
+  EXPECT_EQ(t.nanos(), 123'456'000);
+  EXPECT_GT(NowMicros(), 1'600'000'000'000'000);
+}
+
+}  // namespace
+}  // namespace sightline::storage::testing

@@ -1,0 +1,27 @@
+#pragma once
+// Small, distinct records to store. `seed` varies every number, so two
+// records with different seeds have different content (and checksums).
+
+#include <string>
+
+#include "sightline/v1/demonstration.pb.h"
+#include "sightline/v1/model.pb.h"
+
+namespace sightline::storage::testing {
+
+// `snapshots` snapshots of a cup (id "1"), a plate (id "1") and, in every
+// second snapshot, a second cup (id "2"): object_count 3 from 2 snapshots on.
+v1::Demonstration Demo(const std::string& category, int snapshots, int seed,
+                       const std::string& idempotency_key = "");
+
+// A two-ISM tree over three objects with `poses` relation poses per member.
+v1::SceneModel Model(const std::string& name, int seed, int poses = 2);
+
+// A learning request for `category`, as the Learn RPC would store it.
+v1::Job LearnJob(const std::string& category);
+
+// The same message with its repeated snapshots removed, for comparing
+// metadata.
+v1::Demonstration WithoutSnapshots(v1::Demonstration demo);
+
+}  // namespace sightline::storage::testing
