@@ -53,10 +53,14 @@ struct WorkItem {
   double weight = 1.0;
   int input_index = -1;  // for input objects
   int result = -1;       // for sub-scenes: index into the results
+  // A sub-scene found only from symmetric objects: its spin is arbitrary, so
+  // only its position and axis can be compared.
+  bool spin_free = false;
 };
 
 struct IsmResult {
   int ism = 0;
+  bool spin_free = false;
   Eigen::Isometry3d pose;
   double weight = 0.0;          // leaf slots explained
   std::vector<int> assignment;  // work item per member, -1 if none
@@ -77,6 +81,7 @@ SceneRecognizer::SceneRecognizer(SceneModel model) : model_(std::move(model)) {
       Member member;
       member.object = source.object;
       member.sub_ism = source.sub_ism;
+      member.object_symmetry = model_.objects[source.object].symmetry;
       if (source.is_sub_scene()) {
         // A sub-scene's frame is fully determined, even for a symmetric reference.
         subtree.insert(isms_[source.sub_ism].subtree_objects.begin(),
@@ -108,7 +113,7 @@ SceneRecognizer::SceneRecognizer(SceneModel model) : model_(std::move(model)) {
         member.T_ref_member.push_back(r);
         member.T_member_ref.push_back(r.inverse(Eigen::Isometry));
         member.x.push_back(r.translation().x());
-        member.axis_in_ref.push_back(r.linear() * member.compare.axis);
+        member.axis_in_ref.push_back(r.linear() * member.object_symmetry.axis);
       }
       compiled.members.push_back(std::move(member));
     }
@@ -144,7 +149,7 @@ class SceneRecognizer::Evaluation {
       if (recognizer_.model_.isms[i].parent >= 0) {
         for (int r : results_of[i]) {
           item_of_result_[r] = static_cast<int>(items_.size());
-          items_.push_back({results_[r].pose, results_[r].weight, -1, r});
+          items_.push_back({results_[r].pose, results_[r].weight, -1, r, results_[r].spin_free});
         }
         used_.resize(items_.size(), 0);
       }
@@ -160,6 +165,7 @@ class SceneRecognizer::Evaluation {
     Eigen::Isometry3d pose;
     int member;
     int item;
+    bool spin_free = false;
   };
 
   std::vector<int> Candidates(const Member& member,
@@ -185,11 +191,14 @@ class SceneRecognizer::Evaluation {
   // trace(R_expected^T R_observed) > 1 + 2 cos(max), the axis test a dot product.
   bool Supports(const Member& m, int c, const Eigen::Isometry3d& hypothesis) const {
     const Eigen::Isometry3d& pose = items_[c].pose;
+    const bool spin_free = items_[c].spin_free;
+    const ObjectSymmetry& compare = spin_free ? m.object_symmetry : m.compare;
+    const bool gate = m.casts_votes && !spin_free;
     const Eigen::Matrix3d R_ref_world = hypothesis.linear().transpose();
     const Eigen::Vector3d offset = pose.translation() - hypothesis.translation();
     const Eigen::Vector3d local = R_ref_world * offset;
     const Eigen::Matrix3d R_ref_observed = R_ref_world * pose.linear();
-    const Eigen::Vector3d axis_observed = R_ref_observed * m.compare.axis;
+    const Eigen::Vector3d axis_observed = R_ref_observed * m.object_symmetry.axis;
     // The member's own vote must land near the hypothesis too; a symmetric
     // member's vote is a circle, which the position test already covers.
     const Eigen::Vector3d vote_offset = pose.linear().transpose() * offset;
@@ -198,7 +207,7 @@ class SceneRecognizer::Evaluation {
     for (; k < end; ++k) {
       const Eigen::Isometry3d& relation = m.T_ref_member[k];
       if ((relation.translation() - local).squaredNorm() > radius2_) continue;
-      switch (m.compare.symmetry) {
+      switch (compare.symmetry) {
         case Symmetry::kNone:
           if (!(relation.linear().cwiseProduct(R_ref_observed).sum() > min_trace_)) continue;
           break;
@@ -208,7 +217,7 @@ class SceneRecognizer::Evaluation {
         case Symmetry::kSpherical:
           break;
       }
-      if (m.casts_votes && (vote_offset + m.T_member_ref[k].translation()).squaredNorm() >= radius2_) {
+      if (gate && (vote_offset + m.T_member_ref[k].translation()).squaredNorm() >= radius2_) {
         continue;
       }
       return true;
@@ -318,6 +327,7 @@ class SceneRecognizer::Evaluation {
         if (weight > 0.0 && (!have_best || weight > best.weight + kWeightEpsilon)) {
           have_best = true;
           best.pose = origin.pose;
+          best.spin_free = origin.spin_free;
           best.weight = weight;
           best.assignment = assignment;
         }
@@ -348,6 +358,7 @@ class SceneRecognizer::Evaluation {
       const Member& member = ism.members[m];
       if (!member.casts_votes) continue;
       for (int c : candidates[m]) {
+        if (items_[c].spin_free) continue;
         for (const Eigen::Isometry3d& T_member_ref : member.T_member_ref) {
           votes.push_back({items_[c].pose * T_member_ref, m, c});
         }
@@ -372,6 +383,18 @@ class SceneRecognizer::Evaluation {
               const double azimuth = std::atan2(axis.dot(toward.cross(t)), toward.dot(t));
               votes.push_back({*frame * Eigen::AngleAxisd(-azimuth, axis), ism.self_member, c});
             }
+          }
+        }
+      }
+    }
+    // Only symmetric objects without their reference are here: they vote
+    // with the spin they were seen with, as the original does, so a lone
+    // object still counts for its slot.
+    if (votes.empty()) {
+      for (int m = 0; m < static_cast<int>(ism.members.size()); ++m) {
+        for (int c : candidates[m]) {
+          for (const Eigen::Isometry3d& T_member_ref : ism.members[m].T_member_ref) {
+            votes.push_back({items_[c].pose * T_member_ref, m, c, /*spin_free=*/true});
           }
         }
       }

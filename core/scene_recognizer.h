@@ -41,11 +41,14 @@ class SceneRecognizer {
     int object = -1;
     int sub_ism = -1;
     ObjectSymmetry compare;  // what of the member's orientation is observable
+    // The symmetry of the member's object; for a sub-scene, of its reference,
+    // used when the sub-scene's own spin could not be resolved.
+    ObjectSymmetry object_symmetry;
     bool casts_votes = false;
     std::vector<Eigen::Isometry3d> T_ref_member;  // sorted by translation x
     std::vector<Eigen::Isometry3d> T_member_ref;
     std::vector<double> x;  // T_ref_member[k].translation().x(), ascending
-    std::vector<Eigen::Vector3d> axis_in_ref;  // axial members: R_ref_member * axis
+    std::vector<Eigen::Vector3d> axis_in_ref;  // R_ref_member * object_symmetry.axis
   };
   struct CompiledIsm {
     std::vector<Member> members;

@@ -8,16 +8,17 @@
 namespace sightline::storage {
 namespace {
 
-// `url` with any user:password@ replaced, so error messages (which end up in
-// logs) never carry database credentials.
+// `url` with any user:password@ and ?query replaced, so error messages
+// (which end up in logs) never carry database credentials.
 std::string Redacted(std::string_view url) {
-  const size_t scheme_end = url.find("://");
-  if (scheme_end == std::string_view::npos) return std::string(url);
+  std::string redacted(url.substr(0, url.find('?')));
+  if (redacted.size() < url.size()) redacted += "?***";
+  const size_t scheme_end = redacted.find("://");
+  if (scheme_end == std::string::npos) return redacted;
   const size_t authority = scheme_end + 3;
-  const size_t authority_end = url.find_first_of("/?#", authority);
-  const size_t at = url.substr(0, authority_end).rfind('@');
-  if (at == std::string_view::npos || at < authority) return std::string(url);
-  return std::string(url.substr(0, authority)) + "***" + std::string(url.substr(at));
+  const size_t at = redacted.substr(0, redacted.find_first_of("/#", authority)).rfind('@');
+  if (at == std::string::npos || at < authority) return redacted;
+  return redacted.replace(authority, at - authority, "***");
 }
 
 }  // namespace

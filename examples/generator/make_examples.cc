@@ -336,7 +336,10 @@ void MakeExamples(const std::filesystem::path& out_dir, std::uint64_t seed) {
   Random clutter_random(StreamSeed(seed, 3));
   for (auto& object : Clutter(T_world_fresh, clutter_random))
     cluttered.push_back(std::move(object));
-  const ObjectSpec far_cup{"Cup", "1", {0, 0, 0.05}, 0, true, 0, 0};
+  // A second cup, far away and without an id: it may fill any Cup slot, so a
+  // recognizer must prefer the near cup on geometry alone. (With id "1" it
+  // would claim the same instance as the near Cup#1, which the API rejects.)
+  const ObjectSpec far_cup{"Cup", "", {0, 0, 0.05}, 0, true, 0, 0};
   for (auto& object :
        LayScene({far_cup}, SettingPose(4.0, -0.4, kTableHeight, 0), clutter_random, 0)) {
     cluttered.push_back(std::move(object));

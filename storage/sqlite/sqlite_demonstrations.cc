@@ -16,8 +16,8 @@ namespace {
 
 constexpr std::string_view kListing = "demonstrations";
 
-// Selected by every query below, in this order; queries that need them add
-// `snapshots` (column 9) or `seq` (column 9) after.
+// Selected by every query below, in this order; a query that needs
+// `snapshots` or `seq` selects it next, as column kExtraColumn.
 #define DEMONSTRATION_COLUMNS                                                           \
   "id, category, source, idempotency_key, object_types, snapshot_count, object_count, " \
   "sha256, created_at_us"
@@ -175,5 +175,7 @@ StatusOr<std::vector<v1::Demonstration>> SqliteModelStore::LoadCategory(std::str
   }
   return demos;
 }
+
+#undef DEMONSTRATION_COLUMNS
 
 }  // namespace sightline::storage::sqlite

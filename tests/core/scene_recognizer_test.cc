@@ -1,1 +1,140 @@
+#include "core/scene_recognizer.h"
+
 #include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "core/learner.h"
+#include "tests/core/synthetic_scene.h"
+
+namespace sightline::core {
+namespace {
+
+using testing::Jittered;
+using testing::Object;
+
+const std::vector<ObjectObservation> kLayout = {Object("Plate", {0, 0, 0}), Object("Knife", {0.2, 0, 0}),
+                                                Object("Fork", {-0.2, 0, 0}), Object("Cup", {0.25, 0.2, 0})};
+
+SceneRecognizer Learned(TopologyStrategy strategy, std::vector<Snapshot> snapshots = Jittered(kLayout, 10, 0.002)) {
+  LearnOptions options;
+  options.strategy = strategy;
+  LearnResult r = Learn("setting", snapshots, options);
+  EXPECT_TRUE(r.ok());
+  return SceneRecognizer(std::move(r.model()));
+}
+
+double Best(const SceneRecognizer& recognizer, const std::vector<ObjectObservation>& objects) {
+  const auto instances = recognizer.Recognize(objects);
+  return instances.empty() ? 0.0 : instances.front().confidence;
+}
+
+TEST(SceneRecognizer, PerfectConfigurationIsFullyConfident) {
+  for (auto strategy : {TopologyStrategy::kStar, TopologyStrategy::kComplete}) {
+    const SceneRecognizer recognizer = Learned(strategy);
+    const auto instances = recognizer.Recognize(kLayout);
+    ASSERT_EQ(instances.size(), 1u);
+    EXPECT_DOUBLE_EQ(instances[0].confidence, 1.0);
+    EXPECT_DOUBLE_EQ(instances[0].coverage, 1.0);
+    EXPECT_TRUE(instances[0].missing.empty());
+  }
+}
+
+TEST(SceneRecognizer, OneOfFourObjectsMissingInAStarCostsAQuarter) {
+  const SceneRecognizer recognizer = Learned(TopologyStrategy::kStar);
+  std::vector<ObjectObservation> three(kLayout.begin(), kLayout.end() - 1);
+  const auto instances = recognizer.Recognize(three);
+  ASSERT_FALSE(instances.empty());
+  EXPECT_DOUBLE_EQ(instances[0].confidence, 0.75);
+  ASSERT_EQ(instances[0].missing.size(), 1u);
+  EXPECT_EQ(recognizer.model().objects[instances[0].missing[0]].type, "Cup");
+}
+
+// ism.md §12: with b = 0.1 an object 0.86 b off its place is accepted, 0.87 b is not.
+TEST(SceneRecognizer, PositionToleranceIsHalfTheBinDiagonal) {
+  const SceneRecognizer recognizer = Learned(TopologyStrategy::kStar, Jittered(kLayout, 3, 0.0));
+  const int center = recognizer.model().isms[0].reference_object;
+  for (size_t i = 0; i < kLayout.size(); ++i) {
+    if (kLayout[i].type == recognizer.model().objects[center].type) continue;
+    auto shifted = kLayout;
+    shifted[i].pose.translation().z() += 0.086;
+    EXPECT_DOUBLE_EQ(Best(recognizer, shifted), 1.0) << kLayout[i].type;
+    shifted[i].pose.translation().z() += 0.001;
+    EXPECT_DOUBLE_EQ(Best(recognizer, shifted), 0.75) << kLayout[i].type;
+  }
+}
+
+// The member sits 1 cm from the reference, so turning it in place barely
+// moves its own vote and the orientation test alone decides.
+TEST(SceneRecognizer, OrientationToleranceIsThirtyDegrees) {
+  const std::vector<ObjectObservation> pair = {Object("Plate", {0, 0, 0}), Object("Napkin", {0.01, 0, 0})};
+  const SceneRecognizer recognizer = Learned(TopologyStrategy::kStar, Jittered(pair, 3, 0.0));
+  const std::string center = recognizer.model().objects[recognizer.model().isms[0].reference_object].type;
+  const size_t member = center == "Plate" ? 1 : 0;
+  for (auto [degrees, expected] : {std::pair{29.0, 1.0}, std::pair{31.0, 0.5}}) {
+    auto turned = pair;
+    turned[member].pose.linear() =
+        turned[member].pose.linear() *
+        Eigen::AngleAxisd(degrees * std::numbers::pi / 180.0, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    EXPECT_DOUBLE_EQ(Best(recognizer, turned), expected) << degrees;
+  }
+}
+
+TEST(SceneRecognizer, ClutterAndForeignTypesAreIgnored) {
+  const SceneRecognizer recognizer = Learned(TopologyStrategy::kComplete);
+  auto objects = kLayout;
+  for (int i = 0; i < 10; ++i) objects.push_back(Object("Lamp" + std::to_string(i), {0.05 * i, 0.1, 0}));
+  ObjectObservation far_cup = Object("Cup", {3, 3, 0});
+  far_cup.id = "";
+  objects.push_back(far_cup);
+  RecognitionOptions all;
+  all.max_instances = -1;
+  const auto instances = recognizer.Recognize(objects, all);
+  ASSERT_FALSE(instances.empty());
+  EXPECT_DOUBLE_EQ(instances[0].confidence, 1.0);
+  for (const auto& match : instances[0].matched) EXPECT_LT(match.input_index, 4);
+  for (size_t i = 1; i < instances.size(); ++i) EXPECT_LT(instances[i].confidence, 0.5);
+}
+
+// The demonstrations always have knife and fork on opposite sides of the
+// plate, but the plate's relation to each alone allows either side when the
+// demonstrator laid the table both ways. A star around the plate accepts
+// knife and fork on the same side; the complete topology does not.
+TEST(SceneRecognizer, StarAcceptsWhatTheCompleteTopologyRejects) {
+  std::vector<Snapshot> snapshots = Jittered(kLayout, 6, 0.002, 1);
+  auto mirrored = kLayout;
+  const Eigen::Vector3d knife = mirrored[1].pose.translation();
+  mirrored[1].pose.translation() = mirrored[2].pose.translation();
+  mirrored[2].pose.translation() = knife;
+  for (const auto& s : Jittered(mirrored, 6, 0.002, 2)) snapshots.push_back(s);
+  LearnOptions star_options;
+  star_options.strategy = TopologyStrategy::kStar;
+  star_options.star_center = ObjectKey{"Plate", "1"};
+  LearnResult star = Learn("setting", snapshots, star_options);
+  ASSERT_TRUE(star.ok());
+  const SceneRecognizer by_star(std::move(star.model()));
+  const SceneRecognizer by_complete = Learned(TopologyStrategy::kComplete, snapshots);
+
+  // Knife and fork both left of the plate, 6 cm apart.
+  auto same_side = kLayout;
+  same_side[1].pose.translation() = Eigen::Vector3d(-0.2, 0.03, 0.0);
+  same_side[2].pose.translation() = Eigen::Vector3d(-0.2, -0.03, 0.0);
+  EXPECT_DOUBLE_EQ(Best(by_star, same_side), 1.0);
+  EXPECT_LT(Best(by_complete, same_side), 0.99);
+}
+
+TEST(SceneRecognizer, RigidMotionKeepsConfidence) {
+  const SceneRecognizer recognizer = Learned(TopologyStrategy::kComplete);
+  std::vector<ObjectObservation> partial(kLayout.begin() + 1, kLayout.end());
+  Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
+  motion.linear() = Eigen::AngleAxisd(1.0, Eigen::Vector3d(0.3, 0.5, 0.8).normalized()).toRotationMatrix();
+  motion.translation() = Eigen::Vector3d(2.0, -1.0, 0.5);
+  for (const auto& objects : {kLayout, partial}) {
+    auto moved = objects;
+    for (auto& o : moved) o.pose = motion * o.pose;
+    EXPECT_NEAR(Best(recognizer, moved), Best(recognizer, objects), 1e-12);
+  }
+}
+
+}  // namespace
+}  // namespace sightline::core

@@ -73,11 +73,12 @@ TEST_F(SqliteStore, UnknownSchemeIsInvalidArgumentNamingTheUrl) {
 
 TEST_F(SqliteStore, PostgresqlIsNotAvailableYetAndKeepsItsPassword) {
   StatusOr<std::unique_ptr<ModelStore>> store =
-      OpenModelStore("postgresql://sightline:hunter2@db.example:5432/sightline");
+      OpenModelStore("postgresql://sightline:hunter2@db.example:5432/sightline?sslpassword=x2");
   EXPECT_TRUE(HasCode(store, Code::kInvalidArgument));
   EXPECT_THAT(store.status().message(), HasSubstr("PostgreSQL backend not available yet"));
   EXPECT_THAT(store.status().message(), HasSubstr("db.example:5432/sightline"));
   EXPECT_THAT(store.status().message(), Not(HasSubstr("hunter2")));
+  EXPECT_THAT(store.status().message(), Not(HasSubstr("x2")));
 }
 
 TEST_F(SqliteStore, JournalModeIsWal) {
