@@ -123,12 +123,14 @@ core::SceneModel ToCore(const v1::SceneModel& model) {
   core::SceneModel out;
   out.category = model.name();
   for (const auto& object : model.objects()) {
-    out.objects.push_back({object.type(), object.id(),
-                           SymmetryOf(object.symmetry(), object.has_axis() ? &object.axis() : nullptr)});
+    out.objects.push_back(
+        {object.type(), object.id(),
+         SymmetryOf(object.symmetry(), object.has_axis() ? &object.axis() : nullptr)});
   }
   auto index_of = [&](const v1::ObjectRef& ref) {
     for (size_t i = 0; i < out.objects.size(); ++i) {
-      if (out.objects[i].type == ref.type() && out.objects[i].id == ref.id()) return static_cast<int>(i);
+      if (out.objects[i].type == ref.type() && out.objects[i].id == ref.id())
+        return static_cast<int>(i);
     }
     return -1;
   };
@@ -174,7 +176,8 @@ void ToProto(const core::SceneModel& model, v1::SceneModel& out) {
     o->set_type(object.type);
     o->set_id(object.id);
     o->set_symmetry(ToProto(object.symmetry.symmetry));
-    if (object.symmetry.symmetry == core::Symmetry::kAxial) ToProto(object.symmetry.axis, *o->mutable_axis());
+    if (object.symmetry.symmetry == core::Symmetry::kAxial)
+      ToProto(object.symmetry.axis, *o->mutable_axis());
   }
   out.clear_topology();
   for (const auto& relation : model.topology.relations()) {
@@ -234,9 +237,9 @@ void ToProto(const core::LearnSummary& summary, v1::LearnSummary& out) {
   out.set_brief_report(summary.BriefReport());
 }
 
-v1::SceneInstance ToProto(const core::SceneInstance& instance, const core::SceneModel& model,
-                          int64_t model_version,
-                          const google::protobuf::RepeatedPtrField<v1::ObjectObservation>& objects) {
+v1::SceneInstance ToProto(
+    const core::SceneInstance& instance, const core::SceneModel& model, int64_t model_version,
+    const google::protobuf::RepeatedPtrField<v1::ObjectObservation>& objects) {
   v1::SceneInstance out;
   out.set_category(instance.category);
   out.set_model_version(model_version);

@@ -30,7 +30,8 @@ std::vector<int> DegreeOrder(const Tracks& tracks, const RelationTopology& topol
   return order;
 }
 
-std::vector<Cluster> BuildClusters(const std::vector<int>& order, const RelationTopology& topology) {
+std::vector<Cluster> BuildClusters(const std::vector<int>& order,
+                                   const RelationTopology& topology) {
   std::vector<Relation> remaining = topology.relations();
   std::vector<Cluster> clusters;
   Cluster next{order.front(), 0, {}};
@@ -99,7 +100,8 @@ class TreeNester {
 
     const int ism_index = static_cast<int>(isms.size());
     isms.push_back(Ism{});
-    isms[ism_index].name = ism_index == 0 ? category_ : category_ + "_sub" + std::to_string(ism_index - 1);
+    isms[ism_index].name =
+        ism_index == 0 ? category_ : category_ + "_sub" + std::to_string(ism_index - 1);
     isms[ism_index].reference_object = object;
     isms[ism_index].parent = parent;
 
@@ -158,11 +160,12 @@ std::vector<int> AnchorCandidates(const Ism& ism, const Tracks& tracks,
     candidates.push_back({m.object, IsSymmetric(symmetry[m.object]), together,
                           together > 0 ? distance / together : 0.0});
   }
-  std::stable_sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
-    if (a.symmetric != b.symmetric) return !a.symmetric;
-    if (a.together != b.together) return a.together > b.together;
-    return a.distance > b.distance;
-  });
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Candidate& a, const Candidate& b) {
+                     if (a.symmetric != b.symmetric) return !a.symmetric;
+                     if (a.together != b.together) return a.together > b.together;
+                     return a.distance > b.distance;
+                   });
   std::vector<int> objects;
   for (const Candidate& c : candidates) objects.push_back(c.object);
   return objects;
@@ -219,8 +222,8 @@ SceneModel BuildIsmTree(const std::string& category, const Tracks& tracks,
     for (IsmMember& member : model.isms[i].members) {
       for (int t = 0; t < tracks.snapshot_count; ++t) {
         const auto& frame = frames[i][t];
-        const auto& node = member.is_sub_scene() ? frames[member.sub_ism][t]
-                                                 : tracks.poses[member.object][t];
+        const auto& node =
+            member.is_sub_scene() ? frames[member.sub_ism][t] : tracks.poses[member.object][t];
         if (frame && node) member.relations.push_back(frame->inverse(Eigen::Isometry) * *node);
       }
     }

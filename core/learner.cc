@@ -71,7 +71,8 @@ LearnResult Learn(const std::string& category, const std::vector<Snapshot>& snap
         center = tracks.Find(options.star_center->type, options.star_center->id);
         if (center < 0) {
           return Fail(summary, "star_center",
-                      "object " + Describe(*options.star_center) + " is not in category '" + category + "'");
+                      "object " + Describe(*options.star_center) + " is not in category '" +
+                          category + "'");
         }
       }
       topology = RelationTopology::Star(n, center);
@@ -87,8 +88,12 @@ LearnResult Learn(const std::string& category, const std::vector<Snapshot>& snap
         const int a = tracks.Find(a_key.type, a_key.id);
         const int b = tracks.Find(b_key.type, b_key.id);
         const std::string field = "relations[" + std::to_string(i) + "]";
-        if (a < 0) return Fail(summary, field + ".a", "object " + Describe(a_key) + " is not in category '" + category + "'");
-        if (b < 0) return Fail(summary, field + ".b", "object " + Describe(b_key) + " is not in category '" + category + "'");
+        if (a < 0)
+          return Fail(summary, field + ".a",
+                      "object " + Describe(a_key) + " is not in category '" + category + "'");
+        if (b < 0)
+          return Fail(summary, field + ".b",
+                      "object " + Describe(b_key) + " is not in category '" + category + "'");
         if (a == b) return Fail(summary, field, "relates " + Describe(a_key) + " to itself");
         if (tracks.CoOccurrences(a, b) == 0) {
           return Fail(summary, field,
@@ -98,7 +103,9 @@ LearnResult Learn(const std::string& category, const std::vector<Snapshot>& snap
       }
       topology = RelationTopology(n, std::move(relations));
       if (!topology.IsConnected()) {
-        return Fail(summary, "relations", "the relations do not connect all " + std::to_string(n) + " objects of category '" + category + "'");
+        return Fail(summary, "relations",
+                    "the relations do not connect all " + std::to_string(n) +
+                        " objects of category '" + category + "'");
       }
       break;
     }

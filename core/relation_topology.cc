@@ -30,9 +30,9 @@ RelationTopology RelationTopology::Complete(int object_count) {
 }
 
 int RelationTopology::Degree(int object) const {
-  return static_cast<int>(std::count_if(relations_.begin(), relations_.end(), [&](const Relation& r) {
-    return r.a == object || r.b == object;
-  }));
+  return static_cast<int>(
+      std::count_if(relations_.begin(), relations_.end(),
+                    [&](const Relation& r) { return r.a == object || r.b == object; }));
 }
 
 bool RelationTopology::Contains(int a, int b) const {

@@ -15,7 +15,7 @@ struct MatchedObject {
 
 struct SceneInstance {
   std::string category;
-  std::string ism;  // the ISM's name; the category for a whole scene
+  std::string ism;          // the ISM's name; the category for a whole scene
   double confidence = 0.0;  // share of the ISM's leaf slots explained, [0, 1]
   double coverage = 0.0;    // model objects found / model objects of the ISM's subtree
   Eigen::Isometry3d reference_pose = Eigen::Isometry3d::Identity();

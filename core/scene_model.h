@@ -44,8 +44,8 @@ struct Ism {
 
 // Geometric tolerances of recognition (ism.md §10).
 struct RecognitionParameters {
-  double bin_size = 0.1;       // metres: accumulator bin; acceptance radius is sqrt(3)/2 of it
-  double max_angle_deg = 30.0; // orientation tolerance
+  double bin_size = 0.1;        // metres: accumulator bin; acceptance radius is sqrt(3)/2 of it
+  double max_angle_deg = 30.0;  // orientation tolerance
 };
 
 struct SceneModel {

@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <numbers>
 #include <numeric>
-#include <functional>
 #include <set>
 
 #include "core/symmetry.h"
@@ -15,7 +15,7 @@
 namespace sightline::core {
 namespace {
 
-constexpr double kPoseEpsilon = 1e-5;   // pose equality (ism.md §10)
+constexpr double kPoseEpsilon = 1e-5;  // pose equality (ism.md §10)
 constexpr double kWeightEpsilon = 1e-9;
 
 bool IsSymmetric(const ObjectSymmetry& s) { return s.symmetry != Symmetry::kNone; }
@@ -93,10 +93,10 @@ SceneRecognizer::SceneRecognizer(SceneModel model) : model_(std::move(model)) {
       if (source.object == ism.reference_object && !source.is_sub_scene()) {
         compiled.self_member = static_cast<int>(m);
       }
-      member.casts_votes = !IsSymmetric(member.compare) &&
-                           !(static_cast<int>(m) == compiled.self_member &&
-                             source.object == ism.reference_object &&
-                             IsSymmetric(compiled.reference_symmetry));
+      member.casts_votes =
+          !IsSymmetric(member.compare) &&
+          !(static_cast<int>(m) == compiled.self_member && source.object == ism.reference_object &&
+            IsSymmetric(compiled.reference_symmetry));
 
       // Identical relations (a reference's self-relations) vote once.
       std::vector<Eigen::Isometry3d> relations;
@@ -242,7 +242,8 @@ class SceneRecognizer::Evaluation {
 
     std::vector<Vote> votes = CastVotes(ism, candidates);
     VotingSpace space(bin_size_);
-    for (size_t v = 0; v < votes.size(); ++v) space.Add(votes[v].pose.translation(), static_cast<int>(v));
+    for (size_t v = 0; v < votes.size(); ++v)
+      space.Add(votes[v].pose.translation(), static_cast<int>(v));
     const auto& bins = space.Bins();
 
     // Members that can support a hypothesis in a bin: those that do not
@@ -331,7 +332,8 @@ class SceneRecognizer::Evaluation {
           best.weight = weight;
           best.assignment = assignment;
         }
-        if (have_best && best.weight >= bin_bound[b] - kWeightEpsilon) break;  // nothing can do better
+        if (have_best && best.weight >= bin_bound[b] - kWeightEpsilon)
+          break;  // nothing can do better
       }
       if (have_best) best_so_far = std::max(best_so_far, best.weight);
       if (!have_best) continue;
@@ -352,7 +354,8 @@ class SceneRecognizer::Evaluation {
     return produced;
   }
 
-  std::vector<Vote> CastVotes(const CompiledIsm& ism, const std::vector<std::vector<int>>& candidates) const {
+  std::vector<Vote> CastVotes(const CompiledIsm& ism,
+                              const std::vector<std::vector<int>>& candidates) const {
     std::vector<Vote> votes;
     for (int m = 0; m < static_cast<int>(ism.members.size()); ++m) {
       const Member& member = ism.members[m];
@@ -369,14 +372,15 @@ class SceneRecognizer::Evaluation {
     // reference's spin so that the member lies where that relation says.
     if (votes.empty() && IsSymmetric(ism.reference_symmetry)) {
       const bool spherical = ism.reference_symmetry.symmetry == Symmetry::kSpherical;
-      const Eigen::Vector3d axis = spherical ? Eigen::Vector3d::UnitZ() : ism.reference_symmetry.axis;
+      const Eigen::Vector3d axis =
+          spherical ? Eigen::Vector3d::UnitZ() : ism.reference_symmetry.axis;
       const Eigen::Vector3d toward = spherical ? Eigen::Vector3d::UnitX() : axis.unitOrthogonal();
       for (int c : candidates[ism.self_member]) {
         for (int m = 0; m < static_cast<int>(ism.members.size()); ++m) {
           if (m == ism.self_member) continue;
           for (int p : candidates[m]) {
-            const auto frame = AnchoredFrame(items_[c].pose, ism.reference_symmetry,
-                                             items_[p].pose.translation());
+            const auto frame =
+                AnchoredFrame(items_[c].pose, ism.reference_symmetry, items_[p].pose.translation());
             if (!frame) continue;
             for (const Eigen::Isometry3d& relation : ism.members[m].T_ref_member) {
               const Eigen::Vector3d& t = relation.translation();
@@ -441,8 +445,9 @@ std::vector<SceneInstance> SceneRecognizer::Recognize(const std::vector<ObjectOb
     instance.confidence = confidence(r);
     instance.reference_pose = result.pose;
     auto add_match = [&](int model_object, int input) {
-      const bool known = std::any_of(instance.matched.begin(), instance.matched.end(),
-                                     [&](const MatchedObject& m) { return m.model_object == model_object; });
+      const bool known =
+          std::any_of(instance.matched.begin(), instance.matched.end(),
+                      [&](const MatchedObject& m) { return m.model_object == model_object; });
       if (!known) instance.matched.push_back({model_object, input});
       inputs.insert(input);
     };
@@ -452,17 +457,21 @@ std::vector<SceneInstance> SceneRecognizer::Recognize(const std::vector<ObjectOb
       const WorkItem& work = evaluation.item(item);
       if (work.result >= 0) {
         SceneInstance sub = build(work.result, inputs);
-        for (const MatchedObject& match : sub.matched) add_match(match.model_object, match.input_index);
+        for (const MatchedObject& match : sub.matched)
+          add_match(match.model_object, match.input_index);
         instance.sub_instances.push_back(std::move(sub));
       } else {
         add_match(ism.members[m].object, work.input_index);
       }
     }
     std::sort(instance.matched.begin(), instance.matched.end(),
-              [](const MatchedObject& a, const MatchedObject& b) { return a.model_object < b.model_object; });
+              [](const MatchedObject& a, const MatchedObject& b) {
+                return a.model_object < b.model_object;
+              });
     for (int object : ism.subtree_objects) {
-      const bool found = std::any_of(instance.matched.begin(), instance.matched.end(),
-                                     [&](const MatchedObject& m) { return m.model_object == object; });
+      const bool found =
+          std::any_of(instance.matched.begin(), instance.matched.end(),
+                      [&](const MatchedObject& m) { return m.model_object == object; });
       if (!found) instance.missing.push_back(object);
     }
     instance.coverage = static_cast<double>(instance.matched.size()) /
@@ -473,11 +482,13 @@ std::vector<SceneInstance> SceneRecognizer::Recognize(const std::vector<ObjectOb
   std::vector<SceneInstance> instances;
   std::set<int> taken;
   for (int r : roots) {
-    if (options.max_instances >= 0 && static_cast<int>(instances.size()) >= options.max_instances) break;
+    if (options.max_instances >= 0 && static_cast<int>(instances.size()) >= options.max_instances)
+      break;
     if (confidence(r) < options.min_confidence) break;
     std::set<int> inputs;
     SceneInstance instance = build(r, inputs);
-    const bool overlaps = std::any_of(inputs.begin(), inputs.end(), [&](int i) { return taken.count(i) > 0; });
+    const bool overlaps =
+        std::any_of(inputs.begin(), inputs.end(), [&](int i) { return taken.count(i) > 0; });
     if (overlaps) continue;
     taken.insert(inputs.begin(), inputs.end());
     instances.push_back(std::move(instance));

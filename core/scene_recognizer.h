@@ -47,7 +47,7 @@ class SceneRecognizer {
     bool casts_votes = false;
     std::vector<Eigen::Isometry3d> T_ref_member;  // sorted by translation x
     std::vector<Eigen::Isometry3d> T_member_ref;
-    std::vector<double> x;  // T_ref_member[k].translation().x(), ascending
+    std::vector<double> x;                     // T_ref_member[k].translation().x(), ascending
     std::vector<Eigen::Vector3d> axis_in_ref;  // R_ref_member * object_symmetry.axis
   };
   struct CompiledIsm {

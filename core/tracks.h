@@ -22,7 +22,7 @@ struct Tracks {
   int snapshot_count = 0;
 
   int Find(const std::string& type, const std::string& id) const;  // -1 if absent
-  int Seen(int object) const;                      // snapshots the object was seen in
+  int Seen(int object) const;  // snapshots the object was seen in
   int CoOccurrences(int a, int b) const;
 };
 

@@ -18,7 +18,8 @@ Eigen::Vector3i UnpackKey(int64_t key) {
   constexpr int64_t kOffset = 1 << 20;
   constexpr int64_t kMask = (int64_t{1} << 21) - 1;
   return {static_cast<int>(((key >> 42) & kMask) - kOffset),
-          static_cast<int>(((key >> 21) & kMask) - kOffset), static_cast<int>((key & kMask) - kOffset)};
+          static_cast<int>(((key >> 21) & kMask) - kOffset),
+          static_cast<int>((key & kMask) - kOffset)};
 }
 
 }  // namespace

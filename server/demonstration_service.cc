@@ -10,10 +10,12 @@ grpc::Status DemonstrationService::UploadDemonstration(
   RpcLog rpc(c_.log, "UploadDemonstration");
   v1::UploadDemonstrationRequest part;
   if (!reader->Read(&part)) {
-    return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, "header: the stream ended before its header"});
+    return rpc.Done(
+        {grpc::StatusCode::INVALID_ARGUMENT, "header: the stream ended before its header"});
   }
   if (!part.has_header()) {
-    return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, "header: the first message must carry the header"});
+    return rpc.Done(
+        {grpc::StatusCode::INVALID_ARGUMENT, "header: the first message must carry the header"});
   }
   if (auto s = ValidateHeader(part.header(), c_.limits); !s.ok()) return rpc.Done(s);
 
@@ -27,16 +29,19 @@ grpc::Status DemonstrationService::UploadDemonstration(
   while (reader->Read(&part)) {
     const std::string where = "message " + std::to_string(message++);
     if (!part.has_batch()) {
-      return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, "header: " + where + " repeats the header"});
+      return rpc.Done(
+          {grpc::StatusCode::INVALID_ARGUMENT, "header: " + where + " repeats the header"});
     }
     for (auto& snapshot : *part.mutable_batch()->mutable_snapshots()) {
       const int index = demo.snapshots_size();
       if (index >= c_.limits.max_snapshots_per_demonstration) {
         return rpc.Done({grpc::StatusCode::RESOURCE_EXHAUSTED,
-                         "snapshots: more than " + std::to_string(c_.limits.max_snapshots_per_demonstration) +
+                         "snapshots: more than " +
+                             std::to_string(c_.limits.max_snapshots_per_demonstration) +
                              " snapshots in one demonstration"});
       }
-      if (auto s = ValidateObjects(snapshot.objects(), "snapshots[" + std::to_string(index) + "].objects",
+      if (auto s = ValidateObjects(snapshot.objects(),
+                                   "snapshots[" + std::to_string(index) + "].objects",
                                    c_.limits.max_objects_per_snapshot, c_.limits);
           !s.ok()) {
         return rpc.Done(s);
@@ -46,15 +51,18 @@ grpc::Status DemonstrationService::UploadDemonstration(
   }
   // A cancelled client also ends the stream; only a clean end may store.
   if (context->IsCancelled()) {
-    return rpc.Done({grpc::StatusCode::CANCELLED, "upload cancelled by the client; nothing stored"});
+    return rpc.Done(
+        {grpc::StatusCode::CANCELLED, "upload cancelled by the client; nothing stored"});
   }
   if (expected > 0 && demo.snapshots_size() != expected) {
-    return rpc.Done({grpc::StatusCode::ABORTED, "snapshots: the header announced " + std::to_string(expected) +
-                                                    " snapshots but the stream carried " +
-                                                    std::to_string(demo.snapshots_size()) + "; nothing stored"});
+    return rpc.Done({grpc::StatusCode::ABORTED,
+                     "snapshots: the header announced " + std::to_string(expected) +
+                         " snapshots but the stream carried " +
+                         std::to_string(demo.snapshots_size()) + "; nothing stored"});
   }
   if (demo.snapshots_size() == 0) {
-    return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, "snapshots: a demonstration needs at least one snapshot"});
+    return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT,
+                     "snapshots: a demonstration needs at least one snapshot"});
   }
   auto stored = c_.store.PutDemonstration(demo);
   if (!stored.ok()) return rpc.Done(ToGrpc(stored.status()));
@@ -65,21 +73,26 @@ grpc::Status DemonstrationService::UploadDemonstration(
   return rpc.Done(grpc::Status::OK);
 }
 
-grpc::Status DemonstrationService::ListDemonstrations(grpc::ServerContext*, const v1::ListDemonstrationsRequest* request,
+grpc::Status DemonstrationService::ListDemonstrations(grpc::ServerContext*,
+                                                      const v1::ListDemonstrationsRequest* request,
                                                       v1::ListDemonstrationsResponse* response) {
   RpcLog rpc(c_.log, "ListDemonstrations");
   if (!request->category().empty()) {
-    if (auto s = ValidateName(request->category(), "category", c_.limits); !s.ok()) return rpc.Done(s);
+    if (auto s = ValidateName(request->category(), "category", c_.limits); !s.ok())
+      return rpc.Done(s);
   }
-  if (request->page_size() < 0) return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, "page_size: must not be negative"});
-  auto page = c_.store.ListDemonstrations(request->category(), {request->page_size(), request->page_token()});
+  if (request->page_size() < 0)
+    return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, "page_size: must not be negative"});
+  auto page = c_.store.ListDemonstrations(request->category(),
+                                          {request->page_size(), request->page_token()});
   if (!page.ok()) return rpc.Done(ToGrpc(page.status()));
   for (auto& demo : page->items) *response->add_demonstrations() = std::move(demo);
   response->set_next_page_token(page->next_page_token);
   return rpc.Done(grpc::Status::OK);
 }
 
-grpc::Status DemonstrationService::GetDemonstration(grpc::ServerContext*, const v1::GetDemonstrationRequest* request,
+grpc::Status DemonstrationService::GetDemonstration(grpc::ServerContext*,
+                                                    const v1::GetDemonstrationRequest* request,
                                                     v1::Demonstration* response) {
   RpcLog rpc(c_.log, "GetDemonstration");
   if (auto s = ValidateId(request->id(), "id", c_.limits); !s.ok()) return rpc.Done(s);
@@ -89,8 +102,9 @@ grpc::Status DemonstrationService::GetDemonstration(grpc::ServerContext*, const 
   return rpc.Done(grpc::Status::OK);
 }
 
-grpc::Status DemonstrationService::DeleteDemonstration(grpc::ServerContext*, const v1::DeleteDemonstrationRequest* request,
-                                                       v1::DeleteDemonstrationResponse*) {
+grpc::Status DemonstrationService::DeleteDemonstration(
+    grpc::ServerContext*, const v1::DeleteDemonstrationRequest* request,
+    v1::DeleteDemonstrationResponse*) {
   RpcLog rpc(c_.log, "DeleteDemonstration");
   if (auto s = ValidateId(request->id(), "id", c_.limits); !s.ok()) return rpc.Done(s);
   return rpc.Done(ToGrpc(c_.store.DeleteDemonstration(request->id())));

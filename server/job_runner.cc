@@ -25,8 +25,8 @@ core::LearnOptions ToLearnOptions(const v1::LearnRequest& request, core::Symmetr
       break;
   }
   for (const auto& relation : request.relations()) {
-    options.relations.push_back({{relation.a().type(), relation.a().id()},
-                                 {relation.b().type(), relation.b().id()}});
+    options.relations.push_back(
+        {{relation.a().type(), relation.a().id()}, {relation.b().type(), relation.b().id()}});
   }
   if (request.has_star_center()) {
     options.star_center = core::ObjectKey{request.star_center().type(), request.star_center().id()};
@@ -40,7 +40,8 @@ core::LearnOptions ToLearnOptions(const v1::LearnRequest& request, core::Symmetr
 int LearnErrorCode(const std::string& field) {
   // A category that cannot be learned as it is (too few snapshots or
   // objects) is a precondition; a bad relation or centre is a bad argument.
-  return field == "snapshots" ? grpc::StatusCode::FAILED_PRECONDITION : grpc::StatusCode::INVALID_ARGUMENT;
+  return field == "snapshots" ? grpc::StatusCode::FAILED_PRECONDITION
+                              : grpc::StatusCode::INVALID_ARGUMENT;
 }
 
 }  // namespace
@@ -51,7 +52,8 @@ JobRunner::JobRunner(storage::ModelStore& store, ModelCache& cache, Logger& log,
 JobRunner::~JobRunner() { Stop(); }
 
 void JobRunner::Start() {
-  for (int i = 0; i < std::max(1, options_.threads); ++i) workers_.emplace_back([this] { WorkerLoop(); });
+  for (int i = 0; i < std::max(1, options_.threads); ++i)
+    workers_.emplace_back([this] { WorkerLoop(); });
 }
 
 void JobRunner::Stop() {
@@ -143,8 +145,8 @@ void JobRunner::Run(v1::Job job) {
     model.add_demonstration_ids(demo.id());
   }
   if (!Progress(job, "learning", 0.2,
-                std::to_string(snapshots.size()) + " snapshots from " + std::to_string(demos->size()) +
-                    " demonstration(s)")) {
+                std::to_string(snapshots.size()) + " snapshots from " +
+                    std::to_string(demos->size()) + " demonstration(s)")) {
     return;
   }
   const core::LearnResult learned =
@@ -157,9 +159,9 @@ void JobRunner::Run(v1::Job job) {
 
   convert::ToProto(learned.model(), model);
   convert::ToProto(learned.summary, *model.mutable_summary());
-  model.mutable_summary()->set_strategy(job.request().strategy() == v1::TOPOLOGY_STRATEGY_UNSPECIFIED
-                                            ? v1::TOPOLOGY_STRATEGY_COMPLETE
-                                            : job.request().strategy());
+  model.mutable_summary()->set_strategy(
+      job.request().strategy() == v1::TOPOLOGY_STRATEGY_UNSPECIFIED ? v1::TOPOLOGY_STRATEGY_COMPLETE
+                                                                    : job.request().strategy());
   model.set_job_id(job.id());
   job.set_state(v1::JOB_STATE_SUCCEEDED);
   job.mutable_progress()->set_stage("done");

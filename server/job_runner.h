@@ -48,7 +48,8 @@ class JobRunner {
  private:
   void WorkerLoop();
   void Run(v1::Job job);
-  bool Progress(v1::Job& job, const std::string& stage, double fraction, const std::string& message);
+  bool Progress(v1::Job& job, const std::string& stage, double fraction,
+                const std::string& message);
   void Fail(v1::Job& job, int code, const std::string& message);
 
   storage::ModelStore& store_;

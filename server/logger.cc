@@ -23,9 +23,15 @@ std::string Timestamp() {
 
 }  // namespace
 
-void Logger::Info(std::string_view event, nlohmann::json fields) { Write("info", event, std::move(fields)); }
-void Logger::Warn(std::string_view event, nlohmann::json fields) { Write("warn", event, std::move(fields)); }
-void Logger::Error(std::string_view event, nlohmann::json fields) { Write("error", event, std::move(fields)); }
+void Logger::Info(std::string_view event, nlohmann::json fields) {
+  Write("info", event, std::move(fields));
+}
+void Logger::Warn(std::string_view event, nlohmann::json fields) {
+  Write("warn", event, std::move(fields));
+}
+void Logger::Error(std::string_view event, nlohmann::json fields) {
+  Write("error", event, std::move(fields));
+}
 
 void Logger::Write(std::string_view level, std::string_view event, nlohmann::json fields) {
   std::string line;

@@ -24,7 +24,7 @@ storage::StatusOr<std::map<std::string, int64_t>> ModelCache::Latest() {
 }
 
 storage::StatusOr<std::shared_ptr<const ModelCache::Entry>> ModelCache::Get(const std::string& name,
-                                                                      int64_t version) {
+                                                                            int64_t version) {
   if (version == 0) {
     auto latest = Latest();
     if (!latest.ok()) return latest.status();
@@ -42,7 +42,8 @@ storage::StatusOr<std::shared_ptr<const ModelCache::Entry>> ModelCache::Get(cons
   if (!model.ok()) return model.status();
   // Compiling happens outside the lock; two threads may race to compile the
   // same model, and the first to finish wins.
-  auto entry = std::make_shared<Entry>(Entry{v1::SceneModel(), core::SceneRecognizer(convert::ToCore(*model))});
+  auto entry = std::make_shared<Entry>(
+      Entry{v1::SceneModel(), core::SceneRecognizer(convert::ToCore(*model))});
   entry->info = *model;
   for (auto& ism : *entry->info.mutable_isms()) {
     for (auto& member : *ism.mutable_members()) member.clear_relations();

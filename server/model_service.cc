@@ -8,7 +8,8 @@ namespace sightline::server {
 namespace {
 
 bool Finished(v1::JobState state) {
-  return state == v1::JOB_STATE_SUCCEEDED || state == v1::JOB_STATE_FAILED || state == v1::JOB_STATE_CANCELLED;
+  return state == v1::JOB_STATE_SUCCEEDED || state == v1::JOB_STATE_FAILED ||
+         state == v1::JOB_STATE_CANCELLED;
 }
 
 void ToBasicView(v1::SceneModel& model) {
@@ -19,15 +20,17 @@ void ToBasicView(v1::SceneModel& model) {
 
 }  // namespace
 
-grpc::Status ModelService::Learn(grpc::ServerContext*, const v1::LearnRequest* request, v1::Job* response) {
+grpc::Status ModelService::Learn(grpc::ServerContext*, const v1::LearnRequest* request,
+                                 v1::Job* response) {
   RpcLog rpc(c_.log, "Learn");
   if (auto s = ValidateLearn(*request, c_.limits); !s.ok()) return rpc.Done(s);
   // Fail fast on a category nobody uploaded, rather than in the job.
   auto demos = c_.store.ListDemonstrations(request->category(), {1, ""});
   if (!demos.ok()) return rpc.Done(ToGrpc(demos.status()));
   if (demos->items.empty()) {
-    return rpc.Done({grpc::StatusCode::FAILED_PRECONDITION,
-                     "category: no demonstrations of '" + request->category() + "' are stored; upload some first"});
+    return rpc.Done({grpc::StatusCode::FAILED_PRECONDITION, "category: no demonstrations of '" +
+                                                                request->category() +
+                                                                "' are stored; upload some first"});
   }
   v1::Job job;
   job.set_category(request->category());
@@ -39,7 +42,8 @@ grpc::Status ModelService::Learn(grpc::ServerContext*, const v1::LearnRequest* r
   return rpc.Done(grpc::Status::OK);
 }
 
-grpc::Status ModelService::GetJob(grpc::ServerContext*, const v1::GetJobRequest* request, v1::Job* response) {
+grpc::Status ModelService::GetJob(grpc::ServerContext*, const v1::GetJobRequest* request,
+                                  v1::Job* response) {
   RpcLog rpc(c_.log, "GetJob");
   if (auto s = ValidateId(request->id(), "id", c_.limits); !s.ok()) return rpc.Done(s);
   auto job = c_.store.GetJob(request->id());
@@ -48,7 +52,8 @@ grpc::Status ModelService::GetJob(grpc::ServerContext*, const v1::GetJobRequest*
   return rpc.Done(grpc::Status::OK);
 }
 
-grpc::Status ModelService::WatchJob(grpc::ServerContext* context, const v1::WatchJobRequest* request,
+grpc::Status ModelService::WatchJob(grpc::ServerContext* context,
+                                    const v1::WatchJobRequest* request,
                                     grpc::ServerWriter<v1::Job>* writer) {
   RpcLog rpc(c_.log, "WatchJob");
   if (auto s = ValidateId(request->id(), "id", c_.limits); !s.ok()) return rpc.Done(s);
@@ -67,12 +72,14 @@ grpc::Status ModelService::WatchJob(grpc::ServerContext* context, const v1::Watc
     }
     if (Finished(job->state())) return rpc.Done(grpc::Status::OK);
     if (context->IsCancelled()) return rpc.Done({grpc::StatusCode::CANCELLED, "watch cancelled"});
-    if (c_.shutting_down) return rpc.Done({grpc::StatusCode::UNAVAILABLE, "server shutting down; watch again"});
+    if (c_.shutting_down)
+      return rpc.Done({grpc::StatusCode::UNAVAILABLE, "server shutting down; watch again"});
     c_.jobs.WaitForChange(seen, std::chrono::milliseconds(250));
   }
 }
 
-grpc::Status ModelService::CancelJob(grpc::ServerContext*, const v1::CancelJobRequest* request, v1::Job* response) {
+grpc::Status ModelService::CancelJob(grpc::ServerContext*, const v1::CancelJobRequest* request,
+                                     v1::Job* response) {
   RpcLog rpc(c_.log, "CancelJob");
   if (auto s = ValidateId(request->id(), "id", c_.limits); !s.ok()) return rpc.Done(s);
   auto job = c_.store.CancelJob(request->id());
@@ -86,9 +93,11 @@ grpc::Status ModelService::ListJobs(grpc::ServerContext*, const v1::ListJobsRequ
                                     v1::ListJobsResponse* response) {
   RpcLog rpc(c_.log, "ListJobs");
   if (!request->category().empty()) {
-    if (auto s = ValidateName(request->category(), "category", c_.limits); !s.ok()) return rpc.Done(s);
+    if (auto s = ValidateName(request->category(), "category", c_.limits); !s.ok())
+      return rpc.Done(s);
   }
-  if (request->page_size() < 0) return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, "page_size: must not be negative"});
+  if (request->page_size() < 0)
+    return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, "page_size: must not be negative"});
   auto page = c_.store.ListJobs(request->category(), {request->page_size(), request->page_token()});
   if (!page.ok()) return rpc.Done(ToGrpc(page.status()));
   for (auto& job : page->items) *response->add_jobs() = std::move(job);
@@ -102,7 +111,8 @@ grpc::Status ModelService::ListModels(grpc::ServerContext*, const v1::ListModels
   if (!request->name().empty()) {
     if (auto s = ValidateName(request->name(), "name", c_.limits); !s.ok()) return rpc.Done(s);
   }
-  if (request->page_size() < 0) return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, "page_size: must not be negative"});
+  if (request->page_size() < 0)
+    return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, "page_size: must not be negative"});
   auto page = c_.store.ListModels(request->name(), {request->page_size(), request->page_token()});
   if (!page.ok()) return rpc.Done(ToGrpc(page.status()));
   for (auto& model : page->items) *response->add_models() = std::move(model);
@@ -110,11 +120,14 @@ grpc::Status ModelService::ListModels(grpc::ServerContext*, const v1::ListModels
   return rpc.Done(grpc::Status::OK);
 }
 
-grpc::Status ModelService::GetModel(grpc::ServerContext*, const v1::GetModelRequest* request, v1::SceneModel* response) {
+grpc::Status ModelService::GetModel(grpc::ServerContext*, const v1::GetModelRequest* request,
+                                    v1::SceneModel* response) {
   RpcLog rpc(c_.log, "GetModel");
   if (auto s = ValidateName(request->name(), "name", c_.limits); !s.ok()) return rpc.Done(s);
-  if (request->version() < 0) return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, "version: must not be negative"});
-  auto model = c_.store.GetModel(request->name(), request->version(), request->view() == v1::MODEL_VIEW_FULL);
+  if (request->version() < 0)
+    return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, "version: must not be negative"});
+  auto model = c_.store.GetModel(request->name(), request->version(),
+                                 request->view() == v1::MODEL_VIEW_FULL);
   if (!model.ok()) return rpc.Done(ToGrpc(model.status()));
   *response = std::move(*model);
   return rpc.Done(grpc::Status::OK);
@@ -124,7 +137,8 @@ grpc::Status ModelService::DeleteModel(grpc::ServerContext*, const v1::DeleteMod
                                        v1::DeleteModelResponse* response) {
   RpcLog rpc(c_.log, "DeleteModel");
   if (auto s = ValidateName(request->name(), "name", c_.limits); !s.ok()) return rpc.Done(s);
-  if (request->version() < 0) return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, "version: must not be negative"});
+  if (request->version() < 0)
+    return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, "version: must not be negative"});
   auto deleted = c_.store.DeleteModel(request->name(), request->version());
   if (!deleted.ok()) return rpc.Done(ToGrpc(deleted.status()));
   c_.cache.Invalidate();
@@ -147,36 +161,43 @@ grpc::Status ModelService::ImportModel(grpc::ServerContext*, const v1::ImportMod
   RpcLog rpc(c_.log, "ImportModel");
   const v1::SceneModel& model = request->model();
   if (auto s = ValidateName(model.name(), "model.name", c_.limits); !s.ok()) return rpc.Done(s);
-  if (model.isms_size() == 0) return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, "model.isms: must not be empty"});
+  if (model.isms_size() == 0)
+    return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, "model.isms: must not be empty"});
   // Indices must stay inside the model, or recognition would read out of bounds.
   const int objects = model.objects_size();
   for (int i = 0; i < model.isms_size(); ++i) {
     const auto& ism = model.isms(i);
     const std::string path = "model.isms[" + std::to_string(i) + "]";
     if (ism.reference_object() < 0 || ism.reference_object() >= objects) {
-      return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, path + ".reference_object: out of range"});
+      return rpc.Done(
+          {grpc::StatusCode::INVALID_ARGUMENT, path + ".reference_object: out of range"});
     }
     if (ism.anchor_object() < -1 || ism.anchor_object() >= objects) {
       return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, path + ".anchor_object: out of range"});
     }
     if (ism.parent() >= i || (i > 0 && ism.parent() < 0) || (i == 0 && ism.parent() != -1)) {
-      return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, path + ".parent: must name an earlier ISM (-1 for the root)"});
+      return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT,
+                       path + ".parent: must name an earlier ISM (-1 for the root)"});
     }
     for (int m = 0; m < ism.members_size(); ++m) {
       const auto& member = ism.members(m);
       const std::string mpath = path + ".members[" + std::to_string(m) + "]";
       const bool sub = member.node_case() == v1::IsmMember::kSubIsm;
       if (sub && (member.sub_ism() <= i || member.sub_ism() >= model.isms_size())) {
-        return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, mpath + ".sub_ism: must name a later ISM"});
+        return rpc.Done(
+            {grpc::StatusCode::INVALID_ARGUMENT, mpath + ".sub_ism: must name a later ISM"});
       }
       if (!sub && (member.object() < 0 || member.object() >= objects)) {
         return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, mpath + ".object: out of range"});
       }
       if (member.relations_size() % 7 != 0) {
-        return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, mpath + ".relations: must hold 7 numbers per pose"});
+        return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT,
+                         mpath + ".relations: must hold 7 numbers per pose"});
       }
       for (double v : member.relations()) {
-        if (!std::isfinite(v)) return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, mpath + ".relations: must be finite"});
+        if (!std::isfinite(v))
+          return rpc.Done(
+              {grpc::StatusCode::INVALID_ARGUMENT, mpath + ".relations: must be finite"});
       }
     }
   }

@@ -7,7 +7,8 @@
 
 namespace sightline::server {
 
-grpc::Status RecognitionService::Recognize(grpc::ServerContext* context, const v1::RecognizeRequest* request,
+grpc::Status RecognitionService::Recognize(grpc::ServerContext* context,
+                                           const v1::RecognizeRequest* request,
                                            v1::RecognizeResponse* response) {
   RpcLog rpc(c_.log, "Recognize");
   if (auto s = ValidateRecognize(*request, c_.limits); !s.ok()) return rpc.Done(s);
@@ -20,13 +21,15 @@ grpc::Status RecognitionService::Recognize(grpc::ServerContext* context, const v
   }
   core::RecognitionOptions options;
   options.min_confidence = request->min_confidence();
-  options.max_instances = request->max_instances_per_category() == 0 ? 1 : request->max_instances_per_category();
+  options.max_instances =
+      request->max_instances_per_category() == 0 ? 1 : request->max_instances_per_category();
   if (request->has_parameters()) options.parameters = convert::ToCore(request->parameters());
   // Tolerances given only in part keep the model's value for the rest.
   const std::vector<core::ObjectObservation> objects = convert::ToCore(request->objects());
 
   for (size_t i = 0; i < categories.size(); ++i) {
-    if (context->IsCancelled()) return rpc.Done({grpc::StatusCode::CANCELLED, "cancelled by the client"});
+    if (context->IsCancelled())
+      return rpc.Done({grpc::StatusCode::CANCELLED, "cancelled by the client"});
     const std::string& name = categories[i];
     const auto pinned = request->model_versions().find(name);
     const int64_t version = pinned == request->model_versions().end() ? 0 : pinned->second;
@@ -42,17 +45,21 @@ grpc::Status RecognitionService::Recognize(grpc::ServerContext* context, const v
     core::RecognitionOptions model_options = options;
     if (request->has_parameters()) {
       core::RecognitionParameters parameters = recognizer.model().parameters;
-      if (request->parameters().bin_size() > 0) parameters.bin_size = request->parameters().bin_size();
-      if (request->parameters().max_angle_deg() > 0) parameters.max_angle_deg = request->parameters().max_angle_deg();
+      if (request->parameters().bin_size() > 0)
+        parameters.bin_size = request->parameters().bin_size();
+      if (request->parameters().max_angle_deg() > 0)
+        parameters.max_angle_deg = request->parameters().max_angle_deg();
       model_options.parameters = parameters;
     }
     for (const auto& instance : recognizer.Recognize(objects, model_options)) {
-      *response->add_instances() =
-          convert::ToProto(instance, recognizer.model(), (*entry)->info.version(), request->objects());
+      *response->add_instances() = convert::ToProto(instance, recognizer.model(),
+                                                    (*entry)->info.version(), request->objects());
     }
   }
   std::stable_sort(response->mutable_instances()->begin(), response->mutable_instances()->end(),
-                   [](const v1::SceneInstance& a, const v1::SceneInstance& b) { return a.confidence() > b.confidence(); });
+                   [](const v1::SceneInstance& a, const v1::SceneInstance& b) {
+                     return a.confidence() > b.confidence();
+                   });
   return rpc.Done(grpc::Status::OK);
 }
 

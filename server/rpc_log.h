@@ -12,12 +12,16 @@ namespace sightline::server {
 
 class RpcLog {
  public:
-  RpcLog(Logger& log, const char* method) : log_(log), method_(method), start_(std::chrono::steady_clock::now()) {}
+  RpcLog(Logger& log, const char* method)
+      : log_(log), method_(method), start_(std::chrono::steady_clock::now()) {}
 
   // Logs and passes the status through: `return rpc.Done(status);`
   grpc::Status Done(grpc::Status status) {
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_).count();
-    nlohmann::json fields = {{"method", method_}, {"code", CodeName(status.error_code())}, {"ms", ms}};
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_)
+            .count();
+    nlohmann::json fields = {
+        {"method", method_}, {"code", CodeName(status.error_code())}, {"ms", ms}};
     if (!status.ok()) fields["error"] = status.error_message();
     if (status.ok() || status.error_code() == grpc::StatusCode::NOT_FOUND ||
         status.error_code() == grpc::StatusCode::INVALID_ARGUMENT) {

@@ -35,7 +35,9 @@ const char* EnvOr(const char* name, const char* fallback) {
 }
 
 int Serve(int argc, char** argv) {
-  CLI::App app{"sightlined: learns scene category models from demonstrations and recognizes scenes for robots"};
+  CLI::App app{
+      "sightlined: learns scene category models from demonstrations and recognizes scenes for "
+      "robots"};
   std::string listen = EnvOr("SIGHTLINE_LISTEN", "127.0.0.1:50051");
   std::string store_url = EnvOr("SIGHTLINE_STORE", "sqlite://sightline.db");
   std::string object_db;
@@ -46,15 +48,22 @@ int Serve(int argc, char** argv) {
   double grace_s = 10.0;
   double refresh_s = 1.0;
   int max_message_mb = 64;
-  app.add_option("--listen", listen, "gRPC address host:port (env SIGHTLINE_LISTEN; port 0 picks a free one)");
-  app.add_option("--store", store_url, "model store URL, e.g. sqlite:///var/lib/sightline/sightline.db (env SIGHTLINE_STORE)");
-  app.add_option("--object-db", object_db, "object database JSON: symmetry of object types")->check(CLI::ExistingFile);
+  app.add_option("--listen", listen,
+                 "gRPC address host:port (env SIGHTLINE_LISTEN; port 0 picks a free one)");
+  app.add_option(
+      "--store", store_url,
+      "model store URL, e.g. sqlite:///var/lib/sightline/sightline.db (env SIGHTLINE_STORE)");
+  app.add_option("--object-db", object_db, "object database JSON: symmetry of object types")
+      ->check(CLI::ExistingFile);
   app.add_option("--threads", threads, "threads serving RPCs")->check(CLI::Range(1, 1024));
-  app.add_option("--learn-workers", learn_workers, "threads running learning jobs")->check(CLI::Range(1, 64));
+  app.add_option("--learn-workers", learn_workers, "threads running learning jobs")
+      ->check(CLI::Range(1, 64));
   app.add_option("--worker-id", worker_id, "this process's name in job leases");
   app.add_option("--shutdown-grace", grace_s, "seconds in-flight RPCs get to finish on SIGTERM");
-  app.add_option("--model-refresh", refresh_s, "seconds between checks for model versions written elsewhere");
-  app.add_option("--max-message-mb", max_message_mb, "largest request accepted, MiB")->check(CLI::Range(1, 1024));
+  app.add_option("--model-refresh", refresh_s,
+                 "seconds between checks for model versions written elsewhere");
+  app.add_option("--max-message-mb", max_message_mb, "largest request accepted, MiB")
+      ->check(CLI::Range(1, 1024));
   app.add_option("--log-format", log_format, "json | text")->check(CLI::IsMember({"json", "text"}));
   CLI11_PARSE(app, argc, argv);
 
@@ -74,7 +83,8 @@ int Serve(int argc, char** argv) {
     text << in.rdbuf();
     try {
       google::protobuf::RepeatedPtrField<sightline::v1::ObjectType> types;
-      for (auto& type : sightline::formats::ParseObjectDatabaseJson(text.str())) *types.Add() = type;
+      for (auto& type : sightline::formats::ParseObjectDatabaseJson(text.str()))
+        *types.Add() = type;
       sightline::convert::MergeSymmetries(types, symmetries);
     } catch (const sightline::formats::FormatError& e) {
       log.Error("startup.object_db_invalid", {{"file", object_db}, {"error", e.what()}});
@@ -84,11 +94,13 @@ int Serve(int argc, char** argv) {
 
   auto opened = sightline::storage::OpenModelStore(store_url);
   if (!opened.ok()) {
-    log.Error("startup.store_unavailable", {{"store", store_url}, {"error", opened.status().message()}});
+    log.Error("startup.store_unavailable",
+              {{"store", store_url}, {"error", opened.status().message()}});
     return 3;
   }
   std::unique_ptr<sightline::storage::ModelStore> store = std::move(*opened);
-  sightline::server::ModelCache cache(*store, std::chrono::milliseconds(static_cast<int>(refresh_s * 1000)));
+  sightline::server::ModelCache cache(
+      *store, std::chrono::milliseconds(static_cast<int>(refresh_s * 1000)));
   sightline::server::JobRunner jobs(*store, cache, log,
                                     {worker_id, learn_workers, std::chrono::seconds(30),
                                      std::chrono::milliseconds(500), symmetries});

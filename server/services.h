@@ -35,11 +35,14 @@ class DemonstrationService final : public v1::DemonstrationService::Service {
   grpc::Status UploadDemonstration(grpc::ServerContext* context,
                                    grpc::ServerReader<v1::UploadDemonstrationRequest>* reader,
                                    v1::Demonstration* response) override;
-  grpc::Status ListDemonstrations(grpc::ServerContext* context, const v1::ListDemonstrationsRequest* request,
+  grpc::Status ListDemonstrations(grpc::ServerContext* context,
+                                  const v1::ListDemonstrationsRequest* request,
                                   v1::ListDemonstrationsResponse* response) override;
-  grpc::Status GetDemonstration(grpc::ServerContext* context, const v1::GetDemonstrationRequest* request,
+  grpc::Status GetDemonstration(grpc::ServerContext* context,
+                                const v1::GetDemonstrationRequest* request,
                                 v1::Demonstration* response) override;
-  grpc::Status DeleteDemonstration(grpc::ServerContext* context, const v1::DeleteDemonstrationRequest* request,
+  grpc::Status DeleteDemonstration(grpc::ServerContext* context,
+                                   const v1::DeleteDemonstrationRequest* request,
                                    v1::DeleteDemonstrationResponse* response) override;
 
  private:
@@ -49,11 +52,14 @@ class DemonstrationService final : public v1::DemonstrationService::Service {
 class ModelService final : public v1::ModelService::Service {
  public:
   explicit ModelService(ServiceContext context) : c_(context) {}
-  grpc::Status Learn(grpc::ServerContext* context, const v1::LearnRequest* request, v1::Job* response) override;
-  grpc::Status GetJob(grpc::ServerContext* context, const v1::GetJobRequest* request, v1::Job* response) override;
+  grpc::Status Learn(grpc::ServerContext* context, const v1::LearnRequest* request,
+                     v1::Job* response) override;
+  grpc::Status GetJob(grpc::ServerContext* context, const v1::GetJobRequest* request,
+                      v1::Job* response) override;
   grpc::Status WatchJob(grpc::ServerContext* context, const v1::WatchJobRequest* request,
                         grpc::ServerWriter<v1::Job>* writer) override;
-  grpc::Status CancelJob(grpc::ServerContext* context, const v1::CancelJobRequest* request, v1::Job* response) override;
+  grpc::Status CancelJob(grpc::ServerContext* context, const v1::CancelJobRequest* request,
+                         v1::Job* response) override;
   grpc::Status ListJobs(grpc::ServerContext* context, const v1::ListJobsRequest* request,
                         v1::ListJobsResponse* response) override;
   grpc::Status ListModels(grpc::ServerContext* context, const v1::ListModelsRequest* request,
@@ -89,8 +95,10 @@ class RecognitionService final : public v1::RecognitionService::Service {
 // which piece of work brings it.
 class EnvironmentService final : public v1::EnvironmentService::Service {
  public:
-  grpc::Status PutEnvironment(grpc::ServerContext*, const v1::PutEnvironmentRequest*, v1::Environment*) override;
-  grpc::Status GetEnvironment(grpc::ServerContext*, const v1::GetEnvironmentRequest*, v1::Environment*) override;
+  grpc::Status PutEnvironment(grpc::ServerContext*, const v1::PutEnvironmentRequest*,
+                              v1::Environment*) override;
+  grpc::Status GetEnvironment(grpc::ServerContext*, const v1::GetEnvironmentRequest*,
+                              v1::Environment*) override;
   grpc::Status ListEnvironments(grpc::ServerContext*, const v1::ListEnvironmentsRequest*,
                                 v1::ListEnvironmentsResponse*) override;
   grpc::Status DeleteEnvironment(grpc::ServerContext*, const v1::DeleteEnvironmentRequest*,
@@ -99,19 +107,26 @@ class EnvironmentService final : public v1::EnvironmentService::Service {
 
 class SearchService final : public v1::SearchService::Service {
  public:
-  grpc::Status StartSearch(grpc::ServerContext*, const v1::StartSearchRequest*, v1::SearchSession*) override;
+  grpc::Status StartSearch(grpc::ServerContext*, const v1::StartSearchRequest*,
+                           v1::SearchSession*) override;
   grpc::Status ReportDetections(grpc::ServerContext*, const v1::ReportDetectionsRequest*,
                                 v1::ReportDetectionsResponse*) override;
-  grpc::Status NextView(grpc::ServerContext*, const v1::NextViewRequest*, v1::NextBestViewResponse*) override;
-  grpc::Status GetSearch(grpc::ServerContext*, const v1::GetSearchRequest*, v1::SearchSession*) override;
-  grpc::Status EndSearch(grpc::ServerContext*, const v1::EndSearchRequest*, v1::SearchSession*) override;
+  grpc::Status NextView(grpc::ServerContext*, const v1::NextViewRequest*,
+                        v1::NextBestViewResponse*) override;
+  grpc::Status GetSearch(grpc::ServerContext*, const v1::GetSearchRequest*,
+                         v1::SearchSession*) override;
+  grpc::Status EndSearch(grpc::ServerContext*, const v1::EndSearchRequest*,
+                         v1::SearchSession*) override;
 };
 
 class AdminService final : public v1::AdminService::Service {
  public:
-  grpc::Status CreateToken(grpc::ServerContext*, const v1::CreateTokenRequest*, v1::CreateTokenResponse*) override;
-  grpc::Status ListTokens(grpc::ServerContext*, const v1::ListTokensRequest*, v1::ListTokensResponse*) override;
-  grpc::Status RevokeToken(grpc::ServerContext*, const v1::RevokeTokenRequest*, v1::RevokeTokenResponse*) override;
+  grpc::Status CreateToken(grpc::ServerContext*, const v1::CreateTokenRequest*,
+                           v1::CreateTokenResponse*) override;
+  grpc::Status ListTokens(grpc::ServerContext*, const v1::ListTokensRequest*,
+                          v1::ListTokensResponse*) override;
+  grpc::Status RevokeToken(grpc::ServerContext*, const v1::RevokeTokenRequest*,
+                           v1::RevokeTokenResponse*) override;
 };
 
 }  // namespace sightline::server

@@ -17,10 +17,12 @@ grpc::Status ValidateObject(const v1::ObjectObservation& o, const std::string& f
                             const Limits& limits) {
   if (o.type().empty()) return Invalid(field + ".type", "must not be empty");
   if (static_cast<int>(o.type().size()) > limits.max_string_length) {
-    return Invalid(field + ".type", "longer than " + std::to_string(limits.max_string_length) + " characters");
+    return Invalid(field + ".type",
+                   "longer than " + std::to_string(limits.max_string_length) + " characters");
   }
   if (static_cast<int>(o.id().size()) > limits.max_string_length) {
-    return Invalid(field + ".id", "longer than " + std::to_string(limits.max_string_length) + " characters");
+    return Invalid(field + ".id",
+                   "longer than " + std::to_string(limits.max_string_length) + " characters");
   }
   if (!o.has_pose()) return Invalid(field + ".pose", "is required");
   const auto& p = o.pose().position();
@@ -43,12 +45,13 @@ grpc::Status ValidateObject(const v1::ObjectObservation& o, const std::string& f
 
 }  // namespace
 
-grpc::Status ValidateObjects(const google::protobuf::RepeatedPtrField<v1::ObjectObservation>& objects,
-                             const std::string& field, int max_objects, const Limits& limits) {
+grpc::Status ValidateObjects(
+    const google::protobuf::RepeatedPtrField<v1::ObjectObservation>& objects,
+    const std::string& field, int max_objects, const Limits& limits) {
   if (objects.size() > max_objects) {
-    return {grpc::StatusCode::RESOURCE_EXHAUSTED,
-            field + ": " + std::to_string(objects.size()) + " objects exceed the limit of " +
-                std::to_string(max_objects)};
+    return {grpc::StatusCode::RESOURCE_EXHAUSTED, field + ": " + std::to_string(objects.size()) +
+                                                      " objects exceed the limit of " +
+                                                      std::to_string(max_objects)};
   }
   std::map<std::pair<std::string, std::string>, int> seen;
   for (int i = 0; i < objects.size(); ++i) {
@@ -74,7 +77,8 @@ grpc::Status ValidateName(const std::string& name, const std::string& field, con
   for (char c : name) {
     const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
                     c == '_' || c == '-' || c == '.';
-    if (!ok) return Invalid(field, "'" + name + "' may only contain letters, digits, '_', '-' and '.'");
+    if (!ok)
+      return Invalid(field, "'" + name + "' may only contain letters, digits, '_', '-' and '.'");
   }
   return grpc::Status::OK;
 }
@@ -88,7 +92,8 @@ grpc::Status ValidateId(const std::string& id, const std::string& field, const L
 grpc::Status ValidateHeader(const v1::DemonstrationHeader& header, const Limits& limits) {
   if (auto s = ValidateName(header.category(), "header.category", limits); !s.ok()) return s;
   if (static_cast<int>(header.idempotency_key().size()) > limits.max_name_length) {
-    return Invalid("header.idempotency_key", "longer than " + std::to_string(limits.max_name_length) + " characters");
+    return Invalid("header.idempotency_key",
+                   "longer than " + std::to_string(limits.max_name_length) + " characters");
   }
   if (header.snapshot_count() < 0) return Invalid("header.snapshot_count", "must not be negative");
   for (int i = 0; i < header.object_types_size(); ++i) {
@@ -96,13 +101,16 @@ grpc::Status ValidateHeader(const v1::DemonstrationHeader& header, const Limits&
     const std::string path = "header.object_types[" + std::to_string(i) + "]";
     if (type.type().empty()) return Invalid(path + ".type", "must not be empty");
     const auto& a = type.axis();
-    if (!Finite(a.x()) || !Finite(a.y()) || !Finite(a.z())) return Invalid(path + ".axis", "must be finite");
+    if (!Finite(a.x()) || !Finite(a.y()) || !Finite(a.z()))
+      return Invalid(path + ".axis", "must be finite");
   }
   return grpc::Status::OK;
 }
 
-grpc::Status ValidateParameters(const v1::RecognitionParameters& parameters, const std::string& field) {
-  if (!Finite(parameters.bin_size()) || parameters.bin_size() < 0.0 || parameters.bin_size() > 10.0) {
+grpc::Status ValidateParameters(const v1::RecognitionParameters& parameters,
+                                const std::string& field) {
+  if (!Finite(parameters.bin_size()) || parameters.bin_size() < 0.0 ||
+      parameters.bin_size() > 10.0) {
     return Invalid(field + ".bin_size", "must be in (0, 10] metres (0 for the default)");
   }
   if (!Finite(parameters.max_angle_deg()) || parameters.max_angle_deg() < 0.0 ||
@@ -124,7 +132,8 @@ grpc::Status ValidateLearn(const v1::LearnRequest& request, const Limits& limits
       break;
     case v1::TOPOLOGY_STRATEGY_EXPLICIT:
       if (request.relations_size() == 0) {
-        return Invalid("relations", "strategy TOPOLOGY_STRATEGY_EXPLICIT needs at least one relation");
+        return Invalid("relations",
+                       "strategy TOPOLOGY_STRATEGY_EXPLICIT needs at least one relation");
       }
       break;
     case v1::TOPOLOGY_STRATEGY_HEURISTIC:
@@ -137,12 +146,15 @@ grpc::Status ValidateLearn(const v1::LearnRequest& request, const Limits& limits
       return Invalid("strategy", "unknown value " + std::to_string(request.strategy()));
   }
   if (request.relations_size() > limits.max_relations) {
-    return {grpc::StatusCode::RESOURCE_EXHAUSTED, "relations: more than " + std::to_string(limits.max_relations)};
+    return {grpc::StatusCode::RESOURCE_EXHAUSTED,
+            "relations: more than " + std::to_string(limits.max_relations)};
   }
   for (int i = 0; i < request.relations_size(); ++i) {
     const std::string path = "relations[" + std::to_string(i) + "]";
-    if (request.relations(i).a().type().empty()) return Invalid(path + ".a.type", "must not be empty");
-    if (request.relations(i).b().type().empty()) return Invalid(path + ".b.type", "must not be empty");
+    if (request.relations(i).a().type().empty())
+      return Invalid(path + ".a.type", "must not be empty");
+    if (request.relations(i).b().type().empty())
+      return Invalid(path + ".b.type", "must not be empty");
   }
   if (request.has_star_center() && request.strategy() != v1::TOPOLOGY_STRATEGY_STAR) {
     return Invalid("star_center", "only allowed with strategy TOPOLOGY_STRATEGY_STAR");
@@ -160,11 +172,15 @@ grpc::Status ValidateLearn(const v1::LearnRequest& request, const Limits& limits
 }
 
 grpc::Status ValidateRecognize(const v1::RecognizeRequest& request, const Limits& limits) {
-  if (auto s = ValidateObjects(request.objects(), "objects", limits.max_objects_per_request, limits); !s.ok()) {
+  if (auto s =
+          ValidateObjects(request.objects(), "objects", limits.max_objects_per_request, limits);
+      !s.ok()) {
     return s;
   }
   for (int i = 0; i < request.categories_size(); ++i) {
-    if (auto s = ValidateName(request.categories(i), "categories[" + std::to_string(i) + "]", limits); !s.ok()) {
+    if (auto s =
+            ValidateName(request.categories(i), "categories[" + std::to_string(i) + "]", limits);
+        !s.ok()) {
       return s;
     }
   }
@@ -172,7 +188,8 @@ grpc::Status ValidateRecognize(const v1::RecognizeRequest& request, const Limits
     if (auto s = ValidateName(name, "model_versions", limits); !s.ok()) return s;
     if (version < 0) return Invalid("model_versions[" + name + "]", "must not be negative");
   }
-  if (!Finite(request.min_confidence()) || request.min_confidence() < 0.0 || request.min_confidence() > 1.0) {
+  if (!Finite(request.min_confidence()) || request.min_confidence() < 0.0 ||
+      request.min_confidence() > 1.0) {
     return Invalid("min_confidence", "must be in [0, 1]");
   }
   if (request.max_instances_per_category() < -1) {

@@ -25,11 +25,13 @@ struct Limits {
 };
 
 // `field` is the path of the checked value, e.g. "objects" or "batch.snapshots[3].objects".
-grpc::Status ValidateObjects(const google::protobuf::RepeatedPtrField<v1::ObjectObservation>& objects,
-                             const std::string& field, int max_objects, const Limits& limits);
+grpc::Status ValidateObjects(
+    const google::protobuf::RepeatedPtrField<v1::ObjectObservation>& objects,
+    const std::string& field, int max_objects, const Limits& limits);
 grpc::Status ValidateName(const std::string& name, const std::string& field, const Limits& limits);
 grpc::Status ValidateHeader(const v1::DemonstrationHeader& header, const Limits& limits);
-grpc::Status ValidateParameters(const v1::RecognitionParameters& parameters, const std::string& field);
+grpc::Status ValidateParameters(const v1::RecognitionParameters& parameters,
+                                const std::string& field);
 grpc::Status ValidateLearn(const v1::LearnRequest& request, const Limits& limits);
 grpc::Status ValidateRecognize(const v1::RecognizeRequest& request, const Limits& limits);
 grpc::Status ValidateId(const std::string& id, const std::string& field, const Limits& limits);

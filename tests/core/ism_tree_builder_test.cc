@@ -12,7 +12,8 @@ using testing::Jittered;
 using testing::Object;
 
 std::vector<Snapshot> Triangle() {
-  return Jittered({Object("A", {0, 0, 0}), Object("B", {0.3, 0, 0}), Object("C", {0, 0.3, 0})}, 5, 0.005);
+  return Jittered({Object("A", {0, 0, 0}), Object("B", {0.3, 0, 0}), Object("C", {0, 0.3, 0})}, 5,
+                  0.005);
 }
 
 // ism.md §12: the complete topology on {A, B, C} is root A over {A, sub(B:
@@ -51,7 +52,8 @@ TEST(IsmTreeBuilder, StarIsOneIsmWithEveryObjectAsLeaf) {
 TEST(IsmTreeBuilder, SelfRelationOfAPlainReferenceIsIdentity) {
   const LearnResult r = Learn("tri", Triangle(), {});
   const IsmMember& self = r.model().isms[0].members[0];
-  for (const auto& relation : self.relations) EXPECT_TRUE(relation.isApprox(Eigen::Isometry3d::Identity()));
+  for (const auto& relation : self.relations)
+    EXPECT_TRUE(relation.isApprox(Eigen::Isometry3d::Identity()));
 }
 
 TEST(IsmTreeBuilder, RelationsSkipSnapshotsWhereAPartnerIsMissing) {

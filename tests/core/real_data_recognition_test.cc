@@ -103,9 +103,12 @@ size_t Stride(size_t base) {
 }
 
 const std::vector<std::pair<std::string, std::string>> kAcceptanceCategories = {
-    {"story_1.json", "Gedeck_Ende"},           {"story_1.json", "gedeck"},
-    {"story_1.json", "Gedeck_Schrank_2"},      {"story_1.json", "Spuelkorb_3"},
-    {"scene_complex_ab.json", "Scene_Complex_A"}, {"scene_complex_ab.json", "Scene_Complex_B"}};
+    {"story_1.json", "Gedeck_Ende"},
+    {"story_1.json", "gedeck"},
+    {"story_1.json", "Gedeck_Schrank_2"},
+    {"story_1.json", "Spuelkorb_3"},
+    {"scene_complex_ab.json", "Scene_Complex_A"},
+    {"scene_complex_ab.json", "Scene_Complex_B"}};
 
 TEST_F(RealData, EveryTrainingSnapshotIsRecognizedWithTheRightObjects) {
   SIGHTLINE_REQUIRE_REAL_DATA(dir);
@@ -147,10 +150,12 @@ TEST_F(RealData, RemovingObjectsLowersConfidenceByTheSlotsTheyFill) {
           std::set<int> removed;  // model objects
           for (int i = 0; i < n; ++i) {
             const auto& o = full[order[i]];
-            const int slot = static_cast<int>(
-                std::find_if(model.objects.begin(), model.objects.end(),
-                             [&](const SceneObject& s) { return s.type == o.type && s.id == o.id; }) -
-                model.objects.begin());
+            const int slot =
+                static_cast<int>(std::find_if(model.objects.begin(), model.objects.end(),
+                                              [&](const SceneObject& s) {
+                                                return s.type == o.type && s.id == o.id;
+                                              }) -
+                                 model.objects.begin());
             if (i < k) {
               removed.insert(slot);
             } else {
@@ -158,11 +163,12 @@ TEST_F(RealData, RemovingObjectsLowersConfidenceByTheSlotsTheyFill) {
             }
           }
           const auto instances = recognizer->Recognize(kept);
-          ASSERT_FALSE(instances.empty()) << category << " snapshot " << t << " k=" << k
-                                          << " isms " << model.isms.size();
+          ASSERT_FALSE(instances.empty())
+              << category << " snapshot " << t << " k=" << k << " isms " << model.isms.size();
           const double expected =
               1.0 - static_cast<double>(SlotsFilledBy(model, removed)) / model.isms[0].leaf_count;
-          const std::set<int> missing(instances.front().missing.begin(), instances.front().missing.end());
+          const std::set<int> missing(instances.front().missing.begin(),
+                                      instances.front().missing.end());
           // Up to half the objects gone, every remaining slot is still
           // explained. With more gone, sub-scenes are left with one object
           // each whose predicted frames may no longer agree within the
@@ -173,15 +179,16 @@ TEST_F(RealData, RemovingObjectsLowersConfidenceByTheSlotsTheyFill) {
             EXPECT_EQ(missing, removed);
           } else {
             EXPECT_LE(instances.front().confidence, expected + 1e-9);
-            EXPECT_TRUE(std::includes(missing.begin(), missing.end(), removed.begin(), removed.end()));
+            EXPECT_TRUE(
+                std::includes(missing.begin(), missing.end(), removed.begin(), removed.end()));
           }
-          if (2 * k <= n) EXPECT_NEAR(instances.front().coverage, static_cast<double>(n - k) / n, 1e-12);
+          if (2 * k <= n)
+            EXPECT_NEAR(instances.front().coverage, static_cast<double>(n - k) / n, 1e-12);
         }
       }
     }
   }
 }
-
 
 TEST_F(RealData, TranslationAndTurnAboutTheVerticalKeepConfidenceWithSymmetricObjects) {
   SIGHTLINE_REQUIRE_REAL_DATA(dir);
@@ -232,7 +239,7 @@ TEST_F(RealData, ClutterNeitherLowersTheTrueInstanceNorAddsAConfidentSecondOne) 
   std::mt19937 rng(17);
   std::uniform_real_distribution<double> coordinate(-4.0, 4.0);
   const std::vector<std::string> unrelated = {"Amicelli", "Margarine", "NutellaGo", "Sweetener",
-                                              "Burti", "Rusk", "Zwieback", "Granini"};
+                                              "Burti",    "Rusk",      "Zwieback",  "Granini"};
   for (const auto& [file, category] : kAcceptanceCategories) {
     const Learned& learned = Get(dir, file, category);
     for (size_t t = 0; t < learned.snapshots.size(); t += Stride(29)) {
@@ -261,8 +268,10 @@ TEST_F(RealData, ClutterNeitherLowersTheTrueInstanceNorAddsAConfidentSecondOne) 
       for (const SceneRecognizer* recognizer : {learned.star.get(), learned.complete.get()}) {
         const auto instances = recognizer->Recognize(objects, all);
         ASSERT_FALSE(instances.empty());
-        EXPECT_NEAR(instances.front().confidence, BestConfidence(*recognizer, learned.snapshots[t].objects), 1e-9);
-        for (const MatchedObject& m : instances.front().matched) EXPECT_LT(m.input_index, static_cast<int>(n));
+        EXPECT_NEAR(instances.front().confidence,
+                    BestConfidence(*recognizer, learned.snapshots[t].objects), 1e-9);
+        for (const MatchedObject& m : instances.front().matched)
+          EXPECT_LT(m.input_index, static_cast<int>(n));
         for (size_t i = 1; i < instances.size(); ++i) {
           EXPECT_LE(instances[i].confidence, 0.5) << category << " snapshot " << t;
         }
@@ -297,7 +306,9 @@ TEST_F(RealData, MovingOneObject30cmCostsAtLeastItsShare) {
           outward.z() = 0.0;
           moved[i].pose.translation() += 0.3 * outward.normalized();
           int slot = 0;
-          while (model.objects[slot].type != objects[i].type || model.objects[slot].id != objects[i].id) ++slot;
+          while (model.objects[slot].type != objects[i].type ||
+                 model.objects[slot].id != objects[i].id)
+            ++slot;
           const double share = static_cast<double>(star ? SlotsFilledBy(model, {slot}) : 1) /
                                model.isms[0].leaf_count;
           EXPECT_LE(BestConfidence(*recognizer, moved), before - share + 1e-9)

@@ -14,8 +14,10 @@ TEST(RelationTopology, NormalizesSortsAndDeduplicatesPairs) {
 }
 
 TEST(RelationTopology, StarAndCompleteUseTheRelationIndexOrder) {
-  EXPECT_EQ(RelationTopology::Complete(3).relations(), (std::vector<Relation>{{0, 1}, {0, 2}, {1, 2}}));
-  EXPECT_EQ(RelationTopology::Star(4, 2).relations(), (std::vector<Relation>{{0, 2}, {1, 2}, {2, 3}}));
+  EXPECT_EQ(RelationTopology::Complete(3).relations(),
+            (std::vector<Relation>{{0, 1}, {0, 2}, {1, 2}}));
+  EXPECT_EQ(RelationTopology::Star(4, 2).relations(),
+            (std::vector<Relation>{{0, 2}, {1, 2}, {2, 3}}));
 }
 
 TEST(RelationTopology, ConnectivityNeedsEveryObjectReachable) {

@@ -13,10 +13,12 @@ namespace {
 using testing::Jittered;
 using testing::Object;
 
-const std::vector<ObjectObservation> kLayout = {Object("Plate", {0, 0, 0}), Object("Knife", {0.2, 0, 0}),
-                                                Object("Fork", {-0.2, 0, 0}), Object("Cup", {0.25, 0.2, 0})};
+const std::vector<ObjectObservation> kLayout = {
+    Object("Plate", {0, 0, 0}), Object("Knife", {0.2, 0, 0}), Object("Fork", {-0.2, 0, 0}),
+    Object("Cup", {0.25, 0.2, 0})};
 
-SceneRecognizer Learned(TopologyStrategy strategy, std::vector<Snapshot> snapshots = Jittered(kLayout, 10, 0.002)) {
+SceneRecognizer Learned(TopologyStrategy strategy,
+                        std::vector<Snapshot> snapshots = Jittered(kLayout, 10, 0.002)) {
   LearnOptions options;
   options.strategy = strategy;
   LearnResult r = Learn("setting", snapshots, options);
@@ -67,15 +69,18 @@ TEST(SceneRecognizer, PositionToleranceIsHalfTheBinDiagonal) {
 // The member sits 1 cm from the reference, so turning it in place barely
 // moves its own vote and the orientation test alone decides.
 TEST(SceneRecognizer, OrientationToleranceIsThirtyDegrees) {
-  const std::vector<ObjectObservation> pair = {Object("Plate", {0, 0, 0}), Object("Napkin", {0.01, 0, 0})};
+  const std::vector<ObjectObservation> pair = {Object("Plate", {0, 0, 0}),
+                                               Object("Napkin", {0.01, 0, 0})};
   const SceneRecognizer recognizer = Learned(TopologyStrategy::kStar, Jittered(pair, 3, 0.0));
-  const std::string center = recognizer.model().objects[recognizer.model().isms[0].reference_object].type;
+  const std::string center =
+      recognizer.model().objects[recognizer.model().isms[0].reference_object].type;
   const size_t member = center == "Plate" ? 1 : 0;
   for (auto [degrees, expected] : {std::pair{29.0, 1.0}, std::pair{31.0, 0.5}}) {
     auto turned = pair;
     turned[member].pose.linear() =
         turned[member].pose.linear() *
-        Eigen::AngleAxisd(degrees * std::numbers::pi / 180.0, Eigen::Vector3d::UnitX()).toRotationMatrix();
+        Eigen::AngleAxisd(degrees * std::numbers::pi / 180.0, Eigen::Vector3d::UnitX())
+            .toRotationMatrix();
     EXPECT_DOUBLE_EQ(Best(recognizer, turned), expected) << degrees;
   }
 }
@@ -83,7 +88,8 @@ TEST(SceneRecognizer, OrientationToleranceIsThirtyDegrees) {
 TEST(SceneRecognizer, ClutterAndForeignTypesAreIgnored) {
   const SceneRecognizer recognizer = Learned(TopologyStrategy::kComplete);
   auto objects = kLayout;
-  for (int i = 0; i < 10; ++i) objects.push_back(Object("Lamp" + std::to_string(i), {0.05 * i, 0.1, 0}));
+  for (int i = 0; i < 10; ++i)
+    objects.push_back(Object("Lamp" + std::to_string(i), {0.05 * i, 0.1, 0}));
   ObjectObservation far_cup = Object("Cup", {3, 3, 0});
   far_cup.id = "";
   objects.push_back(far_cup);
@@ -127,7 +133,8 @@ TEST(SceneRecognizer, RigidMotionKeepsConfidence) {
   const SceneRecognizer recognizer = Learned(TopologyStrategy::kComplete);
   std::vector<ObjectObservation> partial(kLayout.begin() + 1, kLayout.end());
   Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
-  motion.linear() = Eigen::AngleAxisd(1.0, Eigen::Vector3d(0.3, 0.5, 0.8).normalized()).toRotationMatrix();
+  motion.linear() =
+      Eigen::AngleAxisd(1.0, Eigen::Vector3d(0.3, 0.5, 0.8).normalized()).toRotationMatrix();
   motion.translation() = Eigen::Vector3d(2.0, -1.0, 0.5);
   for (const auto& objects : {kLayout, partial}) {
     auto moved = objects;

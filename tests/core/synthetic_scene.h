@@ -10,7 +10,8 @@
 
 namespace sightline::core::testing {
 
-inline ObjectObservation Object(const std::string& type, const Eigen::Vector3d& position, double yaw = 0.0) {
+inline ObjectObservation Object(const std::string& type, const Eigen::Vector3d& position,
+                                double yaw = 0.0) {
   ObjectObservation o;
   o.type = type;
   o.id = "1";
@@ -19,8 +20,8 @@ inline ObjectObservation Object(const std::string& type, const Eigen::Vector3d& 
 }
 
 // `layout` jittered by up to `jitter` metres per axis in every snapshot.
-inline std::vector<Snapshot> Jittered(const std::vector<ObjectObservation>& layout, int count, double jitter,
-                                      unsigned seed = 1) {
+inline std::vector<Snapshot> Jittered(const std::vector<ObjectObservation>& layout, int count,
+                                      double jitter, unsigned seed = 1) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> offset(-jitter, jitter);
   std::vector<Snapshot> snapshots(count);

@@ -27,7 +27,8 @@ TEST(VotingSpace, GroupsVotesPerBinInInsertionOrder) {
   ASSERT_EQ(bins.size(), 2u);
   const int origin = space.Find({0, 0, 0});
   ASSERT_GE(origin, 0);
-  EXPECT_EQ(std::vector<int>(bins[origin].votes.begin(), bins[origin].votes.end()), (std::vector<int>{7, 9}));
+  EXPECT_EQ(std::vector<int>(bins[origin].votes.begin(), bins[origin].votes.end()),
+            (std::vector<int>{7, 9}));
   EXPECT_EQ(space.Find({1, 0, 0}), -1);
   EXPECT_GE(space.Find({5, 0, 0}), 0);
 }

@@ -34,7 +34,8 @@ inline std::map<std::string, CategoryData> LoadCategories(const std::filesystem:
   std::map<std::string, CategoryData> out;
   for (const auto& scene : formats::ParseDemonstrationJson(ReadFile(file))) {
     CategoryData& data = out[scene.header.category()];
-    for (const auto& snapshot : scene.snapshots) data.snapshots.push_back(convert::ToCore(snapshot));
+    for (const auto& snapshot : scene.snapshots)
+      data.snapshots.push_back(convert::ToCore(snapshot));
     convert::MergeSymmetries(scene.header.object_types(), data.symmetries);
   }
   return out;
