@@ -158,6 +158,7 @@ class SceneRecognizer::Evaluation {
   }
 
   const IsmResult& result(int r) const { return results_[r]; }
+
   const WorkItem& item(int i) const { return items_[i]; }
 
  private:
@@ -197,13 +198,15 @@ class SceneRecognizer::Evaluation {
     const Eigen::Matrix3d R_ref_world = hypothesis.linear().transpose();
     const Eigen::Vector3d offset = pose.translation() - hypothesis.translation();
     const Eigen::Vector3d local = R_ref_world * offset;
+    auto k = std::lower_bound(m.x.begin(), m.x.end(), local.x() - radius_) - m.x.begin();
+    const auto end =
+        std::upper_bound(m.x.begin() + k, m.x.end(), local.x() + radius_) - m.x.begin();
+    if (k == end) return false;
     const Eigen::Matrix3d R_ref_observed = R_ref_world * pose.linear();
     const Eigen::Vector3d axis_observed = R_ref_observed * m.object_symmetry.axis;
     // The member's own vote must land near the hypothesis too; a symmetric
     // member's vote is a circle, which the position test already covers.
     const Eigen::Vector3d vote_offset = pose.linear().transpose() * offset;
-    auto k = std::lower_bound(m.x.begin(), m.x.end(), local.x() - radius_) - m.x.begin();
-    const auto end = std::upper_bound(m.x.begin(), m.x.end(), local.x() + radius_) - m.x.begin();
     for (; k < end; ++k) {
       const Eigen::Isometry3d& relation = m.T_ref_member[k];
       if ((relation.translation() - local).squaredNorm() > radius2_) continue;
@@ -233,6 +236,9 @@ class SceneRecognizer::Evaluation {
     double bound = 0.0;
     for (int m = 0; m < n_members; ++m) {
       candidates[m] = Candidates(ism.members[m], results_of);
+      // Heaviest first: the first supporting candidate is then the best one.
+      std::stable_sort(candidates[m].begin(), candidates[m].end(),
+                       [&](int a, int b) { return items_[a].weight > items_[b].weight; });
       for (int c : candidates[m]) best_weight[m] = std::max(best_weight[m], items_[c].weight);
       bound += best_weight[m];
     }
@@ -282,8 +288,20 @@ class SceneRecognizer::Evaluation {
     std::iota(bin_order.begin(), bin_order.end(), 0);
     const bool best_only = ism_index == 0 && single_best_;
     if (best_only) {
-      std::stable_sort(bin_order.begin(), bin_order.end(),
-                       [&](int a, int b) { return bin_bound[a] > bin_bound[b]; });
+      // Among equally promising bins, those holding votes of more members
+      // themselves are likelier to hold the answer; finding it early lets
+      // the rest be skipped.
+      std::vector<double> own_weight(bins.size(), 0.0);
+      for (size_t b = 0; b < bins.size() && use_masks; ++b) {
+        for (int m = 0; m < n_members; ++m) {
+          if ((own[b] | always) >> m & 1) own_weight[b] += best_weight[m];
+        }
+      }
+      std::stable_sort(bin_order.begin(), bin_order.end(), [&](int a, int b) {
+        if (bin_bound[a] != bin_bound[b]) return bin_bound[a] > bin_bound[b];
+        if (own_weight[a] != own_weight[b]) return own_weight[a] > own_weight[b];
+        return bins[a].votes.size() > bins[b].votes.size();
+      });
     }
     double best_so_far = 0.0;
 
@@ -312,10 +330,11 @@ class SceneRecognizer::Evaluation {
           int chosen = -1;
           double chosen_weight = 0.0;
           for (int c : candidates[m]) {
-            if (used_[c] == stamp_ || items_[c].weight <= chosen_weight) continue;
+            if (used_[c] == stamp_) continue;
             if (Supports(ism.members[m], c, origin.pose)) {
               chosen = c;
               chosen_weight = items_[c].weight;
+              break;
             }
           }
           reachable -= best_weight[m] - chosen_weight;
