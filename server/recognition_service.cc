@@ -23,8 +23,6 @@ grpc::Status RecognitionService::Recognize(grpc::ServerContext* context,
   options.min_confidence = request->min_confidence();
   options.max_instances =
       request->max_instances_per_category() == 0 ? 1 : request->max_instances_per_category();
-  if (request->has_parameters()) options.parameters = convert::ToCore(request->parameters());
-  // Tolerances given only in part keep the model's value for the rest.
   const std::vector<core::ObjectObservation> objects = convert::ToCore(request->objects());
 
   for (size_t i = 0; i < categories.size(); ++i) {
@@ -43,6 +41,7 @@ grpc::Status RecognitionService::Recognize(grpc::ServerContext* context,
     }
     const core::SceneRecognizer& recognizer = (*entry)->recognizer;
     core::RecognitionOptions model_options = options;
+    // Tolerances given only in part keep the model's value for the rest.
     if (request->has_parameters()) {
       core::RecognitionParameters parameters = recognizer.model().parameters;
       if (request->parameters().bin_size() > 0)

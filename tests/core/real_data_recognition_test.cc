@@ -182,8 +182,9 @@ TEST_F(RealData, RemovingObjectsLowersConfidenceByTheSlotsTheyFill) {
             EXPECT_TRUE(
                 std::includes(missing.begin(), missing.end(), removed.begin(), removed.end()));
           }
-          if (2 * k <= n)
+          if (2 * k <= n) {
             EXPECT_NEAR(instances.front().coverage, static_cast<double>(n - k) / n, 1e-12);
+          }
         }
       }
     }
