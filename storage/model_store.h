@@ -42,8 +42,11 @@ class ModelStore {
   // Stores `demo` (category, source, idempotency_key, object_types and
   // snapshots) as a new demonstration and returns it with id, created_at,
   // snapshot_count, object_count and sha256 filled and snapshots cleared.
-  // With a non-empty idempotency key that is already stored: returns the
-  // stored demonstration if its sha256 equals this one's, else ALREADY_EXISTS.
+  // With a non-empty idempotency key that is already stored, the upload must
+  // repeat the whole stored one: the same category, source, object_types
+  // (equal messages in the same order) and snapshots (equal sha256). Then the
+  // stored demonstration is returned and nothing is written; if any of them
+  // differs, ALREADY_EXISTS naming the differing fields.
   virtual StatusOr<v1::Demonstration> PutDemonstration(const v1::Demonstration& demo) = 0;
 
   // NOT_FOUND if no demonstration has this id. Snapshots only if asked for;
@@ -67,6 +70,11 @@ class ModelStore {
   // Writes `model` as the next version of model.name() and returns it with
   // version, created_at and sha256 set (full view); the values passed in for
   // those are ignored. INVALID_ARGUMENT if the name is empty.
+  // Versions of a name only grow; deleted numbers are never handed out
+  // again: after deleting the newest version, or all of them, the next put
+  // gets the number after the highest ever assigned, so a client that pinned
+  // a version never silently gets other content under that number. The next
+  // version is therefore not always the newest stored one + 1.
   virtual StatusOr<v1::SceneModel> PutModel(const v1::SceneModel& model) = 0;
 
   // The given version, or the newest for version 0; NOT_FOUND if absent,
@@ -83,7 +91,8 @@ class ModelStore {
                                                     const PageRequest& page) = 0;
 
   // Deletes one version, or all versions for version 0. Returns how many
-  // were deleted; NOT_FOUND if none matched.
+  // were deleted; NOT_FOUND if none matched. The deleted numbers stay used
+  // up (see PutModel).
   virtual StatusOr<int> DeleteModel(std::string_view name, int64_t version) = 0;
 
   // Newest version per model name: a cheap query for cache invalidation.

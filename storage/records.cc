@@ -11,6 +11,7 @@
 #include "google/protobuf/io/coded_stream.h"
 #include "google/protobuf/io/zero_copy_stream_impl_lite.h"
 #include "google/protobuf/util/time_util.h"
+#include "storage/status_macros.h"
 
 namespace sightline::storage {
 namespace {
@@ -80,6 +81,26 @@ int32_t CountObjects(const v1::Demonstration& demo) {
     }
   }
   return static_cast<int32_t>(objects.size());
+}
+
+StatusOr<std::string> ObjectTypesBytes(const v1::Demonstration& demo) {
+  v1::Demonstration only_types;
+  *only_types.mutable_object_types() = demo.object_types();
+  return DeterministicBytes(only_types);
+}
+
+StatusOr<std::vector<std::string>> IdempotencyConflicts(const v1::Demonstration& stored,
+                                                        const v1::Demonstration& upload) {
+  std::vector<std::string> conflicts;
+  if (stored.category() != upload.category()) conflicts.emplace_back("category");
+  if (stored.source() != upload.source()) conflicts.emplace_back("source");
+  // Both serialized here, by this build: bytes written by an older one are
+  // never compared directly.
+  SIGHTLINE_ASSIGN_OR_RETURN(const std::string stored_types, ObjectTypesBytes(stored));
+  SIGHTLINE_ASSIGN_OR_RETURN(const std::string upload_types, ObjectTypesBytes(upload));
+  if (stored_types != upload_types) conflicts.emplace_back("object_types");
+  if (stored.sha256() != upload.sha256()) conflicts.emplace_back("snapshots");
+  return conflicts;
 }
 
 StatusOr<std::string> ModelChecksumBytes(const v1::SceneModel& model) {

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "google/protobuf/message_lite.h"
 #include "google/protobuf/timestamp.pb.h"
@@ -32,6 +33,20 @@ google::protobuf::Timestamp MicrosToTimestamp(int64_t micros);
 
 // Distinct (type, id) pairs over all snapshots of `demo`.
 int32_t CountObjects(const v1::Demonstration& demo);
+
+// The bytes a demonstration's object_types are stored and compared as: the
+// deterministic serialization of a Demonstration holding only them.
+StatusOr<std::string> ObjectTypesBytes(const v1::Demonstration& demo);
+
+// The idempotency rule. An upload whose idempotency key is already stored is
+// a retry of the `stored` demonstration only if it repeats the whole upload:
+// category, source, object_types (by ObjectTypesBytes, so equal messages in
+// the same order) and snapshots (by sha256, the checksum of the canonical
+// serialized snapshots, which both must have set). Returns the names of the
+// differing fields in that order ("category", "source", "object_types",
+// "snapshots"); empty for a retry.
+StatusOr<std::vector<std::string>> IdempotencyConflicts(const v1::Demonstration& stored,
+                                                        const v1::Demonstration& upload);
 
 // The bytes a model is stored as and checksummed over: its deterministic
 // serialization with sha256 and created_at cleared (name and version stay,

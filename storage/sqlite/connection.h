@@ -44,7 +44,7 @@ class Connection {
 // BEGIN IMMEDIATE on Begin(), rolled back on destruction unless Commit()
 // succeeded. IMMEDIATE takes the write lock up front, so two writers never
 // both read a state and then fail to upgrade to write it (no deadlock, and
-// read-then-write logic such as "max(version) + 1" sees the latest commit).
+// read-then-write logic such as bumping a version counter sees the latest commit).
 class Transaction {
  public:
   explicit Transaction(Connection& db) : db_(db) {}

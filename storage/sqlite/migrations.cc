@@ -51,6 +51,18 @@ CREATE INDEX jobs_by_state ON jobs (state, seq);
 CREATE INDEX jobs_by_category ON jobs (category, seq);
 CREATE INDEX jobs_by_worker ON jobs (worker) WHERE worker IS NOT NULL;
 )sql"},
+    // Version 1 numbered a new model version MAX(version) + 1, so deleting the
+    // newest version handed its number out again. The counter outlives every
+    // delete. It is seeded from the surviving rows: numbers deleted before
+    // this upgrade left no trace and cannot be reserved.
+    {2, "per-name model version counter", R"sql(
+CREATE TABLE model_names (
+  name         TEXT PRIMARY KEY,
+  last_version INTEGER NOT NULL CHECK (last_version > 0)  -- highest ever assigned
+) WITHOUT ROWID;
+INSERT INTO model_names (name, last_version)
+  SELECT name, MAX(version) FROM models GROUP BY name;
+)sql"},
 };
 
 StatusOr<int64_t> CurrentVersion(Connection& db) {

@@ -3,6 +3,7 @@
 
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "storage/page_token.h"
 #include "storage/records.h"
@@ -62,9 +63,9 @@ StatusOr<v1::Demonstration> SqliteModelStore::PutDemonstration(const v1::Demonst
   v1::SnapshotBatch batch;
   *batch.mutable_snapshots() = demo.snapshots();
   SIGHTLINE_ASSIGN_OR_RETURN(const std::string snapshots, DeterministicBytes(batch));
+  SIGHTLINE_ASSIGN_OR_RETURN(const std::string object_types, ObjectTypesBytes(demo));
   v1::Demonstration stored;
   *stored.mutable_object_types() = demo.object_types();
-  SIGHTLINE_ASSIGN_OR_RETURN(const std::string object_types, DeterministicBytes(stored));
   stored.set_category(demo.category());
   stored.set_source(demo.source());
   stored.set_idempotency_key(demo.idempotency_key());
@@ -83,10 +84,14 @@ StatusOr<v1::Demonstration> SqliteModelStore::PutDemonstration(const v1::Demonst
     SIGHTLINE_ASSIGN_OR_RETURN(const bool found, query.Step());
     if (found) {
       SIGHTLINE_ASSIGN_OR_RETURN(v1::Demonstration existing, ReadDemonstration(query));
-      if (existing.sha256() != stored.sha256()) {
+      SIGHTLINE_ASSIGN_OR_RETURN(const std::vector<std::string> conflicts,
+                                 IdempotencyConflicts(existing, stored));
+      if (!conflicts.empty()) {
+        std::string fields;
+        for (const std::string& field : conflicts) fields += (fields.empty() ? "" : ", ") + field;
         return Status(Code::kAlreadyExists, "idempotency_key '" + demo.idempotency_key() +
                                                 "' was used for demonstration " + existing.id() +
-                                                " with other snapshots");
+                                                " with other content (differs in " + fields + ")");
       }
       return existing;  // a retried upload: nothing to write
     }

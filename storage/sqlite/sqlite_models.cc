@@ -1,4 +1,5 @@
-// SqliteModelStore: versioned scene models, each version one checksummed row.
+// SqliteModelStore: versioned scene models, each version one checksummed row;
+// model_names keeps the highest version ever assigned per name.
 
 #include <limits>
 #include <string>
@@ -53,13 +54,23 @@ StatusOr<v1::SceneModel> ReadBasicModel(const Statement& row) { return ReadModel
 
 StatusOr<v1::SceneModel> SqliteModelStore::InsertModelLocked(v1::SceneModel model) {
   if (model.name().empty()) return Status(Code::kInvalidArgument, "model.name: required");
+  // The number comes from the name's counter, not from the surviving rows:
+  // a deleted version's number is never handed out again. The caller's
+  // transaction covers counter and row, so a failed insert uses up nothing.
+  {
+    Statement bump = db_->Prepare(
+        "INSERT INTO model_names (name, last_version) VALUES (?1, 1)"
+        " ON CONFLICT (name) DO UPDATE SET last_version = last_version + 1");
+    bump.Bind(1, model.name());
+    SIGHTLINE_RETURN_IF_ERROR(bump.Run());
+  }
   int64_t version = 0;
   {
-    Statement next =
-        db_->Prepare("SELECT COALESCE(MAX(version), 0) + 1 FROM models WHERE name = ?1");
+    Statement next = db_->Prepare("SELECT last_version FROM model_names WHERE name = ?1");
     next.Bind(1, model.name());
     SIGHTLINE_ASSIGN_OR_RETURN(const bool row, next.Step());
-    version = row ? next.Int(0) : 1;
+    if (!row) return Status(Code::kInternal, "model_names lost the counter of " + model.name());
+    version = next.Int(0);
   }
   model.set_version(version);
   model.clear_sha256();
@@ -145,6 +156,7 @@ StatusOr<int> SqliteModelStore::DeleteModel(std::string_view name, int64_t versi
   std::lock_guard lock(mu_);
   Transaction txn(*db_);
   SIGHTLINE_RETURN_IF_ERROR(txn.Begin());
+  // model_names is left alone: the numbers stay used up.
   Statement remove =
       db_->Prepare(version == 0 ? "DELETE FROM models WHERE name = ?1"
                                 : "DELETE FROM models WHERE name = ?1 AND version = ?2");

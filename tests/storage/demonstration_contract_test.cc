@@ -3,6 +3,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <functional>
+#include <string>
+#include <vector>
+
 #include "assertions.h"
 #include "backends.h"
 #include "storage/records.h"
@@ -108,6 +112,85 @@ TEST_P(Demonstrations, SameKeyWithOtherContentIsAlreadyExists) {
   ASSERT_TRUE(IsOk(all));
   ASSERT_EQ(all->items.size(), 1u);
   EXPECT_EQ(all->items[0].id(), first.id());
+}
+
+// The same key and snapshots, but one other field of the upload changed:
+// not a retry, whichever field it is.
+struct OtherUpload {
+  std::string field;  // as named in the ALREADY_EXISTS message
+  std::function<void(v1::Demonstration&)> change;
+};
+
+std::vector<OtherUpload> OtherUploads() {
+  return {
+      {"category", [](v1::Demonstration& demo) { demo.set_category("dinner"); }},
+      {"source", [](v1::Demonstration& demo) { demo.set_source("another robot"); }},
+      {"source", [](v1::Demonstration& demo) { demo.clear_source(); }},
+      {"object_types",
+       [](v1::Demonstration& demo) {
+         demo.mutable_object_types(0)->set_symmetry(v1::SYMMETRY_NONE);
+       }},
+      {"object_types",
+       [](v1::Demonstration& demo) { demo.mutable_object_types(0)->mutable_axis()->set_z(1.0); }},
+      {"object_types", [](v1::Demonstration& demo) { demo.add_object_types()->set_type("Plate"); }},
+      {"object_types", [](v1::Demonstration& demo) { demo.clear_object_types(); }},
+      {"object_types",
+       [](v1::Demonstration& demo) {  // the same types in another order
+         demo.add_object_types()->set_type("Plate");
+         demo.mutable_object_types()->SwapElements(0, 1);
+       }},
+      {"snapshots",
+       [](v1::Demonstration& demo) {
+         demo.mutable_snapshots(1)->mutable_objects(0)->set_confidence(0.5);
+       }},
+      {"snapshots", [](v1::Demonstration& demo) { demo.mutable_snapshots()->RemoveLast(); }},
+  };
+}
+
+TEST_P(Demonstrations, SameKeyWithAnyOtherFieldIsAlreadyExistsNamingIt) {
+  v1::Demonstration original = Demo("breakfast", 3, 1, "upload-7");
+  original.add_object_types()->set_type("Fork");  // two types, so a reorder is visible
+  const v1::Demonstration first = Put(original);
+
+  for (const OtherUpload& other : OtherUploads()) {
+    v1::Demonstration changed = original;
+    other.change(changed);
+    StatusOr<v1::Demonstration> result = store_->PutDemonstration(changed);
+    EXPECT_TRUE(HasCode(result, Code::kAlreadyExists)) << other.field;
+    EXPECT_THAT(result.status().message(), HasSubstr("upload-7")) << other.field;
+    EXPECT_THAT(result.status().message(), HasSubstr(first.id())) << other.field;
+    EXPECT_THAT(result.status().message(), HasSubstr("differs in " + other.field + ")"))
+        << other.field;
+  }
+
+  // Nothing was written, and the original upload still counts as a retry.
+  StatusOr<Page<v1::Demonstration>> all = store_->ListDemonstrations("", {});
+  ASSERT_TRUE(IsOk(all));
+  ASSERT_EQ(all->items.size(), 1u);
+  EXPECT_TRUE(ProtoEqual(first, all->items[0]));
+  EXPECT_TRUE(ProtoEqual(first, Put(original)));
+}
+
+TEST_P(Demonstrations, SameKeyWithSeveralOtherFieldsNamesEveryOne) {
+  const v1::Demonstration first = Put(Demo("breakfast", 3, 1, "upload-7"));
+  v1::Demonstration changed = Demo("dinner", 3, 1, "upload-7");
+  changed.clear_object_types();
+  StatusOr<v1::Demonstration> result = store_->PutDemonstration(changed);
+  EXPECT_TRUE(HasCode(result, Code::kAlreadyExists));
+  EXPECT_THAT(result.status().message(), HasSubstr("differs in category, object_types)"));
+  // The key alone ties uploads together: under a new key it is a new demonstration.
+  changed.set_idempotency_key("upload-8");
+  EXPECT_NE(Put(changed).id(), first.id());
+}
+
+TEST_P(Demonstrations, RetryIgnoresWhatTheStoreAssigns) {
+  const v1::Demonstration first = Put(Demo("breakfast", 2, 1, "upload-7"));
+  v1::Demonstration retry = Demo("breakfast", 2, 1, "upload-7");
+  retry.set_id("demo-ffffffffffffffff");  // ignored on input, as for a new upload
+  retry.set_sha256("stale");
+  retry.set_snapshot_count(99);
+  retry.set_object_count(99);
+  EXPECT_TRUE(ProtoEqual(first, Put(retry)));
 }
 
 TEST_P(Demonstrations, UploadsWithoutKeyAreNeverMerged) {

@@ -196,6 +196,18 @@ TEST_P(Jobs, CompleteWritesTheModelAndFinishesTheJobTogether) {
       HasCode(store_->CompleteJob("w1", job, Model("breakfast", 3)), Code::kFailedPrecondition));
 }
 
+TEST_P(Jobs, CompleteNeverReusesADeletedVersionNumber) {
+  ASSERT_TRUE(IsOk(store_->PutModel(Model("breakfast", 1))));
+  ASSERT_TRUE(IsOk(store_->PutModel(Model("breakfast", 2))));
+  ASSERT_TRUE(IsOk(store_->DeleteModel("breakfast", 2)));
+  Create("breakfast");
+  const v1::Job job = Claim("w1");
+  StatusOr<v1::SceneModel> model = store_->CompleteJob("w1", job, Model("breakfast", 3));
+  ASSERT_TRUE(IsOk(model));
+  EXPECT_EQ(model->version(), 3);
+  EXPECT_EQ(Get(job.id()).model_version(), 3);
+}
+
 TEST_P(Jobs, CompleteWithoutJobSummaryTakesTheModels) {
   Create("breakfast");
   const v1::Job job = Claim("w1");

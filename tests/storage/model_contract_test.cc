@@ -154,6 +154,54 @@ TEST_P(Models, DeleteVersionZeroDeletesEveryVersion) {
   EXPECT_THAT(*latest, ElementsAre(Pair("dinner", 1)));
 }
 
+TEST_P(Models, DeletedNewestVersionNumberIsNeverReused) {
+  for (int seed = 1; seed <= 3; ++seed) Put(Model("breakfast", seed));
+  ASSERT_TRUE(IsOk(store_->DeleteModel("breakfast", 3)));
+
+  const v1::SceneModel next = Put(Model("breakfast", 4));
+  EXPECT_EQ(next.version(), 4);
+  // A client that pinned version 3 is told it is gone, never given seed 4.
+  EXPECT_TRUE(HasCode(store_->GetModel("breakfast", 3, true), Code::kNotFound));
+  StatusOr<v1::SceneModel> newest = store_->GetModel("breakfast", 0, true);
+  ASSERT_TRUE(IsOk(newest));
+  EXPECT_TRUE(ProtoEqual(next, *newest));
+  StatusOr<Page<v1::SceneModel>> versions = store_->ListModels("breakfast", {});
+  ASSERT_TRUE(IsOk(versions));
+  EXPECT_EQ(Versions(*versions), (std::vector<int64_t>{4, 2, 1}));
+  StatusOr<std::map<std::string, int64_t>> latest = store_->LatestModelVersions();
+  ASSERT_TRUE(IsOk(latest));
+  EXPECT_THAT(*latest, ElementsAre(Pair("breakfast", 4)));
+
+  // Deleting the newest again, and again, keeps counting up.
+  ASSERT_TRUE(IsOk(store_->DeleteModel("breakfast", 4)));
+  ASSERT_TRUE(IsOk(store_->DeleteModel("breakfast", 2)));
+  EXPECT_EQ(Put(Model("breakfast", 5)).version(), 5);
+}
+
+TEST_P(Models, DeletingEveryVersionKeepsTheCount) {
+  for (int seed = 1; seed <= 3; ++seed) Put(Model("breakfast", seed));
+  Put(Model("dinner", 4));
+  ASSERT_TRUE(IsOk(store_->DeleteModel("breakfast", 0)));
+  StatusOr<std::map<std::string, int64_t>> gone = store_->LatestModelVersions();
+  ASSERT_TRUE(IsOk(gone));
+  EXPECT_THAT(*gone, ElementsAre(Pair("dinner", 1)));  // no versions, no entry
+
+  EXPECT_EQ(Put(Model("breakfast", 5)).version(), 4);
+  EXPECT_TRUE(HasCode(store_->GetModel("breakfast", 1, true), Code::kNotFound));
+  StatusOr<Page<v1::SceneModel>> versions = store_->ListModels("breakfast", {});
+  ASSERT_TRUE(IsOk(versions));
+  EXPECT_EQ(Versions(*versions), (std::vector<int64_t>{4}));
+  // Each name has its own count.
+  EXPECT_EQ(Put(Model("dinner", 6)).version(), 2);
+  EXPECT_EQ(Put(Model("lunch", 7)).version(), 1);
+}
+
+TEST_P(Models, FailedPutUsesUpNoVersion) {
+  Put(Model("breakfast", 1));
+  EXPECT_TRUE(HasCode(store_->PutModel(Model("", 2)), Code::kInvalidArgument));
+  EXPECT_EQ(Put(Model("breakfast", 3)).version(), 2);
+}
+
 TEST_P(Models, ListWithoutNameGivesNewestOfEachByName) {
   Put(Model("dinner", 1));
   Put(Model("breakfast", 2));

@@ -40,6 +40,25 @@ TEST_P(Persistence, ReopenedStoreHasEverythingAndContinuesVersions) {
   EXPECT_EQ(next->version(), 2);
 }
 
+TEST_P(Persistence, DeletedVersionNumbersStayUsedAcrossReopenAndHandles) {
+  for (int seed = 1; seed <= 3; ++seed)
+    ASSERT_TRUE(IsOk(store_->PutModel(Model("breakfast", seed))));
+  ASSERT_TRUE(IsOk(store_->DeleteModel("breakfast", 0)));
+  store_.reset();
+
+  store_ = OpenAgain();
+  ASSERT_NE(store_, nullptr);
+  std::unique_ptr<ModelStore> other = OpenAgain();
+  ASSERT_NE(other, nullptr);
+  StatusOr<v1::SceneModel> next = store_->PutModel(Model("breakfast", 4));
+  ASSERT_TRUE(IsOk(next));
+  EXPECT_EQ(next->version(), 4);
+  ASSERT_TRUE(IsOk(other->DeleteModel("breakfast", 4)));
+  StatusOr<v1::SceneModel> after = other->PutModel(Model("breakfast", 5));
+  ASSERT_TRUE(IsOk(after));
+  EXPECT_EQ(after->version(), 5);
+}
+
 TEST_P(Persistence, WritesThroughOneHandleAreSeenByAnother) {
   std::unique_ptr<ModelStore> other = OpenAgain();
   ASSERT_NE(other, nullptr);

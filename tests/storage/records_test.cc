@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <set>
+#include <string>
+#include <vector>
 
 #include "assertions.h"
 #include "test_records.h"
@@ -44,6 +46,53 @@ TEST(Records, ObjectCountIsDistinctTypeAndId) {
   EXPECT_EQ(CountObjects(Demo("breakfast", 1, 1)), 2);  // Cup/1, Plate/1
   EXPECT_EQ(CountObjects(Demo("breakfast", 4, 1)), 3);  // + Cup/2
   EXPECT_EQ(CountObjects(v1::Demonstration()), 0);
+}
+
+TEST(Records, ObjectTypesBytesHoldOnlyTheObjectTypes) {
+  const v1::Demonstration demo = Demo("breakfast", 2, 1);
+  StatusOr<std::string> bytes = ObjectTypesBytes(demo);
+  ASSERT_TRUE(IsOk(bytes));
+  v1::Demonstration parsed;
+  ASSERT_TRUE(parsed.ParseFromString(*bytes));
+  v1::Demonstration expected;
+  *expected.mutable_object_types() = demo.object_types();
+  EXPECT_TRUE(ProtoEqual(expected, parsed));
+}
+
+// `demo` as the store holds it: metadata and the snapshots' sha256.
+v1::Demonstration AsStored(const v1::Demonstration& demo) {
+  v1::SnapshotBatch batch;
+  *batch.mutable_snapshots() = demo.snapshots();
+  v1::Demonstration stored = WithoutSnapshots(demo);
+  stored.set_sha256(*Sha256Hex(*DeterministicBytes(batch)));
+  return stored;
+}
+
+TEST(Records, IdempotencyCoversCategorySourceObjectTypesAndSnapshots) {
+  const v1::Demonstration stored = AsStored(Demo("breakfast", 3, 1, "k"));
+  using Conflicts = std::vector<std::string>;
+  EXPECT_EQ(*IdempotencyConflicts(stored, AsStored(Demo("breakfast", 3, 1, "k"))), Conflicts{});
+
+  v1::Demonstration upload = AsStored(Demo("breakfast", 3, 1, "k"));
+  upload.set_id("demo-0123456789abcdef");  // assigned by the store: not compared
+  upload.set_snapshot_count(7);
+  upload.set_object_count(7);
+  upload.mutable_created_at()->set_seconds(1);
+  EXPECT_EQ(*IdempotencyConflicts(stored, upload), Conflicts{});
+
+  upload.set_category("dinner");
+  EXPECT_EQ(*IdempotencyConflicts(stored, upload), Conflicts{"category"});
+  upload.set_source("elsewhere");
+  EXPECT_EQ(*IdempotencyConflicts(stored, upload), (Conflicts{"category", "source"}));
+  upload.mutable_object_types(0)->set_symmetry(v1::SYMMETRY_SPHERICAL);
+  EXPECT_EQ(*IdempotencyConflicts(stored, upload),
+            (Conflicts{"category", "source", "object_types"}));
+  upload.set_sha256(AsStored(Demo("breakfast", 3, 2)).sha256());
+  EXPECT_EQ(*IdempotencyConflicts(stored, upload),
+            (Conflicts{"category", "source", "object_types", "snapshots"}));
+
+  v1::Demonstration only_snapshots = AsStored(Demo("breakfast", 4, 1, "k"));
+  EXPECT_EQ(*IdempotencyConflicts(stored, only_snapshots), Conflicts{"snapshots"});
 }
 
 TEST(Records, ModelChecksumIgnoresShaAndCreatedAtOnly) {

@@ -7,10 +7,14 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <string>
+#include <string_view>
 
 #include "assertions.h"
 #include "raw_sqlite.h"
 #include "storage/model_store.h"
+#include "storage/records.h"
 #include "storage/sqlite/migrations.h"
 #include "temp_dir.h"
 #include "test_records.h"
@@ -101,7 +105,7 @@ TEST_F(SqliteStore, SchemaVersionRecordsEveryMigrationOnce) {
   EXPECT_EQ(raw.QueryText("SELECT COUNT(*) FROM schema_version"),
             std::to_string(sqlite::Migrations().size()));
   EXPECT_EQ(raw.QueryText("SELECT MAX(version) FROM schema_version"), newest);
-  for (const char* table : {"demonstrations", "models", "jobs"}) {
+  for (const char* table : {"demonstrations", "models", "jobs", "model_names"}) {
     EXPECT_EQ(
         raw.QueryText(std::string("SELECT name FROM sqlite_schema WHERE name = '") + table + "'"),
         table);
@@ -123,6 +127,176 @@ TEST_F(SqliteStore, ReopeningRunsNoMigrationAgain) {
   EXPECT_EQ(RawSqlite(Path()).QueryText("SELECT group_concat(applied_at_us) FROM schema_version"),
             applied);
   EXPECT_TRUE(IsOk(store->GetModel("breakfast", 1, true)));
+}
+
+// An SQL blob literal of `bytes`.
+std::string BlobLiteral(std::string_view bytes) {
+  static constexpr char kDigits[] = "0123456789abcdef";
+  std::string literal = "X'";
+  for (const char c : bytes) {
+    const auto byte = static_cast<unsigned char>(c);
+    literal += kDigits[byte >> 4];
+    literal += kDigits[byte & 0xf];
+  }
+  return literal + "'";
+}
+
+// A database file as a Sightline build with schema version 1 left it:
+// migration 1 alone, and rows in the form that build wrote them.
+class SqliteV1Database : public SqliteStore {
+ protected:
+  static constexpr int64_t kCreatedUs = 1'700'000'000'000'000;
+
+  void SetUp() override {
+    std::ofstream(Path()).flush();  // an empty file is an empty database
+    RawSqlite raw(Path());
+    raw.Exec("PRAGMA journal_mode = WAL");
+    raw.Exec(
+        "CREATE TABLE schema_version (version INTEGER PRIMARY KEY, description TEXT NOT NULL,"
+        " applied_at_us INTEGER NOT NULL)");
+    ASSERT_EQ(sqlite::Migrations()[0].version, 1);
+    raw.Exec(std::string(sqlite::Migrations()[0].sql));
+    raw.Exec("INSERT INTO schema_version VALUES (1, '" +
+             std::string(sqlite::Migrations()[0].description) + "', 1)");
+  }
+
+  // Writes `name` version `version` as PutModel did; returns it as
+  // GetModel(full) reads it back.
+  v1::SceneModel InsertModel(const std::string& name, int64_t version, int seed) {
+    v1::SceneModel model = Model(name, seed);
+    model.set_version(version);
+    const std::string bytes = *ModelChecksumBytes(model);
+    model.set_sha256(*Sha256Hex(bytes));
+    *model.mutable_created_at() = MicrosToTimestamp(kCreatedUs + version);
+    RawSqlite(Path()).Exec(
+        "INSERT INTO models (name, version, created_at_us, sha256, bytes)"
+        " VALUES ('" +
+        name + "', " + std::to_string(version) + ", " + std::to_string(kCreatedUs + version) +
+        ", '" + model.sha256() + "', " + BlobLiteral(bytes) + ")");
+    return model;
+  }
+
+  // Writes `demo` as PutDemonstration did; returns it as GetDemonstration
+  // without snapshots reads it back.
+  v1::Demonstration InsertDemonstration(const std::string& id, const v1::Demonstration& demo) {
+    v1::SnapshotBatch batch;
+    *batch.mutable_snapshots() = demo.snapshots();
+    const std::string snapshots = *DeterministicBytes(batch);
+    v1::Demonstration stored = WithoutSnapshots(demo);
+    stored.set_id(id);
+    stored.set_snapshot_count(demo.snapshots_size());
+    stored.set_object_count(CountObjects(demo));
+    stored.set_sha256(*Sha256Hex(snapshots));
+    *stored.mutable_created_at() = MicrosToTimestamp(kCreatedUs);
+    RawSqlite(Path()).Exec(
+        "INSERT INTO demonstrations (id, category, source, idempotency_key, object_types,"
+        " snapshot_count, object_count, sha256, created_at_us, snapshots) VALUES ('" +
+        id + "', '" + demo.category() + "', '" + demo.source() + "', '" + demo.idempotency_key() +
+        "', " + BlobLiteral(*ObjectTypesBytes(demo)) + ", " +
+        std::to_string(stored.snapshot_count()) + ", " + std::to_string(stored.object_count()) +
+        ", '" + stored.sha256() + "', " + std::to_string(kCreatedUs) + ", " +
+        BlobLiteral(snapshots) + ")");
+    return stored;
+  }
+
+  // Writes a queued learning job as CreateJob did.
+  v1::Job InsertJob(const std::string& id, const std::string& category) {
+    v1::Job job = LearnJob(category);
+    job.set_id(id);
+    job.set_state(v1::JOB_STATE_QUEUED);
+    *job.mutable_created_at() = MicrosToTimestamp(kCreatedUs);
+    RawSqlite(Path()).Exec(
+        "INSERT INTO jobs (id, category, state, job, created_at_us, updated_at_us) VALUES ('" + id +
+        "', '" + category + "', " + std::to_string(int{v1::JOB_STATE_QUEUED}) + ", " +
+        BlobLiteral(*DeterministicBytes(job)) + ", " + std::to_string(kCreatedUs) + ", " +
+        std::to_string(kCreatedUs) + ")");
+    return job;
+  }
+
+  std::string Counters() {
+    return RawSqlite(Path()).QueryText(
+        "SELECT group_concat(name || '=' || last_version, ',')"
+        " FROM (SELECT * FROM model_names ORDER BY name)");
+  }
+};
+
+TEST_F(SqliteV1Database, UpgradeKeepsEveryRecordAndContinuesEachNamesNumbering) {
+  const v1::SceneModel breakfast_1 = InsertModel("breakfast", 1, 1);
+  const v1::SceneModel breakfast_2 = InsertModel("breakfast", 2, 2);
+  const v1::SceneModel breakfast_4 = InsertModel("breakfast", 4, 4);  // 3 was deleted
+  const v1::SceneModel dinner_1 = InsertModel("dinner", 1, 5);
+  const v1::Demonstration demo =
+      InsertDemonstration("demo-00000000000000a1", Demo("breakfast", 3, 1, "upload-7"));
+  const v1::Job job = InsertJob("job-00000000000000b1", "breakfast");
+
+  std::unique_ptr<ModelStore> store = Open();
+  ASSERT_NE(store, nullptr);
+  RawSqlite raw(Path());
+  EXPECT_EQ(raw.QueryText("SELECT group_concat(version) FROM schema_version ORDER BY version"),
+            "1,2");
+  EXPECT_EQ(raw.QueryText("SELECT applied_at_us FROM schema_version WHERE version = 1"), "1");
+  EXPECT_EQ(Counters(), "breakfast=4,dinner=1");  // seeded from the rows
+
+  // Everything written under version 1 reads back unchanged.
+  for (const v1::SceneModel* model : {&breakfast_1, &breakfast_2, &breakfast_4, &dinner_1}) {
+    StatusOr<v1::SceneModel> got = store->GetModel(model->name(), model->version(), true);
+    ASSERT_TRUE(IsOk(got));
+    EXPECT_TRUE(ProtoEqual(*model, *got));
+  }
+  StatusOr<std::map<std::string, int64_t>> latest = store->LatestModelVersions();
+  ASSERT_TRUE(IsOk(latest));
+  EXPECT_EQ(*latest, (std::map<std::string, int64_t>{{"breakfast", 4}, {"dinner", 1}}));
+  StatusOr<v1::Demonstration> demo_again = store->GetDemonstration(demo.id(), true);
+  ASSERT_TRUE(IsOk(demo_again));
+  EXPECT_TRUE(ProtoEqual(demo, WithoutSnapshots(*demo_again)));
+  EXPECT_EQ(demo_again->snapshots_size(), 3);
+  StatusOr<v1::Job> job_again = store->GetJob(job.id());
+  ASSERT_TRUE(IsOk(job_again));
+  EXPECT_TRUE(ProtoEqual(job, *job_again));
+
+  // An old upload's key still works, with the whole upload compared.
+  StatusOr<v1::Demonstration> retry = store->PutDemonstration(Demo("breakfast", 3, 1, "upload-7"));
+  ASSERT_TRUE(IsOk(retry));
+  EXPECT_TRUE(ProtoEqual(demo, *retry));
+  EXPECT_TRUE(
+      HasCode(store->PutDemonstration(Demo("dinner", 3, 1, "upload-7")), Code::kAlreadyExists));
+
+  // Numbering continues after the newest surviving version, then follows the counter.
+  StatusOr<v1::SceneModel> breakfast_5 = store->PutModel(Model("breakfast", 6));
+  ASSERT_TRUE(IsOk(breakfast_5));
+  EXPECT_EQ(breakfast_5->version(), 5);
+  StatusOr<v1::SceneModel> dinner_2 = store->PutModel(Model("dinner", 7));
+  ASSERT_TRUE(IsOk(dinner_2));
+  EXPECT_EQ(dinner_2->version(), 2);
+  ASSERT_TRUE(IsOk(store->DeleteModel("breakfast", 5)));
+  StatusOr<v1::SceneModel> breakfast_6 = store->PutModel(Model("breakfast", 8));
+  ASSERT_TRUE(IsOk(breakfast_6));
+  EXPECT_EQ(breakfast_6->version(), 6);
+  EXPECT_EQ(Counters(), "breakfast=6,dinner=2");
+}
+
+TEST_F(SqliteV1Database, EmptyDatabaseUpgradesAndNumbersFromOne) {
+  std::unique_ptr<ModelStore> store = Open();
+  ASSERT_NE(store, nullptr);
+  EXPECT_EQ(Counters(), "");
+  StatusOr<v1::SceneModel> model = store->PutModel(Model("breakfast", 1));
+  ASSERT_TRUE(IsOk(model));
+  EXPECT_EQ(model->version(), 1);
+}
+
+TEST_F(SqliteV1Database, UpgradeThenDeleteEverythingKeepsTheSeededCount) {
+  InsertModel("breakfast", 1, 1);
+  InsertModel("breakfast", 2, 2);
+  std::unique_ptr<ModelStore> store = Open();
+  ASSERT_NE(store, nullptr);
+  ASSERT_TRUE(IsOk(store->DeleteModel("breakfast", 0)));
+  store.reset();
+
+  store = Open();  // reopening runs no migration again, so nothing reseeds
+  ASSERT_NE(store, nullptr);
+  StatusOr<v1::SceneModel> model = store->PutModel(Model("breakfast", 3));
+  ASSERT_TRUE(IsOk(model));
+  EXPECT_EQ(model->version(), 3);
 }
 
 TEST_F(SqliteStore, SchemaFromANewerBuildIsRefused) {
