@@ -1,1 +1,17 @@
-# filled in by its component
+# Benchmarks (bench/RESULTS.md has the figures and how they were made).
+# They read the real data (../shared/data or $SIGHTLINE_DATA_DIR) and, without
+# it, say so and exit 0: a bench is not a test.
+add_library(sightline_bench_data INTERFACE)
+target_include_directories(sightline_bench_data INTERFACE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(sightline_bench_data INTERFACE SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(sightline_bench_data INTERFACE sightline_core sightline_convert sightline_formats)
+
+add_executable(recognition_bench recognition_bench.cc)
+target_link_libraries(recognition_bench PRIVATE sightline_bench_data benchmark::benchmark sightline_warnings)
+
+add_executable(peer_comparison peer_comparison.cc)
+target_link_libraries(peer_comparison PRIVATE sightline_bench_data CLI11::CLI11 sightline_warnings)
+
+add_executable(grpc_load grpc_load.cc)
+target_link_libraries(grpc_load PRIVATE
+  sightline_bench_data sightline_proto gRPC::grpc++ CLI11::CLI11 Threads::Threads sightline_warnings)

@@ -1,0 +1,173 @@
+// grpc_load: Recognize round trips against a running sightlined.
+//
+// Starts nothing: point it at a server that already holds models (see
+// run_server_bench.sh). Each client thread sends the same story_1 snapshot,
+// categories empty (every stored model), one request at a time, and records
+// each round trip; at the end it prints p50/p99 latency and requests/s.
+// --floor sends one object of a type no model has instead: the same RPC
+// path with next to no recognition work, so the difference to a normal run
+// is what recognition costs inside the server.
+#include <grpcpp/grpcpp.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "bench/bench_data.h"
+#include "formats/demonstration_file.h"
+#include "sightline/v1/recognition.grpc.pb.h"
+
+namespace sightline::bench {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct ThreadResult {
+  std::vector<double> latencies_ms;
+  int errors = 0;
+  std::string first_error;
+};
+
+double Percentile(const std::vector<double>& sorted, double p) {
+  if (sorted.empty()) return std::nan("");
+  const size_t rank =
+      static_cast<size_t>(std::ceil(p / 100.0 * static_cast<double>(sorted.size())));
+  return sorted[std::clamp<size_t>(rank, 1, sorted.size()) - 1];
+}
+
+// The request every thread sends: the middle snapshot of `category` in
+// `file`, as the robot would report it.
+v1::RecognizeRequest MakeRequest(const std::filesystem::path& file, const std::string& category) {
+  for (const auto& scene : formats::ParseDemonstrationJson(testing::ReadFile(file))) {
+    if (scene.header.category() != category || scene.snapshots.empty()) continue;
+    v1::RecognizeRequest request;
+    *request.mutable_objects() = scene.snapshots[scene.snapshots.size() / 2].objects();
+    return request;
+  }
+  throw std::runtime_error(file.string() + " has no snapshots of " + category);
+}
+
+int Run(int argc, char** argv) {
+  CLI::App app{"grpc_load: Recognize latency and throughput against a running sightlined"};
+  std::string server;
+  int threads = 2;
+  double seconds = 0.0;
+  long requests = 0;
+  int warmup = 20;
+  std::string category = "Gedeck_Ende";
+  bool floor_only = false;
+  app.add_option("--server", server, "HOST:PORT of a running sightlined")->required();
+  app.add_option("--threads", threads, "client threads, one channel each")
+      ->check(CLI::Range(1, 256));
+  auto* by_time = app.add_option("--seconds", seconds, "run this long")->check(CLI::PositiveNumber);
+  auto* by_count = app.add_option("--requests", requests, "send this many requests in all")
+                       ->check(CLI::PositiveNumber);
+  by_time->excludes(by_count);
+  app.add_option("--warmup", warmup, "unmeasured requests per thread first")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--category", category, "story_1 category whose middle snapshot is sent");
+  app.add_flag("--floor", floor_only, "send one object of a type no model has (RPC overhead only)");
+  CLI11_PARSE(app, argc, argv);
+  if (seconds == 0.0 && requests == 0) seconds = 10.0;
+
+  const auto data_dir = FindDataOrExplain("grpc_load");
+  if (!data_dir) return 0;
+  v1::RecognizeRequest request =
+      MakeRequest(*data_dir / "demonstrations" / "story_1.json", category);
+  if (floor_only) {
+    request.mutable_objects()->DeleteSubrange(1, request.objects_size() - 1);
+    request.mutable_objects(0)->set_type("grpc_load_floor");
+  }
+
+  std::vector<ThreadResult> results(threads);
+  std::atomic<long> remaining{requests};
+  std::atomic<bool> ready_to_measure{false};
+  std::atomic<int> warmed_up{0};
+  Clock::time_point measure_start;
+  Clock::time_point deadline;
+
+  auto client = [&](int index) {
+    // A channel per thread, with its own connection (local subchannel pool):
+    // two robots, not two callers multiplexed on one connection.
+    grpc::ChannelArguments arguments;
+    arguments.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
+    auto channel = grpc::CreateCustomChannel(server, grpc::InsecureChannelCredentials(), arguments);
+    auto stub = v1::RecognitionService::NewStub(channel);
+    ThreadResult& result = results[index];
+    auto call = [&]() -> bool {
+      grpc::ClientContext context;
+      context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+      v1::RecognizeResponse response;
+      const grpc::Status status = stub->Recognize(&context, request, &response);
+      // A scene snapshot must be recognized; the floor object cannot be.
+      if (status.ok() && (floor_only || response.instances_size() > 0)) return true;
+      ++result.errors;
+      if (result.first_error.empty()) {
+        result.first_error = status.ok() ? "no instances in the response"
+                                         : "gRPC status " + std::to_string(status.error_code()) +
+                                               ": " + status.error_message();
+      }
+      return false;
+    };
+    for (int i = 0; i < warmup; ++i) call();
+    // Measurement starts when every thread has its connection warm.
+    warmed_up.fetch_add(1);
+    // Sleeping, not spinning: a spinning client would take a core from the server.
+    while (!ready_to_measure.load()) std::this_thread::sleep_for(std::chrono::microseconds(100));
+    while (true) {
+      if (requests > 0 ? remaining.fetch_sub(1) <= 0 : Clock::now() >= deadline) break;
+      const auto start = Clock::now();
+      if (call()) {
+        result.latencies_ms.push_back(
+            std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+      }
+    }
+  };
+
+  std::vector<std::thread> pool;
+  for (int i = 0; i < threads; ++i) pool.emplace_back(client, i);
+  while (warmed_up.load() < threads) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  measure_start = Clock::now();
+  deadline = measure_start +
+             std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  ready_to_measure.store(true);
+  for (auto& thread : pool) thread.join();
+  const double elapsed_s = std::chrono::duration<double>(Clock::now() - measure_start).count();
+
+  std::vector<double> all;
+  int errors = 0;
+  for (const ThreadResult& result : results) {
+    all.insert(all.end(), result.latencies_ms.begin(), result.latencies_ms.end());
+    errors += result.errors;
+    if (!result.first_error.empty()) {
+      std::fprintf(stderr, "grpc_load: %d errors in a thread, the first: %s\n", result.errors,
+                   result.first_error.c_str());
+    }
+  }
+  std::sort(all.begin(), all.end());
+  std::printf(
+      "grpc_load: server %s mode %s threads %d objects %d requests %zu errors %d seconds %.2f "
+      "rps %.1f p50_ms %.3f p99_ms %.3f max_ms %.3f\n",
+      server.c_str(), floor_only ? "floor" : "snapshot", threads, request.objects_size(),
+      all.size(), errors, elapsed_s, static_cast<double>(all.size()) / elapsed_s,
+      Percentile(all, 50), Percentile(all, 99), all.empty() ? std::nan("") : all.back());
+  return errors == 0 && !all.empty() ? 0 : 1;
+}
+
+}  // namespace
+}  // namespace sightline::bench
+
+int main(int argc, char** argv) {
+  try {
+    return sightline::bench::Run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "grpc_load: %s\n", e.what());
+    return 1;
+  }
+}
