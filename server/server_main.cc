@@ -2,6 +2,7 @@
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/grpcpp.h>
 #include <grpcpp/health_check_service_interface.h>
+#include <malloc.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -69,6 +70,12 @@ int Serve(int argc, char** argv) {
 
   Logger log(log_format == "json" ? Logger::Format::kJson : Logger::Format::kText);
 
+  // Recognition allocates a few MiB of scratch per call; by default glibc maps
+  // and unmaps such blocks every time, and the page faults cost more than the
+  // recognition itself (bench/RESULTS.md). Keep freed memory for reuse.
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+
   // Signals are taken by one thread with sigwait, never in a handler.
   sigset_t signals;
   sigemptyset(&signals);
@@ -120,9 +127,10 @@ int Serve(int argc, char** argv) {
   builder.AddListeningPort(listen, grpc::InsecureServerCredentials(), &port);
   builder.SetMaxReceiveMessageSize(max_message_mb * 1024 * 1024);
   builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MAX_POLLERS, threads);
-  grpc::ResourceQuota quota("sightlined");
-  quota.SetMaxThreads(threads + 2);
-  builder.SetResourceQuota(quota);
+  // No thread quota: the sync server refuses any call that finds the quota
+  // used up (RESOURCE_EXHAUSTED "Server Threadpool Exhausted"), and every open
+  // WatchJob stream holds a thread for the whole job, so a cap of threads + 2
+  // let a few `sightline learn` watchers lock robots out of Recognize.
   for (grpc::Service* service : std::initializer_list<grpc::Service*>{
            &demonstrations, &models, &recognition, &environments, &search, &admin}) {
     builder.RegisterService(service);

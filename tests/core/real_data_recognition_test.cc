@@ -169,11 +169,13 @@ TEST_F(RealData, RemovingObjectsLowersConfidenceByTheSlotsTheyFill) {
               1.0 - static_cast<double>(SlotsFilledBy(model, removed)) / model.isms[0].leaf_count;
           const std::set<int> missing(instances.front().missing.begin(),
                                       instances.front().missing.end());
-          // Up to half the objects gone, every remaining slot is still
-          // explained. With more gone, sub-scenes are left with one object
-          // each whose predicted frames may no longer agree within the
-          // tolerances, so a slot can be lost, but never gained.
-          if (2 * k <= n) {
+          // A star explains every remaining slot. In a deeper tree the same
+          // holds up to a third of the objects gone; with more gone,
+          // sub-scenes are left with one or two objects whose predicted
+          // frames may no longer agree within the tolerances, so a slot can
+          // be lost, but never gained.
+          const bool exact = model.isms.size() == 1 || 3 * k <= n;
+          if (exact) {
             EXPECT_NEAR(instances.front().confidence, expected, 1e-9)
                 << category << " snapshot " << t << " k=" << k << " isms " << model.isms.size();
             EXPECT_EQ(missing, removed);
@@ -182,7 +184,7 @@ TEST_F(RealData, RemovingObjectsLowersConfidenceByTheSlotsTheyFill) {
             EXPECT_TRUE(
                 std::includes(missing.begin(), missing.end(), removed.begin(), removed.end()));
           }
-          if (2 * k <= n) {
+          if (exact) {
             EXPECT_NEAR(instances.front().coverage, static_cast<double>(n - k) / n, 1e-12);
           }
         }

@@ -1,0 +1,55 @@
+# End-to-end tests: the real sightlined binary on a free port with a fresh
+# SQLite file per test, driven by the real `sightline` CLI and by gRPC stubs.
+# No fakes: what these tests talk to is what we ship.
+
+# Clients of the standard gRPC health and reflection services. Debian ships
+# the servers inside libgrpc++ but no generated C++ clients, so the subsets
+# the tests use are defined in proto/ (same packages and field numbers).
+set(it_proto_dir ${CMAKE_CURRENT_SOURCE_DIR}/proto)
+set(it_gen_dir ${CMAKE_CURRENT_BINARY_DIR}/gen)
+file(MAKE_DIRECTORY ${it_gen_dir})
+set(it_gen_sources)
+foreach(proto grpc/health/v1/health.proto grpc/reflection/v1alpha/reflection.proto)
+  string(REGEX REPLACE "\\.proto$" "" base ${proto})
+  set(outs ${it_gen_dir}/${base}.pb.cc ${it_gen_dir}/${base}.pb.h
+           ${it_gen_dir}/${base}.grpc.pb.cc ${it_gen_dir}/${base}.grpc.pb.h)
+  add_custom_command(
+    OUTPUT ${outs}
+    COMMAND protobuf::protoc
+      --proto_path=${it_proto_dir}
+      --cpp_out=${it_gen_dir}
+      --grpc_out=${it_gen_dir}
+      --plugin=protoc-gen-grpc=${GRPC_CPP_PLUGIN}
+      ${it_proto_dir}/${proto}
+    DEPENDS ${it_proto_dir}/${proto}
+    COMMENT "protoc ${proto} (integration tests)")
+  list(APPEND it_gen_sources ${outs})
+endforeach()
+add_library(integration_grpc_std_proto STATIC ${it_gen_sources})
+target_include_directories(integration_grpc_std_proto SYSTEM PUBLIC ${it_gen_dir})
+target_link_libraries(integration_grpc_std_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
+
+add_executable(integration_tests
+  server_process.cc
+  tcp_relay.cc
+  integration_fixture.cc
+  cli_end_to_end_test.cc
+  persistence_and_shutdown_test.cc
+  upload_interruption_test.cc
+  bad_input_test.cc
+  model_lifecycle_test.cc
+  protocol_test.cc)
+target_include_directories(integration_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(integration_tests PRIVATE
+  sightline_proto integration_grpc_std_proto sightline_formats gRPC::grpc++ protobuf::libprotobuf
+  nlohmann_json::nlohmann_json Threads::Threads GTest::gtest GTest::gtest_main sightline_warnings)
+target_compile_definitions(integration_tests PRIVATE
+  SIGHTLINE_SIGHTLINED="$<TARGET_FILE:sightlined>"
+  SIGHTLINE_CLI="$<TARGET_FILE:sightline>"
+  SIGHTLINE_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+add_dependencies(integration_tests sightlined sightline)
+# Each test starts its own server processes; run them one at a time so they
+# do not fight over the cores (and over timing) with each other.
+gtest_discover_tests(integration_tests
+  DISCOVERY_TIMEOUT 120
+  PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS integration)
