@@ -215,8 +215,24 @@ v1::TopologyStrategy ToProto(core::TopologyStrategy strategy) {
       return v1::TOPOLOGY_STRATEGY_COMPLETE;
     case core::TopologyStrategy::kExplicit:
       return v1::TOPOLOGY_STRATEGY_EXPLICIT;
+    case core::TopologyStrategy::kHeuristic:
+      return v1::TOPOLOGY_STRATEGY_HEURISTIC;
+    case core::TopologyStrategy::kOptimized:
+      return v1::TOPOLOGY_STRATEGY_OPTIMIZED;
   }
   return v1::TOPOLOGY_STRATEGY_UNSPECIFIED;
+}
+
+v1::Optimizer ToProto(core::OptimizerKind kind) {
+  switch (kind) {
+    case core::OptimizerKind::kHillClimbing:
+      return v1::OPTIMIZER_HILL_CLIMBING;
+    case core::OptimizerKind::kSimulatedAnnealing:
+      return v1::OPTIMIZER_SIMULATED_ANNEALING;
+    case core::OptimizerKind::kRecordHunt:
+      return v1::OPTIMIZER_RECORD_HUNT;
+  }
+  return v1::OPTIMIZER_UNSPECIFIED;
 }
 
 void ToProto(const core::LearnSummary& summary, v1::LearnSummary& out) {
@@ -227,11 +243,14 @@ void ToProto(const core::LearnSummary& summary, v1::LearnSummary& out) {
   out.set_ism_count(summary.ism_count);
   out.set_tree_height(summary.tree_height);
   out.set_stored_relation_poses(summary.stored_relation_poses);
-  // Topology selection measures these; a fixed strategy does not.
-  out.set_false_positive_rate(-1.0);
-  out.set_false_negative_rate(-1.0);
-  out.set_mean_recognition_us(-1.0);
-  out.set_evaluations(0);
+  if (summary.optimizer) out.set_optimizer(ToProto(*summary.optimizer));
+  out.set_false_positive_rate(summary.false_positive_rate);
+  out.set_false_negative_rate(summary.false_negative_rate);
+  out.set_mean_recognition_us(summary.mean_recognition_us);
+  out.set_evaluations(summary.evaluations);
+  out.set_iterations(summary.iterations);
+  out.set_test_valid(summary.test_valid);
+  out.set_test_invalid(summary.test_invalid);
   out.set_duration_s(summary.duration_s);
   out.set_termination(summary.termination);
   out.set_brief_report(summary.BriefReport());

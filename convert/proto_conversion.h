@@ -43,5 +43,6 @@ v1::SceneInstance ToProto(const core::SceneInstance& instance, const core::Scene
                           const google::protobuf::RepeatedPtrField<v1::ObjectObservation>& objects);
 
 v1::TopologyStrategy ToProto(core::TopologyStrategy strategy);
+v1::Optimizer ToProto(core::OptimizerKind kind);
 
 }  // namespace sightline::convert

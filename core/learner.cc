@@ -1,5 +1,6 @@
 #include "core/learner.h"
 
+#include <algorithm>
 #include <chrono>
 #include <sstream>
 
@@ -28,16 +29,29 @@ const char* ToString(TopologyStrategy strategy) {
       return "complete";
     case TopologyStrategy::kExplicit:
       return "explicit";
+    case TopologyStrategy::kHeuristic:
+      return "heuristic";
+    case TopologyStrategy::kOptimized:
+      return "optimized";
   }
   return "unknown";
 }
 
 std::string LearnSummary::BriefReport() const {
   std::ostringstream out;
-  out << ToString(strategy) << " topology: " << relation_count << " relations over " << object_count
-      << " objects, " << ism_count << " ISMs (height " << tree_height << "), "
-      << stored_relation_poses << " relation poses from " << snapshot_count << " snapshots in "
-      << duration_s << " s; " << termination;
+  out << ToString(strategy) << " topology";
+  if (optimizer) out << " (" << ToString(*optimizer) << ")";
+  out << ": " << relation_count << " relations over " << object_count << " objects, " << ism_count
+      << " ISMs (height " << tree_height << "), " << stored_relation_poses
+      << " relation poses from " << snapshot_count << " snapshots";
+  if (false_positive_rate >= 0) {
+    out << "; on " << test_invalid << " invalid / " << test_valid
+        << " valid test configurations: false positives " << 100.0 * false_positive_rate
+        << " %, false negatives " << 100.0 * std::max(0.0, false_negative_rate) << " %, "
+        << mean_recognition_us << " us per recognition; " << evaluations
+        << " topologies evaluated";
+  }
+  out << "; " << duration_s << " s, " << termination;
   return out.str();
 }
 
@@ -63,7 +77,15 @@ LearnResult Learn(const std::string& category, const std::vector<Snapshot>& snap
   }
   const int n = static_cast<int>(tracks.objects.size());
 
+  std::vector<ObjectSymmetry> symmetry(n);
+  for (int i = 0; i < n; ++i) {
+    if (auto it = options.symmetries.find(tracks.objects[i].type); it != options.symmetries.end()) {
+      symmetry[i] = it->second;
+    }
+  }
+
   RelationTopology topology;
+  std::string termination = "converged";
   switch (options.strategy) {
     case TopologyStrategy::kStar: {
       int center = ChooseReferenceObject(tracks);
@@ -109,12 +131,28 @@ LearnResult Learn(const std::string& category, const std::vector<Snapshot>& snap
       }
       break;
     }
-  }
-
-  std::vector<ObjectSymmetry> symmetry(n);
-  for (int i = 0; i < n; ++i) {
-    if (auto it = options.symmetries.find(tracks.objects[i].type); it != options.symmetries.end()) {
-      symmetry[i] = it->second;
+    case TopologyStrategy::kHeuristic:
+      topology = HeuristicTopology(tracks, options.heuristic);
+      break;
+    case TopologyStrategy::kOptimized: {
+      const SelectionResult selected = SelectTopology(category, tracks, symmetry,
+                                                      options.parameters, options.selection,
+                                                      options.observer);
+      if (selected.termination == "cancelled") {
+        summary.termination = "cancelled";
+        return {LearnError{"", "learning was cancelled"}, std::move(summary)};
+      }
+      topology = selected.topology;
+      termination = selected.termination;
+      summary.optimizer = options.selection.optimizer.kind;
+      summary.false_positive_rate = selected.on_fresh_set.FalsePositiveRate();
+      summary.false_negative_rate = selected.on_fresh_set.FalseNegativeRate();
+      summary.mean_recognition_us = selected.on_fresh_set.mean_recognition_us;
+      summary.test_valid = selected.on_fresh_set.valid_count;
+      summary.test_invalid = selected.on_fresh_set.invalid_count;
+      summary.evaluations = selected.search.evaluations;
+      summary.iterations = selected.search.iterations;
+      break;
     }
   }
 
@@ -123,7 +161,7 @@ LearnResult Learn(const std::string& category, const std::vector<Snapshot>& snap
   summary.ism_count = static_cast<int>(model.isms.size());
   summary.tree_height = model.TreeHeight();
   summary.stored_relation_poses = model.StoredRelationCount();
-  summary.termination = "converged";
+  summary.termination = termination;
   summary.duration_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return {std::move(model), std::move(summary)};

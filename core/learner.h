@@ -7,9 +7,11 @@
 #include <variant>
 #include <vector>
 
+#include "core/heuristic_trainer.h"
 #include "core/relation_topology.h"
 #include "core/scene_model.h"
 #include "core/scene_object.h"
+#include "core/topology_selection/topology_selection.h"
 
 namespace sightline::core {
 
@@ -17,6 +19,8 @@ enum class TopologyStrategy {
   kStar,      // one ISM around the most often seen, least moving object (ism.md §3.1)
   kComplete,  // every pair of objects related: strictest, slowest
   kExplicit,  // LearnOptions::relations
+  kHeuristic,  // agglomerative clustering on stable relative directions (ism.md §7)
+  kOptimized,  // relation topology selection (ism.md §8)
 };
 
 struct ObjectKey {
@@ -26,7 +30,7 @@ struct ObjectKey {
 };
 
 struct LearnOptions {
-  TopologyStrategy strategy = TopologyStrategy::kComplete;
+  TopologyStrategy strategy = TopologyStrategy::kOptimized;
   // kExplicit: the related pairs; every object must occur in one.
   std::vector<std::pair<ObjectKey, ObjectKey>> relations;
   // kStar: the centre; default chosen by ChooseReferenceObject.
@@ -36,18 +40,34 @@ struct LearnOptions {
   RecognitionParameters parameters;
   // Fewer snapshots than this cannot show how a scene varies.
   int min_snapshots = 2;
+  HeuristicOptions heuristic;
+  SelectionOptions selection;
+  // kOptimized reports its progress here; returning false cancels learning.
+  SelectionObserver observer;
 };
 
 struct LearnSummary {
-  TopologyStrategy strategy = TopologyStrategy::kComplete;
+  TopologyStrategy strategy = TopologyStrategy::kOptimized;
   int snapshot_count = 0;
   int object_count = 0;
   int relation_count = 0;
   int ism_count = 0;
   int tree_height = 0;
   long long stored_relation_poses = 0;
+  // Topology selection only (kOptimized): measured on a fresh test set the
+  // search did not see; -1 when not measured.
+  std::optional<OptimizerKind> optimizer;
+  double false_positive_rate = -1.0;
+  double false_negative_rate = -1.0;
+  double mean_recognition_us = -1.0;
+  int test_valid = 0;    // configurations of the fresh test set
+  int test_invalid = 0;
+  int evaluations = 0;   // distinct topologies evaluated
+  int iterations = 0;    // moves of the search
   double duration_s = 0.0;
-  std::string termination;  // "converged" or why learning stopped
+  // "converged", or why learning stopped: "time budget", "evaluation
+  // budget", "cooled" (annealing), "cancelled".
+  std::string termination;
 
   std::string BriefReport() const;
 };

@@ -158,6 +158,7 @@ class SceneRecognizer::Evaluation {
   }
 
   const IsmResult& result(int r) const { return results_[r]; }
+  long long work() const { return work_; }
 
   const WorkItem& item(int i) const { return items_[i]; }
 
@@ -201,6 +202,7 @@ class SceneRecognizer::Evaluation {
     auto k = std::lower_bound(m.x.begin(), m.x.end(), local.x() - radius_) - m.x.begin();
     const auto end =
         std::upper_bound(m.x.begin() + k, m.x.end(), local.x() + radius_) - m.x.begin();
+    work_ += 1 + (end - k);
     if (k == end) return false;
     const Eigen::Matrix3d R_ref_observed = R_ref_world * pose.linear();
     const Eigen::Vector3d axis_observed = R_ref_observed * m.object_symmetry.axis;
@@ -386,6 +388,7 @@ class SceneRecognizer::Evaluation {
         }
       }
     }
+    work_ += static_cast<long long>(votes.size());
     // Nothing with a full orientation voted, but the reference is here and
     // symmetric: each other member, through each of its relations, fixes the
     // reference's spin so that the member lies where that relation says.
@@ -438,14 +441,23 @@ class SceneRecognizer::Evaluation {
   std::map<int, int> item_of_result_;
   std::vector<unsigned> used_;
   unsigned stamp_ = 0;
+  mutable long long work_ = 0;  // counted in const helpers too
 };
 
 std::vector<SceneInstance> SceneRecognizer::Recognize(const std::vector<ObjectObservation>& objects,
                                                       const RecognitionOptions& options) const {
+  long long work = 0;
+  return Recognize(objects, options, work);
+}
+
+std::vector<SceneInstance> SceneRecognizer::Recognize(const std::vector<ObjectObservation>& objects,
+                                                      const RecognitionOptions& options,
+                                                      long long& work) const {
   if (isms_.empty()) return {};
   Evaluation evaluation(*this, objects, options.parameters.value_or(model_.parameters),
                         options.max_instances == 1);
   std::vector<int> roots = evaluation.Run();
+  work += evaluation.work();
 
   auto confidence = [&](int r) {
     const IsmResult& result = evaluation.result(r);

@@ -35,6 +35,11 @@ class SceneRecognizer {
   // more confident is returned.
   std::vector<SceneInstance> Recognize(const std::vector<ObjectObservation>& objects,
                                        const RecognitionOptions& options = {}) const;
+  // The same, adding to `work` the elementary steps taken (votes cast,
+  // stored relations compared): a measure of its cost that, unlike a clock,
+  // gives the same figure on every run.
+  std::vector<SceneInstance> Recognize(const std::vector<ObjectObservation>& objects,
+                                       const RecognitionOptions& options, long long& work) const;
 
  private:
   struct Member {

@@ -5,8 +5,11 @@ add_executable(core_tests
   ism_tree_builder_test.cc
   symmetry_test.cc
   voting_space_test.cc
-  scene_recognizer_test.cc)
+  scene_recognizer_test.cc
+  topology_search_test.cc
+  topology_selection_test.cc)
 target_link_libraries(core_tests PRIVATE sightline_core GTest::gtest GTest::gtest_main sightline_warnings)
+target_include_directories(core_tests PRIVATE ${PROJECT_SOURCE_DIR})
 gtest_discover_tests(core_tests)
 
 add_executable(core_real_data_tests real_data_recognition_test.cc)

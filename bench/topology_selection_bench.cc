@@ -1,0 +1,183 @@
+// Relation topology selection on the real data: per category, the star,
+// complete and heuristic topologies and the three optimizers side by side,
+// each judged on a fresh test set the search did not see. Optionally writes
+// every optimizer's cost per iteration (for bench/plot_cost_history.py).
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <thread>
+
+#include "bench/bench_data.h"
+#include "bench/synthetic_demonstration.h"
+#include "core/ism_tree_builder.h"
+#include "core/topology_selection/topology_selection.h"
+
+namespace sightline::bench {
+namespace {
+
+struct Row {
+  std::string topology;
+  int relations = 0;
+  core::TopologyEvaluation fresh;
+  double learning_s = 0.0;
+  int evaluations = 0;
+  std::string termination;
+  std::string search_fp = "";
+};
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+std::string Percent(int count, int total) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f (%d/%d)", total > 0 ? 100.0 * count / total : 0.0, count,
+                total);
+  return text;
+}
+
+void PrintRow(const Row& row) {
+  std::printf("| %s | %d | %s | %s | %s | %.1f | %.3f | %d | %s |\n", row.topology.c_str(),
+              row.relations, row.search_fp.c_str(),
+              Percent(row.fresh.false_positives, row.fresh.invalid_count).c_str(),
+              Percent(row.fresh.false_negatives, row.fresh.valid_count).c_str(),
+              row.fresh.mean_recognition_us, row.learning_s, row.evaluations,
+              row.termination.c_str());
+  std::fflush(stdout);
+}
+
+struct Settings {
+  uint64_t seed = 1;
+  int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  core::SelectionOptions selection;
+  std::string history_csv;
+  std::vector<std::string> optimizers = {"hill", "annealing", "record"};
+};
+
+void RunCategory(const Category& category, const Settings& settings, std::ofstream* history) {
+  const core::Tracks tracks = core::MakeTracks(category.snapshots);
+  const int n = static_cast<int>(tracks.objects.size());
+  std::vector<core::ObjectSymmetry> symmetry(n);
+  for (int i = 0; i < n; ++i) {
+    if (auto it = category.symmetries.find(tracks.objects[i].type);
+        it != category.symmetries.end())
+      symmetry[i] = it->second;
+  }
+  const core::RecognitionParameters parameters;
+  core::SelectionOptions options = settings.selection;
+  options.seed = settings.seed;
+  options.evaluator.threads = settings.threads;
+
+  const auto setup = std::chrono::steady_clock::now();
+  const core::SceneRecognizer complete(core::BuildIsmTree(
+      category.name, tracks, symmetry, core::RelationTopology::Complete(n), parameters));
+  core::TestSetOptions fresh_options = options.test_set;
+  fresh_options.seed = settings.seed + 1;
+  fresh_options.confidence_threshold = options.evaluator.confidence_threshold;
+  core::TestSet fresh = core::GenerateTestSet(tracks, complete, fresh_options, settings.threads);
+  const double fresh_s = Seconds(setup);
+  core::TopologyEvaluator judge(category.name, tracks, symmetry, parameters, fresh,
+                                options.evaluator);
+
+  std::printf("\n### %s (%d objects, %d snapshots, %zu possible relations)\n\n",
+              category.name.c_str(), n, tracks.snapshot_count,
+              core::RelationTopology::Complete(n).relations().size());
+  std::printf("Fresh test set (seed %llu): %zu invalid, %zu valid of %d draws, %.2f s.\n\n",
+              static_cast<unsigned long long>(fresh_options.seed), fresh.invalid.size(),
+              fresh.valid.size(), fresh.draws, fresh_s);
+  std::printf(
+      "| topology | relations | FP %% seen | FP %% | FN %% | recognition µs (CPU) | learning s | "
+      "evaluations | termination |\n|---|---:|---:|---:|---:|---:|---:|---:|---|\n");
+
+  auto fixed = [&](const std::string& label, core::TopologyStrategy strategy) {
+    core::LearnOptions learn;
+    learn.strategy = strategy;
+    learn.symmetries = category.symmetries;
+    const auto start = std::chrono::steady_clock::now();
+    const core::LearnResult learned = core::Learn(category.name, category.snapshots, learn);
+    const double learning_s = Seconds(start);
+    if (!learned.ok()) throw std::runtime_error(learned.error().message);
+    PrintRow({label, learned.summary.relation_count,
+              judge.EvaluateOn(learned.model().topology, fresh), learning_s, 0, ""});
+  };
+  fixed("star", core::TopologyStrategy::kStar);
+  fixed("complete", core::TopologyStrategy::kComplete);
+  fixed("heuristic", core::TopologyStrategy::kHeuristic);
+
+  for (const std::string& name : settings.optimizers) {
+    core::SelectionOptions run = options;
+    run.optimizer.kind = name == "hill"        ? core::OptimizerKind::kHillClimbing
+                         : name == "annealing" ? core::OptimizerKind::kSimulatedAnnealing
+                                               : core::OptimizerKind::kRecordHunt;
+    const auto start = std::chrono::steady_clock::now();
+    const core::SelectionResult selected =
+        core::SelectTopology(category.name, tracks, symmetry, parameters, run);
+    const double learning_s = Seconds(start);
+    PrintRow({core::ToString(run.optimizer.kind),
+              static_cast<int>(selected.topology.relations().size()), selected.on_fresh_set,
+              learning_s, selected.search.evaluations, selected.termination,
+              Percent(selected.on_search_set.false_positives, selected.on_search_set.invalid_count)});
+    if (history) {
+      for (const core::OptimizerStep& step : selected.search.history) {
+        *history << category.name << ',' << core::ToString(run.optimizer.kind) << ','
+                 << step.iteration << ',' << step.evaluations << ',' << step.elapsed_s << ','
+                 << step.current_cost << ',' << step.best_cost << '\n';
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace sightline::bench
+
+int main(int argc, char** argv) {
+  using namespace sightline;
+  bench::Settings settings;
+  std::vector<std::string> only;
+  int synthetic_objects = 15;
+  CLI::App app{"Relation topology selection on the real data and a synthetic scene"};
+  app.add_option("--seed", settings.seed, "seed of the search's test set (the fresh one: +1)");
+  app.add_option("--threads", settings.threads, "evaluation threads");
+  app.add_option("--category", only, "only these categories (repeatable)");
+  app.add_option("--optimizer", settings.optimizers, "hill, annealing, record (repeatable)");
+  app.add_option("--invalid", settings.selection.test_set.invalid_target,
+                 "invalid test configurations to draw");
+  app.add_option("--valid", settings.selection.test_set.valid_target,
+                 "valid test configurations to keep");
+  app.add_option("--neighbours", settings.selection.optimizer.max_neighbours,
+                 "neighbours sampled per step (-1: all)");
+  app.add_option("--time-budget", settings.selection.optimizer.time_budget_s, "seconds per search");
+  app.add_option("--max-evaluations", settings.selection.optimizer.max_evaluations,
+                 "topologies per search");
+  app.add_option("--fp-weight", settings.selection.weights.false_positives, "cost weight of false positives");
+  app.add_option("--runtime-weight", settings.selection.weights.runtime, "cost weight of recognition effort");
+  app.add_option("--max-height", settings.selection.evaluator.max_tree_height, "tree height bound");
+  app.add_option("--synthetic-objects", synthetic_objects, "objects of the synthetic scene (0: none)");
+  app.add_option("--history-csv", settings.history_csv, "write cost per iteration here");
+  CLI11_PARSE(app, argc, argv);
+
+  std::vector<bench::Category> categories;
+  if (auto dir = bench::FindDataOrExplain("topology_selection_bench")) {
+    for (auto& c : bench::LoadCategories(*dir, "story_1.json", bench::Story1Categories()))
+      categories.push_back(std::move(c));
+    for (auto& c :
+         bench::LoadCategories(*dir, "scene_complex_ab.json", {"Scene_Complex_A", "Scene_Complex_B"}))
+      categories.push_back(std::move(c));
+  }
+  if (synthetic_objects > 0)
+    categories.push_back(bench::SyntheticCategory(synthetic_objects, 100, settings.seed));
+
+  std::ofstream history;
+  if (!settings.history_csv.empty()) {
+    history.open(settings.history_csv);
+    history << "category,optimizer,iteration,evaluations,elapsed_s,current_cost,best_cost\n";
+  }
+  for (const auto& category : categories) {
+    if (!only.empty() && std::find(only.begin(), only.end(), category.name) == only.end()) continue;
+    bench::RunCategory(category, settings, history.is_open() ? &history : nullptr);
+  }
+  return 0;
+}

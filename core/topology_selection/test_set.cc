@@ -1,0 +1,100 @@
+#include "core/topology_selection/test_set.h"
+
+#include <random>
+
+#include "core/topology_selection/parallel_for.h"
+
+namespace sightline::core {
+namespace {
+
+// Labelling runs in batches so draws can be labelled in parallel while the
+// set still stops at the same draw whatever the thread count.
+constexpr int kBatch = 64;
+
+std::vector<std::vector<int>> CoOccurrenceSnapshots(const Tracks& tracks) {
+  const int n = static_cast<int>(tracks.objects.size());
+  std::vector<std::vector<int>> together(n * n);
+  for (int a = 0; a < n; ++a) {
+    for (int b = 0; b < n; ++b) {
+      if (a == b) continue;
+      for (int t = 0; t < tracks.snapshot_count; ++t) {
+        if (tracks.poses[a][t] && tracks.poses[b][t]) together[a * n + b].push_back(t);
+      }
+    }
+  }
+  return together;
+}
+
+}  // namespace
+
+double BestConfidence(const SceneRecognizer& recognizer,
+                      const std::vector<ObjectObservation>& objects, long long& work) {
+  RecognitionOptions options;
+  options.max_instances = 1;
+  const auto instances = recognizer.Recognize(objects, options, work);
+  return instances.empty() ? 0.0 : instances.front().confidence;
+}
+
+TestSet GenerateTestSet(const Tracks& tracks, const SceneRecognizer& complete,
+                        const TestSetOptions& options, int threads) {
+  TestSet set;
+  const int n = static_cast<int>(tracks.objects.size());
+  if (n == 0 || tracks.snapshot_count == 0) return set;
+  const auto together = CoOccurrenceSnapshots(tracks);
+  std::mt19937_64 rng(options.seed);
+  auto uniform = [&](int size) { return std::uniform_int_distribution<int>(0, size - 1)(rng); };
+  const int max_tries = (n + tracks.snapshot_count) * 100;
+
+  auto draw = [&]() -> std::optional<TestConfiguration> {
+    for (int attempt = 0; attempt < max_tries; ++attempt) {
+      const int r = uniform(n);
+      const int s = uniform(tracks.snapshot_count);
+      const auto& reference = tracks.poses[r][s];
+      if (!reference) continue;
+      TestConfiguration configuration;
+      configuration.reference_object = r;
+      for (int j = 0; j < n; ++j) {
+        Eigen::Isometry3d pose = *reference;
+        if (j != r) {
+          const std::vector<int>& snapshots = together[r * n + j];
+          if (snapshots.empty()) continue;  // never seen with the reference
+          const int t = snapshots[uniform(static_cast<int>(snapshots.size()))];
+          pose = *reference * tracks.poses[r][t]->inverse(Eigen::Isometry) * *tracks.poses[j][t];
+        }
+        configuration.objects.push_back(
+            {tracks.objects[j].type, tracks.objects[j].id, pose, 1.0});
+      }
+      return configuration;
+    }
+    return std::nullopt;
+  };
+
+  while (set.draws < options.max_draws &&
+         static_cast<int>(set.invalid.size()) < options.invalid_target) {
+    std::vector<TestConfiguration> batch;
+    for (int i = 0; i < kBatch && set.draws + static_cast<int>(batch.size()) < options.max_draws;
+         ++i) {
+      auto configuration = draw();
+      if (!configuration) break;
+      batch.push_back(std::move(*configuration));
+    }
+    if (batch.empty()) break;
+    std::vector<char> valid(batch.size());
+    ParallelFor(static_cast<int>(batch.size()), threads, [&](int i) {
+      long long work = 0;
+      valid[i] = BestConfidence(complete, batch[i].objects, work) >= options.confidence_threshold;
+    });
+    for (size_t i = 0; i < batch.size(); ++i) {
+      if (static_cast<int>(set.invalid.size()) >= options.invalid_target) break;
+      ++set.draws;
+      if (!valid[i]) {
+        set.invalid.push_back(std::move(batch[i]));
+      } else if (static_cast<int>(set.valid.size()) < options.valid_target) {
+        set.valid.push_back(std::move(batch[i]));
+      }
+    }
+  }
+  return set;
+}
+
+}  // namespace sightline::core

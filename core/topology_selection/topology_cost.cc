@@ -1,0 +1,33 @@
+#include "core/topology_selection/topology_cost.h"
+
+#include <algorithm>
+#include <limits>
+
+namespace sightline::core {
+
+TopologyCost::TopologyCost(const std::vector<TopologyEvaluation>& stars,
+                           const TopologyEvaluation& complete, CostWeights weights)
+    : weights_(weights), min_work_(complete.mean_work), max_work_(complete.mean_work) {
+  for (const TopologyEvaluation& star : stars) {
+    if (!star.admissible) continue;
+    max_false_positives_ = std::max(max_false_positives_, star.false_positives);
+    min_work_ = std::min(min_work_, star.mean_work);
+  }
+  // The effort measure is deterministic, so the original's 5 % timing-noise
+  // margin on the upper bound is not needed.
+}
+
+double TopologyCost::operator()(const TopologyEvaluation& evaluation) const {
+  constexpr double kInfinity = std::numeric_limits<double>::infinity();
+  if (!evaluation.admissible) return kInfinity;
+  if (evaluation.false_positives > max_false_positives_) return kInfinity;
+  if (evaluation.mean_work > max_work_) return kInfinity;
+  const double fp = max_false_positives_ > 0
+                        ? static_cast<double>(evaluation.false_positives) / max_false_positives_
+                        : 0.0;
+  const double runtime =
+      max_work_ > min_work_ ? (evaluation.mean_work - min_work_) / (max_work_ - min_work_) : 0.0;
+  return weights_.false_positives * fp + weights_.runtime * runtime;
+}
+
+}  // namespace sightline::core

@@ -1,0 +1,40 @@
+#pragma once
+// The cost a topology search minimizes (ism.md §8.4): false positives and
+// recognition effort, each normalized between the best and worst of the
+// star and complete topologies, in a weighted sum.
+
+#include <vector>
+
+#include "core/topology_selection/topology_evaluator.h"
+
+namespace sightline::core {
+
+struct CostWeights {
+  double false_positives = 5.0;  // the original's launch default
+  double runtime = 1.0;
+};
+
+class TopologyCost {
+ public:
+  // Bounds from the n star topologies and the complete one: false
+  // positives from 0 (the complete topology, by construction) to the worst
+  // star's, effort from the cheapest star's to the complete topology's.
+  TopologyCost(const std::vector<TopologyEvaluation>& stars, const TopologyEvaluation& complete,
+               CostWeights weights);
+
+  // +infinity for a topology with more false positives than the worst star
+  // or more effort than the complete topology, and for an inadmissible one.
+  double operator()(const TopologyEvaluation& evaluation) const;
+
+  int max_false_positives() const { return max_false_positives_; }
+  double min_work() const { return min_work_; }
+  double max_work() const { return max_work_; }
+
+ private:
+  CostWeights weights_;
+  int max_false_positives_ = 0;
+  double min_work_ = 0.0;
+  double max_work_ = 0.0;
+};
+
+}  // namespace sightline::core

@@ -1,0 +1,76 @@
+#pragma once
+// Judges a relation topology on a test set (ism.md §8.3): its ISM tree is
+// built and every invalid configuration recognized; accepting one is a false
+// positive. Results are memoized per topology, and the configurations of one
+// evaluation are recognized in parallel.
+
+#include <map>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "core/relation_topology.h"
+#include "core/scene_model.h"
+#include "core/topology_selection/test_set.h"
+#include "core/tracks.h"
+
+namespace sightline::core {
+
+struct TopologyEvaluation {
+  RelationTopology topology;
+  int tree_height = 0;
+  bool admissible = true;  // tree no higher than allowed; the rest is unset otherwise
+  int false_positives = 0;
+  int invalid_count = 0;
+  int false_negatives = -1;  // -1: not counted
+  int valid_count = 0;
+  // Per recognized configuration: the deterministic work measure of
+  // SceneRecognizer::Recognize, and measured thread CPU time.
+  double mean_work = 0.0;
+  double mean_recognition_us = 0.0;
+
+  double FalsePositiveRate() const;  // -1 without invalid configurations
+  double FalseNegativeRate() const;  // -1 when not counted or without valid ones
+};
+
+struct EvaluatorOptions {
+  double confidence_threshold = 0.99;
+  int max_tree_height = 3;  // a single star has height 1
+  int threads = 1;
+};
+
+class TopologyEvaluator {
+ public:
+  TopologyEvaluator(std::string category, const Tracks& tracks,
+                    std::vector<ObjectSymmetry> symmetry, RecognitionParameters parameters,
+                    TestSet test_set, EvaluatorOptions options);
+
+  // False positives and cost of `topology`; memoized. Thread-safe.
+  TopologyEvaluation Evaluate(const RelationTopology& topology);
+  // The same whatever the tree height, not memoized: for the bounds of the
+  // cost, which the complete topology sets even when its tree is too high.
+  TopologyEvaluation EvaluateUnbounded(const RelationTopology& topology) const;
+  // The same over a test set of its own, false negatives included, never
+  // memoized, regardless of tree height: for reporting a final choice on
+  // configurations the search did not see.
+  TopologyEvaluation EvaluateOn(const RelationTopology& topology, const TestSet& test_set) const;
+
+  SceneModel Build(const RelationTopology& topology) const;
+  int evaluations() const;
+  const TestSet& test_set() const { return test_set_; }
+
+ private:
+  TopologyEvaluation Measure(const RelationTopology& topology, const TestSet& test_set,
+                             bool count_false_negatives, bool check_height) const;
+
+  std::string category_;
+  const Tracks& tracks_;
+  std::vector<ObjectSymmetry> symmetry_;
+  RecognitionParameters parameters_;
+  TestSet test_set_;
+  EvaluatorOptions options_;
+  mutable std::mutex mutex_;
+  std::map<std::vector<Relation>, TopologyEvaluation> memo_;
+};
+
+}  // namespace sightline::core

@@ -1,0 +1,175 @@
+#include "core/topology_selection/topology_selection.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "core/ism_tree_builder.h"
+
+namespace sightline::core {
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// The evaluator's figures through the cost function; remembers the
+// cheapest topology it was asked about, which may be a neighbour the
+// search never moved to.
+class EvaluatorObjective : public TopologyObjective {
+ public:
+  EvaluatorObjective(TopologyEvaluator& evaluator, const TopologyCost& cost)
+      : evaluator_(evaluator), cost_(cost) {}
+
+  std::optional<double> Cost(const RelationTopology& topology) override {
+    const TopologyEvaluation evaluation = evaluator_.Evaluate(topology);
+    if (!evaluation.admissible) return std::nullopt;
+    const double cost = cost_(evaluation);
+    if (!best_ || cost < best_cost_) {
+      best_ = evaluation;
+      best_cost_ = cost;
+    }
+    return cost;
+  }
+  int Evaluations() const override { return evaluator_.evaluations(); }
+
+  const std::optional<TopologyEvaluation>& best() const { return best_; }
+  double best_cost() const { return best_cost_; }
+
+ private:
+  TopologyEvaluator& evaluator_;
+  const TopologyCost& cost_;
+  std::optional<TopologyEvaluation> best_;
+  double best_cost_ = kInfinity;
+};
+
+class Clock {
+ public:
+  double Elapsed() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace
+
+RelationUniverse CoOccurringPairs(const Tracks& tracks) {
+  RelationUniverse universe;
+  universe.object_count = static_cast<int>(tracks.objects.size());
+  for (int a = 0; a < universe.object_count; ++a) {
+    for (int b = a + 1; b < universe.object_count; ++b) {
+      if (tracks.CoOccurrences(a, b) > 0) universe.relations.push_back({a, b});
+    }
+  }
+  return universe;
+}
+
+SelectionResult SelectTopology(const std::string& category, const Tracks& tracks,
+                               const std::vector<ObjectSymmetry>& symmetry,
+                               const RecognitionParameters& parameters,
+                               const SelectionOptions& options,
+                               const SelectionObserver& observer) {
+  const Clock clock;
+  const int n = static_cast<int>(tracks.objects.size());
+  const int threads = options.evaluator.threads;
+  SelectionResult result;
+  SelectionProgress progress;
+  bool cancelled = false;
+  auto report = [&](const std::string& stage, double fraction) {
+    progress.stage = stage;
+    progress.fraction = fraction;
+    if (observer && !observer(progress)) cancelled = true;
+    return !cancelled;
+  };
+  auto cancel = [&] {
+    result.termination = "cancelled";
+    return result;
+  };
+
+  if (!report("test set", 0.0)) return cancel();
+  const SceneRecognizer complete(
+      BuildIsmTree(category, tracks, symmetry, RelationTopology::Complete(n), parameters));
+  TestSetOptions search_set = options.test_set;
+  search_set.seed = options.seed;
+  search_set.confidence_threshold = options.evaluator.confidence_threshold;
+  TopologyEvaluator evaluator(category, tracks, symmetry, parameters,
+                              GenerateTestSet(tracks, complete, search_set, threads),
+                              options.evaluator);
+  result.search_valid = static_cast<int>(evaluator.test_set().valid.size());
+  result.search_invalid = static_cast<int>(evaluator.test_set().invalid.size());
+
+  if (!report("bounds", 0.15)) return cancel();
+  std::vector<TopologyEvaluation> stars;
+  for (int i = 0; i < n; ++i) {
+    stars.push_back(evaluator.Evaluate(RelationTopology::Star(n, i)));
+    if (!report("bounds", 0.15 + 0.15 * (i + 1) / (n + 1))) return cancel();
+  }
+  const TopologyCost cost(stars, evaluator.EvaluateUnbounded(RelationTopology::Complete(n)),
+                          options.weights);
+  EvaluatorObjective objective(evaluator, cost);
+
+  RelationTopology start = RelationTopology::Star(n, 0);
+  double start_cost = kInfinity;
+  for (const TopologyEvaluation& star : stars) {
+    if (const double c = objective.Cost(star.topology).value_or(kInfinity); c < start_cost) {
+      start = star.topology;
+      start_cost = c;
+    }
+  }
+  const RelationUniverse universe = CoOccurringPairs(tracks);
+  std::mt19937_64 rng(options.seed);
+  if (options.start == StartTopology::kGiven && options.given_start) {
+    start = *options.given_start;
+  } else if (options.start == StartTopology::kRandom) {
+    // A random start the search can leave: one of finite cost.
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      RelationTopology candidate = RandomConnectedTopology(universe, rng);
+      if (const auto c = objective.Cost(candidate); c && !std::isinf(*c)) {
+        start = std::move(candidate);
+        break;
+      }
+    }
+  }
+
+  OptimizerOptions search = options.optimizer;
+  search.seed = options.seed;
+  const double before_search = clock.Elapsed();
+  if (search.time_budget_s > 0) {
+    search.time_budget_s = std::max(1e-3, search.time_budget_s - before_search);
+  }
+  auto budget_fraction = [&](const OptimizerStep& step) {
+    double f = 0.0;
+    if (search.time_budget_s > 0) f = std::max(f, step.elapsed_s / search.time_budget_s);
+    if (search.max_evaluations > 0)
+      f = std::max(f, static_cast<double>(step.evaluations) / search.max_evaluations);
+    return std::min(1.0, f);
+  };
+  auto on_step = [&](const OptimizerStep& step) {
+    progress.iteration = step.iteration;
+    progress.evaluations = step.evaluations;
+    progress.best_cost = objective.best_cost();
+    if (objective.best()) {
+      progress.best_false_positive_rate = objective.best()->FalsePositiveRate();
+      progress.best_mean_recognition_us = objective.best()->mean_recognition_us;
+    }
+    return report("search", 0.3 + 0.6 * budget_fraction(step));
+  };
+  result.search = Optimize(objective, universe, start, search, on_step);
+  if (cancelled) return cancel();
+
+  result.topology = objective.best() ? objective.best()->topology : start;
+  result.cost = objective.best_cost();
+  result.on_search_set = evaluator.Evaluate(result.topology);
+  result.termination = result.search.termination;
+
+  if (!report("validation", 0.9)) return cancel();
+  TestSetOptions fresh_set = search_set;
+  fresh_set.seed = options.seed + 1;
+  result.on_fresh_set =
+      evaluator.EvaluateOn(result.topology, GenerateTestSet(tracks, complete, fresh_set, threads));
+  if (!report("validation", 1.0)) return cancel();
+  return result;
+}
+
+}  // namespace sightline::core

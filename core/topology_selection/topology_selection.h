@@ -1,0 +1,67 @@
+#pragma once
+// Relation topology selection (ism.md §8): generate test configurations,
+// bound the cost by the star and complete topologies, search from a start
+// topology, and judge the choice on a second, fresh test set.
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/relation_topology.h"
+#include "core/scene_model.h"
+#include "core/topology_selection/optimizer.h"
+#include "core/topology_selection/test_set.h"
+#include "core/topology_selection/topology_cost.h"
+#include "core/topology_selection/topology_evaluator.h"
+#include "core/tracks.h"
+
+namespace sightline::core {
+
+enum class StartTopology { kBestStar, kRandom, kGiven };
+
+struct SelectionOptions {
+  uint64_t seed = 1;  // the search's test set uses it, the fresh one seed + 1
+  TestSetOptions test_set;  // its seed is replaced by the above
+  EvaluatorOptions evaluator;
+  CostWeights weights;
+  OptimizerOptions optimizer;  // its seed is replaced; its budgets cover the whole selection
+  StartTopology start = StartTopology::kBestStar;
+  std::optional<RelationTopology> given_start;
+};
+
+struct SelectionProgress {
+  std::string stage;  // "test set", "bounds", "search", "validation"
+  double fraction = 0.0;
+  int iteration = 0;
+  int evaluations = 0;
+  double best_cost = 0.0;
+  double best_false_positive_rate = -1.0;  // on the search's test set
+  double best_mean_recognition_us = 0.0;
+};
+
+// Returning false stops the selection at once ("cancelled").
+using SelectionObserver = std::function<bool(const SelectionProgress&)>;
+
+struct SelectionResult {
+  RelationTopology topology;  // the cheapest topology evaluated
+  double cost = 0.0;
+  OptimizationResult search;
+  TopologyEvaluation on_search_set;
+  TopologyEvaluation on_fresh_set;  // false positives and negatives, time
+  int search_valid = 0;
+  int search_invalid = 0;
+  std::string termination;  // the search's, or "cancelled"
+};
+
+SelectionResult SelectTopology(const std::string& category, const Tracks& tracks,
+                               const std::vector<ObjectSymmetry>& symmetry,
+                               const RecognitionParameters& parameters,
+                               const SelectionOptions& options,
+                               const SelectionObserver& observer = {});
+
+// Pairs of objects seen together at least once.
+RelationUniverse CoOccurringPairs(const Tracks& tracks);
+
+}  // namespace sightline::core

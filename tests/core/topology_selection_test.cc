@@ -1,0 +1,283 @@
+// Test sets, evaluation, cost and the whole selection on a synthetic scene
+// where the answer is known: B and C slide together along the table, far
+// from A, so a star around A accepts B and C from different moments (false
+// positives) and one relation between B and C rejects them.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "core/heuristic_trainer.h"
+#include "core/ism_tree_builder.h"
+#include "core/learner.h"
+#include "core/topology_selection/topology_selection.h"
+#include "tests/core/synthetic_scene.h"
+
+namespace sightline::core {
+namespace {
+
+using testing::Object;
+
+std::vector<Snapshot> SlidingPair(int count = 21) {
+  std::vector<Snapshot> snapshots;
+  for (int k = 0; k < count; ++k) {
+    const double slide = 0.6 * k / (count - 1);
+    Snapshot s;
+    s.objects = {Object("A", {0.0, 0.0, 0.0}), Object("B", {0.3 + slide, 0.0, 0.0}, 0.3),
+                 Object("C", {0.3 + slide, 0.25, 0.0}, -0.2), Object("D", {0.0, -0.3, 0.0}, 1.0)};
+    snapshots.push_back(std::move(s));
+  }
+  return snapshots;
+}
+
+struct Scene {
+  Tracks tracks = MakeTracks(SlidingPair());
+  std::vector<ObjectSymmetry> symmetry = std::vector<ObjectSymmetry>(4);
+  int n = 4;
+  int a = tracks.Find("A", "1"), b = tracks.Find("B", "1"), c = tracks.Find("C", "1");
+  SceneRecognizer Recognizer(const RelationTopology& t) const {
+    return SceneRecognizer(BuildIsmTree("slide", tracks, symmetry, t, {}));
+  }
+};
+
+bool SameConfigurations(const std::vector<TestConfiguration>& x,
+                        const std::vector<TestConfiguration>& y) {
+  if (x.size() != y.size()) return false;
+  for (size_t i = 0; i < x.size(); ++i) {
+    if (x[i].objects.size() != y[i].objects.size()) return false;
+    for (size_t j = 0; j < x[i].objects.size(); ++j) {
+      if (!x[i].objects[j].pose.isApprox(y[i].objects[j].pose, 1e-12)) return false;
+    }
+  }
+  return true;
+}
+
+TEST(TestSet, IsLabelledByTheCompleteTopologyAndReproducible) {
+  const Scene scene;
+  const SceneRecognizer complete = scene.Recognizer(RelationTopology::Complete(scene.n));
+  TestSetOptions options;
+  options.invalid_target = 30;
+  options.valid_target = 10;
+  const TestSet set = GenerateTestSet(scene.tracks, complete, options, 1);
+  ASSERT_EQ(set.invalid.size(), 30u);
+  ASSERT_EQ(set.valid.size(), 10u);
+  long long work = 0;
+  for (const auto& c : set.invalid) EXPECT_LT(BestConfidence(complete, c.objects, work), 0.99);
+  for (const auto& c : set.valid) EXPECT_GE(BestConfidence(complete, c.objects, work), 0.99);
+  EXPECT_GT(work, 0);
+  // The reference object stands where it was demonstrated.
+  for (const auto& c : set.invalid) {
+    const auto& placed = c.objects[c.reference_object].pose;
+    bool demonstrated = false;
+    for (const auto& pose : scene.tracks.poses[c.reference_object])
+      demonstrated |= pose && pose->isApprox(placed, 1e-12);
+    EXPECT_TRUE(demonstrated);
+  }
+
+  const TestSet again = GenerateTestSet(scene.tracks, complete, options, 2);  // other thread count
+  EXPECT_TRUE(SameConfigurations(set.invalid, again.invalid));
+  EXPECT_TRUE(SameConfigurations(set.valid, again.valid));
+  EXPECT_EQ(set.draws, again.draws);
+  options.seed = 2;
+  EXPECT_FALSE(SameConfigurations(set.invalid,
+                                  GenerateTestSet(scene.tracks, complete, options, 1).invalid));
+}
+
+TEST(TestSet, StopsAtTheDrawLimitWhenNothingIsInvalid) {
+  // A rigid scene: every configuration is a demonstrated one.
+  const Tracks tracks = MakeTracks(testing::Jittered(
+      {Object("A", {0, 0, 0}), Object("B", {0.3, 0, 0}), Object("C", {0, 0.3, 0})}, 5, 0.0));
+  const SceneRecognizer complete(BuildIsmTree("rigid", tracks, std::vector<ObjectSymmetry>(3),
+                                              RelationTopology::Complete(3), {}));
+  TestSetOptions options;
+  options.max_draws = 50;
+  const TestSet set = GenerateTestSet(tracks, complete, options, 1);
+  EXPECT_TRUE(set.invalid.empty());
+  EXPECT_EQ(set.draws, 50);
+  EXPECT_EQ(set.valid.size(), 50u);
+}
+
+class Evaluation : public ::testing::Test {
+ protected:
+  Scene scene;
+  TopologyEvaluator evaluator{
+      "slide",
+      scene.tracks,
+      scene.symmetry,
+      {},
+      GenerateTestSet(scene.tracks, scene.Recognizer(RelationTopology::Complete(4)),
+                      TestSetOptions{.invalid_target = 40, .valid_target = 10}, 1),
+      EvaluatorOptions{.max_tree_height = 3, .threads = 2}};
+};
+
+TEST_F(Evaluation, CountsFalsePositivesAndMemoizes) {
+  const auto star = evaluator.Evaluate(RelationTopology::Star(4, scene.a));
+  const auto complete = evaluator.EvaluateUnbounded(RelationTopology::Complete(4));
+  EXPECT_EQ(complete.false_positives, 0);  // by construction
+  EXPECT_GT(star.false_positives, 10);
+  EXPECT_EQ(star.invalid_count, 40);
+  EXPECT_GT(star.mean_work, 0.0);
+  EXPECT_LT(star.mean_work, complete.mean_work);
+  EXPECT_GT(star.mean_recognition_us, 0.0);
+
+  std::vector<Relation> with_pair = RelationTopology::Star(4, scene.a).relations();
+  with_pair.push_back({scene.b, scene.c});
+  const auto paired = evaluator.Evaluate(RelationTopology(4, with_pair));
+  EXPECT_LT(paired.false_positives, star.false_positives / 4);
+
+  EXPECT_EQ(evaluator.evaluations(), 2);
+  const auto again = evaluator.Evaluate(RelationTopology::Star(4, scene.a));
+  EXPECT_EQ(evaluator.evaluations(), 2);
+  EXPECT_EQ(again.false_positives, star.false_positives);
+  EXPECT_EQ(again.mean_work, star.mean_work);
+}
+
+TEST_F(Evaluation, FreshSetsCountFalseNegativesToo) {
+  const TestSet fresh = GenerateTestSet(scene.tracks, scene.Recognizer(RelationTopology::Complete(4)),
+                                        TestSetOptions{.invalid_target = 20, .seed = 9}, 1);
+  const auto e = evaluator.EvaluateOn(RelationTopology::Complete(4), fresh);
+  EXPECT_EQ(e.false_negatives, 0);
+  EXPECT_EQ(e.valid_count, static_cast<int>(fresh.valid.size()));
+  EXPECT_EQ(e.FalseNegativeRate(), 0.0);
+  EXPECT_EQ(evaluator.evaluations(), 0) << "fresh-set evaluations are not memoized";
+}
+
+TEST_F(Evaluation, TreesAboveTheHeightBoundAreInadmissible) {
+  TopologyEvaluator low("slide", scene.tracks, scene.symmetry, {}, evaluator.test_set(),
+                        EvaluatorOptions{.max_tree_height = 1});
+  EXPECT_TRUE(low.Evaluate(RelationTopology::Star(4, 0)).admissible);
+  const auto path = low.Evaluate(RelationTopology(4, {{0, 1}, {1, 2}, {2, 3}}));
+  EXPECT_FALSE(path.admissible);
+  EXPECT_GT(path.tree_height, 1);
+}
+
+TEST_F(Evaluation, CostIsNormalizedBetweenStarsAndComplete) {
+  std::vector<TopologyEvaluation> stars;
+  for (int i = 0; i < 4; ++i) stars.push_back(evaluator.Evaluate(RelationTopology::Star(4, i)));
+  const auto complete = evaluator.EvaluateUnbounded(RelationTopology::Complete(4));
+  const TopologyCost cost(stars, complete, CostWeights{.false_positives = 5, .runtime = 1});
+  int worst = 0;
+  for (const auto& s : stars) worst = std::max(worst, s.false_positives);
+  EXPECT_EQ(cost.max_false_positives(), worst);
+  EXPECT_DOUBLE_EQ(cost(complete), 1.0);  // no false positives, the most effort
+  for (const auto& s : stars) {
+    EXPECT_NEAR(cost(s), 5.0 * s.false_positives / worst +
+                             (s.mean_work - cost.min_work()) / (cost.max_work() - cost.min_work()),
+                1e-12);
+  }
+  TopologyEvaluation worse = stars[0];
+  worse.false_positives = worst + 1;
+  EXPECT_TRUE(std::isinf(cost(worse)));
+  TopologyEvaluation slower = complete;
+  slower.mean_work *= 1.01;
+  EXPECT_TRUE(std::isinf(cost(slower)));
+  TopologyEvaluation high = stars[0];
+  high.admissible = false;
+  EXPECT_TRUE(std::isinf(cost(high)));
+
+  // Degenerate bounds (all topologies alike) give finite costs, not NaN.
+  const TopologyCost flat({complete}, complete, {});
+  EXPECT_EQ(flat(complete), 0.0);
+}
+
+TEST(TopologySelection, FindsTheRelationThatRejectsTheFalsePositives) {
+  const Scene scene;
+  SelectionOptions options;
+  options.optimizer.kind = OptimizerKind::kHillClimbing;
+  options.test_set.invalid_target = 40;
+  options.evaluator.threads = 2;
+  int reports = 0;
+  const SelectionResult result = SelectTopology("slide", scene.tracks, scene.symmetry, {}, options,
+                                                [&](const SelectionProgress& p) {
+                                                  EXPECT_GE(p.fraction, 0.0);
+                                                  EXPECT_LE(p.fraction, 1.0);
+                                                  ++reports;
+                                                  return true;
+                                                });
+  EXPECT_TRUE(result.topology.Contains(scene.b, scene.c));
+  EXPECT_EQ(result.on_search_set.false_positives, 0);
+  EXPECT_LE(result.on_fresh_set.FalsePositiveRate(), 0.05);
+  EXPECT_GT(result.on_fresh_set.invalid_count, 0);
+  EXPECT_LT(result.topology.relations().size(), 6u) << "cheaper than the complete topology";
+  EXPECT_EQ(result.termination, "converged");
+  EXPECT_GT(reports, 3);
+}
+
+TEST(TopologySelection, ObserverCancels) {
+  const Scene scene;
+  int calls = 0;
+  const SelectionResult result =
+      SelectTopology("slide", scene.tracks, scene.symmetry, {}, SelectionOptions{},
+                     [&](const SelectionProgress&) { return ++calls < 3; });
+  EXPECT_EQ(result.termination, "cancelled");
+}
+
+TEST(HeuristicTrainer, JoinsTheObjectsThatMoveTogether) {
+  const Scene scene;
+  const RelationTopology t = HeuristicTopology(scene.tracks);
+  EXPECT_TRUE(t.IsConnected());
+  EXPECT_EQ(t.relations().size(), 3u);
+  EXPECT_TRUE(t.Contains(scene.b, scene.c));
+}
+
+TEST(HeuristicTrainer, WithoutStablePairsIsTheReferenceStar) {
+  // Every pair's direction swings: no pair is admissible, the root star remains.
+  std::vector<Snapshot> snapshots;
+  for (int k = 0; k < 20; ++k) {
+    const double angle = 0.5 + 2.0 * k;
+    Snapshot s;
+    s.objects = {Object("A", {0, 0, 0}),
+                 Object("B", {0.4 * std::cos(angle), 0.4 * std::sin(angle), 0}),
+                 Object("C", {0.4 * std::cos(angle), 0.3 * std::sin(angle), 0})};
+    snapshots.push_back(s);
+  }
+  const Tracks tracks = MakeTracks(snapshots);
+  EXPECT_EQ(HeuristicTopology(tracks), RelationTopology::Star(3, ChooseReferenceObject(tracks)));
+}
+
+TEST(LearnOptimized, SummaryReportsTheSelectionAndSameSeedSameModel) {
+  LearnOptions options;
+  options.strategy = TopologyStrategy::kOptimized;
+  options.selection.test_set.invalid_target = 30;
+  options.selection.seed = 5;
+  const LearnResult first = Learn("slide", SlidingPair(), options);
+  ASSERT_TRUE(first.ok()) << first.error().message;
+  const LearnSummary& s = first.summary;
+  EXPECT_EQ(s.strategy, TopologyStrategy::kOptimized);
+  ASSERT_TRUE(s.optimizer.has_value());
+  EXPECT_EQ(*s.optimizer, OptimizerKind::kRecordHunt);
+  EXPECT_GE(s.false_positive_rate, 0.0);
+  EXPECT_LE(s.false_positive_rate, 0.05);
+  EXPECT_GE(s.false_negative_rate, 0.0);
+  EXPECT_GT(s.mean_recognition_us, 0.0);
+  EXPECT_GT(s.evaluations, 4);
+  EXPECT_GT(s.test_invalid, 0);
+  EXPECT_EQ(s.termination, "converged");
+  EXPECT_NE(s.BriefReport().find("false positives"), std::string::npos);
+
+  const LearnResult second = Learn("slide", SlidingPair(), options);
+  ASSERT_TRUE(second.ok());
+  EXPECT_EQ(second.model().topology, first.model().topology);
+}
+
+TEST(LearnOptimized, CancellationFailsTheLearning) {
+  LearnOptions options;
+  options.strategy = TopologyStrategy::kOptimized;
+  options.observer = [](const SelectionProgress& p) { return p.stage != "search"; };
+  const LearnResult r = Learn("slide", SlidingPair(), options);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.summary.termination, "cancelled");
+}
+
+TEST(LearnHeuristic, LearnsATreeOverAllObjects) {
+  LearnOptions options;
+  options.strategy = TopologyStrategy::kHeuristic;
+  const LearnResult r = Learn("slide", SlidingPair(), options);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r.summary.relation_count, 3);
+  EXPECT_LT(r.summary.false_positive_rate, 0.0) << "a fixed strategy is not measured";
+}
+
+}  // namespace
+}  // namespace sightline::core
