@@ -16,10 +16,16 @@ std::vector<Snapshot> Triangle() {
                   0.005);
 }
 
+LearnOptions Complete() {
+  LearnOptions options;
+  options.strategy = TopologyStrategy::kComplete;
+  return options;
+}
+
 // ism.md §12: the complete topology on {A, B, C} is root A over {A, sub(B:
 // B, C), C}, with 4 and 2 leaf slots.
 TEST(IsmTreeBuilder, CompleteTriangleNestsOneSubScene) {
-  const LearnResult r = Learn("tri", Triangle(), {});
+  const LearnResult r = Learn("tri", Triangle(), Complete());
   ASSERT_TRUE(r.ok());
   const SceneModel& m = r.model();
   ASSERT_EQ(m.isms.size(), 2u);
@@ -50,7 +56,7 @@ TEST(IsmTreeBuilder, StarIsOneIsmWithEveryObjectAsLeaf) {
 }
 
 TEST(IsmTreeBuilder, SelfRelationOfAPlainReferenceIsIdentity) {
-  const LearnResult r = Learn("tri", Triangle(), {});
+  const LearnResult r = Learn("tri", Triangle(), Complete());
   const IsmMember& self = r.model().isms[0].members[0];
   for (const auto& relation : self.relations)
     EXPECT_TRUE(relation.isApprox(Eigen::Isometry3d::Identity()));
@@ -59,7 +65,7 @@ TEST(IsmTreeBuilder, SelfRelationOfAPlainReferenceIsIdentity) {
 TEST(IsmTreeBuilder, RelationsSkipSnapshotsWhereAPartnerIsMissing) {
   auto snapshots = Triangle();
   snapshots[2].objects.pop_back();  // C unseen once
-  const LearnResult r = Learn("tri", snapshots, {});
+  const LearnResult r = Learn("tri", snapshots, Complete());
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(r.model().isms[0].members[2].relations.size(), 4u);
 }
