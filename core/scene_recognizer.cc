@@ -17,6 +17,7 @@ namespace {
 
 constexpr double kPoseEpsilon = 1e-5;  // pose equality (ism.md §10)
 constexpr double kWeightEpsilon = 1e-9;
+constexpr double kMergeShare = 0.05;
 
 bool IsSymmetric(const ObjectSymmetry& s) { return s.symmetry != Symmetry::kNone; }
 
@@ -98,11 +99,18 @@ SceneRecognizer::SceneRecognizer(SceneModel model) : model_(std::move(model)) {
           !(static_cast<int>(m) == compiled.self_member && source.object == ism.reference_object &&
             IsSymmetric(compiled.reference_symmetry));
 
-      // Identical relations (a reference's self-relations) vote once.
+      // Relations closer than a twentieth of the tolerances vote once: a
+      // demonstration that holds still records the same relation again and
+      // again, and every copy would cost a vote and a comparison.
+      const double merge_distance = kMergeShare * model_.parameters.bin_size;
+      const double merge_rotation =
+          std::sin(kMergeShare * model_.parameters.max_angle_deg * std::numbers::pi / 180.0);
       std::vector<Eigen::Isometry3d> relations;
       for (const Eigen::Isometry3d& r : source.relations) {
-        if (std::none_of(relations.begin(), relations.end(),
-                         [&](const Eigen::Isometry3d& q) { return SamePose(q, r); })) {
+        if (std::none_of(relations.begin(), relations.end(), [&](const Eigen::Isometry3d& q) {
+              return (q.translation() - r.translation()).cwiseAbs().maxCoeff() < merge_distance &&
+                     (q.linear() - r.linear()).cwiseAbs().maxCoeff() < merge_rotation;
+            })) {
           relations.push_back(r);
         }
       }
