@@ -133,9 +133,10 @@ SceneRecognizer::SceneRecognizer(SceneModel model) : model_(std::move(model)) {
 class SceneRecognizer::Evaluation {
  public:
   Evaluation(const SceneRecognizer& recognizer, const std::vector<ObjectObservation>& objects,
-             const RecognitionParameters& parameters, bool single_best)
+             const RecognitionParameters& parameters, bool single_best, double min_confidence)
       : recognizer_(recognizer),
         single_best_(single_best),
+        min_confidence_(min_confidence),
         objects_(objects),
         bin_size_(parameters.bin_size),
         radius2_(0.75 * parameters.bin_size * parameters.bin_size),
@@ -313,7 +314,9 @@ class SceneRecognizer::Evaluation {
         return bins[a].votes.size() > bins[b].votes.size();
       });
     }
-    double best_so_far = 0.0;
+    // Root bins that cannot reach the least confidence asked for need no look.
+    double best_so_far =
+        best_only ? std::max(0.0, min_confidence_ * ism.leaf_count - 2 * kWeightEpsilon) : 0.0;
 
     std::vector<int> produced;
     std::vector<int> assignment(n_members);
@@ -438,6 +441,7 @@ class SceneRecognizer::Evaluation {
 
   const SceneRecognizer& recognizer_;
   const bool single_best_;
+  const double min_confidence_;
   const std::vector<ObjectObservation>& objects_;
   const double bin_size_;
   const double radius2_;
@@ -463,7 +467,7 @@ std::vector<SceneInstance> SceneRecognizer::Recognize(const std::vector<ObjectOb
                                                       long long& work) const {
   if (isms_.empty()) return {};
   Evaluation evaluation(*this, objects, options.parameters.value_or(model_.parameters),
-                        options.max_instances == 1);
+                        options.max_instances == 1, options.min_confidence);
   std::vector<int> roots = evaluation.Run();
   work += evaluation.work();
 

@@ -1,5 +1,6 @@
 #include "core/topology_selection/test_set.h"
 
+#include <algorithm>
 #include <random>
 
 #include "core/topology_selection/parallel_for.h"
@@ -27,16 +28,18 @@ std::vector<std::vector<int>> CoOccurrenceSnapshots(const Tracks& tracks) {
 
 }  // namespace
 
-double BestConfidence(const SceneRecognizer& recognizer,
-                      const std::vector<ObjectObservation>& objects, long long& work) {
+bool Accepts(const SceneRecognizer& recognizer, const std::vector<ObjectObservation>& objects,
+             double threshold, long long& work) {
   RecognitionOptions options;
   options.max_instances = 1;
+  options.min_confidence = threshold;  // lets recognition skip what cannot reach it
   const auto instances = recognizer.Recognize(objects, options, work);
-  return instances.empty() ? 0.0 : instances.front().confidence;
+  return !instances.empty() && instances.front().confidence >= threshold;
 }
 
 TestSet GenerateTestSet(const Tracks& tracks, const SceneRecognizer& complete,
-                        const TestSetOptions& options, int threads) {
+                        const TestSetOptions& options, int threads,
+                        const std::function<bool(double)>& progress) {
   TestSet set;
   const int n = static_cast<int>(tracks.objects.size());
   if (n == 0 || tracks.snapshot_count == 0) return set;
@@ -82,7 +85,7 @@ TestSet GenerateTestSet(const Tracks& tracks, const SceneRecognizer& complete,
     std::vector<char> valid(batch.size());
     ParallelFor(static_cast<int>(batch.size()), threads, [&](int i) {
       long long work = 0;
-      valid[i] = BestConfidence(complete, batch[i].objects, work) >= options.confidence_threshold;
+      valid[i] = Accepts(complete, batch[i].objects, options.confidence_threshold, work);
     });
     for (size_t i = 0; i < batch.size(); ++i) {
       if (static_cast<int>(set.invalid.size()) >= options.invalid_target) break;
@@ -93,6 +96,9 @@ TestSet GenerateTestSet(const Tracks& tracks, const SceneRecognizer& complete,
         set.valid.push_back(std::move(batch[i]));
       }
     }
+    const double found = static_cast<double>(set.invalid.size()) / std::max(1, options.invalid_target);
+    if (progress && !progress(std::max(found, static_cast<double>(set.draws) / options.max_draws)))
+      break;
   }
   return set;
 }

@@ -6,6 +6,7 @@
 // arrangement is, the complete topology decides.
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "core/scene_object.h"
@@ -15,9 +16,9 @@
 namespace sightline::core {
 
 struct TestSetOptions {
-  int invalid_target = 100;  // stop drawing once this many invalid ones are found
+  int invalid_target = 150;  // stop drawing once this many invalid ones are found
   int valid_target = 50;     // valid ones kept (to count false negatives)
-  int max_draws = 4000;      // give up drawing after this many
+  int max_draws = 2000;      // give up drawing after this many (a rigid scene has no invalid ones)
   double confidence_threshold = 0.99;  // complete-topology confidence that makes one valid
   uint64_t seed = 1;
 };
@@ -35,11 +36,14 @@ struct TestSet {
 
 // `complete` is the complete topology's recognizer for the same tracks. The
 // result depends on the options (seed included) alone, not on `threads`.
+// `progress` hears the share of invalid configurations found after every
+// batch; returning false stops drawing (the set is then incomplete).
 TestSet GenerateTestSet(const Tracks& tracks, const SceneRecognizer& complete,
-                        const TestSetOptions& options, int threads);
+                        const TestSetOptions& options, int threads,
+                        const std::function<bool(double)>& progress = {});
 
-// The confidence of the best instance `recognizer` finds, 0 if none.
-double BestConfidence(const SceneRecognizer& recognizer,
-                      const std::vector<ObjectObservation>& objects, long long& work);
+// Whether `recognizer` finds an instance of at least `threshold` confidence.
+bool Accepts(const SceneRecognizer& recognizer, const std::vector<ObjectObservation>& objects,
+             double threshold, long long& work);
 
 }  // namespace sightline::core

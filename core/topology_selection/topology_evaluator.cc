@@ -100,8 +100,8 @@ TopologyEvaluation TopologyEvaluator::Measure(const RelationTopology& topology,
   ParallelFor(static_cast<int>(configurations.size()), options_.threads, [&](int i) {
     Outcome& outcome = outcomes[i];
     const double start = ThreadCpuMicroseconds();
-    outcome.accepted = BestConfidence(recognizer, configurations[i]->objects, outcome.work) >=
-                       options_.confidence_threshold;
+    outcome.accepted = Accepts(recognizer, configurations[i]->objects,
+                               options_.confidence_threshold, outcome.work);
     outcome.us = ThreadCpuMicroseconds() - start;
   });
   evaluation.invalid_count = static_cast<int>(invalid);

@@ -93,9 +93,14 @@ SelectionResult SelectTopology(const std::string& category, const Tracks& tracks
   TestSetOptions search_set = options.test_set;
   search_set.seed = options.seed;
   search_set.confidence_threshold = options.evaluator.confidence_threshold;
-  TopologyEvaluator evaluator(category, tracks, symmetry, parameters,
-                              GenerateTestSet(tracks, complete, search_set, threads),
-                              options.evaluator);
+  TopologyEvaluator evaluator(
+      category, tracks, symmetry, parameters,
+      GenerateTestSet(tracks, complete, search_set, threads,
+                      [&](double f) { return report("test set", 0.15 * std::min(1.0, f)); }),
+      options.evaluator);
+  if (cancelled) return cancel();
+  // Validation draws a set as large again; the search leaves it that time.
+  const double test_set_s = clock.Elapsed();
   result.search_valid = static_cast<int>(evaluator.test_set().valid.size());
   result.search_invalid = static_cast<int>(evaluator.test_set().invalid.size());
 
@@ -136,7 +141,7 @@ SelectionResult SelectTopology(const std::string& category, const Tracks& tracks
   search.seed = options.seed;
   const double before_search = clock.Elapsed();
   if (search.time_budget_s > 0) {
-    search.time_budget_s = std::max(1e-3, search.time_budget_s - before_search);
+    search.time_budget_s = std::max(1e-3, search.time_budget_s - before_search - test_set_s);
   }
   auto budget_fraction = [&](const OptimizerStep& step) {
     double f = 0.0;
@@ -166,8 +171,11 @@ SelectionResult SelectTopology(const std::string& category, const Tracks& tracks
   if (!report("validation", 0.9)) return cancel();
   TestSetOptions fresh_set = search_set;
   fresh_set.seed = options.seed + 1;
-  result.on_fresh_set =
-      evaluator.EvaluateOn(result.topology, GenerateTestSet(tracks, complete, fresh_set, threads));
+  const TestSet fresh = GenerateTestSet(tracks, complete, fresh_set, threads, [&](double f) {
+    return report("validation", 0.9 + 0.09 * std::min(1.0, f));
+  });
+  if (cancelled) return cancel();
+  result.on_fresh_set = evaluator.EvaluateOn(result.topology, fresh);
   if (!report("validation", 1.0)) return cancel();
   return result;
 }

@@ -21,12 +21,22 @@ namespace sightline::core {
 
 enum class StartTopology { kBestStar, kRandom, kGiven };
 
+// The budget a learning job gets unless told otherwise: on two cores it
+// lets a ten-object scene converge and bounds a slow one's wait.
+inline OptimizerOptions DefaultSelectionSearch() {
+  OptimizerOptions search;
+  search.time_budget_s = 45.0;
+  search.max_evaluations = 2000;
+  return search;
+}
+
 struct SelectionOptions {
   uint64_t seed = 1;  // the search's test set uses it, the fresh one seed + 1
   TestSetOptions test_set;  // its seed is replaced by the above
   EvaluatorOptions evaluator;
   CostWeights weights;
-  OptimizerOptions optimizer;  // its seed is replaced; its budgets cover the whole selection
+  // Its seed is replaced; its budgets cover the whole selection.
+  OptimizerOptions optimizer = DefaultSelectionSearch();
   StartTopology start = StartTopology::kBestStar;
   std::optional<RelationTopology> given_start;
 };

@@ -12,9 +12,9 @@ target_link_libraries(core_tests PRIVATE sightline_core GTest::gtest GTest::gtes
 target_include_directories(core_tests PRIVATE ${PROJECT_SOURCE_DIR})
 gtest_discover_tests(core_tests)
 
-add_executable(core_real_data_tests real_data_recognition_test.cc)
+add_executable(core_real_data_tests real_data_recognition_test.cc real_data_topology_test.cc)
 target_link_libraries(core_real_data_tests PRIVATE
   sightline_core sightline_convert sightline_formats GTest::gtest GTest::gtest_main sightline_warnings)
 target_compile_definitions(core_real_data_tests PRIVATE SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(core_real_data_tests PRIVATE ${PROJECT_SOURCE_DIR})
-gtest_discover_tests(core_real_data_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(core_real_data_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)

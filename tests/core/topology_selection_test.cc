@@ -63,8 +63,15 @@ TEST(TestSet, IsLabelledByTheCompleteTopologyAndReproducible) {
   ASSERT_EQ(set.invalid.size(), 30u);
   ASSERT_EQ(set.valid.size(), 10u);
   long long work = 0;
-  for (const auto& c : set.invalid) EXPECT_LT(BestConfidence(complete, c.objects, work), 0.99);
-  for (const auto& c : set.valid) EXPECT_GE(BestConfidence(complete, c.objects, work), 0.99);
+  for (const auto& c : set.invalid) {
+    const auto found = complete.Recognize(c.objects);
+    EXPECT_TRUE(found.empty() || found[0].confidence < 0.99);
+    EXPECT_FALSE(Accepts(complete, c.objects, 0.99, work));
+  }
+  for (const auto& c : set.valid) {
+    EXPECT_GE(complete.Recognize(c.objects).at(0).confidence, 0.99);
+    EXPECT_TRUE(Accepts(complete, c.objects, 0.99, work));
+  }
   EXPECT_GT(work, 0);
   // The reference object stands where it was demonstrated.
   for (const auto& c : set.invalid) {
