@@ -40,12 +40,11 @@ std::string Percent(int count, int total) {
 }
 
 void PrintRow(const Row& row) {
-  std::printf("| %s | %d | %s | %s | %s | %.1f | %.3f | %d | %s |\n", row.topology.c_str(),
-              row.relations, row.search_fp.c_str(),
-              Percent(row.fresh.false_positives, row.fresh.invalid_count).c_str(),
-              Percent(row.fresh.false_negatives, row.fresh.valid_count).c_str(),
-              row.fresh.mean_recognition_us, row.learning_s, row.evaluations,
-              row.termination.c_str());
+  std::printf(
+      "| %s | %d | %s | %s | %s | %.1f | %.3f | %d | %s |\n", row.topology.c_str(), row.relations,
+      row.search_fp.c_str(), Percent(row.fresh.false_positives, row.fresh.invalid_count).c_str(),
+      Percent(row.fresh.false_negatives, row.fresh.valid_count).c_str(),
+      row.fresh.mean_recognition_us, row.learning_s, row.evaluations, row.termination.c_str());
   std::fflush(stdout);
 }
 
@@ -62,8 +61,7 @@ void RunCategory(const Category& category, const Settings& settings, std::ofstre
   const int n = static_cast<int>(tracks.objects.size());
   std::vector<core::ObjectSymmetry> symmetry(n);
   for (int i = 0; i < n; ++i) {
-    if (auto it = category.symmetries.find(tracks.objects[i].type);
-        it != category.symmetries.end())
+    if (auto it = category.symmetries.find(tracks.objects[i].type); it != category.symmetries.end())
       symmetry[i] = it->second;
   }
   const core::RecognitionParameters parameters;
@@ -116,10 +114,10 @@ void RunCategory(const Category& category, const Settings& settings, std::ofstre
     const core::SelectionResult selected =
         core::SelectTopology(category.name, tracks, symmetry, parameters, run);
     const double learning_s = Seconds(start);
-    PrintRow({core::ToString(run.optimizer.kind),
-              static_cast<int>(selected.topology.relations().size()), selected.on_fresh_set,
-              learning_s, selected.search.evaluations, selected.termination,
-              Percent(selected.on_search_set.false_positives, selected.on_search_set.invalid_count)});
+    PrintRow(
+        {core::ToString(run.optimizer.kind), static_cast<int>(selected.topology.relations().size()),
+         selected.on_fresh_set, learning_s, selected.search.evaluations, selected.termination,
+         Percent(selected.on_search_set.false_positives, selected.on_search_set.invalid_count)});
     if (history) {
       for (const core::OptimizerStep& step : selected.search.history) {
         *history << category.name << ',' << core::ToString(run.optimizer.kind) << ','
@@ -147,15 +145,20 @@ int main(int argc, char** argv) {
                  "invalid test configurations to draw");
   app.add_option("--valid", settings.selection.test_set.valid_target,
                  "valid test configurations to keep");
+  app.add_option("--max-draws", settings.selection.test_set.max_draws,
+                 "test configurations drawn at most (with --invalid as large: exactly this many)");
   app.add_option("--neighbours", settings.selection.optimizer.max_neighbours,
                  "neighbours sampled per step (-1: all)");
   app.add_option("--time-budget", settings.selection.optimizer.time_budget_s, "seconds per search");
   app.add_option("--max-evaluations", settings.selection.optimizer.max_evaluations,
                  "topologies per search");
-  app.add_option("--fp-weight", settings.selection.weights.false_positives, "cost weight of false positives");
-  app.add_option("--runtime-weight", settings.selection.weights.runtime, "cost weight of recognition effort");
+  app.add_option("--fp-weight", settings.selection.weights.false_positives,
+                 "cost weight of false positives");
+  app.add_option("--runtime-weight", settings.selection.weights.runtime,
+                 "cost weight of recognition effort");
   app.add_option("--max-height", settings.selection.evaluator.max_tree_height, "tree height bound");
-  app.add_option("--synthetic-objects", synthetic_objects, "objects of the synthetic scene (0: none)");
+  app.add_option("--synthetic-objects", synthetic_objects,
+                 "objects of the synthetic scene (0: none)");
   app.add_option("--history-csv", settings.history_csv, "write cost per iteration here");
   CLI11_PARSE(app, argc, argv);
 
@@ -163,8 +166,8 @@ int main(int argc, char** argv) {
   if (auto dir = bench::FindDataOrExplain("topology_selection_bench")) {
     for (auto& c : bench::LoadCategories(*dir, "story_1.json", bench::Story1Categories()))
       categories.push_back(std::move(c));
-    for (auto& c :
-         bench::LoadCategories(*dir, "scene_complex_ab.json", {"Scene_Complex_A", "Scene_Complex_B"}))
+    for (auto& c : bench::LoadCategories(*dir, "scene_complex_ab.json",
+                                         {"Scene_Complex_A", "Scene_Complex_B"}))
       categories.push_back(std::move(c));
   }
   if (synthetic_objects > 0)

@@ -4,6 +4,8 @@ add_library(sightline_cli STATIC
   sightline/run.cc
   sightline/session.cc
   sightline/topology_arg.cc
+  sightline/learn_arguments.cc
+  sightline/dot.cc
   sightline/print.cc
   sightline/progress.cc
   sightline/upload_command.cc

@@ -57,9 +57,9 @@ std::optional<Match> Rate(const Tracks& tracks, int first, int second,
       continue;
     }
     const bool direction_break = AngleDeg(*reference_direction, direction) > options.max_angle_deg;
-    const bool orientation_break = options.check_orientation &&
-                                   std::abs(orientation - *reference_orientation) >
-                                       options.max_angle_deg;
+    const bool orientation_break =
+        options.check_orientation &&
+        std::abs(orientation - *reference_orientation) > options.max_angle_deg;
     if (direction_break || orientation_break) {
       ++breaks;
       reference_direction = direction;
@@ -97,9 +97,9 @@ RelationTopology HeuristicTopology(const Tracks& tracks, const HeuristicOptions&
         auto match = Rate(tracks, first.representative, second.representative, options);
         if (match && (!nearest || match->distance < nearest->distance)) nearest = match;
       }
-      if (nearest && (!best || nearest->confidence > best->confidence ||
-                      (nearest->confidence == best->confidence &&
-                       nearest->distance < best->distance))) {
+      if (nearest &&
+          (!best || nearest->confidence > best->confidence ||
+           (nearest->confidence == best->confidence && nearest->distance < best->distance))) {
         best = nearest;
       }
     }

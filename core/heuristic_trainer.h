@@ -12,11 +12,11 @@
 namespace sightline::core {
 
 struct HeuristicOptions {
-  double together_ratio = 0.90;    // pairs seen together in fewer snapshots are not joined
+  double together_ratio = 0.90;      // pairs seen together in fewer snapshots are not joined
   double static_break_ratio = 0.01;  // admissible with fewer breaks than this share
-  double max_angle_deg = 45.0;     // a direction change beyond this is a break
-  bool check_orientation = false;  // also break on relative orientation changes
-  double min_confidence = 0.7;     // 1 - breaks / common must exceed this
+  double max_angle_deg = 45.0;       // a direction change beyond this is a break
+  bool check_orientation = false;    // also break on relative orientation changes
+  double min_confidence = 0.7;       // 1 - breaks / common must exceed this
 };
 
 // A spanning tree over all tracks (n - 1 relations).

@@ -48,8 +48,7 @@ std::string LearnSummary::BriefReport() const {
     out << "; on " << test_invalid << " invalid / " << test_valid
         << " valid test configurations: false positives " << 100.0 * false_positive_rate
         << " %, false negatives " << 100.0 * std::max(0.0, false_negative_rate) << " %, "
-        << mean_recognition_us << " us per recognition; " << evaluations
-        << " topologies evaluated";
+        << mean_recognition_us << " us per recognition; " << evaluations << " topologies evaluated";
   }
   out << "; " << duration_s << " s, " << termination;
   return out.str();
@@ -135,9 +134,8 @@ LearnResult Learn(const std::string& category, const std::vector<Snapshot>& snap
       topology = HeuristicTopology(tracks, options.heuristic);
       break;
     case TopologyStrategy::kOptimized: {
-      const SelectionResult selected = SelectTopology(category, tracks, symmetry,
-                                                      options.parameters, options.selection,
-                                                      options.observer);
+      const SelectionResult selected = SelectTopology(
+          category, tracks, symmetry, options.parameters, options.selection, options.observer);
       if (selected.termination == "cancelled") {
         summary.termination = "cancelled";
         return {LearnError{"", "learning was cancelled"}, std::move(summary)};

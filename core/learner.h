@@ -16,9 +16,9 @@
 namespace sightline::core {
 
 enum class TopologyStrategy {
-  kStar,      // one ISM around the most often seen, least moving object (ism.md §3.1)
-  kComplete,  // every pair of objects related: strictest, slowest
-  kExplicit,  // LearnOptions::relations
+  kStar,       // one ISM around the most often seen, least moving object (ism.md §3.1)
+  kComplete,   // every pair of objects related: strictest, slowest
+  kExplicit,   // LearnOptions::relations
   kHeuristic,  // agglomerative clustering on stable relative directions (ism.md §7)
   kOptimized,  // relation topology selection (ism.md §8)
 };
@@ -60,10 +60,10 @@ struct LearnSummary {
   double false_positive_rate = -1.0;
   double false_negative_rate = -1.0;
   double mean_recognition_us = -1.0;
-  int test_valid = 0;    // configurations of the fresh test set
+  int test_valid = 0;  // configurations of the fresh test set
   int test_invalid = 0;
-  int evaluations = 0;   // distinct topologies evaluated
-  int iterations = 0;    // moves of the search
+  int evaluations = 0;  // distinct topologies evaluated
+  int iterations = 0;   // moves of the search
   double duration_s = 0.0;
   // "converged", or why learning stopped: "time budget", "evaluation
   // budget", "cooled" (annealing), "cancelled".

@@ -11,19 +11,49 @@ namespace {
 
 using google::protobuf::util::TimeUtil;
 
-core::LearnOptions ToLearnOptions(const v1::LearnRequest& request, core::SymmetryTable symmetries) {
+core::LearnOptions ToLearnOptions(const v1::LearnRequest& request, core::SymmetryTable symmetries,
+                                  int threads) {
   core::LearnOptions options;
   switch (request.strategy()) {
     case v1::TOPOLOGY_STRATEGY_STAR:
       options.strategy = core::TopologyStrategy::kStar;
       break;
+    case v1::TOPOLOGY_STRATEGY_COMPLETE:
+      options.strategy = core::TopologyStrategy::kComplete;
+      break;
     case v1::TOPOLOGY_STRATEGY_EXPLICIT:
       options.strategy = core::TopologyStrategy::kExplicit;
       break;
+    case v1::TOPOLOGY_STRATEGY_HEURISTIC:
+      options.strategy = core::TopologyStrategy::kHeuristic;
+      break;
     default:
-      options.strategy = core::TopologyStrategy::kComplete;
+      options.strategy = core::TopologyStrategy::kOptimized;
       break;
   }
+  // Unset (zero) selection options keep the library's defaults.
+  core::SelectionOptions& selection = options.selection;
+  switch (request.optimizer()) {
+    case v1::OPTIMIZER_HILL_CLIMBING:
+      selection.optimizer.kind = core::OptimizerKind::kHillClimbing;
+      break;
+    case v1::OPTIMIZER_SIMULATED_ANNEALING:
+      selection.optimizer.kind = core::OptimizerKind::kSimulatedAnnealing;
+      break;
+    case v1::OPTIMIZER_RECORD_HUNT:
+      selection.optimizer.kind = core::OptimizerKind::kRecordHunt;
+      break;
+    default:
+      break;
+  }
+  if (request.seed() != 0) selection.seed = request.seed();
+  if (request.time_budget_s() > 0) selection.optimizer.time_budget_s = request.time_budget_s();
+  if (request.max_evaluations() > 0)
+    selection.optimizer.max_evaluations = request.max_evaluations();
+  if (request.false_positive_weight() > 0)
+    selection.weights.false_positives = request.false_positive_weight();
+  if (request.runtime_weight() > 0) selection.weights.runtime = request.runtime_weight();
+  selection.evaluator.threads = threads;
   for (const auto& relation : request.relations()) {
     options.relations.push_back(
         {{relation.a().type(), relation.a().id()}, {relation.b().type(), relation.b().id()}});
@@ -149,8 +179,34 @@ void JobRunner::Run(v1::Job job) {
                     std::to_string(demos->size()) + " demonstration(s)")) {
     return;
   }
-  const core::LearnResult learned =
-      core::Learn(job.category(), snapshots, ToLearnOptions(job.request(), std::move(symmetries)));
+  core::LearnOptions options =
+      ToLearnOptions(job.request(), std::move(symmetries), options_.selection_threads);
+  // Topology selection reports often; the store hears of it at most twice a
+  // second, which also renews the lease well within its term.
+  auto last_report = std::chrono::steady_clock::now();
+  std::string last_stage;
+  options.observer = [&](const core::SelectionProgress& p) {
+    const auto now = std::chrono::steady_clock::now();
+    if (p.stage == last_stage && now - last_report < std::chrono::milliseconds(500)) {
+      return !stopping_.load();
+    }
+    last_report = now;
+    last_stage = p.stage;
+    v1::JobProgress& progress = *job.mutable_progress();
+    progress.set_iteration(p.iteration);
+    progress.set_best_cost(p.best_cost);
+    progress.set_false_positive_rate(p.best_false_positive_rate);
+    progress.set_mean_recognition_us(p.best_mean_recognition_us);
+    return Progress(job, p.stage, 0.2 + 0.7 * p.fraction,
+                    std::to_string(p.evaluations) + " topologies evaluated");
+  };
+  const core::LearnResult learned = core::Learn(job.category(), snapshots, options);
+  if (learned.summary.termination == "cancelled") {
+    // Cancelled by a user (the job row says so already) or stopped by
+    // shutdown (Stop() puts it back in the queue): nothing to write.
+    log_.Info("job.stopped", {{"job", job.id()}, {"stopping", stopping_.load()}});
+    return;
+  }
   if (!learned.ok()) {
     return Fail(job, LearnErrorCode(learned.error().field),
                 learned.error().field + ": " + learned.error().message);
@@ -159,9 +215,6 @@ void JobRunner::Run(v1::Job job) {
 
   convert::ToProto(learned.model(), model);
   convert::ToProto(learned.summary, *model.mutable_summary());
-  model.mutable_summary()->set_strategy(
-      job.request().strategy() == v1::TOPOLOGY_STRATEGY_UNSPECIFIED ? v1::TOPOLOGY_STRATEGY_COMPLETE
-                                                                    : job.request().strategy());
   model.set_job_id(job.id());
   job.set_state(v1::JOB_STATE_SUCCEEDED);
   job.mutable_progress()->set_stage("done");

@@ -24,7 +24,8 @@ class JobRunner {
  public:
   struct Options {
     std::string worker_id;
-    int threads = 1;
+    int threads = 1;            // jobs at once
+    int selection_threads = 1;  // threads one topology selection evaluates with
     std::chrono::seconds lease{30};
     std::chrono::milliseconds poll{500};
     core::SymmetryTable symmetries;  // the server's object database

@@ -46,7 +46,9 @@ int Serve(int argc, char** argv) {
   std::string worker_id = DefaultWorkerId();
   int threads = static_cast<int>(std::max(2u, std::thread::hardware_concurrency()));
   int learn_workers = 1;
+  int selection_threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   double grace_s = 10.0;
+  int lease_s = 30;
   double refresh_s = 1.0;
   int max_message_mb = 64;
   app.add_option("--listen", listen,
@@ -59,6 +61,14 @@ int Serve(int argc, char** argv) {
   app.add_option("--threads", threads, "threads serving RPCs")->check(CLI::Range(1, 1024));
   app.add_option("--learn-workers", learn_workers, "threads running learning jobs")
       ->check(CLI::Range(1, 64));
+  app.add_option("--selection-threads", selection_threads,
+                 "threads one topology selection (strategy OPTIMIZED) evaluates with; default: "
+                 "all cores")
+      ->check(CLI::Range(1, 256));
+  app.add_option("--job-lease", lease_s,
+                 "seconds a learning job stays claimed without a sign of life; a job of a "
+                 "crashed server is taken over after this")
+      ->check(CLI::Range(2, 3600));
   app.add_option("--worker-id", worker_id, "this process's name in job leases");
   app.add_option("--shutdown-grace", grace_s, "seconds in-flight RPCs get to finish on SIGTERM");
   app.add_option("--model-refresh", refresh_s,
@@ -108,9 +118,10 @@ int Serve(int argc, char** argv) {
   std::unique_ptr<sightline::storage::ModelStore> store = std::move(*opened);
   sightline::server::ModelCache cache(
       *store, std::chrono::milliseconds(static_cast<int>(refresh_s * 1000)));
-  sightline::server::JobRunner jobs(*store, cache, log,
-                                    {worker_id, learn_workers, std::chrono::seconds(30),
-                                     std::chrono::milliseconds(500), symmetries});
+  sightline::server::JobRunner jobs(
+      *store, cache, log,
+      {worker_id, learn_workers, selection_threads, std::chrono::seconds(lease_s),
+       std::chrono::milliseconds(500), symmetries});
   std::atomic<bool> shutting_down{false};
   sightline::server::ServiceContext context{*store, cache, jobs, log, {}, shutting_down};
   sightline::server::DemonstrationService demonstrations(context);

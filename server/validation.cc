@@ -43,6 +43,37 @@ grpc::Status ValidateObject(const v1::ObjectObservation& o, const std::string& f
   return grpc::Status::OK;
 }
 
+// The topology-selection options; they mean something only to OPTIMIZED
+// (or the default strategy, which is OPTIMIZED).
+grpc::Status ValidateSelection(const v1::LearnRequest& request) {
+  constexpr double kMaxTimeBudgetS = 24 * 3600;  // a day: beyond is a typo, not a budget
+  const bool optimized = request.strategy() == v1::TOPOLOGY_STRATEGY_OPTIMIZED ||
+                         request.strategy() == v1::TOPOLOGY_STRATEGY_UNSPECIFIED;
+  const bool any = request.optimizer() != v1::OPTIMIZER_UNSPECIFIED || request.seed() != 0 ||
+                   request.time_budget_s() != 0 || request.max_evaluations() != 0 ||
+                   request.false_positive_weight() != 0 || request.runtime_weight() != 0;
+  if (any && !optimized) {
+    return Invalid("strategy",
+                   "optimizer, seed, time_budget_s, max_evaluations and the weights apply only to "
+                   "TOPOLOGY_STRATEGY_OPTIMIZED");
+  }
+  if (!v1::Optimizer_IsValid(request.optimizer())) {
+    return Invalid("optimizer", "unknown value " + std::to_string(request.optimizer()));
+  }
+  auto finite_non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
+  if (!finite_non_negative(request.time_budget_s()))
+    return Invalid("time_budget_s", "must be a finite number of seconds >= 0 (0: the default)");
+  if (request.time_budget_s() > kMaxTimeBudgetS)
+    return Invalid("time_budget_s",
+                   "must be at most " + std::to_string(static_cast<int>(kMaxTimeBudgetS)) + " s");
+  if (request.max_evaluations() < 0) return Invalid("max_evaluations", "must not be negative");
+  if (!finite_non_negative(request.false_positive_weight()))
+    return Invalid("false_positive_weight", "must be finite and >= 0 (0: the default)");
+  if (!finite_non_negative(request.runtime_weight()))
+    return Invalid("runtime_weight", "must be finite and >= 0 (0: the default)");
+  return grpc::Status::OK;
+}
+
 }  // namespace
 
 grpc::Status ValidateObjects(
@@ -126,6 +157,8 @@ grpc::Status ValidateLearn(const v1::LearnRequest& request, const Limits& limits
     case v1::TOPOLOGY_STRATEGY_UNSPECIFIED:
     case v1::TOPOLOGY_STRATEGY_STAR:
     case v1::TOPOLOGY_STRATEGY_COMPLETE:
+    case v1::TOPOLOGY_STRATEGY_HEURISTIC:
+    case v1::TOPOLOGY_STRATEGY_OPTIMIZED:
       if (request.relations_size() > 0) {
         return Invalid("relations", "only allowed with strategy TOPOLOGY_STRATEGY_EXPLICIT");
       }
@@ -136,12 +169,6 @@ grpc::Status ValidateLearn(const v1::LearnRequest& request, const Limits& limits
                        "strategy TOPOLOGY_STRATEGY_EXPLICIT needs at least one relation");
       }
       break;
-    case v1::TOPOLOGY_STRATEGY_HEURISTIC:
-    case v1::TOPOLOGY_STRATEGY_OPTIMIZED:
-      return {grpc::StatusCode::UNIMPLEMENTED,
-              "strategy: " + v1::TopologyStrategy_Name(request.strategy()) +
-                  " is not available yet; it arrives with relation topology selection. Use STAR, "
-                  "COMPLETE or EXPLICIT"};
     default:
       return Invalid("strategy", "unknown value " + std::to_string(request.strategy()));
   }
@@ -163,6 +190,7 @@ grpc::Status ValidateLearn(const v1::LearnRequest& request, const Limits& limits
     return Invalid("star_center.type", "must not be empty");
   }
   if (auto s = ValidateParameters(request.parameters(), "parameters"); !s.ok()) return s;
+  if (auto s = ValidateSelection(request); !s.ok()) return s;
   for (int i = 0; i < request.object_types_size(); ++i) {
     if (request.object_types(i).type().empty()) {
       return Invalid("object_types[" + std::to_string(i) + "].type", "must not be empty");

@@ -6,22 +6,23 @@
 #include <memory>
 
 #include "clients/sightline/commands.h"
+#include "clients/sightline/dot.h"
+#include "clients/sightline/learn_arguments.h"
 #include "clients/sightline/print.h"
 #include "clients/sightline/progress.h"
-#include "clients/sightline/topology_arg.h"
+#include "clients/sightline/validators.h"
 #include "sightline/v1/model.grpc.pb.h"
 
 namespace sightline::cli {
 namespace {
 
 struct ModelOptions {
-  std::string category;  // learn CATEGORY; the model name for the others
-  std::string topology;
-  double bin_size = 0;
-  double max_angle_deg = 0;
+  LearnArguments learn;
   bool no_wait = false;
   std::string job_id;
+  std::string name;  // the model's
   std::int64_t version = 0;
+  bool dot = false;
 };
 
 bool Finished(v1::JobState state) {
@@ -80,12 +81,7 @@ v1::Job WaitForJob(Session& session, v1::ModelService::Stub& stub, v1::Job job) 
 }
 
 void Learn(Session& session, const ModelOptions& options) {
-  v1::LearnRequest request;
-  request.set_category(options.category);
-  if (!options.topology.empty()) ApplyTopologyArgument(options.topology, &request);
-  request.mutable_parameters()->set_bin_size(options.bin_size);
-  request.mutable_parameters()->set_max_angle_deg(options.max_angle_deg);
-
+  const v1::LearnRequest request = MakeLearnRequest(options.learn);
   auto stub = v1::ModelService::NewStub(session.Channel());
   v1::Job job;
   {
@@ -131,7 +127,7 @@ void ListModels(Session& session, const ModelOptions& options) {
   auto stub = v1::ModelService::NewStub(session.Channel());
   v1::ListModelsResponse all;
   v1::ListModelsRequest request;
-  request.set_name(options.category);
+  request.set_name(options.name);
   request.set_page_size(1000);
   do {
     grpc::ClientContext context;
@@ -148,17 +144,24 @@ void ListModels(Session& session, const ModelOptions& options) {
 }
 
 void ShowModel(Session& session, const ModelOptions& options) {
+  // Each is the one stdout document; they cannot both be.
+  if (options.dot && session.options.json)
+    throw CommandError(kExitUsage, "INVALID_INPUT", "--dot and --json exclude each other");
   auto stub = v1::ModelService::NewStub(session.Channel());
   grpc::ClientContext context;
   session.SetDeadline(context);
   v1::GetModelRequest request;
-  request.set_name(options.category);
+  request.set_name(options.name);
   request.set_version(options.version);
   request.set_view(v1::MODEL_VIEW_BASIC);
   v1::SceneModel model;
   if (const auto status = stub->GetModel(&context, request, &model); !status.ok())
     throw RpcError(status);
-  std::cout << (session.options.json ? ToJson(model) : FormatModel(model));
+  if (options.dot) {
+    std::cout << FormatModelDot(model);
+  } else {
+    std::cout << (session.options.json ? ToJson(model) : FormatModel(model));
+  }
 }
 
 void DeleteModel(Session& session, const ModelOptions& options) {
@@ -166,7 +169,7 @@ void DeleteModel(Session& session, const ModelOptions& options) {
   grpc::ClientContext context;
   session.SetDeadline(context);
   v1::DeleteModelRequest request;
-  request.set_name(options.category);
+  request.set_name(options.name);
   request.set_version(options.version);
   v1::DeleteModelResponse response;
   if (const auto status = stub->DeleteModel(&context, request, &response); !status.ok()) {
@@ -175,7 +178,7 @@ void DeleteModel(Session& session, const ModelOptions& options) {
   if (session.options.json) {
     std::cout << ToJson(response);
   } else {
-    std::cout << "deleted " << options.category << ": " << response.deleted_versions()
+    std::cout << "deleted " << options.name << ": " << response.deleted_versions()
               << (response.deleted_versions() == 1 ? " version" : " versions") << "\n";
   }
 }
@@ -199,16 +202,7 @@ void AddModelCommands(CLI::App& app, Session& session) {
   auto* learn = AddCommand(app, session, "learn",
                            "Learn a new model version of a category from all its demonstrations",
                            options, Learn);
-  learn->add_option("CATEGORY", options->category, "scene category")->required();
-  learn->add_option("--topology", options->topology,
-                    "star | complete | heuristic | optimized | PAIRS, a comma-separated list "
-                    "TYPE[#ID]:TYPE[#ID],... (default: the server's)");
-  learn->add_option("--bin-size", options->bin_size, "recognition bin size, metres (default 0.1)")
-      ->check(Positive());
-  learn
-      ->add_option("--max-angle", options->max_angle_deg,
-                   "recognition angle tolerance, degrees (default 30)")
-      ->check(Positive());
+  AddLearnArguments(*learn, options->learn);
   learn->add_flag("--no-wait", options->no_wait, "print the started job and return at once");
 
   AddCommand(app, session, "job", "Show a learning job", options, ShowJob)
@@ -217,18 +211,20 @@ void AddModelCommands(CLI::App& app, Session& session) {
 
   AddCommand(app, session, "models",
              "List the newest version of every model, or all versions of NAME", options, ListModels)
-      ->add_option("NAME", options->category, "model name (= scene category)");
+      ->add_option("NAME", options->name, "model name (= scene category)");
 
-  auto* model =
-      AddCommand(app, session, "model", "Show a model: objects, topology, ISM tree, summary",
-                 options, ShowModel);
-  model->add_option("NAME", options->category, "model name (= scene category)")->required();
+  auto* model = AddCommand(app, session, "model",
+                           "Show a model: objects, topology, ISM tree, summary; or --dot", options,
+                           ShowModel);
+  model->add_option("NAME", options->name, "model name (= scene category)")->required();
   model->add_option("--version", options->version, "version (default: the newest)")
       ->check(Positive());
+  model->add_flag("--dot", options->dot,
+                  "print the topology and the ISM tree as one Graphviz graph (dot -Tsvg)");
 
   auto* remove = AddCommand(app, session, "delete-model",
                             "Delete one version or every version of a model", options, DeleteModel);
-  remove->add_option("NAME", options->category, "model name (= scene category)")->required();
+  remove->add_option("NAME", options->name, "model name (= scene category)")->required();
   remove->add_option("--version", options->version, "only this version (default: every version)")
       ->check(Positive());
 }

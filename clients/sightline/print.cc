@@ -11,6 +11,7 @@
 #include <set>
 #include <utility>
 
+#include "clients/sightline/learn_arguments.h"
 #include "clients/sightline/session.h"
 #include "clients/sightline/topology_arg.h"
 
@@ -98,8 +99,18 @@ std::string SymmetryDescription(v1::Symmetry symmetry, const v1::Vector3& axis) 
   return text;
 }
 
-std::string MeasuredPercent(double fraction) {
-  return fraction < 0 ? "not measured" : Percent(fraction);
+// A rate measured on the fresh test set of topology selection, with the
+// number of test configurations it is a share of.
+std::string TestSetRate(double rate, int configurations, const std::string& kind) {
+  if (rate < 0) return "not measured";
+  std::string text = Percent(rate);
+  if (configurations > 0)
+    text += " of " + std::to_string(configurations) + " " + kind + " test configurations";
+  return text;
+}
+
+double ProgressFraction(const v1::JobProgress& progress) {
+  return std::isfinite(progress.fraction()) ? std::clamp(progress.fraction(), 0.0, 1.0) : 0.0;
 }
 
 class ModelPrinter {
@@ -243,23 +254,40 @@ std::string FormatDemonstration(const v1::Demonstration& d) {
   return out;
 }
 
+int ProgressPercent(const v1::JobProgress& progress) {
+  return static_cast<int>(std::lround(ProgressFraction(progress) * 100));
+}
+
 std::string FormatProgress(const v1::JobProgress& progress) {
   constexpr int kWidth = 20;
-  const double fraction = std::clamp(progress.fraction(), 0.0, 1.0);
-  const int filled = static_cast<int>(std::lround(fraction * kWidth));
+  const int filled = static_cast<int>(std::lround(ProgressFraction(progress) * kWidth));
   std::string stage = progress.stage().empty() ? "waiting" : progress.stage();
   stage.resize(std::max<std::size_t>(stage.size(), 10), ' ');
-  std::string percent = std::to_string(static_cast<int>(std::lround(fraction * 100))) + "%";
+  std::string percent = std::to_string(ProgressPercent(progress)) + "%";
   percent.insert(0, 4 - std::min<std::size_t>(percent.size(), 4), ' ');
   std::string line =
       stage + "  [" + std::string(filled, '#') + std::string(kWidth - filled, '-') + "] " + percent;
-  if (progress.iteration() != 0) line += "  iteration " + std::to_string(progress.iteration());
-  if (progress.best_cost() != 0) line += "  best cost " + Fixed(progress.best_cost(), 4);
-  if (progress.false_positive_rate() != 0) {
-    line += "  false positives " + Percent(progress.false_positive_rate());
-  }
-  if (progress.mean_recognition_us() != 0) {
-    line += "  recognition " + Fixed(progress.mean_recognition_us(), 1) + " µs";
+  if (progress.stage() == kSearchStage) {
+    // The search and its best topology so far. A false-positive rate of 0 is
+    // a result here, so it shows; negative means no topology evaluated yet,
+    // an infinite cost none admissible yet.
+    line += "  iteration " + std::to_string(progress.iteration());
+    if (std::isfinite(progress.best_cost()))
+      line += "  best cost " + Fixed(progress.best_cost(), 3);
+    if (progress.false_positive_rate() >= 0)
+      line += "  FP " + Percent(progress.false_positive_rate());
+    if (progress.mean_recognition_us() > 0)
+      line += "  " + Fixed(progress.mean_recognition_us(), 0) + " µs";
+  } else {
+    // Only the figures a stage set; -1 (not measured) and an infinite cost
+    // are not set either.
+    if (progress.iteration() != 0) line += "  iteration " + std::to_string(progress.iteration());
+    if (progress.best_cost() != 0 && std::isfinite(progress.best_cost()))
+      line += "  best cost " + Fixed(progress.best_cost(), 4);
+    if (progress.false_positive_rate() > 0)
+      line += "  false positives " + Percent(progress.false_positive_rate());
+    if (progress.mean_recognition_us() > 0)
+      line += "  recognition " + Fixed(progress.mean_recognition_us(), 1) + " µs";
   }
   if (!progress.message().empty()) line += "  " + progress.message();
   return line;
@@ -291,24 +319,29 @@ std::string FormatLearnSummary(const v1::LearnSummary& s) {
   Rows rows = {
       {"strategy", StrategyText(s.strategy())},
   };
-  if (s.optimizer() != v1::OPTIMIZER_UNSPECIFIED)
-    rows.push_back({"optimizer", OptimizerText(s.optimizer())});
-  rows.insert(rows.end(), {
-                              {"snapshots", std::to_string(s.snapshot_count())},
-                              {"objects", std::to_string(s.object_count())},
-                              {"relations", std::to_string(s.relation_count())},
-                              {"ISMs", std::to_string(s.ism_count())},
-                              {"tree height", std::to_string(s.tree_height())},
-                              {"relation poses", std::to_string(s.stored_relation_poses())},
-                              {"false positives", MeasuredPercent(s.false_positive_rate())},
-                              {"false negatives", MeasuredPercent(s.false_negative_rate())},
-                              {"recognition", s.mean_recognition_us() < 0
-                                                  ? "not measured"
-                                                  : Fixed(s.mean_recognition_us(), 1) + " µs mean"},
-                              {"evaluations", std::to_string(s.evaluations())},
-                              {"duration", Fixed(s.duration_s(), 2) + " s"},
-                              {"termination", s.termination().empty() ? "-" : s.termination()},
-                          });
+  if (s.optimizer() != v1::OPTIMIZER_UNSPECIFIED) {
+    const std::string argument = OptimizerArgument(s.optimizer());
+    rows.push_back({"optimizer", argument.empty() ? OptimizerText(s.optimizer()) : argument});
+  }
+  rows.insert(
+      rows.end(),
+      {
+          {"snapshots", std::to_string(s.snapshot_count())},
+          {"objects", std::to_string(s.object_count())},
+          {"relations", std::to_string(s.relation_count())},
+          {"ISMs", std::to_string(s.ism_count())},
+          {"tree height", std::to_string(s.tree_height())},
+          {"relation poses", std::to_string(s.stored_relation_poses())},
+          {"false positives", TestSetRate(s.false_positive_rate(), s.test_invalid(), "invalid")},
+          {"false negatives", TestSetRate(s.false_negative_rate(), s.test_valid(), "valid")},
+          {"recognition", s.mean_recognition_us() < 0
+                              ? "not measured"
+                              : Fixed(s.mean_recognition_us(), 1) + " µs mean"},
+          {"evaluations", std::to_string(s.evaluations())},
+          {"iterations", std::to_string(s.iterations())},
+          {"duration", Fixed(s.duration_s(), 2) + " s"},
+          {"termination", s.termination().empty() ? "-" : s.termination()},
+      });
   std::string out = Table(rows, "  ");
   if (!s.brief_report().empty()) {
     out += "  report:\n";

@@ -20,9 +20,17 @@ std::string FormatDemonstrationTable(const std::vector<v1::Demonstration>& demon
 std::string FormatDemonstration(const v1::Demonstration& demonstration);
 
 std::string FormatJob(const v1::Job& job);
+// The stage of topology selection's search, whose figures FormatProgress
+// always shows.
+inline constexpr const char* kSearchStage = "search";
 // One line without '\n': stage, percent and the figures set, e.g.
-// "learning    [#######-------------]  35%  iteration 12  best cost 0.41".
+// "learning    [#######-------------]  35%  iteration 12  best cost 0.4100";
+// in the search stage the iteration, the best cost, and the best topology's
+// false-positive rate and mean recognition time:
+// "search      [##########----------]  52%  iteration 7  best cost 0.840  FP 6.0%  210 µs".
 std::string FormatProgress(const v1::JobProgress& progress);
+// The integer percent FormatProgress shows.
+int ProgressPercent(const v1::JobProgress& progress);
 std::string FormatLearnSummary(const v1::LearnSummary& summary);
 
 // A table: name, version, objects, ISMs, strategy, created.

@@ -1,6 +1,7 @@
 #pragma once
 // The progress bar `learn` draws on stderr while it waits for a job.
 
+#include <optional>
 #include <ostream>
 #include <string>
 
@@ -8,9 +9,10 @@
 
 namespace sightline::cli {
 
-// On a terminal the bar is redrawn in place with '\r'; anywhere else (a log
-// file, a pipe) each change becomes one line, and unchanged progress prints
-// nothing.
+// On a terminal the bar is redrawn in place with '\r' whenever its text
+// changes. Anywhere else (a log file, a pipe) a line is printed only when
+// the stage, the iteration or the integer percent changes: a search reports
+// every evaluation, which would flood a log.
 class ProgressDisplay {
  public:
   ProgressDisplay(std::ostream& out, bool terminal) : out_(out), terminal_(terminal) {}
@@ -19,9 +21,17 @@ class ProgressDisplay {
   void Close();
 
  private:
+  struct Step {
+    std::string stage;
+    int iteration = 0;
+    int percent = 0;
+    friend bool operator==(const Step&, const Step&) = default;
+  };
+
   std::ostream& out_;
   bool terminal_;
-  std::string last_;
+  std::string last_;               // the line drawn last
+  std::optional<Step> last_step_;  // its step, off a terminal
 };
 
 }  // namespace sightline::cli

@@ -5,6 +5,7 @@
 
 #include "clients/sightline/commands.h"
 #include "clients/sightline/session.h"
+#include "clients/sightline/validators.h"
 
 namespace sightline::cli {
 namespace {

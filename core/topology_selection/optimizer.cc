@@ -34,10 +34,10 @@ class Search {
 
   // The cost of a neighbour; nullopt for an inadmissible one or when the
   // search must stop (then stopped() is true).
-  std::optional<double> Cost(const RelationTopology& topology) {
+  std::optional<double> Cost(const RelationTopology& topology, double bound = kInfinity) {
     if (Exhausted()) return std::nullopt;
     const int before = objective_.Evaluations();
-    const std::optional<double> cost = objective_.Cost(topology);
+    const std::optional<double> cost = objective_.Cost(topology, bound);
     if (objective_.Evaluations() != before && !Observe()) return std::nullopt;
     return cost;
   }
@@ -123,7 +123,8 @@ OptimizationResult HillClimb(Search& search) {
       double best_cost = kInfinity;
       for (RelationTopology& neighbour :
            exhaustive ? search.AllNeighbours() : search.Neighbours()) {
-        const std::optional<double> cost = search.Cost(neighbour);
+        const std::optional<double> cost =
+            search.Cost(neighbour, std::min(best_cost, search.current_cost()));
         if (search.stopped()) return search.Finish("");
         if (cost && (!best || *cost < best_cost)) {
           best = std::move(neighbour);
@@ -150,7 +151,9 @@ OptimizationResult RecordHunt(Search& search, const OptimizerOptions& options) {
     for (bool exhaustive : {false, true}) {
       for (RelationTopology& neighbour :
            exhaustive ? search.AllNeighbours() : search.Neighbours()) {
-        const std::optional<double> cost = search.Cost(neighbour);
+        const double acceptable =
+            std::isinf(search.current_cost()) ? kInfinity : (1.0 + delta) * search.current_cost();
+        const std::optional<double> cost = search.Cost(neighbour, acceptable);
         if (search.stopped()) return search.Finish("");
         if (!cost || std::isinf(*cost)) continue;
         if (std::isinf(search.current_cost()) || *cost < (1.0 + delta) * search.current_cost()) {

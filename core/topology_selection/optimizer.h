@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,8 +20,11 @@ class TopologyObjective {
  public:
   virtual ~TopologyObjective() = default;
   // The cost of `topology`; nullopt when it may not be chosen at all (its
-  // tree is too high), which the search treats as no neighbour.
-  virtual std::optional<double> Cost(const RelationTopology& topology) = 0;
+  // tree is too high), which the search treats as no neighbour. When the
+  // search will only take it for less than `bound`, the objective may stop
+  // early and answer +infinity for a topology it has shown to cost more.
+  virtual std::optional<double> Cost(const RelationTopology& topology,
+                                     double bound = std::numeric_limits<double>::infinity()) = 0;
   // Distinct topologies evaluated so far.
   virtual int Evaluations() const = 0;
 };
@@ -28,7 +32,7 @@ class TopologyObjective {
 enum class OptimizerKind { kHillClimbing, kRecordHunt, kSimulatedAnnealing };
 
 struct OptimizerOptions {
-  OptimizerKind kind = OptimizerKind::kRecordHunt;
+  OptimizerKind kind = OptimizerKind::kHillClimbing;
   int max_neighbours = 30;  // sampled per step; -1: all
   uint64_t seed = 1;
   double time_budget_s = 0.0;  // <= 0: none

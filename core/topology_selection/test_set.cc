@@ -64,8 +64,7 @@ TestSet GenerateTestSet(const Tracks& tracks, const SceneRecognizer& complete,
           const int t = snapshots[uniform(static_cast<int>(snapshots.size()))];
           pose = *reference * tracks.poses[r][t]->inverse(Eigen::Isometry) * *tracks.poses[j][t];
         }
-        configuration.objects.push_back(
-            {tracks.objects[j].type, tracks.objects[j].id, pose, 1.0});
+        configuration.objects.push_back({tracks.objects[j].type, tracks.objects[j].id, pose, 1.0});
       }
       return configuration;
     }
@@ -96,7 +95,8 @@ TestSet GenerateTestSet(const Tracks& tracks, const SceneRecognizer& complete,
         set.valid.push_back(std::move(batch[i]));
       }
     }
-    const double found = static_cast<double>(set.invalid.size()) / std::max(1, options.invalid_target);
+    const double found =
+        static_cast<double>(set.invalid.size()) / std::max(1, options.invalid_target);
     if (progress && !progress(std::max(found, static_cast<double>(set.draws) / options.max_draws)))
       break;
   }

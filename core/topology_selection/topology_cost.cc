@@ -1,6 +1,7 @@
 #include "core/topology_selection/topology_cost.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace sightline::core {
@@ -15,6 +16,19 @@ TopologyCost::TopologyCost(const std::vector<TopologyEvaluation>& stars,
   }
   // The effort measure is deterministic, so the original's 5 % timing-noise
   // margin on the upper bound is not needed.
+}
+
+int TopologyCost::FalsePositiveLimit(double bound) const {
+  constexpr int kNone = std::numeric_limits<int>::max();
+  if (!std::isfinite(bound) || max_false_positives_ == 0 || weights_.false_positives <= 0)
+    return kNone;
+  // The least the effort term can be: no work at all.
+  const double least_runtime =
+      max_work_ > min_work_ ? weights_.runtime * (0.0 - min_work_) / (max_work_ - min_work_) : 0.0;
+  const double share = (bound - least_runtime) / weights_.false_positives;
+  const double count = std::ceil(share * max_false_positives_ - 1e-9);
+  // More than the worst star's count costs infinity anyway.
+  return static_cast<int>(std::clamp(count, 0.0, static_cast<double>(max_false_positives_ + 1)));
 }
 
 double TopologyCost::operator()(const TopologyEvaluation& evaluation) const {

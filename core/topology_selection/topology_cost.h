@@ -10,7 +10,10 @@
 namespace sightline::core {
 
 struct CostWeights {
-  double false_positives = 5.0;  // the original's launch default
+  // The original's launch file says 5; twice that keeps the chosen models'
+  // false-positive rate on unseen configurations nearer the one the search
+  // sees (measured in bench/RESULTS.md).
+  double false_positives = 10.0;
   double runtime = 1.0;
 };
 
@@ -22,9 +25,14 @@ class TopologyCost {
   TopologyCost(const std::vector<TopologyEvaluation>& stars, const TopologyEvaluation& complete,
                CostWeights weights);
 
-  // +infinity for a topology with more false positives than the worst star
+  // Below 0 for a tree that takes less effort than every star, +infinity
+  // for a topology with more false positives than the worst star
   // or more effort than the complete topology, and for an inadmissible one.
   double operator()(const TopologyEvaluation& evaluation) const;
+
+  // The fewest false positives that alone make a topology cost at least
+  // `bound`, whatever its effort (INT_MAX when there is no such count).
+  int FalsePositiveLimit(double bound) const;
 
   int max_false_positives() const { return max_false_positives_; }
   double min_work() const { return min_work_; }

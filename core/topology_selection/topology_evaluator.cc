@@ -2,6 +2,8 @@
 
 #include <time.h>
 
+#include <atomic>
+
 #include "core/ism_tree_builder.h"
 #include "core/scene_recognizer.h"
 #include "core/topology_selection/parallel_for.h"
@@ -55,15 +57,20 @@ int TopologyEvaluator::evaluations() const {
   return static_cast<int>(memo_.size());
 }
 
-TopologyEvaluation TopologyEvaluator::Evaluate(const RelationTopology& topology) {
+TopologyEvaluation TopologyEvaluator::Evaluate(const RelationTopology& topology,
+                                               int false_positive_limit) {
   {
     std::lock_guard lock(mutex_);
-    if (auto it = memo_.find(topology.relations()); it != memo_.end()) return it->second;
+    if (auto it = memo_.find(topology.relations()); it != memo_.end()) {
+      // An abandoned evaluation answers a limit no higher than where it stopped.
+      if (!it->second.abandoned || false_positive_limit <= it->second.false_positives)
+        return it->second;
+    }
   }
   TopologyEvaluation evaluation = Measure(topology, test_set_, /*count_false_negatives=*/false,
-                                          /*check_height=*/true);
+                                          /*check_height=*/true, false_positive_limit);
   std::lock_guard lock(mutex_);
-  return memo_.emplace(topology.relations(), std::move(evaluation)).first->second;
+  return memo_.insert_or_assign(topology.relations(), std::move(evaluation)).first->second;
 }
 
 TopologyEvaluation TopologyEvaluator::EvaluateOn(const RelationTopology& topology,
@@ -76,9 +83,8 @@ TopologyEvaluation TopologyEvaluator::EvaluateUnbounded(const RelationTopology& 
 }
 
 TopologyEvaluation TopologyEvaluator::Measure(const RelationTopology& topology,
-                                              const TestSet& test_set,
-                                              bool count_false_negatives,
-                                              bool check_height) const {
+                                              const TestSet& test_set, bool count_false_negatives,
+                                              bool check_height, int false_positive_limit) const {
   TopologyEvaluation evaluation;
   evaluation.topology = topology;
   SceneModel model = Build(topology);
@@ -97,13 +103,26 @@ TopologyEvaluation TopologyEvaluator::Measure(const RelationTopology& topology,
     for (const auto& c : test_set.valid) configurations.push_back(&c);
   }
   std::vector<Outcome> outcomes(configurations.size());
+  std::atomic<int> accepted_invalid{0};
+  std::atomic<bool> abandoned{false};
   ParallelFor(static_cast<int>(configurations.size()), options_.threads, [&](int i) {
+    if (abandoned.load(std::memory_order_relaxed)) return;
     Outcome& outcome = outcomes[i];
     const double start = ThreadCpuMicroseconds();
     outcome.accepted = Accepts(recognizer, configurations[i]->objects,
                                options_.confidence_threshold, outcome.work);
     outcome.us = ThreadCpuMicroseconds() - start;
+    if (outcome.accepted && static_cast<size_t>(i) < invalid &&
+        accepted_invalid.fetch_add(1) + 1 >= false_positive_limit) {
+      abandoned = true;
+    }
   });
+  if (abandoned) {
+    evaluation.abandoned = true;
+    evaluation.false_positives = false_positive_limit;
+    evaluation.invalid_count = static_cast<int>(invalid);
+    return evaluation;
+  }
   evaluation.invalid_count = static_cast<int>(invalid);
   if (count_false_negatives) {
     evaluation.valid_count = static_cast<int>(configurations.size() - invalid);

@@ -4,6 +4,7 @@
 // positive. Results are memoized per topology, and the configurations of one
 // evaluation are recognized in parallel.
 
+#include <limits>
 #include <map>
 #include <mutex>
 #include <string>
@@ -20,6 +21,9 @@ struct TopologyEvaluation {
   RelationTopology topology;
   int tree_height = 0;
   bool admissible = true;  // tree no higher than allowed; the rest is unset otherwise
+  // Stopped once false_positives reached the limit it was given: it has at
+  // least that many, and its effort figures are unset.
+  bool abandoned = false;
   int false_positives = 0;
   int invalid_count = 0;
   int false_negatives = -1;  // -1: not counted
@@ -45,8 +49,12 @@ class TopologyEvaluator {
                     std::vector<ObjectSymmetry> symmetry, RecognitionParameters parameters,
                     TestSet test_set, EvaluatorOptions options);
 
-  // False positives and cost of `topology`; memoized. Thread-safe.
-  TopologyEvaluation Evaluate(const RelationTopology& topology);
+  // False positives and cost of `topology`; memoized. Thread-safe. With a
+  // limit, recognition stops as soon as that many false positives are
+  // counted (a topology the caller would reject anyway); whether it stops
+  // depends only on the topology and the limit, never on timing.
+  TopologyEvaluation Evaluate(const RelationTopology& topology,
+                              int false_positive_limit = std::numeric_limits<int>::max());
   // The same whatever the tree height, not memoized: for the bounds of the
   // cost, which the complete topology sets even when its tree is too high.
   TopologyEvaluation EvaluateUnbounded(const RelationTopology& topology) const;
@@ -61,7 +69,8 @@ class TopologyEvaluator {
 
  private:
   TopologyEvaluation Measure(const RelationTopology& topology, const TestSet& test_set,
-                             bool count_false_negatives, bool check_height) const;
+                             bool count_false_negatives, bool check_height,
+                             int false_positive_limit = std::numeric_limits<int>::max()) const;
 
   std::string category_;
   const Tracks& tracks_;

@@ -20,9 +20,11 @@ class EvaluatorObjective : public TopologyObjective {
   EvaluatorObjective(TopologyEvaluator& evaluator, const TopologyCost& cost)
       : evaluator_(evaluator), cost_(cost) {}
 
-  std::optional<double> Cost(const RelationTopology& topology) override {
-    const TopologyEvaluation evaluation = evaluator_.Evaluate(topology);
+  std::optional<double> Cost(const RelationTopology& topology, double bound) override {
+    const TopologyEvaluation evaluation =
+        evaluator_.Evaluate(topology, cost_.FalsePositiveLimit(bound));
     if (!evaluation.admissible) return std::nullopt;
+    if (evaluation.abandoned) return kInfinity;
     const double cost = cost_(evaluation);
     if (!best_ || cost < best_cost_) {
       best_ = evaluation;
@@ -68,8 +70,7 @@ RelationUniverse CoOccurringPairs(const Tracks& tracks) {
 SelectionResult SelectTopology(const std::string& category, const Tracks& tracks,
                                const std::vector<ObjectSymmetry>& symmetry,
                                const RecognitionParameters& parameters,
-                               const SelectionOptions& options,
-                               const SelectionObserver& observer) {
+                               const SelectionOptions& options, const SelectionObserver& observer) {
   const Clock clock;
   const int n = static_cast<int>(tracks.objects.size());
   const int threads = options.evaluator.threads;
@@ -117,7 +118,8 @@ SelectionResult SelectTopology(const std::string& category, const Tracks& tracks
   RelationTopology start = RelationTopology::Star(n, 0);
   double start_cost = kInfinity;
   for (const TopologyEvaluation& star : stars) {
-    if (const double c = objective.Cost(star.topology).value_or(kInfinity); c < start_cost) {
+    if (const double c = objective.Cost(star.topology, kInfinity).value_or(kInfinity);
+        c < start_cost) {
       start = star.topology;
       start_cost = c;
     }
@@ -130,7 +132,7 @@ SelectionResult SelectTopology(const std::string& category, const Tracks& tracks
     // A random start the search can leave: one of finite cost.
     for (int attempt = 0; attempt < 100; ++attempt) {
       RelationTopology candidate = RandomConnectedTopology(universe, rng);
-      if (const auto c = objective.Cost(candidate); c && !std::isinf(*c)) {
+      if (const auto c = objective.Cost(candidate, kInfinity); c && !std::isinf(*c)) {
         start = std::move(candidate);
         break;
       }

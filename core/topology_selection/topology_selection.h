@@ -25,13 +25,13 @@ enum class StartTopology { kBestStar, kRandom, kGiven };
 // lets a ten-object scene converge and bounds a slow one's wait.
 inline OptimizerOptions DefaultSelectionSearch() {
   OptimizerOptions search;
-  search.time_budget_s = 45.0;
+  search.time_budget_s = 55.0;
   search.max_evaluations = 2000;
   return search;
 }
 
 struct SelectionOptions {
-  uint64_t seed = 1;  // the search's test set uses it, the fresh one seed + 1
+  uint64_t seed = 1;        // the search's test set uses it, the fresh one seed + 1
   TestSetOptions test_set;  // its seed is replaced by the above
   EvaluatorOptions evaluator;
   CostWeights weights;

@@ -2,6 +2,8 @@
 add_executable(clients_tests
   example_data_test.cc
   topology_arg_test.cc
+  learn_arguments_test.cc
+  dot_test.cc
   upload_test.cc
   print_test.cc
   session_test.cc

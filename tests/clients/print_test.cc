@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
@@ -215,6 +216,7 @@ TEST(FormatModel, ObjectsTopologyTreeAndSummary) {
             "  false negatives  5.0%\n"
             "  recognition      not measured\n"
             "  evaluations      0\n"
+            "  iterations       0\n"
             "  duration         0.50 s\n"
             "  termination      done\n");
 }
@@ -228,6 +230,79 @@ TEST(FormatModel, MalformedTreesAreShownNotFollowed) {
   EXPECT_NE(text.find("└─ breakfast_setting  1 relation  (already shown above)\n"),
             std::string::npos)
       << text;
+}
+
+TEST(FormatLearnSummary, TopologySelectionFiguresWithTheirTestSet) {
+  v1::LearnSummary summary;
+  summary.set_strategy(v1::TOPOLOGY_STRATEGY_OPTIMIZED);
+  summary.set_optimizer(v1::OPTIMIZER_SIMULATED_ANNEALING);
+  summary.set_snapshot_count(60);
+  summary.set_object_count(6);
+  summary.set_relation_count(7);
+  summary.set_ism_count(3);
+  summary.set_tree_height(3);
+  summary.set_stored_relation_poses(412);
+  summary.set_false_positive_rate(0.06);
+  summary.set_false_negative_rate(0.01);
+  summary.set_test_invalid(200);
+  summary.set_test_valid(100);
+  summary.set_mean_recognition_us(210.46);
+  summary.set_evaluations(57);
+  summary.set_iterations(12);
+  summary.set_duration_s(4.123);
+  summary.set_termination("converged");
+  EXPECT_EQ(FormatLearnSummary(summary),
+            "  strategy         optimized\n"
+            "  optimizer        annealing\n"
+            "  snapshots        60\n"
+            "  objects          6\n"
+            "  relations        7\n"
+            "  ISMs             3\n"
+            "  tree height      3\n"
+            "  relation poses   412\n"
+            "  false positives  6.0% of 200 invalid test configurations\n"
+            "  false negatives  1.0% of 100 valid test configurations\n"
+            "  recognition      210.5 µs mean\n"
+            "  evaluations      57\n"
+            "  iterations       12\n"
+            "  duration         4.12 s\n"
+            "  termination      converged\n");
+}
+
+TEST(FormatLearnSummary, MinusOneIsNotMeasuredWhateverTheTestSet) {
+  v1::LearnSummary summary;
+  summary.set_strategy(v1::TOPOLOGY_STRATEGY_STAR);
+  summary.set_false_positive_rate(-1);
+  summary.set_false_negative_rate(-1);
+  summary.set_mean_recognition_us(-1);
+  summary.set_test_invalid(5);
+  summary.set_test_valid(5);
+  const std::string text = FormatLearnSummary(summary);
+  EXPECT_NE(text.find("  false positives  not measured\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("  false negatives  not measured\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("  recognition      not measured\n"), std::string::npos) << text;
+  // No optimizer row when none was used.
+  EXPECT_EQ(text.find("optimizer"), std::string::npos) << text;
+  // Zero is a measurement, not "not measured".
+  summary.set_false_positive_rate(0);
+  EXPECT_NE(FormatLearnSummary(summary).find("  false positives  0.0% of 5 invalid test "
+                                             "configurations\n"),
+            std::string::npos);
+}
+
+TEST(FormatJob, SucceededJobShowsTheSummary) {
+  v1::Job job;
+  job.set_id("job-0000000000000001");
+  job.set_state(v1::JOB_STATE_SUCCEEDED);
+  job.set_model_version(4);
+  job.mutable_summary()->set_strategy(v1::TOPOLOGY_STRATEGY_OPTIMIZED);
+  job.mutable_summary()->set_optimizer(v1::OPTIMIZER_RECORD_HUNT);
+  job.mutable_summary()->set_iterations(9);
+  const std::string text = FormatJob(job);
+  EXPECT_NE(text.find("summary:\n  strategy         optimized\n  optimizer        record-hunt\n"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("  iterations       9\n"), std::string::npos) << text;
 }
 
 v1::JobProgress Progress(const std::string& stage, double fraction, int iteration) {
@@ -250,6 +325,80 @@ TEST(FormatProgress, BarPercentAndTheFiguresThatAreSet) {
       "evaluating  [####################] 100%  iteration 12  best cost 0.4100  false positives "
       "2.0%  hill climbing");
   EXPECT_EQ(FormatProgress({}), "waiting     [--------------------]   0%");
+}
+
+v1::JobProgress Search(double fraction, int iteration, double cost, double fp, double us) {
+  v1::JobProgress progress = Progress("search", fraction, iteration);
+  progress.set_best_cost(cost);
+  progress.set_false_positive_rate(fp);
+  progress.set_mean_recognition_us(us);
+  return progress;
+}
+
+TEST(FormatProgress, SearchStageShowsTheBestTopologysFigures) {
+  v1::JobProgress progress = Search(0.52, 7, 0.84, 0.06, 210.4);
+  EXPECT_EQ(FormatProgress(progress),
+            "search      [##########----------]  52%  iteration 7  best cost 0.840  FP 6.0%  "
+            "210 µs");
+  progress.set_message("31 topologies evaluated");
+  EXPECT_EQ(FormatProgress(progress),
+            "search      [##########----------]  52%  iteration 7  best cost 0.840  FP 6.0%  "
+            "210 µs  31 topologies evaluated");
+  // Zeros are results in the search: iteration 0 and a topology without
+  // false positives still show.
+  EXPECT_EQ(
+      FormatProgress(Search(0.3, 0, 0.5, 0, 95)),
+      "search      [######--------------]  30%  iteration 0  best cost 0.500  FP 0.0%  95 µs");
+}
+
+TEST(FormatProgress, SearchBeforeAnyTopologyIsEvaluatedShowsOnlyTheIteration) {
+  EXPECT_EQ(FormatProgress(Search(0.3, 0, std::numeric_limits<double>::infinity(), -1, 0)),
+            "search      [######--------------]  30%  iteration 0");
+}
+
+TEST(FormatProgress, OtherStagesHideUnsetAndUnmeasuredFigures) {
+  v1::JobProgress progress = Progress("validation", 0.9, 0);
+  progress.set_best_cost(std::numeric_limits<double>::infinity());
+  progress.set_false_positive_rate(-1);
+  progress.set_mean_recognition_us(-1);
+  EXPECT_EQ(FormatProgress(progress), "validation  [##################--]  90%");
+}
+
+TEST(ProgressDisplay, OffATerminalASearchPrintsOnlyNewIterationsPercentsAndStages) {
+  std::ostringstream out;
+  ProgressDisplay display(out, /*terminal=*/false);
+  display.Show(Search(0.30, 1, 0.9, 0.1, 200));
+  display.Show(Search(0.30, 1, 0.8, 0.05, 190));  // a better topology, same step: nothing
+  v1::JobProgress message = Search(0.30, 1, 0.8, 0.05, 190);
+  message.set_message("12 topologies evaluated");
+  display.Show(message);                           // only the message changed: nothing
+  display.Show(Search(0.30, 2, 0.8, 0.05, 190));   // next iteration
+  display.Show(Search(0.314, 2, 0.8, 0.05, 190));  // 31%
+  display.Show(Search(0.312, 2, 0.7, 0.05, 190));  // still 31%: nothing
+  display.Show(Progress("validation", 0.312, 2));  // next stage
+  display.Close();
+  EXPECT_EQ(out.str(),
+            "search      [######--------------]  30%  iteration 1  best cost 0.900  FP 10.0%  "
+            "200 µs\n"
+            "search      [######--------------]  30%  iteration 2  best cost 0.800  FP 5.0%  "
+            "190 µs\n"
+            "search      [######--------------]  31%  iteration 2  best cost 0.800  FP 5.0%  "
+            "190 µs\n"
+            "validation  [######--------------]  31%  iteration 2\n");
+}
+
+TEST(ProgressDisplay, OnATerminalEveryChangedFigureIsRedrawn) {
+  std::ostringstream out;
+  ProgressDisplay display(out, /*terminal=*/true);
+  display.Show(Search(0.30, 1, 0.9, 0.1, 200));
+  display.Show(Search(0.30, 1, 0.8, 0.1, 200));
+  display.Show(Search(0.30, 1, 0.8, 0.1, 200));
+  display.Close();
+  EXPECT_EQ(out.str(),
+            "\rsearch      [######--------------]  30%  iteration 1  best cost 0.900  FP 10.0%  "
+            "200 µs"
+            "\rsearch      [######--------------]  30%  iteration 1  best cost 0.800  FP 10.0%  "
+            "200 µs\n");
 }
 
 TEST(ProgressDisplay, RedrawsInPlaceOnATerminal) {

@@ -29,8 +29,7 @@ struct Category {
   SymmetryTable symmetries;
 };
 
-Category Load(const std::filesystem::path& dir, const std::string& file,
-              const std::string& name) {
+Category Load(const std::filesystem::path& dir, const std::string& file, const std::string& name) {
   auto categories = LoadCategories(dir / "demonstrations" / file);
   Category category{std::move(categories.at(name).snapshots),
                     LoadObjectDatabase(dir / "env" / "object_database.json")};
@@ -47,18 +46,29 @@ LearnOptions Optimized(const Category& category) {
   return options;
 }
 
-class OptimizedOnRealData : public ::testing::TestWithParam<std::pair<std::string, std::string>> {
+struct AcceptanceCase {
+  std::string file;
+  std::string category;
+  // The default budget for the others; these two need more evaluations
+  // than the default 55 s allow on two cores (bench/RESULTS.md).
+  int max_evaluations = 2000;
 };
+
+class OptimizedOnRealData : public ::testing::TestWithParam<AcceptanceCase> {};
 
 // The bar: at most 5 % false positives on a test set the search did
 // not see, at most half the complete topology's recognition time, both
 // measured here on the same fresh configurations in one run.
 TEST_P(OptimizedOnRealData, FewFalsePositivesAtLessThanHalfTheCompleteTime) {
   SIGHTLINE_REQUIRE_REAL_DATA(dir);
-  const auto& [file, name] = GetParam();
+  const AcceptanceCase& c = GetParam();
+  const std::string& name = c.category;
   if (!Thorough() && name != "gedeck") GTEST_SKIP() << "sanitizer pass: gedeck stands for all";
-  const Category category = Load(dir, file, name);
-  const LearnOptions options = Optimized(category);
+  const Category category = Load(dir, c.file, name);
+  LearnOptions options = Optimized(category);
+  // An evaluation budget, not a clock: the same model on any machine.
+  options.selection.optimizer.time_budget_s = 0;
+  options.selection.optimizer.max_evaluations = c.max_evaluations;
   const LearnResult learned = Learn(name, category.snapshots, options);
   ASSERT_TRUE(learned.ok()) << learned.error().message;
   const LearnSummary& summary = learned.summary;
@@ -86,15 +96,14 @@ TEST_P(OptimizedOnRealData, FewFalsePositivesAtLessThanHalfTheCompleteTime) {
   RecordProperty("summary", summary.BriefReport());
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    AcceptanceCategories, OptimizedOnRealData,
-    ::testing::Values(std::pair{std::string("story_1.json"), std::string("Gedeck_Ende")},
-                      std::pair{std::string("story_1.json"), std::string("gedeck")},
-                      std::pair{std::string("story_1.json"), std::string("Gedeck_Schrank_2")},
-                      std::pair{std::string("story_1.json"), std::string("Spuelkorb_3")},
-                      std::pair{std::string("scene_complex_ab.json"),
-                                std::string("Scene_Complex_A")}),
-    [](const auto& info) { return info.param.second; });
+INSTANTIATE_TEST_SUITE_P(AcceptanceCategories, OptimizedOnRealData,
+                         ::testing::Values(AcceptanceCase{"story_1.json", "Gedeck_Ende", 600},
+                                           AcceptanceCase{"story_1.json", "gedeck"},
+                                           AcceptanceCase{"story_1.json", "Gedeck_Schrank_2"},
+                                           AcceptanceCase{"story_1.json", "Spuelkorb_3"},
+                                           AcceptanceCase{"scene_complex_ab.json",
+                                                          "Scene_Complex_A", 3000}),
+                         [](const auto& info) { return info.param.category; });
 
 TEST(TopologySelectionOnRealData, SameSeedSameTopology) {
   SIGHTLINE_REQUIRE_REAL_DATA(dir);

@@ -143,7 +143,7 @@ class DistanceToTarget : public TopologyObjective {
  public:
   explicit DistanceToTarget(RelationTopology target, std::optional<Relation> forbidden = {})
       : target_(std::move(target)), forbidden_(forbidden) {}
-  std::optional<double> Cost(const RelationTopology& t) override {
+  std::optional<double> Cost(const RelationTopology& t, double) override {
     seen_.insert(t.relations());
     if (forbidden_ && t.Contains(forbidden_->a, forbidden_->b)) return std::nullopt;
     return Distance(t, target_);
@@ -182,8 +182,8 @@ TEST(TopologySearch, SimulatedAnnealingReachesTheKnownOptimum) {
   options.start_temperature = 2.0;
   options.end_temperature = 0.01;
   options.cooling_factor = 0.9;
-  const auto result = Optimize(objective, RelationUniverse::AllPairs(6),
-                               RelationTopology::Complete(6), options);
+  const auto result =
+      Optimize(objective, RelationUniverse::AllPairs(6), RelationTopology::Complete(6), options);
   EXPECT_EQ(result.best, kTarget);
   EXPECT_EQ(result.best_cost, 0.0);
   EXPECT_EQ(result.termination, "cooled");
@@ -257,9 +257,9 @@ TEST(TopologySearch, AnObserverCanCancel) {
   DistanceToTarget objective(kTarget);
   OptimizerOptions options;
   int calls = 0;
-  const auto result = Optimize(objective, RelationUniverse::AllPairs(6),
-                               RelationTopology::Star(6, 0), options,
-                               [&](const OptimizerStep&) { return ++calls < 5; });
+  const auto result =
+      Optimize(objective, RelationUniverse::AllPairs(6), RelationTopology::Star(6, 0), options,
+               [&](const OptimizerStep&) { return ++calls < 5; });
   EXPECT_EQ(result.termination, "cancelled");
   EXPECT_EQ(calls, 5);
 }

@@ -3,6 +3,8 @@
 // from A, so a star around A accepts B and C from different moments (false
 // positives) and one relation between B and C rejects them.
 
+#include "core/topology_selection/topology_selection.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,7 +13,6 @@
 #include "core/heuristic_trainer.h"
 #include "core/ism_tree_builder.h"
 #include "core/learner.h"
-#include "core/topology_selection/topology_selection.h"
 #include "tests/core/synthetic_scene.h"
 
 namespace sightline::core {
@@ -87,8 +88,8 @@ TEST(TestSet, IsLabelledByTheCompleteTopologyAndReproducible) {
   EXPECT_TRUE(SameConfigurations(set.valid, again.valid));
   EXPECT_EQ(set.draws, again.draws);
   options.seed = 2;
-  EXPECT_FALSE(SameConfigurations(set.invalid,
-                                  GenerateTestSet(scene.tracks, complete, options, 1).invalid));
+  EXPECT_FALSE(
+      SameConfigurations(set.invalid, GenerateTestSet(scene.tracks, complete, options, 1).invalid));
 }
 
 TEST(TestSet, StopsAtTheDrawLimitWhenNothingIsInvalid) {
@@ -141,8 +142,9 @@ TEST_F(Evaluation, CountsFalsePositivesAndMemoizes) {
 }
 
 TEST_F(Evaluation, FreshSetsCountFalseNegativesToo) {
-  const TestSet fresh = GenerateTestSet(scene.tracks, scene.Recognizer(RelationTopology::Complete(4)),
-                                        TestSetOptions{.invalid_target = 20, .seed = 9}, 1);
+  const TestSet fresh =
+      GenerateTestSet(scene.tracks, scene.Recognizer(RelationTopology::Complete(4)),
+                      TestSetOptions{.invalid_target = 20, .seed = 9}, 1);
   const auto e = evaluator.EvaluateOn(RelationTopology::Complete(4), fresh);
   EXPECT_EQ(e.false_negatives, 0);
   EXPECT_EQ(e.valid_count, static_cast<int>(fresh.valid.size()));
@@ -169,8 +171,9 @@ TEST_F(Evaluation, CostIsNormalizedBetweenStarsAndComplete) {
   EXPECT_EQ(cost.max_false_positives(), worst);
   EXPECT_DOUBLE_EQ(cost(complete), 1.0);  // no false positives, the most effort
   for (const auto& s : stars) {
-    EXPECT_NEAR(cost(s), 5.0 * s.false_positives / worst +
-                             (s.mean_work - cost.min_work()) / (cost.max_work() - cost.min_work()),
+    EXPECT_NEAR(cost(s),
+                5.0 * s.false_positives / worst +
+                    (s.mean_work - cost.min_work()) / (cost.max_work() - cost.min_work()),
                 1e-12);
   }
   TopologyEvaluation worse = stars[0];
@@ -253,7 +256,7 @@ TEST(LearnOptimized, SummaryReportsTheSelectionAndSameSeedSameModel) {
   const LearnSummary& s = first.summary;
   EXPECT_EQ(s.strategy, TopologyStrategy::kOptimized);
   ASSERT_TRUE(s.optimizer.has_value());
-  EXPECT_EQ(*s.optimizer, OptimizerKind::kRecordHunt);
+  EXPECT_EQ(*s.optimizer, OptimizerKind::kHillClimbing);
   EXPECT_GE(s.false_positive_rate, 0.0);
   EXPECT_LE(s.false_positive_rate, 0.05);
   EXPECT_GE(s.false_negative_rate, 0.0);

@@ -38,6 +38,7 @@ add_executable(integration_tests
   upload_interruption_test.cc
   bad_input_test.cc
   model_lifecycle_test.cc
+  topology_selection_test.cc
   protocol_test.cc)
 target_include_directories(integration_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(integration_tests PRIVATE

@@ -164,15 +164,22 @@ TEST_F(CliEndToEnd, LearnWithDefaultTopologyAndWithStarThenModelsAndModelShowThe
 
   const CliResult learned = Cli({"learn", "breakfast_setting"});
   ASSERT_EQ(learned.code(), 0) << learned.err;
+  // The default chooses the relations: the summary says how well they did.
   EXPECT_TRUE(StartsWith(learned.out,
                          "learned breakfast_setting version 1 (job-{hex16})\n"
-                         "  strategy         complete\n"))
+                         "  strategy         optimized\n"
+                         "  optimizer        hill-climbing\n"))
       << learned.out;
   EXPECT_NE(learned.out.find("  snapshots        60\n"), std::string::npos) << learned.out;
   EXPECT_NE(learned.out.find("  objects          6\n"), std::string::npos) << learned.out;
-  EXPECT_NE(learned.out.find("  relations        15\n"), std::string::npos) << learned.out;
-  // stderr is a file: the progress is one line per change, ending complete.
+  EXPECT_TRUE(Contains(learned.out, "  false positives  {num}% of {num} invalid test configurations\n"))
+      << learned.out;
+  EXPECT_TRUE(Contains(learned.out, "  evaluations      {num}\n")) << learned.out;
+  // stderr is a file: the progress is one line per change, with the search's
+  // figures, ending complete.
   EXPECT_NE(learned.err.find("100%"), std::string::npos) << learned.err;
+  EXPECT_TRUE(Contains(learned.err, "search{ws}[")) << learned.err;
+  EXPECT_TRUE(Contains(learned.err, "iteration {num}")) << learned.err;
 
   const CliResult star = Cli({"learn", "breakfast_setting", "--topology", "star"});
   ASSERT_EQ(star.code(), 0) << star.err;
@@ -204,8 +211,18 @@ TEST_F(CliEndToEnd, LearnWithDefaultTopologyAndWithStarThenModelsAndModelShowThe
 
   const json first = CliJson({"model", "breakfast_setting", "--version", "1"});
   EXPECT_EQ(first["version"], "1");
-  EXPECT_EQ(first["summary"]["strategy"], "TOPOLOGY_STRATEGY_COMPLETE");
-  EXPECT_EQ(first["topology"].size(), 15u);
+  EXPECT_EQ(first["summary"]["strategy"], "TOPOLOGY_STRATEGY_OPTIMIZED");
+  EXPECT_GE(first["topology"].size(), 5u);
+  EXPECT_LT(first["topology"].size(), 15u) << "fewer relations than the complete topology";
+  EXPECT_GE(first["summary"]["falsePositiveRate"].get<double>(), 0.0);
+
+  // `--dot`: Graphviz of the topology and the ISM tree.
+  const CliResult dot = Cli({"model", "breakfast_setting", "--dot"});
+  ASSERT_EQ(dot.code(), 0) << dot.err;
+  EXPECT_TRUE(dot.out.starts_with("digraph ")) << dot.out;
+  EXPECT_NE(dot.out.find("cluster_topology"), std::string::npos) << dot.out;
+  EXPECT_NE(dot.out.find("cluster_tree"), std::string::npos) << dot.out;
+  EXPECT_NE(dot.out.find("Placemat#1"), std::string::npos) << dot.out;
   EXPECT_EQ(first["objects"].size(), 6u);
   EXPECT_GE(first["isms"].size(), 1u);
   EXPECT_EQ(first["demonstrationIds"].size(), 1u);
@@ -503,11 +520,19 @@ TEST_F(CliEndToEnd, RejectedLearnExitsFourAndAFailedJobExitsSix) {
   EXPECT_EQ(job["errorCode"], static_cast<int>(grpc::StatusCode::FAILED_PRECONDITION));
 }
 
-TEST_F(CliEndToEnd, OptimizedTopologyIsUnimplementedAndExitsOne) {
+TEST_F(CliEndToEnd, LearnWithSelectionOptionsPassesThemToTheServer) {
   ASSERT_EQ(Cli({"upload", breakfast_file_}).code(), 0);
-  const CliResult result = Cli({"learn", "breakfast_setting", "--topology", "optimized"});
-  EXPECT_EQ(result.code(), 1) << result.err;
-  EXPECT_TRUE(result.err.starts_with("sightline: learn: UNIMPLEMENTED: strategy: ")) << result.err;
+  const json job = CliJson({"learn", "coffee_corner", "--topology", "optimized", "--optimizer",
+                            "hill-climbing", "--seed", "9", "--max-evaluations", "25"});
+  EXPECT_EQ(job["state"], "JOB_STATE_SUCCEEDED") << job.dump(2);
+  EXPECT_EQ(job["request"]["optimizer"], "OPTIMIZER_HILL_CLIMBING");
+  EXPECT_EQ(job["request"]["seed"], "9");
+  EXPECT_EQ(job["summary"]["optimizer"], "OPTIMIZER_HILL_CLIMBING");
+  EXPECT_LE(job["summary"]["evaluations"].get<int>(), 25);
+  // An option the strategy does not take is the CLI's usage error.
+  const CliResult wrong = Cli({"learn", "coffee_corner", "--topology", "star", "--seed", "9"});
+  EXPECT_EQ(wrong.code(), 2) << wrong.err;
+  EXPECT_NE(wrong.err.find("--seed"), std::string::npos) << wrong.err;
 }
 
 TEST_F(CliEndToEnd, DemosReadsEveryPageOfMoreThanAThousandDemonstrations) {

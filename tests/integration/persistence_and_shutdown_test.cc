@@ -28,6 +28,9 @@ class PersistenceAndShutdown : public ServerTest {
     SetDeadline(context);
     v1::LearnRequest request;
     request.set_category(category);
+    // The complete topology: these tests are about the job's life, and its
+    // one long "learning" step is easy to interrupt.
+    request.set_strategy(v1::TOPOLOGY_STRATEGY_COMPLETE);
     v1::Job job;
     const grpc::Status status = models().Learn(&context, request, &job);
     EXPECT_TRUE(status.ok()) << StatusText(status);

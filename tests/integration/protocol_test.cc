@@ -85,30 +85,6 @@ TEST_F(Protocol, AdminServiceCreateTokenIsUnimplementedAndSaysTheFrontDoorBrings
                 "front door");
 }
 
-TEST_F(Protocol, LearnWithStrategyOptimizedIsUnimplementedAndSaysTopologySelectionBringsIt) {
-  UploadExamples();
-  for (const auto strategy : {v1::TOPOLOGY_STRATEGY_OPTIMIZED, v1::TOPOLOGY_STRATEGY_HEURISTIC}) {
-    grpc::ClientContext context;
-    SetDeadline(context);
-    v1::LearnRequest request;
-    request.set_category("breakfast_setting");
-    request.set_strategy(strategy);
-    v1::Job job;
-    const grpc::Status status = models().Learn(&context, request, &job);
-    EXPECT_EQ(status.error_code(), grpc::StatusCode::UNIMPLEMENTED) << StatusText(status);
-    EXPECT_TRUE(status.error_message().starts_with("strategy: ")) << status.error_message();
-    EXPECT_NE(status.error_message().find("relation topology selection"), std::string::npos)
-        << status.error_message();
-  }
-  // No job was queued for them.
-  grpc::ClientContext context;
-  SetDeadline(context);
-  v1::ListJobsRequest request;
-  v1::ListJobsResponse jobs;
-  ASSERT_TRUE(models().ListJobs(&context, request, &jobs).ok());
-  EXPECT_EQ(jobs.jobs_size(), 0);
-}
-
 TEST_F(Protocol, HealthCheckReportsServingAndNotFoundForAnUnknownService) {
   auto health = grpc::health::v1::Health::NewStub(channel());
   {
