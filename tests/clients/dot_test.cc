@@ -2,7 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include <regex>
+#include <cctype>
+
 #include <string>
 
 namespace sightline::cli {
@@ -54,28 +55,45 @@ v1::SceneModel SmallModel() {
   return model;
 }
 
-std::ptrdiff_t Count(const std::string& text, const std::string& pattern) {
-  const std::regex re(pattern);
-  return std::distance(std::sregex_iterator(text.begin(), text.end(), re), std::sregex_iterator());
+// Occurrences of `pattern` in `text`, where '#' in the pattern stands for
+// one or more digits. (std::regex trips GCC 12's -Wmaybe-uninitialized
+// under the sanitizers.)
+int Count(const std::string& text, const std::string& pattern) {
+  auto matches_at = [&](size_t at) {
+    size_t t = at;
+    for (char p : pattern) {
+      if (p == '#') {
+        const size_t start = t;
+        while (t < text.size() && std::isdigit(static_cast<unsigned char>(text[t]))) ++t;
+        if (t == start) return false;
+      } else if (t >= text.size() || text[t++] != p) {
+        return false;
+      }
+    }
+    return true;
+  };
+  int count = 0;
+  for (size_t at = 0; at < text.size(); ++at) count += matches_at(at) ? 1 : 0;
+  return count;
 }
 
 TEST(FormatModelDot, OneDigraphWithATopologyAndATreeCluster) {
   const std::string dot = FormatModelDot(SmallModel());
   EXPECT_TRUE(dot.starts_with("digraph scene_model {\n  label=\"breakfast version 3\";\n")) << dot;
   EXPECT_TRUE(dot.ends_with("  }\n}\n")) << dot;
-  EXPECT_EQ(Count(dot, R"(\bdigraph\b)"), 1) << dot;
-  EXPECT_EQ(Count(dot, R"(subgraph cluster_topology \{)"), 1) << dot;
-  EXPECT_EQ(Count(dot, R"(subgraph cluster_tree \{)"), 1) << dot;
+  EXPECT_EQ(Count(dot, "digraph "), 1) << dot;
+  EXPECT_EQ(Count(dot, "subgraph cluster_topology {"), 1) << dot;
+  EXPECT_EQ(Count(dot, "subgraph cluster_tree {"), 1) << dot;
   EXPECT_LT(dot.find("cluster_topology"), dot.find("cluster_tree"));
-  EXPECT_EQ(Count(dot, "\\{"), Count(dot, "\\}")) << dot;
+  EXPECT_EQ(Count(dot, "{"), Count(dot, "}")) << dot;
 }
 
 TEST(FormatModelDot, ANodePerObjectAndAnUndirectedEdgePerRelation) {
   const std::string dot = FormatModelDot(SmallModel());
-  EXPECT_EQ(Count(dot, R"(\n    o\d+ \[label=)"), 4) << dot;
+  EXPECT_EQ(Count(dot, "\n    o# [label="), 4) << dot;
   EXPECT_NE(dot.find("    o0 [label=\"Plate#1\"];\n"), std::string::npos) << dot;
   EXPECT_NE(dot.find("    o1 [label=\"Cup\"];\n"), std::string::npos) << dot;  // empty id
-  EXPECT_EQ(Count(dot, R"(\[dir=none\])"), 3) << dot;
+  EXPECT_EQ(Count(dot, "[dir=none]"), 3) << dot;
   EXPECT_NE(dot.find("    o0 -> o1 [dir=none];\n"), std::string::npos) << dot;
   EXPECT_NE(dot.find("    o2 -> o3 [dir=none];\n"), std::string::npos) << dot;
   EXPECT_NE(dot.find("    o0 -> o2 [dir=none];\n"), std::string::npos) << dot;
@@ -106,7 +124,7 @@ TEST(FormatModelDot, LabelsEscapeQuotesAndBackslashes) {
 
 TEST(FormatModelDot, ANodePerIsmAndAnEdgePerMember) {
   const std::string dot = FormatModelDot(SmallModel());
-  EXPECT_EQ(Count(dot, R"(\n    i\d+ \[label=)"), 2) << dot;
+  EXPECT_EQ(Count(dot, "\n    i# [label="), 2) << dot;
   // Name, reference object and leaf count on three lines.
   EXPECT_NE(dot.find(R"(    i0 [label="breakfast\nreference Plate#1\n3 leaves"];)"),
             std::string::npos)
@@ -120,7 +138,7 @@ TEST(FormatModelDot, ANodePerIsmAndAnEdgePerMember) {
   EXPECT_NE(dot.find("    i0 -> m0_0;\n"), std::string::npos) << dot;
   EXPECT_NE(dot.find("    i1 -> m1_0;\n"), std::string::npos) << dot;
   EXPECT_NE(dot.find("    i1 -> m1_1;\n"), std::string::npos) << dot;
-  EXPECT_EQ(Count(dot, R"(\n    i\d+ -> )"), 4) << dot;
+  EXPECT_EQ(Count(dot, "\n    i# -> "), 4) << dot;
 }
 
 TEST(FormatModelDot, BadReferencesAreDrawnDashedNotDropped) {
