@@ -59,11 +59,8 @@ struct Settings {
 void RunCategory(const Category& category, const Settings& settings, std::ofstream* history) {
   const core::Tracks tracks = core::MakeTracks(category.snapshots);
   const int n = static_cast<int>(tracks.objects.size());
-  std::vector<core::ObjectSymmetry> symmetry(n);
-  for (int i = 0; i < n; ++i) {
-    if (auto it = category.symmetries.find(tracks.objects[i].type); it != category.symmetries.end())
-      symmetry[i] = it->second;
-  }
+  const std::vector<core::ObjectSymmetry> symmetry =
+      core::TrackSymmetries(tracks, category.symmetries);
   const core::RecognitionParameters parameters;
   core::SelectionOptions options = settings.selection;
   options.seed = settings.seed;

@@ -3,15 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <numeric>
 #include <optional>
 
 namespace sightline::core {
 namespace {
-
-// A cluster of the agglomeration, seen from outside as its reference object.
-struct Group {
-  int representative = 0;
-};
 
 struct Match {
   int first = 0;
@@ -84,17 +80,18 @@ int JoinedReference(const Tracks& tracks, int a, int b) {
 
 RelationTopology HeuristicTopology(const Tracks& tracks, const HeuristicOptions& options) {
   const int n = static_cast<int>(tracks.objects.size());
-  std::vector<Group> groups;
-  for (int i = 0; i < n; ++i) groups.push_back({i});
+  // Each cluster of the agglomeration, seen from outside as its reference object.
+  std::vector<int> groups(n);
+  std::iota(groups.begin(), groups.end(), 0);
   std::vector<Relation> relations;
   while (groups.size() > 2) {
     std::optional<Match> best;
-    for (const Group& first : groups) {
+    for (int first : groups) {
       // Per first object its nearest admissible partner, as the original does.
       std::optional<Match> nearest;
-      for (const Group& second : groups) {
-        if (first.representative == second.representative) continue;
-        auto match = Rate(tracks, first.representative, second.representative, options);
+      for (int second : groups) {
+        if (first == second) continue;
+        auto match = Rate(tracks, first, second, options);
         if (match && (!nearest || match->distance < nearest->distance)) nearest = match;
       }
       if (nearest &&
@@ -106,21 +103,19 @@ RelationTopology HeuristicTopology(const Tracks& tracks, const HeuristicOptions&
     if (!best || best->confidence <= options.min_confidence) break;
     relations.push_back({best->first, best->second});
     const int reference = JoinedReference(tracks, best->first, best->second);
-    std::erase_if(groups, [&](const Group& g) {
-      return g.representative == best->first || g.representative == best->second;
-    });
-    groups.push_back({reference});
+    std::erase_if(groups, [&](int g) { return g == best->first || g == best->second; });
+    groups.push_back(reference);
   }
   // The root: a star over what is left, around the §3.1 reference.
   Tracks rest;
   rest.snapshot_count = tracks.snapshot_count;
-  for (const Group& g : groups) {
-    rest.objects.push_back(tracks.objects[g.representative]);
-    rest.poses.push_back(tracks.poses[g.representative]);
+  for (int g : groups) {
+    rest.objects.push_back(tracks.objects[g]);
+    rest.poses.push_back(tracks.poses[g]);
   }
-  const int center = groups[ChooseReferenceObject(rest)].representative;
-  for (const Group& g : groups) {
-    if (g.representative != center) relations.push_back({center, g.representative});
+  const int center = groups[ChooseReferenceObject(rest)];
+  for (int g : groups) {
+    if (g != center) relations.push_back({center, g});
   }
   return RelationTopology(n, std::move(relations));
 }

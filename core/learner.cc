@@ -54,6 +54,14 @@ std::string LearnSummary::BriefReport() const {
   return out.str();
 }
 
+std::vector<ObjectSymmetry> TrackSymmetries(const Tracks& tracks, const SymmetryTable& table) {
+  std::vector<ObjectSymmetry> symmetry(tracks.objects.size());
+  for (size_t i = 0; i < tracks.objects.size(); ++i) {
+    if (auto it = table.find(tracks.objects[i].type); it != table.end()) symmetry[i] = it->second;
+  }
+  return symmetry;
+}
+
 LearnResult Learn(const std::string& category, const std::vector<Snapshot>& snapshots,
                   const LearnOptions& options) {
   const auto start = std::chrono::steady_clock::now();
@@ -76,12 +84,7 @@ LearnResult Learn(const std::string& category, const std::vector<Snapshot>& snap
   }
   const int n = static_cast<int>(tracks.objects.size());
 
-  std::vector<ObjectSymmetry> symmetry(n);
-  for (int i = 0; i < n; ++i) {
-    if (auto it = options.symmetries.find(tracks.objects[i].type); it != options.symmetries.end()) {
-      symmetry[i] = it->second;
-    }
-  }
+  const std::vector<ObjectSymmetry> symmetry = TrackSymmetries(tracks, options.symmetries);
 
   RelationTopology topology;
   std::string termination = "converged";

@@ -12,6 +12,7 @@
 #include "core/scene_model.h"
 #include "core/scene_object.h"
 #include "core/topology_selection/topology_selection.h"
+#include "core/tracks.h"
 
 namespace sightline::core {
 
@@ -92,5 +93,8 @@ LearnResult Learn(const std::string& category, const std::vector<Snapshot>& snap
                   const LearnOptions& options);
 
 const char* ToString(TopologyStrategy strategy);
+
+// The symmetry of each track's type (none for types the table lacks).
+std::vector<ObjectSymmetry> TrackSymmetries(const Tracks& tracks, const SymmetryTable& table);
 
 }  // namespace sightline::core
