@@ -35,7 +35,9 @@ struct SelectionOptions {
   TestSetOptions test_set;  // its seed is replaced by the above
   EvaluatorOptions evaluator;
   CostWeights weights;
-  // Its seed is replaced; its budgets cover the whole selection.
+  // Its seed is replaced. Its time budget covers the whole selection: the
+  // search gets what the test set and the bounds left, minus as much again
+  // for validation; those steps themselves are not cut short.
   OptimizerOptions optimizer = DefaultSelectionSearch();
   StartTopology start = StartTopology::kBestStar;
   std::optional<RelationTopology> given_start;
