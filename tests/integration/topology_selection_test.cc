@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <set>
 
 #include "tests/integration/integration_fixture.h"
 
@@ -57,13 +58,13 @@ class TopologySelection : public ServerTest {
     return models().Learn(&context, request, &job);
   }
 
-  // Polls until the job is searching (test set drawn, bounds known).
-  void WaitUntilSearching(const std::string& job_id) {
+  // Polls until the job is in one of `stages` of topology selection.
+  void WaitUntilIn(const std::string& job_id, const std::set<std::string>& stages) {
     v1::Job job;
     ASSERT_TRUE(PollUntil(
         [&] {
           job = GetJob(job_id);
-          return Finished(job.state()) || job.progress().stage() == "search";
+          return Finished(job.state()) || stages.count(job.progress().stage()) > 0;
         },
         kJobTimeout, std::chrono::milliseconds(10)));
     ASSERT_EQ(job.state(), v1::JOB_STATE_RUNNING)
@@ -237,7 +238,7 @@ TEST_F(TopologySelection, CancelledSearchLeavesThePreviousVersionInPlace) {
   request.set_time_budget_s(600);  // far longer than the test waits
   request.set_max_evaluations(100000);
   const v1::Job job = Start(request);
-  WaitUntilSearching(job.id());
+  WaitUntilIn(job.id(), {"search"});
 
   grpc::ClientContext context;
   SetDeadline(context);
@@ -266,7 +267,9 @@ TEST_F(TopologySelection, ServerKilledMidSearchServesThePreviousModelAndResumesT
   request.set_time_budget_s(4);
   request.set_max_evaluations(100000);
   const v1::Job job = Start(request);
-  WaitUntilSearching(job.id());
+  // Any step of the selection will do; under the sanitizers drawing the test
+  // set alone can use up the short budget.
+  WaitUntilIn(job.id(), {"test set", "bounds", "search"});
   EXPECT_EQ(RecognizedVersion(scene), 1);
   EXPECT_EQ(server().Kill().signal, SIGKILL);
 
