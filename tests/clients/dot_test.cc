@@ -3,18 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <cctype>
-
 #include <string>
+
+#include "tests/clients/object_ref.h"
 
 namespace sightline::cli {
 namespace {
 
-v1::ObjectRef Ref(const std::string& type, const std::string& id) {
-  v1::ObjectRef ref;
-  ref.set_type(type);
-  ref.set_id(id);
-  return ref;
-}
+using testing::Ref;
 
 void AddRelation(v1::SceneModel& model, const v1::ObjectRef& a, const v1::ObjectRef& b) {
   auto* relation = model.add_topology();

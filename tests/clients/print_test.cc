@@ -8,16 +8,12 @@
 #include <sstream>
 
 #include "clients/sightline/progress.h"
+#include "tests/clients/object_ref.h"
 
 namespace sightline::cli {
 namespace {
 
-v1::ObjectRef Ref(const std::string& type, const std::string& id) {
-  v1::ObjectRef ref;
-  ref.set_type(type);
-  ref.set_id(id);
-  return ref;
-}
+using testing::Ref;
 
 void AddMatch(v1::SceneInstance* instance, const std::string& type, const std::string& id,
               int index) {
