@@ -7,10 +7,13 @@ add_library(sightline_storage
   sqlite/error.cc
   sqlite/migrations.cc
   sqlite/sqlite_demonstrations.cc
+  sqlite/sqlite_environments.cc
   sqlite/sqlite_jobs.cc
   sqlite/sqlite_model_store.cc
   sqlite/sqlite_models.cc
-  sqlite/statement.cc)
+  sqlite/sqlite_searches.cc
+  sqlite/statement.cc
+  sqlite/version_counter.cc)
 target_include_directories(sightline_storage PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sightline_storage
   PUBLIC sightline_proto

@@ -1,6 +1,7 @@
 #pragma once
 // ModelStore: everything Sightline keeps between requests — demonstrations,
-// versioned scene models and learning jobs — behind one small interface.
+// versioned scene models, learning jobs, environments (occupancy maps) and
+// search sessions — behind one small interface.
 // Backends are chosen by URL (see OpenModelStore). Every write is one
 // transaction: a crash leaves either the old or the new state, never a mix.
 // Implementations are safe to call from many threads at once.
@@ -16,6 +17,7 @@
 
 #include "sightline/v1/demonstration.pb.h"
 #include "sightline/v1/model.pb.h"
+#include "sightline/v1/search.pb.h"
 #include "storage/status.h"
 
 namespace sightline::storage {
@@ -81,8 +83,7 @@ class ModelStore {
   // DATA_LOSS if the stored bytes fail their checksum, INVALID_ARGUMENT for a
   // negative version (also in DeleteModel). `full` = false clears
   // the stored relation poses (the BASIC view).
-  virtual StatusOr<v1::SceneModel> GetModel(std::string_view name, int64_t version,
-                                            bool full) = 0;
+  virtual StatusOr<v1::SceneModel> GetModel(std::string_view name, int64_t version, bool full) = 0;
 
   // BASIC views ordered by name; the newest version of every model when
   // `name` is empty, else every version of that model, newest first.
@@ -141,6 +142,56 @@ class ModelStore {
   // Puts jobs held by `worker` back to QUEUED (graceful shutdown: another
   // start resumes them). INVALID_ARGUMENT for an empty worker.
   virtual Status ReleaseJobs(std::string_view worker) = 0;
+
+  // --- Environments -----------------------------------------------------
+  // Writes `environment` (name, map) as the next version of its name and
+  // returns it with version, created_at and sha256 (of the serialized map)
+  // set and the map's cells cleared; the values passed in for those are
+  // ignored. Versions are never reused, as for models, and are counted
+  // separately from them. INVALID_ARGUMENT if the name is empty.
+  virtual StatusOr<v1::Environment> PutEnvironment(const v1::Environment& environment) = 0;
+
+  // The given version, or the newest for version 0; the map's cells only if
+  // asked for, DATA_LOSS if they then fail their checksum (without cells the
+  // map's width, height, resolution and origin are read, the cells are not
+  // touched). NOT_FOUND if absent, INVALID_ARGUMENT for a negative version
+  // (also in Delete).
+  virtual StatusOr<v1::Environment> GetEnvironment(std::string_view name, int64_t version,
+                                                   bool include_cells) = 0;
+
+  // The newest version of every environment, by name, without cells.
+  virtual StatusOr<Page<v1::Environment>> ListEnvironments(const PageRequest& page) = 0;
+
+  // Deletes one version, or all for version 0; returns how many. NOT_FOUND
+  // if none matched. The deleted numbers stay used up.
+  virtual StatusOr<int> DeleteEnvironment(std::string_view name, int64_t version) = 0;
+
+  // --- Search sessions --------------------------------------------------
+  // Stores `session` (its state as given) as a new session and returns it
+  // with id (random, unguessable), revision 1, created_at and updated_at
+  // set; the values passed in for those are ignored.
+  virtual StatusOr<v1::SearchSession> CreateSearch(const v1::SearchSession& session) = 0;
+
+  // NOT_FOUND if no session has this id, DATA_LOSS if its stored record is
+  // unreadable.
+  virtual StatusOr<v1::SearchSession> GetSearch(std::string_view id) = 0;
+
+  // Replaces the session with id session.id() if its stored revision is
+  // still session.revision(); returns it with the revision incremented,
+  // updated_at now and created_at the stored one. NOT_FOUND if absent;
+  // ABORTED, and nothing written, if it was changed since (the caller
+  // re-reads and retries).
+  virtual StatusOr<v1::SearchSession> UpdateSearch(const v1::SearchSession& session) = 0;
+
+  // Marks every ACTIVE session last updated before `idle_before` EXPIRED and
+  // deletes sessions of any state last updated before `delete_before`.
+  // Expiring increments the revision (a write based on the active session is
+  // then ABORTED) but keeps updated_at, so deletion counts from the last
+  // UpdateSearch. Returns how many were expired, not counting sessions this
+  // call deleted. DATA_LOSS, and nothing changed, if an idle session's
+  // stored record is unreadable.
+  virtual StatusOr<int> ExpireSearches(std::chrono::system_clock::time_point idle_before,
+                                       std::chrono::system_clock::time_point delete_before) = 0;
 };
 
 // Opens the store named by `url`:

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <set>
 #include <utility>
+#include <vector>
 
 #include "google/protobuf/io/coded_stream.h"
 #include "google/protobuf/io/zero_copy_stream_impl_lite.h"
@@ -29,9 +30,9 @@ std::string Hex(const unsigned char* data, size_t size) {
 
 }  // namespace
 
-StatusOr<std::string> NewId(std::string_view prefix) {
-  std::array<unsigned char, 8> random;
-  if (RAND_bytes(random.data(), static_cast<int>(random.size())) != 1) {
+StatusOr<std::string> NewId(std::string_view prefix, int random_bytes) {
+  std::vector<unsigned char> random(static_cast<size_t>(random_bytes));
+  if (RAND_bytes(random.data(), random_bytes) != 1) {
     return Status(Code::kInternal, "RAND_bytes failed: no randomness for a new id");
   }
   return std::string(prefix) + Hex(random.data(), random.size());
@@ -63,14 +64,29 @@ StatusOr<std::string> Sha256Hex(std::string_view bytes) {
   return Hex(digest.data(), size);
 }
 
-int64_t NowMicros() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
+int64_t NowMicros() { return ToMicros(std::chrono::system_clock::now()); }
+
+int64_t ToMicros(std::chrono::system_clock::time_point time) {
+  return std::chrono::duration_cast<std::chrono::microseconds>(time.time_since_epoch()).count();
 }
 
 google::protobuf::Timestamp MicrosToTimestamp(int64_t micros) {
   return google::protobuf::util::TimeUtil::MicrosecondsToTimestamp(micros);
+}
+
+int64_t TimestampToMicros(const google::protobuf::Timestamp& timestamp) {
+  return google::protobuf::util::TimeUtil::TimestampToMicroseconds(timestamp);
+}
+
+Status CheckName(std::string_view field, std::string_view name) {
+  if (!name.empty()) return Status::Ok();
+  return Status(Code::kInvalidArgument, std::string(field) + ": required");
+}
+
+Status CheckVersion(int64_t version) {
+  if (version >= 0) return Status::Ok();
+  return Status(Code::kInvalidArgument,
+                "version: must be 0 (newest) or positive, got " + std::to_string(version));
 }
 
 int32_t CountObjects(const v1::Demonstration& demo) {

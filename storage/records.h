@@ -2,6 +2,7 @@
 // Rules every backend applies to the records it stores, kept in one place so
 // that ids, checksums and views agree whichever database holds the data.
 
+#include <chrono>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -15,8 +16,10 @@
 
 namespace sightline::storage {
 
-// `prefix` + 16 random hex digits from OpenSSL's CSPRNG, e.g. "demo-3f…".
-StatusOr<std::string> NewId(std::string_view prefix);
+// `prefix` + 2 * random_bytes hex digits from OpenSSL's CSPRNG, e.g.
+// "demo-3f…". Eight bytes keep ids unique; an id that grants access by being
+// known (a search session's) takes sixteen, so it cannot be guessed.
+StatusOr<std::string> NewId(std::string_view prefix, int random_bytes = 8);
 
 // The deterministic serialization of `message` (map order fixed), so equal
 // messages give equal bytes and therefore equal checksums.
@@ -29,7 +32,16 @@ StatusOr<std::string> Sha256Hex(std::string_view bytes);
 // Microseconds since the Unix epoch, now (wall clock: leases are compared
 // across machines).
 int64_t NowMicros();
+int64_t ToMicros(std::chrono::system_clock::time_point time);
 google::protobuf::Timestamp MicrosToTimestamp(int64_t micros);
+int64_t TimestampToMicros(const google::protobuf::Timestamp& timestamp);
+
+// The rules for a versioned record's key (models, environments): the name
+// is required (the server checks its characters), the version is 0 (the
+// newest, or every version) or positive. INVALID_ARGUMENT naming `field`
+// or "version" otherwise.
+Status CheckName(std::string_view field, std::string_view name);
+Status CheckVersion(int64_t version);
 
 // Distinct (type, id) pairs over all snapshots of `demo`.
 int32_t CountObjects(const v1::Demonstration& demo);

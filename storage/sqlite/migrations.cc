@@ -63,6 +63,37 @@ CREATE TABLE model_names (
 INSERT INTO model_names (name, last_version)
   SELECT name, MAX(version) FROM models GROUP BY name;
 )sql"},
+    // Environments are versioned like models, with their own counter from the
+    // start. A map can be 25 MB: listings and metadata reads take `header`
+    // and never touch `map`, which is last so SQLite need not read its pages.
+    // Search sessions are rewritten on every detection report; `revision`
+    // lets a write check that nobody else wrote in between.
+    {3, "environments, search sessions", R"sql(
+CREATE TABLE environments (
+  name          TEXT NOT NULL,
+  version       INTEGER NOT NULL CHECK (version > 0),
+  created_at_us INTEGER NOT NULL,
+  sha256        TEXT NOT NULL,     -- hex SHA-256 of `map`
+  header        BLOB NOT NULL,     -- v1.OccupancyMap without cells
+  map           BLOB NOT NULL,     -- v1.OccupancyMap
+  PRIMARY KEY (name, version)
+);
+
+CREATE TABLE environment_names (
+  name         TEXT PRIMARY KEY,
+  last_version INTEGER NOT NULL CHECK (last_version > 0)  -- highest ever assigned
+) WITHOUT ROWID;
+
+CREATE TABLE search_sessions (
+  id            TEXT PRIMARY KEY,
+  revision      INTEGER NOT NULL CHECK (revision > 0),
+  state         INTEGER NOT NULL,  -- v1.SearchState number
+  created_at_us INTEGER NOT NULL,
+  updated_at_us INTEGER NOT NULL,
+  body          BLOB NOT NULL      -- v1.SearchSession; agrees with the columns above
+);
+CREATE INDEX search_sessions_by_update ON search_sessions (updated_at_us);
+)sql"},
 };
 
 StatusOr<int64_t> CurrentVersion(Connection& db) {

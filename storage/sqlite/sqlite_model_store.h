@@ -49,6 +49,18 @@ class SqliteModelStore final : public ModelStore {
   StatusOr<v1::Job> CancelJob(std::string_view id) override;
   Status ReleaseJobs(std::string_view worker) override;
 
+  StatusOr<v1::Environment> PutEnvironment(const v1::Environment& environment) override;
+  StatusOr<v1::Environment> GetEnvironment(std::string_view name, int64_t version,
+                                           bool include_cells) override;
+  StatusOr<Page<v1::Environment>> ListEnvironments(const PageRequest& page) override;
+  StatusOr<int> DeleteEnvironment(std::string_view name, int64_t version) override;
+
+  StatusOr<v1::SearchSession> CreateSearch(const v1::SearchSession& session) override;
+  StatusOr<v1::SearchSession> GetSearch(std::string_view id) override;
+  StatusOr<v1::SearchSession> UpdateSearch(const v1::SearchSession& session) override;
+  StatusOr<int> ExpireSearches(std::chrono::system_clock::time_point idle_before,
+                               std::chrono::system_clock::time_point delete_before) override;
+
  private:
   explicit SqliteModelStore(std::unique_ptr<Connection> db);
 
@@ -58,6 +70,8 @@ class SqliteModelStore final : public ModelStore {
   StatusOr<v1::Job> LoadHeldJobLocked(std::string_view worker, std::string_view id);
   Status WriteJobLocked(const v1::Job& job, std::string_view worker, int64_t lease_until_us,
                         int64_t now_us);
+  // Rewrites the row of an existing session, columns and body, from `session`.
+  Status WriteSearchLocked(const v1::SearchSession& session);
 
   // One connection for all threads: SQLite serializes writers anyway, and
   // readers are short.

@@ -10,6 +10,7 @@
 #include "storage/sqlite/connection.h"
 #include "storage/sqlite/read_page.h"
 #include "storage/sqlite/sqlite_model_store.h"
+#include "storage/sqlite/version_counter.h"
 #include "storage/status_macros.h"
 
 namespace sightline::storage::sqlite {
@@ -20,12 +21,6 @@ constexpr std::string_view kVersionsListing = "model-versions";
 
 std::string Describe(std::string_view name, int64_t version) {
   return "model '" + std::string(name) + "' version " + std::to_string(version);
-}
-
-Status CheckVersion(int64_t version) {
-  if (version >= 0) return Status::Ok();
-  return Status(Code::kInvalidArgument,
-                "version: must be 0 (newest) or positive, got " + std::to_string(version));
 }
 
 // A row of (name, version, created_at_us, sha256, bytes), verified: its
@@ -53,25 +48,9 @@ StatusOr<v1::SceneModel> ReadBasicModel(const Statement& row) { return ReadModel
 }  // namespace
 
 StatusOr<v1::SceneModel> SqliteModelStore::InsertModelLocked(v1::SceneModel model) {
-  if (model.name().empty()) return Status(Code::kInvalidArgument, "model.name: required");
-  // The number comes from the name's counter, not from the surviving rows:
-  // a deleted version's number is never handed out again. The caller's
-  // transaction covers counter and row, so a failed insert uses up nothing.
-  {
-    Statement bump = db_->Prepare(
-        "INSERT INTO model_names (name, last_version) VALUES (?1, 1)"
-        " ON CONFLICT (name) DO UPDATE SET last_version = last_version + 1");
-    bump.Bind(1, model.name());
-    SIGHTLINE_RETURN_IF_ERROR(bump.Run());
-  }
-  int64_t version = 0;
-  {
-    Statement next = db_->Prepare("SELECT last_version FROM model_names WHERE name = ?1");
-    next.Bind(1, model.name());
-    SIGHTLINE_ASSIGN_OR_RETURN(const bool row, next.Step());
-    if (!row) return Status(Code::kInternal, "model_names lost the counter of " + model.name());
-    version = next.Int(0);
-  }
+  SIGHTLINE_RETURN_IF_ERROR(CheckName("model.name", model.name()));
+  // The number comes from the name's counter, not from the surviving rows.
+  SIGHTLINE_ASSIGN_OR_RETURN(const int64_t version, NextVersion(*db_, "model_names", model.name()));
   model.set_version(version);
   model.clear_sha256();
   model.clear_created_at();

@@ -3,12 +3,14 @@
 add_executable(storage_tests
   backends.cc
   demonstration_contract_test.cc
+  environment_contract_test.cc
   job_contract_test.cc
   model_contract_test.cc
   page_token_test.cc
   persistence_contract_test.cc
   raw_sqlite.cc
   records_test.cc
+  search_contract_test.cc
   sqlite_model_store_test.cc
   temp_dir.cc
   test_records.cc)

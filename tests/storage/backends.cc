@@ -33,6 +33,12 @@ Backend Sqlite() {
             RawSqlite(SqlitePath(url))
                 .FlipByte("demonstrations", "snapshots", "id = " + Quoted(id));
           },
+      .corrupt_environment =
+          [](const std::string& url, std::string_view name, int64_t version) {
+            RawSqlite(SqlitePath(url))
+                .FlipByte("environments", "map",
+                          "name = " + Quoted(name) + " AND version = " + std::to_string(version));
+          },
   };
 }
 

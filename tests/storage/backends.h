@@ -23,9 +23,12 @@ struct Backend {
   // The URL of a new, empty store; file-based backends keep files in `dir`.
   std::function<std::string(const std::filesystem::path& dir)> fresh_url;
   // Damage behind the store's back, as a failing disk would: flip one byte
-  // of the stored bytes of a model version / of a demonstration's snapshots.
+  // of the stored bytes of a model version / of a demonstration's snapshots
+  // / of an environment version's map.
   std::function<void(const std::string& url, std::string_view name, int64_t version)> corrupt_model;
   std::function<void(const std::string& url, std::string_view demonstration_id)> corrupt_snapshots;
+  std::function<void(const std::string& url, std::string_view name, int64_t version)>
+      corrupt_environment;
 };
 
 std::vector<Backend> AllBackends();

@@ -59,6 +59,32 @@ TEST_P(Persistence, DeletedVersionNumbersStayUsedAcrossReopenAndHandles) {
   EXPECT_EQ(after->version(), 5);
 }
 
+TEST_P(Persistence, EnvironmentsAndSearchesSurviveReopenAndCountersCarryOver) {
+  StatusOr<v1::Environment> environment = store_->PutEnvironment(Environment("lab", 1));
+  ASSERT_TRUE(IsOk(environment));
+  ASSERT_TRUE(IsOk(store_->PutEnvironment(Environment("lab", 2))));
+  ASSERT_TRUE(IsOk(store_->DeleteEnvironment("lab", 2)));
+  StatusOr<v1::SearchSession> session = store_->CreateSearch(Search(1));
+  ASSERT_TRUE(IsOk(session));
+  store_.reset();
+
+  store_ = OpenAgain();
+  ASSERT_NE(store_, nullptr);
+  StatusOr<v1::Environment> environment_again = store_->GetEnvironment("lab", 1, false);
+  ASSERT_TRUE(IsOk(environment_again));
+  EXPECT_TRUE(ProtoEqual(*environment, *environment_again));
+  StatusOr<v1::SearchSession> session_again = store_->GetSearch(session->id());
+  ASSERT_TRUE(IsOk(session_again));
+  EXPECT_TRUE(ProtoEqual(*session, *session_again));
+
+  StatusOr<v1::Environment> next = store_->PutEnvironment(Environment("lab", 3));
+  ASSERT_TRUE(IsOk(next));
+  EXPECT_EQ(next->version(), 3);
+  StatusOr<v1::SearchSession> updated = store_->UpdateSearch(*session_again);
+  ASSERT_TRUE(IsOk(updated));
+  EXPECT_EQ(updated->revision(), 2);
+}
+
 TEST_P(Persistence, WritesThroughOneHandleAreSeenByAnother) {
   std::unique_ptr<ModelStore> other = OpenAgain();
   ASSERT_NE(other, nullptr);

@@ -5,6 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <set>
 #include <string>
 #include <vector>
@@ -31,6 +32,30 @@ TEST(Records, NewIdsArePrefixedRandomHex) {
     ids.insert(*id);
   }
   EXPECT_EQ(ids.size(), 100u);
+}
+
+TEST(Records, NewIdTakesTheRandomBytesAskedFor) {
+  StatusOr<std::string> id = NewId("search-", 16);
+  ASSERT_TRUE(IsOk(id));
+  EXPECT_THAT(*id, MatchesRegex("search-[0-9a-f]{32}"));
+}
+
+TEST(Records, TimesConvertToMicrosAndBack) {
+  constexpr int64_t kMicros = 1'700'000'000'123'456;
+  const std::chrono::system_clock::time_point time{std::chrono::microseconds(kMicros)};
+  EXPECT_EQ(ToMicros(time), kMicros);
+  EXPECT_EQ(TimestampToMicros(MicrosToTimestamp(kMicros)), kMicros);
+  EXPECT_EQ(MicrosToTimestamp(kMicros).nanos(), 123'456'000);
+}
+
+TEST(Records, NamesAreRequiredAndVersionsNotNegative) {
+  EXPECT_TRUE(IsOk(CheckName("environment.name", "lab")));
+  const Status unnamed = CheckName("environment.name", "");
+  EXPECT_TRUE(HasCode(unnamed, Code::kInvalidArgument));
+  EXPECT_EQ(unnamed.message(), "environment.name: required");
+  EXPECT_TRUE(IsOk(CheckVersion(0)));
+  EXPECT_TRUE(IsOk(CheckVersion(3)));
+  EXPECT_TRUE(HasCode(CheckVersion(-1), Code::kInvalidArgument));
 }
 
 TEST(Records, EqualMessagesSerializeToEqualBytes) {

@@ -105,7 +105,8 @@ TEST_F(SqliteStore, SchemaVersionRecordsEveryMigrationOnce) {
   EXPECT_EQ(raw.QueryText("SELECT COUNT(*) FROM schema_version"),
             std::to_string(sqlite::Migrations().size()));
   EXPECT_EQ(raw.QueryText("SELECT MAX(version) FROM schema_version"), newest);
-  for (const char* table : {"demonstrations", "models", "jobs", "model_names"}) {
+  for (const char* table : {"demonstrations", "models", "jobs", "model_names", "environments",
+                            "environment_names", "search_sessions"}) {
     EXPECT_EQ(
         raw.QueryText(std::string("SELECT name FROM sqlite_schema WHERE name = '") + table + "'"),
         table);
@@ -233,7 +234,7 @@ TEST_F(SqliteV1Database, UpgradeKeepsEveryRecordAndContinuesEachNamesNumbering) 
   ASSERT_NE(store, nullptr);
   RawSqlite raw(Path());
   EXPECT_EQ(raw.QueryText("SELECT group_concat(version) FROM schema_version ORDER BY version"),
-            "1,2");
+            "1,2,3");
   EXPECT_EQ(raw.QueryText("SELECT applied_at_us FROM schema_version WHERE version = 1"), "1");
   EXPECT_EQ(Counters(), "breakfast=4,dinner=1");  // seeded from the rows
 
@@ -297,6 +298,56 @@ TEST_F(SqliteV1Database, UpgradeThenDeleteEverythingKeepsTheSeededCount) {
   StatusOr<v1::SceneModel> model = store->PutModel(Model("breakfast", 3));
   ASSERT_TRUE(IsOk(model));
   EXPECT_EQ(model->version(), 3);
+}
+
+// A database file as a build with schema version 2 left it: migrations 1
+// and 2, models with their counters, no environments or search sessions.
+class SqliteV2Database : public SqliteV1Database {
+ protected:
+  void SetUp() override {
+    SqliteV1Database::SetUp();
+    ASSERT_EQ(sqlite::Migrations()[1].version, 2);
+    RawSqlite raw(Path());
+    raw.Exec(std::string(sqlite::Migrations()[1].sql));
+    raw.Exec("INSERT INTO schema_version VALUES (2, '" +
+             std::string(sqlite::Migrations()[1].description) + "', 2)");
+  }
+};
+
+TEST_F(SqliteV2Database, UpgradeKeepsModelsAndCountersAndAddsEnvironmentsAndSearches) {
+  const v1::SceneModel breakfast_1 = InsertModel("breakfast", 1, 1);
+  const v1::SceneModel breakfast_2 = InsertModel("breakfast", 2, 2);
+  RawSqlite(Path()).Exec("INSERT INTO model_names VALUES ('breakfast', 3)");  // 3 was deleted
+
+  std::unique_ptr<ModelStore> store = Open();
+  ASSERT_NE(store, nullptr);
+  RawSqlite raw(Path());
+  EXPECT_EQ(raw.QueryText("SELECT group_concat(version) FROM schema_version ORDER BY version"),
+            "1,2,3");
+  EXPECT_EQ(raw.QueryText("SELECT group_concat(applied_at_us) FROM schema_version"
+                          " WHERE version < 3 ORDER BY version"),
+            "1,2");  // the old versions did not run again
+
+  for (const v1::SceneModel* model : {&breakfast_1, &breakfast_2}) {
+    StatusOr<v1::SceneModel> got = store->GetModel(model->name(), model->version(), true);
+    ASSERT_TRUE(IsOk(got));
+    EXPECT_TRUE(ProtoEqual(*model, *got));
+  }
+  StatusOr<v1::SceneModel> breakfast_4 = store->PutModel(Model("breakfast", 4));
+  ASSERT_TRUE(IsOk(breakfast_4));
+  EXPECT_EQ(breakfast_4->version(), 4);  // the counter survived; 3 stays used up
+  EXPECT_EQ(Counters(), "breakfast=4");
+
+  // The new tables work from the first write on, numbering from one.
+  StatusOr<v1::Environment> breakfast_env = store->PutEnvironment(Environment("breakfast", 1));
+  ASSERT_TRUE(IsOk(breakfast_env));
+  EXPECT_EQ(breakfast_env->version(), 1);
+  EXPECT_TRUE(IsOk(store->GetEnvironment("breakfast", 1, true)));
+  StatusOr<v1::SearchSession> session = store->CreateSearch(Search(1));
+  ASSERT_TRUE(IsOk(session));
+  StatusOr<v1::SearchSession> session_again = store->GetSearch(session->id());
+  ASSERT_TRUE(IsOk(session_again));
+  EXPECT_TRUE(ProtoEqual(*session, *session_again));
 }
 
 TEST_F(SqliteStore, SchemaFromANewerBuildIsRefused) {

@@ -70,6 +70,38 @@ v1::Job LearnJob(const std::string& category) {
   return job;
 }
 
+v1::Environment Environment(const std::string& name, int seed) {
+  v1::Environment environment;
+  environment.set_name(name);
+  v1::OccupancyMap& map = *environment.mutable_map();
+  map.set_width(6);
+  map.set_height(4);
+  map.set_resolution(0.05 * seed);
+  map.mutable_origin()->mutable_position()->set_x(-1.0 * seed);
+  map.mutable_origin()->mutable_orientation()->set_w(1.0);
+  std::string cells(6 * 4, '\0');
+  for (size_t i = 0; i < cells.size(); ++i) cells[i] = static_cast<char>((seed + i) % 3 * 50);
+  map.set_cells(cells);
+  return environment;
+}
+
+v1::SearchSession Search(int seed) {
+  v1::SearchSession session;
+  session.add_categories("breakfast");
+  session.set_environment("lab");
+  session.set_environment_version(1);
+  session.set_state(v1::SEARCH_ACTIVE);
+  session.mutable_robot()->set_x(0.1 * seed);
+  v1::ObjectObservation& cup = *session.add_found_objects();
+  cup.set_type("Cup");
+  cup.set_id("1");
+  cup.mutable_pose()->mutable_orientation()->set_w(1.0);
+  session.set_min_confidence(0.85);
+  (*session.mutable_model_versions())["breakfast"] = 2;
+  session.set_seed(static_cast<uint64_t>(seed));
+  return session;
+}
+
 v1::Demonstration WithoutSnapshots(v1::Demonstration demo) {
   demo.clear_snapshots();
   return demo;

@@ -6,6 +6,7 @@
 
 #include "sightline/v1/demonstration.pb.h"
 #include "sightline/v1/model.pb.h"
+#include "sightline/v1/search.pb.h"
 
 namespace sightline::storage::testing {
 
@@ -19,6 +20,14 @@ v1::SceneModel Model(const std::string& name, int seed, int poses = 2);
 
 // A learning request for `category`, as the Learn RPC would store it.
 v1::Job LearnJob(const std::string& category);
+
+// A 6 x 4 occupancy map named `name`; resolution, origin and cells vary
+// with `seed`.
+v1::Environment Environment(const std::string& name, int seed);
+
+// An ACTIVE search for breakfast in environment "lab" with one found cup;
+// the robot's position and the seed vary with `seed`.
+v1::SearchSession Search(int seed);
 
 // The same message with its repeated snapshots removed, for comparing
 // metadata.

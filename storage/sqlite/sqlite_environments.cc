@@ -1,0 +1,149 @@
+// SqliteModelStore: environments (occupancy maps), versioned like models.
+// Each version is one row: the map checksummed in full, and its header (the
+// map without cells) beside it for reads that do not want the cells.
+
+#include <string>
+#include <utility>
+
+#include "storage/page_token.h"
+#include "storage/records.h"
+#include "storage/sqlite/connection.h"
+#include "storage/sqlite/read_page.h"
+#include "storage/sqlite/sqlite_model_store.h"
+#include "storage/sqlite/version_counter.h"
+#include "storage/status_macros.h"
+
+namespace sightline::storage::sqlite {
+namespace {
+
+constexpr std::string_view kListing = "environments";
+
+// Selected by every query below, in this order; a query that needs the
+// cells selects `map` next, as column kMapColumn.
+#define ENVIRONMENT_COLUMNS "name, version, created_at_us, sha256, header"
+constexpr int kMapColumn = 5;
+
+std::string Describe(std::string_view name, int64_t version) {
+  return "environment '" + std::string(name) + "' version " + std::to_string(version);
+}
+
+Status NotFound(std::string_view name, int64_t version) {
+  return Status(Code::kNotFound, version == 0 ? "environment '" + std::string(name) + "' not found"
+                                              : Describe(name, version) + " not found");
+}
+
+// An environment row without its cells.
+StatusOr<v1::Environment> ReadEnvironment(const Statement& row) {
+  v1::Environment environment;
+  environment.set_name(row.Text(0));
+  environment.set_version(row.Int(1));
+  if (!environment.mutable_map()->ParseFromString(row.Blob(4))) {
+    return Status(Code::kDataLoss,
+                  Describe(environment.name(), environment.version()) + ": unreadable map header");
+  }
+  *environment.mutable_created_at() = MicrosToTimestamp(row.Int(2));
+  environment.set_sha256(row.Text(3));
+  return environment;
+}
+
+// An environment row with the whole map, checked against the stored sha256.
+StatusOr<v1::Environment> ReadEnvironmentWithCells(const Statement& row) {
+  SIGHTLINE_ASSIGN_OR_RETURN(v1::Environment environment, ReadEnvironment(row));
+  const std::string bytes = row.Blob(kMapColumn);
+  SIGHTLINE_ASSIGN_OR_RETURN(const std::string sha256, Sha256Hex(bytes));
+  const std::string described = Describe(environment.name(), environment.version());
+  if (sha256 != environment.sha256()) {
+    return Status(Code::kDataLoss, described + ": map failed its checksum");
+  }
+  if (!environment.mutable_map()->ParseFromString(bytes)) {
+    return Status(Code::kDataLoss, described + ": unreadable map");
+  }
+  return environment;
+}
+
+}  // namespace
+
+StatusOr<v1::Environment> SqliteModelStore::PutEnvironment(const v1::Environment& environment) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckName("environment.name", environment.name()));
+  // Serializing and hashing a large map are the expensive part: done before
+  // the lock.
+  SIGHTLINE_ASSIGN_OR_RETURN(const std::string map, DeterministicBytes(environment.map()));
+  v1::Environment stored;
+  stored.set_name(environment.name());
+  *stored.mutable_map() = environment.map();
+  stored.mutable_map()->clear_cells();
+  SIGHTLINE_ASSIGN_OR_RETURN(const std::string header, DeterministicBytes(stored.map()));
+  SIGHTLINE_ASSIGN_OR_RETURN(*stored.mutable_sha256(), Sha256Hex(map));
+
+  std::lock_guard lock(mu_);
+  Transaction txn(*db_);
+  SIGHTLINE_RETURN_IF_ERROR(txn.Begin());
+  SIGHTLINE_ASSIGN_OR_RETURN(const int64_t version,
+                             NextVersion(*db_, "environment_names", stored.name()));
+  stored.set_version(version);
+  const int64_t now = NowMicros();
+  *stored.mutable_created_at() = MicrosToTimestamp(now);
+  Statement insert = db_->Prepare("INSERT INTO environments (" ENVIRONMENT_COLUMNS
+                                  ", map) VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
+  insert.Bind(1, stored.name()).Bind(2, version).Bind(3, now).Bind(4, stored.sha256());
+  insert.BindBlob(5, header).BindBlob(6, map);
+  SIGHTLINE_RETURN_IF_ERROR(insert.Run());
+  SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
+  return stored;
+}
+
+StatusOr<v1::Environment> SqliteModelStore::GetEnvironment(std::string_view name, int64_t version,
+                                                           bool include_cells) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckVersion(version));
+  const std::string columns = include_cells ? ENVIRONMENT_COLUMNS ", map" : ENVIRONMENT_COLUMNS;
+  std::lock_guard lock(mu_);
+  Statement query = db_->Prepare("SELECT " + columns + " FROM environments" +
+                                 (version == 0 ? " WHERE name = ?1 ORDER BY version DESC LIMIT 1"
+                                               : " WHERE name = ?1 AND version = ?2"));
+  query.Bind(1, name);
+  if (version != 0) query.Bind(2, version);
+  SIGHTLINE_ASSIGN_OR_RETURN(const bool found, query.Step());
+  if (!found) return NotFound(name, version);
+  return include_cells ? ReadEnvironmentWithCells(query) : ReadEnvironment(query);
+}
+
+StatusOr<Page<v1::Environment>> SqliteModelStore::ListEnvironments(const PageRequest& page) {
+  SIGHTLINE_ASSIGN_OR_RETURN(const std::optional<std::string> after,
+                             DecodePageToken(kListing, page.page_token));
+  const int size = EffectivePageSize(page);
+  std::lock_guard lock(mu_);
+  // The newest version of each name after the token's name; names are never
+  // empty, so "" starts at the first.
+  Statement query = db_->Prepare(
+      "SELECT e.name, e.version, e.created_at_us, e.sha256, e.header FROM environments AS e"
+      " JOIN (SELECT name, MAX(version) AS version FROM environments WHERE name > ?1"
+      "       GROUP BY name ORDER BY name LIMIT ?2) AS newest"
+      " ON e.name = newest.name AND e.version = newest.version"
+      " ORDER BY e.name");
+  query.Bind(1, after.value_or("")).Bind(2, int64_t{size} + 1);
+  return ReadPage<v1::Environment>(query, size, ReadEnvironment, [](const Statement& row) {
+    return EncodePageToken(kListing, row.Text(0));
+  });
+}
+
+StatusOr<int> SqliteModelStore::DeleteEnvironment(std::string_view name, int64_t version) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckVersion(version));
+  std::lock_guard lock(mu_);
+  Transaction txn(*db_);
+  SIGHTLINE_RETURN_IF_ERROR(txn.Begin());
+  // environment_names is left alone: the numbers stay used up.
+  Statement remove =
+      db_->Prepare(version == 0 ? "DELETE FROM environments WHERE name = ?1"
+                                : "DELETE FROM environments WHERE name = ?1 AND version = ?2");
+  remove.Bind(1, name);
+  if (version != 0) remove.Bind(2, version);
+  SIGHTLINE_RETURN_IF_ERROR(remove.Run());
+  const int deleted = db_->Changes();
+  if (deleted == 0) return NotFound(name, version);
+  SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
+  return deleted;
+}
+
+#undef ENVIRONMENT_COLUMNS
+
+}  // namespace sightline::storage::sqlite
