@@ -1,13 +1,23 @@
 # The algorithms: pure C++20 + Eigen. No I/O, no gRPC, no protobuf; threads only
-# to evaluate topologies in parallel.
+# to evaluate topologies and rate views in parallel.
 add_library(sightline_core
   heuristic_trainer.cc
   ism_tree_builder.cc
   learner.cc
+  next_best_view/camera_model.cc
+  next_best_view/hex_grid.cc
+  next_best_view/next_best_view.cc
+  next_best_view/occupancy_map.cc
+  next_best_view/prediction_cloud.cc
+  next_best_view/robot_model.cc
+  next_best_view/sphere_samples.cc
+  next_best_view/view_rater.cc
+  pose_prediction/pose_predictor.cc
   relation_topology.cc
   scene_model.cc
   scene_object.cc
   scene_recognizer.cc
+  search/detection_fusion.cc
   symmetry.cc
   topology_selection/neighbourhood.cc
   topology_selection/optimizer.cc

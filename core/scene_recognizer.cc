@@ -30,21 +30,6 @@ bool IdMatches(const std::string& model_id, const std::string& input_id) {
   return model_id.empty() || input_id.empty() || model_id == input_id;
 }
 
-// Turns `frame` so its symmetry axis coincides with that of `object`, keeping
-// the spin, and moves it to the object's position: the hypothesis of a
-// symmetric reference is snapped onto the reference object it matched.
-Eigen::Isometry3d SnapToObject(const Eigen::Isometry3d& frame, const Eigen::Isometry3d& object,
-                               const ObjectSymmetry& symmetry) {
-  Eigen::Isometry3d snapped = frame;
-  snapped.translation() = object.translation();
-  if (symmetry.symmetry == Symmetry::kAxial) {
-    const Eigen::Quaterniond turn = Eigen::Quaterniond::FromTwoVectors(
-        frame.linear() * symmetry.axis, object.linear() * symmetry.axis);
-    snapped.linear() = turn.toRotationMatrix() * frame.linear();
-  }
-  return snapped;
-}
-
 }  // namespace
 
 // An object recognition works with: an input object or a recognized

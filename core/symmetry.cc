@@ -57,4 +57,16 @@ std::optional<Eigen::Isometry3d> AnchoredFrame(const Eigen::Isometry3d& T_world_
   return frame;
 }
 
+Eigen::Isometry3d SnapToObject(const Eigen::Isometry3d& frame, const Eigen::Isometry3d& object,
+                               const ObjectSymmetry& symmetry) {
+  Eigen::Isometry3d snapped = frame;
+  snapped.translation() = object.translation();
+  if (symmetry.symmetry == Symmetry::kAxial) {
+    const Eigen::Quaterniond turn = Eigen::Quaterniond::FromTwoVectors(
+        frame.linear() * symmetry.axis, object.linear() * symmetry.axis);
+    snapped.linear() = turn.toRotationMatrix() * frame.linear();
+  }
+  return snapped;
+}
+
 }  // namespace sightline::core

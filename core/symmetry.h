@@ -33,4 +33,10 @@ std::optional<Eigen::Isometry3d> AnchoredFrame(const Eigen::Isometry3d& T_world_
                                                const ObjectSymmetry& symmetry,
                                                const Eigen::Vector3d& anchor_world);
 
+// Turns `frame` so its symmetry axis coincides with that of `object`, keeping
+// the spin, and moves it to the object's position: a frame hypothesis of a
+// symmetric reference snapped onto the reference object it belongs to.
+Eigen::Isometry3d SnapToObject(const Eigen::Isometry3d& frame, const Eigen::Isometry3d& object,
+                               const ObjectSymmetry& symmetry);
+
 }  // namespace sightline::core

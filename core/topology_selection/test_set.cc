@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <random>
 
-#include "core/topology_selection/parallel_for.h"
+#include "core/parallel_for.h"
 
 namespace sightline::core {
 namespace {

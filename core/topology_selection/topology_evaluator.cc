@@ -5,8 +5,8 @@
 #include <atomic>
 
 #include "core/ism_tree_builder.h"
+#include "core/parallel_for.h"
 #include "core/scene_recognizer.h"
-#include "core/topology_selection/parallel_for.h"
 
 namespace sightline::core {
 namespace {

@@ -1,8 +1,10 @@
 # Unit tests of core/ use core alone; the real-data tests read files through
 # formats/ and convert/, as the server does.
 add_executable(core_tests
+  next_best_view_test.cc
   relation_topology_test.cc
   ism_tree_builder_test.cc
+  pose_prediction_test.cc
   symmetry_test.cc
   voting_space_test.cc
   scene_recognizer_test.cc
@@ -12,7 +14,8 @@ target_link_libraries(core_tests PRIVATE sightline_core GTest::gtest GTest::gtes
 target_include_directories(core_tests PRIVATE ${PROJECT_SOURCE_DIR})
 gtest_discover_tests(core_tests)
 
-add_executable(core_real_data_tests real_data_recognition_test.cc real_data_topology_test.cc)
+add_executable(core_real_data_tests real_data_recognition_test.cc real_data_topology_test.cc
+  real_data_prediction_test.cc real_data_nbv_test.cc)
 target_link_libraries(core_real_data_tests PRIVATE
   sightline_core sightline_convert sightline_formats GTest::gtest GTest::gtest_main sightline_warnings)
 target_compile_definitions(core_real_data_tests PRIVATE SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

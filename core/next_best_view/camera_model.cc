@@ -1,0 +1,26 @@
+#include "core/next_best_view/camera_model.h"
+
+#include <cmath>
+
+#include "core/next_best_view/view_rater.h"
+
+namespace sightline::core {
+
+const DetectionLimits& CameraModel::LimitsFor(const std::string& type) const {
+  const auto it = type_limits.find(type);
+  return it != type_limits.end() ? it->second : limits;
+}
+
+double CameraModel::RecognitionSeconds(const std::string& type) const {
+  const auto it = recognition_seconds.find(type);
+  return it != recognition_seconds.end() ? it->second : default_recognition_seconds;
+}
+
+bool CameraModel::Sees(const Eigen::Isometry3d& T_world_camera, const Eigen::Vector3d& p_world,
+                       const std::string& type) const {
+  const nbv_internal::Frustum frustum(*this, LimitsFor(type));
+  return frustum.Contains(T_world_camera.linear().transpose() *
+                          (p_world - T_world_camera.translation()));
+}
+
+}  // namespace sightline::core
