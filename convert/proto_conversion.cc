@@ -1,9 +1,6 @@
 #include "convert/proto_conversion.h"
 
 namespace sightline::convert {
-namespace {
-
-constexpr int kPoseDoubles = 7;
 
 Eigen::Vector3d ToCore(const v1::Vector3& v) { return {v.x(), v.y(), v.z()}; }
 
@@ -12,6 +9,10 @@ void ToProto(const Eigen::Vector3d& v, v1::Vector3& out) {
   out.set_y(v.y());
   out.set_z(v.z());
 }
+
+namespace {
+
+constexpr int kPoseDoubles = 7;
 
 core::Symmetry ToCore(v1::Symmetry symmetry) {
   switch (symmetry) {
@@ -40,7 +41,7 @@ core::ObjectSymmetry SymmetryOf(v1::Symmetry symmetry, const v1::Vector3* axis) 
   core::ObjectSymmetry out;
   out.symmetry = ToCore(symmetry);
   if (axis != nullptr) {
-    const Eigen::Vector3d a = ToCore(*axis);
+    const Eigen::Vector3d a = convert::ToCore(*axis);
     if (a.norm() > 0.0) out.axis = a.normalized();
   }
   return out;
@@ -82,6 +83,15 @@ v1::Pose ToProto(const Eigen::Isometry3d& pose) {
 core::ObjectObservation ToCore(const v1::ObjectObservation& object) {
   return {object.type(), object.id(), ToCore(object.pose()),
           object.confidence() > 0.0 ? object.confidence() : 1.0};
+}
+
+v1::ObjectObservation ToProto(const core::ObjectObservation& object) {
+  v1::ObjectObservation out;
+  out.set_type(object.type);
+  out.set_id(object.id);
+  *out.mutable_pose() = ToProto(object.pose);
+  out.set_confidence(object.confidence);
+  return out;
 }
 
 std::vector<core::ObjectObservation> ToCore(

@@ -15,10 +15,14 @@
 
 namespace sightline::convert {
 
+Eigen::Vector3d ToCore(const v1::Vector3& v);
+void ToProto(const Eigen::Vector3d& v, v1::Vector3& out);
+
 Eigen::Isometry3d ToCore(const v1::Pose& pose);
 v1::Pose ToProto(const Eigen::Isometry3d& pose);
 
 core::ObjectObservation ToCore(const v1::ObjectObservation& object);
+v1::ObjectObservation ToProto(const core::ObjectObservation& object);
 std::vector<core::ObjectObservation> ToCore(
     const google::protobuf::RepeatedPtrField<v1::ObjectObservation>& objects);
 core::Snapshot ToCore(const v1::Snapshot& snapshot);

@@ -6,6 +6,8 @@ add_library(sightline_formats
   demonstration_file.cc
   objects_file.cc
   object_database.cc
+  occupancy_map_file.cc
+  predicted_poses_file.cc
   sqlite_reader.cc
   asr_recording.cc)
 target_include_directories(sightline_formats PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,6 +1,7 @@
 add_executable(formats_tests
   demonstration_file_test.cc
   object_database_test.cc
+  occupancy_map_file_test.cc
   asr_recording_test.cc
   real_data_test.cc)
 target_link_libraries(formats_tests PRIVATE

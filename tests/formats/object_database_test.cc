@@ -29,6 +29,39 @@ TEST(ObjectDatabaseJson, OneEntryPerTypeSortedAxialWins) {
   EXPECT_FALSE(types[2].has_axis());
 }
 
+TEST(ObjectDatabaseJson, NormalsFromTheTypesOwnFile) {
+  const auto types = ParseObjectDatabaseJson(R"({"objects":{
+      "segmentable/Cup":{"type":"Cup","rotation_invariant":true,"normals":{
+          "Cup_gedeck_schrank_2.nv.txt":[[1,0,0]],
+          "Cup.nv.txt":[[0,0,-1],[0,0.5,-0.866]]}},
+      "descriptor/Smacks":{"type":"Smacks","rotation_invariant":false,"normals":{}},
+      "textured/Smacks":{"type":"Smacks","rotation_invariant":false,
+          "normals":{"Smacks_variant.nv.txt":[[0,1,0]]}},
+      "marker/marker_1":{"type":"marker_1","rotation_invariant":false}}})");
+  ASSERT_EQ(types.size(), 3u);
+  ASSERT_EQ(types[0].normals_size(), 2);
+  EXPECT_EQ(types[0].normals(0).z(), -1.0);
+  EXPECT_EQ(types[0].normals(1).y(), 0.5);
+  EXPECT_EQ(types[0].normals(1).z(), -0.866);
+  // Without a file named after the type, the (first) other one.
+  ASSERT_EQ(types[1].normals_size(), 1);
+  EXPECT_EQ(types[1].normals(0).y(), 1.0);
+  EXPECT_EQ(types[2].normals_size(), 0);  // visible from anywhere
+
+  EXPECT_EQ(
+      FormatErrorOf([] {
+        ParseObjectDatabaseJson(
+            R"({"objects":{"m/A":{"type":"A","rotation_invariant":true,"normals":{"A.nv.txt":[[1,0]]}}}})");
+      }),
+      "objects.m/A.normals.A.nv.txt[0]: expected an array of 3 numbers, got an array of 2 "
+      "elements");
+  EXPECT_EQ(FormatErrorOf([] {
+              ParseObjectDatabaseJson(
+                  R"({"objects":{"m/A":{"type":"A","rotation_invariant":true,"normals":[]}}})");
+            }),
+            "objects.m/A.normals: expected an object keyed by normals file");
+}
+
 TEST(ObjectDatabaseJson, ErrorsNameThePath) {
   EXPECT_EQ(FormatErrorOf([] {
               ParseObjectDatabaseJson(R"({"objects":{"m/A":{"type":"A","rotation_invariant":1}}})");
