@@ -18,3 +18,12 @@ target_link_libraries(grpc_load PRIVATE
 
 add_executable(topology_selection_bench topology_selection_bench.cc)
 target_link_libraries(topology_selection_bench PRIVATE sightline_bench_data CLI11::CLI11 sightline_warnings)
+
+add_executable(nbv_bench nbv_bench.cc)
+target_link_libraries(nbv_bench PRIVATE sightline_bench_data benchmark::benchmark sightline_warnings)
+
+add_executable(prediction_accuracy prediction_accuracy.cc)
+target_link_libraries(prediction_accuracy PRIVATE sightline_bench_data CLI11::CLI11 sightline_warnings)
+
+add_executable(prediction_bench prediction_bench.cc)
+target_link_libraries(prediction_bench PRIVATE sightline_bench_data benchmark::benchmark sightline_warnings)

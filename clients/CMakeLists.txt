@@ -11,7 +11,8 @@ add_library(sightline_cli STATIC
   sightline/upload_command.cc
   sightline/demo_commands.cc
   sightline/model_commands.cc
-  sightline/recognize_command.cc)
+  sightline/recognize_command.cc
+  sightline/search_commands.cc)
 target_include_directories(sightline_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sightline_cli
   PUBLIC sightline_proto sightline_formats gRPC::grpc++ protobuf::libprotobuf CLI11::CLI11

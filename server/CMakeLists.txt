@@ -1,13 +1,19 @@
 # sightlined: gRPC services around core/ and storage/.
 add_library(sightline_server
   demonstration_service.cc
+  environment_cache.cc
+  environment_service.cc
   job_runner.cc
   logger.cc
   model_cache.cc
   model_service.cc
+  next_view.cc
   pending_services.cc
+  recognize_categories.cc
   recognition_service.cc
   rpc_log.cc
+  search_service.cc
+  search_validation.cc
   status_mapping.cc
   validation.cc)
 target_include_directories(sightline_server PUBLIC ${PROJECT_SOURCE_DIR})

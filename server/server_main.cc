@@ -13,7 +13,9 @@
 #include <thread>
 
 #include "convert/proto_conversion.h"
+#include "convert/search_conversion.h"
 #include "formats/demonstration_file.h"
+#include "server/environment_cache.h"
 #include "server/job_runner.h"
 #include "server/logger.h"
 #include "server/model_cache.h"
@@ -29,6 +31,9 @@ std::string DefaultWorkerId() {
   gethostname(host, sizeof host - 1);
   return std::string(host) + "-" + std::to_string(getpid());
 }
+
+// Prepared occupancy maps kept in memory (a 25M-cell map takes ~125 MB).
+constexpr size_t kCachedEnvironments = 8;
 
 const char* EnvOr(const char* name, const char* fallback) {
   const char* value = std::getenv(name);
@@ -47,6 +52,9 @@ int Serve(int argc, char** argv) {
   int threads = static_cast<int>(std::max(2u, std::thread::hardware_concurrency()));
   int learn_workers = 1;
   int selection_threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int nbv_threads = selection_threads;
+  int session_timeout_s = 1800;
+  int session_retention_s = 7 * 24 * 3600;
   double grace_s = 10.0;
   int lease_s = 30;
   double refresh_s = 1.0;
@@ -56,7 +64,8 @@ int Serve(int argc, char** argv) {
   app.add_option(
       "--store", store_url,
       "model store URL, e.g. sqlite:///var/lib/sightline/sightline.db (env SIGHTLINE_STORE)");
-  app.add_option("--object-db", object_db, "object database JSON: symmetry of object types")
+  app.add_option("--object-db", object_db,
+                 "object database JSON: symmetry and surface normals of object types")
       ->check(CLI::ExistingFile);
   app.add_option("--threads", threads, "threads serving RPCs")->check(CLI::Range(1, 1024));
   app.add_option("--learn-workers", learn_workers, "threads running learning jobs")
@@ -65,6 +74,16 @@ int Serve(int argc, char** argv) {
                  "threads one topology selection (strategy OPTIMIZED) evaluates with; default: "
                  "all cores")
       ->check(CLI::Range(1, 256));
+  app.add_option("--nbv-threads", nbv_threads,
+                 "threads one next-best-view request rates candidate views with; default: all "
+                 "cores")
+      ->check(CLI::Range(1, 256));
+  app.add_option("--session-timeout", session_timeout_s,
+                 "seconds a search session may stay idle before it expires")
+      ->check(CLI::Range(1, 30 * 24 * 3600));
+  app.add_option("--session-retention", session_retention_s,
+                 "seconds after its last change a search session (of any state) is deleted")
+      ->check(CLI::Range(1, 365 * 24 * 3600));
   app.add_option("--job-lease", lease_s,
                  "seconds a learning job stays claimed without a sign of life; a job of a "
                  "crashed server is taken over after this")
@@ -94,6 +113,7 @@ int Serve(int argc, char** argv) {
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
   sightline::core::SymmetryTable symmetries;
+  sightline::core::NormalTable normals;
   if (!object_db.empty()) {
     std::ifstream in(object_db);
     std::stringstream text;
@@ -103,6 +123,7 @@ int Serve(int argc, char** argv) {
       for (auto& type : sightline::formats::ParseObjectDatabaseJson(text.str()))
         *types.Add() = type;
       sightline::convert::MergeSymmetries(types, symmetries);
+      sightline::convert::MergeNormals(types, normals);
     } catch (const sightline::formats::FormatError& e) {
       log.Error("startup.object_db_invalid", {{"file", object_db}, {"error", e.what()}});
       return 2;
@@ -123,12 +144,24 @@ int Serve(int argc, char** argv) {
       {worker_id, learn_workers, selection_threads, std::chrono::seconds(lease_s),
        std::chrono::milliseconds(500), symmetries});
   std::atomic<bool> shutting_down{false};
-  sightline::server::ServiceContext context{*store, cache, jobs, log, {}, shutting_down};
+  sightline::server::EnvironmentCache environment_cache(*store, kCachedEnvironments);
+  sightline::server::ServiceContext context{*store,
+                                            cache,
+                                            jobs,
+                                            log,
+                                            {},
+                                            shutting_down,
+                                            environment_cache,
+                                            symmetries,
+                                            normals,
+                                            nbv_threads,
+                                            std::chrono::seconds(session_timeout_s),
+                                            std::chrono::seconds(session_retention_s)};
   sightline::server::DemonstrationService demonstrations(context);
   sightline::server::ModelService models(context);
   sightline::server::RecognitionService recognition(context);
-  sightline::server::EnvironmentService environments;
-  sightline::server::SearchService search;
+  sightline::server::EnvironmentService environments(context);
+  sightline::server::SearchService search(context);
   sightline::server::AdminService admin;
 
   grpc::EnableDefaultHealthCheckService(true);

@@ -3,9 +3,13 @@
 // core/ or storage/, converts back and maps errors; nothing else.
 
 #include <atomic>
+#include <chrono>
+#include <functional>
 #include <string>
 
+#include "core/next_best_view/prediction_cloud.h"
 #include "core/scene_object.h"
+#include "server/environment_cache.h"
 #include "server/job_runner.h"
 #include "server/logger.h"
 #include "server/model_cache.h"
@@ -27,6 +31,14 @@ struct ServiceContext {
   Logger& log;
   Limits limits;
   std::atomic<bool>& shutting_down;
+  EnvironmentCache& environments;
+  const core::SymmetryTable& symmetries;  // of the object database
+  const core::NormalTable& normals;       // of the object database
+  int nbv_threads = 1;                    // per next-best-view request
+  // A search session untouched this long expires; one untouched for the
+  // retention is deleted.
+  std::chrono::seconds session_timeout{1800};
+  std::chrono::seconds session_retention{7 * 24 * 3600};
 };
 
 class DemonstrationService final : public v1::DemonstrationService::Service {
@@ -91,10 +103,9 @@ class RecognitionService final : public v1::RecognitionService::Service {
   ServiceContext c_;
 };
 
-// Services of later milestones: every method answers UNIMPLEMENTED and says
-// which piece of work brings it.
 class EnvironmentService final : public v1::EnvironmentService::Service {
  public:
+  explicit EnvironmentService(ServiceContext context) : c_(context) {}
   grpc::Status PutEnvironment(grpc::ServerContext*, const v1::PutEnvironmentRequest*,
                               v1::Environment*) override;
   grpc::Status GetEnvironment(grpc::ServerContext*, const v1::GetEnvironmentRequest*,
@@ -103,10 +114,17 @@ class EnvironmentService final : public v1::EnvironmentService::Service {
                                 v1::ListEnvironmentsResponse*) override;
   grpc::Status DeleteEnvironment(grpc::ServerContext*, const v1::DeleteEnvironmentRequest*,
                                  v1::DeleteEnvironmentResponse*) override;
+
+ private:
+  ServiceContext c_;
 };
 
+// Search sessions: the server side of a robot's scene search (search.md §5).
+// Every call reads the session from the store and writes it back under its
+// revision, so any replica can serve the next call.
 class SearchService final : public v1::SearchService::Service {
  public:
+  explicit SearchService(ServiceContext context) : c_(context) {}
   grpc::Status StartSearch(grpc::ServerContext*, const v1::StartSearchRequest*,
                            v1::SearchSession*) override;
   grpc::Status ReportDetections(grpc::ServerContext*, const v1::ReportDetectionsRequest*,
@@ -117,7 +135,22 @@ class SearchService final : public v1::SearchService::Service {
                          v1::SearchSession*) override;
   grpc::Status EndSearch(grpc::ServerContext*, const v1::EndSearchRequest*,
                          v1::SearchSession*) override;
+
+ private:
+  using Change = std::function<grpc::Status(v1::SearchSession&)>;
+  // Reads the session, applies `change` and writes it back, again from a
+  // fresh read if another call changed it meanwhile.
+  grpc::Status Modify(const std::string& id, const Change& change, v1::SearchSession& out);
+  // The stored session; an idle ACTIVE one is expired first.
+  grpc::Status Load(const std::string& id, v1::SearchSession& out);
+  void SweepExpired();
+
+  ServiceContext c_;
+  std::atomic<int64_t> last_sweep_s_{0};
 };
+
+// Services of later milestones: every method answers UNIMPLEMENTED and says
+// which piece of work brings it.
 
 class AdminService final : public v1::AdminService::Service {
  public:

@@ -7,10 +7,6 @@
 namespace sightline::server {
 namespace {
 
-grpc::Status Invalid(const std::string& field, const std::string& message) {
-  return {grpc::StatusCode::INVALID_ARGUMENT, field + ": " + message};
-}
-
 bool Finite(double v) { return std::isfinite(v); }
 
 grpc::Status ValidateObject(const v1::ObjectObservation& o, const std::string& field,
@@ -25,18 +21,7 @@ grpc::Status ValidateObject(const v1::ObjectObservation& o, const std::string& f
                    "longer than " + std::to_string(limits.max_string_length) + " characters");
   }
   if (!o.has_pose()) return Invalid(field + ".pose", "is required");
-  const auto& p = o.pose().position();
-  if (!o.pose().has_position()) return Invalid(field + ".pose.position", "is required");
-  if (!Finite(p.x()) || !Finite(p.y()) || !Finite(p.z())) {
-    return Invalid(field + ".pose.position", "must be finite (got NaN or infinity)");
-  }
-  const auto& q = o.pose().orientation();
-  if (!o.pose().has_orientation()) return Invalid(field + ".pose.orientation", "is required");
-  if (!Finite(q.w()) || !Finite(q.x()) || !Finite(q.y()) || !Finite(q.z())) {
-    return Invalid(field + ".pose.orientation", "must be finite (got NaN or infinity)");
-  }
-  const double norm = std::sqrt(q.w() * q.w() + q.x() * q.x() + q.y() * q.y() + q.z() * q.z());
-  if (!(norm > 1e-9)) return Invalid(field + ".pose.orientation", "quaternion has zero norm");
+  if (auto s = ValidatePose(o.pose(), field + ".pose"); !s.ok()) return s;
   if (!Finite(o.confidence()) || o.confidence() < 0.0 || o.confidence() > 1.0) {
     return Invalid(field + ".confidence", "must be in [0, 1]");
   }
@@ -75,6 +60,26 @@ grpc::Status ValidateSelection(const v1::LearnRequest& request) {
 }
 
 }  // namespace
+
+grpc::Status Invalid(const std::string& field, const std::string& message) {
+  return {grpc::StatusCode::INVALID_ARGUMENT, field + ": " + message};
+}
+
+grpc::Status ValidatePose(const v1::Pose& pose, const std::string& field) {
+  const auto& p = pose.position();
+  if (!pose.has_position()) return Invalid(field + ".position", "is required");
+  if (!Finite(p.x()) || !Finite(p.y()) || !Finite(p.z())) {
+    return Invalid(field + ".position", "must be finite (got NaN or infinity)");
+  }
+  const auto& q = pose.orientation();
+  if (!pose.has_orientation()) return Invalid(field + ".orientation", "is required");
+  if (!Finite(q.w()) || !Finite(q.x()) || !Finite(q.y()) || !Finite(q.z())) {
+    return Invalid(field + ".orientation", "must be finite (got NaN or infinity)");
+  }
+  const double norm = std::sqrt(q.w() * q.w() + q.x() * q.x() + q.y() * q.y() + q.z() * q.z());
+  if (!(norm > 1e-9)) return Invalid(field + ".orientation", "quaternion has zero norm");
+  return grpc::Status::OK;
+}
 
 grpc::Status ValidateObjects(
     const google::protobuf::RepeatedPtrField<v1::ObjectObservation>& objects,

@@ -22,7 +22,16 @@ struct Limits {
   int max_name_length = 128;
   int max_string_length = 256;
   int max_relations = 10000;
+  int max_predicted_poses = 100000;
+  int max_searched_views = 10000;
+  int max_map_side = 10000;            // cells
+  long long max_map_cells = 25000000;  // width * height
 };
+
+// INVALID_ARGUMENT "field: message".
+grpc::Status Invalid(const std::string& field, const std::string& message);
+// A pose with a finite position and a finite, non-zero quaternion.
+grpc::Status ValidatePose(const v1::Pose& pose, const std::string& field);
 
 // `field` is the path of the checked value, e.g. "objects" or "batch.snapshots[3].objects".
 grpc::Status ValidateObjects(

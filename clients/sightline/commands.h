@@ -17,5 +17,7 @@ void AddUploadCommands(CLI::App& app, Session& session);         // upload, impo
 void AddDemonstrationCommands(CLI::App& app, Session& session);  // demos, demo, delete-demo
 void AddModelCommands(CLI::App& app, Session& session);  // learn, job, models, model, delete-model
 void AddRecognizeCommand(CLI::App& app, Session& session);  // recognize
+// put-env, envs, delete-env, predict, nbv
+void AddSearchCommands(CLI::App& app, Session& session);
 
 }  // namespace sightline::cli

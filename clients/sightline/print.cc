@@ -7,6 +7,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <numbers>
 #include <set>
 #include <utility>
@@ -431,6 +432,114 @@ std::string FormatRecognizeResponse(const v1::RecognizeResponse& response) {
     if (i > 0) out += "\n";
     AppendInstance(response.instances(i), "", true, out);
   }
+  return out;
+}
+
+namespace {
+
+double Yaw(const v1::Pose& pose) {
+  const auto& q = pose.orientation();
+  return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()),
+                    1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
+}
+
+std::string MapSize(const v1::OccupancyMap& map) {
+  return std::to_string(map.width()) + " x " + std::to_string(map.height()) + " cells of " +
+         Fixed(map.resolution(), 4) + " m (" + Fixed(map.width() * map.resolution(), 2) + " x " +
+         Fixed(map.height() * map.resolution(), 2) + " m)";
+}
+
+}  // namespace
+
+std::string FormatEnvironmentLine(const v1::Environment& environment) {
+  const v1::OccupancyMap& map = environment.map();
+  const auto& origin = map.origin().position();
+  std::string out = environment.name() + "  version " + std::to_string(environment.version()) +
+                    "  " + MapSize(map) + ", origin (" + Fixed(origin.x(), 3) + ", " +
+                    Fixed(origin.y(), 3) + ")";
+  const double yaw_deg = Yaw(map.origin()) * 180.0 / std::numbers::pi;
+  if (std::abs(yaw_deg) >= 0.05) out += " yaw " + Fixed(yaw_deg, 1) + "°";
+  return out + "\n";
+}
+
+std::string FormatEnvironmentTable(const std::vector<v1::Environment>& environments) {
+  if (environments.empty()) return "no environments\n";
+  Rows rows = {{"NAME", "VERSION", "CELLS", "RESOLUTION", "CREATED"}};
+  for (const auto& e : environments) {
+    rows.push_back({e.name(), std::to_string(e.version()),
+                    std::to_string(e.map().width()) + "x" + std::to_string(e.map().height()),
+                    Fixed(e.map().resolution(), 4) + " m", Time(e.created_at())});
+  }
+  return Table(rows);
+}
+
+std::string FormatPredictPosesResponse(const v1::PredictPosesResponse& response) {
+  if (response.poses_size() == 0)
+    return "nothing to predict: no recognized scene misses an object\n";
+  std::string out = "predicted from\n";
+  for (int i = 0; i < response.instances_size(); ++i) {
+    const v1::SceneInstance& instance = response.instances(i);
+    out += "  [" + std::to_string(i) + "] " + instance.category() + " v" +
+           std::to_string(instance.model_version()) + "  confidence " +
+           Fixed(instance.confidence(), 3) + "  " +
+           Plural(instance.missing_objects_size(), "object missing", "objects missing") + "\n";
+  }
+  struct Cloud {
+    int count = 0;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    std::vector<Eigen::Vector3d> points;
+    std::set<std::string> categories;
+  };
+  std::map<std::string, Cloud> clouds;
+  for (const v1::PredictedPose& pose : response.poses()) {
+    Cloud& cloud = clouds[ObjectRefText(pose.object())];
+    const auto& p = pose.pose().position();
+    cloud.points.emplace_back(p.x(), p.y(), p.z());
+    cloud.sum += cloud.points.back();
+    cloud.categories.insert(pose.category());
+  }
+  Rows rows = {{"OBJECT", "POSES", "MEAN POSITION", "SPREAD", "FROM"}};
+  for (auto& [object, cloud] : clouds) {
+    const Eigen::Vector3d mean = cloud.sum / static_cast<double>(cloud.points.size());
+    double squares = 0.0;
+    for (const Eigen::Vector3d& p : cloud.points) squares += (p - mean).squaredNorm();
+    std::string from;
+    for (const std::string& c : cloud.categories) from += (from.empty() ? "" : ", ") + c;
+    rows.push_back(
+        {object, std::to_string(cloud.points.size()),
+         "(" + Fixed(mean.x(), 3) + ", " + Fixed(mean.y(), 3) + ", " + Fixed(mean.z(), 3) + ")",
+         Fixed(std::sqrt(squares / cloud.points.size()), 3) + " m", from});
+  }
+  return out + Table(rows);
+}
+
+std::string FormatNextBestViewResponse(const v1::NextBestViewResponse& response) {
+  if (!response.found()) {
+    return "no view: " + response.reason() + "\n  " +
+           Plural(response.active_poses(), "predicted pose", "predicted poses") +
+           " still active, " + Plural(response.candidates(), "view", "views") + " rated\n";
+  }
+  const v1::View& view = response.view();
+  const v1::RobotState& robot = view.robot();
+  const v1::ViewRating& rating = response.rating();
+  std::string types;
+  for (const std::string& type : view.object_types()) types += (types.empty() ? "" : ", ") + type;
+  std::string out;
+  out += "drive to   x " + Fixed(robot.x(), 3) + "  y " + Fixed(robot.y(), 3) + "  yaw " +
+         Fixed(robot.yaw_deg(), 1) + "°  (" + Fixed(rating.travel_distance(), 2) + " m)\n";
+  out += "point      pan " + Fixed(robot.pan_deg(), 1) + "°  tilt " + Fixed(robot.tilt_deg(), 1) +
+         "°\n";
+  out += "camera     " + FormatPose(view.camera_pose()) + "\n";
+  out += "search     " + types + "\n";
+  out += "covers     " + std::to_string(response.covered_poses()) + " of " +
+         std::to_string(response.active_poses()) + " active predicted poses\n";
+  out += "rating     " + Fixed(rating.rating(), 4) + "  utility " + Fixed(rating.utility(), 3) +
+         " (" + Fixed(rating.utility_normalized(), 3) + " of the best)\n";
+  out += "inverse costs  travel " + Fixed(rating.base_travel(), 3) + "  rotation " +
+         Fixed(rating.base_rotation(), 3) + "  pan/tilt " + Fixed(rating.pan_tilt(), 3) +
+         "  recognition " + Fixed(rating.recognition(), 3) + "\n";
+  out += "planning   " + Plural(response.iterations(), "iteration", "iterations") + ", " +
+         Plural(response.candidates(), "view", "views") + " rated\n";
   return out;
 }
 

@@ -9,6 +9,7 @@
 #include "sightline/v1/demonstration.pb.h"
 #include "sightline/v1/model.pb.h"
 #include "sightline/v1/recognition.pb.h"
+#include "sightline/v1/search.pb.h"
 
 namespace sightline::cli {
 
@@ -44,5 +45,19 @@ std::string FormatPose(const v1::Pose& pose);
 // Every instance with its matched and missing objects, sub-instances
 // indented; "no scene recognized" when there is none.
 std::string FormatRecognizeResponse(const v1::RecognizeResponse& response);
+
+// "lab  version 2  500 x 500 cells of 0.0138 m (6.92 x 6.92 m), origin (-3.000, -3.000)".
+std::string FormatEnvironmentLine(const v1::Environment& environment);
+// A table: name, version, size, resolution, created.
+std::string FormatEnvironmentTable(const std::vector<v1::Environment>& environments);
+
+// The instances that predicted, then per predicted object: how many poses,
+// their mean position and spread (RMS distance from the mean), and the
+// source categories; "nothing to predict" when there is none.
+std::string FormatPredictPosesResponse(const v1::PredictPosesResponse& response);
+
+// The chosen view: robot state, camera pose, types to search, utility and
+// every cost term; or why there is none.
+std::string FormatNextBestViewResponse(const v1::NextBestViewResponse& response);
 
 }  // namespace sightline::cli

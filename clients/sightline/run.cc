@@ -46,6 +46,7 @@ int RunSightline(int argc, const char* const* argv) {
   AddDemonstrationCommands(app, session);
   AddModelCommands(app, session);
   AddRecognizeCommand(app, session);
+  AddSearchCommands(app, session);
 
   try {
     app.parse(argc, argv);

@@ -33,21 +33,24 @@ add_executable(integration_tests
   server_process.cc
   tcp_relay.cc
   integration_fixture.cc
+  active_search_test.cc
   cli_end_to_end_test.cc
   persistence_and_shutdown_test.cc
   upload_interruption_test.cc
   bad_input_test.cc
   model_lifecycle_test.cc
   topology_selection_test.cc
-  protocol_test.cc)
+  protocol_test.cc
+  real_data_search_test.cc)
 target_include_directories(integration_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(integration_tests PRIVATE
   sightline_proto integration_grpc_std_proto sightline_formats gRPC::grpc++ protobuf::libprotobuf
-  nlohmann_json::nlohmann_json Threads::Threads GTest::gtest GTest::gtest_main sightline_warnings)
+  nlohmann_json::nlohmann_json Eigen3::Eigen Threads::Threads GTest::gtest GTest::gtest_main sightline_warnings)
 target_compile_definitions(integration_tests PRIVATE
   SIGHTLINE_SIGHTLINED="$<TARGET_FILE:sightlined>"
   SIGHTLINE_CLI="$<TARGET_FILE:sightline>"
-  SIGHTLINE_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+  SIGHTLINE_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
+  SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(integration_tests sightlined sightline)
 # Each test starts its own server processes; run them one at a time so they
 # do not fight over the cores (and over timing) with each other.

@@ -11,7 +11,6 @@
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "grpc/reflection/v1alpha/reflection.grpc.pb.h"
 #include "sightline/v1/admin.grpc.pb.h"
-#include "sightline/v1/search.grpc.pb.h"
 #include "tests/integration/integration_fixture.h"
 
 namespace sightline::integration {
@@ -19,9 +18,11 @@ namespace {
 
 class Protocol : public ServerTest {
  protected:
-  void ExpectPending(const grpc::Status& status, const std::string& method, const std::string& brings) {
+  void ExpectPending(const grpc::Status& status, const std::string& method,
+                     const std::string& brings) {
     EXPECT_EQ(status.error_code(), grpc::StatusCode::UNIMPLEMENTED) << StatusText(status);
-    EXPECT_TRUE(status.error_message().starts_with(method + " is not implemented yet: it arrives with "))
+    EXPECT_TRUE(
+        status.error_message().starts_with(method + " is not implemented yet: it arrives with "))
         << status.error_message();
     EXPECT_NE(status.error_message().find(brings), std::string::npos) << status.error_message();
     // And the server carries on.
@@ -32,47 +33,6 @@ class Protocol : public ServerTest {
     EXPECT_TRUE(models().ListModels(&context, request, &response).ok());
   }
 };
-
-TEST_F(Protocol, PredictPosesIsUnimplementedAndSaysActiveSearchBringsIt) {
-  grpc::ClientContext context;
-  SetDeadline(context);
-  v1::PredictPosesRequest request;
-  *request.add_objects() = Object("Cup", "1", 0, 0, 0.8);
-  v1::PredictPosesResponse response;
-  ExpectPending(recognition().PredictPoses(&context, request, &response), "RecognitionService.PredictPoses",
-                "active search");
-}
-
-TEST_F(Protocol, NextBestViewIsUnimplementedAndSaysActiveSearchBringsIt) {
-  grpc::ClientContext context;
-  SetDeadline(context);
-  v1::NextBestViewRequest request;
-  v1::NextBestViewResponse response;
-  ExpectPending(recognition().NextBestView(&context, request, &response), "RecognitionService.NextBestView",
-                "active search");
-}
-
-TEST_F(Protocol, SearchServiceStartSearchIsUnimplementedAndSaysActiveSearchBringsIt) {
-  auto stub = v1::SearchService::NewStub(channel());
-  grpc::ClientContext context;
-  SetDeadline(context);
-  v1::StartSearchRequest request;
-  request.add_categories("breakfast_setting");
-  v1::SearchSession response;
-  ExpectPending(stub->StartSearch(&context, request, &response), "SearchService.StartSearch",
-                "active search");
-}
-
-TEST_F(Protocol, EnvironmentServicePutEnvironmentIsUnimplementedAndSaysActiveSearchBringsIt) {
-  auto stub = v1::EnvironmentService::NewStub(channel());
-  grpc::ClientContext context;
-  SetDeadline(context);
-  v1::PutEnvironmentRequest request;
-  request.mutable_environment()->set_name("kitchen");
-  v1::Environment response;
-  ExpectPending(stub->PutEnvironment(&context, request, &response), "EnvironmentService.PutEnvironment",
-                "active search");
-}
 
 TEST_F(Protocol, AdminServiceCreateTokenIsUnimplementedAndSaysTheFrontDoorBringsIt) {
   auto stub = v1::AdminService::NewStub(channel());
@@ -102,7 +62,8 @@ TEST_F(Protocol, HealthCheckReportsServingAndNotFoundForAnUnknownService) {
     grpc::health::v1::HealthCheckRequest request;
     request.set_service("no.such.Service");
     grpc::health::v1::HealthCheckResponse response;
-    EXPECT_EQ(health->Check(&context, request, &response).error_code(), grpc::StatusCode::NOT_FOUND);
+    EXPECT_EQ(health->Check(&context, request, &response).error_code(),
+              grpc::StatusCode::NOT_FOUND);
   }
 }
 
@@ -141,12 +102,14 @@ TEST_F(Protocol, ReflectionListsEverySightlineServiceAndServesTheApiWeCompileAga
   const auto listed = reflection.Ask(list);
   ASSERT_TRUE(listed.has_list_services_response()) << listed.ShortDebugString();
   std::set<std::string> services;
-  for (const auto& service : listed.list_services_response().service()) services.insert(service.name());
+  for (const auto& service : listed.list_services_response().service())
+    services.insert(service.name());
   for (const char* expected :
-       {"sightline.v1.DemonstrationService", "sightline.v1.ModelService", "sightline.v1.RecognitionService",
-        "sightline.v1.EnvironmentService", "sightline.v1.SearchService", "sightline.v1.AdminService",
-        "grpc.health.v1.Health"}) {
-    EXPECT_TRUE(services.contains(expected)) << expected << " not listed: " << listed.ShortDebugString();
+       {"sightline.v1.DemonstrationService", "sightline.v1.ModelService",
+        "sightline.v1.RecognitionService", "sightline.v1.EnvironmentService",
+        "sightline.v1.SearchService", "sightline.v1.AdminService", "grpc.health.v1.Health"}) {
+    EXPECT_TRUE(services.contains(expected))
+        << expected << " not listed: " << listed.ShortDebugString();
   }
 
   // The file defining RecognitionService, with its dependencies, describes
@@ -163,16 +126,20 @@ TEST_F(Protocol, ReflectionListsEverySightlineServiceAndServesTheApiWeCompileAga
   }
   // The first answer on a stream carries every transitive dependency.
   google::protobuf::DescriptorPool pool(&database);
-  const google::protobuf::ServiceDescriptor* served = pool.FindServiceByName("sightline.v1.RecognitionService");
+  const google::protobuf::ServiceDescriptor* served =
+      pool.FindServiceByName("sightline.v1.RecognitionService");
   ASSERT_NE(served, nullptr);
   const google::protobuf::ServiceDescriptor* compiled =
-      google::protobuf::DescriptorPool::generated_pool()->FindServiceByName("sightline.v1.RecognitionService");
+      google::protobuf::DescriptorPool::generated_pool()->FindServiceByName(
+          "sightline.v1.RecognitionService");
   ASSERT_NE(compiled, nullptr);
   ASSERT_EQ(served->method_count(), compiled->method_count());
   for (int i = 0; i < compiled->method_count(); ++i) {
     EXPECT_EQ(served->method(i)->name(), compiled->method(i)->name());
-    EXPECT_EQ(served->method(i)->input_type()->full_name(), compiled->method(i)->input_type()->full_name());
-    EXPECT_EQ(served->method(i)->output_type()->full_name(), compiled->method(i)->output_type()->full_name());
+    EXPECT_EQ(served->method(i)->input_type()->full_name(),
+              compiled->method(i)->input_type()->full_name());
+    EXPECT_EQ(served->method(i)->output_type()->full_name(),
+              compiled->method(i)->output_type()->full_name());
   }
   google::protobuf::FileDescriptorProto served_file, compiled_file;
   served->file()->CopyTo(&served_file);

@@ -1,0 +1,22 @@
+#pragma once
+// One next-best-view planning step from API messages: the predictions with
+// their normals, the searched views ruling them out, the NBV search on the
+// environment's map. Shared by NextBestView and the search sessions.
+
+#include <vector>
+
+#include "core/next_best_view/prediction_cloud.h"
+#include "core/predicted_pose.h"
+#include "server/environment_cache.h"
+#include "sightline/v1/recognition.pb.h"
+
+namespace sightline::server {
+
+v1::NextBestViewResponse PlanNextView(
+    const EnvironmentCache::Entry& environment, std::vector<core::PredictedPose> poses,
+    const core::NormalTable& normals, const v1::RobotState& robot,
+    const v1::RobotModel& robot_model, const v1::CameraModel& camera,
+    const google::protobuf::RepeatedPtrField<v1::View>& searched_views,
+    const v1::NbvParameters& parameters, int threads);
+
+}  // namespace sightline::server

@@ -1,0 +1,52 @@
+#include "server/recognize_categories.h"
+
+#include <algorithm>
+
+#include "server/status_mapping.h"
+
+namespace sightline::server {
+
+grpc::Status RecognizeCategories(grpc::ServerContext* context, ModelCache& cache,
+                                 const RecognizeQuery& query,
+                                 const std::vector<core::ObjectObservation>& objects,
+                                 std::vector<RecognizedInstance>& out) {
+  std::vector<std::string> categories = query.categories;
+  if (categories.empty()) {
+    auto latest = cache.Latest();
+    if (!latest.ok()) return ToGrpc(latest.status());
+    for (const auto& [name, version] : *latest) categories.push_back(name);
+  }
+  for (size_t i = 0; i < categories.size(); ++i) {
+    if (context != nullptr && context->IsCancelled())
+      return {grpc::StatusCode::CANCELLED, "cancelled by the client"};
+    const std::string& name = categories[i];
+    const auto pinned = query.versions.find(name);
+    const int64_t version = pinned == query.versions.end() ? 0 : pinned->second;
+    auto entry = cache.Get(name, version);
+    if (!entry.ok()) {
+      if (entry.status().code() == storage::Code::kNotFound) {
+        return {grpc::StatusCode::NOT_FOUND,
+                "categories[" + std::to_string(i) + "]: " + entry.status().message()};
+      }
+      return ToGrpc(entry.status());
+    }
+    const core::SceneRecognizer& recognizer = (*entry)->recognizer;
+    core::RecognitionOptions options = query.options;
+    if (query.parameters != nullptr) {
+      core::RecognitionParameters parameters = recognizer.model().parameters;
+      if (query.parameters->bin_size() > 0) parameters.bin_size = query.parameters->bin_size();
+      if (query.parameters->max_angle_deg() > 0)
+        parameters.max_angle_deg = query.parameters->max_angle_deg();
+      options.parameters = parameters;
+    }
+    for (core::SceneInstance& instance : recognizer.Recognize(objects, options))
+      out.push_back({*entry, std::move(instance)});
+  }
+  std::stable_sort(out.begin(), out.end(),
+                   [](const RecognizedInstance& a, const RecognizedInstance& b) {
+                     return a.instance.confidence > b.instance.confidence;
+                   });
+  return grpc::Status::OK;
+}
+
+}  // namespace sightline::server

@@ -1,0 +1,39 @@
+#pragma once
+// Recognition over several categories with the cached models: the shared
+// first step of Recognize, PredictPoses and the search sessions.
+
+#include <grpcpp/grpcpp.h>
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/scene_recognizer.h"
+#include "server/model_cache.h"
+#include "sightline/v1/types.pb.h"
+
+namespace sightline::server {
+
+struct RecognizeQuery {
+  std::vector<std::string> categories;      // empty: every stored model
+  std::map<std::string, int64_t> versions;  // pinned; others use the newest
+  core::RecognitionOptions options;
+  // Overrides of the models' tolerances; fields <= 0 keep the model's.
+  const v1::RecognitionParameters* parameters = nullptr;
+};
+
+struct RecognizedInstance {
+  std::shared_ptr<const ModelCache::Entry> model;
+  core::SceneInstance instance;
+};
+
+// Instances of every category, best first (ties keep the category order).
+// NOT_FOUND naming categories[i] for an unknown model; CANCELLED if the
+// client gave up.
+grpc::Status RecognizeCategories(grpc::ServerContext* context, ModelCache& cache,
+                                 const RecognizeQuery& query,
+                                 const std::vector<core::ObjectObservation>& objects,
+                                 std::vector<RecognizedInstance>& out);
+
+}  // namespace sightline::server

@@ -1,0 +1,474 @@
+// Active search over the wire on the bundled example data: environments,
+// PredictPoses, NextBestView and search sessions against the real server,
+// and what each answers to bad input (the server goes on serving).
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <limits>
+#include <thread>
+
+#include "sightline/v1/search.grpc.pb.h"
+#include "tests/integration/integration_fixture.h"
+
+namespace sightline::integration {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kPi = 3.14159265358979323846;
+
+// An 8 x 8 m room of 5 cm cells, origin (-4, 0): walls around, and the table
+// the example breakfast stands on (around (-1.2, 3.4)) in the middle.
+v1::OccupancyMap Room() {
+  v1::OccupancyMap map;
+  map.set_width(160);
+  map.set_height(160);
+  map.set_resolution(0.05);
+  map.mutable_origin()->mutable_position()->set_x(-4.0);
+  map.mutable_origin()->mutable_orientation()->set_w(1.0);
+  std::string cells(160 * 160, '\0');
+  for (int row = 0; row < 160; ++row) {
+    for (int col = 0; col < 160; ++col) {
+      const double x = -4.0 + (col + 0.5) * 0.05;
+      const double y = (row + 0.5) * 0.05;
+      const bool wall = row < 2 || col < 2 || row >= 158 || col >= 158;
+      const bool table = std::abs(x + 1.2) < 0.4 && std::abs(y - 3.45) < 0.3;
+      if (wall || table) cells[row * 160 + col] = 100;
+    }
+  }
+  map.set_cells(cells);
+  return map;
+}
+
+// The robot in front of the table, looking at it.
+v1::RobotState InFrontOfTheTable() {
+  v1::RobotState robot;
+  robot.set_x(-1.2);
+  robot.set_y(2.0);
+  robot.set_yaw_deg(90);
+  return robot;
+}
+
+std::vector<v1::ObjectObservation> Without(std::vector<v1::ObjectObservation> objects,
+                                           const std::vector<std::string>& types) {
+  std::erase_if(objects, [&](const v1::ObjectObservation& o) {
+    return std::find(types.begin(), types.end(), o.type()) != types.end();
+  });
+  return objects;
+}
+
+// The frustum of search.md §2.1 with the default camera (either lens of the
+// stereo pair; the server intersects them, so its views pass this too).
+bool InDefaultFrustum(const v1::Pose& camera, const v1::Vector3& point) {
+  const auto& q = camera.orientation();
+  const Eigen::Quaterniond rotation(q.w(), q.x(), q.y(), q.z());
+  const Eigen::Vector3d c(camera.position().x(), camera.position().y(), camera.position().z());
+  const Eigen::Vector3d p(point.x(), point.y(), point.z());
+  for (const Eigen::Vector3d& lens :
+       {Eigen::Vector3d(0, -0.067, 0.04), Eigen::Vector3d(0, 0.086, 0.04)}) {
+    const Eigen::Vector3d l = rotation.normalized().inverse() * (p - c) - lens;
+    if (l.x() >= 0.4 && l.x() <= 1.5 && std::abs(l.y()) <= l.x() * std::tan(15 * kPi / 180) &&
+        std::abs(l.z()) <= l.x() * std::tan(10 * kPi / 180))
+      return true;
+  }
+  return false;
+}
+
+class ActiveSearch : public ServerTest {
+ protected:
+  void SetUp() override {
+    ServerTest::SetUp();
+    if (HasFatalFailure()) return;
+    Connect();
+    UploadExamples();
+    const v1::Job job = LearnAndWait("breakfast_setting", v1::TOPOLOGY_STRATEGY_STAR);
+    ASSERT_EQ(job.state(), v1::JOB_STATE_SUCCEEDED) << job.ShortDebugString();
+    v1::PutEnvironmentRequest put;
+    put.mutable_environment()->set_name("room");
+    *put.mutable_environment()->mutable_map() = Room();
+    v1::Environment stored;
+    ASSERT_TRUE(PutEnvironment(put, &stored).ok());
+    ASSERT_EQ(stored.version(), 1);
+  }
+
+  void TearDown() override {
+    if (!HasFatalFailure()) ExpectGoodRecognizeStillWorks();
+    ServerTest::TearDown();
+  }
+
+  void Connect() {
+    environments_ = v1::EnvironmentService::NewStub(channel());
+    search_ = v1::SearchService::NewStub(channel());
+  }
+
+  grpc::Status PutEnvironment(const v1::PutEnvironmentRequest& request, v1::Environment* out) {
+    grpc::ClientContext context;
+    SetDeadline(context);
+    return environments_->PutEnvironment(&context, request, out);
+  }
+
+  grpc::Status Predict(const v1::PredictPosesRequest& request, v1::PredictPosesResponse* out) {
+    grpc::ClientContext context;
+    SetDeadline(context);
+    return recognition().PredictPoses(&context, request, out);
+  }
+
+  grpc::Status Nbv(const v1::NextBestViewRequest& request, v1::NextBestViewResponse* out) {
+    grpc::ClientContext context;
+    SetDeadline(context);
+    return recognition().NextBestView(&context, request, out);
+  }
+
+  grpc::Status Start(const v1::StartSearchRequest& request, v1::SearchSession* out) {
+    grpc::ClientContext context;
+    SetDeadline(context);
+    return search_->StartSearch(&context, request, out);
+  }
+
+  grpc::Status Next(const std::string& id, v1::NextBestViewResponse* out) {
+    grpc::ClientContext context;
+    SetDeadline(context);
+    v1::NextViewRequest request;
+    request.set_session_id(id);
+    return search_->NextView(&context, request, out);
+  }
+
+  grpc::Status Report(const v1::ReportDetectionsRequest& request,
+                      v1::ReportDetectionsResponse* out) {
+    grpc::ClientContext context;
+    SetDeadline(context);
+    return search_->ReportDetections(&context, request, out);
+  }
+
+  grpc::Status Get(const std::string& id, v1::SearchSession* out) {
+    grpc::ClientContext context;
+    SetDeadline(context);
+    v1::GetSearchRequest request;
+    request.set_session_id(id);
+    return search_->GetSearch(&context, request, out);
+  }
+
+  grpc::Status End(const std::string& id, v1::SearchSession* out) {
+    grpc::ClientContext context;
+    SetDeadline(context);
+    v1::EndSearchRequest request;
+    request.set_session_id(id);
+    return search_->EndSearch(&context, request, out);
+  }
+
+  static v1::PredictPosesRequest PredictWithout(const std::vector<std::string>& types) {
+    v1::PredictPosesRequest request;
+    for (auto& o : Without(ExampleQuery("breakfast_complete"), types)) *request.add_objects() = o;
+    request.add_categories("breakfast_setting");
+    return request;
+  }
+
+  v1::NextBestViewRequest NbvFor(const v1::PredictPosesResponse& predicted) {
+    v1::NextBestViewRequest request;
+    request.set_environment("room");
+    *request.mutable_robot() = InFrontOfTheTable();
+    *request.mutable_poses() = predicted.poses();
+    return request;
+  }
+
+  v1::StartSearchRequest StartRequest(const std::vector<std::string>& missing) {
+    v1::StartSearchRequest request;
+    request.add_categories("breakfast_setting");
+    request.set_environment("room");
+    *request.mutable_robot() = InFrontOfTheTable();
+    for (auto& o : Without(ExampleQuery("breakfast_complete"), missing)) *request.add_objects() = o;
+    return request;
+  }
+
+  std::unique_ptr<v1::EnvironmentService::Stub> environments_;
+  std::unique_ptr<v1::SearchService::Stub> search_;
+};
+
+TEST_F(ActiveSearch, PredictsOnlyTheMissingObjectsNearWhereTheyBelong) {
+  v1::PredictPosesResponse response;
+  ASSERT_TRUE(Predict(PredictWithout({"Cup", "Spoon"}), &response).ok());
+  ASSERT_EQ(response.poses_size(), 1000);
+  ASSERT_GE(response.instances_size(), 1);
+  std::map<std::string, std::vector<double>> distances;
+  for (const v1::PredictedPose& pose : response.poses()) {
+    ASSERT_TRUE(pose.object().type() == "Cup" || pose.object().type() == "Spoon")
+        << pose.ShortDebugString();
+    EXPECT_EQ(pose.category(), "breakfast_setting");
+    ASSERT_LT(pose.instance_index(), response.instances_size());
+    for (const auto& truth : ExampleQuery("breakfast_complete")) {
+      if (truth.type() != pose.object().type()) continue;
+      const auto& a = pose.pose().position();
+      const auto& b = truth.pose().position();
+      distances[truth.type()].push_back(std::hypot(a.x() - b.x(), a.y() - b.y(), a.z() - b.z()));
+    }
+  }
+  for (auto& [type, d] : distances) {
+    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+    EXPECT_LT(d[d.size() / 2], 0.10) << type;
+  }
+  // The same seed gives the same poses.
+  v1::PredictPosesResponse again;
+  ASSERT_TRUE(Predict(PredictWithout({"Cup", "Spoon"}), &again).ok());
+  EXPECT_EQ(again.SerializeAsString(), response.SerializeAsString());
+}
+
+TEST_F(ActiveSearch, NextBestViewLooksAtThePredictionsFromAFreeCellWithinTheLimits) {
+  v1::PredictPosesResponse predicted;
+  ASSERT_TRUE(Predict(PredictWithout({"Cup"}), &predicted).ok());
+  v1::NextBestViewResponse view;
+  ASSERT_TRUE(Nbv(NbvFor(predicted), &view).ok());
+  ASSERT_TRUE(view.found()) << view.reason();
+  EXPECT_EQ(view.view().object_types_size(), 1);
+  EXPECT_EQ(view.view().object_types(0), "Cup");
+  const v1::RobotState& robot = view.view().robot();
+  EXPECT_LE(std::abs(robot.pan_deg()), 20.0 + 1e-9);
+  EXPECT_GE(robot.tilt_deg(), -45.0 - 1e-9);
+  EXPECT_LE(robot.tilt_deg(), 25.0 + 1e-9);
+  // Clear of the table and the walls by the robot's clearance.
+  EXPECT_FALSE(std::abs(robot.x() + 1.2) < 0.4 + 0.5 && std::abs(robot.y() - 3.45) < 0.3 + 0.5)
+      << robot.ShortDebugString();
+  int seen = 0;
+  for (const v1::PredictedPose& pose : predicted.poses())
+    seen += InDefaultFrustum(view.view().camera_pose(), pose.pose().position()) ? 1 : 0;
+  EXPECT_GT(seen, predicted.poses_size() / 2);
+  EXPECT_EQ(view.active_poses(), predicted.poses_size());
+  EXPECT_GT(view.rating().utility(), 0.0);
+  EXPECT_GT(view.rating().rating(), 0.0);
+  EXPECT_LE(view.rating().rating(), 1.0);
+
+  // Searched there with nothing found: the poses it covered are ruled out.
+  v1::NextBestViewRequest after = NbvFor(predicted);
+  *after.add_searched_views() = view.view();
+  v1::NextBestViewResponse next;
+  ASSERT_TRUE(Nbv(after, &next).ok());
+  EXPECT_LT(next.active_poses(), predicted.poses_size());
+  if (next.found()) {
+    EXPECT_LT(next.rating().utility(), view.rating().utility());
+  }
+}
+
+TEST_F(ActiveSearch, BadNextBestViewRequestsNameTheField) {
+  v1::PredictPosesResponse predicted;
+  ASSERT_TRUE(Predict(PredictWithout({"Cup"}), &predicted).ok());
+  v1::NextBestViewResponse response;
+  {
+    auto request = NbvFor(predicted);
+    request.mutable_camera()->set_fov_x_deg(0);
+    EXPECT_RPC_ERROR(Nbv(request, &response), grpc::StatusCode::INVALID_ARGUMENT,
+                     "camera.fov_x_deg: ");
+  }
+  {
+    auto request = NbvFor(predicted);
+    request.mutable_camera()->set_fov_y_deg(180);
+    EXPECT_RPC_ERROR(Nbv(request, &response), grpc::StatusCode::INVALID_ARGUMENT,
+                     "camera.fov_y_deg: ");
+  }
+  {
+    auto request = NbvFor(predicted);
+    request.mutable_camera()->set_near(2.0);
+    EXPECT_RPC_ERROR(Nbv(request, &response), grpc::StatusCode::INVALID_ARGUMENT, "camera.far: ");
+  }
+  {
+    auto request = NbvFor(predicted);
+    request.mutable_poses(3)->mutable_pose()->mutable_position()->set_y(kNaN);
+    EXPECT_RPC_ERROR(Nbv(request, &response), grpc::StatusCode::INVALID_ARGUMENT,
+                     "poses[3].pose.position: ");
+  }
+  {
+    auto request = NbvFor(predicted);
+    request.mutable_robot()->set_yaw_deg(kNaN);
+    EXPECT_RPC_ERROR(Nbv(request, &response), grpc::StatusCode::INVALID_ARGUMENT,
+                     "robot.yaw_deg: ");
+  }
+  {
+    auto request = NbvFor(predicted);
+    request.mutable_robot_model()->set_tilt_min_deg(30);
+    EXPECT_RPC_ERROR(Nbv(request, &response), grpc::StatusCode::INVALID_ARGUMENT,
+                     "robot_model.tilt_max_deg: ");
+  }
+  {
+    auto request = NbvFor(predicted);
+    request.set_environment("attic");
+    EXPECT_RPC_ERROR(Nbv(request, &response), grpc::StatusCode::NOT_FOUND, "environment: ");
+  }
+  {
+    auto request = NbvFor(predicted);
+    request.mutable_parameters()->set_orientations(0);
+    EXPECT_RPC_ERROR(Nbv(request, &response), grpc::StatusCode::INVALID_ARGUMENT,
+                     "parameters.orientations: ");
+  }
+  v1::PredictPosesResponse unused;
+  auto too_many = PredictWithout({"Cup"});
+  too_many.set_pose_budget(100001);
+  EXPECT_RPC_ERROR(Predict(too_many, &unused), grpc::StatusCode::RESOURCE_EXHAUSTED,
+                   "pose_budget: ");
+  auto unknown = PredictWithout({"Cup"});
+  unknown.add_categories("kitchen");
+  EXPECT_RPC_ERROR(Predict(unknown, &unused), grpc::StatusCode::NOT_FOUND, "categories[1]: ");
+}
+
+TEST_F(ActiveSearch, BadMapsAreRefusedAndTheStoredOneStays) {
+  v1::Environment stored;
+  v1::PutEnvironmentRequest empty;
+  empty.mutable_environment()->set_name("room");
+  *empty.mutable_environment()->mutable_map() = Room();
+  empty.mutable_environment()->mutable_map()->set_width(0);
+  EXPECT_RPC_ERROR(PutEnvironment(empty, &stored), grpc::StatusCode::INVALID_ARGUMENT,
+                   "environment.map: ");
+  v1::PutEnvironmentRequest huge = empty;
+  huge.mutable_environment()->mutable_map()->set_width(10000);
+  huge.mutable_environment()->mutable_map()->set_height(10000);
+  EXPECT_RPC_ERROR(PutEnvironment(huge, &stored), grpc::StatusCode::RESOURCE_EXHAUSTED,
+                   "environment.map: ");
+  v1::PutEnvironmentRequest short_cells = empty;
+  short_cells.mutable_environment()->mutable_map()->set_width(161);
+  EXPECT_RPC_ERROR(PutEnvironment(short_cells, &stored), grpc::StatusCode::INVALID_ARGUMENT,
+                   "environment.map.cells: ");
+  v1::PutEnvironmentRequest bad_value = empty;
+  *bad_value.mutable_environment()->mutable_map() = Room();
+  (*bad_value.mutable_environment()->mutable_map()->mutable_cells())[7] = char(101);
+  EXPECT_RPC_ERROR(PutEnvironment(bad_value, &stored), grpc::StatusCode::INVALID_ARGUMENT,
+                   "environment.map.cells[7]: ");
+  v1::PutEnvironmentRequest bad_name = bad_value;
+  bad_name.mutable_environment()->set_name("a room");
+  EXPECT_RPC_ERROR(PutEnvironment(bad_name, &stored), grpc::StatusCode::INVALID_ARGUMENT,
+                   "environment.name: ");
+
+  grpc::ClientContext context;
+  SetDeadline(context);
+  v1::GetEnvironmentRequest get;
+  get.set_name("room");
+  get.set_include_cells(true);
+  v1::Environment room;
+  ASSERT_TRUE(environments_->GetEnvironment(&context, get, &room).ok());
+  EXPECT_EQ(room.version(), 1);
+  EXPECT_EQ(room.map().cells(), Room().cells());
+}
+
+TEST_F(ActiveSearch, ASessionFindsTheMissingObjectAndCompletes) {
+  v1::SearchSession session;
+  ASSERT_TRUE(Start(StartRequest({"Cup"}), &session).ok());
+  EXPECT_EQ(session.state(), v1::SEARCH_ACTIVE);
+  EXPECT_FALSE(session.complete());
+  EXPECT_EQ(session.model_versions().at("breakfast_setting"), 1);
+  ASSERT_EQ(session.instances_size(), 1);
+
+  const v1::ObjectObservation cup = ExampleQuery("breakfast_complete")[2];
+  ASSERT_EQ(cup.type(), "Cup");
+  bool complete = false;
+  for (int step = 0; step < 5 && !complete; ++step) {
+    v1::NextBestViewResponse view;
+    ASSERT_TRUE(Next(session.id(), &view).ok());
+    ASSERT_TRUE(view.found()) << view.reason();
+    v1::ReportDetectionsRequest report;
+    report.set_session_id(session.id());
+    *report.mutable_view() = view.view();
+    if (InDefaultFrustum(view.view().camera_pose(), cup.pose().position()))
+      *report.add_objects() = cup;
+    v1::ReportDetectionsResponse reported;
+    ASSERT_TRUE(Report(report, &reported).ok());
+    complete = reported.complete();
+    EXPECT_EQ(reported.session().searched_views_size(), step + 1);
+  }
+  ASSERT_TRUE(complete);
+  v1::SearchSession done;
+  ASSERT_TRUE(Get(session.id(), &done).ok());
+  EXPECT_EQ(done.state(), v1::SEARCH_COMPLETE);
+  EXPECT_EQ(done.found_objects_size(), 6);
+  // A finished search takes no more detections and plans no more views.
+  v1::ReportDetectionsRequest late;
+  late.set_session_id(session.id());
+  *late.mutable_view() = done.searched_views(0);
+  v1::ReportDetectionsResponse unused;
+  EXPECT_RPC_ERROR(Report(late, &unused), grpc::StatusCode::FAILED_PRECONDITION, "session_id: ");
+  v1::NextBestViewResponse no_view;
+  EXPECT_RPC_ERROR(Next(session.id(), &no_view), grpc::StatusCode::FAILED_PRECONDITION,
+                   "session_id: ");
+}
+
+TEST_F(ActiveSearch, SessionsAreIsolatedAndSurviveARestart) {
+  v1::SearchSession a, b;
+  ASSERT_TRUE(Start(StartRequest({"Cup"}), &a).ok());
+  ASSERT_TRUE(Start(StartRequest({"Cup", "Spoon"}), &b).ok());
+  EXPECT_NE(a.id(), b.id());
+  v1::NextBestViewResponse view;
+  ASSERT_TRUE(Next(a.id(), &view).ok());
+  v1::ReportDetectionsRequest report;
+  report.set_session_id(a.id());
+  *report.mutable_view() = view.view();
+  v1::ReportDetectionsResponse reported;
+  ASSERT_TRUE(Report(report, &reported).ok());
+
+  StopServer();
+  StartServer();
+  Connect();
+  v1::SearchSession a_again, b_again;
+  ASSERT_TRUE(Get(a.id(), &a_again).ok());
+  ASSERT_TRUE(Get(b.id(), &b_again).ok());
+  EXPECT_EQ(a_again.searched_views_size(), 1);
+  EXPECT_EQ(a_again.views_requested(), 1);
+  EXPECT_EQ(b_again.searched_views_size(), 0);
+  EXPECT_EQ(b_again.found_objects_size(), 4);
+  // The restarted server continues the session.
+  ASSERT_TRUE(Next(a.id(), &view).ok());
+  ASSERT_TRUE(Get(a.id(), &a_again).ok());
+  EXPECT_EQ(a_again.views_requested(), 2);
+
+  v1::SearchSession ended;
+  ASSERT_TRUE(End(b.id(), &ended).ok());
+  EXPECT_EQ(ended.state(), v1::SEARCH_ENDED);
+  ASSERT_TRUE(Get(a.id(), &a_again).ok());
+  EXPECT_EQ(a_again.state(), v1::SEARCH_ACTIVE);
+  report.set_session_id(b.id());
+  EXPECT_RPC_ERROR(Report(report, &reported), grpc::StatusCode::FAILED_PRECONDITION,
+                   "session_id: ");
+}
+
+TEST_F(ActiveSearch, BadSessionRequestsNameTheField) {
+  v1::SearchSession session;
+  v1::StartSearchRequest no_categories = StartRequest({"Cup"});
+  no_categories.clear_categories();
+  EXPECT_RPC_ERROR(Start(no_categories, &session), grpc::StatusCode::INVALID_ARGUMENT,
+                   "categories: ");
+  v1::StartSearchRequest unknown = StartRequest({"Cup"});
+  unknown.add_categories("kitchen");
+  EXPECT_RPC_ERROR(Start(unknown, &session), grpc::StatusCode::NOT_FOUND, "categories[1]: ");
+  v1::StartSearchRequest no_env = StartRequest({"Cup"});
+  no_env.set_environment("attic");
+  EXPECT_RPC_ERROR(Start(no_env, &session), grpc::StatusCode::NOT_FOUND, "environment: ");
+  v1::StartSearchRequest bad_camera = StartRequest({"Cup"});
+  bad_camera.mutable_camera()->set_fov_x_deg(-5);
+  EXPECT_RPC_ERROR(Start(bad_camera, &session), grpc::StatusCode::INVALID_ARGUMENT,
+                   "camera.fov_x_deg: ");
+  v1::StartSearchRequest nan_object = StartRequest({"Cup"});
+  nan_object.mutable_objects(1)->mutable_pose()->mutable_orientation()->set_w(kNaN);
+  EXPECT_RPC_ERROR(Start(nan_object, &session), grpc::StatusCode::INVALID_ARGUMENT,
+                   "objects[1].pose.orientation: ");
+
+  EXPECT_RPC_ERROR(Get("search-nonexistent", &session), grpc::StatusCode::NOT_FOUND,
+                   "session_id: ");
+  v1::NextBestViewResponse view;
+  EXPECT_RPC_ERROR(Next("search-nonexistent", &view), grpc::StatusCode::NOT_FOUND, "session_id: ");
+  ASSERT_TRUE(Start(StartRequest({"Cup"}), &session).ok());
+  v1::ReportDetectionsRequest no_view;
+  no_view.set_session_id(session.id());
+  v1::ReportDetectionsResponse reported;
+  EXPECT_RPC_ERROR(Report(no_view, &reported), grpc::StatusCode::INVALID_ARGUMENT, "view: ");
+}
+
+TEST_F(ActiveSearch, AnIdleSessionExpires) {
+  StopServer();
+  StartServer({"--session-timeout", "1"});
+  Connect();
+  v1::SearchSession session;
+  ASSERT_TRUE(Start(StartRequest({"Cup"}), &session).ok());
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  v1::NextBestViewResponse view;
+  EXPECT_RPC_ERROR(Next(session.id(), &view), grpc::StatusCode::FAILED_PRECONDITION,
+                   "session_id: ");
+  v1::SearchSession expired;
+  ASSERT_TRUE(Get(session.id(), &expired).ok());
+  EXPECT_EQ(expired.state(), v1::SEARCH_EXPIRED);
+}
+
+}  // namespace
+}  // namespace sightline::integration
