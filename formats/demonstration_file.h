@@ -36,7 +36,8 @@ std::vector<DemonstrationUpload> ParseDemonstrationJson(std::string_view text);
 std::string WriteDemonstrationJson(const std::vector<DemonstrationUpload>& scenes);
 
 // Parses ../shared/data/env/object_database.json style files into one entry
-// per object type (symmetry from "rotation_invariant": axial about local Y).
+// per object type (symmetry from "rotation_invariant": axial about local Y;
+// normals from the type's own "<Type>.nv.txt" list, docs/formats.md §5).
 std::vector<v1::ObjectType> ParseObjectDatabaseJson(std::string_view text);
 
 // Parses a recognition query file: {"objects": [...]} with objects as in a

@@ -423,5 +423,77 @@ TEST(ProgressDisplay, OneLinePerChangeElsewhere) {
             "learning    [##########----------]  50%\n");
 }
 
+TEST(FormatEnvironmentLine, SizeResolutionAndOrigin) {
+  v1::Environment environment;
+  environment.set_name("lab");
+  environment.set_version(2);
+  v1::OccupancyMap& map = *environment.mutable_map();
+  map.set_width(500);
+  map.set_height(400);
+  map.set_resolution(0.01384);
+  *map.mutable_origin() = Pose(-3, -2.5, 0, 0);
+  EXPECT_EQ(FormatEnvironmentLine(environment),
+            "lab  version 2  500 x 400 cells of 0.0138 m (6.92 x 5.54 m), origin (-3.000, "
+            "-2.500)\n");
+  *map.mutable_origin() = Pose(0, 0, 0, 90);
+  EXPECT_NE(FormatEnvironmentLine(environment).find("yaw 90.0°"), std::string::npos);
+}
+
+TEST(FormatPredictPosesResponse, PerObjectCountMeanAndSpread) {
+  v1::PredictPosesResponse response;
+  EXPECT_EQ(FormatPredictPosesResponse(response),
+            "nothing to predict: no recognized scene misses an object\n");
+  auto* instance = response.add_instances();
+  instance->set_category("gedeck");
+  instance->set_model_version(3);
+  instance->set_confidence(0.625);
+  *instance->add_missing_objects() = Ref("Cup", "1");
+  for (double x : {1.0, 1.2}) {
+    auto* pose = response.add_poses();
+    *pose->mutable_object() = Ref("Cup", "1");
+    *pose->mutable_pose() = Pose(x, 2.0, 0.75, 0);
+    pose->set_category("gedeck");
+  }
+  const std::string text = FormatPredictPosesResponse(response);
+  EXPECT_NE(text.find("[0] gedeck v3  confidence 0.625  1 object missing"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("Cup#1   2      (1.100, 2.000, 0.750)  0.100 m  gedeck"), std::string::npos)
+      << text;
+}
+
+TEST(FormatNextBestViewResponse, TheViewWithEveryCostOrWhyNone) {
+  v1::NextBestViewResponse response;
+  response.set_reason("no view is worth it: best utility 0.05 < min_utility 0.1");
+  response.set_active_poses(12);
+  response.set_candidates(400);
+  EXPECT_EQ(FormatNextBestViewResponse(response),
+            "no view: no view is worth it: best utility 0.05 < min_utility 0.1\n"
+            "  12 predicted poses still active, 400 views rated\n");
+  response.set_found(true);
+  v1::View& view = *response.mutable_view();
+  view.mutable_robot()->set_x(-0.831);
+  view.mutable_robot()->set_y(-0.185);
+  view.mutable_robot()->set_yaw_deg(108);
+  view.mutable_robot()->set_pan_deg(20);
+  view.mutable_robot()->set_tilt_deg(-39.6);
+  *view.mutable_camera_pose() = Pose(-0.831, -0.185, 1.486, 128);
+  view.add_object_types("Cup");
+  view.add_object_types("PlateDeep");
+  response.mutable_rating()->set_rating(0.9369);
+  response.mutable_rating()->set_utility(323.295);
+  response.mutable_rating()->set_travel_distance(0.31);
+  response.set_covered_poses(666);
+  response.set_active_poses(1000);
+  response.set_iterations(2);
+  const std::string text = FormatNextBestViewResponse(response);
+  EXPECT_TRUE(text.starts_with("drive to   x -0.831  y -0.185  yaw 108.0°  (0.31 m)\n"
+                               "point      pan 20.0°  tilt -39.6°\n"))
+      << text;
+  EXPECT_NE(text.find("search     Cup, PlateDeep\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("covers     666 of 1000 active predicted poses\n"), std::string::npos);
+  EXPECT_NE(text.find("rating     0.9369  utility 323.295"), std::string::npos) << text;
+  EXPECT_NE(text.find("planning   2 iterations, 400 views rated\n"), std::string::npos) << text;
+}
+
 }  // namespace
 }  // namespace sightline::cli

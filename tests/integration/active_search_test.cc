@@ -4,9 +4,11 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <thread>
 
+#include "formats/occupancy_map_file.h"
 #include "sightline/v1/search.grpc.pb.h"
 #include "tests/integration/integration_fixture.h"
 
@@ -453,6 +455,44 @@ TEST_F(ActiveSearch, BadSessionRequestsNameTheField) {
   no_view.set_session_id(session.id());
   v1::ReportDetectionsResponse reported;
   EXPECT_RPC_ERROR(Report(no_view, &reported), grpc::StatusCode::INVALID_ARGUMENT, "view: ");
+}
+
+// The CLI round trip a person would make: upload a map, predict from a
+// query file into a poses file, ask where to look.
+TEST_F(ActiveSearch, CliPutsAMapPredictsAndPlansAView) {
+  const std::filesystem::path map_file = dir() / "hall.json";
+  {
+    std::ofstream out(map_file);
+    out << formats::OccupancyMapJson(Room());
+  }
+  const CliResult put = Cli({"put-env", map_file.string()});
+  ASSERT_EQ(put.code(), 0) << put.err;
+  EXPECT_TRUE(put.out.starts_with("hall  version 1  160 x 160 cells of 0.0500 m")) << put.out;
+  const CliResult envs = Cli({"envs"});
+  ASSERT_EQ(envs.code(), 0) << envs.err;
+  EXPECT_NE(envs.out.find("room "), std::string::npos) << envs.out;
+  EXPECT_NE(envs.out.find("hall "), std::string::npos) << envs.out;
+
+  const std::filesystem::path poses = dir() / "poses.json";
+  const CliResult predict = Cli({"predict", ExampleQueryPath("breakfast_partial"), "--category",
+                                 "breakfast_setting", "--out", poses.string()});
+  ASSERT_EQ(predict.code(), 0) << predict.err;
+  EXPECT_NE(predict.out.find("Cup#1"), std::string::npos) << predict.out;
+  EXPECT_NE(predict.out.find("Spoon#1"), std::string::npos) << predict.out;
+  EXPECT_EQ(predict.out.find("Plate#1 "), std::string::npos) << predict.out;
+  ASSERT_TRUE(std::filesystem::exists(poses));
+
+  const CliResult nbv = Cli({"nbv", poses.string(), "--env", "hall", "--robot", "-1.2,2.0,90"});
+  ASSERT_EQ(nbv.code(), 0) << nbv.err;
+  EXPECT_TRUE(nbv.out.starts_with("drive to ")) << nbv.out;
+  EXPECT_NE(nbv.out.find("covers "), std::string::npos) << nbv.out;
+
+  const CliResult unknown = Cli({"nbv", poses.string(), "--env", "attic", "--robot", "0,0,0"});
+  EXPECT_EQ(unknown.code(), 3) << unknown.out;
+  EXPECT_NE(unknown.err.find("environment: "), std::string::npos) << unknown.err;
+  const CliResult deleted = Cli({"delete-env", "hall"});
+  EXPECT_EQ(deleted.code(), 0) << deleted.err;
+  EXPECT_EQ(Cli({"nbv", poses.string(), "--env", "hall", "--robot", "0,0,0"}).code(), 3);
 }
 
 TEST_F(ActiveSearch, AnIdleSessionExpires) {
