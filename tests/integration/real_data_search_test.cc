@@ -37,12 +37,13 @@ Eigen::Isometry3d PoseOf(const nlohmann::json& object) {
 class Perception {
  public:
   explicit Perception(const std::filesystem::path& data) {
-    for (const auto& [type, corners] :
-         ReadJson(data / "env" / "object_bounding_boxes.json").at("corners").items()) {
+    // Named: a range-for over a temporary's member would outlive it.
+    const nlohmann::json boxes = ReadJson(data / "env" / "object_bounding_boxes.json");
+    for (const auto& [type, corners] : boxes.at("corners").items()) {
       for (const auto& c : corners) corners_[type].emplace_back(c[0], c[1], c[2]);
     }
-    for (const auto& [key, entry] :
-         ReadJson(data / "env" / "object_database.json").at("objects").items()) {
+    const nlohmann::json database = ReadJson(data / "env" / "object_database.json");
+    for (const auto& [key, entry] : database.at("objects").items()) {
       const std::string type = entry.at("type");
       if (!entry.contains("normals")) continue;
       const std::string file = type + ".nv.txt";  // the type's own set
