@@ -22,3 +22,5 @@ target_link_libraries(sightline_cli
 add_executable(sightline sightline/main.cc)
 target_link_libraries(sightline PRIVATE sightline_cli sightline_warnings)
 install(TARGETS sightline RUNTIME DESTINATION bin)
+
+add_subdirectory(sim)
