@@ -4,6 +4,9 @@
 #include <cmath>
 #include <random>
 
+#include "formats/occupancy_map_file.h"
+#include "sightline/v1/search.grpc.pb.h"
+
 namespace sightline::integration {
 
 void SetDeadline(grpc::ClientContext& context, Seconds timeout) {
@@ -40,8 +43,8 @@ v1::ObjectObservation Object(const std::string& type, const std::string& id, dou
   return object;
 }
 
-std::vector<v1::UploadDemonstrationRequest> UploadMessages(const formats::DemonstrationUpload& scene,
-                                                           int batch) {
+std::vector<v1::UploadDemonstrationRequest> UploadMessages(
+    const formats::DemonstrationUpload& scene, int batch) {
   std::vector<v1::UploadDemonstrationRequest> messages(1);
   *messages.front().mutable_header() = scene.header;
   for (std::size_t begin = 0; begin < scene.snapshots.size(); begin += batch) {
@@ -53,7 +56,8 @@ std::vector<v1::UploadDemonstrationRequest> UploadMessages(const formats::Demons
   return messages;
 }
 
-formats::DemonstrationUpload SyntheticScene(const std::string& category, int snapshots, int objects) {
+formats::DemonstrationUpload SyntheticScene(const std::string& category, int snapshots,
+                                            int objects) {
   formats::DemonstrationUpload scene;
   scene.header.set_category(category);
   scene.header.set_source("integration test");
@@ -63,8 +67,9 @@ formats::DemonstrationUpload SyntheticScene(const std::string& category, int sna
     v1::Snapshot snapshot;
     for (int o = 0; o < objects; ++o) {
       const double angle = 2 * M_PI * o / objects;
-      *snapshot.add_objects() = Object("Part" + std::to_string(o), "1", 0.3 * std::cos(angle) + jitter(),
-                                       0.3 * std::sin(angle) + jitter(), 0.75 + 0.01 * o);
+      *snapshot.add_objects() =
+          Object("Part" + std::to_string(o), "1", 0.3 * std::cos(angle) + jitter(),
+                 0.3 * std::sin(angle) + jitter(), 0.75 + 0.01 * o);
     }
     scene.snapshots.push_back(std::move(snapshot));
   }
@@ -106,12 +111,14 @@ void ServerTest::TearDown() {
 void ServerTest::StartServer(std::vector<std::string> extra_args) {
   ASSERT_TRUE(!server_ || !server_->running()) << "stop the running server first";
   if (std::find(extra_args.begin(), extra_args.end(), "--shutdown-grace") == extra_args.end()) {
-    extra_args.insert(extra_args.end(), {"--shutdown-grace", std::to_string(kShutdownGrace.count())});
+    extra_args.insert(extra_args.end(),
+                      {"--shutdown-grace", std::to_string(kShutdownGrace.count())});
   }
   if (std::find(extra_args.begin(), extra_args.end(), "--threads") == extra_args.end()) {
     extra_args.insert(extra_args.end(), {"--threads", "4"});
   }
-  server_ = std::make_unique<ServerProcess>(ServerProcess::Options{dir_.path(), db_path_, extra_args});
+  server_ =
+      std::make_unique<ServerProcess>(ServerProcess::Options{dir_.path(), db_path_, extra_args});
   channel_ = grpc::CreateChannel(server_->address(), grpc::InsecureChannelCredentials());
   demos_ = v1::DemonstrationService::NewStub(channel_);
   models_ = v1::ModelService::NewStub(channel_);
@@ -164,6 +171,27 @@ v1::Demonstration ServerTest::UploadOrDie(const formats::DemonstrationUpload& sc
   const grpc::Status status = Upload(UploadMessages(scene), &stored);
   EXPECT_TRUE(status.ok()) << StatusText(status);
   return stored;
+}
+
+void ServerTest::PrepareStory1Lab(const std::filesystem::path& data) {
+  StopServer();
+  StartServer({"--object-db", (data / "env" / "object_database.json").string()});
+  for (const auto& scene :
+       formats::ParseDemonstrationJson(ReadFileText(data / "demonstrations" / "story_1.json")))
+    UploadOrDie(scene);
+  for (const std::string& category : kStory1Categories) {
+    const v1::Job job = LearnAndWait(category, v1::TOPOLOGY_STRATEGY_STAR);
+    ASSERT_EQ(job.state(), v1::JOB_STATE_SUCCEEDED) << job.ShortDebugString();
+  }
+  grpc::ClientContext context;
+  SetDeadline(context);
+  v1::PutEnvironmentRequest put;
+  put.mutable_environment()->set_name("lab");
+  *put.mutable_environment()->mutable_map() =
+      formats::ParseOccupancyMapJson(ReadFileText(data / "env" / "lab_map.json"));
+  v1::Environment stored;
+  ASSERT_TRUE(
+      v1::EnvironmentService::NewStub(channel())->PutEnvironment(&context, put, &stored).ok());
 }
 
 void ServerTest::UploadExamples() {

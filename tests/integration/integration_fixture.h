@@ -22,6 +22,10 @@ namespace sightline::integration {
 
 const std::filesystem::path kExamplesDir = SIGHTLINE_EXAMPLES_DIR;
 
+// The scene categories of the real story_1 demonstrations.
+inline const std::vector<std::string> kStory1Categories = {"Gedeck_Ende", "gedeck",
+                                                           "Gedeck_Schrank_2", "Spuelkorb_3"};
+
 // Generous bounds: the suite also runs under ASan/UBSan on two cores.
 constexpr Seconds kRpcTimeout{60};
 constexpr Seconds kJobTimeout{120};
@@ -40,12 +44,13 @@ std::string ExampleQueryPath(const std::string& name);
 v1::ObjectObservation Object(const std::string& type, const std::string& id, double x, double y,
                              double z);
 // The header and then batches of at most `batch` snapshots, as the CLI sends them.
-std::vector<v1::UploadDemonstrationRequest> UploadMessages(const formats::DemonstrationUpload& scene,
-                                                           int batch = 64);
+std::vector<v1::UploadDemonstrationRequest> UploadMessages(
+    const formats::DemonstrationUpload& scene, int batch = 64);
 // A category of `snapshots` snapshots of `objects` objects in a fixed
 // arrangement with small deterministic variation: learnable, and as large
 // as the test needs.
-formats::DemonstrationUpload SyntheticScene(const std::string& category, int snapshots, int objects);
+formats::DemonstrationUpload SyntheticScene(const std::string& category, int snapshots,
+                                            int objects);
 
 bool Finished(v1::JobState state);
 
@@ -79,6 +84,10 @@ class ServerTest : public ::testing::Test {
                       v1::Demonstration* stored);
   v1::Demonstration UploadOrDie(const formats::DemonstrationUpload& scene);
   void UploadExamples();  // both categories of examples/breakfast.json
+  // Restarts the server on the real object database (`data`: the shared
+  // data directory), uploads story_1, learns its four categories as stars
+  // (quick) and puts the lab map as environment "lab".
+  void PrepareStory1Lab(const std::filesystem::path& data);
 
   // Learn, then WatchJob to the end. Fails the test if Learn is rejected.
   v1::Job LearnAndWait(const v1::LearnRequest& request);
@@ -112,10 +121,11 @@ std::string StatusText(const grpc::Status& status);
 }  // namespace sightline::integration
 
 // Asserts the gRPC code and that the message starts with the field path.
-#define EXPECT_RPC_ERROR(status_expr, code_value, field_prefix)                            \
-  do {                                                                                     \
-    const ::grpc::Status status_ = (status_expr);                                          \
-    EXPECT_EQ(status_.error_code(), (code_value)) << ::sightline::integration::StatusText(status_); \
-    EXPECT_TRUE(status_.error_message().starts_with(field_prefix))                         \
-        << "message should name " << (field_prefix) << ": " << status_.error_message();    \
+#define EXPECT_RPC_ERROR(status_expr, code_value, field_prefix)                         \
+  do {                                                                                  \
+    const ::grpc::Status status_ = (status_expr);                                       \
+    EXPECT_EQ(status_.error_code(), (code_value))                                       \
+        << ::sightline::integration::StatusText(status_);                               \
+    EXPECT_TRUE(status_.error_message().starts_with(field_prefix))                      \
+        << "message should name " << (field_prefix) << ": " << status_.error_message(); \
   } while (false)

@@ -9,7 +9,6 @@
 #include <set>
 #include <sstream>
 
-#include "formats/occupancy_map_file.h"
 #include "sightline/v1/search.grpc.pb.h"
 #include "tests/integration/integration_fixture.h"
 #include "tests/support/real_data.h"
@@ -114,29 +113,6 @@ struct Episode {
 
 class RealDataSearch : public ServerTest {
  protected:
-  // The server on the real object database with the story_1 models (stars:
-  // quick to learn) and the lab map.
-  void Prepare(const std::filesystem::path& data) {
-    StopServer();
-    StartServer({"--object-db", (data / "env" / "object_database.json").string()});
-    for (const auto& scene :
-         formats::ParseDemonstrationJson(ReadFileText(data / "demonstrations" / "story_1.json")))
-      UploadOrDie(scene);
-    for (const std::string& category : kCategories) {
-      const v1::Job job = LearnAndWait(category, v1::TOPOLOGY_STRATEGY_STAR);
-      ASSERT_EQ(job.state(), v1::JOB_STATE_SUCCEEDED) << job.ShortDebugString();
-    }
-    grpc::ClientContext context;
-    SetDeadline(context);
-    v1::PutEnvironmentRequest put;
-    put.mutable_environment()->set_name("lab");
-    *put.mutable_environment()->mutable_map() =
-        formats::ParseOccupancyMapJson(ReadFileText(data / "env" / "lab_map.json"));
-    v1::Environment stored;
-    ASSERT_TRUE(
-        v1::EnvironmentService::NewStub(channel())->PutEnvironment(&context, put, &stored).ok());
-  }
-
   // search.md §5.3 with story 1's rule (any sought scene complete at 0.85),
   // from the original's first start pose with the world's first object
   // found; the robot is where each view puts it.
@@ -146,7 +122,7 @@ class RealDataSearch : public ServerTest {
     const Perception perception(data);
     auto search = v1::SearchService::NewStub(channel());
     v1::StartSearchRequest start;
-    for (const std::string& category : kCategories) start.add_categories(category);
+    for (const std::string& category : kStory1Categories) start.add_categories(category);
     start.set_environment("lab");
     start.set_completion(v1::ANY_CATEGORY);
     start.mutable_robot()->set_x(-1.1);
@@ -211,16 +187,13 @@ class RealDataSearch : public ServerTest {
     RecordProperty("objects_found", static_cast<int>(episode.found.size()));
     return episode;
   }
-
-  const std::vector<std::string> kCategories = {"Gedeck_Ende", "gedeck", "Gedeck_Schrank_2",
-                                                "Spuelkorb_3"};
 };
 
 // The place setting moved and turned on its table, the cup already found:
 // the session finds the rest and completes it.
 TEST_F(RealDataSearch, Story1SessionCompletesTheMovedPlaceSetting) {
   SIGHTLINE_REQUIRE_REAL_DATA(data);
-  Prepare(data);
+  PrepareStory1Lab(data);
   ASSERT_FALSE(HasFatalFailure());
   const Episode episode = Run(data, "story_1_only_gedeck_rotated_and_displaced_on_same_tabel.json");
   EXPECT_TRUE(episode.complete) << episode.views << " views, " << episode.found.size()
@@ -233,7 +206,7 @@ TEST_F(RealDataSearch, Story1SessionCompletesTheMovedPlaceSetting) {
 // what is on the table and then says that no view is worth it.
 TEST_F(RealDataSearch, Story1SessionFindsTheTableAndThenStops) {
   SIGHTLINE_REQUIRE_REAL_DATA(data);
-  Prepare(data);
+  PrepareStory1Lab(data);
   ASSERT_FALSE(HasFatalFailure());
   const Episode episode = Run(data, "story_1.json");
   EXPECT_FALSE(episode.complete);

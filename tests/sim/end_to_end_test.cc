@@ -10,7 +10,6 @@
 
 #include "clients/sim/perception.h"
 #include "clients/sim/report.h"
-#include "formats/occupancy_map_file.h"
 #include "sightline/v1/search.grpc.pb.h"
 #include "tests/integration/integration_fixture.h"
 #include "tests/support/real_data.h"
@@ -18,41 +17,16 @@
 namespace sightline::integration {
 namespace {
 
-const std::vector<std::string> kStory1 = {"Gedeck_Ende", "gedeck", "Gedeck_Schrank_2",
-                                          "Spuelkorb_3"};
-
 nlohmann::json ReadJson(const std::filesystem::path& path) {
   std::ifstream in(path);
   return nlohmann::json::parse(in);
 }
 
-class SimEndToEnd : public ServerTest {
- protected:
-  void Prepare(const std::filesystem::path& data) {
-    StopServer();
-    StartServer({"--object-db", (data / "env" / "object_database.json").string()});
-    for (const auto& scene :
-         formats::ParseDemonstrationJson(ReadFileText(data / "demonstrations" / "story_1.json")))
-      UploadOrDie(scene);
-    for (const std::string& category : kStory1) {
-      const v1::Job job = LearnAndWait(category, v1::TOPOLOGY_STRATEGY_STAR);
-      ASSERT_EQ(job.state(), v1::JOB_STATE_SUCCEEDED) << job.ShortDebugString();
-    }
-    grpc::ClientContext context;
-    SetDeadline(context);
-    v1::PutEnvironmentRequest put;
-    put.mutable_environment()->set_name("lab");
-    *put.mutable_environment()->mutable_map() =
-        formats::ParseOccupancyMapJson(ReadFileText(data / "env" / "lab_map.json"));
-    v1::Environment stored;
-    ASSERT_TRUE(
-        v1::EnvironmentService::NewStub(channel())->PutEnvironment(&context, put, &stored).ok());
-  }
-};
+class SimEndToEnd : public ServerTest {};
 
 TEST_F(SimEndToEnd, AsrCompletesTheMovedPlaceSettingWithConsistentDetections) {
   SIGHTLINE_REQUIRE_REAL_DATA(data);
-  Prepare(data);
+  PrepareStory1Lab(data);
   ASSERT_FALSE(HasFatalFailure());
   const auto world_file =
       data / "worlds" / "story_1_only_gedeck_rotated_and_displaced_on_same_tabel.json";
@@ -106,7 +80,7 @@ TEST_F(SimEndToEnd, AsrCompletesTheMovedPlaceSettingWithConsistentDetections) {
 // one tilt and needs far more views than asr, which is the point of asr.
 TEST_F(SimEndToEnd, CoverageNeedsMoreViewsThanAsr) {
   SIGHTLINE_REQUIRE_REAL_DATA(data);
-  Prepare(data);
+  PrepareStory1Lab(data);
   ASSERT_FALSE(HasFatalFailure());
   const auto world_file =
       data / "worlds" / "story_1_only_gedeck_rotated_and_displaced_on_same_tabel.json";
