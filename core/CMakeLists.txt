@@ -17,6 +17,7 @@ add_library(sightline_core
   scene_model.cc
   scene_object.cc
   scene_recognizer.cc
+  search/demonstrated_places.cc
   search/detection_fusion.cc
   symmetry.cc
   topology_selection/neighbourhood.cc

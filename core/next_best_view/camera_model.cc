@@ -16,9 +16,14 @@ double CameraModel::RecognitionSeconds(const std::string& type) const {
   return it != recognition_seconds.end() ? it->second : default_recognition_seconds;
 }
 
+double CameraModel::RadiusFor(const std::string& type) const {
+  const auto it = object_radius.find(type);
+  return it != object_radius.end() ? it->second : 0.0;
+}
+
 bool CameraModel::Sees(const Eigen::Isometry3d& T_world_camera, const Eigen::Vector3d& p_world,
                        const std::string& type) const {
-  const nbv_internal::Frustum frustum(*this, LimitsFor(type));
+  const nbv_internal::Frustum frustum(*this, LimitsFor(type), RadiusFor(type));
   return frustum.Contains(T_world_camera.linear().transpose() *
                           (p_world - T_world_camera.translation()));
 }

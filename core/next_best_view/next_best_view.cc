@@ -240,7 +240,8 @@ class Context {
     for (const std::string& name : problem.cloud->ActiveTypes()) {
       type_index[name] = static_cast<int>(types_.size());
       const DetectionLimits& limits = camera.LimitsFor(name);
-      types_.push_back({name, limits, Frustum(camera, limits), camera.RecognitionSeconds(name)});
+      types_.push_back({name, limits, Frustum(camera, limits, camera.RadiusFor(name)),
+                        camera.RecognitionSeconds(name)});
       total_seconds_ += types_.back().seconds;
     }
     for (const PredictionCloud::Point& point : problem.cloud->points()) {

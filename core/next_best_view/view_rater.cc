@@ -5,12 +5,14 @@
 
 namespace sightline::core::nbv_internal {
 
-Frustum::Frustum(const CameraModel& camera, const DetectionLimits& limits)
+Frustum::Frustum(const CameraModel& camera, const DetectionLimits& limits, double radius)
     : lenses_(camera.lenses),
       tan_x_(std::tan(0.5 * camera.fov_x_deg * kPi / 180.0)),
       tan_y_(std::tan(0.5 * camera.fov_y_deg * kPi / 180.0)),
-      near_(limits.near),
-      far_(limits.far) {
+      near_(limits.near + radius),
+      far_(limits.far - radius),
+      margin_x_(radius / std::cos(0.5 * camera.fov_x_deg * kPi / 180.0)),
+      margin_y_(radius / std::cos(0.5 * camera.fov_y_deg * kPi / 180.0)) {
   if (lenses_.empty()) lenses_.push_back(Eigen::Vector3d::Zero());
 }
 

@@ -44,14 +44,17 @@ inline double CosineFalloff(double delta, double delta_max) {
 // camera frame (x forward).
 class Frustum {
  public:
-  Frustum(const CameraModel& camera, const DetectionLimits& limits);
+  // radius: the sphere around a point that must be inside (0: the point).
+  Frustum(const CameraModel& camera, const DetectionLimits& limits, double radius);
 
   // p_camera = R^T (p_world - camera position).
   bool Contains(const Eigen::Vector3d& p_camera) const {
     for (const Eigen::Vector3d& lens : lenses_) {
       const Eigen::Vector3d l = p_camera - lens;
       if (l.x() < near_ || l.x() > far_) return false;
-      if (std::abs(l.y()) > l.x() * tan_x_ || std::abs(l.z()) > l.x() * tan_y_) return false;
+      if (std::abs(l.y()) > l.x() * tan_x_ - margin_x_ ||
+          std::abs(l.z()) > l.x() * tan_y_ - margin_y_)
+        return false;
     }
     return true;
   }
@@ -60,8 +63,10 @@ class Frustum {
   std::vector<Eigen::Vector3d> lenses_;  // a single lens at the origin if the model has none
   double tan_x_;
   double tan_y_;
-  double near_;
+  double near_;  // the limits moved inwards by the radius
   double far_;
+  double margin_x_;  // radius / cos(half angle): the radius across a side plane
+  double margin_y_;
 };
 
 // How well a point's recognizable directions face the camera:

@@ -1,6 +1,7 @@
 # Unit tests of core/ use core alone; the real-data tests read files through
 # formats/ and convert/, as the server does.
 add_executable(core_tests
+  demonstrated_places_test.cc
   next_best_view_test.cc
   relation_topology_test.cc
   ism_tree_builder_test.cc

@@ -120,6 +120,28 @@ TEST(NbvCamera, FrustumAndStereoIntersection) {
   EXPECT_FALSE(camera.Sees(posed, {1.95, 2.0, 1.04}, "A"));
 }
 
+TEST(NbvCamera, ObjectRadiusMustFitInsideTheFrustum) {
+  CameraModel camera;
+  camera.lenses = {Eigen::Vector3d::Zero()};
+  camera.object_radius["Plate"] = 0.16;
+  const Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  // At depth 1 the vertical half height is tan(10 deg) = 0.176: the centre
+  // of a plate 0.1 up is inside, the plate's top edge would not be.
+  EXPECT_TRUE(camera.Sees(T, {1.0, 0.0, 0.1}, "Cup"));
+  EXPECT_FALSE(camera.Sees(T, {1.0, 0.0, 0.1}, "Plate"));
+  // Centred it fits once the half height exceeds 0.16 / cos(10 deg) = 0.1625.
+  EXPECT_FALSE(camera.Sees(T, {0.9, 0.0, 0.0}, "Plate"));
+  EXPECT_TRUE(camera.Sees(T, {0.95, 0.0, 0.0}, "Plate"));
+  // Near and far move inwards by the radius.
+  EXPECT_TRUE(camera.Sees(T, {1.45, 0.0, 0.0}, "Cup"));
+  EXPECT_FALSE(camera.Sees(T, {1.45, 0.0, 0.0}, "Plate"));
+  // Sideways: half width tan(15 deg) = 0.268 at depth 1.
+  EXPECT_TRUE(camera.Sees(T, {1.0, 0.1, 0.0}, "Plate"));
+  EXPECT_FALSE(camera.Sees(T, {1.0, 0.11, 0.0}, "Plate"));
+  EXPECT_DOUBLE_EQ(camera.RadiusFor("Plate"), 0.16);
+  EXPECT_DOUBLE_EQ(camera.RadiusFor("Cup"), 0.0);
+}
+
 TEST(NbvRobot, ForwardKinematicsFrames) {
   const RobotModel robot = MildLike();
   RobotState state{1.0, 2.0, kPi / 2, 0.1, 0.2};
@@ -432,6 +454,18 @@ TEST(PredictionCloud, WorldNormalsAndPerspectiveInvalidation) {
   EXPECT_EQ(cloud.Invalidate(view, camera, 45.0), 1);
   EXPECT_FALSE(cloud.points()[0].active);
   EXPECT_EQ(cloud.ActiveTypes(), std::vector<std::string>{"Plate"});
+}
+
+TEST(PredictionCloud, AViewHoldingOnlyPartOfAnObjectDoesNotRuleItOut) {
+  PredictionCloud cloud({Pose("Plate", {1.0, 0.0, 0.1}), Pose("Plate", {1.0, 0.0, 0.0})}, {});
+  CameraModel camera;
+  camera.lenses = {Eigen::Vector3d::Zero()};
+  camera.object_radius["Plate"] = 0.16;
+  SearchedView view;
+  view.types = {"Plate"};
+  EXPECT_EQ(cloud.Invalidate(view, camera, 45.0), 1);
+  EXPECT_TRUE(cloud.points()[0].active);  // its top edge was out of the image
+  EXPECT_FALSE(cloud.points()[1].active);
 }
 
 TEST(NextBestView, InvalidatedViewIsWorthNothingAndSearchEndsWhenCovered) {
