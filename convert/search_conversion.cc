@@ -27,6 +27,7 @@ core::CameraModel ToCore(const v1::CameraModel& camera) {
     out.type_limits[type] = {limits.near(), limits.far()};
   for (const auto& [type, seconds] : camera.recognition_seconds())
     out.recognition_seconds[type] = seconds;
+  for (const auto& [type, radius] : camera.object_radius()) out.object_radius[type] = radius;
   return out;
 }
 

@@ -131,6 +131,30 @@ grpc::Status SearchService::Load(const std::string& id, v1::SearchSession& out) 
   return grpc::Status::OK;
 }
 
+storage::StatusOr<std::shared_ptr<const std::vector<core::DemonstratedObject>>>
+SearchService::Demonstrated(const std::string& category, int64_t version) {
+  const std::pair<std::string, int64_t> key{category, version};
+  {
+    std::lock_guard lock(demonstrated_mutex_);
+    if (const auto it = demonstrated_.find(key); it != demonstrated_.end()) return it->second;
+  }
+  auto model = c_.cache.Get(category, version);
+  if (!model.ok()) return model.status();
+  std::vector<core::Snapshot> snapshots;
+  for (const std::string& id : (*model)->info.demonstration_ids()) {
+    auto demonstration = c_.store.GetDemonstration(id, true);
+    // A demonstration deleted since learning adds no places.
+    if (!demonstration.ok() && demonstration.status().code() == storage::Code::kNotFound) continue;
+    if (!demonstration.ok()) return demonstration.status();
+    for (const v1::Snapshot& snapshot : demonstration->snapshots())
+      snapshots.push_back(convert::ToCore(snapshot));
+  }
+  auto objects =
+      std::make_shared<const std::vector<core::DemonstratedObject>>(core::DemonstratedObjects(snapshots));
+  std::lock_guard lock(demonstrated_mutex_);
+  return demonstrated_.try_emplace(key, std::move(objects)).first->second;
+}
+
 grpc::Status SearchService::Modify(const std::string& id, const Change& change,
                                    v1::SearchSession& out) {
   for (int attempt = 1;; ++attempt) {
@@ -188,6 +212,8 @@ grpc::Status SearchService::StartSearch(grpc::ServerContext* context,
   std::vector<core::ObjectObservation> found;
   core::FuseDetections(found, convert::ToCore(request->objects()), {.symmetries = c_.symmetries});
   SetFound(session, found);
+  *session.mutable_searched_views() = request->searched_views();
+  session.set_search_demonstrated_places(request->search_demonstrated_places());
   std::vector<RecognizedInstance> instances;
   if (auto s = RecognizeFound(context, c_.cache, session, instances); !s.ok()) return rpc.Done(s);
   Judge(session, instances);
@@ -196,7 +222,8 @@ grpc::Status SearchService::StartSearch(grpc::ServerContext* context,
   *response = std::move(*created);
   c_.log.Info("search.started", {{"session", response->id()},
                                  {"categories", response->categories_size()},
-                                 {"objects", response->found_objects_size()}});
+                                 {"objects", response->found_objects_size()},
+                                 {"searched_views", response->searched_views_size()}});
   return rpc.Done(grpc::Status::OK);
 }
 
@@ -264,6 +291,49 @@ grpc::Status SearchService::NextView(grpc::ServerContext* context,
       *session.add_predictions() = convert::ToProto(pose, source_category[pose.instance]);
     session.set_views_requested(session.views_requested() + 1);
 
+    auto environment = c_.environments.Get(session.environment(), session.environment_version());
+    if (!environment.ok()) {
+      const grpc::Status s = ToGrpc(environment.status());
+      return {s.error_code(),
+              "environment " + session.environment() + " of the session: " + s.error_message()};
+    }
+    auto plan = [&](const std::vector<core::PredictedPose>& on) {
+      return PlanNextView(**environment, on, c_.normals, session.robot(), session.robot_model(),
+                          session.camera(), session.searched_views(), session.parameters(),
+                          c_.nbv_threads);
+    };
+    if (!poses.empty()) *response = plan(poses);
+    if (!poses.empty() && response->found()) return grpc::Status::OK;
+
+    std::vector<core::PredictedPose> places;
+    std::vector<std::string> place_category;
+    if (session.search_demonstrated_places()) {
+      const std::vector<core::ObjectObservation> found = convert::ToCore(session.found_objects());
+      std::vector<std::string> incomplete;
+      for (const std::string& category : session.categories())
+        if (complete.count(category) == 0) incomplete.push_back(category);
+      for (const std::string& category : incomplete) {
+        auto objects = Demonstrated(category, session.model_versions().at(category));
+        if (!objects.ok()) return ToGrpc(objects.status());
+        for (core::PredictedPose& place :
+             core::DemonstratedPlaces(**objects, found, session.pose_budget() / incomplete.size(),
+                                      static_cast<int>(place_category.size()))) {
+          places.push_back(std::move(place));
+          place_category.push_back(category);
+        }
+      }
+    }
+    if (!places.empty()) {
+      v1::NextBestViewResponse on_places = plan(places);
+      if (on_places.found() || poses.empty()) {
+        *response = std::move(on_places);
+        response->set_demonstrated(response->found());
+        session.clear_predictions();
+        for (std::size_t i = 0; i < places.size(); ++i)
+          *session.add_predictions() = convert::ToProto(places[i], place_category[i]);
+      }
+      return grpc::Status::OK;
+    }
     if (poses.empty()) {
       response->Clear();
       response->set_found(false);
@@ -272,17 +342,7 @@ grpc::Status SearchService::NextView(grpc::ServerContext* context,
               ? "no predictions: no sought scene has been recognized yet; search without "
                 "guidance (e.g. a coverage pattern) until an object of one is found"
               : "no predictions: the recognized scenes have no missing object left");
-      return grpc::Status::OK;
     }
-    auto environment = c_.environments.Get(session.environment(), session.environment_version());
-    if (!environment.ok()) {
-      const grpc::Status s = ToGrpc(environment.status());
-      return {s.error_code(),
-              "environment " + session.environment() + " of the session: " + s.error_message()};
-    }
-    *response = PlanNextView(**environment, poses, c_.normals, session.robot(),
-                             session.robot_model(), session.camera(), session.searched_views(),
-                             session.parameters(), c_.nbv_threads);
     return grpc::Status::OK;
   };
   v1::SearchSession session;

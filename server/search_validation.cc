@@ -97,6 +97,17 @@ grpc::Status ValidateObjectTypes(const google::protobuf::RepeatedPtrField<v1::Ob
   return grpc::Status::OK;
 }
 
+// As many views as the limit allows, each one valid like ReportDetections.view.
+grpc::Status ValidateViews(const google::protobuf::RepeatedPtrField<v1::View>& views,
+                           const std::string& field, const Limits& limits) {
+  if (views.size() > limits.max_searched_views)
+    return TooMany(field, views.size(), limits.max_searched_views, "views");
+  for (int i = 0; i < views.size(); ++i)
+    if (auto s = ValidateView(views[i], field + "[" + std::to_string(i) + "]", limits); !s.ok())
+      return s;
+  return grpc::Status::OK;
+}
+
 }  // namespace
 
 grpc::Status ValidatePredictPoses(const v1::PredictPosesRequest& request, const Limits& limits) {
@@ -141,6 +152,17 @@ grpc::Status ValidateCamera(const v1::CameraModel& camera, const std::string& fi
   for (const auto& [type, seconds] : camera.recognition_seconds())
     if (!Finite(seconds) || seconds < 0.0)
       return Invalid(field + ".recognition_seconds[" + type + "]", "must be finite and >= 0");
+  for (const auto& [type, radius] : camera.object_radius()) {
+    const auto limits = camera.type_limits().find(type);
+    const double range = limits != camera.type_limits().end()
+                             ? limits->second.far() - limits->second.near()
+                             : far - near;
+    // A larger sphere fits in no frustum: such a type could never be seen.
+    if (!Finite(radius) || radius < 0.0 || 2.0 * radius >= range)
+      return Invalid(field + ".object_radius[" + type + "]",
+                     "must be finite, >= 0 and below half the detection range (" +
+                         std::to_string(range) + " m)");
+  }
   return grpc::Status::OK;
 }
 
@@ -262,14 +284,7 @@ grpc::Status ValidateNextBestView(const v1::NextBestViewRequest& request, const 
   if (auto s = ValidateRobotModel(request.robot_model(), "robot_model"); !s.ok()) return s;
   if (auto s = ValidateCamera(request.camera(), "camera"); !s.ok()) return s;
   if (auto s = ValidatePredictedPoses(request.poses(), "poses", limits); !s.ok()) return s;
-  if (request.searched_views_size() > limits.max_searched_views)
-    return TooMany("searched_views", request.searched_views_size(), limits.max_searched_views,
-                   "views");
-  for (int i = 0; i < request.searched_views_size(); ++i)
-    if (auto s = ValidateView(request.searched_views(i),
-                              "searched_views[" + std::to_string(i) + "]", limits);
-        !s.ok())
-      return s;
+  if (auto s = ValidateViews(request.searched_views(), "searched_views", limits); !s.ok()) return s;
   if (auto s = ValidateNbvParameters(request.parameters(), "parameters"); !s.ok()) return s;
   return ValidateObjectTypes(request.object_types(), "object_types");
 }
@@ -289,6 +304,7 @@ grpc::Status ValidateStartSearch(const v1::StartSearchRequest& request, const Li
   if (request.pose_budget() > limits.max_predicted_poses)
     return TooMany("pose_budget", request.pose_budget(), limits.max_predicted_poses,
                    "predicted poses");
+  if (auto s = ValidateViews(request.searched_views(), "searched_views", limits); !s.ok()) return s;
   return ValidateObjects(request.objects(), "objects", limits.max_objects_per_request, limits);
 }
 

@@ -5,10 +5,14 @@
 #include <atomic>
 #include <chrono>
 #include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <string>
 
 #include "core/next_best_view/prediction_cloud.h"
 #include "core/scene_object.h"
+#include "core/search/demonstrated_places.h"
 #include "server/environment_cache.h"
 #include "server/job_runner.h"
 #include "server/logger.h"
@@ -144,9 +148,16 @@ class SearchService final : public v1::SearchService::Service {
   // The stored session; an idle ACTIVE one is expired first.
   grpc::Status Load(const std::string& id, v1::SearchSession& out);
   void SweepExpired();
+  // The demonstrated objects of a model version, read once from the store.
+  storage::StatusOr<std::shared_ptr<const std::vector<core::DemonstratedObject>>> Demonstrated(
+      const std::string& category, int64_t version);
 
   ServiceContext c_;
   std::atomic<int64_t> last_sweep_s_{0};
+  std::mutex demonstrated_mutex_;
+  std::map<std::pair<std::string, int64_t>,
+           std::shared_ptr<const std::vector<core::DemonstratedObject>>>
+      demonstrated_;
 };
 
 // Services of later milestones: every method answers UNIMPLEMENTED and says

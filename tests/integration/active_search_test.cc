@@ -457,6 +457,107 @@ TEST_F(ActiveSearch, BadSessionRequestsNameTheField) {
   EXPECT_RPC_ERROR(Report(no_view, &reported), grpc::StatusCode::INVALID_ARGUMENT, "view: ");
 }
 
+// A view searched before the session started, standing at `robot` and
+// looking along its heading.
+v1::View DirectSearchView(const v1::RobotState& robot) {
+  v1::View view;
+  *view.mutable_robot() = robot;
+  view.mutable_camera_pose()->mutable_position()->set_x(robot.x());
+  view.mutable_camera_pose()->mutable_position()->set_y(robot.y());
+  view.mutable_camera_pose()->mutable_position()->set_z(1.5);
+  view.mutable_camera_pose()->mutable_orientation()->set_w(1);
+  view.add_object_types("Cup");
+  return view;
+}
+
+TEST_F(ActiveSearch, ASessionStartsWithTheViewsAlreadySearched) {
+  v1::StartSearchRequest request = StartRequest({"Cup"});
+  v1::RobotState elsewhere = InFrontOfTheTable();
+  elsewhere.set_x(2.0);
+  *request.add_searched_views() = DirectSearchView(InFrontOfTheTable());
+  *request.add_searched_views() = DirectSearchView(elsewhere);
+  v1::SearchSession started, got;
+  ASSERT_TRUE(Start(request, &started).ok());
+  ASSERT_TRUE(Get(started.id(), &got).ok());
+  ASSERT_EQ(got.searched_views_size(), 2);
+  for (int i = 0; i < 2; ++i)
+    EXPECT_EQ(got.searched_views(i).SerializeAsString(),
+              request.searched_views(i).SerializeAsString())
+        << i;
+  EXPECT_EQ(got.views_requested(), 0);
+
+  // Reported views come after them.
+  v1::ReportDetectionsRequest report;
+  report.set_session_id(started.id());
+  *report.mutable_view() = DirectSearchView(InFrontOfTheTable());
+  v1::ReportDetectionsResponse reported;
+  ASSERT_TRUE(Report(report, &reported).ok());
+  EXPECT_EQ(reported.session().searched_views_size(), 3);
+}
+
+TEST_F(ActiveSearch, BadSearchedViewsAtTheStartNameTheView) {
+  v1::StartSearchRequest good = StartRequest({"Cup"});
+  for (int i = 0; i < 4; ++i) *good.add_searched_views() = DirectSearchView(InFrontOfTheTable());
+  v1::SearchSession session;
+  v1::StartSearchRequest nan_tilt = good;
+  nan_tilt.mutable_searched_views(3)->mutable_robot()->set_tilt_deg(kNaN);
+  EXPECT_RPC_ERROR(Start(nan_tilt, &session), grpc::StatusCode::INVALID_ARGUMENT,
+                   "searched_views[3].robot.tilt_deg: ");
+  v1::StartSearchRequest no_camera = good;
+  no_camera.mutable_searched_views(1)->clear_camera_pose();
+  EXPECT_RPC_ERROR(Start(no_camera, &session), grpc::StatusCode::INVALID_ARGUMENT,
+                   "searched_views[1].camera_pose: ");
+  v1::StartSearchRequest empty_type = good;
+  empty_type.mutable_searched_views(0)->set_object_types(0, "");
+  EXPECT_RPC_ERROR(Start(empty_type, &session), grpc::StatusCode::INVALID_ARGUMENT,
+                   "searched_views[0].object_types[0]: ");
+  v1::StartSearchRequest too_many = good;
+  while (too_many.searched_views_size() <= 10000)
+    *too_many.add_searched_views() = DirectSearchView(InFrontOfTheTable());
+  EXPECT_RPC_ERROR(Start(too_many, &session), grpc::StatusCode::RESOURCE_EXHAUSTED,
+                   "searched_views: ");
+  EXPECT_TRUE(Start(good, &session).ok());
+}
+
+// The robot looked where the session's first NextView would send it before
+// starting the session: told so, the session sends it elsewhere (or
+// nowhere). Both sessions start alike (same objects, seed and robot), so
+// their predictions are the same and the searched view is the only
+// difference.
+TEST_F(ActiveSearch, SearchedViewsGivenAtTheStartAreNotProposedAgain) {
+  v1::SearchSession plain;
+  ASSERT_TRUE(Start(StartRequest({"Cup"}), &plain).ok());
+  v1::NextBestViewResponse first;
+  ASSERT_TRUE(Next(plain.id(), &first).ok());
+  ASSERT_TRUE(first.found()) << first.reason();
+  ASSERT_GT(first.covered_poses(), 0);
+
+  v1::StartSearchRequest request = StartRequest({"Cup"});
+  *request.add_searched_views() = first.view();
+  v1::SearchSession informed;
+  ASSERT_TRUE(Start(request, &informed).ok());
+  v1::NextBestViewResponse second;
+  ASSERT_TRUE(Next(informed.id(), &second).ok());
+
+  v1::SearchSession plain_after, informed_after;
+  ASSERT_TRUE(Get(plain.id(), &plain_after).ok());
+  ASSERT_TRUE(Get(informed.id(), &informed_after).ok());
+  ASSERT_GT(plain_after.predictions_size(), 0);
+  ASSERT_EQ(informed_after.predictions_size(), plain_after.predictions_size());
+  for (int i = 0; i < plain_after.predictions_size(); ++i)
+    ASSERT_EQ(informed_after.predictions(i).SerializeAsString(),
+              plain_after.predictions(i).SerializeAsString())
+        << i;
+
+  EXPECT_EQ(first.active_poses(), plain_after.predictions_size());
+  EXPECT_LT(second.active_poses(), first.active_poses());
+  if (second.found()) {
+    EXPECT_NE(second.view().SerializeAsString(), first.view().SerializeAsString())
+        << second.view().ShortDebugString();
+    EXPECT_LT(second.rating().utility(), first.rating().utility());
+  }
+}
+
 // The CLI round trip a person would make: upload a map, predict from a
 // query file into a poses file, ask where to look.
 TEST_F(ActiveSearch, CliPutsAMapPredictsAndPlansAView) {
@@ -493,6 +594,65 @@ TEST_F(ActiveSearch, CliPutsAMapPredictsAndPlansAView) {
   const CliResult deleted = Cli({"delete-env", "hall"});
   EXPECT_EQ(deleted.code(), 0) << deleted.err;
   EXPECT_EQ(Cli({"nbv", poses.string(), "--env", "hall", "--robot", "0,0,0"}).code(), 3);
+}
+
+// Nothing found yet: without the flag the session cannot guide; with it, the
+// first view looks at poses where the breakfast objects were demonstrated.
+TEST_F(ActiveSearch, WithDemonstratedPlacesTheFirstViewLooksWhereTheSceneWasDemonstrated) {
+  v1::StartSearchRequest request = StartRequest({});
+  request.clear_objects();
+  v1::SearchSession blind;
+  ASSERT_TRUE(Start(request, &blind).ok());
+  v1::NextBestViewResponse none;
+  ASSERT_TRUE(Next(blind.id(), &none).ok());
+  EXPECT_FALSE(none.found());
+  EXPECT_NE(none.reason().find("no sought scene has been recognized"), std::string::npos)
+      << none.reason();
+
+  request.set_search_demonstrated_places(true);
+  v1::SearchSession informed;
+  ASSERT_TRUE(Start(request, &informed).ok());
+  EXPECT_TRUE(informed.search_demonstrated_places());
+  v1::NextBestViewResponse view;
+  ASSERT_TRUE(Next(informed.id(), &view).ok());
+  ASSERT_TRUE(view.found()) << view.reason();
+  EXPECT_TRUE(view.demonstrated());
+  EXPECT_GT(view.covered_poses(), 0);
+  v1::SearchSession after;
+  ASSERT_TRUE(Get(informed.id(), &after).ok());
+  ASSERT_GT(after.predictions_size(), 0);
+  // Every place is a pose some snapshot of breakfast_setting recorded for
+  // that very object.
+  std::vector<v1::ObjectObservation> demonstrated;
+  for (const auto& scene : ExampleDemonstrations())
+    if (scene.header.category() == "breakfast_setting")
+      for (const v1::Snapshot& snapshot : scene.snapshots)
+        demonstrated.insert(demonstrated.end(), snapshot.objects().begin(),
+                            snapshot.objects().end());
+  for (const v1::PredictedPose& place : after.predictions()) {
+    EXPECT_EQ(place.category(), "breakfast_setting");
+    const auto& p = place.pose().position();
+    EXPECT_TRUE(std::any_of(demonstrated.begin(), demonstrated.end(), [&](const auto& o) {
+      const auto& q = o.pose().position();
+      return o.type() == place.object().type() && o.id() == place.object().id() &&
+             std::abs(p.x() - q.x()) + std::abs(p.y() - q.y()) + std::abs(p.z() - q.z()) < 1e-9;
+    })) << place.ShortDebugString();
+  }
+}
+
+// A radius that fits in no frustum (or a negative one) would make a type
+// unfindable: refused, naming the type.
+TEST_F(ActiveSearch, AnObjectRadiusOutOfRangeIsRefusedNamingTheType) {
+  v1::StartSearchRequest request = StartRequest({"Cup"});
+  (*request.mutable_camera()->mutable_object_radius())["Plate"] = 0.6;  // range 0.4 .. 1.5 m
+  v1::SearchSession session;
+  EXPECT_RPC_ERROR(Start(request, &session), grpc::StatusCode::INVALID_ARGUMENT,
+                   "camera.object_radius[Plate]: ");
+  (*request.mutable_camera()->mutable_object_radius())["Plate"] = -0.1;
+  EXPECT_RPC_ERROR(Start(request, &session), grpc::StatusCode::INVALID_ARGUMENT,
+                   "camera.object_radius[Plate]: ");
+  (*request.mutable_camera()->mutable_object_radius())["Plate"] = 0.12;
+  EXPECT_TRUE(Start(request, &session).ok());
 }
 
 TEST_F(ActiveSearch, AnIdleSessionExpires) {

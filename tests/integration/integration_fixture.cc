@@ -108,7 +108,7 @@ void ServerTest::TearDown() {
   server_.reset();
 }
 
-void ServerTest::StartServer(std::vector<std::string> extra_args) {
+void ServerTest::StartServer(std::vector<std::string> extra_args, int port) {
   ASSERT_TRUE(!server_ || !server_->running()) << "stop the running server first";
   if (std::find(extra_args.begin(), extra_args.end(), "--shutdown-grace") == extra_args.end()) {
     extra_args.insert(extra_args.end(),
@@ -117,8 +117,8 @@ void ServerTest::StartServer(std::vector<std::string> extra_args) {
   if (std::find(extra_args.begin(), extra_args.end(), "--threads") == extra_args.end()) {
     extra_args.insert(extra_args.end(), {"--threads", "4"});
   }
-  server_ =
-      std::make_unique<ServerProcess>(ServerProcess::Options{dir_.path(), db_path_, extra_args});
+  server_ = std::make_unique<ServerProcess>(
+      ServerProcess::Options{dir_.path(), db_path_, extra_args, port});
   channel_ = grpc::CreateChannel(server_->address(), grpc::InsecureChannelCredentials());
   demos_ = v1::DemonstrationService::NewStub(channel_);
   models_ = v1::ModelService::NewStub(channel_);

@@ -60,8 +60,9 @@ class ServerTest : public ::testing::Test {
   void TearDown() override;
 
   // Starts a server on the test's SQLite file (the fixture starts one in
-  // SetUp); a running one must be stopped first.
-  void StartServer(std::vector<std::string> extra_args = {});
+  // SetUp); a running one must be stopped first. `port` 0: a free one; the
+  // stopped server's port() restarts it where its clients reconnect.
+  void StartServer(std::vector<std::string> extra_args = {}, int port = 0);
   // SIGTERM; expects exit code 0 within kExitTimeout and shutdown.done
   // logged. `took`: how long the server took to exit.
   void StopServer(Seconds* took = nullptr);

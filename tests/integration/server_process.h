@@ -55,7 +55,7 @@ class ChildProcess {
   ChildProcess& operator=(const ChildProcess&) = delete;
 
   pid_t pid() const { return pid_; }
-  bool running();                                  // reaps it if it ended
+  bool running();                                   // reaps it if it ended
   std::optional<ExitStatus> Wait(Seconds timeout);  // nullopt: still running after `timeout`
   void Signal(int signal);
   // SIGKILL and reap.
@@ -87,6 +87,7 @@ class ServerProcess {
     std::filesystem::path dir;      // log files go here
     std::filesystem::path db_path;  // the SQLite store
     std::vector<std::string> extra_args;
+    int port = 0;                 // 0: a free one
     Seconds startup_timeout{90};  // sanitizer builds start slowly
   };
 
