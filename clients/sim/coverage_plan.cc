@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <utility>
 
 #include "clients/sim/geometry.h"
 #include "clients/sim/robot.h"
@@ -35,7 +37,8 @@ std::optional<Eigen::Vector2d> NearestStandable(const OccupancyGrid& grid, const
 
 CoveragePlan::CoveragePlan(const OccupancyGrid& grid, const v1::RobotState& start,
                            CoverageOptions options)
-    : grid_(grid), options_(options) {
+    : grid_(grid), options_(std::move(options)) {
+  if (options_.tilts_deg.empty()) throw std::invalid_argument("coverage: no tilt given");
   const std::vector<double> reachable = PathDistances(grid, Eigen::Vector2d(start.x(), start.y()));
   // The map's corners in the world give the grid's extent.
   Eigen::Vector2d lo = grid.Centre({0, 0}), hi = lo;
@@ -51,25 +54,29 @@ CoveragePlan::CoveragePlan(const OccupancyGrid& grid, const v1::RobotState& star
       if (!p) continue;
       const auto cell = grid.CellAt(*p);
       if (!cell || !std::isfinite(reachable[grid.Index(*cell)])) continue;
-      positions_.push_back({p->x(), p->y(), options_.headings, 0.0});
+      positions_.push_back({p->x(), p->y(), ViewsPerPosition(), 0.0});
     }
   }
 }
 
+int CoveragePlan::ViewsPerPosition() const {
+  return options_.headings * static_cast<int>(options_.tilts_deg.size());
+}
+
 std::size_t CoveragePlan::remaining() const {
   std::size_t views = 0;
-  for (const Position& p : positions_) views += static_cast<std::size_t>(p.headings_left);
+  for (const Position& p : positions_) views += static_cast<std::size_t>(p.views_left);
   return views;
 }
 
 std::optional<v1::RobotState> CoveragePlan::Next(const v1::RobotState& current) {
-  if (current_ < 0 || positions_[static_cast<std::size_t>(current_)].headings_left == 0) {
+  if (current_ < 0 || positions_[static_cast<std::size_t>(current_)].views_left == 0) {
     const std::vector<double> distance =
         PathDistances(grid_, Eigen::Vector2d(current.x(), current.y()));
     current_ = -1;
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < positions_.size(); ++i) {
-      if (positions_[i].headings_left == 0) continue;
+      if (positions_[i].views_left == 0) continue;
       const auto cell = grid_.CellAt(Eigen::Vector2d(positions_[i].x, positions_[i].y));
       const double d = cell ? distance[grid_.Index(*cell)] : best;
       if (d < best) {
@@ -89,9 +96,11 @@ std::optional<v1::RobotState> CoveragePlan::Next(const v1::RobotState& current) 
   view.set_y(position.y);
   view.set_yaw_deg(Degrees(WrapAngle(Radians(position.next_heading_deg))));
   view.set_pan_deg(0);
-  view.set_tilt_deg(options_.tilt_deg);
-  position.next_heading_deg += 360.0 / options_.headings;
-  --position.headings_left;
+  const int tilts = static_cast<int>(options_.tilts_deg.size());
+  const int taken = ViewsPerPosition() - position.views_left;
+  view.set_tilt_deg(options_.tilts_deg[static_cast<std::size_t>(taken % tilts)]);
+  if (taken % tilts == tilts - 1) position.next_heading_deg += 360.0 / options_.headings;
+  --position.views_left;
   return view;
 }
 

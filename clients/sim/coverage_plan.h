@@ -2,8 +2,9 @@
 // The uninformed search's views: a grid of standable base positions (every
 // `spacing` metres, each nudged onto the nearest standable cell within half
 // a spacing), reachable from the start, each with `headings` base headings
-// at a fixed tilt. Positions are visited nearest first by path distance;
-// at a position the headings sweep round from the current one.
+// and at each heading every tilt of `tilts_deg` in turn. Positions are
+// visited nearest first by path distance; at a position the headings sweep
+// round from the current one.
 
 #include <optional>
 #include <vector>
@@ -16,7 +17,9 @@ namespace sightline::sim {
 struct CoverageOptions {
   double spacing = 1.0;  // m
   int headings = 8;      // every 45°
-  double tilt_deg = -35;
+  // With a 20° vertical field of view these rows see from about 55° below
+  // the horizon to 5° above: tables, low shelves and cupboard tops alike.
+  std::vector<double> tilts_deg = {-45, -25, -5};
 };
 
 class CoveragePlan {
@@ -35,9 +38,11 @@ class CoveragePlan {
  private:
   struct Position {
     double x = 0, y = 0;
-    int headings_left = 0;
+    int views_left = 0;  // headings x tilts
     double next_heading_deg = 0;
   };
+  int ViewsPerPosition() const;
+
   const OccupancyGrid& grid_;
   CoverageOptions options_;
   std::vector<Position> positions_;

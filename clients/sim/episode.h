@@ -28,8 +28,10 @@ struct PlannedBy {
 };
 
 struct ViewRecord {
-  int index = 0;      // 1-based
-  std::string phase;  // "coverage", "asr", "fallback" (coverage after "no view is worth it")
+  int index = 0;  // 1-based
+  // "coverage", "asr", "demonstrated" (the server's view of demonstrated
+  // places), "fallback" (coverage after "no view is worth it")
+  std::string phase;
   v1::RobotState from;
   v1::RobotState target;  // where the strategy wanted it
   v1::RobotState robot;   // where it took the view: the target if reachable, else `from`

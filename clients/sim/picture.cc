@@ -38,6 +38,7 @@ std::string Escape(const std::string& text) {
 const char* PhaseColour(const std::string& phase) {
   if (phase == "asr") return "#e66100";
   if (phase == "fallback") return "#7b3294";
+  if (phase == "demonstrated") return "#b8860b";
   return "#1f78b4";
 }
 
@@ -194,6 +195,7 @@ void DrawLegend(std::ostringstream& svg, double y, const std::string& title) {
   };
   const Item items[] = {{"#1f78b4", "coverage view", false},
                         {"#e66100", "server's next-best view", false},
+                        {"#b8860b", "server's view of a demonstrated place", false},
                         {"#7b3294", "coverage after 'no view is worth it'", false},
                         {"#1a9641", "object found", true},
                         {"#d7191c", "object missing", true},

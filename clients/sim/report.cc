@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <set>
 #include <sstream>
+#include <utility>
 
 namespace sightline::sim {
 namespace {
@@ -18,6 +20,21 @@ int SoughtPresent(const Episode& episode, const SearchGoal& goal) {
       episode.world().objects.begin(), episode.world().objects.end(), [&](const WorldObject& o) {
         return std::binary_search(goal.types.begin(), goal.types.end(), o.type);
       }));
+}
+
+// The view after which every object of a sought type in the world had been
+// detected; 0 if that never happened.
+int AllSoughtFoundView(const Episode& episode, const SearchGoal& goal) {
+  const int present = SoughtPresent(episode, goal);
+  if (present == 0) return 0;
+  std::set<std::pair<std::string, std::string>> seen;
+  for (const ViewRecord& v : episode.views()) {
+    for (const DetectedObject& d : v.detections)
+      if (std::binary_search(goal.types.begin(), goal.types.end(), d.type))
+        seen.emplace(d.type, d.id);
+    if (static_cast<int>(seen.size()) >= present) return v.index;
+  }
+  return 0;
 }
 
 }  // namespace
@@ -84,6 +101,7 @@ nlohmann::json SummaryJson(const Episode& episode, const SearchGoal& goal,
           {"seed", info.seed},
           {"views", episode.views().size()},
           {"first_object_view", first_object_view},
+          {"all_sought_found_view", AllSoughtFoundView(episode, goal)},
           {"travel_m", episode.travel()},
           {"simulated_s", episode.seconds()},
           {"server_s", info.server_seconds},
@@ -104,7 +122,10 @@ std::string SummaryText(const nlohmann::json& s) {
       << s.at("world").get<std::string>() << ", start " << s.at("start") << ", seed "
       << s.at("seed") << "\n";
   out << "views           " << s.at("views") << " (first object in view "
-      << s.at("first_object_view") << ")\n";
+      << s.at("first_object_view") << "; every sought object by view "
+      << (s.at("all_sought_found_view") == 0 ? std::string("-")
+                                             : s.at("all_sought_found_view").dump())
+      << ")\n";
   out << "travel          " << Fixed(s.at("travel_m"), 1) << " m\n";
   out << "simulated time  " << Fixed(s.at("simulated_s"), 0) << " s\n";
   out << "server time     " << Fixed(s.at("server_s"), 1) << " s\n";

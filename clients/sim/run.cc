@@ -26,8 +26,10 @@ struct Arguments {
   std::string completion = "any";
   double min_confidence = 0.85;
   double coverage_spacing = 1.0;
+  std::vector<double> coverage_tilts = CoverageOptions{}.tilts_deg;
   PerceptionOptions perception;
   bool check_visibility = false;
+  bool no_demonstrated_places = false;
 };
 
 void WriteFile(const std::string& path, const std::string& text) {
@@ -52,6 +54,12 @@ int Run(const Arguments& args, std::ostream& out) {
   if (args.start < 0 || args.start >= static_cast<int>(world.env.start_poses.size()))
     throw std::runtime_error("--start " + std::to_string(args.start) + ": the environment has " +
                              std::to_string(world.env.start_poses.size()) + " start positions");
+  for (const double tilt : args.coverage_tilts)
+    if (tilt < world.env.robot.tilt_min_deg || tilt > world.env.robot.tilt_max_deg)
+      throw std::runtime_error("--coverage-tilts " + std::to_string(tilt) +
+                               ": outside the robot's tilt limits [" +
+                               std::to_string(world.env.robot.tilt_min_deg) + ", " +
+                               std::to_string(world.env.robot.tilt_max_deg) + "]");
   if (args.check_visibility) {
     const Perception perception(world.env, args.perception);
     const auto start = world.env.start_poses[static_cast<std::size_t>(args.start)];
@@ -72,6 +80,7 @@ int Run(const Arguments& args, std::ostream& out) {
   goal.seed = args.seed;
   goal.min_confidence = args.min_confidence;
   goal.completion = args.completion == "all" ? v1::ALL_CATEGORIES : v1::ANY_CATEGORY;
+  goal.demonstrated_places = !args.no_demonstrated_places;
 
   PerceptionOptions perception = args.perception;
   perception.seed = args.seed;
@@ -84,6 +93,7 @@ int Run(const Arguments& args, std::ostream& out) {
   StrategyOptions options;
   options.max_views = args.max_views;
   options.coverage.spacing = args.coverage_spacing;
+  options.coverage.tilts_deg = args.coverage_tilts;
   const EpisodeResult result = args.strategy == "coverage"
                                    ? RunCoverage(episode, client, goal, options)
                                    : RunAsr(episode, client, goal, options);
@@ -141,12 +151,20 @@ int RunSim(int argc, const char* const* argv, std::ostream& out, std::ostream& e
   app.add_option("--coverage-spacing", args.coverage_spacing, "metres between coverage positions")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--coverage-tilts", args.coverage_tilts,
+                 "tilts (degrees, positive looks up) taken at every coverage heading")
+      ->delimiter(',')
+      ->check(CLI::Range(-90.0, 90.0))
+      ->capture_default_str();
   app.add_option("--noise-position", args.perception.sigma_position, "σ of detected positions (m)");
   app.add_option("--noise-angle", args.perception.sigma_angle,
                  "σ of detected orientations (rad, per axis)");
   app.add_option("--miss-probability", args.perception.miss_probability,
                  "chance to miss a visible object")
       ->check(CLI::Range(0.0, 1.0));
+  app.add_flag("--no-demonstrated-places", args.no_demonstrated_places,
+               "asr: search uninformed until the first object, and never ask the server to look "
+               "where the scenes were demonstrated");
   app.add_flag("--occlusion", args.perception.occlusion, "furniture boxes block the line of sight");
   app.add_flag("--check-visibility", args.check_visibility,
                "print from how many sampled views each object can be seen at all, and exit");

@@ -18,6 +18,9 @@ struct SearchGoal {
   v1::CompletionRule completion = v1::ANY_CATEGORY;
   std::string environment = "lab";
   std::uint64_t seed = 1;
+  // Ask the server to look where the scenes were demonstrated (the lab's
+  // recordings share the map frame) before and after its predictions.
+  bool demonstrated_places = true;
 };
 
 // Every model's newest version on the server; throws std::runtime_error if

@@ -1,5 +1,7 @@
 #include "clients/sim/strategy_asr.h"
 
+#include <algorithm>
+
 namespace sightline::sim {
 namespace {
 
@@ -31,11 +33,25 @@ v1::StartSearchRequest StartRequest(const Episode& episode, const SearchGoal& go
   camera.set_near(env.camera.near);
   camera.set_far(env.camera.far);
   for (const Eigen::Vector3d& lens : env.camera.lenses) *camera.add_lenses() = Vector(lens);
+  // Perception needs every corner in view; tell the server each type's size.
+  for (const std::string& type : goal.types) {
+    const auto model = env.types.find(type);
+    if (model == env.types.end() || model->second.corners.empty()) continue;
+    double radius = 0;
+    for (const Eigen::Vector3d& corner : model->second.corners)
+      radius = std::max(radius, corner.norm());
+    (*camera.mutable_object_radius())[type] = radius;
+  }
   *request.mutable_robot() = episode.robot();
   request.set_min_confidence(goal.min_confidence);
   request.set_completion(goal.completion);
   request.set_seed(goal.seed);
   for (const auto& object : episode.FoundObservations()) *request.add_objects() = object;
+  request.set_search_demonstrated_places(goal.demonstrated_places);
+  // The coverage views so far, so that the session does not send the robot
+  // back to them (one the base could not reach saw nothing).
+  for (const ViewRecord& record : episode.views())
+    if (record.reachable) *request.add_searched_views() = Episode::ViewMessage(record);
   return request;
 }
 
@@ -45,8 +61,9 @@ EpisodeResult RunAsr(Episode& episode, ServerClient& client, const SearchGoal& g
   CoveragePlan plan(*episode.world().env.grid, episode.robot(), options.coverage);
   auto budget_left = [&] { return static_cast<int>(episode.views().size()) < options.max_views; };
 
-  // Uninformed start: until the first object of a sought scene is seen.
-  while (episode.found().empty()) {
+  // Uninformed start until the first object of a sought scene is seen,
+  // unless the server can guide from the demonstrated places right away.
+  while (!goal.demonstrated_places && episode.found().empty()) {
     if (!budget_left()) {
       result.stop_reason = "view budget used up before any object was found";
       return result;
@@ -84,7 +101,8 @@ EpisodeResult RunAsr(Episode& episode, ServerClient& client, const SearchGoal& g
         continue;
       }
       const auto& types = next.view().object_types();
-      record = &episode.TakeView(next.view().robot(), {types.begin(), types.end()}, "asr");
+      record = &episode.TakeView(next.view().robot(), {types.begin(), types.end()},
+                                 next.demonstrated() ? "demonstrated" : "asr");
       record->planned = PlannedBy{next.rating(), next.covered_poses()};
       // A view the base cannot reach is reported as planned and empty, so
       // the session rules it out instead of proposing it again.

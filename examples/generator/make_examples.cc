@@ -1,5 +1,6 @@
-// sightline-make-examples: writes the project's own example demonstrations
-// and recognition queries (examples/README.md), deterministically from a seed.
+// sightline-make-examples: writes the project's own example demonstrations,
+// recognition queries and simulated world (examples/README.md),
+// deterministically from a seed.
 
 #include <CLI/CLI.hpp>
 #include <Eigen/Geometry>
@@ -15,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "examples/generator/make_example_world.h"
 #include "formats/demonstration_file.h"
 
 namespace {
@@ -150,12 +152,18 @@ v1::ObjectObservation ToObservation(const ObjectSpec& spec,
   return observation;
 }
 
+// What a laid scene's poses are: as a noisy localizer reports them, or the
+// true placement (a simulated world, whose robot adds its own noise).
+enum class Poses { kLocalized, kTrue };
+
 // One snapshot: each object placed with its variation, seen by a noisy
 // localizer, and occasionally not seen at all. Every object draws the same
-// numbers whether it is kept or not, so the streams stay aligned.
+// numbers whether it is kept or not, and whether its noise is applied or
+// not, so the streams stay aligned.
 std::vector<v1::ObjectObservation> LayScene(const std::vector<ObjectSpec>& specs,
                                             const Eigen::Isometry3d& T_world_setting,
-                                            Random& random, double missing_chance) {
+                                            Random& random, double missing_chance,
+                                            Poses poses = Poses::kLocalized) {
   std::vector<v1::ObjectObservation> objects;
   for (const ObjectSpec& spec : specs) {
     const double dx = random.Uniform(-spec.jitter_m, spec.jitter_m);
@@ -179,6 +187,10 @@ std::vector<v1::ObjectObservation> LayScene(const std::vector<ObjectSpec>& specs
     T_setting_object.translation() = spec.position + Eigen::Vector3d(dx, dy, 0);
 
     Eigen::Isometry3d T_world_measured = T_world_setting * T_setting_object;
+    if (poses == Poses::kTrue) {
+      objects.push_back(ToObservation(spec, T_world_measured));
+      continue;
+    }
     T_world_measured.translation() += position_noise;
     if (angle_noise.norm() > 0) {
       T_world_measured.linear() =
@@ -365,15 +377,41 @@ void MakeExamples(const std::filesystem::path& out_dir, std::uint64_t seed) {
     both.push_back(std::move(object));
   }
   WriteFile(queries / "coffee_and_breakfast.json", ObjectsJson(both));
+
+  // The simulated world: one fresh laying of each scene (true poses) at a
+  // demonstrated spot, in a kitchen whose table and counter stand where the
+  // demonstrator laid them: breakfast at the table's east seat, facing the
+  // counter's back, the coffee corner on the counter's far (east) side.
+  Random world_random(StreamSeed(seed, 6));
+  const Laying& table = breakfast_layings[2];
+  const Laying& counter = coffee_layings[0];
+  auto world = LayScene(BreakfastSetting(), SettingPose(table.x, table.y, table.z, table.yaw_deg),
+                        world_random, 0, Poses::kTrue);
+  for (auto& object :
+       LayScene(CoffeeCorner(), SettingPose(counter.x, counter.y, counter.z, counter.yaw_deg),
+                world_random, 0, Poses::kTrue)) {
+    world.push_back(std::move(object));
+  }
+  WriteFile(out_dir / "worlds" / "breakfast_kitchen.json", ObjectsJson(world));
+  std::vector<v1::ObjectType> types;
+  for (const auto& scene : scenes) {
+    for (const v1::ObjectType& type : scene.header.object_types()) {
+      if (std::none_of(types.begin(), types.end(),
+                       [&](const v1::ObjectType& t) { return t.type() == type.type(); }))
+        types.push_back(type);
+    }
+  }
+  sightline::examples::WriteKitchenEnvironment(out_dir / "env", types, world);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Writes Sightline's example demonstrations and recognition queries."};
+  CLI::App app{"Writes Sightline's example demonstrations, recognition queries and world."};
   std::string out_dir = ".";
   std::uint64_t seed = 1;
-  app.add_option("--out", out_dir, "directory to write breakfast.json and queries/ into")
+  app.add_option("--out", out_dir,
+                 "directory to write breakfast.json, queries/, worlds/ and env/ into")
       ->capture_default_str();
   app.add_option("--seed", seed, "random seed; the same seed writes the same files")
       ->capture_default_str();

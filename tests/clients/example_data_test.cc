@@ -1,5 +1,5 @@
 // The committed example data is what the generator writes, and it reads
-// back as the demonstrations and queries examples/README.md describes.
+// back as the demonstrations, queries and world examples/README.md describes.
 
 #include <gtest/gtest.h>
 #include <stdlib.h>
@@ -13,6 +13,7 @@
 #include <string>
 
 #include "formats/demonstration_file.h"
+#include "formats/occupancy_map_file.h"
 
 namespace sightline {
 namespace {
@@ -24,6 +25,12 @@ const fs::path kExamplesDir = SIGHTLINE_EXAMPLES_DIR;
 const char* const kQueryFiles[] = {
     "breakfast_complete.json", "breakfast_partial.json",   "breakfast_cluttered.json",
     "breakfast_rotated.json",  "breakfast_scrambled.json", "coffee_and_breakfast.json",
+};
+
+// The environment of the example world, under the names sightline-sim reads.
+const char* const kEnvFiles[] = {
+    "lab_map.json",         "lab_furniture_boxes.json", "object_bounding_boxes.json",
+    "object_database.json", "robot_camera_params.json",
 };
 
 std::string ReadFile(const fs::path& path) {
@@ -58,8 +65,9 @@ TEST(ExampleData, GeneratorReproducesCommittedFilesByteForByte) {
   for (const auto& entry : fs::recursive_directory_iterator(out.path())) {
     if (entry.is_regular_file()) written.insert(fs::relative(entry.path(), out.path()));
   }
-  std::set<fs::path> expected = {"breakfast.json"};
+  std::set<fs::path> expected = {"breakfast.json", "worlds/breakfast_kitchen.json"};
   for (const char* name : kQueryFiles) expected.insert(fs::path("queries") / name);
+  for (const char* name : kEnvFiles) expected.insert(fs::path("env") / name);
   EXPECT_EQ(written, expected);
 
   for (const fs::path& file : expected) {
@@ -129,6 +137,45 @@ TEST(ExampleData, QueriesParseWithTheDocumentedObjectCounts) {
     EXPECT_NE(object.type(), "Cup");
     EXPECT_NE(object.type(), "Spoon");
   }
+}
+
+// The world's objects are the two scenes' objects, and the environment knows
+// every example type, with the symmetry the demonstrations give it.
+TEST(ExampleData, WorldAndEnvironmentCoverEveryExampleType) {
+  const auto world =
+      formats::ParseObjectsJson(ReadFile(kExamplesDir / "worlds" / "breakfast_kitchen.json"));
+  std::set<std::string> world_objects;
+  for (const auto& object : world) world_objects.insert(object.type() + "#" + object.id());
+  const std::set<std::string> scene_objects = {
+      "Placemat#1", "Plate#1", "Cup#1",           "Knife#1",     "Fork#1",
+      "Spoon#1",    "Cup#2",   "CoffeeMachine#1", "SugarBowl#1", "MilkJug#1"};
+  EXPECT_EQ(world_objects, scene_objects);
+  EXPECT_EQ(world.size(), scene_objects.size());
+
+  std::map<std::string, v1::ObjectType> demonstrated;
+  for (const auto& scene :
+       formats::ParseDemonstrationJson(ReadFile(kExamplesDir / "breakfast.json")))
+    for (const auto& type : scene.header.object_types()) demonstrated[type.type()] = type;
+  const fs::path env = kExamplesDir / "env";
+  const auto database = formats::ParseObjectDatabaseJson(ReadFile(env / "object_database.json"));
+  ASSERT_EQ(database.size(), demonstrated.size());
+  for (const auto& type : database) {
+    ASSERT_TRUE(demonstrated.contains(type.type())) << type.type();
+    EXPECT_EQ(type.symmetry(), demonstrated.at(type.type()).symmetry()) << type.type();
+    EXPECT_GE(type.normals_size(), 4) << type.type();
+  }
+
+  // Mostly free space, some walls and furniture, nothing unknown inside.
+  const v1::OccupancyMap map = formats::ParseOccupancyMapJson(ReadFile(env / "lab_map.json"));
+  EXPECT_EQ(map.resolution(), 0.05);
+  std::size_t free = 0, occupied = 0;
+  for (const char cell : map.cells()) {
+    free += cell == 0 ? 1 : 0;
+    occupied += cell == 100 ? 1 : 0;
+  }
+  EXPECT_EQ(free + occupied, map.cells().size());
+  EXPECT_GT(free, 3 * occupied);
+  EXPECT_GT(occupied, 0u);
 }
 
 }  // namespace

@@ -1,12 +1,15 @@
-// sightline-sim against the real sightlined on the real lab (../shared/data):
-// story_1's models, the lab map, and the world with the place setting moved
-// on its table. The asr strategy must complete a scene, and every detection
-// in the trace must obey the frustum rule.
+// sightline-sim against the real sightlined: on the project's own example
+// world (examples/worlds, examples/env; runs everywhere), and on the real lab
+// (../shared/data: story_1's models, the lab map, and the world with the
+// place setting moved on its table). The asr strategy must complete the
+// scenes, and every detection in the trace must obey the perception rule.
 
 #include <algorithm>
+#include <atomic>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <thread>
 
 #include "clients/sim/perception.h"
 #include "clients/sim/report.h"
@@ -22,7 +25,107 @@ nlohmann::json ReadJson(const std::filesystem::path& path) {
   return nlohmann::json::parse(in);
 }
 
-class SimEndToEnd : public ServerTest {};
+struct TraceCounts {
+  int asr_views = 0;  // views the server's session planned
+  int detections = 0;
+};
+
+// Re-checks every detection of the trace with the perception rule from the
+// trace's camera pose, and that nothing of a searched type in view was left
+// out.
+TraceCounts ExpectTraceObeysPerception(const std::filesystem::path& world_file,
+                                       const nlohmann::json& summary,
+                                       const std::filesystem::path& trace_file) {
+  const sim::World world = sim::LoadWorld(world_file);
+  const sim::Perception perception(world.env);
+  const nlohmann::json trace = ReadJson(trace_file);
+  EXPECT_EQ(trace.at("views").size(), summary.at("views").get<std::size_t>());
+  TraceCounts counts;
+  for (const nlohmann::json& view : trace.at("views")) {
+    counts.asr_views += view.at("phase") == "asr" || view.at("phase") == "demonstrated" ? 1 : 0;
+    const Eigen::Isometry3d camera = sim::PoseFromJson(view.at("camera_pose"));
+    const auto types = view.at("searched_types").get<std::vector<std::string>>();
+    std::set<std::string> detected;
+    for (const nlohmann::json& d : view.at("detections")) {
+      detected.insert(d.at("type").get<std::string>() + "#" + d.at("id").get<std::string>());
+      ++counts.detections;
+    }
+    for (const sim::WorldObject& object : world.objects) {
+      const bool searched = std::find(types.begin(), types.end(), object.type) != types.end();
+      const bool expected =
+          view.at("reachable").get<bool>() && searched && perception.Visible(camera, object);
+      EXPECT_EQ(detected.count(object.type + "#" + object.id), expected ? 1u : 0u)
+          << "view " << view.at("index") << ": " << object.type << " " << object.id;
+    }
+  }
+  return counts;
+}
+
+const std::filesystem::path kExampleWorld = kExamplesDir / "worlds" / "breakfast_kitchen.json";
+
+class SimEndToEnd : public ServerTest {
+ protected:
+  // The server on the example object database, with both example categories
+  // learned as stars (quick). The sim puts the kitchen map itself.
+  void PrepareExampleKitchen() {
+    StopServer();
+    StartServer({"--object-db", (kExamplesDir / "env" / "object_database.json").string()});
+    UploadExamples();
+    for (const char* category : {"breakfast_setting", "coffee_corner"}) {
+      const v1::Job job = LearnAndWait(category, v1::TOPOLOGY_STRATEGY_STAR);
+      ASSERT_EQ(job.state(), v1::JOB_STATE_SUCCEEDED) << job.ShortDebugString();
+    }
+  }
+
+  // One episode on the example world; its summary (empty if it failed).
+  nlohmann::json RunKitchenEpisode(const std::string& strategy,
+                                   std::vector<std::string> extra_args = {}) {
+    const auto summary_file = dir() / (strategy + "_summary.json");
+    std::vector<std::string> args = {
+        SIGHTLINE_SIM,   "--server",       server().address(),   "--world", kExampleWorld.string(),
+        "--environment", "kitchen",        "--completion",       "all",     "--strategy",
+        strategy,        "--summary-json", summary_file.string()};
+    args.insert(args.end(), extra_args.begin(), extra_args.end());
+    last_run_ = RunProgram(args, dir(), Seconds(540));
+    EXPECT_EQ(last_run_.code(), 0) << last_run_.out << last_run_.err;
+    return last_run_.code() == 0 ? ReadJson(summary_file) : nlohmann::json::object();
+  }
+
+  CliResult last_run_;
+};
+
+TEST_F(SimEndToEnd, AsrFindsBothExampleScenesInTheKitchenWithConsistentDetections) {
+  PrepareExampleKitchen();
+  ASSERT_FALSE(HasFatalFailure());
+  const auto trace_file = dir() / "trace.json";
+  const nlohmann::json summary = RunKitchenEpisode("asr", {"--trace-json", trace_file.string()});
+  ASSERT_TRUE(summary.contains("views")) << last_run_.out;
+  EXPECT_TRUE(summary.at("complete").get<bool>()) << last_run_.out;
+  EXPECT_EQ(summary.at("complete_categories"),
+            nlohmann::json::array({"breakfast_setting", "coffee_corner"}))
+      << last_run_.out;
+  EXPECT_LT(summary.at("views").get<int>(), 40) << last_run_.out;
+  EXPECT_EQ(summary.at("objects_found").get<int>(), 10) << last_run_.out;
+  const TraceCounts counts = ExpectTraceObeysPerception(kExampleWorld, summary, trace_file);
+  EXPECT_GT(counts.asr_views, 0) << "the server's session never guided the robot";
+  EXPECT_GT(counts.detections, 0);
+}
+
+// What is compared: the views each strategy spends until it stops, not
+// views to the same result. asr stops with both scenes complete; coverage
+// would stop as soon as its own recognition of what it found were complete,
+// but its fixed tilt (-35°) never fits the coffee machine into the frustum,
+// so today it stops at the view budget (200) with one object missing.
+TEST_F(SimEndToEnd, CoverageNeedsMoreViewsThanAsrOnTheExampleWorld) {
+  PrepareExampleKitchen();
+  ASSERT_FALSE(HasFatalFailure());
+  const nlohmann::json asr = RunKitchenEpisode("asr"), coverage = RunKitchenEpisode("coverage");
+  ASSERT_TRUE(asr.contains("views") && coverage.contains("views"));
+  EXPECT_TRUE(asr.at("complete").get<bool>());
+  EXPECT_LT(asr.at("views").get<int>(), coverage.at("views").get<int>());
+  EXPECT_TRUE(coverage.at("session_id").get<std::string>().empty());
+  EXPECT_GT(coverage.at("objects_found").get<int>(), 0);
+}
 
 TEST_F(SimEndToEnd, AsrCompletesTheMovedPlaceSettingWithConsistentDetections) {
   SIGHTLINE_REQUIRE_REAL_DATA(data);
@@ -47,32 +150,9 @@ TEST_F(SimEndToEnd, AsrCompletesTheMovedPlaceSettingWithConsistentDetections) {
   EXPECT_NE(run.out.find("view 1  found "), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("scenes complete "), std::string::npos) << run.out;
 
-  // Re-check every detection with the perception rule from the trace's
-  // camera pose, and that nothing of a searched type in view was left out.
-  const sim::World world = sim::LoadWorld(world_file);
-  const sim::Perception perception(world.env);
-  const nlohmann::json trace = ReadJson(trace_file);
-  ASSERT_EQ(trace.at("views").size(), summary.at("views").get<std::size_t>());
-  int asr_views = 0, detections = 0;
-  for (const nlohmann::json& view : trace.at("views")) {
-    asr_views += view.at("phase") == "asr" ? 1 : 0;
-    const Eigen::Isometry3d camera = sim::PoseFromJson(view.at("camera_pose"));
-    const auto types = view.at("searched_types").get<std::vector<std::string>>();
-    std::set<std::string> detected;
-    for (const nlohmann::json& d : view.at("detections")) {
-      detected.insert(d.at("type").get<std::string>() + "#" + d.at("id").get<std::string>());
-      ++detections;
-    }
-    for (const sim::WorldObject& object : world.objects) {
-      const bool searched = std::find(types.begin(), types.end(), object.type) != types.end();
-      const bool expected =
-          view.at("reachable").get<bool>() && searched && perception.Visible(camera, object);
-      EXPECT_EQ(detected.count(object.type + "#" + object.id), expected ? 1u : 0u)
-          << "view " << view.at("index") << ": " << object.type << " " << object.id;
-    }
-  }
-  EXPECT_GT(asr_views, 0) << "the server's session never guided the robot";
-  EXPECT_GT(detections, 0);
+  const TraceCounts counts = ExpectTraceObeysPerception(world_file, summary, trace_file);
+  EXPECT_GT(counts.asr_views, 0) << "the server's session never guided the robot";
+  EXPECT_GT(counts.detections, 0);
   EXPECT_NE(ReadFileText(picture_file).find("(found)</title>"), std::string::npos);
 }
 
@@ -100,6 +180,98 @@ TEST_F(SimEndToEnd, CoverageNeedsMoreViewsThanAsr) {
   EXPECT_LT(asr.at("travel_m").get<double>(), coverage.at("travel_m").get<double>());
   EXPECT_TRUE(coverage.at("session_id").get<std::string>().empty());
   EXPECT_GT(coverage.at("objects_found").get<int>(), 0);
+}
+
+// Calls of `method` the server answered OK so far.
+int AnsweredCalls(const ServerProcess& server, const std::string& method) {
+  int calls = 0;
+  for (const std::string& line : server.LogLines("rpc")) {
+    const nlohmann::json record = nlohmann::json::parse(line);
+    calls += record.value("method", "") == method && record.value("code", "") == "OK" ? 1 : 0;
+  }
+  return calls;
+}
+
+// The issue's acceptance: the server restarts in the middle of an episode,
+// and the episode continues with the same session, which is in the store.
+// The same episode first runs undisturbed, for reference.
+TEST_F(SimEndToEnd, AnEpisodeContinuesItsSessionAcrossAServerRestart) {
+  SIGHTLINE_REQUIRE_REAL_DATA(data);
+  PrepareStory1Lab(data);
+  ASSERT_FALSE(HasFatalFailure());
+  // SIGTERM with a grace longer than any call (the sim's 300 s deadline)
+  // lets the call in flight finish and refuses the next one, so every call
+  // takes effect exactly once and the episode must equal the reference.
+  // (After a SIGKILL between a call's store write and its answer the robot
+  // repeats the call; a repeated NextView draws new predictions, seed +
+  // views asked, and the episode rightly takes another course.)
+  const std::vector<std::string> server_args = {
+      "--object-db", (data / "env" / "object_database.json").string(), "--shutdown-grace", "300"};
+  StopServer();
+  StartServer(server_args);
+  ASSERT_FALSE(HasFatalFailure());
+  const auto world_file =
+      data / "worlds" / "story_1_only_gedeck_rotated_and_displaced_on_same_tabel.json";
+  auto sim = [&](const std::string& name) {
+    // From start 1 the session guides about ten views: time to restart the
+    // server within it.
+    return RunProgram({SIGHTLINE_SIM, "--server", server().address(), "--world",
+                       world_file.string(), "--strategy", "asr", "--start", "1", "--summary-json",
+                       (dir() / (name + "-summary.json")).string(), "--trace-json",
+                       (dir() / (name + "-trace.json")).string()},
+                      dir(), Seconds(1500));
+  };
+  const CliResult reference = sim("reference");
+  ASSERT_EQ(reference.code(), 0) << reference.out << reference.err;
+  const nlohmann::json reference_summary = ReadJson(dir() / "reference-summary.json");
+  const nlohmann::json reference_trace = ReadJson(dir() / "reference-trace.json");
+  ASSERT_TRUE(reference_summary.at("complete").get<bool>()) << reference.out;
+  const int reference_reports = AnsweredCalls(server(), "ReportDetections");
+  ASSERT_GE(reference_reports, 4) << "too short a session to restart the server in:\n"
+                                  << reference.out;
+
+  CliResult restarted;
+  std::atomic<bool> ended = false;
+  std::thread episode([&] {
+    restarted = sim("restarted");
+    ended = true;
+  });
+  // A third into the session (in asr, reports only follow StartSearch).
+  PollUntil(
+      [&] {
+        return ended || AnsweredCalls(server(), "ReportDetections") >=
+                            reference_reports + reference_reports / 3;
+      },
+      Seconds(1500), std::chrono::milliseconds(50));
+  const bool midway = !ended;
+  const auto started = server().LogLines("search.started");
+  if (midway) {
+    const int port = server().port();
+    StopServer();
+    StartServer(server_args, port);
+  }
+  episode.join();
+  ASSERT_TRUE(midway) << "the episode ended before the restart; " << restarted.out << restarted.err;
+  ASSERT_EQ(started.size(), 2u);
+  const std::string session = nlohmann::json::parse(started[1]).at("session").get<std::string>();
+  ASSERT_NE(session, reference_summary.at("session_id").get<std::string>());
+
+  ASSERT_EQ(restarted.code(), 0) << restarted.out << restarted.err;
+  const nlohmann::json summary = ReadJson(dir() / "restarted-summary.json");
+  const nlohmann::json trace = ReadJson(dir() / "restarted-trace.json");
+  EXPECT_EQ(summary.at("session_id").get<std::string>(), session);
+  EXPECT_TRUE(summary.at("complete").get<bool>()) << restarted.out;
+  // The restarted server carried on the session and started none.
+  EXPECT_GT(AnsweredCalls(server(), "ReportDetections"), 0) << server().LogText();
+  EXPECT_TRUE(server().LogLines("search.started").empty()) << server().LogText();
+  // Everything but the session id and the wall time is the reference's.
+  for (const char* field : {"views", "first_object_view", "travel_m", "simulated_s",
+                            "objects_found", "complete_categories", "best", "stop_reason"})
+    EXPECT_EQ(summary.at(field), reference_summary.at(field)) << field;
+  ASSERT_EQ(trace.at("views").size(), reference_trace.at("views").size());
+  for (std::size_t i = 0; i < trace.at("views").size(); ++i)
+    EXPECT_EQ(trace.at("views")[i], reference_trace.at("views")[i]) << "view " << i + 1;
+  EXPECT_EQ(trace.at("last_predictions"), reference_trace.at("last_predictions"));
 }
 
 }  // namespace

@@ -62,32 +62,42 @@ TEST(EpisodeTest, DetectionsAreFusedPerObjectAndTheViewMessageMatches) {
   EXPECT_EQ(view.object_types(0), "Dot");
 }
 
-TEST(CoveragePlanTest, EveryReachablePositionWithEightHeadingsNearestFirst) {
+TEST(CoveragePlanTest, EveryReachablePositionWithEightHeadingsTimesTheTiltsNearestFirst) {
   const World world = DotWorld();
   const OccupancyGrid& grid = *world.env.grid;
   v1::RobotState robot = State(0.5, 0.5);
-  CoveragePlan plan(grid, robot);
+  CoveragePlan plan(grid, robot, {.tilts_deg = {-45, -5}});
   ASSERT_GT(plan.positions(), 0u);
-  EXPECT_EQ(plan.remaining(), plan.positions() * 8);
+  EXPECT_EQ(plan.remaining(), plan.positions() * 16);
   std::set<std::pair<double, double>> positions;
   std::size_t views = 0;
   double last_x = robot.x(), last_y = robot.y();
   int changes = 0;
+  std::vector<double> tilts;
+  std::set<double> headings_here;
   while (const auto view = plan.Next(robot)) {
     ++views;
     EXPECT_TRUE(grid.Standable(Eigen::Vector2d(view->x(), view->y())));
-    EXPECT_DOUBLE_EQ(view->tilt_deg(), -35);
-    if (view->x() != last_x || view->y() != last_y) ++changes;
+    if (view->x() != last_x || view->y() != last_y) {
+      ++changes;
+      headings_here.clear();
+    }
+    headings_here.insert(view->yaw_deg());
+    EXPECT_LE(headings_here.size(), 8u);
+    tilts.push_back(view->tilt_deg());
     last_x = view->x();
     last_y = view->y();
     positions.insert({view->x(), view->y()});
     robot = *view;
   }
-  EXPECT_EQ(views, plan.positions() * 8);
+  EXPECT_EQ(views, plan.positions() * 16);
   EXPECT_EQ(positions.size(), plan.positions());
-  // All headings of a position are taken before moving on.
+  // All headings and tilts of a position are taken before moving on, every
+  // tilt at one heading before turning.
   EXPECT_EQ(static_cast<std::size_t>(changes), plan.positions());
+  for (std::size_t i = 0; i < tilts.size(); ++i) EXPECT_EQ(tilts[i], i % 2 == 0 ? -45 : -5) << i;
   EXPECT_EQ(plan.remaining(), 0u);
+  EXPECT_THROW(CoveragePlan(grid, robot, {.tilts_deg = {}}), std::invalid_argument);
 }
 
 }  // namespace
