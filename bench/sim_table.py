@@ -1,11 +1,12 @@
 #!/usr/bin/env python3
 """Table of sightline-sim episodes (the --summary-json files of one directory).
 
-One row per world and start pose. For each strategy over the seeds: how many
-episodes completed the sought scenes, the median views and travel until then
-(complete episodes only), how many found every object of the sought types
-present in the world and the median views until the last of them; then asr's
-medians as a share of coverage's where both have them. Usage: sim_table.py DIR
+One row per world, start pose and strategy, over the seeds: the median
+views and travel spent, how many episodes completed the sought scenes and
+their median views and travel, how many found every object of the sought
+types present in the world and the median views until the last of them;
+then asr's medians as a share of coverage's where both have them.
+Usage: sim_table.py DIR
 """
 import json
 import pathlib
@@ -31,9 +32,9 @@ def main():
     for e in episodes:
         world = pathlib.Path(e["world"]).stem
         groups.setdefault((world, e["start"]), {}).setdefault(e["strategy"], []).append(e)
-    print("| world | start | strategy | episodes | complete | views / travel m to complete | "
-          "all found | views to all found |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("| world | start | strategy | episodes | views / travel m spent | complete | "
+          "views / travel m to complete | all found | views to all found |")
+    print("|---|---|---|---|---|---|---|---|---|")
     shares = []
     for (world, start), by in sorted(groups.items()):
         medians = {}
@@ -45,7 +46,8 @@ def main():
             travel = median([r["travel_m"] for r in done])
             to_all = median([r["all_sought_found_view"] for r in found_all])
             medians[strategy] = (views, travel, to_all)
-            print(f"| {world} | {start} | {strategy} | {len(runs)} | {len(done)} | "
+            spent = f"{cell(median([r['views'] for r in runs]))} / {cell(median([r['travel_m'] for r in runs]), 1)}"
+            print(f"| {world} | {start} | {strategy} | {len(runs)} | {spent} | {len(done)} | "
                   f"{cell(views)} / {cell(travel, 1)} | {len(found_all)} | {cell(to_all)} |")
         (av, at, aa), (cv, ct, ca) = medians["asr"], medians["coverage"]
         shares.append((world, start, ratio(av, cv), ratio(at, ct), ratio(aa, ca)))

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <iterator>
 #include <sstream>
 
 namespace sightline::sim {
@@ -201,16 +202,22 @@ void DrawLegend(std::ostringstream& svg, double y, const std::string& title) {
                         {"#d7191c", "object missing", true},
                         {"#c51b7d", "predicted pose (last step)", true},
                         {kNearObstacle, "too close to obstacles", false}};
+  // The kinds of view on the first row, the rest below: one row overflows
+  // the narrowest picture.
+  constexpr std::size_t kViewItems = 4;
   double x = 8;
-  for (const Item& item : items) {
+  for (std::size_t i = 0; i < std::size(items); ++i) {
+    const Item& item = items[i];
+    if (i == kViewItems) x = 8;
+    const double row = y + (i < kViewItems ? 0.0 : 16.0);
     if (item.dot)
-      svg << "<circle cx=\"" << Num(x + 5) << "\" cy=\"" << Num(y + 30) << "\" r=\"4\" fill=\""
+      svg << "<circle cx=\"" << Num(x + 5) << "\" cy=\"" << Num(row + 30) << "\" r=\"4\" fill=\""
           << item.colour << "\"/>\n";
     else
-      svg << "<rect x=\"" << Num(x) << "\" y=\"" << Num(y + 25)
+      svg << "<rect x=\"" << Num(x) << "\" y=\"" << Num(row + 25)
           << "\" width=\"10\" height=\"10\" fill=\"" << item.colour
           << "\" stroke=\"#777\" stroke-width=\"0.5\"/>\n";
-    svg << "<text x=\"" << Num(x + 14) << "\" y=\"" << Num(y + 34) << "\">" << item.text
+    svg << "<text x=\"" << Num(x + 14) << "\" y=\"" << Num(row + 34) << "\">" << item.text
         << "</text>\n";
     x += 14 + 6.2 * static_cast<double>(std::string(item.text).size()) + 14;
   }
@@ -223,7 +230,7 @@ std::string RenderPicture(const Episode& episode, const std::vector<v1::Predicte
                           const PictureOptions& options) {
   const Frame f = MakeFrame(episode, options.pixels_per_metre);
   const double width = std::max(f.X(f.hi.x()), 900.0), height = f.Y(f.lo.y());
-  const double legend = 48;
+  const double legend = 64;
   std::ostringstream svg;
   svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << Num(width) << "\" height=\""
       << Num(height + legend) << "\" viewBox=\"0 0 " << Num(width) << " " << Num(height + legend)
