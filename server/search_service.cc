@@ -149,9 +149,12 @@ SearchService::Demonstrated(const std::string& category, int64_t version) {
     for (const v1::Snapshot& snapshot : demonstration->snapshots())
       snapshots.push_back(convert::ToCore(snapshot));
   }
-  auto objects =
-      std::make_shared<const std::vector<core::DemonstratedObject>>(core::DemonstratedObjects(snapshots));
+  auto objects = std::make_shared<const std::vector<core::DemonstratedObject>>(
+      core::DemonstratedObjects(snapshots));
   std::lock_guard lock(demonstrated_mutex_);
+  // Versions come and go with learning; a few dozen cover the live ones.
+  constexpr std::size_t kMaxCached = 32;
+  if (demonstrated_.size() >= kMaxCached) demonstrated_.clear();
   return demonstrated_.try_emplace(key, std::move(objects)).first->second;
 }
 
@@ -315,9 +318,8 @@ grpc::Status SearchService::NextView(grpc::ServerContext* context,
       for (const std::string& category : incomplete) {
         auto objects = Demonstrated(category, session.model_versions().at(category));
         if (!objects.ok()) return ToGrpc(objects.status());
-        for (core::PredictedPose& place :
-             core::DemonstratedPlaces(**objects, found, session.pose_budget() / incomplete.size(),
-                                      static_cast<int>(place_category.size()))) {
+        for (core::PredictedPose& place : core::DemonstratedPlaces(
+                 **objects, found, session.pose_budget() / incomplete.size())) {
           places.push_back(std::move(place));
           place_category.push_back(category);
         }

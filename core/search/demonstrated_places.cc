@@ -20,7 +20,7 @@ std::vector<DemonstratedObject> DemonstratedObjects(const std::vector<Snapshot>&
 
 std::vector<PredictedPose> DemonstratedPlaces(const std::vector<DemonstratedObject>& objects,
                                               const std::vector<ObjectObservation>& found,
-                                              std::size_t budget, int source) {
+                                              std::size_t budget) {
   std::vector<const DemonstratedObject*> missing;
   for (const DemonstratedObject& object : objects) {
     const bool seen = std::any_of(found.begin(), found.end(), [&](const ObjectObservation& f) {
@@ -37,7 +37,7 @@ std::vector<PredictedPose> DemonstratedPlaces(const std::vector<DemonstratedObje
       // Even steps through the recording: a scene moved while demonstrated
       // leaves poses all along its way.
       const std::size_t i = k * object->poses.size() / n;
-      places.push_back({object->type, object->id, object->poses[i], 1.0, source});
+      places.push_back({object->type, object->id, object->poses[i], 1.0, -1});
     }
   }
   return places;

@@ -26,9 +26,10 @@ std::vector<DemonstratedObject> DemonstratedObjects(const std::vector<Snapshot>&
 
 // Up to `budget` poses spread evenly over the objects not in `found` (same
 // type and id; an empty found id matches any), each object's share taken at
-// even steps through its recording. Weight 1; `instance` = `source`.
+// even steps through its recording. Weight 1; instance -1, as no recognized
+// instance stands behind them.
 std::vector<PredictedPose> DemonstratedPlaces(const std::vector<DemonstratedObject>& objects,
                                               const std::vector<ObjectObservation>& found,
-                                              std::size_t budget, int source);
+                                              std::size_t budget);
 
 }  // namespace sightline::core

@@ -37,21 +37,21 @@ TEST(DemonstratedPlaces, OnePoseListPerObjectInRecordingOrder) {
 TEST(DemonstratedPlaces, BudgetSharedByTheMissingObjectsAtEvenSteps) {
   const std::vector<DemonstratedObject> objects = DemonstratedObjects(Recording());
   // The plate is found (by id), so the cup and the knife share 10 poses.
-  const auto places = DemonstratedPlaces(objects, {At("Plate", "1", 5.2)}, 10, 3);
+  const auto places = DemonstratedPlaces(objects, {At("Plate", "1", 5.2)}, 10);
   ASSERT_EQ(places.size(), 6u);  // 5 of the cup's 10, the knife's only one
   for (int k = 0; k < 5; ++k) {
     EXPECT_EQ(places[k].type, "Cup");
     EXPECT_DOUBLE_EQ(places[k].T_world_object.translation().x(), 0.2 * k);  // every other
-    EXPECT_EQ(places[k].instance, 3);
+    EXPECT_EQ(places[k].instance, -1);
   }
   EXPECT_EQ(places[5].type, "Knife");
   // A found object without id stands for any of its type.
   EXPECT_TRUE(
-      DemonstratedPlaces(objects, {At("Cup", "", 0), At("Plate", "", 0), At("Knife", "", 0)}, 10, 0)
+      DemonstratedPlaces(objects, {At("Cup", "", 0), At("Plate", "", 0), At("Knife", "", 0)}, 10)
           .empty());
   // Another id of the type does not.
-  EXPECT_EQ(DemonstratedPlaces(objects, {At("Cup", "2", 0)}, 30, 0).size(), 10u + 10u + 1u);
-  EXPECT_TRUE(DemonstratedPlaces(objects, {}, 0, 0).empty());
+  EXPECT_EQ(DemonstratedPlaces(objects, {At("Cup", "2", 0)}, 30).size(), 10u + 10u + 1u);
+  EXPECT_TRUE(DemonstratedPlaces(objects, {}, 0).empty());
 }
 
 }  // namespace
