@@ -222,13 +222,15 @@ void JobRunner::Run(v1::Job job) {
   job.mutable_progress()->set_message(learned.summary.BriefReport());
   *job.mutable_summary() = model.summary();
   *job.mutable_finished_at() = TimeUtil::GetCurrentTime();
-  auto stored = store_.CompleteJob(options_.worker_id, job, model);
+  auto stored = [&] {
+    const ModelCache::WriteGuard writing = cache_.Writing();
+    return store_.CompleteJob(options_.worker_id, job, model);
+  }();
   if (!stored.ok()) {
     log_.Warn("job.complete_failed", {{"job", job.id()}, {"error", stored.status().message()}});
     Notify();
     return;
   }
-  cache_.Invalidate();
   log_.Info("job.succeeded", {{"job", job.id()},
                               {"category", job.category()},
                               {"version", stored->version()},

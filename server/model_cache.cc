@@ -5,13 +5,17 @@
 namespace sightline::server {
 
 storage::StatusOr<std::map<std::string, int64_t>> ModelCache::Latest() {
+  uint64_t generation = 0;
   {
     std::lock_guard lock(mutex_);
     if (latest_valid_ && std::chrono::steady_clock::now() - latest_at_ < refresh_) return latest_;
+    generation = generation_;
   }
   auto latest = store_.LatestModelVersions();
   if (!latest.ok()) return latest.status();
   std::lock_guard lock(mutex_);
+  // Current when this call began, so right for this caller; but not kept.
+  if (generation != generation_ || writes_running_ > 0) return *latest;
   latest_ = *latest;
   latest_at_ = std::chrono::steady_clock::now();
   latest_valid_ = true;
@@ -53,10 +57,25 @@ storage::StatusOr<std::shared_ptr<const ModelCache::Entry>> ModelCache::Get(cons
   return it->second;
 }
 
-void ModelCache::Invalidate() {
+ModelCache::WriteGuard::WriteGuard(ModelCache& cache) : cache_(cache) {
+  std::lock_guard lock(cache_.mutex_);
+  ++cache_.writes_running_;
+  ++cache_.generation_;
+}
+
+ModelCache::WriteGuard::~WriteGuard() {
+  std::lock_guard lock(cache_.mutex_);
+  --cache_.writes_running_;
+  ++cache_.generation_;
+  cache_.latest_valid_ = false;
+  cache_.entries_
+      .clear();  // writes are rare; recompiling is cheap next to serving a deleted version
+}
+
+void ModelCache::Changed() {
   std::lock_guard lock(mutex_);
+  ++generation_;
   latest_valid_ = false;
-  entries_.clear();  // writes are rare; recompiling is cheap next to serving a deleted version
 }
 
 size_t ModelCache::size() const {

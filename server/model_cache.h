@@ -5,6 +5,7 @@
 // process is used within that interval.
 
 #include <chrono>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -32,8 +33,25 @@ class ModelCache {
   // The newest version of every model.
   storage::StatusOr<std::map<std::string, int64_t>> Latest();
 
-  // Forget everything cached (after a local write).
-  void Invalidate();
+  // Held around a local write to the store, from before it until after it
+  // committed: no store read that overlaps the write is cached (it may
+  // predate the commit, and later callers would see the version go back),
+  // and everything cached is forgotten when the guard ends.
+  class WriteGuard {
+   public:
+    explicit WriteGuard(ModelCache& cache);
+    ~WriteGuard();
+    WriteGuard(const WriteGuard&) = delete;
+    WriteGuard& operator=(const WriteGuard&) = delete;
+
+   private:
+    ModelCache& cache_;
+  };
+  WriteGuard Writing() { return WriteGuard(*this); }
+
+  // Another process wrote or deleted a model version (the store said so):
+  // the next lookup asks the store for the newest versions again.
+  void Changed();
 
   size_t size() const;
 
@@ -45,6 +63,10 @@ class ModelCache {
   std::map<std::string, int64_t> latest_;
   std::chrono::steady_clock::time_point latest_at_{};
   bool latest_valid_ = false;
+  // Bumped when a write starts and when it ends; a read caches its answer
+  // only if no write started or ended while it ran and none is running.
+  uint64_t generation_ = 0;
+  int writes_running_ = 0;
 };
 
 }  // namespace sightline::server

@@ -139,9 +139,11 @@ grpc::Status ModelService::DeleteModel(grpc::ServerContext*, const v1::DeleteMod
   if (auto s = ValidateName(request->name(), "name", c_.limits); !s.ok()) return rpc.Done(s);
   if (request->version() < 0)
     return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, "version: must not be negative"});
-  auto deleted = c_.store.DeleteModel(request->name(), request->version());
+  auto deleted = [&] {
+    const ModelCache::WriteGuard writing = c_.cache.Writing();
+    return c_.store.DeleteModel(request->name(), request->version());
+  }();
   if (!deleted.ok()) return rpc.Done(ToGrpc(deleted.status()));
-  c_.cache.Invalidate();
   response->set_deleted_versions(*deleted);
   return rpc.Done(grpc::Status::OK);
 }
@@ -203,9 +205,11 @@ grpc::Status ModelService::ImportModel(grpc::ServerContext*, const v1::ImportMod
   }
   v1::SceneModel copy = model;
   copy.clear_version();
-  auto stored = c_.store.PutModel(copy);
+  auto stored = [&] {
+    const ModelCache::WriteGuard writing = c_.cache.Writing();
+    return c_.store.PutModel(copy);
+  }();
   if (!stored.ok()) return rpc.Done(ToGrpc(stored.status()));
-  c_.cache.Invalidate();
   *response = std::move(*stored);
   ToBasicView(*response);
   return rpc.Done(grpc::Status::OK);
