@@ -1,7 +1,17 @@
-# ModelStore and its backends. SQL stays inside storage/sqlite/.
+# ModelStore and its backends. SQL stays inside storage/sqlite/ and storage/postgres/.
 add_library(sightline_storage
   open_model_store.cc
   page_token.cc
+  postgres/connection.cc
+  postgres/migrations.cc
+  postgres/pool.cc
+  postgres/postgres_demonstrations.cc
+  postgres/postgres_environments.cc
+  postgres/postgres_jobs.cc
+  postgres/postgres_model_store.cc
+  postgres/postgres_models.cc
+  postgres/postgres_searches.cc
+  postgres/version_counter.cc
   records.cc
   sqlite/connection.cc
   sqlite/error.cc
@@ -17,4 +27,4 @@ add_library(sightline_storage
 target_include_directories(sightline_storage PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sightline_storage
   PUBLIC sightline_proto
-  PRIVATE SQLite::SQLite3 OpenSSL::Crypto sightline_warnings)
+  PRIVATE SQLite::SQLite3 PostgreSQL::PostgreSQL OpenSSL::Crypto sightline_warnings)

@@ -13,6 +13,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <thread>
 #include <vector>
 
 #include "sightline/v1/demonstration.pb.h"
@@ -98,6 +99,17 @@ class ModelStore {
 
   // Newest version per model name: a cheap query for cache invalidation.
   virtual StatusOr<std::map<std::string, int64_t>> LatestModelVersions() = 0;
+
+  // Waits up to `timeout` for a model version to be written or deleted
+  // through any handle on this store, in any process. True if one may have
+  // been (spurious wake-ups allowed: after a lost connection, say), false
+  // when the time ran out. A backend that cannot be told (SQLite) waits out
+  // the timeout and returns false; readers then rely on polling
+  // LatestModelVersions.
+  virtual StatusOr<bool> WaitForModelChange(std::chrono::milliseconds timeout) {
+    std::this_thread::sleep_for(timeout);
+    return false;
+  }
 
   // --- Learning jobs ----------------------------------------------------
   // Stores a new job (request and category from `job`; the category falls
@@ -194,12 +206,24 @@ class ModelStore {
                                        std::chrono::system_clock::time_point delete_before) = 0;
 };
 
+// How a networked backend connects; the SQLite backend ignores it.
+struct StoreOptions {
+  int pool_size = 4;                  // connections per process
+  int statement_timeout_ms = 30'000;  // every statement, 0 = none
+};
+
 // Opens the store named by `url`:
 //   sqlite:///absolute/path.db   (sqlite://relative/path.db also accepted)
-// creating the database and running schema migrations as needed.
-// INVALID_ARGUMENT for an unknown scheme (postgresql:// is not implemented
-// yet), UNAVAILABLE if it cannot be opened, FAILED_PRECONDITION if its schema
-// is newer than this build.
-StatusOr<std::unique_ptr<ModelStore>> OpenModelStore(std::string_view url);
+//   postgresql://user@host:port/database?sslmode=...  (postgres:// too; the
+//     standard PG* environment variables fill in what the URL leaves out)
+// creating the database (SQLite) and running schema migrations as needed.
+// INVALID_ARGUMENT for an unknown scheme, UNAVAILABLE if it cannot be
+// opened, FAILED_PRECONDITION if its schema is newer than this build.
+StatusOr<std::unique_ptr<ModelStore>> OpenModelStore(std::string_view url,
+                                                     const StoreOptions& options = {});
+
+// `url` with any user:password@ and ?query replaced by ***, for logs and
+// error messages, which must never carry database credentials.
+std::string RedactedStoreUrl(std::string_view url);
 
 }  // namespace sightline::storage

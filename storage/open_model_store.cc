@@ -3,14 +3,12 @@
 #include <string>
 
 #include "storage/model_store.h"
+#include "storage/postgres/postgres_model_store.h"
 #include "storage/sqlite/sqlite_model_store.h"
 
 namespace sightline::storage {
-namespace {
 
-// `url` with any user:password@ and ?query replaced, so error messages
-// (which end up in logs) never carry database credentials.
-std::string Redacted(std::string_view url) {
+std::string RedactedStoreUrl(std::string_view url) {
   std::string redacted(url.substr(0, url.find('?')));
   if (redacted.size() < url.size()) redacted += "?***";
   const size_t scheme_end = redacted.find("://");
@@ -21,9 +19,8 @@ std::string Redacted(std::string_view url) {
   return redacted.replace(authority, at - authority, "***");
 }
 
-}  // namespace
-
-StatusOr<std::unique_ptr<ModelStore>> OpenModelStore(std::string_view url) {
+StatusOr<std::unique_ptr<ModelStore>> OpenModelStore(std::string_view url,
+                                                     const StoreOptions& options) {
   constexpr std::string_view kSqlite = "sqlite://";
   if (url.starts_with(kSqlite)) {
     // sqlite:///abs/path.db leaves "/abs/path.db"; sqlite://rel.db leaves "rel.db".
@@ -35,11 +32,22 @@ StatusOr<std::unique_ptr<ModelStore>> OpenModelStore(std::string_view url) {
     return sqlite::SqliteModelStore::Open(path);
   }
   if (url.starts_with("postgresql://") || url.starts_with("postgres://")) {
-    return Status(Code::kInvalidArgument,
-                  "store URL '" + Redacted(url) + "': PostgreSQL backend not available yet");
+    if (options.pool_size < 1) {
+      return Status(Code::kInvalidArgument, "store pool size: must be at least 1");
+    }
+    auto store = postgres::PostgresModelStore::Open(
+        std::string(url),
+        postgres::PoolOptions{.size = options.pool_size,
+                              .statement_timeout_ms = options.statement_timeout_ms});
+    if (!store.ok()) {
+      return Status(store.status().code(),
+                    "store URL '" + RedactedStoreUrl(url) + "': " + store.status().message());
+    }
+    return store;
   }
-  return Status(Code::kInvalidArgument, "store URL '" + Redacted(url) +
-                                            "': unknown scheme (expected sqlite:///path/file.db)");
+  return Status(Code::kInvalidArgument,
+                "store URL '" + RedactedStoreUrl(url) +
+                    "': unknown scheme (expected sqlite:///path/file.db or postgresql://...)");
 }
 
 }  // namespace sightline::storage

@@ -1,5 +1,5 @@
-# The ModelStore contract, run against every backend in backends.cc, plus the
-# SQLite backend's own specifics.
+# The ModelStore contract, run against every backend in backends.cc (SQLite,
+# PostgreSQL), plus the SQLite backend's own specifics.
 add_executable(storage_tests
   backends.cc
   demonstration_contract_test.cc
@@ -8,6 +8,7 @@ add_executable(storage_tests
   model_contract_test.cc
   page_token_test.cc
   persistence_contract_test.cc
+  raw_postgres.cc
   raw_sqlite.cc
   records_test.cc
   search_contract_test.cc
@@ -15,6 +16,10 @@ add_executable(storage_tests
   temp_dir.cc
   test_records.cc)
 target_link_libraries(storage_tests PRIVATE
-  sightline_storage SQLite::SQLite3 Threads::Threads
+  sightline_storage sightline_test_support SQLite::SQLite3 Threads::Threads
   GTest::gtest GTest::gmock GTest::gtest_main sightline_warnings)
-gtest_discover_tests(storage_tests)
+# The Postgres instances share the server of the `postgres` fixture
+# (tests/support/CMakeLists.txt), creating one database per test.
+gtest_discover_tests(storage_tests
+  PROPERTIES FIXTURES_REQUIRED postgres
+    ENVIRONMENT SIGHTLINE_TEST_POSTGRES_URL_FILE=${CMAKE_BINARY_DIR}/postgres-fixture/url)

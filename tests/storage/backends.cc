@@ -1,7 +1,12 @@
 #include "backends.h"
 
+#include <iostream>
+#include <mutex>
+
 #include "assertions.h"
+#include "raw_postgres.h"
 #include "raw_sqlite.h"
+#include "tests/support/postgres_server.h"
 
 namespace sightline::storage::testing {
 namespace {
@@ -42,9 +47,49 @@ Backend Sqlite() {
   };
 }
 
+// One database per test on the shared server (the ctest fixture's, else this
+// process's own); the corruptions flip what Sqlite() flips.
+Backend Postgres() {
+  return Backend{
+      .name = "Postgres",
+      .fresh_url =
+          [](const std::filesystem::path&) {
+            return ::sightline::testing::SharedPostgres()->CreateDatabase();
+          },
+      .corrupt_model =
+          [](const std::string& url, std::string_view name, int64_t version) {
+            RawPostgres(url).FlipByte("models", "bytes", "name = $1 AND version = $2",
+                                      {std::string(name), std::to_string(version)});
+          },
+      .corrupt_snapshots =
+          [](const std::string& url, std::string_view id) {
+            RawPostgres(url).FlipByte("demonstrations", "snapshots", "id = $1", {std::string(id)});
+          },
+      .corrupt_environment =
+          [](const std::string& url, std::string_view name, int64_t version) {
+            RawPostgres(url).FlipByte("environments", "map", "name = $1 AND version = $2",
+                                      {std::string(name), std::to_string(version)});
+          },
+  };
+}
+
 }  // namespace
 
-std::vector<Backend> AllBackends() { return {Sqlite()}; }
+std::vector<Backend> AllBackends() {
+  std::vector<Backend> backends = {Sqlite()};
+  // Under CI=true a missing PostgreSQL fails the Postgres instances instead.
+  std::string why;
+  if (::sightline::testing::PostgresAvailable(&why) || ::sightline::testing::PostgresRequired()) {
+    backends.push_back(Postgres());
+  } else {
+    static std::once_flag once;  // AllBackends() runs once per suite
+    std::call_once(once, [&] {
+      std::cerr << "storage tests: the PostgreSQL backend is skipped: " << why
+                << " (install it with scripts/install-deps)\n";
+    });
+  }
+  return backends;
+}
 
 void PrintTo(const Backend& backend, std::ostream* os) { *os << backend.name; }
 

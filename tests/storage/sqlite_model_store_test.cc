@@ -75,14 +75,16 @@ TEST_F(SqliteStore, UnknownSchemeIsInvalidArgumentNamingTheUrl) {
   EXPECT_TRUE(HasCode(OpenModelStore("/var/lib/sightline.db"), Code::kInvalidArgument));
 }
 
-TEST_F(SqliteStore, PostgresqlIsNotAvailableYetAndKeepsItsPassword) {
+TEST_F(SqliteStore, UnreachablePostgresqlIsUnavailableNamingTheUrlWithoutItsPassword) {
+  // Port 1 on loopback refuses at once: nothing listens there.
   StatusOr<std::unique_ptr<ModelStore>> store =
-      OpenModelStore("postgresql://sightline:hunter2@db.example:5432/sightline?sslpassword=x2");
-  EXPECT_TRUE(HasCode(store, Code::kInvalidArgument));
-  EXPECT_THAT(store.status().message(), HasSubstr("PostgreSQL backend not available yet"));
-  EXPECT_THAT(store.status().message(), HasSubstr("db.example:5432/sightline"));
+      OpenModelStore("postgresql://sightline:hunter2@127.0.0.1:1/sightline?sslpassword=x2");
+  EXPECT_TRUE(HasCode(store, Code::kUnavailable));
+  EXPECT_THAT(store.status().message(), HasSubstr("127.0.0.1:1/sightline"));
   EXPECT_THAT(store.status().message(), Not(HasSubstr("hunter2")));
   EXPECT_THAT(store.status().message(), Not(HasSubstr("x2")));
+  EXPECT_TRUE(HasCode(OpenModelStore("postgresql://127.0.0.1:1/x", {.pool_size = 0}),
+                      Code::kInvalidArgument));
 }
 
 TEST_F(SqliteStore, JournalModeIsWal) {

@@ -1,0 +1,214 @@
+// PostgresModelStore: demonstrations. One row per upload, snapshots in one
+// BYTEA, so an upload is visible entirely or not at all. The unique
+// idempotency_key decides races between replicas receiving the same retry.
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "storage/page_token.h"
+#include "storage/postgres/postgres_model_store.h"
+#include "storage/postgres/read_page.h"
+#include "storage/records.h"
+#include "storage/status_macros.h"
+
+namespace sightline::storage::postgres {
+namespace {
+
+constexpr std::string_view kListing = "demonstrations";
+
+// Selected by every query below, in this order; a query that needs
+// `snapshots` or `seq` selects it next, as column kExtraColumn.
+#define DEMONSTRATION_COLUMNS                                                           \
+  "id, category, source, idempotency_key, object_types, snapshot_count, object_count, " \
+  "sha256, created_at_us"
+constexpr int kExtraColumn = 9;
+
+// How often an upload looks again when the holder of its idempotency key is
+// deleted between the conflicting INSERT and the read of that holder.
+constexpr int kKeyAttempts = 3;
+
+Status DataLoss(const std::string& id, std::string_view what) {
+  return Status(Code::kDataLoss, "demonstration " + id + ": " + std::string(what));
+}
+
+Status NotFound(std::string_view id) {
+  return Status(Code::kNotFound, "demonstration '" + std::string(id) + "' not found");
+}
+
+// The metadata of demonstration row `row`, without snapshots.
+StatusOr<v1::Demonstration> ReadDemonstration(const Result& rows, int row) {
+  v1::Demonstration demo;
+  // Parsed first: the blob is a Demonstration holding only object_types.
+  if (!demo.ParseFromString(rows.Bytes(row, 4))) {
+    return DataLoss(rows.Text(row, 0), "unreadable object types");
+  }
+  demo.set_id(rows.Text(row, 0));
+  demo.set_category(rows.Text(row, 1));
+  demo.set_source(rows.Text(row, 2));
+  demo.set_idempotency_key(rows.Text(row, 3));  // NULL reads as ""
+  demo.set_snapshot_count(static_cast<int32_t>(rows.Int(row, 5)));
+  demo.set_object_count(static_cast<int32_t>(rows.Int(row, 6)));
+  demo.set_sha256(rows.Text(row, 7));
+  *demo.mutable_created_at() = MicrosToTimestamp(rows.Int(row, 8));
+  return demo;
+}
+
+// Demonstration row `row` with its snapshots, checked against the stored sha256.
+StatusOr<v1::Demonstration> ReadDemonstrationWithSnapshots(const Result& rows, int row) {
+  SIGHTLINE_ASSIGN_OR_RETURN(v1::Demonstration demo, ReadDemonstration(rows, row));
+  const std::string bytes = rows.Bytes(row, kExtraColumn);
+  SIGHTLINE_ASSIGN_OR_RETURN(const std::string sha256, Sha256Hex(bytes));
+  if (sha256 != demo.sha256()) return DataLoss(demo.id(), "snapshots failed their checksum");
+  v1::SnapshotBatch batch;
+  if (!batch.ParseFromString(bytes)) return DataLoss(demo.id(), "unreadable snapshots");
+  demo.mutable_snapshots()->Swap(batch.mutable_snapshots());
+  return demo;
+}
+
+// `existing` holds the key `upload` came with: it is returned if the upload
+// is a retry of it, else ALREADY_EXISTS naming the differing fields.
+StatusOr<v1::Demonstration> Retried(v1::Demonstration existing, const v1::Demonstration& upload) {
+  SIGHTLINE_ASSIGN_OR_RETURN(const std::vector<std::string> conflicts,
+                             IdempotencyConflicts(existing, upload));
+  if (conflicts.empty()) return existing;
+  std::string fields;
+  for (const std::string& field : conflicts) fields += (fields.empty() ? "" : ", ") + field;
+  return Status(Code::kAlreadyExists, "idempotency_key '" + upload.idempotency_key() +
+                                          "' was used for demonstration " + existing.id() +
+                                          " with other content (differs in " + fields + ")");
+}
+
+}  // namespace
+
+StatusOr<v1::Demonstration> PostgresModelStore::PutDemonstration(const v1::Demonstration& demo) {
+  // Serializing and hashing are the expensive part: done before taking a
+  // connection.
+  v1::SnapshotBatch batch;
+  *batch.mutable_snapshots() = demo.snapshots();
+  SIGHTLINE_ASSIGN_OR_RETURN(const std::string snapshots, DeterministicBytes(batch));
+  SIGHTLINE_ASSIGN_OR_RETURN(const std::string object_types, ObjectTypesBytes(demo));
+  v1::Demonstration stored;
+  *stored.mutable_object_types() = demo.object_types();
+  stored.set_category(demo.category());
+  stored.set_source(demo.source());
+  stored.set_idempotency_key(demo.idempotency_key());
+  stored.set_snapshot_count(demo.snapshots_size());
+  stored.set_object_count(CountObjects(demo));
+  SIGHTLINE_ASSIGN_OR_RETURN(*stored.mutable_sha256(), Sha256Hex(snapshots));
+  SIGHTLINE_ASSIGN_OR_RETURN(*stored.mutable_id(), NewId("demo-"));
+
+  SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
+  Transaction txn(*db);
+  SIGHTLINE_RETURN_IF_ERROR(txn.Begin());
+  const int64_t now = NowMicros();
+  *stored.mutable_created_at() = MicrosToTimestamp(now);
+  Params insert;
+  insert.Text(stored.id()).Text(stored.category()).Text(stored.source());
+  if (stored.idempotency_key().empty()) {
+    insert.Null();  // NULLs do not collide under UNIQUE; "" would
+  } else {
+    insert.Text(stored.idempotency_key());
+  }
+  insert.Bytes(object_types)
+      .Int(stored.snapshot_count())
+      .Int(stored.object_count())
+      .Text(stored.sha256())
+      .Int(now)
+      .Bytes(snapshots);
+  // The key is claimed by the INSERT itself, not by a read before it: of
+  // two replicas storing one key at once, one inserts and the other, after
+  // waiting for it to commit, inserts nothing and reads the row that won
+  // (READ COMMITTED: each statement sees what committed before it).
+  for (int attempt = 0; attempt < kKeyAttempts; ++attempt) {
+    SIGHTLINE_ASSIGN_OR_RETURN(
+        const Result inserted,
+        db->Exec("INSERT INTO demonstrations (" DEMONSTRATION_COLUMNS
+                 ", snapshots) VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10)"
+                 " ON CONFLICT (idempotency_key) DO NOTHING",
+                 insert));
+    if (inserted.Affected() == 1) {
+      SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
+      return stored;
+    }
+    SIGHTLINE_ASSIGN_OR_RETURN(
+        const Result existing,
+        db->Exec("SELECT " DEMONSTRATION_COLUMNS " FROM demonstrations WHERE idempotency_key = $1",
+                 Params().Text(stored.idempotency_key())));
+    if (existing.rows() == 1) {
+      // Nothing was written: the transaction rolls back on return.
+      SIGHTLINE_ASSIGN_OR_RETURN(v1::Demonstration holder, ReadDemonstration(existing, 0));
+      return Retried(std::move(holder), stored);
+    }
+    // The holder was deleted in between: the key is free again.
+  }
+  return Status(Code::kAborted, "idempotency_key '" + stored.idempotency_key() +
+                                    "' is being stored and deleted concurrently; retry");
+}
+
+StatusOr<v1::Demonstration> PostgresModelStore::GetDemonstration(std::string_view id,
+                                                                 bool include_snapshots) {
+  SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
+  SIGHTLINE_ASSIGN_OR_RETURN(
+      const Result rows,
+      db->Exec(include_snapshots
+                   ? "SELECT " DEMONSTRATION_COLUMNS ", snapshots FROM demonstrations WHERE id = $1"
+                   : "SELECT " DEMONSTRATION_COLUMNS " FROM demonstrations WHERE id = $1",
+               Params().Text(id)));
+  if (rows.rows() == 0) return NotFound(id);
+  return include_snapshots ? ReadDemonstrationWithSnapshots(rows, 0) : ReadDemonstration(rows, 0);
+}
+
+StatusOr<Page<v1::Demonstration>> PostgresModelStore::ListDemonstrations(std::string_view category,
+                                                                         const PageRequest& page) {
+  SIGHTLINE_ASSIGN_OR_RETURN(const std::optional<int64_t> after,
+                             DecodeIntPageToken(kListing, page.page_token));
+  const int size = EffectivePageSize(page);
+  Params params;
+  params.Int(after.value_or(0)).Int(int64_t{size} + 1);
+  if (!category.empty()) params.Text(category);
+  SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
+  SIGHTLINE_ASSIGN_OR_RETURN(
+      const Result rows,
+      db->Exec(category.empty() ? "SELECT " DEMONSTRATION_COLUMNS
+                                  ", seq FROM demonstrations WHERE seq > $1 ORDER BY seq LIMIT $2"
+                                : "SELECT " DEMONSTRATION_COLUMNS
+                                  ", seq FROM demonstrations WHERE seq > $1 AND category = $3"
+                                  " ORDER BY seq LIMIT $2",
+               params));
+  return ReadPage<v1::Demonstration>(rows, size, ReadDemonstration, [](const Result& r, int row) {
+    return EncodePageToken(kListing, r.Int(row, kExtraColumn));
+  });
+}
+
+Status PostgresModelStore::DeleteDemonstration(std::string_view id) {
+  SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
+  Transaction txn(*db);
+  SIGHTLINE_RETURN_IF_ERROR(txn.Begin());
+  SIGHTLINE_ASSIGN_OR_RETURN(
+      const Result deleted,
+      db->Exec("DELETE FROM demonstrations WHERE id = $1", Params().Text(id)));
+  if (deleted.Affected() == 0) return NotFound(id);
+  return txn.Commit();
+}
+
+StatusOr<std::vector<v1::Demonstration>> PostgresModelStore::LoadCategory(
+    std::string_view category) {
+  SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
+  SIGHTLINE_ASSIGN_OR_RETURN(
+      const Result rows,
+      db->Exec("SELECT " DEMONSTRATION_COLUMNS ", snapshots FROM demonstrations WHERE category = $1"
+               " ORDER BY seq",
+               Params().Text(category)));
+  std::vector<v1::Demonstration> demos;
+  demos.reserve(static_cast<size_t>(rows.rows()));
+  for (int row = 0; row < rows.rows(); ++row) {
+    SIGHTLINE_ASSIGN_OR_RETURN(v1::Demonstration demo, ReadDemonstrationWithSnapshots(rows, row));
+    demos.push_back(std::move(demo));
+  }
+  return demos;
+}
+
+#undef DEMONSTRATION_COLUMNS
+
+}  // namespace sightline::storage::postgres

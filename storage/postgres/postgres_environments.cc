@@ -1,0 +1,154 @@
+// PostgresModelStore: environments (occupancy maps), versioned like models.
+// Each version is one row: the map checksummed in full, and its header (the
+// map without cells) beside it, so reads that do not want the cells never
+// fetch the map (stored out of line: it can be tens of megabytes).
+
+#include <string>
+#include <utility>
+
+#include "storage/page_token.h"
+#include "storage/postgres/postgres_model_store.h"
+#include "storage/postgres/read_page.h"
+#include "storage/postgres/version_counter.h"
+#include "storage/records.h"
+#include "storage/status_macros.h"
+
+namespace sightline::storage::postgres {
+namespace {
+
+constexpr std::string_view kListing = "environments";
+
+// Selected by every query below, in this order; a query that needs the
+// cells selects `map` next, as column kMapColumn.
+#define ENVIRONMENT_COLUMNS "name, version, created_at_us, sha256, header"
+constexpr int kMapColumn = 5;
+
+std::string Describe(std::string_view name, int64_t version) {
+  return "environment '" + std::string(name) + "' version " + std::to_string(version);
+}
+
+Status NotFound(std::string_view name, int64_t version) {
+  return Status(Code::kNotFound, version == 0 ? "environment '" + std::string(name) + "' not found"
+                                              : Describe(name, version) + " not found");
+}
+
+// Environment row `row` without its cells.
+StatusOr<v1::Environment> ReadEnvironment(const Result& rows, int row) {
+  v1::Environment environment;
+  environment.set_name(rows.Text(row, 0));
+  environment.set_version(rows.Int(row, 1));
+  if (!environment.mutable_map()->ParseFromString(rows.Bytes(row, 4))) {
+    return Status(Code::kDataLoss,
+                  Describe(environment.name(), environment.version()) + ": unreadable map header");
+  }
+  *environment.mutable_created_at() = MicrosToTimestamp(rows.Int(row, 2));
+  environment.set_sha256(rows.Text(row, 3));
+  return environment;
+}
+
+// Environment row `row` with the whole map, checked against the stored sha256.
+StatusOr<v1::Environment> ReadEnvironmentWithCells(const Result& rows, int row) {
+  SIGHTLINE_ASSIGN_OR_RETURN(v1::Environment environment, ReadEnvironment(rows, row));
+  const std::string bytes = rows.Bytes(row, kMapColumn);
+  SIGHTLINE_ASSIGN_OR_RETURN(const std::string sha256, Sha256Hex(bytes));
+  const std::string described = Describe(environment.name(), environment.version());
+  if (sha256 != environment.sha256()) {
+    return Status(Code::kDataLoss, described + ": map failed its checksum");
+  }
+  if (!environment.mutable_map()->ParseFromString(bytes)) {
+    return Status(Code::kDataLoss, described + ": unreadable map");
+  }
+  return environment;
+}
+
+}  // namespace
+
+StatusOr<v1::Environment> PostgresModelStore::PutEnvironment(const v1::Environment& environment) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckName("environment.name", environment.name()));
+  // Serializing and hashing a large map are the expensive part: done before
+  // taking a connection.
+  SIGHTLINE_ASSIGN_OR_RETURN(const std::string map, DeterministicBytes(environment.map()));
+  v1::Environment stored;
+  stored.set_name(environment.name());
+  *stored.mutable_map() = environment.map();
+  stored.mutable_map()->clear_cells();
+  SIGHTLINE_ASSIGN_OR_RETURN(const std::string header, DeterministicBytes(stored.map()));
+  SIGHTLINE_ASSIGN_OR_RETURN(*stored.mutable_sha256(), Sha256Hex(map));
+
+  SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
+  Transaction txn(*db);
+  SIGHTLINE_RETURN_IF_ERROR(txn.Begin());
+  SIGHTLINE_ASSIGN_OR_RETURN(const int64_t version,
+                             NextVersion(*db, "environment_names", stored.name()));
+  stored.set_version(version);
+  const int64_t now = NowMicros();
+  *stored.mutable_created_at() = MicrosToTimestamp(now);
+  SIGHTLINE_RETURN_IF_ERROR(db->Exec("INSERT INTO environments (" ENVIRONMENT_COLUMNS
+                                     ", map) VALUES ($1, $2, $3, $4, $5, $6)",
+                                     Params()
+                                         .Text(stored.name())
+                                         .Int(version)
+                                         .Int(now)
+                                         .Text(stored.sha256())
+                                         .Bytes(header)
+                                         .Bytes(map))
+                                .status());
+  SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
+  return stored;
+}
+
+StatusOr<v1::Environment> PostgresModelStore::GetEnvironment(std::string_view name, int64_t version,
+                                                             bool include_cells) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckVersion(version));
+  const std::string columns = include_cells ? ENVIRONMENT_COLUMNS ", map" : ENVIRONMENT_COLUMNS;
+  SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
+  SIGHTLINE_ASSIGN_OR_RETURN(
+      const Result rows,
+      version == 0
+          ? db->Exec("SELECT " + columns +
+                         " FROM environments WHERE name = $1"
+                         " ORDER BY version DESC LIMIT 1",
+                     Params().Text(name))
+          : db->Exec("SELECT " + columns + " FROM environments WHERE name = $1 AND version = $2",
+                     Params().Text(name).Int(version)));
+  if (rows.rows() == 0) return NotFound(name, version);
+  return include_cells ? ReadEnvironmentWithCells(rows, 0) : ReadEnvironment(rows, 0);
+}
+
+StatusOr<Page<v1::Environment>> PostgresModelStore::ListEnvironments(const PageRequest& page) {
+  SIGHTLINE_ASSIGN_OR_RETURN(const std::optional<std::string> after,
+                             DecodePageToken(kListing, page.page_token));
+  const int size = EffectivePageSize(page);
+  SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
+  // The newest version of each name after the token's name; names are never
+  // empty, so "" starts at the first. Names collate as "C" (byte order, as
+  // in SQLite), whatever the database's locale.
+  SIGHTLINE_ASSIGN_OR_RETURN(
+      const Result rows,
+      db->Exec("SELECT DISTINCT ON (name) " ENVIRONMENT_COLUMNS
+               " FROM environments WHERE name > $1 ORDER BY name, version DESC LIMIT $2",
+               Params().Text(after.value_or("")).Int(int64_t{size} + 1)));
+  return ReadPage<v1::Environment>(rows, size, ReadEnvironment, [](const Result& r, int row) {
+    return EncodePageToken(kListing, r.Text(row, 0));
+  });
+}
+
+StatusOr<int> PostgresModelStore::DeleteEnvironment(std::string_view name, int64_t version) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckVersion(version));
+  SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
+  Transaction txn(*db);
+  SIGHTLINE_RETURN_IF_ERROR(txn.Begin());
+  // environment_names is left alone: the numbers stay used up.
+  SIGHTLINE_ASSIGN_OR_RETURN(
+      const Result deleted,
+      version == 0 ? db->Exec("DELETE FROM environments WHERE name = $1", Params().Text(name))
+                   : db->Exec("DELETE FROM environments WHERE name = $1 AND version = $2",
+                              Params().Text(name).Int(version)));
+  if (deleted.Affected() == 0) return NotFound(name, version);
+  SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
+  return deleted.Affected();
+}
+
+#undef ENVIRONMENT_COLUMNS
+
+}  // namespace sightline::storage::postgres

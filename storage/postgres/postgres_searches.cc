@@ -1,0 +1,157 @@
+// PostgresModelStore: search sessions. A session is one row, rewritten whole
+// on every change; its revision turns each rewrite into a compare-and-set, so
+// two replicas serving one robot cannot silently overwrite each other. A
+// rewrite locks the row (FOR UPDATE) before comparing the revision.
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "storage/postgres/postgres_model_store.h"
+#include "storage/records.h"
+#include "storage/status_macros.h"
+
+namespace sightline::storage::postgres {
+namespace {
+
+// Whoever knows a session's id can drive that robot's search.
+constexpr int kIdRandomBytes = 16;
+
+// Key of the advisory lock ExpireSearches holds, "sightexp" in ASCII: one
+// sweep at a time across the replicas, so two sweeps with different cut-offs
+// never lock the same rows in opposite orders (a deadlock).
+constexpr int64_t kExpiryLock = 0x7369676874'657870LL;
+
+Status NotFound(std::string_view id) {
+  return Status(Code::kNotFound, "search session '" + std::string(id) + "' not found");
+}
+
+// Row `row` of (id, body, ...).
+StatusOr<v1::SearchSession> ReadSearch(const Result& rows, int row) {
+  v1::SearchSession session;
+  if (!session.ParseFromString(rows.Bytes(row, 1))) {
+    return Status(Code::kDataLoss, "search session " + rows.Text(row, 0) + ": unreadable");
+  }
+  return session;
+}
+
+// Rewrites the session's row, columns and body from `session`.
+Status WriteSearch(Connection& db, const v1::SearchSession& session) {
+  SIGHTLINE_ASSIGN_OR_RETURN(const std::string body, DeterministicBytes(session));
+  return db
+      .Exec(
+          "UPDATE search_sessions SET revision = $2, state = $3, updated_at_us = $4, body = $5"
+          " WHERE id = $1",
+          Params()
+              .Text(session.id())
+              .Int(session.revision())
+              .Int(int64_t{session.state()})
+              .Int(TimestampToMicros(session.updated_at()))
+              .Bytes(body))
+      .status();
+}
+
+}  // namespace
+
+StatusOr<v1::SearchSession> PostgresModelStore::CreateSearch(const v1::SearchSession& session) {
+  v1::SearchSession stored = session;
+  SIGHTLINE_ASSIGN_OR_RETURN(*stored.mutable_id(), NewId("search-", kIdRandomBytes));
+  stored.set_revision(1);
+  const int64_t now = NowMicros();
+  *stored.mutable_created_at() = MicrosToTimestamp(now);
+  *stored.mutable_updated_at() = MicrosToTimestamp(now);
+  SIGHTLINE_ASSIGN_OR_RETURN(const std::string body, DeterministicBytes(stored));
+
+  SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
+  // One statement: a transaction of its own.
+  SIGHTLINE_RETURN_IF_ERROR(
+      db->Exec("INSERT INTO search_sessions (id, revision, state, created_at_us, updated_at_us,"
+               " body) VALUES ($1, $2, $3, $4, $4, $5)",
+               Params()
+                   .Text(stored.id())
+                   .Int(stored.revision())
+                   .Int(int64_t{stored.state()})
+                   .Int(now)
+                   .Bytes(body))
+          .status());
+  return stored;
+}
+
+StatusOr<v1::SearchSession> PostgresModelStore::GetSearch(std::string_view id) {
+  SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
+  SIGHTLINE_ASSIGN_OR_RETURN(
+      const Result rows,
+      db->Exec("SELECT id, body FROM search_sessions WHERE id = $1", Params().Text(id)));
+  if (rows.rows() == 0) return NotFound(id);
+  return ReadSearch(rows, 0);
+}
+
+StatusOr<v1::SearchSession> PostgresModelStore::UpdateSearch(const v1::SearchSession& session) {
+  SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
+  // The row lock holds from the revision check to the commit: a concurrent
+  // update of the same revision waits here, then sees the new revision.
+  Transaction txn(*db);
+  SIGHTLINE_RETURN_IF_ERROR(txn.Begin());
+  int64_t created_at_us = 0;
+  {
+    SIGHTLINE_ASSIGN_OR_RETURN(
+        const Result rows,
+        db->Exec("SELECT revision, created_at_us FROM search_sessions WHERE id = $1 FOR UPDATE",
+                 Params().Text(session.id())));
+    if (rows.rows() == 0) return NotFound(session.id());
+    const int64_t revision = rows.Int(0, 0);
+    if (revision != session.revision()) {
+      return Status(Code::kAborted, "search session " + session.id() + " changed since revision " +
+                                        std::to_string(session.revision()) + " (now " +
+                                        std::to_string(revision) + "); re-read it and retry");
+    }
+    created_at_us = rows.Int(0, 1);
+  }
+  v1::SearchSession stored = session;
+  stored.set_revision(session.revision() + 1);
+  *stored.mutable_created_at() = MicrosToTimestamp(created_at_us);
+  *stored.mutable_updated_at() = MicrosToTimestamp(NowMicros());
+  SIGHTLINE_RETURN_IF_ERROR(WriteSearch(*db, stored));
+  SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
+  return stored;
+}
+
+StatusOr<int> PostgresModelStore::ExpireSearches(
+    std::chrono::system_clock::time_point idle_before,
+    std::chrono::system_clock::time_point delete_before) {
+  SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
+  Transaction txn(*db);
+  SIGHTLINE_RETURN_IF_ERROR(txn.Begin());
+  SIGHTLINE_RETURN_IF_ERROR(
+      db->Exec("SELECT pg_advisory_xact_lock($1)", Params().Int(kExpiryLock)).status());
+  // Deleted first, so a session about to go is not rewritten and counted.
+  SIGHTLINE_RETURN_IF_ERROR(db->Exec("DELETE FROM search_sessions WHERE updated_at_us < $1",
+                                     Params().Int(ToMicros(delete_before)))
+                                .status());
+  std::vector<v1::SearchSession> idle;
+  {
+    // Locked, so an UpdateSearch committed meanwhile is not overwritten: its
+    // row is re-checked, and is no longer idle.
+    SIGHTLINE_ASSIGN_OR_RETURN(
+        const Result rows,
+        db->Exec("SELECT id, body FROM search_sessions WHERE state = $1 AND updated_at_us < $2"
+                 " ORDER BY id FOR UPDATE",
+                 Params().Int(int64_t{v1::SEARCH_ACTIVE}).Int(ToMicros(idle_before))));
+    for (int row = 0; row < rows.rows(); ++row) {
+      SIGHTLINE_ASSIGN_OR_RETURN(v1::SearchSession session, ReadSearch(rows, row));
+      idle.push_back(std::move(session));
+    }
+  }
+  for (v1::SearchSession& session : idle) {
+    // A new revision, so a replica's write based on the active session is
+    // refused; updated_at stays, so deletion still counts from the robot's
+    // last change.
+    session.set_state(v1::SEARCH_EXPIRED);
+    session.set_revision(session.revision() + 1);
+    SIGHTLINE_RETURN_IF_ERROR(WriteSearch(*db, session));
+  }
+  SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
+  return static_cast<int>(idle.size());
+}
+
+}  // namespace sightline::storage::postgres
