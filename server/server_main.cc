@@ -59,11 +59,19 @@ int Serve(int argc, char** argv) {
   int lease_s = 30;
   double refresh_s = 1.0;
   int max_message_mb = 64;
+  sightline::storage::StoreOptions store_options;
   app.add_option("--listen", listen,
                  "gRPC address host:port (env SIGHTLINE_LISTEN; port 0 picks a free one)");
   app.add_option(
       "--store", store_url,
       "model store URL, e.g. sqlite:///var/lib/sightline/sightline.db (env SIGHTLINE_STORE)");
+  app.add_option("--store-pool", store_options.pool_size,
+                 "PostgreSQL connections this process keeps open")
+      ->check(CLI::Range(1, 256));
+  app.add_option(
+         "--store-timeout", store_options.statement_timeout_ms,
+         "milliseconds one PostgreSQL statement may run before it is cancelled (0: no limit)")
+      ->check(CLI::Range(0, 3'600'000));
   app.add_option("--object-db", object_db,
                  "object database JSON: symmetry and surface normals of object types")
       ->check(CLI::ExistingFile);
@@ -130,10 +138,11 @@ int Serve(int argc, char** argv) {
     }
   }
 
-  auto opened = sightline::storage::OpenModelStore(store_url);
+  const std::string shown_store = sightline::storage::RedactedStoreUrl(store_url);
+  auto opened = sightline::storage::OpenModelStore(store_url, store_options);
   if (!opened.ok()) {
     log.Error("startup.store_unavailable",
-              {{"store", store_url}, {"error", opened.status().message()}});
+              {{"store", shown_store}, {"error", opened.status().message()}});
     return 3;
   }
   std::unique_ptr<sightline::storage::ModelStore> store = std::move(*opened);
@@ -189,9 +198,26 @@ int Serve(int argc, char** argv) {
   const std::string host = listen.substr(0, listen.rfind(':'));
   log.Info("startup.serving", {{"listen", host + ":" + std::to_string(port)},
                                {"port", port},
-                               {"store", store_url},
+                               {"store", shown_store},
                                {"worker", worker_id},
                                {"threads", threads}});
+
+  // Model versions written by other replicas reach this one's cache as soon
+  // as the store tells (PostgreSQL NOTIFY); --model-refresh polls besides.
+  std::thread model_watch([&] {
+    bool watching = true;
+    while (!shutting_down) {
+      auto changed = store->WaitForModelChange(std::chrono::milliseconds(500));
+      if (!changed.ok()) {
+        if (watching) log.Warn("store.watch_failed", {{"error", changed.status().message()}});
+        watching = false;
+        std::this_thread::sleep_for(std::chrono::milliseconds(500));
+        continue;
+      }
+      watching = true;
+      if (*changed) cache.Changed();
+    }
+  });
 
   int signal = 0;
   sigwait(&signals, &signal);
@@ -203,6 +229,7 @@ int Serve(int argc, char** argv) {
                    std::chrono::milliseconds(static_cast<int>(grace_s * 1000)));
   jobs.Stop();
   server->Wait();
+  model_watch.join();
   log.Info("shutdown.done", {});
   return 0;
 }

@@ -1,5 +1,5 @@
 # End-to-end tests: the real sightlined binary on a free port with a fresh
-# SQLite file per test, driven by the real `sightline` CLI and by gRPC stubs.
+# SQLite file per test (or a PostgreSQL database: the fleet tests), driven by the real `sightline` CLI and by gRPC stubs.
 # No fakes: what these tests talk to is what we ship.
 
 # Clients of the standard gRPC health and reflection services. Debian ships
@@ -38,13 +38,14 @@ add_executable(integration_tests
   persistence_and_shutdown_test.cc
   upload_interruption_test.cc
   bad_input_test.cc
+  fleet_test.cc
   model_lifecycle_test.cc
   topology_selection_test.cc
   protocol_test.cc
   real_data_search_test.cc)
 target_include_directories(integration_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(integration_tests PRIVATE
-  sightline_proto integration_grpc_std_proto sightline_formats gRPC::grpc++ protobuf::libprotobuf
+  sightline_proto integration_grpc_std_proto sightline_formats sightline_test_support gRPC::grpc++ protobuf::libprotobuf
   nlohmann_json::nlohmann_json Eigen3::Eigen Threads::Threads GTest::gtest GTest::gtest_main sightline_warnings)
 target_compile_definitions(integration_tests PRIVATE
   SIGHTLINE_SIGHTLINED="$<TARGET_FILE:sightlined>"

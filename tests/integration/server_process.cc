@@ -165,7 +165,9 @@ ServerProcess::ServerProcess(Options options) : options_(std::move(options)) {
                                    "--listen",
                                    "127.0.0.1:" + std::to_string(options_.port),
                                    "--store",
-                                   "sqlite://" + fs::absolute(options_.db_path).string(),
+                                   options_.store_url.empty()
+                                       ? "sqlite://" + fs::absolute(options_.db_path).string()
+                                       : options_.store_url,
                                    "--log-format",
                                    "json"};
   argv.insert(argv.end(), options_.extra_args.begin(), options_.extra_args.end());

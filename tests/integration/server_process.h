@@ -1,6 +1,7 @@
 #pragma once
 // Child processes for the integration tests: the real `sightlined` on a free
-// port with its own SQLite file, and runs of the real `sightline` CLI.
+// port with its own SQLite file (or a given store), and runs of the real
+// `sightline` CLI.
 //
 // Every wait is bounded, and every child still running when its owner is
 // destroyed is killed with SIGKILL and reaped, so a failing test can neither
@@ -89,6 +90,7 @@ class ServerProcess {
     std::vector<std::string> extra_args;
     int port = 0;                 // 0: a free one
     Seconds startup_timeout{90};  // sanitizer builds start slowly
+    std::string store_url = {};   // another store instead of db_path (postgresql://...)
   };
 
   // Starts the server and waits until it logs startup.serving; throws

@@ -1,0 +1,307 @@
+// A fleet: several sightlined replicas on one PostgreSQL database, as
+// deploy/ runs them. A model learned through one replica is served by every
+// other within a second (NOTIFY, with model polling slowed down to 60 s so
+// that only the notification can explain it); a job whose replica was
+// killed is finished by another, once; a database restart costs the
+// requests made while it is down (UNAVAILABLE, fast) and nothing after.
+
+#include <google/protobuf/util/time_util.h>
+#include <signal.h>
+
+#include <algorithm>
+#include <atomic>
+#include <deque>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "sightline/v1/model.grpc.pb.h"
+#include "tests/integration/integration_fixture.h"
+#include "tests/support/postgres_server.h"
+
+namespace sightline::integration {
+namespace {
+
+using google::protobuf::util::TimeUtil;
+
+struct Replica {
+  std::unique_ptr<ServerProcess> process;
+  std::shared_ptr<grpc::Channel> channel;
+  std::unique_ptr<v1::DemonstrationService::Stub> demos;
+  std::unique_ptr<v1::ModelService::Stub> models;
+  std::unique_ptr<v1::RecognitionService::Stub> recognition;
+};
+
+class Fleet : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    SIGHTLINE_REQUIRE_POSTGRES();
+    std::string error;
+    postgres_ = sightline::testing::PostgresServer::Start(&error);
+    ASSERT_NE(postgres_, nullptr) << error;
+    url_ = postgres_->CreateDatabase(&error);
+    ASSERT_FALSE(url_.empty()) << error;
+  }
+
+  void TearDown() override {
+    for (auto& replica : replicas_) {
+      if (replica.process == nullptr) continue;
+      if (::testing::Test::HasFailure()) {
+        std::cerr << "---- sightlined log (" << replica.process->pid() << ") ----\n"
+                  << replica.process->LogText() << "---- end of log ----\n";
+      }
+    }
+  }
+
+  Replica& StartReplica(const std::string& worker, std::vector<std::string> extra_args = {}) {
+    const std::vector<std::string> defaults = {"--shutdown-grace", "2", "--threads",       "4",
+                                               "--store-pool",     "4", "--model-refresh", "60"};
+    for (size_t i = 0; i < defaults.size(); i += 2) {
+      if (std::find(extra_args.begin(), extra_args.end(), defaults[i]) == extra_args.end()) {
+        extra_args.insert(extra_args.end(), {defaults[i], defaults[i + 1]});
+      }
+    }
+    extra_args.insert(extra_args.end(), {"--worker-id", worker});
+    Replica& replica = replicas_.emplace_back();
+    replica.process = std::make_unique<ServerProcess>(ServerProcess::Options{
+        .dir = dir_.path(), .db_path = {}, .extra_args = extra_args, .store_url = url_});
+    replica.channel =
+        grpc::CreateChannel(replica.process->address(), grpc::InsecureChannelCredentials());
+    replica.demos = v1::DemonstrationService::NewStub(replica.channel);
+    replica.models = v1::ModelService::NewStub(replica.channel);
+    replica.recognition = v1::RecognitionService::NewStub(replica.channel);
+    return replica;
+  }
+
+  static void Upload(Replica& replica, const formats::DemonstrationUpload& scene) {
+    grpc::ClientContext context;
+    SetDeadline(context);
+    v1::Demonstration stored;
+    auto writer = replica.demos->UploadDemonstration(&context, &stored);
+    for (const auto& message : UploadMessages(scene)) ASSERT_TRUE(writer->Write(message));
+    writer->WritesDone();
+    const grpc::Status status = writer->Finish();
+    ASSERT_TRUE(status.ok()) << StatusText(status);
+  }
+
+  static v1::Job Learn(Replica& replica, const std::string& category,
+                       v1::TopologyStrategy strategy) {
+    grpc::ClientContext context;
+    SetDeadline(context);
+    v1::LearnRequest request;
+    request.set_category(category);
+    request.set_strategy(strategy);
+    v1::Job job;
+    const grpc::Status status = replica.models->Learn(&context, request, &job);
+    EXPECT_TRUE(status.ok()) << StatusText(status);
+    return job;
+  }
+
+  static v1::Job GetJob(Replica& replica, const std::string& id) {
+    grpc::ClientContext context;
+    SetDeadline(context);
+    v1::GetJobRequest request;
+    request.set_id(id);
+    v1::Job job;
+    const grpc::Status status = replica.models->GetJob(&context, request, &job);
+    EXPECT_TRUE(status.ok()) << StatusText(status);
+    return job;
+  }
+
+  static v1::Job WaitForJob(Replica& replica, const std::string& id, Seconds timeout) {
+    v1::Job job;
+    PollUntil(
+        [&] {
+          job = GetJob(replica, id);
+          return Finished(job.state());
+        },
+        timeout, std::chrono::milliseconds(50));
+    return job;
+  }
+
+  static grpc::Status Recognize(Replica& replica, const std::string& query,
+                                v1::RecognizeResponse* response, Seconds timeout = kRpcTimeout) {
+    grpc::ClientContext context;
+    SetDeadline(context, timeout);
+    v1::RecognizeRequest request;
+    for (auto& object : ExampleQuery(query)) *request.add_objects() = object;
+    return replica.recognition->Recognize(&context, request, response);
+  }
+
+  // The model version `replica` recognizes breakfast_complete with; 0 if none.
+  static int64_t ServedVersion(Replica& replica) {
+    v1::RecognizeResponse response;
+    if (!Recognize(replica, "breakfast_complete", &response).ok()) return -1;
+    for (const auto& instance : response.instances()) {
+      if (instance.category() == "breakfast_setting") return instance.model_version();
+    }
+    return 0;
+  }
+
+  static int CountVersions(Replica& replica, const std::string& name) {
+    grpc::ClientContext context;
+    SetDeadline(context);
+    v1::ListModelsRequest request;
+    request.set_name(name);
+    v1::ListModelsResponse response;
+    const grpc::Status status = replica.models->ListModels(&context, request, &response);
+    EXPECT_TRUE(status.ok()) << StatusText(status);
+    return response.models_size();
+  }
+
+  TempDir dir_;
+  std::unique_ptr<sightline::testing::PostgresServer> postgres_;
+  std::string url_;
+  std::deque<Replica> replicas_;
+};
+
+formats::DemonstrationUpload Breakfast() {
+  for (auto& scene : ExampleDemonstrations()) {
+    if (scene.header.category() == "breakfast_setting") return scene;
+  }
+  ADD_FAILURE() << "examples/breakfast.json has no breakfast_setting";
+  return {};
+}
+
+TEST_F(Fleet, UploadedOnOneLearnedOnAnotherServedByAThirdWithinASecond) {
+  Replica& a = StartReplica("replica-a");
+  Replica& b = StartReplica("replica-b");
+  Replica& c = StartReplica("replica-c");
+  Upload(a, Breakfast());
+
+  v1::Job first = Learn(b, "breakfast_setting", v1::TOPOLOGY_STRATEGY_STAR);
+  first = WaitForJob(b, first.id(), kJobTimeout);
+  ASSERT_EQ(first.state(), v1::JOB_STATE_SUCCEEDED) << first.ShortDebugString();
+  ASSERT_TRUE(PollUntil([&] { return ServedVersion(c) == 1; }, Seconds(5)));
+  // C now holds version 1 as the newest and would not ask again for 60 s.
+
+  v1::Job second = Learn(b, "breakfast_setting", v1::TOPOLOGY_STRATEGY_COMPLETE);
+  second = WaitForJob(b, second.id(), kJobTimeout);
+  ASSERT_EQ(second.state(), v1::JOB_STATE_SUCCEEDED) << second.ShortDebugString();
+  ASSERT_EQ(second.model_version(), 2);
+  const auto stored = std::chrono::system_clock::time_point(
+      std::chrono::milliseconds(TimeUtil::TimestampToMilliseconds(second.finished_at())));
+  ASSERT_TRUE(
+      PollUntil([&] { return ServedVersion(c) == 2; }, Seconds(10), std::chrono::milliseconds(5)));
+  const Seconds lag = std::chrono::system_clock::now() - stored;
+  // The acceptance bound, measured from the job's own finish time; polling
+  // alone would take up to 60 s here.
+  EXPECT_LT(lag.count(), 1.0) << "replica C served version 2 only after " << lag.count() << " s";
+  EXPECT_EQ(ServedVersion(a), 2);
+}
+
+TEST_F(Fleet, AJobWhoseReplicaWasKilledIsFinishedByAnotherIntoExactlyOneVersion) {
+  Replica& a = StartReplica("replica-a", {"--job-lease", "3"});
+  Upload(a, SyntheticScene("slow_category", 5000, 20));
+  const v1::Job job = Learn(a, "slow_category", v1::TOPOLOGY_STRATEGY_COMPLETE);
+  v1::Job running;
+  ASSERT_TRUE(PollUntil(
+      [&] {
+        running = GetJob(a, job.id());
+        return Finished(running.state()) || (running.state() == v1::JOB_STATE_RUNNING &&
+                                             running.progress().stage() == "learning");
+      },
+      kJobTimeout, std::chrono::milliseconds(5)));
+  ASSERT_EQ(running.state(), v1::JOB_STATE_RUNNING) << running.ShortDebugString();
+  Replica& b = StartReplica("replica-b", {"--job-lease", "3"});
+  Replica& c = StartReplica("replica-c", {"--job-lease", "3"});
+  EXPECT_EQ(a.process->Kill().signal, SIGKILL);
+
+  const v1::Job done = WaitForJob(b, job.id(), Seconds(3) + kJobTimeout);
+  EXPECT_EQ(done.state(), v1::JOB_STATE_SUCCEEDED) << done.ShortDebugString();
+  EXPECT_EQ(done.model_version(), 1);
+  EXPECT_EQ(CountVersions(c, "slow_category"), 1);
+  // Exactly one of the survivors ran it to the end.
+  const size_t finished_by_b = b.process->LogLines("job.succeeded").size();
+  const size_t finished_by_c = c.process->LogLines("job.succeeded").size();
+  EXPECT_EQ(finished_by_b + finished_by_c, 1u);
+}
+
+TEST_F(Fleet, ConcurrentLearningOfOneCategoryGivesOrderedVersionsNeverATornModel) {
+  Replica& a = StartReplica("replica-a");
+  Replica& b = StartReplica("replica-b");
+  Upload(a, Breakfast());
+  v1::Job from_a, from_b;
+  std::thread learn_a([&] { from_a = Learn(a, "breakfast_setting", v1::TOPOLOGY_STRATEGY_STAR); });
+  std::thread learn_b(
+      [&] { from_b = Learn(b, "breakfast_setting", v1::TOPOLOGY_STRATEGY_COMPLETE); });
+  learn_a.join();
+  learn_b.join();
+  from_a = WaitForJob(a, from_a.id(), kJobTimeout);
+  from_b = WaitForJob(b, from_b.id(), kJobTimeout);
+  ASSERT_EQ(from_a.state(), v1::JOB_STATE_SUCCEEDED) << from_a.ShortDebugString();
+  ASSERT_EQ(from_b.state(), v1::JOB_STATE_SUCCEEDED) << from_b.ShortDebugString();
+  EXPECT_EQ(std::set<int64_t>({from_a.model_version(), from_b.model_version()}),
+            std::set<int64_t>({1, 2}));
+  // Each version is the whole model of its own job: star has one ISM, the
+  // complete topology several.
+  for (const v1::Job* job : {&from_a, &from_b}) {
+    grpc::ClientContext context;
+    SetDeadline(context);
+    v1::GetModelRequest request;
+    request.set_name("breakfast_setting");
+    request.set_version(job->model_version());
+    v1::SceneModel model;
+    ASSERT_TRUE(a.models->GetModel(&context, request, &model).ok());
+    EXPECT_EQ(model.job_id(), job->id());
+    EXPECT_EQ(model.isms_size() == 1, job == &from_a) << model.ShortDebugString();
+  }
+}
+
+TEST_F(Fleet, ADatabaseRestartFailsRequestsFastWhileDownAndNoReplicaNeedsARestart) {
+  Replica& a = StartReplica("replica-a", {"--model-refresh", "0.2"});
+  Replica& b = StartReplica("replica-b", {"--model-refresh", "0.2"});
+  Upload(a, Breakfast());
+  v1::Job job = Learn(a, "breakfast_setting", v1::TOPOLOGY_STRATEGY_STAR);
+  ASSERT_EQ(WaitForJob(a, job.id(), kJobTimeout).state(), v1::JOB_STATE_SUCCEEDED);
+
+  // Steady traffic on both replicas from two threads, recording each answer.
+  std::atomic<bool> stop{false};
+  std::atomic<int> ok_before{0}, unavailable{0}, other{0}, ok_after{0};
+  std::atomic<bool> restarted{false};
+  std::vector<std::string> others;
+  std::mutex others_mutex;
+  std::vector<std::thread> clients;
+  for (Replica* replica : {&a, &b}) {
+    clients.emplace_back([&, replica] {
+      while (!stop) {
+        v1::RecognizeResponse response;
+        // A deadline well above a refused connection: UNAVAILABLE must come
+        // from the server failing fast, not from the client giving up.
+        const grpc::Status status =
+            Recognize(*replica, "breakfast_complete", &response, Seconds(20));
+        if (status.ok()) {
+          (restarted ? ok_after : ok_before)++;
+        } else if (status.error_code() == grpc::StatusCode::UNAVAILABLE) {
+          unavailable++;
+        } else {
+          other++;
+          std::lock_guard lock(others_mutex);
+          others.push_back(StatusText(status));
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+    });
+  }
+  ASSERT_TRUE(PollUntil([&] { return ok_before > 20; }, Seconds(30)));
+  ASSERT_TRUE(postgres_->Stop());
+  ASSERT_TRUE(PollUntil([&] { return unavailable > 10; }, Seconds(30)))
+      << "requests kept succeeding while the database was down";
+  ASSERT_TRUE(postgres_->StartAgain());
+  restarted = true;
+  const bool recovered = PollUntil([&] { return ok_after > 20; }, Seconds(30));
+  stop = true;
+  for (auto& client : clients) client.join();
+  EXPECT_TRUE(recovered) << "not serving again 30 s after the database came back";
+  EXPECT_EQ(other.load(), 0) << (others.empty() ? "" : others.front());
+  EXPECT_TRUE(a.process->running());
+  EXPECT_TRUE(b.process->running());
+  // Both replicas serve again, and learning works again too.
+  EXPECT_EQ(ServedVersion(a), 1);
+  EXPECT_EQ(ServedVersion(b), 1);
+  job = Learn(b, "breakfast_setting", v1::TOPOLOGY_STRATEGY_STAR);
+  EXPECT_EQ(WaitForJob(b, job.id(), kJobTimeout).state(), v1::JOB_STATE_SUCCEEDED);
+}
+
+}  // namespace
+}  // namespace sightline::integration
