@@ -8,3 +8,8 @@ foreach(area ${test_areas})
     add_subdirectory(${area})
   endif()
 endforeach()
+
+# The deployment files in deploy/ parse and agree with each other and with
+# sightlined's flags (needs python3-yaml; runs systemd-analyze when present).
+add_test(NAME Deploy.ManifestsAndUnitAreValid
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/deploy/validate_deploy.py ${PROJECT_SOURCE_DIR})
