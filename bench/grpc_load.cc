@@ -1,9 +1,9 @@
 // grpc_load: Recognize round trips against a running sightlined.
 //
-// Starts nothing: point it at a server that already holds models (see
-// run_server_bench.sh). Each client thread sends the same story_1 snapshot,
-// categories empty (every stored model), one request at a time, and records
-// each round trip; at the end it prints p50/p99 latency and requests/s.
+// Starts nothing: point it at a server (or replicas) that already holds
+// models (see run_server_bench.sh, run_fleet_bench.sh). Each client thread sends the same story_1
+// snapshot, categories empty (every stored model), one request at a time, and records each round
+// trip; at the end it prints p50/p99 latency and requests/s.
 // --floor sends one object of a type no model has instead: the same RPC
 // path with next to no recognition work, so the difference to a normal run
 // is what recognition costs inside the server.
@@ -55,14 +55,18 @@ v1::RecognizeRequest MakeRequest(const std::filesystem::path& file, const std::s
 
 int Run(int argc, char** argv) {
   CLI::App app{"grpc_load: Recognize latency and throughput against a running sightlined"};
-  std::string server;
+  std::vector<std::string> servers;
   int threads = 2;
   double seconds = 0.0;
   long requests = 0;
   int warmup = 20;
   std::string category = "Gedeck_Ende";
   bool floor_only = false;
-  app.add_option("--server", server, "HOST:PORT of a running sightlined")->required();
+  app.add_option("--server", servers,
+                 "HOST:PORT of a running sightlined; several (comma-separated: replicas) "
+                 "take the client threads in turn")
+      ->required()
+      ->delimiter(',');
   app.add_option("--threads", threads, "client threads, one channel each")
       ->check(CLI::Range(1, 256));
   auto* by_time = app.add_option("--seconds", seconds, "run this long")->check(CLI::PositiveNumber);
@@ -97,7 +101,8 @@ int Run(int argc, char** argv) {
     // two robots, not two callers multiplexed on one connection.
     grpc::ChannelArguments arguments;
     arguments.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
-    auto channel = grpc::CreateCustomChannel(server, grpc::InsecureChannelCredentials(), arguments);
+    auto channel = grpc::CreateCustomChannel(servers[index % servers.size()],
+                                             grpc::InsecureChannelCredentials(), arguments);
     auto stub = v1::RecognitionService::NewStub(channel);
     ThreadResult& result = results[index];
     auto call = [&]() -> bool {
@@ -151,6 +156,8 @@ int Run(int argc, char** argv) {
     }
   }
   std::sort(all.begin(), all.end());
+  std::string server;
+  for (const std::string& address : servers) server += (server.empty() ? "" : ",") + address;
   std::printf(
       "grpc_load: server %s mode %s threads %d objects %d requests %zu errors %d seconds %.2f "
       "rps %.1f p50_ms %.3f p99_ms %.3f max_ms %.3f\n",

@@ -1,6 +1,7 @@
 # The `sightline` CLI (docs/cli.md). Everything but main() is a library so
 # clients_tests can test it without a server.
 add_library(sightline_cli STATIC
+  sightline/admin_commands.cc
   sightline/run.cc
   sightline/session.cc
   sightline/topology_arg.cc
@@ -15,7 +16,7 @@ add_library(sightline_cli STATIC
   sightline/search_commands.cc)
 target_include_directories(sightline_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sightline_cli
-  PUBLIC sightline_proto sightline_formats gRPC::grpc++ protobuf::libprotobuf CLI11::CLI11
+  PUBLIC sightline_proto sightline_formats sightline_storage gRPC::grpc++ protobuf::libprotobuf CLI11::CLI11
          OpenSSL::Crypto Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE sightline_warnings)
 

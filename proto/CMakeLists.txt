@@ -6,7 +6,8 @@ set(SIGHTLINE_PROTOS
   sightline/v1/model.proto
   sightline/v1/recognition.proto
   sightline/v1/search.proto
-  sightline/v1/admin.proto)
+  sightline/v1/admin.proto
+  sightline/v1/store_export.proto)
 
 set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/gen)
 file(MAKE_DIRECTORY ${gen_dir})

@@ -14,7 +14,6 @@ add_library(sightline_server
   rpc_log.cc
   search_service.cc
   search_validation.cc
-  status_mapping.cc
   validation.cc)
 target_include_directories(sightline_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sightline_server

@@ -1,6 +1,6 @@
 #include "server/rpc_log.h"
 #include "server/services.h"
-#include "server/status_mapping.h"
+#include "storage/grpc_status.h"
 
 namespace sightline::server {
 

@@ -3,6 +3,10 @@
 #include <google/protobuf/util/time_util.h>
 #include <grpcpp/support/status.h>
 
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
 #include "convert/proto_conversion.h"
 #include "core/learner.h"
 
@@ -182,10 +186,26 @@ void JobRunner::Run(v1::Job job) {
   core::LearnOptions options =
       ToLearnOptions(job.request(), std::move(symmetries), options_.selection_threads);
   // Topology selection reports often; the store hears of it at most twice a
-  // second, which also renews the lease well within its term.
+  // second. A step that reports nothing (a fixed topology of a large
+  // category) may take longer than the lease, so a heartbeat renews it too;
+  // otherwise another replica would take the job over and the two would
+  // steal it from each other forever. `job` is shared between them.
+  std::mutex job_mutex;
+  std::condition_variable learned_cv;
+  bool learning = true;
+  std::thread heartbeat([&] {
+    std::unique_lock lock(job_mutex);
+    const auto interval = std::chrono::milliseconds(options_.lease) / 3;
+    while (!learned_cv.wait_for(lock, interval, [&] { return !learning; })) {
+      if (auto status = store_.UpdateJob(options_.worker_id, job, options_.lease); !status.ok()) {
+        log_.Warn("job.heartbeat_failed", {{"job", job.id()}, {"error", status.message()}});
+      }
+    }
+  });
   auto last_report = std::chrono::steady_clock::now();
   std::string last_stage;
   options.observer = [&](const core::SelectionProgress& p) {
+    std::lock_guard lock(job_mutex);
     const auto now = std::chrono::steady_clock::now();
     if (p.stage == last_stage && now - last_report < std::chrono::milliseconds(500)) {
       return !stopping_.load();
@@ -201,6 +221,12 @@ void JobRunner::Run(v1::Job job) {
                     std::to_string(p.evaluations) + " topologies evaluated");
   };
   const core::LearnResult learned = core::Learn(job.category(), snapshots, options);
+  {
+    std::lock_guard lock(job_mutex);
+    learning = false;
+  }
+  learned_cv.notify_one();
+  heartbeat.join();
   if (learned.summary.termination == "cancelled") {
     // Cancelled by a user (the job row says so already) or stopped by
     // shutdown (Stop() puts it back in the queue): nothing to write.

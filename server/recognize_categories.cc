@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "server/status_mapping.h"
+#include "storage/grpc_status.h"
 
 namespace sightline::server {
 

@@ -10,7 +10,7 @@
 #include "server/rpc_log.h"
 #include "server/search_validation.h"
 #include "server/services.h"
-#include "server/status_mapping.h"
+#include "storage/grpc_status.h"
 
 namespace sightline::server {
 namespace {

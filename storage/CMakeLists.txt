@@ -1,10 +1,13 @@
 # ModelStore and its backends. SQL stays inside storage/sqlite/ and storage/postgres/.
 add_library(sightline_storage
+  job_rules.cc
+  grpc_status.cc
   open_model_store.cc
   page_token.cc
   postgres/connection.cc
   postgres/migrations.cc
   postgres/pool.cc
+  postgres/postgres_export.cc
   postgres/postgres_demonstrations.cc
   postgres/postgres_environments.cc
   postgres/postgres_jobs.cc
@@ -13,9 +16,12 @@ add_library(sightline_storage
   postgres/postgres_searches.cc
   postgres/version_counter.cc
   records.cc
+  search_rules.cc
+  store_records.cc
   sqlite/connection.cc
   sqlite/error.cc
   sqlite/migrations.cc
+  sqlite/sqlite_export.cc
   sqlite/sqlite_demonstrations.cc
   sqlite/sqlite_environments.cc
   sqlite/sqlite_jobs.cc

@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -19,6 +20,7 @@
 #include "sightline/v1/demonstration.pb.h"
 #include "sightline/v1/model.pb.h"
 #include "sightline/v1/search.pb.h"
+#include "sightline/v1/store_export.pb.h"
 #include "storage/status.h"
 
 namespace sightline::storage {
@@ -204,6 +206,25 @@ class ModelStore {
   // stored record is unreadable.
   virtual StatusOr<int> ExpireSearches(std::chrono::system_clock::time_point idle_before,
                                        std::chrono::system_clock::time_point delete_before) = 0;
+
+  // --- Whole store: export and import (sightline admin export|import) ----
+  // Passes every record of the store to `sink`, in the order of
+  // sightline/v1/store_export.proto (without header and trailer, which are
+  // the file's): demonstrations with snapshots by upload, models in full by
+  // name and version, model counters, jobs by creation, environments with
+  // cells by name and version, environment counters, search sessions by id.
+  // Read in one transaction, so the records are one consistent state.
+  // Returns the first error of `sink`, or DATA_LOSS if a stored record
+  // fails its checksum.
+  virtual Status ExportRecords(const std::function<Status(const v1::StoreRecord&)>& sink) = 0;
+
+  // Writes the records `next` yields (nullopt after the last) into this
+  // store, keeping ids, versions, counters, revisions and timestamps, in
+  // one transaction: an error of `next` or of any record (CheckImportRecord;
+  // ALREADY_EXISTS for a duplicate) leaves the store as it was. The store
+  // must be empty (FAILED_PRECONDITION otherwise): imports never merge.
+  virtual Status ImportRecords(
+      const std::function<StatusOr<std::optional<v1::StoreRecord>>()>& next) = 0;
 };
 
 // How a networked backend connects; the SQLite backend ignores it.

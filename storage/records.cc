@@ -28,6 +28,21 @@ std::string Hex(const unsigned char* data, size_t size) {
   return out;
 }
 
+// "<kind> '<name>' version <version>", as the messages about a versioned
+// record name it.
+std::string Describe(std::string_view kind, std::string_view name, int64_t version) {
+  return std::string(kind) + " '" + std::string(name) + "' version " + std::to_string(version);
+}
+
+Status VersionNotFound(std::string_view kind, std::string_view name, int64_t version) {
+  if (version == 0) return NotFound(kind, name);
+  return Status(Code::kNotFound, Describe(kind, name, version) + " not found");
+}
+
+Status DemonstrationDataLoss(std::string_view id, std::string_view what) {
+  return Status(Code::kDataLoss, "demonstration " + std::string(id) + ": " + std::string(what));
+}
+
 }  // namespace
 
 StatusOr<std::string> NewId(std::string_view prefix, int random_bytes) {
@@ -62,6 +77,10 @@ StatusOr<std::string> Sha256Hex(std::string_view bytes) {
     return Status(Code::kInternal, "EVP_Digest(SHA-256) failed");
   }
   return Hex(digest.data(), size);
+}
+
+Status NotFound(std::string_view kind, std::string_view key) {
+  return Status(Code::kNotFound, std::string(kind) + " '" + std::string(key) + "' not found");
 }
 
 int64_t NowMicros() { return ToMicros(std::chrono::system_clock::now()); }
@@ -119,6 +138,79 @@ StatusOr<std::vector<std::string>> IdempotencyConflicts(const v1::Demonstration&
   return conflicts;
 }
 
+StatusOr<v1::Demonstration> RetriedDemonstration(v1::Demonstration existing,
+                                                 const v1::Demonstration& upload) {
+  SIGHTLINE_ASSIGN_OR_RETURN(const std::vector<std::string> conflicts,
+                             IdempotencyConflicts(existing, upload));
+  if (conflicts.empty()) return existing;
+  std::string fields;
+  for (const std::string& field : conflicts) fields += (fields.empty() ? "" : ", ") + field;
+  return Status(Code::kAlreadyExists, "idempotency_key '" + upload.idempotency_key() +
+                                          "' was used for demonstration " + existing.id() +
+                                          " with other content (differs in " + fields + ")");
+}
+
+StatusOr<DemonstrationBlobs> DemonstrationBlobsOf(const v1::Demonstration& demo) {
+  DemonstrationBlobs blobs;
+  SIGHTLINE_ASSIGN_OR_RETURN(blobs.object_types, ObjectTypesBytes(demo));
+  v1::SnapshotBatch batch;
+  *batch.mutable_snapshots() = demo.snapshots();
+  SIGHTLINE_ASSIGN_OR_RETURN(blobs.snapshots, DeterministicBytes(batch));
+  return blobs;
+}
+
+StatusOr<EnvironmentBlobs> EnvironmentBlobsOf(const v1::Environment& environment) {
+  EnvironmentBlobs blobs;
+  SIGHTLINE_ASSIGN_OR_RETURN(blobs.map, DeterministicBytes(environment.map()));
+  v1::OccupancyMap header = environment.map();
+  header.clear_cells();
+  SIGHTLINE_ASSIGN_OR_RETURN(blobs.header, DeterministicBytes(header));
+  return blobs;
+}
+
+StatusOr<DemonstrationToInsert> PrepareDemonstration(const v1::Demonstration& upload) {
+  DemonstrationToInsert out;
+  SIGHTLINE_ASSIGN_OR_RETURN(DemonstrationBlobs blobs, DemonstrationBlobsOf(upload));
+  out.snapshots = std::move(blobs.snapshots);
+  out.object_types = std::move(blobs.object_types);
+  v1::Demonstration& demo = out.demo;
+  *demo.mutable_object_types() = upload.object_types();
+  demo.set_category(upload.category());
+  demo.set_source(upload.source());
+  demo.set_idempotency_key(upload.idempotency_key());
+  demo.set_snapshot_count(upload.snapshots_size());
+  demo.set_object_count(CountObjects(upload));
+  SIGHTLINE_ASSIGN_OR_RETURN(*demo.mutable_sha256(), Sha256Hex(out.snapshots));
+  SIGHTLINE_ASSIGN_OR_RETURN(*demo.mutable_id(), NewId("demo-"));
+  return out;
+}
+
+Status DemonstrationNotFound(std::string_view id) { return NotFound("demonstration", id); }
+
+StatusOr<v1::Demonstration> DemonstrationWithObjectTypes(std::string_view id,
+                                                         const std::string& object_types) {
+  v1::Demonstration demo;
+  // The bytes are a Demonstration holding only object_types.
+  if (!demo.ParseFromString(object_types)) {
+    return DemonstrationDataLoss(id, "unreadable object types");
+  }
+  demo.set_id(std::string(id));
+  return demo;
+}
+
+Status AttachSnapshots(v1::Demonstration& demo, const std::string& snapshots) {
+  SIGHTLINE_ASSIGN_OR_RETURN(const std::string sha256, Sha256Hex(snapshots));
+  if (sha256 != demo.sha256()) {
+    return DemonstrationDataLoss(demo.id(), "snapshots failed their checksum");
+  }
+  v1::SnapshotBatch batch;
+  if (!batch.ParseFromString(snapshots)) {
+    return DemonstrationDataLoss(demo.id(), "unreadable snapshots");
+  }
+  demo.mutable_snapshots()->Swap(batch.mutable_snapshots());
+  return Status::Ok();
+}
+
 StatusOr<std::string> ModelChecksumBytes(const v1::SceneModel& model) {
   if (model.sha256().empty() && !model.has_created_at()) return DeterministicBytes(model);
   v1::SceneModel cleared = model;  // models are large: copy only when needed
@@ -133,6 +225,82 @@ void ClearRelationPoses(v1::SceneModel& model) {
       member.clear_relations();
     }
   }
+}
+
+StatusOr<std::string> PrepareModel(v1::SceneModel& model, int64_t version, int64_t now_us) {
+  model.set_version(version);
+  model.clear_sha256();  // cleared first, so ModelChecksumBytes need not copy
+  model.clear_created_at();
+  SIGHTLINE_ASSIGN_OR_RETURN(std::string bytes, ModelChecksumBytes(model));
+  SIGHTLINE_ASSIGN_OR_RETURN(*model.mutable_sha256(), Sha256Hex(bytes));
+  *model.mutable_created_at() = MicrosToTimestamp(now_us);
+  return bytes;
+}
+
+StatusOr<v1::SceneModel> VerifyModel(std::string_view name, int64_t version, int64_t created_at_us,
+                                     std::string_view sha256, const std::string& bytes, bool full) {
+  SIGHTLINE_ASSIGN_OR_RETURN(std::string actual, Sha256Hex(bytes));
+  if (actual != sha256) {
+    return Status(Code::kDataLoss, Describe("model", name, version) + " failed its checksum");
+  }
+  v1::SceneModel model;
+  if (!model.ParseFromString(bytes) || model.name() != name || model.version() != version) {
+    return Status(Code::kDataLoss,
+                  Describe("model", name, version) + ": stored bytes are not this model");
+  }
+  model.set_sha256(std::move(actual));
+  *model.mutable_created_at() = MicrosToTimestamp(created_at_us);
+  if (!full) ClearRelationPoses(model);
+  return model;
+}
+
+Status ModelNotFound(std::string_view name, int64_t version) {
+  return VersionNotFound("model", name, version);
+}
+
+StatusOr<EnvironmentToInsert> PrepareEnvironment(const v1::Environment& environment) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckName("environment.name", environment.name()));
+  EnvironmentToInsert out;
+  SIGHTLINE_ASSIGN_OR_RETURN(EnvironmentBlobs blobs, EnvironmentBlobsOf(environment));
+  out.map = std::move(blobs.map);
+  out.header = std::move(blobs.header);
+  v1::Environment& stored = out.environment;
+  stored.set_name(environment.name());
+  *stored.mutable_map() = environment.map();
+  stored.mutable_map()->clear_cells();
+  SIGHTLINE_ASSIGN_OR_RETURN(*stored.mutable_sha256(), Sha256Hex(out.map));
+  return out;
+}
+
+StatusOr<v1::Environment> EnvironmentWithoutCells(std::string_view name, int64_t version,
+                                                  int64_t created_at_us, std::string_view sha256,
+                                                  const std::string& header) {
+  v1::Environment environment;
+  environment.set_name(std::string(name));
+  environment.set_version(version);
+  if (!environment.mutable_map()->ParseFromString(header)) {
+    return Status(Code::kDataLoss,
+                  Describe("environment", name, version) + ": unreadable map header");
+  }
+  *environment.mutable_created_at() = MicrosToTimestamp(created_at_us);
+  environment.set_sha256(std::string(sha256));
+  return environment;
+}
+
+Status AttachCells(v1::Environment& environment, const std::string& map) {
+  SIGHTLINE_ASSIGN_OR_RETURN(const std::string sha256, Sha256Hex(map));
+  const std::string described = Describe("environment", environment.name(), environment.version());
+  if (sha256 != environment.sha256()) {
+    return Status(Code::kDataLoss, described + ": map failed its checksum");
+  }
+  if (!environment.mutable_map()->ParseFromString(map)) {
+    return Status(Code::kDataLoss, described + ": unreadable map");
+  }
+  return Status::Ok();
+}
+
+Status EnvironmentNotFound(std::string_view name, int64_t version) {
+  return VersionNotFound("environment", name, version);
 }
 
 }  // namespace sightline::storage

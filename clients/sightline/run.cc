@@ -47,6 +47,7 @@ int RunSightline(int argc, const char* const* argv) {
   AddModelCommands(app, session);
   AddRecognizeCommand(app, session);
   AddSearchCommands(app, session);
+  AddAdminCommands(app, session);
 
   try {
     app.parse(argc, argv);

@@ -79,6 +79,10 @@ class Connection {
 
   // False once the connection to the server is lost; the pool then drops it.
   bool Healthy() const { return PQstatus(conn_) == CONNECTION_OK; }
+  // Healthy(), after reading what the server sent meanwhile without
+  // blocking: a server that restarted closed the socket, and that is seen
+  // here instead of failing the next statement.
+  bool Alive() { return PQconsumeInput(conn_) == 1 && Healthy(); }
   bool InTransaction() const { return PQtransactionStatus(conn_) != PQTRANS_IDLE; }
 
   PGconn* raw() { return conn_; }

@@ -19,7 +19,7 @@ StatusOr<Pool::Lease> Pool::Acquire() {
     if (!idle_.empty()) {
       std::unique_ptr<Connection> conn = std::move(idle_.back());
       idle_.pop_back();
-      if (conn->Healthy()) return Lease(*this, std::move(conn));
+      if (conn->Alive()) return Lease(*this, std::move(conn));
       --open_;
       continue;
     }

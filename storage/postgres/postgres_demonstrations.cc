@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "storage/page_token.h"
+#include "storage/postgres/demonstration_rows.h"
 #include "storage/postgres/postgres_model_store.h"
 #include "storage/postgres/read_page.h"
 #include "storage/records.h"
@@ -28,22 +29,10 @@ constexpr int kExtraColumn = 9;
 // deleted between the conflicting INSERT and the read of that holder.
 constexpr int kKeyAttempts = 3;
 
-Status DataLoss(const std::string& id, std::string_view what) {
-  return Status(Code::kDataLoss, "demonstration " + id + ": " + std::string(what));
-}
-
-Status NotFound(std::string_view id) {
-  return Status(Code::kNotFound, "demonstration '" + std::string(id) + "' not found");
-}
-
 // The metadata of demonstration row `row`, without snapshots.
 StatusOr<v1::Demonstration> ReadDemonstration(const Result& rows, int row) {
-  v1::Demonstration demo;
-  // Parsed first: the blob is a Demonstration holding only object_types.
-  if (!demo.ParseFromString(rows.Bytes(row, 4))) {
-    return DataLoss(rows.Text(row, 0), "unreadable object types");
-  }
-  demo.set_id(rows.Text(row, 0));
+  SIGHTLINE_ASSIGN_OR_RETURN(v1::Demonstration demo,
+                             DemonstrationWithObjectTypes(rows.Text(row, 0), rows.Bytes(row, 4)));
   demo.set_category(rows.Text(row, 1));
   demo.set_source(rows.Text(row, 2));
   demo.set_idempotency_key(rows.Text(row, 3));  // NULL reads as ""
@@ -54,49 +43,19 @@ StatusOr<v1::Demonstration> ReadDemonstration(const Result& rows, int row) {
   return demo;
 }
 
-// Demonstration row `row` with its snapshots, checked against the stored sha256.
+}  // namespace
+
 StatusOr<v1::Demonstration> ReadDemonstrationWithSnapshots(const Result& rows, int row) {
   SIGHTLINE_ASSIGN_OR_RETURN(v1::Demonstration demo, ReadDemonstration(rows, row));
-  const std::string bytes = rows.Bytes(row, kExtraColumn);
-  SIGHTLINE_ASSIGN_OR_RETURN(const std::string sha256, Sha256Hex(bytes));
-  if (sha256 != demo.sha256()) return DataLoss(demo.id(), "snapshots failed their checksum");
-  v1::SnapshotBatch batch;
-  if (!batch.ParseFromString(bytes)) return DataLoss(demo.id(), "unreadable snapshots");
-  demo.mutable_snapshots()->Swap(batch.mutable_snapshots());
+  SIGHTLINE_RETURN_IF_ERROR(AttachSnapshots(demo, rows.Bytes(row, kExtraColumn)));
   return demo;
 }
-
-// `existing` holds the key `upload` came with: it is returned if the upload
-// is a retry of it, else ALREADY_EXISTS naming the differing fields.
-StatusOr<v1::Demonstration> Retried(v1::Demonstration existing, const v1::Demonstration& upload) {
-  SIGHTLINE_ASSIGN_OR_RETURN(const std::vector<std::string> conflicts,
-                             IdempotencyConflicts(existing, upload));
-  if (conflicts.empty()) return existing;
-  std::string fields;
-  for (const std::string& field : conflicts) fields += (fields.empty() ? "" : ", ") + field;
-  return Status(Code::kAlreadyExists, "idempotency_key '" + upload.idempotency_key() +
-                                          "' was used for demonstration " + existing.id() +
-                                          " with other content (differs in " + fields + ")");
-}
-
-}  // namespace
 
 StatusOr<v1::Demonstration> PostgresModelStore::PutDemonstration(const v1::Demonstration& demo) {
   // Serializing and hashing are the expensive part: done before taking a
   // connection.
-  v1::SnapshotBatch batch;
-  *batch.mutable_snapshots() = demo.snapshots();
-  SIGHTLINE_ASSIGN_OR_RETURN(const std::string snapshots, DeterministicBytes(batch));
-  SIGHTLINE_ASSIGN_OR_RETURN(const std::string object_types, ObjectTypesBytes(demo));
-  v1::Demonstration stored;
-  *stored.mutable_object_types() = demo.object_types();
-  stored.set_category(demo.category());
-  stored.set_source(demo.source());
-  stored.set_idempotency_key(demo.idempotency_key());
-  stored.set_snapshot_count(demo.snapshots_size());
-  stored.set_object_count(CountObjects(demo));
-  SIGHTLINE_ASSIGN_OR_RETURN(*stored.mutable_sha256(), Sha256Hex(snapshots));
-  SIGHTLINE_ASSIGN_OR_RETURN(*stored.mutable_id(), NewId("demo-"));
+  SIGHTLINE_ASSIGN_OR_RETURN(DemonstrationToInsert prepared, PrepareDemonstration(demo));
+  v1::Demonstration& stored = prepared.demo;
 
   SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
   Transaction txn(*db);
@@ -110,12 +69,12 @@ StatusOr<v1::Demonstration> PostgresModelStore::PutDemonstration(const v1::Demon
   } else {
     insert.Text(stored.idempotency_key());
   }
-  insert.Bytes(object_types)
+  insert.Bytes(prepared.object_types)
       .Int(stored.snapshot_count())
       .Int(stored.object_count())
       .Text(stored.sha256())
       .Int(now)
-      .Bytes(snapshots);
+      .Bytes(prepared.snapshots);
   // The key is claimed by the INSERT itself, not by a read before it: of
   // two replicas storing one key at once, one inserts and the other, after
   // waiting for it to commit, inserts nothing and reads the row that won
@@ -129,7 +88,7 @@ StatusOr<v1::Demonstration> PostgresModelStore::PutDemonstration(const v1::Demon
                  insert));
     if (inserted.Affected() == 1) {
       SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
-      return stored;
+      return std::move(stored);
     }
     SIGHTLINE_ASSIGN_OR_RETURN(
         const Result existing,
@@ -138,7 +97,7 @@ StatusOr<v1::Demonstration> PostgresModelStore::PutDemonstration(const v1::Demon
     if (existing.rows() == 1) {
       // Nothing was written: the transaction rolls back on return.
       SIGHTLINE_ASSIGN_OR_RETURN(v1::Demonstration holder, ReadDemonstration(existing, 0));
-      return Retried(std::move(holder), stored);
+      return RetriedDemonstration(std::move(holder), stored);
     }
     // The holder was deleted in between: the key is free again.
   }
@@ -155,7 +114,7 @@ StatusOr<v1::Demonstration> PostgresModelStore::GetDemonstration(std::string_vie
                    ? "SELECT " DEMONSTRATION_COLUMNS ", snapshots FROM demonstrations WHERE id = $1"
                    : "SELECT " DEMONSTRATION_COLUMNS " FROM demonstrations WHERE id = $1",
                Params().Text(id)));
-  if (rows.rows() == 0) return NotFound(id);
+  if (rows.rows() == 0) return DemonstrationNotFound(id);
   return include_snapshots ? ReadDemonstrationWithSnapshots(rows, 0) : ReadDemonstration(rows, 0);
 }
 
@@ -188,7 +147,7 @@ Status PostgresModelStore::DeleteDemonstration(std::string_view id) {
   SIGHTLINE_ASSIGN_OR_RETURN(
       const Result deleted,
       db->Exec("DELETE FROM demonstrations WHERE id = $1", Params().Text(id)));
-  if (deleted.Affected() == 0) return NotFound(id);
+  if (deleted.Affected() == 0) return DemonstrationNotFound(id);
   return txn.Commit();
 }
 

@@ -23,57 +23,26 @@ constexpr std::string_view kListing = "environments";
 #define ENVIRONMENT_COLUMNS "name, version, created_at_us, sha256, header"
 constexpr int kMapColumn = 5;
 
-std::string Describe(std::string_view name, int64_t version) {
-  return "environment '" + std::string(name) + "' version " + std::to_string(version);
-}
-
-Status NotFound(std::string_view name, int64_t version) {
-  return Status(Code::kNotFound, version == 0 ? "environment '" + std::string(name) + "' not found"
-                                              : Describe(name, version) + " not found");
-}
-
 // Environment row `row` without its cells.
 StatusOr<v1::Environment> ReadEnvironment(const Result& rows, int row) {
-  v1::Environment environment;
-  environment.set_name(rows.Text(row, 0));
-  environment.set_version(rows.Int(row, 1));
-  if (!environment.mutable_map()->ParseFromString(rows.Bytes(row, 4))) {
-    return Status(Code::kDataLoss,
-                  Describe(environment.name(), environment.version()) + ": unreadable map header");
-  }
-  *environment.mutable_created_at() = MicrosToTimestamp(rows.Int(row, 2));
-  environment.set_sha256(rows.Text(row, 3));
-  return environment;
+  return EnvironmentWithoutCells(rows.Text(row, 0), rows.Int(row, 1), rows.Int(row, 2),
+                                 rows.Text(row, 3), rows.Bytes(row, 4));
 }
 
 // Environment row `row` with the whole map, checked against the stored sha256.
 StatusOr<v1::Environment> ReadEnvironmentWithCells(const Result& rows, int row) {
   SIGHTLINE_ASSIGN_OR_RETURN(v1::Environment environment, ReadEnvironment(rows, row));
-  const std::string bytes = rows.Bytes(row, kMapColumn);
-  SIGHTLINE_ASSIGN_OR_RETURN(const std::string sha256, Sha256Hex(bytes));
-  const std::string described = Describe(environment.name(), environment.version());
-  if (sha256 != environment.sha256()) {
-    return Status(Code::kDataLoss, described + ": map failed its checksum");
-  }
-  if (!environment.mutable_map()->ParseFromString(bytes)) {
-    return Status(Code::kDataLoss, described + ": unreadable map");
-  }
+  SIGHTLINE_RETURN_IF_ERROR(AttachCells(environment, rows.Bytes(row, kMapColumn)));
   return environment;
 }
 
 }  // namespace
 
 StatusOr<v1::Environment> PostgresModelStore::PutEnvironment(const v1::Environment& environment) {
-  SIGHTLINE_RETURN_IF_ERROR(CheckName("environment.name", environment.name()));
   // Serializing and hashing a large map are the expensive part: done before
   // taking a connection.
-  SIGHTLINE_ASSIGN_OR_RETURN(const std::string map, DeterministicBytes(environment.map()));
-  v1::Environment stored;
-  stored.set_name(environment.name());
-  *stored.mutable_map() = environment.map();
-  stored.mutable_map()->clear_cells();
-  SIGHTLINE_ASSIGN_OR_RETURN(const std::string header, DeterministicBytes(stored.map()));
-  SIGHTLINE_ASSIGN_OR_RETURN(*stored.mutable_sha256(), Sha256Hex(map));
+  SIGHTLINE_ASSIGN_OR_RETURN(EnvironmentToInsert prepared, PrepareEnvironment(environment));
+  v1::Environment& stored = prepared.environment;
 
   SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
   Transaction txn(*db);
@@ -90,11 +59,11 @@ StatusOr<v1::Environment> PostgresModelStore::PutEnvironment(const v1::Environme
                                          .Int(version)
                                          .Int(now)
                                          .Text(stored.sha256())
-                                         .Bytes(header)
-                                         .Bytes(map))
+                                         .Bytes(prepared.header)
+                                         .Bytes(prepared.map))
                                 .status());
   SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
-  return stored;
+  return std::move(stored);
 }
 
 StatusOr<v1::Environment> PostgresModelStore::GetEnvironment(std::string_view name, int64_t version,
@@ -111,7 +80,7 @@ StatusOr<v1::Environment> PostgresModelStore::GetEnvironment(std::string_view na
                      Params().Text(name))
           : db->Exec("SELECT " + columns + " FROM environments WHERE name = $1 AND version = $2",
                      Params().Text(name).Int(version)));
-  if (rows.rows() == 0) return NotFound(name, version);
+  if (rows.rows() == 0) return EnvironmentNotFound(name, version);
   return include_cells ? ReadEnvironmentWithCells(rows, 0) : ReadEnvironment(rows, 0);
 }
 
@@ -144,7 +113,7 @@ StatusOr<int> PostgresModelStore::DeleteEnvironment(std::string_view name, int64
       version == 0 ? db->Exec("DELETE FROM environments WHERE name = $1", Params().Text(name))
                    : db->Exec("DELETE FROM environments WHERE name = $1 AND version = $2",
                               Params().Text(name).Int(version)));
-  if (deleted.Affected() == 0) return NotFound(name, version);
+  if (deleted.Affected() == 0) return EnvironmentNotFound(name, version);
   SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
   return deleted.Affected();
 }

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "storage/job_rules.h"
 #include "storage/page_token.h"
 #include "storage/postgres/postgres_model_store.h"
 #include "storage/postgres/read_page.h"
@@ -19,40 +20,10 @@ namespace sightline::storage::postgres {
 namespace {
 
 constexpr std::string_view kListing = "jobs";
-// Keeps now + lease far from int64 overflow; a week is beyond any sensible
-// renewal interval.
-constexpr std::chrono::seconds kMaxLease = std::chrono::hours(24 * 7);
-
-StatusOr<int64_t> LeaseMicros(std::chrono::seconds lease) {
-  if (lease < std::chrono::seconds(0) || lease > kMaxLease) {
-    return Status(Code::kInvalidArgument, "lease: must be between 0 and " +
-                                              std::to_string(kMaxLease.count()) + " s, got " +
-                                              std::to_string(lease.count()) + " s");
-  }
-  return std::chrono::duration_cast<std::chrono::microseconds>(lease).count();
-}
-
-Status CheckWorker(std::string_view worker) {
-  if (!worker.empty()) return Status::Ok();
-  return Status(Code::kInvalidArgument, "worker: required");
-}
-
-Status NotFound(std::string_view id) {
-  return Status(Code::kNotFound, "job '" + std::string(id) + "' not found");
-}
 
 // Row `row` of (id, job, ...).
 StatusOr<v1::Job> ReadJob(const Result& rows, int row) {
-  v1::Job job;
-  if (!job.ParseFromString(rows.Bytes(row, 1))) {
-    return Status(Code::kDataLoss, "job " + rows.Text(row, 0) + ": unreadable");
-  }
-  return job;
-}
-
-bool Finished(v1::JobState state) {
-  return state == v1::JOB_STATE_SUCCEEDED || state == v1::JOB_STATE_FAILED ||
-         state == v1::JOB_STATE_CANCELLED;
+  return ParseJob(rows.Text(row, 0), rows.Bytes(row, 1));
 }
 
 // Inside a transaction on `db`: the job, its row locked until the
@@ -61,7 +32,7 @@ StatusOr<v1::Job> LockJob(Connection& db, std::string_view id) {
   SIGHTLINE_ASSIGN_OR_RETURN(
       const Result rows,
       db.Exec("SELECT id, job FROM jobs WHERE id = $1 FOR UPDATE", Params().Text(id)));
-  if (rows.rows() == 0) return NotFound(id);
+  if (rows.rows() == 0) return JobNotFound(id);
   return ReadJob(rows, 0);
 }
 
@@ -70,15 +41,10 @@ StatusOr<v1::Job> LockHeldJob(Connection& db, std::string_view worker, std::stri
   SIGHTLINE_ASSIGN_OR_RETURN(
       const Result rows,
       db.Exec("SELECT id, job, worker FROM jobs WHERE id = $1 FOR UPDATE", Params().Text(id)));
-  if (rows.rows() == 0) return NotFound(id);
+  if (rows.rows() == 0) return JobNotFound(id);
   SIGHTLINE_ASSIGN_OR_RETURN(v1::Job job, ReadJob(rows, 0));
   const std::string holder = rows.IsNull(0, 2) ? "" : rows.Text(0, 2);  // NULL: nobody
-  if (job.state() != v1::JOB_STATE_RUNNING || holder != worker) {
-    return Status(Code::kFailedPrecondition,
-                  "job " + job.id() + " is not held by worker '" + std::string(worker) +
-                      "' (state " + v1::JobState_Name(job.state()) +
-                      (holder.empty() ? "" : ", held by '" + holder + "'") + ")");
-  }
+  SIGHTLINE_RETURN_IF_ERROR(CheckHeldBy(job, holder, worker));
   return job;
 }
 
@@ -105,13 +71,8 @@ Status WriteJob(Connection& db, const v1::Job& job, std::string_view worker, int
 }  // namespace
 
 StatusOr<v1::Job> PostgresModelStore::CreateJob(const v1::Job& job) {
-  v1::Job stored;
-  stored.set_category(job.category().empty() ? job.request().category() : job.category());
-  *stored.mutable_request() = job.request();
-  stored.set_state(v1::JOB_STATE_QUEUED);
-  SIGHTLINE_ASSIGN_OR_RETURN(*stored.mutable_id(), NewId("job-"));
   const int64_t now = NowMicros();
-  *stored.mutable_created_at() = MicrosToTimestamp(now);
+  SIGHTLINE_ASSIGN_OR_RETURN(v1::Job stored, NewJob(job, now));
   SIGHTLINE_ASSIGN_OR_RETURN(const std::string bytes, DeterministicBytes(stored));
 
   SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
@@ -133,7 +94,7 @@ StatusOr<v1::Job> PostgresModelStore::GetJob(std::string_view id) {
   SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
   SIGHTLINE_ASSIGN_OR_RETURN(const Result rows,
                              db->Exec("SELECT id, job FROM jobs WHERE id = $1", Params().Text(id)));
-  if (rows.rows() == 0) return NotFound(id);
+  if (rows.rows() == 0) return JobNotFound(id);
   return ReadJob(rows, 0);
 }
 
@@ -182,10 +143,7 @@ StatusOr<std::optional<v1::Job>> PostgresModelStore::ClaimJob(std::string_view w
     if (rows.rows() == 0) return std::optional<v1::Job>();
     SIGHTLINE_ASSIGN_OR_RETURN(job, ReadJob(rows, 0));
   }
-  // A job taken over from a dead worker starts over: its progress is stale.
-  job.set_state(v1::JOB_STATE_RUNNING);
-  job.clear_progress();
-  *job.mutable_started_at() = MicrosToTimestamp(now);
+  MarkClaimed(job, now);
   SIGHTLINE_RETURN_IF_ERROR(WriteJob(*db, job, worker, now + lease_us, now));
   SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
   return std::optional<v1::Job>(std::move(job));
@@ -193,27 +151,17 @@ StatusOr<std::optional<v1::Job>> PostgresModelStore::ClaimJob(std::string_view w
 
 Status PostgresModelStore::UpdateJob(std::string_view worker, const v1::Job& job,
                                      std::chrono::seconds lease) {
-  if (job.state() != v1::JOB_STATE_RUNNING && job.state() != v1::JOB_STATE_FAILED) {
-    return Status(Code::kInvalidArgument, "job.state: UpdateJob writes RUNNING or FAILED, got " +
-                                              v1::JobState_Name(job.state()) +
-                                              " (CompleteJob finishes a job)");
-  }
+  SIGHTLINE_RETURN_IF_ERROR(CheckUpdateState(job));
   SIGHTLINE_ASSIGN_OR_RETURN(const int64_t lease_us, LeaseMicros(lease));
   SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
   Transaction txn(*db);
   SIGHTLINE_RETURN_IF_ERROR(txn.Begin());
   SIGHTLINE_ASSIGN_OR_RETURN(v1::Job stored, LockHeldJob(*db, worker, job.id()));
   const int64_t now = NowMicros();
-  *stored.mutable_progress() = job.progress();
-  if (job.state() == v1::JOB_STATE_FAILED) {
-    stored.set_state(v1::JOB_STATE_FAILED);
-    stored.set_error_code(job.error_code());
-    stored.set_error_message(job.error_message());
-    *stored.mutable_finished_at() = MicrosToTimestamp(now);
-    SIGHTLINE_RETURN_IF_ERROR(WriteJob(*db, stored, "", 0, now));
-  } else {
-    SIGHTLINE_RETURN_IF_ERROR(WriteJob(*db, stored, worker, now + lease_us, now));
-  }
+  ApplyUpdate(stored, job, now);
+  // A failed job is let go of; a running one keeps its worker, lease extended.
+  SIGHTLINE_RETURN_IF_ERROR(
+      WriteJob(*db, stored, IsFinished(stored.state()) ? "" : worker, now + lease_us, now));
   return txn.Commit();
 }
 
@@ -230,11 +178,7 @@ StatusOr<v1::SceneModel> PostgresModelStore::CompleteJob(std::string_view worker
   to_store.set_job_id(stored.id());
   SIGHTLINE_ASSIGN_OR_RETURN(v1::SceneModel written, InsertModel(*db, std::move(to_store)));
   const int64_t now = NowMicros();
-  stored.set_state(v1::JOB_STATE_SUCCEEDED);
-  stored.set_model_version(written.version());
-  *stored.mutable_progress() = job.progress();
-  *stored.mutable_summary() = job.has_summary() ? job.summary() : written.summary();
-  *stored.mutable_finished_at() = MicrosToTimestamp(now);
+  MarkSucceeded(stored, job, written, now);
   SIGHTLINE_RETURN_IF_ERROR(WriteJob(*db, stored, "", 0, now));
   SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
   return written;
@@ -245,10 +189,9 @@ StatusOr<v1::Job> PostgresModelStore::CancelJob(std::string_view id) {
   Transaction txn(*db);
   SIGHTLINE_RETURN_IF_ERROR(txn.Begin());
   SIGHTLINE_ASSIGN_OR_RETURN(v1::Job job, LockJob(*db, id));
-  if (Finished(job.state())) return job;
+  if (IsFinished(job.state())) return job;
   const int64_t now = NowMicros();
-  job.set_state(v1::JOB_STATE_CANCELLED);
-  *job.mutable_finished_at() = MicrosToTimestamp(now);
+  MarkCancelled(job, now);
   SIGHTLINE_RETURN_IF_ERROR(WriteJob(*db, job, "", 0, now));
   SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
   return job;
@@ -273,10 +216,7 @@ Status PostgresModelStore::ReleaseJobs(std::string_view worker) {
   }
   const int64_t now = NowMicros();
   for (v1::Job& job : held) {
-    // Back to how CreateJob left it, so the next claim starts cleanly.
-    job.set_state(v1::JOB_STATE_QUEUED);
-    job.clear_progress();
-    job.clear_started_at();
+    MarkQueued(job);
     SIGHTLINE_RETURN_IF_ERROR(WriteJob(*db, job, "", 0, now));
   }
   return txn.Commit();

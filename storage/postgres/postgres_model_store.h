@@ -62,6 +62,10 @@ class PostgresModelStore final : public ModelStore {
   StatusOr<int> ExpireSearches(std::chrono::system_clock::time_point idle_before,
                                std::chrono::system_clock::time_point delete_before) override;
 
+  Status ExportRecords(const std::function<Status(const v1::StoreRecord&)>& sink) override;
+  Status ImportRecords(
+      const std::function<StatusOr<std::optional<v1::StoreRecord>>()>& next) override;
+
  private:
   PostgresModelStore(std::string conninfo, PoolOptions options)
       : conninfo_(conninfo), pool_(std::move(conninfo), options) {}

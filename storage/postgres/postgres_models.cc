@@ -4,7 +4,6 @@
 
 #include <limits>
 #include <string>
-#include <utility>
 
 #include "storage/page_token.h"
 #include "storage/postgres/postgres_model_store.h"
@@ -20,32 +19,14 @@ constexpr std::string_view kNamesListing = "models";
 constexpr std::string_view kVersionsListing = "model-versions";
 constexpr std::string_view kColumns = "name, version, created_at_us, sha256, bytes";
 
-std::string Describe(std::string_view name, int64_t version) {
-  return "model '" + std::string(name) + "' version " + std::to_string(version);
-}
-
 std::string Sql(std::string_view head, std::string_view tail) {
   return std::string(head) + std::string(kColumns) + std::string(tail);
 }
 
-// Row `row` of (name, version, created_at_us, sha256, bytes), verified: its
-// bytes must hash to its sha256 and parse to the model the row says it is.
+// Row `row` of (name, version, created_at_us, sha256, bytes), verified.
 StatusOr<v1::SceneModel> ReadModel(const Result& rows, int row, bool full) {
-  const std::string name = rows.Text(row, 0);
-  const int64_t version = rows.Int(row, 1);
-  const std::string bytes = rows.Bytes(row, 4);
-  SIGHTLINE_ASSIGN_OR_RETURN(std::string sha256, Sha256Hex(bytes));
-  if (sha256 != rows.Text(row, 3)) {
-    return Status(Code::kDataLoss, Describe(name, version) + " failed its checksum");
-  }
-  v1::SceneModel model;
-  if (!model.ParseFromString(bytes) || model.name() != name || model.version() != version) {
-    return Status(Code::kDataLoss, Describe(name, version) + ": stored bytes are not this model");
-  }
-  model.set_sha256(std::move(sha256));
-  *model.mutable_created_at() = MicrosToTimestamp(rows.Int(row, 2));
-  if (!full) ClearRelationPoses(model);
-  return model;
+  return VerifyModel(rows.Text(row, 0), rows.Int(row, 1), rows.Int(row, 2), rows.Text(row, 3),
+                     rows.Bytes(row, 4), full);
 }
 
 StatusOr<v1::SceneModel> ReadBasicModel(const Result& rows, int row) {
@@ -61,13 +42,8 @@ Status Notify(Connection& db, std::string_view name) {
 StatusOr<v1::SceneModel> PostgresModelStore::InsertModel(Connection& db, v1::SceneModel model) {
   SIGHTLINE_RETURN_IF_ERROR(CheckName("model.name", model.name()));
   SIGHTLINE_ASSIGN_OR_RETURN(const int64_t version, NextVersion(db, "model_names", model.name()));
-  model.set_version(version);
-  model.clear_sha256();
-  model.clear_created_at();
-  SIGHTLINE_ASSIGN_OR_RETURN(const std::string bytes, ModelChecksumBytes(model));
-  SIGHTLINE_ASSIGN_OR_RETURN(*model.mutable_sha256(), Sha256Hex(bytes));
   const int64_t now = NowMicros();
-  *model.mutable_created_at() = MicrosToTimestamp(now);
+  SIGHTLINE_ASSIGN_OR_RETURN(const std::string bytes, PrepareModel(model, version, now));
   SIGHTLINE_RETURN_IF_ERROR(
       db.Exec("INSERT INTO models (name, version, created_at_us, sha256, bytes)"
               " VALUES ($1, $2, $3, $4, $5)",
@@ -98,10 +74,7 @@ StatusOr<v1::SceneModel> PostgresModelStore::GetModel(std::string_view name, int
                               Params().Text(name))
                    : db->Exec(Sql("SELECT ", " FROM models WHERE name = $1 AND version = $2"),
                               Params().Text(name).Int(version)));
-  if (rows.rows() == 0) {
-    return Status(Code::kNotFound, version == 0 ? "model '" + std::string(name) + "' not found"
-                                                : Describe(name, version) + " not found");
-  }
+  if (rows.rows() == 0) return ModelNotFound(name, version);
   return ReadModel(rows, 0, full);
 }
 
@@ -151,10 +124,7 @@ StatusOr<int> PostgresModelStore::DeleteModel(std::string_view name, int64_t ver
       version == 0 ? db->Exec("DELETE FROM models WHERE name = $1", Params().Text(name))
                    : db->Exec("DELETE FROM models WHERE name = $1 AND version = $2",
                               Params().Text(name).Int(version)));
-  if (deleted.Affected() == 0) {
-    return Status(Code::kNotFound, version == 0 ? "model '" + std::string(name) + "' not found"
-                                                : Describe(name, version) + " not found");
-  }
+  if (deleted.Affected() == 0) return ModelNotFound(name, version);
   SIGHTLINE_RETURN_IF_ERROR(Notify(*db, name));
   SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
   return deleted.Affected();

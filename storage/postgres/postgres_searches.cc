@@ -9,30 +9,20 @@
 
 #include "storage/postgres/postgres_model_store.h"
 #include "storage/records.h"
+#include "storage/search_rules.h"
 #include "storage/status_macros.h"
 
 namespace sightline::storage::postgres {
 namespace {
-
-// Whoever knows a session's id can drive that robot's search.
-constexpr int kIdRandomBytes = 16;
 
 // Key of the advisory lock ExpireSearches holds, "sightexp" in ASCII: one
 // sweep at a time across the replicas, so two sweeps with different cut-offs
 // never lock the same rows in opposite orders (a deadlock).
 constexpr int64_t kExpiryLock = 0x7369676874'657870LL;
 
-Status NotFound(std::string_view id) {
-  return Status(Code::kNotFound, "search session '" + std::string(id) + "' not found");
-}
-
 // Row `row` of (id, body, ...).
 StatusOr<v1::SearchSession> ReadSearch(const Result& rows, int row) {
-  v1::SearchSession session;
-  if (!session.ParseFromString(rows.Bytes(row, 1))) {
-    return Status(Code::kDataLoss, "search session " + rows.Text(row, 0) + ": unreadable");
-  }
-  return session;
+  return ParseSearch(rows.Text(row, 0), rows.Bytes(row, 1));
 }
 
 // Rewrites the session's row, columns and body from `session`.
@@ -54,12 +44,8 @@ Status WriteSearch(Connection& db, const v1::SearchSession& session) {
 }  // namespace
 
 StatusOr<v1::SearchSession> PostgresModelStore::CreateSearch(const v1::SearchSession& session) {
-  v1::SearchSession stored = session;
-  SIGHTLINE_ASSIGN_OR_RETURN(*stored.mutable_id(), NewId("search-", kIdRandomBytes));
-  stored.set_revision(1);
   const int64_t now = NowMicros();
-  *stored.mutable_created_at() = MicrosToTimestamp(now);
-  *stored.mutable_updated_at() = MicrosToTimestamp(now);
+  SIGHTLINE_ASSIGN_OR_RETURN(v1::SearchSession stored, NewSearch(session, now));
   SIGHTLINE_ASSIGN_OR_RETURN(const std::string body, DeterministicBytes(stored));
 
   SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
@@ -82,7 +68,7 @@ StatusOr<v1::SearchSession> PostgresModelStore::GetSearch(std::string_view id) {
   SIGHTLINE_ASSIGN_OR_RETURN(
       const Result rows,
       db->Exec("SELECT id, body FROM search_sessions WHERE id = $1", Params().Text(id)));
-  if (rows.rows() == 0) return NotFound(id);
+  if (rows.rows() == 0) return SearchNotFound(id);
   return ReadSearch(rows, 0);
 }
 
@@ -98,19 +84,11 @@ StatusOr<v1::SearchSession> PostgresModelStore::UpdateSearch(const v1::SearchSes
         const Result rows,
         db->Exec("SELECT revision, created_at_us FROM search_sessions WHERE id = $1 FOR UPDATE",
                  Params().Text(session.id())));
-    if (rows.rows() == 0) return NotFound(session.id());
-    const int64_t revision = rows.Int(0, 0);
-    if (revision != session.revision()) {
-      return Status(Code::kAborted, "search session " + session.id() + " changed since revision " +
-                                        std::to_string(session.revision()) + " (now " +
-                                        std::to_string(revision) + "); re-read it and retry");
-    }
+    if (rows.rows() == 0) return SearchNotFound(session.id());
+    SIGHTLINE_RETURN_IF_ERROR(CheckRevision(session, rows.Int(0, 0)));
     created_at_us = rows.Int(0, 1);
   }
-  v1::SearchSession stored = session;
-  stored.set_revision(session.revision() + 1);
-  *stored.mutable_created_at() = MicrosToTimestamp(created_at_us);
-  *stored.mutable_updated_at() = MicrosToTimestamp(NowMicros());
+  v1::SearchSession stored = Revised(session, created_at_us, NowMicros());
   SIGHTLINE_RETURN_IF_ERROR(WriteSearch(*db, stored));
   SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
   return stored;
@@ -143,11 +121,7 @@ StatusOr<int> PostgresModelStore::ExpireSearches(
     }
   }
   for (v1::SearchSession& session : idle) {
-    // A new revision, so a replica's write based on the active session is
-    // refused; updated_at stays, so deletion still counts from the robot's
-    // last change.
-    session.set_state(v1::SEARCH_EXPIRED);
-    session.set_revision(session.revision() + 1);
+    MarkExpired(session);
     SIGHTLINE_RETURN_IF_ERROR(WriteSearch(*db, session));
   }
   SIGHTLINE_RETURN_IF_ERROR(txn.Commit());

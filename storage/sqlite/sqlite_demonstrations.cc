@@ -8,6 +8,7 @@
 #include "storage/page_token.h"
 #include "storage/records.h"
 #include "storage/sqlite/connection.h"
+#include "storage/sqlite/demonstration_rows.h"
 #include "storage/sqlite/read_page.h"
 #include "storage/sqlite/sqlite_model_store.h"
 #include "storage/status_macros.h"
@@ -24,16 +25,10 @@ constexpr std::string_view kListing = "demonstrations";
   "sha256, created_at_us"
 constexpr int kExtraColumn = 9;
 
-Status DataLoss(const std::string& id, std::string_view what) {
-  return Status(Code::kDataLoss, "demonstration " + id + ": " + std::string(what));
-}
-
 // The metadata of a demonstration row, without snapshots.
 StatusOr<v1::Demonstration> ReadDemonstration(const Statement& row) {
-  v1::Demonstration demo;
-  // Parsed first: the blob is a Demonstration holding only object_types.
-  if (!demo.ParseFromString(row.Blob(4))) return DataLoss(row.Text(0), "unreadable object types");
-  demo.set_id(row.Text(0));
+  SIGHTLINE_ASSIGN_OR_RETURN(v1::Demonstration demo,
+                             DemonstrationWithObjectTypes(row.Text(0), row.Blob(4)));
   demo.set_category(row.Text(1));
   demo.set_source(row.Text(2));
   demo.set_idempotency_key(row.Text(3));  // NULL reads as ""
@@ -44,35 +39,18 @@ StatusOr<v1::Demonstration> ReadDemonstration(const Statement& row) {
   return demo;
 }
 
-// A demonstration row with its snapshots, checked against the stored sha256.
+}  // namespace
+
 StatusOr<v1::Demonstration> ReadDemonstrationWithSnapshots(const Statement& row) {
   SIGHTLINE_ASSIGN_OR_RETURN(v1::Demonstration demo, ReadDemonstration(row));
-  const std::string bytes = row.Blob(kExtraColumn);
-  SIGHTLINE_ASSIGN_OR_RETURN(const std::string sha256, Sha256Hex(bytes));
-  if (sha256 != demo.sha256()) return DataLoss(demo.id(), "snapshots failed their checksum");
-  v1::SnapshotBatch batch;
-  if (!batch.ParseFromString(bytes)) return DataLoss(demo.id(), "unreadable snapshots");
-  demo.mutable_snapshots()->Swap(batch.mutable_snapshots());
+  SIGHTLINE_RETURN_IF_ERROR(AttachSnapshots(demo, row.Blob(kExtraColumn)));
   return demo;
 }
 
-}  // namespace
-
 StatusOr<v1::Demonstration> SqliteModelStore::PutDemonstration(const v1::Demonstration& demo) {
   // Serializing and hashing are the expensive part: done before the lock.
-  v1::SnapshotBatch batch;
-  *batch.mutable_snapshots() = demo.snapshots();
-  SIGHTLINE_ASSIGN_OR_RETURN(const std::string snapshots, DeterministicBytes(batch));
-  SIGHTLINE_ASSIGN_OR_RETURN(const std::string object_types, ObjectTypesBytes(demo));
-  v1::Demonstration stored;
-  *stored.mutable_object_types() = demo.object_types();
-  stored.set_category(demo.category());
-  stored.set_source(demo.source());
-  stored.set_idempotency_key(demo.idempotency_key());
-  stored.set_snapshot_count(demo.snapshots_size());
-  stored.set_object_count(CountObjects(demo));
-  SIGHTLINE_ASSIGN_OR_RETURN(*stored.mutable_sha256(), Sha256Hex(snapshots));
-  SIGHTLINE_ASSIGN_OR_RETURN(*stored.mutable_id(), NewId("demo-"));
+  SIGHTLINE_ASSIGN_OR_RETURN(DemonstrationToInsert prepared, PrepareDemonstration(demo));
+  v1::Demonstration& stored = prepared.demo;
 
   std::lock_guard lock(mu_);
   Transaction txn(*db_);
@@ -84,16 +62,7 @@ StatusOr<v1::Demonstration> SqliteModelStore::PutDemonstration(const v1::Demonst
     SIGHTLINE_ASSIGN_OR_RETURN(const bool found, query.Step());
     if (found) {
       SIGHTLINE_ASSIGN_OR_RETURN(v1::Demonstration existing, ReadDemonstration(query));
-      SIGHTLINE_ASSIGN_OR_RETURN(const std::vector<std::string> conflicts,
-                                 IdempotencyConflicts(existing, stored));
-      if (!conflicts.empty()) {
-        std::string fields;
-        for (const std::string& field : conflicts) fields += (fields.empty() ? "" : ", ") + field;
-        return Status(Code::kAlreadyExists, "idempotency_key '" + demo.idempotency_key() +
-                                                "' was used for demonstration " + existing.id() +
-                                                " with other content (differs in " + fields + ")");
-      }
-      return existing;  // a retried upload: nothing to write
+      return RetriedDemonstration(std::move(existing), stored);  // nothing to write
     }
   }
 
@@ -107,15 +76,15 @@ StatusOr<v1::Demonstration> SqliteModelStore::PutDemonstration(const v1::Demonst
   } else {
     insert.Bind(4, stored.idempotency_key());
   }
-  insert.BindBlob(5, object_types)
+  insert.BindBlob(5, prepared.object_types)
       .Bind(6, int64_t{stored.snapshot_count()})
       .Bind(7, int64_t{stored.object_count()})
       .Bind(8, stored.sha256())
       .Bind(9, now)
-      .BindBlob(10, snapshots);
+      .BindBlob(10, prepared.snapshots);
   SIGHTLINE_RETURN_IF_ERROR(insert.Run());
   SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
-  return stored;
+  return std::move(stored);
 }
 
 StatusOr<v1::Demonstration> SqliteModelStore::GetDemonstration(std::string_view id,
@@ -127,9 +96,7 @@ StatusOr<v1::Demonstration> SqliteModelStore::GetDemonstration(std::string_view 
                                                      " FROM demonstrations WHERE id = ?1");
   query.Bind(1, id);
   SIGHTLINE_ASSIGN_OR_RETURN(const bool found, query.Step());
-  if (!found) {
-    return Status(Code::kNotFound, "demonstration '" + std::string(id) + "' not found");
-  }
+  if (!found) return DemonstrationNotFound(id);
   return include_snapshots ? ReadDemonstrationWithSnapshots(query) : ReadDemonstration(query);
 }
 
@@ -159,9 +126,7 @@ Status SqliteModelStore::DeleteDemonstration(std::string_view id) {
   Statement remove = db_->Prepare("DELETE FROM demonstrations WHERE id = ?1");
   remove.Bind(1, id);
   SIGHTLINE_RETURN_IF_ERROR(remove.Run());
-  if (db_->Changes() == 0) {
-    return Status(Code::kNotFound, "demonstration '" + std::string(id) + "' not found");
-  }
+  if (db_->Changes() == 0) return DemonstrationNotFound(id);
   return txn.Commit();
 }
 

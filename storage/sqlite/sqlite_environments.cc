@@ -23,57 +23,25 @@ constexpr std::string_view kListing = "environments";
 #define ENVIRONMENT_COLUMNS "name, version, created_at_us, sha256, header"
 constexpr int kMapColumn = 5;
 
-std::string Describe(std::string_view name, int64_t version) {
-  return "environment '" + std::string(name) + "' version " + std::to_string(version);
-}
-
-Status NotFound(std::string_view name, int64_t version) {
-  return Status(Code::kNotFound, version == 0 ? "environment '" + std::string(name) + "' not found"
-                                              : Describe(name, version) + " not found");
-}
-
 // An environment row without its cells.
 StatusOr<v1::Environment> ReadEnvironment(const Statement& row) {
-  v1::Environment environment;
-  environment.set_name(row.Text(0));
-  environment.set_version(row.Int(1));
-  if (!environment.mutable_map()->ParseFromString(row.Blob(4))) {
-    return Status(Code::kDataLoss,
-                  Describe(environment.name(), environment.version()) + ": unreadable map header");
-  }
-  *environment.mutable_created_at() = MicrosToTimestamp(row.Int(2));
-  environment.set_sha256(row.Text(3));
-  return environment;
+  return EnvironmentWithoutCells(row.Text(0), row.Int(1), row.Int(2), row.Text(3), row.Blob(4));
 }
 
 // An environment row with the whole map, checked against the stored sha256.
 StatusOr<v1::Environment> ReadEnvironmentWithCells(const Statement& row) {
   SIGHTLINE_ASSIGN_OR_RETURN(v1::Environment environment, ReadEnvironment(row));
-  const std::string bytes = row.Blob(kMapColumn);
-  SIGHTLINE_ASSIGN_OR_RETURN(const std::string sha256, Sha256Hex(bytes));
-  const std::string described = Describe(environment.name(), environment.version());
-  if (sha256 != environment.sha256()) {
-    return Status(Code::kDataLoss, described + ": map failed its checksum");
-  }
-  if (!environment.mutable_map()->ParseFromString(bytes)) {
-    return Status(Code::kDataLoss, described + ": unreadable map");
-  }
+  SIGHTLINE_RETURN_IF_ERROR(AttachCells(environment, row.Blob(kMapColumn)));
   return environment;
 }
 
 }  // namespace
 
 StatusOr<v1::Environment> SqliteModelStore::PutEnvironment(const v1::Environment& environment) {
-  SIGHTLINE_RETURN_IF_ERROR(CheckName("environment.name", environment.name()));
   // Serializing and hashing a large map are the expensive part: done before
   // the lock.
-  SIGHTLINE_ASSIGN_OR_RETURN(const std::string map, DeterministicBytes(environment.map()));
-  v1::Environment stored;
-  stored.set_name(environment.name());
-  *stored.mutable_map() = environment.map();
-  stored.mutable_map()->clear_cells();
-  SIGHTLINE_ASSIGN_OR_RETURN(const std::string header, DeterministicBytes(stored.map()));
-  SIGHTLINE_ASSIGN_OR_RETURN(*stored.mutable_sha256(), Sha256Hex(map));
+  SIGHTLINE_ASSIGN_OR_RETURN(EnvironmentToInsert prepared, PrepareEnvironment(environment));
+  v1::Environment& stored = prepared.environment;
 
   std::lock_guard lock(mu_);
   Transaction txn(*db_);
@@ -86,10 +54,10 @@ StatusOr<v1::Environment> SqliteModelStore::PutEnvironment(const v1::Environment
   Statement insert = db_->Prepare("INSERT INTO environments (" ENVIRONMENT_COLUMNS
                                   ", map) VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
   insert.Bind(1, stored.name()).Bind(2, version).Bind(3, now).Bind(4, stored.sha256());
-  insert.BindBlob(5, header).BindBlob(6, map);
+  insert.BindBlob(5, prepared.header).BindBlob(6, prepared.map);
   SIGHTLINE_RETURN_IF_ERROR(insert.Run());
   SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
-  return stored;
+  return std::move(stored);
 }
 
 StatusOr<v1::Environment> SqliteModelStore::GetEnvironment(std::string_view name, int64_t version,
@@ -103,7 +71,7 @@ StatusOr<v1::Environment> SqliteModelStore::GetEnvironment(std::string_view name
   query.Bind(1, name);
   if (version != 0) query.Bind(2, version);
   SIGHTLINE_ASSIGN_OR_RETURN(const bool found, query.Step());
-  if (!found) return NotFound(name, version);
+  if (!found) return EnvironmentNotFound(name, version);
   return include_cells ? ReadEnvironmentWithCells(query) : ReadEnvironment(query);
 }
 
@@ -139,7 +107,7 @@ StatusOr<int> SqliteModelStore::DeleteEnvironment(std::string_view name, int64_t
   if (version != 0) remove.Bind(2, version);
   SIGHTLINE_RETURN_IF_ERROR(remove.Run());
   const int deleted = db_->Changes();
-  if (deleted == 0) return NotFound(name, version);
+  if (deleted == 0) return EnvironmentNotFound(name, version);
   SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
   return deleted;
 }

@@ -6,6 +6,7 @@
 #include <string>
 #include <utility>
 
+#include "storage/job_rules.h"
 #include "storage/page_token.h"
 #include "storage/records.h"
 #include "storage/sqlite/connection.h"
@@ -17,37 +18,9 @@ namespace sightline::storage::sqlite {
 namespace {
 
 constexpr std::string_view kListing = "jobs";
-// Keeps now + lease far from int64 overflow; a week is beyond any sensible
-// renewal interval.
-constexpr std::chrono::seconds kMaxLease = std::chrono::hours(24 * 7);
-
-StatusOr<int64_t> LeaseMicros(std::chrono::seconds lease) {
-  if (lease < std::chrono::seconds(0) || lease > kMaxLease) {
-    return Status(Code::kInvalidArgument, "lease: must be between 0 and " +
-                                              std::to_string(kMaxLease.count()) + " s, got " +
-                                              std::to_string(lease.count()) + " s");
-  }
-  return std::chrono::duration_cast<std::chrono::microseconds>(lease).count();
-}
-
-Status CheckWorker(std::string_view worker) {
-  if (!worker.empty()) return Status::Ok();
-  return Status(Code::kInvalidArgument, "worker: required");
-}
 
 // A row starting (id, job, ...).
-StatusOr<v1::Job> ReadJob(const Statement& row) {
-  v1::Job job;
-  if (!job.ParseFromString(row.Blob(1))) {
-    return Status(Code::kDataLoss, "job " + row.Text(0) + ": unreadable");
-  }
-  return job;
-}
-
-bool Finished(v1::JobState state) {
-  return state == v1::JOB_STATE_SUCCEEDED || state == v1::JOB_STATE_FAILED ||
-         state == v1::JOB_STATE_CANCELLED;
-}
+StatusOr<v1::Job> ReadJob(const Statement& row) { return ParseJob(row.Text(0), row.Blob(1)); }
 
 }  // namespace
 
@@ -55,7 +28,7 @@ StatusOr<v1::Job> SqliteModelStore::LoadJobLocked(std::string_view id) {
   Statement query = db_->Prepare("SELECT id, job FROM jobs WHERE id = ?1");
   query.Bind(1, id);
   SIGHTLINE_ASSIGN_OR_RETURN(const bool found, query.Step());
-  if (!found) return Status(Code::kNotFound, "job '" + std::string(id) + "' not found");
+  if (!found) return JobNotFound(id);
   return ReadJob(query);
 }
 
@@ -64,15 +37,9 @@ StatusOr<v1::Job> SqliteModelStore::LoadHeldJobLocked(std::string_view worker,
   Statement query = db_->Prepare("SELECT id, job, worker FROM jobs WHERE id = ?1");
   query.Bind(1, id);
   SIGHTLINE_ASSIGN_OR_RETURN(const bool found, query.Step());
-  if (!found) return Status(Code::kNotFound, "job '" + std::string(id) + "' not found");
+  if (!found) return JobNotFound(id);
   SIGHTLINE_ASSIGN_OR_RETURN(v1::Job job, ReadJob(query));
-  const std::string holder = query.Text(2);  // NULL reads as "": nobody
-  if (job.state() != v1::JOB_STATE_RUNNING || holder != worker) {
-    return Status(Code::kFailedPrecondition,
-                  "job " + job.id() + " is not held by worker '" + std::string(worker) +
-                      "' (state " + v1::JobState_Name(job.state()) +
-                      (holder.empty() ? "" : ", held by '" + holder + "'") + ")");
-  }
+  SIGHTLINE_RETURN_IF_ERROR(CheckHeldBy(job, query.Text(2), worker));  // NULL reads as ""
   return job;
 }
 
@@ -93,13 +60,8 @@ Status SqliteModelStore::WriteJobLocked(const v1::Job& job, std::string_view wor
 }
 
 StatusOr<v1::Job> SqliteModelStore::CreateJob(const v1::Job& job) {
-  v1::Job stored;
-  stored.set_category(job.category().empty() ? job.request().category() : job.category());
-  *stored.mutable_request() = job.request();
-  stored.set_state(v1::JOB_STATE_QUEUED);
-  SIGHTLINE_ASSIGN_OR_RETURN(*stored.mutable_id(), NewId("job-"));
   const int64_t now = NowMicros();
-  *stored.mutable_created_at() = MicrosToTimestamp(now);
+  SIGHTLINE_ASSIGN_OR_RETURN(v1::Job stored, NewJob(job, now));
   SIGHTLINE_ASSIGN_OR_RETURN(const std::string bytes, DeterministicBytes(stored));
 
   std::lock_guard lock(mu_);
@@ -161,10 +123,7 @@ StatusOr<std::optional<v1::Job>> SqliteModelStore::ClaimJob(std::string_view wor
     if (!found) return std::optional<v1::Job>();
     SIGHTLINE_ASSIGN_OR_RETURN(job, ReadJob(query));
   }
-  // A job taken over from a dead worker starts over: its progress is stale.
-  job.set_state(v1::JOB_STATE_RUNNING);
-  job.clear_progress();
-  *job.mutable_started_at() = MicrosToTimestamp(now);
+  MarkClaimed(job, now);
   SIGHTLINE_RETURN_IF_ERROR(WriteJobLocked(job, worker, now + lease_us, now));
   SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
   return std::optional<v1::Job>(std::move(job));
@@ -172,27 +131,17 @@ StatusOr<std::optional<v1::Job>> SqliteModelStore::ClaimJob(std::string_view wor
 
 Status SqliteModelStore::UpdateJob(std::string_view worker, const v1::Job& job,
                                    std::chrono::seconds lease) {
-  if (job.state() != v1::JOB_STATE_RUNNING && job.state() != v1::JOB_STATE_FAILED) {
-    return Status(Code::kInvalidArgument, "job.state: UpdateJob writes RUNNING or FAILED, got " +
-                                              v1::JobState_Name(job.state()) +
-                                              " (CompleteJob finishes a job)");
-  }
+  SIGHTLINE_RETURN_IF_ERROR(CheckUpdateState(job));
   SIGHTLINE_ASSIGN_OR_RETURN(const int64_t lease_us, LeaseMicros(lease));
   std::lock_guard lock(mu_);
   Transaction txn(*db_);
   SIGHTLINE_RETURN_IF_ERROR(txn.Begin());
   SIGHTLINE_ASSIGN_OR_RETURN(v1::Job stored, LoadHeldJobLocked(worker, job.id()));
   const int64_t now = NowMicros();
-  *stored.mutable_progress() = job.progress();
-  if (job.state() == v1::JOB_STATE_FAILED) {
-    stored.set_state(v1::JOB_STATE_FAILED);
-    stored.set_error_code(job.error_code());
-    stored.set_error_message(job.error_message());
-    *stored.mutable_finished_at() = MicrosToTimestamp(now);
-    SIGHTLINE_RETURN_IF_ERROR(WriteJobLocked(stored, "", 0, now));
-  } else {
-    SIGHTLINE_RETURN_IF_ERROR(WriteJobLocked(stored, worker, now + lease_us, now));
-  }
+  ApplyUpdate(stored, job, now);
+  // A failed job is let go of; a running one keeps its worker, lease extended.
+  SIGHTLINE_RETURN_IF_ERROR(
+      WriteJobLocked(stored, IsFinished(stored.state()) ? "" : worker, now + lease_us, now));
   return txn.Commit();
 }
 
@@ -206,11 +155,7 @@ StatusOr<v1::SceneModel> SqliteModelStore::CompleteJob(std::string_view worker, 
   to_store.set_job_id(stored.id());
   SIGHTLINE_ASSIGN_OR_RETURN(v1::SceneModel written, InsertModelLocked(std::move(to_store)));
   const int64_t now = NowMicros();
-  stored.set_state(v1::JOB_STATE_SUCCEEDED);
-  stored.set_model_version(written.version());
-  *stored.mutable_progress() = job.progress();
-  *stored.mutable_summary() = job.has_summary() ? job.summary() : written.summary();
-  *stored.mutable_finished_at() = MicrosToTimestamp(now);
+  MarkSucceeded(stored, job, written, now);
   SIGHTLINE_RETURN_IF_ERROR(WriteJobLocked(stored, "", 0, now));
   SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
   return written;
@@ -221,10 +166,9 @@ StatusOr<v1::Job> SqliteModelStore::CancelJob(std::string_view id) {
   Transaction txn(*db_);
   SIGHTLINE_RETURN_IF_ERROR(txn.Begin());
   SIGHTLINE_ASSIGN_OR_RETURN(v1::Job job, LoadJobLocked(id));
-  if (Finished(job.state())) return job;
+  if (IsFinished(job.state())) return job;
   const int64_t now = NowMicros();
-  job.set_state(v1::JOB_STATE_CANCELLED);
-  *job.mutable_finished_at() = MicrosToTimestamp(now);
+  MarkCancelled(job, now);
   SIGHTLINE_RETURN_IF_ERROR(WriteJobLocked(job, "", 0, now));
   SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
   return job;
@@ -248,10 +192,7 @@ Status SqliteModelStore::ReleaseJobs(std::string_view worker) {
   }
   const int64_t now = NowMicros();
   for (v1::Job& job : held) {
-    // Back to how CreateJob left it, so the next claim starts cleanly.
-    job.set_state(v1::JOB_STATE_QUEUED);
-    job.clear_progress();
-    job.clear_started_at();
+    MarkQueued(job);
     SIGHTLINE_RETURN_IF_ERROR(WriteJobLocked(job, "", 0, now));
   }
   return txn.Commit();

@@ -61,6 +61,10 @@ class SqliteModelStore final : public ModelStore {
   StatusOr<int> ExpireSearches(std::chrono::system_clock::time_point idle_before,
                                std::chrono::system_clock::time_point delete_before) override;
 
+  Status ExportRecords(const std::function<Status(const v1::StoreRecord&)>& sink) override;
+  Status ImportRecords(
+      const std::function<StatusOr<std::optional<v1::StoreRecord>>()>& next) override;
+
  private:
   explicit SqliteModelStore(std::unique_ptr<Connection> db);
 

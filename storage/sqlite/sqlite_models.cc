@@ -3,7 +3,6 @@
 
 #include <limits>
 #include <string>
-#include <utility>
 
 #include "storage/page_token.h"
 #include "storage/records.h"
@@ -19,28 +18,9 @@ namespace {
 constexpr std::string_view kNamesListing = "models";
 constexpr std::string_view kVersionsListing = "model-versions";
 
-std::string Describe(std::string_view name, int64_t version) {
-  return "model '" + std::string(name) + "' version " + std::to_string(version);
-}
-
-// A row of (name, version, created_at_us, sha256, bytes), verified: its
-// bytes must hash to its sha256 and parse to the model the row says it is.
+// A row of (name, version, created_at_us, sha256, bytes), verified.
 StatusOr<v1::SceneModel> ReadModel(const Statement& row, bool full) {
-  const std::string name = row.Text(0);
-  const int64_t version = row.Int(1);
-  const std::string bytes = row.Blob(4);
-  SIGHTLINE_ASSIGN_OR_RETURN(std::string sha256, Sha256Hex(bytes));
-  if (sha256 != row.Text(3)) {
-    return Status(Code::kDataLoss, Describe(name, version) + " failed its checksum");
-  }
-  v1::SceneModel model;
-  if (!model.ParseFromString(bytes) || model.name() != name || model.version() != version) {
-    return Status(Code::kDataLoss, Describe(name, version) + ": stored bytes are not this model");
-  }
-  model.set_sha256(std::move(sha256));
-  *model.mutable_created_at() = MicrosToTimestamp(row.Int(2));
-  if (!full) ClearRelationPoses(model);
-  return model;
+  return VerifyModel(row.Text(0), row.Int(1), row.Int(2), row.Text(3), row.Blob(4), full);
 }
 
 StatusOr<v1::SceneModel> ReadBasicModel(const Statement& row) { return ReadModel(row, false); }
@@ -51,14 +31,8 @@ StatusOr<v1::SceneModel> SqliteModelStore::InsertModelLocked(v1::SceneModel mode
   SIGHTLINE_RETURN_IF_ERROR(CheckName("model.name", model.name()));
   // The number comes from the name's counter, not from the surviving rows.
   SIGHTLINE_ASSIGN_OR_RETURN(const int64_t version, NextVersion(*db_, "model_names", model.name()));
-  model.set_version(version);
-  model.clear_sha256();
-  model.clear_created_at();
-  SIGHTLINE_ASSIGN_OR_RETURN(const std::string bytes, ModelChecksumBytes(model));
-  SIGHTLINE_ASSIGN_OR_RETURN(*model.mutable_sha256(), Sha256Hex(bytes));
   const int64_t now = NowMicros();
-  *model.mutable_created_at() = MicrosToTimestamp(now);
-
+  SIGHTLINE_ASSIGN_OR_RETURN(const std::string bytes, PrepareModel(model, version, now));
   Statement insert = db_->Prepare(
       "INSERT INTO models (name, version, created_at_us, sha256, bytes)"
       " VALUES (?1, ?2, ?3, ?4, ?5)");
@@ -89,10 +63,7 @@ StatusOr<v1::SceneModel> SqliteModelStore::GetModel(std::string_view name, int64
   query.Bind(1, name);
   if (version != 0) query.Bind(2, version);
   SIGHTLINE_ASSIGN_OR_RETURN(const bool found, query.Step());
-  if (!found) {
-    return Status(Code::kNotFound, version == 0 ? "model '" + std::string(name) + "' not found"
-                                                : Describe(name, version) + " not found");
-  }
+  if (!found) return ModelNotFound(name, version);
   return ReadModel(query, full);
 }
 
@@ -143,10 +114,7 @@ StatusOr<int> SqliteModelStore::DeleteModel(std::string_view name, int64_t versi
   if (version != 0) remove.Bind(2, version);
   SIGHTLINE_RETURN_IF_ERROR(remove.Run());
   const int deleted = db_->Changes();
-  if (deleted == 0) {
-    return Status(Code::kNotFound, version == 0 ? "model '" + std::string(name) + "' not found"
-                                                : Describe(name, version) + " not found");
-  }
+  if (deleted == 0) return ModelNotFound(name, version);
   SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
   return deleted;
 }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "storage/records.h"
+#include "storage/search_rules.h"
 #include "storage/sqlite/connection.h"
 #include "storage/sqlite/sqlite_model_store.h"
 #include "storage/status_macros.h"
@@ -14,20 +15,9 @@
 namespace sightline::storage::sqlite {
 namespace {
 
-// Whoever knows a session's id can drive that robot's search.
-constexpr int kIdRandomBytes = 16;
-
-Status NotFound(std::string_view id) {
-  return Status(Code::kNotFound, "search session '" + std::string(id) + "' not found");
-}
-
 // A row starting (id, body, ...).
 StatusOr<v1::SearchSession> ReadSearch(const Statement& row) {
-  v1::SearchSession session;
-  if (!session.ParseFromString(row.Blob(1))) {
-    return Status(Code::kDataLoss, "search session " + row.Text(0) + ": unreadable");
-  }
-  return session;
+  return ParseSearch(row.Text(0), row.Blob(1));
 }
 
 }  // namespace
@@ -46,12 +36,8 @@ Status SqliteModelStore::WriteSearchLocked(const v1::SearchSession& session) {
 }
 
 StatusOr<v1::SearchSession> SqliteModelStore::CreateSearch(const v1::SearchSession& session) {
-  v1::SearchSession stored = session;
-  SIGHTLINE_ASSIGN_OR_RETURN(*stored.mutable_id(), NewId("search-", kIdRandomBytes));
-  stored.set_revision(1);
   const int64_t now = NowMicros();
-  *stored.mutable_created_at() = MicrosToTimestamp(now);
-  *stored.mutable_updated_at() = MicrosToTimestamp(now);
+  SIGHTLINE_ASSIGN_OR_RETURN(v1::SearchSession stored, NewSearch(session, now));
   SIGHTLINE_ASSIGN_OR_RETURN(const std::string body, DeterministicBytes(stored));
 
   std::lock_guard lock(mu_);
@@ -75,7 +61,7 @@ StatusOr<v1::SearchSession> SqliteModelStore::GetSearch(std::string_view id) {
   Statement query = db_->Prepare("SELECT id, body FROM search_sessions WHERE id = ?1");
   query.Bind(1, id);
   SIGHTLINE_ASSIGN_OR_RETURN(const bool found, query.Step());
-  if (!found) return NotFound(id);
+  if (!found) return SearchNotFound(id);
   return ReadSearch(query);
 }
 
@@ -91,18 +77,11 @@ StatusOr<v1::SearchSession> SqliteModelStore::UpdateSearch(const v1::SearchSessi
         db_->Prepare("SELECT revision, created_at_us FROM search_sessions WHERE id = ?1");
     query.Bind(1, session.id());
     SIGHTLINE_ASSIGN_OR_RETURN(const bool found, query.Step());
-    if (!found) return NotFound(session.id());
-    if (query.Int(0) != session.revision()) {
-      return Status(Code::kAborted, "search session " + session.id() + " changed since revision " +
-                                        std::to_string(session.revision()) + " (now " +
-                                        std::to_string(query.Int(0)) + "); re-read it and retry");
-    }
+    if (!found) return SearchNotFound(session.id());
+    SIGHTLINE_RETURN_IF_ERROR(CheckRevision(session, query.Int(0)));
     created_at_us = query.Int(1);
   }
-  v1::SearchSession stored = session;
-  stored.set_revision(session.revision() + 1);
-  *stored.mutable_created_at() = MicrosToTimestamp(created_at_us);
-  *stored.mutable_updated_at() = MicrosToTimestamp(NowMicros());
+  v1::SearchSession stored = Revised(session, created_at_us, NowMicros());
   SIGHTLINE_RETURN_IF_ERROR(WriteSearchLocked(stored));
   SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
   return stored;
@@ -133,11 +112,7 @@ StatusOr<int> SqliteModelStore::ExpireSearches(
     }
   }
   for (v1::SearchSession& session : idle) {
-    // A new revision, so a replica's write based on the active session is
-    // refused; updated_at stays, so deletion still counts from the robot's
-    // last change.
-    session.set_state(v1::SEARCH_EXPIRED);
-    session.set_revision(session.revision() + 1);
+    MarkExpired(session);
     SIGHTLINE_RETURN_IF_ERROR(WriteSearchLocked(session));
   }
   SIGHTLINE_RETURN_IF_ERROR(txn.Commit());

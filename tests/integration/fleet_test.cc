@@ -3,8 +3,10 @@
 // other within a second (NOTIFY, with model polling slowed down to 60 s so
 // that only the notification can explain it); a job whose replica was
 // killed is finished by another, once; a database restart costs the
-// requests made while it is down (UNAVAILABLE, fast) and nothing after.
+// requests made while it is down (UNAVAILABLE, fast) and nothing after; a
+// SQLite store moved into PostgreSQL (admin export/import) answers alike.
 
+#include <google/protobuf/util/message_differencer.h>
 #include <google/protobuf/util/time_util.h>
 #include <signal.h>
 
@@ -301,6 +303,105 @@ TEST_F(Fleet, ADatabaseRestartFailsRequestsFastWhileDownAndNoReplicaNeedsARestar
   EXPECT_EQ(ServedVersion(b), 1);
   job = Learn(b, "breakfast_setting", v1::TOPOLOGY_STRATEGY_STAR);
   EXPECT_EQ(WaitForJob(b, job.id(), kJobTimeout).state(), v1::JOB_STATE_SUCCEEDED);
+}
+
+TEST_F(Fleet, ASqliteStoreExportedAndImportedIntoPostgresqlRecognizesEveryQueryIdentically) {
+  // The single-machine set-up: one server on a SQLite file, both example
+  // categories learned, one of them twice (two versions).
+  const std::filesystem::path db = dir_.path() / "single.db";
+  const std::vector<std::string> queries = {"breakfast_complete",  "breakfast_partial",
+                                            "breakfast_rotated",   "breakfast_cluttered",
+                                            "breakfast_scrambled", "coffee_and_breakfast"};
+  std::vector<v1::RecognizeResponse> before;
+  {
+    Replica single;
+    single.process = std::make_unique<ServerProcess>(ServerProcess::Options{
+        .dir = dir_.path(), .db_path = db, .extra_args = {"--shutdown-grace", "2"}});
+    single.channel =
+        grpc::CreateChannel(single.process->address(), grpc::InsecureChannelCredentials());
+    single.demos = v1::DemonstrationService::NewStub(single.channel);
+    single.models = v1::ModelService::NewStub(single.channel);
+    single.recognition = v1::RecognitionService::NewStub(single.channel);
+    for (const auto& scene : ExampleDemonstrations()) Upload(single, scene);
+    for (const auto& [category, strategy] :
+         std::vector<std::pair<std::string, v1::TopologyStrategy>>{
+             {"breakfast_setting", v1::TOPOLOGY_STRATEGY_STAR},
+             {"breakfast_setting", v1::TOPOLOGY_STRATEGY_COMPLETE},
+             {"coffee_corner", v1::TOPOLOGY_STRATEGY_STAR}}) {
+      const v1::Job job = Learn(single, category, strategy);
+      ASSERT_EQ(WaitForJob(single, job.id(), kJobTimeout).state(), v1::JOB_STATE_SUCCEEDED);
+    }
+    for (const auto& query : queries) {
+      v1::RecognizeResponse response;
+      ASSERT_TRUE(Recognize(single, query, &response).ok()) << query;
+      before.push_back(response);
+    }
+    ASSERT_GT(before[0].instances_size(), 0);
+    ASSERT_TRUE(single.process->Terminate(kExitTimeout).has_value());
+  }
+
+  const std::string file = (dir_.path() / "store.export").string();
+  const std::string sqlite_url = "sqlite://" + db.string();
+  const CliResult exported = RunProgram(
+      {SIGHTLINE_CLI, "admin", "export", "--store", sqlite_url, "--out", file}, dir_.path());
+  ASSERT_EQ(exported.code(), 0) << exported.err;
+  EXPECT_NE(exported.out.find("exported 2 demonstrations, 3 model versions"), std::string::npos)
+      << exported.out;
+  const CliResult imported =
+      RunProgram({SIGHTLINE_CLI, "admin", "import", "--store", url_, "--in", file}, dir_.path());
+  ASSERT_EQ(imported.code(), 0) << imported.err;
+  // Imports never merge: a second one is refused (exit 4) and changes nothing.
+  const CliResult again =
+      RunProgram({SIGHTLINE_CLI, "admin", "import", "--store", url_, "--in", file}, dir_.path());
+  EXPECT_EQ(again.code(), 4) << again.err;
+  EXPECT_NE(again.err.find("not empty"), std::string::npos) << again.err;
+
+  Replica& fleet = StartReplica("replica-a");
+  for (size_t i = 0; i < queries.size(); ++i) {
+    v1::RecognizeResponse response;
+    ASSERT_TRUE(Recognize(fleet, queries[i], &response).ok()) << queries[i];
+    std::string differences;
+    google::protobuf::util::MessageDifferencer differencer;
+    differencer.ReportDifferencesToString(&differences);
+    EXPECT_TRUE(differencer.Compare(before[i], response)) << queries[i] << ": " << differences;
+  }
+  // The version numbers came along, so the next one continues after them.
+  const v1::Job next = Learn(fleet, "breakfast_setting", v1::TOPOLOGY_STRATEGY_STAR);
+  EXPECT_EQ(WaitForJob(fleet, next.id(), kJobTimeout).model_version(), 3);
+}
+
+TEST_F(Fleet, ACutOffExportFileIsRefusedNamingWhereItEndsAndTheStoreStaysEmpty) {
+  const std::filesystem::path db = dir_.path() / "single.db";
+  {
+    ServerProcess single(
+        ServerProcess::Options{.dir = dir_.path(), .db_path = db, .extra_args = {}});
+    Replica replica;
+    replica.channel = grpc::CreateChannel(single.address(), grpc::InsecureChannelCredentials());
+    replica.demos = v1::DemonstrationService::NewStub(replica.channel);
+    Upload(replica, Breakfast());
+    ASSERT_TRUE(single.Terminate(kExitTimeout).has_value());
+  }
+  const std::string file = (dir_.path() / "store.export").string();
+  ASSERT_EQ(RunProgram({SIGHTLINE_CLI, "admin", "export", "--store", "sqlite://" + db.string(),
+                        "--out", file},
+                       dir_.path())
+                .code(),
+            0);
+  std::filesystem::resize_file(file, std::filesystem::file_size(file) - 10);
+  const CliResult cut =
+      RunProgram({SIGHTLINE_CLI, "admin", "import", "--store", url_, "--in", file}, dir_.path());
+  EXPECT_EQ(cut.code(), 1) << cut.err;
+  EXPECT_NE(cut.err.find("DATA_LOSS"), std::string::npos) << cut.err;
+  EXPECT_NE(cut.err.find("store.export"), std::string::npos) << cut.err;
+  // Nothing was written: the store is still empty, so an intact file imports.
+  ASSERT_EQ(RunProgram({SIGHTLINE_CLI, "admin", "export", "--store", "sqlite://" + db.string(),
+                        "--out", file},
+                       dir_.path())
+                .code(),
+            0);
+  const CliResult whole =
+      RunProgram({SIGHTLINE_CLI, "admin", "import", "--store", url_, "--in", file}, dir_.path());
+  EXPECT_EQ(whole.code(), 0) << whole.err;
 }
 
 }  // namespace

@@ -4,6 +4,7 @@ add_executable(storage_tests
   backends.cc
   demonstration_contract_test.cc
   environment_contract_test.cc
+  export_contract_test.cc
   job_contract_test.cc
   model_contract_test.cc
   page_token_test.cc

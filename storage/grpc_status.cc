@@ -1,9 +1,8 @@
-#include "server/status_mapping.h"
+#include "storage/grpc_status.h"
 
-namespace sightline::server {
+namespace sightline::storage {
 
-grpc::Status ToGrpc(const storage::Status& status) {
-  using storage::Code;
+grpc::Status ToGrpc(const Status& status) {
   switch (status.code()) {
     case Code::kOk:
       return grpc::Status::OK;
@@ -27,4 +26,4 @@ grpc::Status ToGrpc(const storage::Status& status) {
   return {grpc::StatusCode::INTERNAL, status.message()};
 }
 
-}  // namespace sightline::server
+}  // namespace sightline::storage

@@ -1,0 +1,14 @@
+#pragma once
+// Storage errors as gRPC statuses: the only translation between the two,
+// for the server's answers and the CLI's direct store commands (admin).
+
+#include <grpcpp/support/status.h>
+
+#include "storage/status.h"
+
+namespace sightline::storage {
+
+// Found by argument-dependent lookup: ToGrpc(store.Get(...).status()).
+grpc::Status ToGrpc(const Status& status);
+
+}  // namespace sightline::storage

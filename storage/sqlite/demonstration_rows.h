@@ -1,0 +1,16 @@
+#pragma once
+// The demonstration row reader the demonstration queries and the export share.
+
+#include "sightline/v1/demonstration.pb.h"
+#include "storage/sqlite/statement.h"
+#include "storage/status.h"
+
+namespace sightline::storage::sqlite {
+
+// A row of (id, category, source, idempotency_key, object_types,
+// snapshot_count, object_count, sha256, created_at_us, snapshots): the
+// demonstration as GetDemonstration(id, true) returns it, its snapshots
+// checked against the stored sha256.
+StatusOr<v1::Demonstration> ReadDemonstrationWithSnapshots(const Statement& row);
+
+}  // namespace sightline::storage::sqlite
