@@ -209,7 +209,9 @@ TEST_F(Fleet, AJobWhoseReplicaWasKilledIsFinishedByAnotherIntoExactlyOneVersion)
   Replica& c = StartReplica("replica-c", {"--job-lease", "3"});
   EXPECT_EQ(a.process->Kill().signal, SIGKILL);
 
-  const v1::Job done = WaitForJob(b, job.id(), Seconds(3) + kJobTimeout);
+  // The survivors start the job over: allow two learning runs under the
+  // sanitizers.
+  const v1::Job done = WaitForJob(b, job.id(), Seconds(3) + 2 * kJobTimeout);
   EXPECT_EQ(done.state(), v1::JOB_STATE_SUCCEEDED) << done.ShortDebugString();
   EXPECT_EQ(done.model_version(), 1);
   EXPECT_EQ(CountVersions(c, "slow_category"), 1);
