@@ -108,6 +108,18 @@ Status CheckVersion(int64_t version) {
                 "version: must be 0 (newest) or positive, got " + std::to_string(version));
 }
 
+Status CheckSchemaVersion(int64_t current, int64_t newest) {
+  if (current <= newest) return Status::Ok();
+  return Status(Code::kFailedPrecondition, "database schema version " + std::to_string(current) +
+                                               " is newer than this build supports (" +
+                                               std::to_string(newest) + "); upgrade Sightline");
+}
+
+Status MigrationFailed(int version, const Status& applied) {
+  return Status(applied.code(),
+                "schema migration " + std::to_string(version) + ": " + applied.message());
+}
+
 int32_t CountObjects(const v1::Demonstration& demo) {
   std::set<std::pair<std::string_view, std::string_view>> objects;
   for (const v1::Snapshot& snapshot : demo.snapshots()) {

@@ -59,6 +59,12 @@ int64_t TimestampToMicros(const google::protobuf::Timestamp& timestamp);
 Status CheckName(std::string_view field, std::string_view name);
 Status CheckVersion(int64_t version);
 
+// Schema migrations, as every backend runs them: FAILED_PRECONDITION if the
+// database's schema version `current` is newer than this build's `newest`;
+// a failed migration's error, naming its version.
+Status CheckSchemaVersion(int64_t current, int64_t newest);
+Status MigrationFailed(int version, const Status& applied);
+
 // Distinct (type, id) pairs over all snapshots of `demo`.
 int32_t CountObjects(const v1::Demonstration& demo);
 

@@ -113,18 +113,11 @@ CREATE TABLE IF NOT EXISTS schema_version (
       db.Exec("SELECT COALESCE(MAX(version), 0)::bigint FROM schema_version"));
   const int64_t current = current_row.Int(0, 0);
   const int newest = kMigrations[std::size(kMigrations) - 1].version;
-  if (current > newest) {
-    return Status(Code::kFailedPrecondition, "database schema version " + std::to_string(current) +
-                                                 " is newer than this build supports (" +
-                                                 std::to_string(newest) + "); upgrade Sightline");
-  }
+  SIGHTLINE_RETURN_IF_ERROR(CheckSchemaVersion(current, newest));
   for (const Migration& migration : kMigrations) {
     if (migration.version <= current) continue;
     Status applied = db.ExecScript(std::string(migration.sql));
-    if (!applied.ok()) {
-      return Status(applied.code(), "schema migration " + std::to_string(migration.version) + ": " +
-                                        applied.message());
-    }
+    if (!applied.ok()) return MigrationFailed(migration.version, applied);
     SIGHTLINE_RETURN_IF_ERROR(
         db.Exec("INSERT INTO schema_version (version, description, applied_at_us)"
                 " VALUES ($1, $2, $3)",

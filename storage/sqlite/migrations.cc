@@ -118,19 +118,12 @@ CREATE TABLE IF NOT EXISTS schema_version (
 
   SIGHTLINE_ASSIGN_OR_RETURN(const int64_t current, CurrentVersion(db));
   const int newest = kMigrations[std::size(kMigrations) - 1].version;
-  if (current > newest) {
-    return Status(Code::kFailedPrecondition, "database schema version " + std::to_string(current) +
-                                                 " is newer than this build supports (" +
-                                                 std::to_string(newest) + "); upgrade Sightline");
-  }
+  SIGHTLINE_RETURN_IF_ERROR(CheckSchemaVersion(current, newest));
 
   for (const Migration& migration : kMigrations) {
     if (migration.version <= current) continue;
     Status applied = db.Exec(std::string(migration.sql));
-    if (!applied.ok()) {
-      return Status(applied.code(), "schema migration " + std::to_string(migration.version) + ": " +
-                                        applied.message());
-    }
+    if (!applied.ok()) return MigrationFailed(migration.version, applied);
     Statement record = db.Prepare(
         "INSERT INTO schema_version (version, description, applied_at_us) VALUES (?1, ?2, ?3)");
     record.Bind(1, int64_t{migration.version}).Bind(2, migration.description).Bind(3, NowMicros());
