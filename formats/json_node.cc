@@ -37,9 +37,10 @@ std::string Describe(const nlohmann::json& value) {
 nlohmann::json ParseJsonText(std::string_view text) {
   try {
     return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    // what() starts with "[json.exception.parse_error.101] "; the id is noise
-    // to a user, the position and reason after it are not.
+  } catch (const nlohmann::json::exception& e) {
+    // parse_error, or out_of_range for a number beyond double's range. what()
+    // starts with "[json.exception.parse_error.101] "; the id is noise to a
+    // user, the position and reason after it are not.
     std::string_view reason = e.what();
     if (const auto end_of_id = reason.find("] "); end_of_id != std::string_view::npos) {
       reason.remove_prefix(end_of_id + 2);

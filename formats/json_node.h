@@ -14,8 +14,9 @@
 
 namespace sightline::formats::internal {
 
-// Parses JSON text; syntax errors (including truncated input and the NaN or
-// Infinity literals JSON does not have) become FormatError with path "$".
+// Parses JSON text; syntax errors (including truncated input, numbers beyond
+// double's range such as 1e400, and the NaN or Infinity literals JSON does not
+// have) become FormatError with path "$".
 nlohmann::json ParseJsonText(std::string_view text);
 
 // A value inside a document together with its path from the root. The root's

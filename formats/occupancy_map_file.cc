@@ -35,10 +35,13 @@ long long Integer(const JsonNode& node, long long min, long long max) {
 // A cell value: -1 (unknown, stored as 255) or 0..100.
 std::uint8_t CellValue(const JsonNode& node) {
   const nlohmann::json& value = node.value();
-  if (value.is_number_integer()) {  // fast path for large maps
-    const long long v = value.get<long long>();
-    if (v >= 0 && v <= 100) return static_cast<std::uint8_t>(v);
-    if (v == -1) return 255;
+  // Fast paths for large maps. Non-negative integers are stored unsigned; read
+  // as long long, 2^64 - 1 would pass for -1.
+  if (value.is_number_unsigned()) {
+    const std::uint64_t v = value.get<std::uint64_t>();
+    if (v <= 100) return static_cast<std::uint8_t>(v);
+  } else if (value.is_number_integer() && value.get<long long>() == -1) {
+    return 255;
   }
   const long long v = Integer(node, -1, 100);
   return v < 0 ? 255 : static_cast<std::uint8_t>(v);

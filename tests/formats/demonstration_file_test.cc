@@ -223,6 +223,14 @@ TEST(DemonstrationJsonErrors, NanLiteralIsNotJson) {
               StartsWith("$: invalid JSON: "));
 }
 
+// nlohmann reports a number beyond double's range as out_of_range, not as a
+// parse error; it must still be a FormatError (found by fuzz_demonstration_json).
+TEST(DemonstrationJsonErrors, NumberBeyondDoubleIsAFormatError) {
+  EXPECT_THAT(ParseError(SceneWithObject(
+                  R"({"type":"A","id":"1","position":[1e400,0,0],"orientation":[1,0,0,0]})")),
+              StartsWith("$: invalid JSON: number overflow"));
+}
+
 TEST(DemonstrationJsonErrors, WrongQuaternionOrder) {
   EXPECT_EQ(ParseError(R"({"quaternion_order":"xyzw","scenes":[]})"),
             "quaternion_order: only \"wxyz\" is supported, got \"xyzw\"");

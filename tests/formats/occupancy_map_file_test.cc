@@ -72,6 +72,10 @@ TEST(OccupancyMapJson, ErrorsNameThePath) {
             "data: expected width * height = 2 values, got 1");
   EXPECT_EQ(error(R"({"width":2,"height":1,"resolution":1,"origin":[0,0,0],"data":[0,101]})"),
             "data[1]: expected an integer in -1..100, got 101");
+  // 2^64 - 1 is not -1 (unknown), however an integer parser wraps it.
+  EXPECT_EQ(error(R"({"width":1,"height":1,"resolution":1,"origin":[0,0,0],)"
+                  R"("data":[18446744073709551615]})"),
+            "data[0]: expected an integer in -1..100, got 18446744073709551615");
   EXPECT_EQ(error(R"({"width":2,"height":1,"resolution":1,"origin":[0,0,0],"data":[0,"x"]})"),
             "data[1]: expected a number, got a string");
   EXPECT_EQ(error(R"({"width":2,"height":1,"resolution":1,"origin":[0,0,0],"data_rle":[[0,1]]})"),
