@@ -13,6 +13,7 @@ option(SIGHTLINE_WERROR "Treat warnings as errors" OFF)
 option(SIGHTLINE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SIGHTLINE_BUILD_TESTS "Build the tests" ON)
 option(SIGHTLINE_BUILD_BENCH "Build the benchmarks" ON)
+option(SIGHTLINE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; target fuzz_all)" OFF)
 
 # Project warnings apply to our own targets only, never to generated code.
 add_library(sightline_warnings INTERFACE)
@@ -22,6 +23,19 @@ if(SIGHTLINE_WERROR)
 endif()
 if(SIGHTLINE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(SIGHTLINE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SIGHTLINE_FUZZ=ON needs clang for libFuzzer, but the C++ compiler is "
+                        "${CMAKE_CXX_COMPILER_ID}: configure a fresh build directory with CXX=clang++")
+  endif()
+  if(NOT SIGHTLINE_BUILD_TESTS)
+    message(FATAL_ERROR "SIGHTLINE_FUZZ=ON needs SIGHTLINE_BUILD_TESTS=ON (the targets live in tests/fuzz)")
+  endif()
+  # Coverage and sanitizers for everything the fuzz targets link.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -34,6 +48,8 @@ find_package(OpenSSL REQUIRED)
 find_package(PostgreSQL REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 add_subdirectory(proto)
 add_subdirectory(core)

@@ -6,7 +6,11 @@
 // trip; at the end it prints p50/p99 latency and requests/s.
 // --floor sends one object of a type no model has instead: the same RPC
 // path with next to no recognition work, so the difference to a normal run
-// is what recognition costs inside the server.
+// is what recognition costs inside the server. --http sends the same request
+// as JSON to the servers' HTTP/JSON port (POST /v1/RecognitionService/
+// Recognize, HTTPS with --ca-file or --tls) and parses the JSON answer, as a
+// web client would.
+#include <google/protobuf/util/json_util.h>
 #include <grpcpp/grpcpp.h>
 
 #include <CLI/CLI.hpp>
@@ -20,8 +24,12 @@
 #include <vector>
 
 #include "bench/bench_data.h"
+#include "clients/channel_credentials.h"
 #include "formats/demonstration_file.h"
 #include "sightline/v1/recognition.grpc.pb.h"
+
+// Last: its <resolv.h> defines _res, which breaks Eigen's headers above.
+#include <httplib.h>
 
 namespace sightline::bench {
 namespace {
@@ -62,6 +70,7 @@ int Run(int argc, char** argv) {
   int warmup = 20;
   std::string category = "Gedeck_Ende";
   bool floor_only = false;
+  bool http = false;
   app.add_option("--server", servers,
                  "HOST:PORT of a running sightlined; several (comma-separated: replicas) "
                  "take the client threads in turn")
@@ -77,7 +86,19 @@ int Run(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--category", category, "story_1 category whose middle snapshot is sent");
   app.add_flag("--floor", floor_only, "send one object of a type no model has (RPC overhead only)");
+  app.add_flag("--http", http,
+               "--server names HTTP/JSON ports (sightlined --http-listen): POST JSON instead of "
+               "gRPC");
+  clients::ChannelSecurity security;
+  clients::AddChannelSecurityOptions(app, security);
   CLI11_PARSE(app, argc, argv);
+  std::shared_ptr<grpc::ChannelCredentials> credentials;
+  try {
+    credentials = clients::MakeChannelCredentials(security);
+  } catch (const clients::ChannelSecurityError& e) {
+    std::fprintf(stderr, "grpc_load: %s\n", e.what());
+    return 2;
+  }
   if (seconds == 0.0 && requests == 0) seconds = 10.0;
 
   const auto data_dir = FindDataOrExplain("grpc_load");
@@ -101,15 +122,41 @@ int Run(int argc, char** argv) {
     // two robots, not two callers multiplexed on one connection.
     grpc::ChannelArguments arguments;
     arguments.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
-    auto channel = grpc::CreateCustomChannel(servers[index % servers.size()],
-                                             grpc::InsecureChannelCredentials(), arguments);
+    const std::string& server = servers[index % servers.size()];
+    auto channel = grpc::CreateCustomChannel(server, credentials, arguments);
     auto stub = v1::RecognitionService::NewStub(channel);
+    std::unique_ptr<httplib::Client> web;
+    std::string body;
+    if (http) {
+      const std::string url = (security.uses_tls() ? "https://" : "http://") + server;
+      web = security.cert_file.empty()
+                ? std::make_unique<httplib::Client>(url)
+                : std::make_unique<httplib::Client>(url, security.cert_file, security.key_file);
+      web->set_read_timeout(std::chrono::seconds(10));
+      web->set_keep_alive(true);
+      web->set_tcp_nodelay(true);
+      if (!security.ca_file.empty()) web->set_ca_cert_path(security.ca_file.c_str());
+      google::protobuf::util::MessageToJsonString(request, &body);
+    }
     ThreadResult& result = results[index];
+    // One Recognize over HTTP/JSON: the same answer, parsed from JSON.
+    auto post = [&](v1::RecognizeResponse& response) -> grpc::Status {
+      auto answer = web->Post("/v1/RecognitionService/Recognize", body, "application/json");
+      if (!answer) return {grpc::StatusCode::UNAVAILABLE, httplib::to_string(answer.error())};
+      if (answer->status != 200) {
+        return {grpc::StatusCode::UNKNOWN,
+                "HTTP " + std::to_string(answer->status) + ": " + answer->body};
+      }
+      if (!google::protobuf::util::JsonStringToMessage(answer->body, &response).ok())
+        return {grpc::StatusCode::INTERNAL, "the answer is not a RecognizeResponse"};
+      return grpc::Status::OK;
+    };
     auto call = [&]() -> bool {
       grpc::ClientContext context;
       context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
       v1::RecognizeResponse response;
-      const grpc::Status status = stub->Recognize(&context, request, &response);
+      const grpc::Status status =
+          http ? post(response) : stub->Recognize(&context, request, &response);
       // A scene snapshot must be recognized; the floor object cannot be.
       if (status.ok() && (floor_only || response.instances_size() > 0)) return true;
       ++result.errors;
@@ -159,11 +206,13 @@ int Run(int argc, char** argv) {
   std::string server;
   for (const std::string& address : servers) server += (server.empty() ? "" : ",") + address;
   std::printf(
-      "grpc_load: server %s mode %s threads %d objects %d requests %zu errors %d seconds %.2f "
-      "rps %.1f p50_ms %.3f p99_ms %.3f max_ms %.3f\n",
-      server.c_str(), floor_only ? "floor" : "snapshot", threads, request.objects_size(),
-      all.size(), errors, elapsed_s, static_cast<double>(all.size()) / elapsed_s,
-      Percentile(all, 50), Percentile(all, 99), all.empty() ? std::nan("") : all.back());
+      "grpc_load: server %s transport %s mode %s threads %d objects %d requests %zu errors %d "
+      "seconds %.2f rps %.1f p50_ms %.3f p99_ms %.3f max_ms %.3f\n",
+      server.c_str(),
+      http ? (security.uses_tls() ? "https" : "http") : (security.uses_tls() ? "grpcs" : "grpc"),
+      floor_only ? "floor" : "snapshot", threads, request.objects_size(), all.size(), errors,
+      elapsed_s, static_cast<double>(all.size()) / elapsed_s, Percentile(all, 50),
+      Percentile(all, 99), all.empty() ? std::nan("") : all.back());
   return errors == 0 && !all.empty() ? 0 : 1;
 }
 

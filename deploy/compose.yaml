@@ -42,7 +42,9 @@ services:
       PGPASSWORD: ${SIGHTLINE_PG_PASSWORD:?set SIGHTLINE_PG_PASSWORD in deploy/.env}
       PGAPPNAME: sightlined
     # Appended to the image's ENTRYPOINT (sightlined --listen 0.0.0.0:50051).
-    command: ["--shutdown-grace", "20", "--store-pool", "4", "--log-format", "json"]
+    # --plaintext: the host ports below are on loopback only. For TLS mount a
+    # certificate and pass --tls-cert/--tls-key instead (docs/operations.md).
+    command: ["--shutdown-grace", "20", "--store-pool", "4", "--log-format", "json", "--plaintext"]
     # More than --shutdown-grace, so SIGTERM drains before SIGKILL.
     stop_grace_period: 40s
     # One host port per replica, on loopback only; no load balancer in front.

@@ -1,24 +1,43 @@
+# What the server does to requests without I/O: validation, the HTTP/JSON
+# mapping, status names. The services, the CLI and the fuzz targets
+# (tests/fuzz) use it.
+add_library(sightline_requests
+  http_transcoder.cc
+  search_validation.cc
+  status_code_name.cc
+  validation.cc)
+target_include_directories(sightline_requests PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sightline_requests
+  PUBLIC sightline_proto gRPC::grpc++
+  PRIVATE nlohmann_json::nlohmann_json sightline_warnings)
+
 # sightlined: gRPC services around core/ and storage/.
 add_library(sightline_server
   demonstration_service.cc
   environment_cache.cc
   environment_service.cc
+  forwarded_call.cc
+  http_gateway.cc
+  https_identity.cc
   job_runner.cc
   logger.cc
+  metered_model_store.cc
+  metrics.cc
   model_cache.cc
   model_service.cc
   next_view.cc
+  pem.cc
   pending_services.cc
   recognize_categories.cc
   recognition_service.cc
-  rpc_log.cc
+  rpc_metrics.cc
   search_service.cc
-  search_validation.cc
-  validation.cc)
+  tls_credentials.cc)
 target_include_directories(sightline_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sightline_server
-  PUBLIC sightline_core sightline_convert sightline_storage sightline_proto gRPC::grpc++ nlohmann_json::nlohmann_json
-  PRIVATE sightline_warnings)
+  PUBLIC sightline_core sightline_convert sightline_requests sightline_storage sightline_proto
+         gRPC::grpc++ nlohmann_json::nlohmann_json
+  PRIVATE gRPC::grpc OpenSSL::SSL OpenSSL::Crypto PkgConfig::HTTPLIB sightline_warnings)
 
 add_executable(sightlined server_main.cc)
 target_link_libraries(sightlined PRIVATE

@@ -154,11 +154,17 @@ void JobRunner::Fail(v1::Job& job, int code, const std::string& message) {
     log_.Warn("job.fail_not_recorded", {{"job", job.id()}, {"error", status.message()}});
   }
   log_.Warn("job.failed", {{"job", job.id()}, {"category", job.category()}, {"error", message}});
+  ++failed_;
   Notify();
 }
 
 void JobRunner::Run(v1::Job job) {
   log_.Info("job.started", {{"job", job.id()}, {"category", job.category()}});
+  ++running_;
+  struct Finished {
+    std::atomic<int>& running;
+    ~Finished() { --running; }
+  } finished{running_};
   if (!Progress(job, "loading", 0.05, "reading demonstrations")) return;
   auto demos = store_.LoadCategory(job.category());
   if (!demos.ok()) {
@@ -261,6 +267,7 @@ void JobRunner::Run(v1::Job job) {
                               {"category", job.category()},
                               {"version", stored->version()},
                               {"summary", learned.summary.BriefReport()}});
+  ++succeeded_;
   Notify();
 }
 

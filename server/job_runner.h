@@ -46,6 +46,14 @@ class JobRunner {
   uint64_t WaitForChange(uint64_t seen, std::chrono::milliseconds timeout);
   uint64_t changes() const { return changes_.load(); }
 
+  // What this process's workers did since it started (for /metrics).
+  struct Counts {
+    uint64_t succeeded = 0;
+    uint64_t failed = 0;
+    int running = 0;
+  };
+  Counts counts() const { return {succeeded_.load(), failed_.load(), running_.load()}; }
+
  private:
   void WorkerLoop();
   void Run(v1::Job job);
@@ -59,6 +67,9 @@ class JobRunner {
   Options options_;
   std::atomic<bool> stopping_{false};
   std::atomic<uint64_t> changes_{0};
+  std::atomic<uint64_t> succeeded_{0};
+  std::atomic<uint64_t> failed_{0};
+  std::atomic<int> running_{0};
   std::mutex mutex_;
   std::condition_variable changed_;
   std::vector<std::thread> workers_;

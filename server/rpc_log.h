@@ -7,6 +7,7 @@
 #include <string>
 
 #include "server/logger.h"
+#include "server/status_code_name.h"
 
 namespace sightline::server {
 
@@ -21,7 +22,7 @@ class RpcLog {
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_)
             .count();
     nlohmann::json fields = {
-        {"method", method_}, {"code", CodeName(status.error_code())}, {"ms", ms}};
+        {"method", method_}, {"code", StatusCodeName(status.error_code())}, {"ms", ms}};
     if (!status.ok()) fields["error"] = status.error_message();
     if (status.ok() || status.error_code() == grpc::StatusCode::NOT_FOUND ||
         status.error_code() == grpc::StatusCode::INVALID_ARGUMENT) {
@@ -31,8 +32,6 @@ class RpcLog {
     }
     return status;
   }
-
-  static const char* CodeName(grpc::StatusCode code);
 
  private:
   Logger& log_;

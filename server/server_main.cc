@@ -16,10 +16,16 @@
 #include "convert/search_conversion.h"
 #include "formats/demonstration_file.h"
 #include "server/environment_cache.h"
+#include "server/http_gateway.h"
+#include "server/https_identity.h"
 #include "server/job_runner.h"
 #include "server/logger.h"
+#include "server/metered_model_store.h"
+#include "server/metrics.h"
 #include "server/model_cache.h"
+#include "server/rpc_metrics.h"
 #include "server/services.h"
+#include "server/tls_credentials.h"
 #include "storage/model_store.h"
 
 namespace {
@@ -40,11 +46,33 @@ const char* EnvOr(const char* name, const char* fallback) {
   return value != nullptr && *value != '\0' ? value : fallback;
 }
 
+// What /metrics reads from other parts when it is scraped.
+void AddMetricCallbacks(sightline::server::Metrics& metrics,
+                        const sightline::server::ModelCache& cache,
+                        const sightline::server::JobRunner& jobs) {
+  using Samples = sightline::server::Metrics::Samples;
+  metrics.AddCallback("sightline_model_cache_models", "Model versions loaded for recognition.",
+                      "gauge", [&cache] {
+                        return Samples{{"", double(cache.size())}};
+                      });
+  metrics.AddCallback("sightline_jobs_running", "Learning jobs this process runs now.", "gauge",
+                      [&jobs] {
+                        return Samples{{"", double(jobs.counts().running)}};
+                      });
+  metrics.AddCallback("sightline_jobs_finished_total",
+                      "Learning jobs this process finished, by outcome.", "counter", [&jobs] {
+                        const auto counts = jobs.counts();
+                        return Samples{{"outcome=\"succeeded\"", double(counts.succeeded)},
+                                       {"outcome=\"failed\"", double(counts.failed)}};
+                      });
+}
+
 int Serve(int argc, char** argv) {
   CLI::App app{
       "sightlined: learns scene category models from demonstrations and recognizes scenes for "
       "robots"};
   std::string listen = EnvOr("SIGHTLINE_LISTEN", "127.0.0.1:50051");
+  std::string http_listen = EnvOr("SIGHTLINE_HTTP_LISTEN", "");
   std::string store_url = EnvOr("SIGHTLINE_STORE", "sqlite://sightline.db");
   std::string object_db;
   std::string log_format = "json";
@@ -60,8 +88,15 @@ int Serve(int argc, char** argv) {
   double refresh_s = 1.0;
   int max_message_mb = 64;
   sightline::storage::StoreOptions store_options;
+  sightline::server::TlsFiles tls_files{EnvOr("SIGHTLINE_TLS_CERT", ""),
+                                        EnvOr("SIGHTLINE_TLS_KEY", ""),
+                                        EnvOr("SIGHTLINE_TLS_CLIENT_CA", "")};
+  bool plaintext = false;
   app.add_option("--listen", listen,
                  "gRPC address host:port (env SIGHTLINE_LISTEN; port 0 picks a free one)");
+  app.add_option("--http-listen", http_listen,
+                 "HTTP/JSON, /metrics, /healthz and /readyz on host:port (env "
+                 "SIGHTLINE_HTTP_LISTEN; empty: off; port 0 picks a free one); TLS as --listen");
   app.add_option(
       "--store", store_url,
       "model store URL, e.g. sqlite:///var/lib/sightline/sightline.db (env SIGHTLINE_STORE)");
@@ -103,9 +138,57 @@ int Serve(int argc, char** argv) {
   app.add_option("--max-message-mb", max_message_mb, "largest request accepted, MiB")
       ->check(CLI::Range(1, 1024));
   app.add_option("--log-format", log_format, "json | text")->check(CLI::IsMember({"json", "text"}));
+  app.add_option("--tls-cert", tls_files.cert,
+                 "PEM certificate chain of the gRPC port, with --tls-key; re-read on SIGHUP "
+                 "(env SIGHTLINE_TLS_CERT)");
+  app.add_option("--tls-key", tls_files.key,
+                 "PEM private key of --tls-cert; re-read on SIGHUP (env SIGHTLINE_TLS_KEY)");
+  app.add_option("--tls-client-ca", tls_files.client_ca,
+                 "PEM CA certificates: clients must present a certificate signed by one (mTLS); "
+                 "re-read on SIGHUP (env SIGHTLINE_TLS_CLIENT_CA)");
+  app.add_flag("--plaintext", plaintext,
+               "serve without TLS on a non-loopback --listen address (loopback needs no flag)");
   CLI11_PARSE(app, argc, argv);
 
   Logger log(log_format == "json" ? Logger::Format::kJson : Logger::Format::kText);
+
+  // TLS is checked before anything else starts, so a bad file ends the
+  // process with a message naming it instead of a gRPC abort later.
+  std::unique_ptr<sightline::server::ServerTls> tls;
+  {
+    std::string invalid;
+    if (tls_files.cert.empty() != tls_files.key.empty())
+      invalid =
+          tls_files.cert.empty() ? "--tls-key needs --tls-cert" : "--tls-cert needs --tls-key";
+    else if (!tls_files.client_ca.empty() && tls_files.cert.empty())
+      invalid = "--tls-client-ca needs --tls-cert and --tls-key";
+    else if (plaintext && !tls_files.cert.empty())
+      invalid = "--plaintext contradicts --tls-cert";
+    if (invalid.empty() && !tls_files.cert.empty()) {
+      try {
+        tls = std::make_unique<sightline::server::ServerTls>(tls_files);
+      } catch (const sightline::server::TlsFileError& e) {
+        invalid = e.what();
+      }
+    }
+    if (!invalid.empty()) {
+      log.Error("startup.tls_invalid", {{"error", invalid}});
+      return 2;
+    }
+    const bool loopback =
+        sightline::server::IsLoopbackListenAddress(listen) &&
+        (http_listen.empty() || sightline::server::IsLoopbackListenAddress(http_listen));
+    if (!tls && !plaintext && !loopback) {
+      log.Error("startup.plaintext_refused",
+                {{"listen", listen},
+                 {"http_listen", http_listen},
+                 {"error",
+                  "refusing to serve without TLS on a non-loopback address: pass --tls-cert and "
+                  "--tls-key, or --plaintext"}});
+      return 2;
+    }
+  }
+  const char* tls_mode = !tls ? "off" : tls->requires_client_cert() ? "mtls" : "tls";
 
   // Recognition allocates a few MiB of scratch per call; by default glibc maps
   // and unmaps such blocks every time, and the page faults cost more than the
@@ -118,6 +201,7 @@ int Serve(int argc, char** argv) {
   sigemptyset(&signals);
   sigaddset(&signals, SIGTERM);
   sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGHUP);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
   sightline::core::SymmetryTable symmetries;
@@ -146,15 +230,17 @@ int Serve(int argc, char** argv) {
     return 3;
   }
   std::unique_ptr<sightline::storage::ModelStore> store = std::move(*opened);
+  sightline::server::Metrics metrics;
+  sightline::server::MeteredModelStore metered_store(*store, metrics);
   sightline::server::ModelCache cache(
-      *store, std::chrono::milliseconds(static_cast<int>(refresh_s * 1000)));
+      metered_store, std::chrono::milliseconds(static_cast<int>(refresh_s * 1000)));
   sightline::server::JobRunner jobs(
-      *store, cache, log,
+      metered_store, cache, log,
       {worker_id, learn_workers, selection_threads, std::chrono::seconds(lease_s),
        std::chrono::milliseconds(500), symmetries});
   std::atomic<bool> shutting_down{false};
-  sightline::server::EnvironmentCache environment_cache(*store, kCachedEnvironments);
-  sightline::server::ServiceContext context{*store,
+  sightline::server::EnvironmentCache environment_cache(metered_store, kCachedEnvironments);
+  sightline::server::ServiceContext context{metered_store,
                                             cache,
                                             jobs,
                                             log,
@@ -177,9 +263,13 @@ int Serve(int argc, char** argv) {
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
   int port = 0;
-  builder.AddListeningPort(listen, grpc::InsecureServerCredentials(), &port);
+  builder.AddListeningPort(listen, tls ? tls->GrpcCredentials() : grpc::InsecureServerCredentials(),
+                           &port);
   builder.SetMaxReceiveMessageSize(max_message_mb * 1024 * 1024);
   builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MAX_POLLERS, threads);
+  std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> interceptors;
+  interceptors.push_back(std::make_unique<sightline::server::RpcMetricsFactory>(metrics));
+  builder.experimental().SetInterceptorCreators(std::move(interceptors));
   // No thread quota: the sync server refuses any call that finds the quota
   // used up (RESOURCE_EXHAUSTED "Server Threadpool Exhausted"), and every open
   // WatchJob stream holds a thread for the whole job, so a cap of threads + 2
@@ -193,6 +283,28 @@ int Serve(int argc, char** argv) {
     log.Error("startup.listen_failed", {{"listen", listen}});
     return 4;
   }
+  AddMetricCallbacks(metrics, cache, jobs);
+
+  std::unique_ptr<sightline::server::HttpGateway> http;
+  int http_port = 0;
+  if (!http_listen.empty()) {
+    grpc::ChannelArguments arguments;
+    arguments.SetMaxReceiveMessageSize(-1);
+    arguments.SetMaxSendMessageSize(-1);
+    // Ready: not shutting down and the store answers.
+    auto ready = [&] { return !shutting_down && store->LatestModelVersions().ok(); };
+    http = std::make_unique<sightline::server::HttpGateway>(
+        server->InProcessChannel(arguments), metrics, ready,
+        sightline::server::HttpGateway::Options{
+            http_listen, threads, static_cast<size_t>(max_message_mb) << 20,
+            tls ? sightline::server::HttpsContextSetup(*tls) : nullptr});
+    std::string error;
+    http_port = http->Start(error);
+    if (http_port == 0) {
+      log.Error("startup.http_listen_failed", {{"http_listen", http_listen}, {"error", error}});
+      return 4;
+    }
+  }
   jobs.Start();
   server->GetHealthCheckService()->SetServingStatus(true);
   const std::string host = listen.substr(0, listen.rfind(':'));
@@ -200,7 +312,9 @@ int Serve(int argc, char** argv) {
                                {"port", port},
                                {"store", shown_store},
                                {"worker", worker_id},
-                               {"threads", threads}});
+                               {"threads", threads},
+                               {"tls", tls_mode},
+                               {"http_port", http_port}});
 
   // Model versions written by other replicas reach this one's cache as soon
   // as the store tells (PostgreSQL NOTIFY); --model-refresh polls besides.
@@ -219,14 +333,29 @@ int Serve(int argc, char** argv) {
     }
   });
 
+  // SIGHUP re-reads the TLS files; SIGTERM or SIGINT end the process.
   int signal = 0;
-  sigwait(&signals, &signal);
+  while (sigwait(&signals, &signal) == 0 && signal == SIGHUP) {
+    if (!tls) {
+      log.Info("tls.reload_skipped", {{"reason", "TLS is off"}});
+      continue;
+    }
+    try {
+      tls->Reload();
+      log.Info(
+          "tls.reloaded",
+          {{"cert", tls_files.cert}, {"key", tls_files.key}, {"client_ca", tls_files.client_ca}});
+    } catch (const sightline::server::TlsFileError& e) {
+      log.Error("tls.reload_failed", {{"error", e.what()}});
+    }
+  }
   log.Info("shutdown.begin", {{"signal", signal == SIGTERM ? "SIGTERM" : "SIGINT"}});
   shutting_down = true;
   server->GetHealthCheckService()->SetServingStatus(false);
   jobs.Notify();
   server->Shutdown(std::chrono::system_clock::now() +
                    std::chrono::milliseconds(static_cast<int>(grace_s * 1000)));
+  if (http) http->Stop();
   jobs.Stop();
   server->Wait();
   model_watch.join();

@@ -12,6 +12,8 @@ namespace {
 
 constexpr const char* kFooter = R"(
 Server: --server, else $SIGHTLINE_SERVER, else localhost:50051.
+TLS: --ca-file ($SIGHTLINE_CA_FILE) or --tls; client certificate: --cert and
+--key ($SIGHTLINE_CERT, $SIGHTLINE_KEY). Without them: plaintext.
 Exit codes:
   0  success
   1  the server answered with an error not listed below
@@ -41,6 +43,10 @@ int RunSightline(int argc, const char* const* argv) {
                                  "deadline of each RPC in seconds (default 30); also bounds "
                                  "`learn`'s wait, which is otherwise unbounded")
                       ->check(Positive());
+  clients::AddChannelSecurityOptions(app, session.options.security);
+  app.get_option("--ca-file")->envname("SIGHTLINE_CA_FILE");
+  app.get_option("--cert")->envname("SIGHTLINE_CERT");
+  app.get_option("--key")->envname("SIGHTLINE_KEY");
 
   AddUploadCommands(app, session);
   AddDemonstrationCommands(app, session);

@@ -11,6 +11,9 @@
 #include <string>
 #include <vector>
 
+#include "clients/channel_credentials.h"
+#include "server/status_code_name.h"
+
 namespace sightline::cli {
 
 // The CLI's exit codes (docs/cli.md); scripts depend on them.
@@ -47,8 +50,7 @@ class CommandError : public std::runtime_error {
   bool json_printed_ = false;
 };
 
-// "NOT_FOUND" for grpc::StatusCode::NOT_FOUND, and so on.
-std::string StatusCodeName(grpc::StatusCode code);
+using server::StatusCodeName;
 int ExitCodeFor(grpc::StatusCode code);
 // The error to throw for a failed RPC.
 CommandError RpcError(const grpc::Status& status);
@@ -60,7 +62,8 @@ struct GlobalOptions {
   std::string server;  // HOST:PORT; resolved from SIGHTLINE_SERVER or the default when empty
   bool json = false;
   double timeout_s = 30;
-  bool timeout_given = false;  // bounds the learning wait too, which is otherwise unbounded
+  bool timeout_given = false;         // bounds the learning wait too, which is otherwise unbounded
+  clients::ChannelSecurity security;  // --ca-file, --cert, --key, --tls
 };
 
 // The state of one CLI run: global options, a lazily opened channel, and the
@@ -73,6 +76,7 @@ class Session {
 
   // The server address the flags and environment select.
   std::string ServerAddress() const;
+  // Throws InputError for an unreadable --ca-file, --cert or --key.
   std::shared_ptr<grpc::Channel> Channel();
   // Sets the per-RPC deadline of `context`; `bounded` false leaves it
   // without one unless --timeout was given (the learning wait).

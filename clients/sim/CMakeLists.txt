@@ -20,7 +20,7 @@ add_library(sightline_sim STATIC
   run.cc)
 target_include_directories(sightline_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sightline_sim
-  PUBLIC sightline_proto sightline_formats gRPC::grpc++ protobuf::libprotobuf CLI11::CLI11
+  PUBLIC sightline_channel sightline_proto sightline_formats gRPC::grpc++ protobuf::libprotobuf CLI11::CLI11
          Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE sightline_warnings)
 

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "clients/channel_credentials.h"
 #include "clients/sim/picture.h"
 #include "clients/sim/report.h"
 #include "clients/sim/strategy_asr.h"
@@ -15,6 +16,7 @@ namespace {
 
 struct Arguments {
   std::string server;
+  clients::ChannelSecurity security;
   std::string world;
   std::string env_dir;
   std::string strategy = "asr";
@@ -73,7 +75,7 @@ int Run(const Arguments& args, std::ostream& out) {
     return 0;
   }
   if (args.server.empty()) throw std::runtime_error("--server is required");
-  ServerClient client(args.server);
+  ServerClient client(args.server, clients::MakeChannelCredentials(args.security));
   EnsureEnvironment(client, args.environment, world.env, out);
   SearchGoal goal = GoalFromModels(client.ListModels());
   goal.environment = args.environment;
@@ -123,6 +125,7 @@ int RunSim(int argc, const char* const* argv, std::ostream& out, std::ostream& e
   Arguments args;
   app.add_option("--server", args.server,
                  "HOST:PORT of sightlined (required but for --check-visibility)");
+  clients::AddChannelSecurityOptions(app, args.security);
   app.add_option("--world", args.world, "objects file (docs/sim.md)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -175,6 +178,9 @@ int RunSim(int argc, const char* const* argv, std::ostream& out, std::ostream& e
   }
   try {
     return Run(args, out);
+  } catch (const clients::ChannelSecurityError& e) {
+    err << "sightline-sim: " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     err << "sightline-sim: " << e.what() << "\n";
     return 1;

@@ -43,8 +43,10 @@ RpcError::RpcError(const std::string& method, const grpc::Status& status)
                          status.error_message()),
       code_(status.error_code()) {}
 
-ServerClient::ServerClient(const std::string& address, std::chrono::seconds timeout)
-    : channel_(grpc::CreateChannel(address, grpc::InsecureChannelCredentials())),
+ServerClient::ServerClient(const std::string& address,
+                           const std::shared_ptr<grpc::ChannelCredentials>& credentials,
+                           std::chrono::seconds timeout)
+    : channel_(grpc::CreateChannel(address, credentials)),
       models_(v1::ModelService::NewStub(channel_)),
       recognition_(v1::RecognitionService::NewStub(channel_)),
       environments_(v1::EnvironmentService::NewStub(channel_)),

@@ -30,8 +30,9 @@ class RpcError : public std::runtime_error {
 
 class ServerClient {
  public:
-  explicit ServerClient(const std::string& address,
-                        std::chrono::seconds timeout = std::chrono::seconds(300));
+  ServerClient(const std::string& address,
+               const std::shared_ptr<grpc::ChannelCredentials>& credentials,
+               std::chrono::seconds timeout = std::chrono::seconds(300));
 
   // Every model's newest version (all pages).
   std::vector<v1::SceneModel> ListModels();

@@ -18,7 +18,7 @@ RUN apt-get update \
       build-essential cmake ninja-build pkg-config \
       protobuf-compiler protobuf-compiler-grpc libprotobuf-dev libgrpc++-dev \
       libeigen3-dev libsqlite3-dev libssl-dev libpq-dev \
-      libcli11-dev nlohmann-json3-dev \
+      libcli11-dev nlohmann-json3-dev libcpp-httplib-dev \
  && rm -rf /var/lib/apt/lists/*
 
 WORKDIR /src
@@ -45,7 +45,7 @@ ARG DEBIAN_FRONTEND=noninteractive
 # Shared libraries only (libgrpc++1.51 pulls libgrpc29, abseil, re2, c-ares).
 RUN apt-get update \
  && apt-get install -y --no-install-recommends \
-      libgrpc++1.51 libprotobuf32 libsqlite3-0 libssl3 libpq5 ca-certificates \
+      libgrpc++1.51 libprotobuf32 libsqlite3-0 libssl3 libpq5 libcpp-httplib0.11 ca-certificates \
  && rm -rf /var/lib/apt/lists/*
 
 RUN groupadd --system --gid 10001 sightline \
@@ -68,5 +68,7 @@ STOPSIGNAL SIGTERM
 # No HEALTHCHECK: health is the gRPC health service only, and the image holds
 # no gRPC health client (grpc_health_probe or a `sightline health` command).
 # Kubernetes probes it natively (grpc: probes, deploy/k8s/deployment.yaml).
+# Not on loopback, so the appended arguments must choose: --tls-cert and
+# --tls-key, or --plaintext (docs/operations.md, "TLS"); neither: exit 2.
 ENTRYPOINT ["/usr/local/bin/sightlined", "--listen", "0.0.0.0:50051"]
 CMD []

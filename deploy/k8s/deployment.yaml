@@ -64,6 +64,12 @@ spec:
             - --store-pool=$(SIGHTLINE_STORE_POOL)
             - --store-timeout=$(SIGHTLINE_STORE_TIMEOUT)
             - --log-format=$(SIGHTLINE_LOG_FORMAT)
+            # The kubelet's grpc: probes below speak plaintext only, so TLS
+            # ends in front of the pod (ingress or service mesh). Serving TLS
+            # here instead: mount a kubernetes.io/tls secret, replace this
+            # with --tls-cert/--tls-key and the probes with tcpSocket ones
+            # (docs/operations.md, "TLS").
+            - --plaintext
           envFrom:
             - configMapRef:
                 name: sightlined

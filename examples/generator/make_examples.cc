@@ -2,6 +2,8 @@
 // recognition queries and simulated world (examples/README.md),
 // deterministically from a seed.
 
+#include <google/protobuf/util/json_util.h>
+
 #include <CLI/CLI.hpp>
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -18,6 +20,8 @@
 
 #include "examples/generator/make_example_world.h"
 #include "formats/demonstration_file.h"
+#include "sightline/v1/demonstration.pb.h"
+#include "sightline/v1/recognition.pb.h"
 
 namespace {
 
@@ -314,6 +318,31 @@ void WriteFile(const std::filesystem::path& path, const std::string& text) {
   if (!out.flush()) throw std::runtime_error("cannot write " + path.string());
 }
 
+// A protobuf message in the JSON mapping the HTTP API takes (docs/http.md).
+std::string ProtoJson(const google::protobuf::Message& message) {
+  std::string json;
+  if (!google::protobuf::util::MessageToJsonString(message, &json).ok())
+    throw std::runtime_error("cannot write " + message.GetTypeName() + " as JSON");
+  return json;
+}
+
+// Request bodies for the curl examples of docs/http.md: the upload of one
+// category as UploadDemonstration's JSON array (header, then one batch), and
+// a Recognize of a partly seen table.
+void WriteHttpExamples(const std::filesystem::path& dir, const formats::DemonstrationUpload& scene,
+                       const std::vector<v1::ObjectObservation>& seen) {
+  v1::UploadDemonstrationRequest header;
+  *header.mutable_header() = scene.header;
+  v1::UploadDemonstrationRequest batch;
+  for (const v1::Snapshot& snapshot : scene.snapshots)
+    *batch.mutable_batch()->add_snapshots() = snapshot;
+  WriteFile(dir / ("upload_" + scene.header.category() + ".json"),
+            "[" + ProtoJson(header) + ",\n" + ProtoJson(batch) + "]\n");
+  v1::RecognizeRequest recognize;
+  for (const v1::ObjectObservation& o : seen) *recognize.add_objects() = o;
+  WriteFile(dir / "recognize_breakfast_partial.json", ProtoJson(recognize) + "\n");
+}
+
 void MakeExamples(const std::filesystem::path& out_dir, std::uint64_t seed) {
   // The demonstrator laid the breakfast table five times, at different seats
   // of two tables; the coffee corner three times on the kitchen counter.
@@ -343,6 +372,7 @@ void MakeExamples(const std::filesystem::path& out_dir, std::uint64_t seed) {
   const std::filesystem::path queries = out_dir / "queries";
   WriteFile(queries / "breakfast_complete.json", ObjectsJson(complete));
   WriteFile(queries / "breakfast_partial.json", ObjectsJson(Without(complete, {"Cup", "Spoon"})));
+  WriteHttpExamples(out_dir / "http", scenes[0], Without(complete, {"Cup", "Spoon"}));
 
   std::vector<v1::ObjectObservation> cluttered = Without(complete, {"Placemat", "Spoon"});
   Random clutter_random(StreamSeed(seed, 3));

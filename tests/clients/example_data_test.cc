@@ -65,7 +65,9 @@ TEST(ExampleData, GeneratorReproducesCommittedFilesByteForByte) {
   for (const auto& entry : fs::recursive_directory_iterator(out.path())) {
     if (entry.is_regular_file()) written.insert(fs::relative(entry.path(), out.path()));
   }
-  std::set<fs::path> expected = {"breakfast.json", "worlds/breakfast_kitchen.json"};
+  std::set<fs::path> expected = {"breakfast.json", "worlds/breakfast_kitchen.json",
+                                 "http/upload_breakfast_setting.json",
+                                 "http/recognize_breakfast_partial.json"};
   for (const char* name : kQueryFiles) expected.insert(fs::path("queries") / name);
   for (const char* name : kEnvFiles) expected.insert(fs::path("env") / name);
   EXPECT_EQ(written, expected);

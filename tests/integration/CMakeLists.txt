@@ -39,13 +39,15 @@ add_executable(integration_tests
   upload_interruption_test.cc
   bad_input_test.cc
   fleet_test.cc
+  http_api_test.cc
   model_lifecycle_test.cc
   topology_selection_test.cc
   protocol_test.cc
-  real_data_search_test.cc)
+  real_data_search_test.cc
+  tls_test.cc)
 target_include_directories(integration_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(integration_tests PRIVATE
-  sightline_proto integration_grpc_std_proto sightline_formats sightline_test_support gRPC::grpc++ protobuf::libprotobuf
+  sightline_proto integration_grpc_std_proto sightline_formats sightline_server PkgConfig::HTTPLIB sightline_test_support gRPC::grpc++ protobuf::libprotobuf
   nlohmann_json::nlohmann_json Eigen3::Eigen Threads::Threads GTest::gtest GTest::gtest_main sightline_warnings)
 target_compile_definitions(integration_tests PRIVATE
   SIGHTLINE_SIGHTLINED="$<TARGET_FILE:sightlined>"

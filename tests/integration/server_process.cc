@@ -176,7 +176,9 @@ ServerProcess::ServerProcess(Options options) : options_(std::move(options)) {
   const bool started = PollUntil(
       [&] {
         for (const std::string& line : LogLines("startup.serving")) {
-          port_ = ParseJsonLine(line)->value("port", 0);
+          const auto record = ParseJsonLine(line);
+          port_ = record->value("port", 0);
+          http_port_ = record->value("http_port", 0);
           if (port_ > 0) return true;
         }
         return !child_->running();

@@ -101,6 +101,7 @@ class ServerProcess {
   ServerProcess& operator=(const ServerProcess&) = delete;
 
   int port() const { return port_; }
+  int http_port() const { return http_port_; }  // 0 without --http-listen
   std::string address() const { return "127.0.0.1:" + std::to_string(port_); }
   pid_t pid() const { return child_->pid(); }
   bool running() { return child_->running(); }
@@ -122,6 +123,7 @@ class ServerProcess {
   std::filesystem::path log_path_;
   std::unique_ptr<ChildProcess> child_;
   int port_ = 0;
+  int http_port_ = 0;
 };
 
 // Polls `condition` every few milliseconds until it holds or `timeout` passes.

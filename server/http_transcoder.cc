@@ -1,0 +1,162 @@
+#include "server/http_transcoder.h"
+
+#include <google/protobuf/dynamic_message.h>
+#include <google/protobuf/util/json_util.h>
+
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "server/status_code_name.h"
+
+namespace sightline::server {
+
+namespace {
+
+namespace pb = google::protobuf;
+
+constexpr std::string_view kPrefix = "/v1/";
+constexpr char kPackage[] = "sightline.v1.";
+
+std::unique_ptr<pb::Message> NewMessage(const pb::Descriptor& type) {
+  const pb::Message* prototype = pb::MessageFactory::generated_factory()->GetPrototype(&type);
+  return std::unique_ptr<pb::Message>(prototype->New());
+}
+
+grpc::Status ParseOne(const pb::Descriptor& type, std::string_view json, const std::string& field,
+                      std::string& serialized) {
+  std::unique_ptr<pb::Message> message = NewMessage(type);
+  pb::util::JsonParseOptions options;
+  options.ignore_unknown_fields = false;
+  const auto parsed = pb::util::JsonStringToMessage(
+      json.empty() ? pb::StringPiece("{}") : pb::StringPiece(json.data(), json.size()),
+      message.get(), options);
+  if (!parsed.ok()) {
+    return {grpc::StatusCode::INVALID_ARGUMENT,
+            field + ": not a " + type.name() + " in JSON: " + std::string(parsed.message())};
+  }
+  if (!message->SerializeToString(&serialized)) {
+    return {grpc::StatusCode::INVALID_ARGUMENT, field + ": cannot be encoded"};
+  }
+  return grpc::Status::OK;
+}
+
+}  // namespace
+
+grpc::Status ResolveHttpMethod(std::string_view path, const pb::MethodDescriptor*& method) {
+  method = nullptr;
+  auto not_found = [&] {
+    return grpc::Status(grpc::StatusCode::NOT_FOUND, "path: no method at '" +
+                                                         std::string(path.substr(0, 200)) +
+                                                         "' (expected /v1/<Service>/<Method>, e.g. "
+                                                         "/v1/RecognitionService/Recognize)");
+  };
+  if (path.substr(0, kPrefix.size()) != kPrefix) return not_found();
+  const std::string_view rest = path.substr(kPrefix.size());
+  const size_t slash = rest.find('/');
+  if (slash == std::string_view::npos) return not_found();
+  const std::string_view service_name = rest.substr(0, slash);
+  const std::string_view method_name = rest.substr(slash + 1);
+  if (service_name.empty() || method_name.empty() ||
+      service_name.find('.') != std::string_view::npos) {
+    return not_found();
+  }
+  const pb::ServiceDescriptor* service =
+      pb::DescriptorPool::generated_pool()->FindServiceByName(kPackage + std::string(service_name));
+  if (service == nullptr) return not_found();
+  method = service->FindMethodByName(std::string(method_name));
+  if (method == nullptr) return not_found();
+  return grpc::Status::OK;
+}
+
+std::string GrpcMethodName(const pb::MethodDescriptor& method) {
+  return "/" + method.service()->full_name() + "/" + method.name();
+}
+
+grpc::Status JsonToRequests(const pb::MethodDescriptor& method, std::string_view body,
+                            std::vector<std::string>& requests) {
+  requests.clear();
+  if (!method.client_streaming()) {
+    requests.emplace_back();
+    return ParseOne(*method.input_type(), body, "body", requests.back());
+  }
+  // A stream of requests: split the array with a JSON parser, then let
+  // protobuf's mapping read each element.
+  const nlohmann::json array = nlohmann::json::parse(body, nullptr, false);
+  if (array.is_discarded() || !array.is_array()) {
+    return {grpc::StatusCode::INVALID_ARGUMENT, "body: " + method.name() +
+                                                    " takes a JSON array of " +
+                                                    method.input_type()->name() + " messages"};
+  }
+  requests.reserve(array.size());
+  for (size_t i = 0; i < array.size(); ++i) {
+    if (!array[i].is_object()) {
+      return {grpc::StatusCode::INVALID_ARGUMENT,
+              "body[" + std::to_string(i) + "]: not a JSON object"};
+    }
+    requests.emplace_back();
+    if (auto s = ParseOne(*method.input_type(), array[i].dump(), "body[" + std::to_string(i) + "]",
+                          requests.back());
+        !s.ok()) {
+      return s;
+    }
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status ResponseToJson(const pb::MethodDescriptor& method, std::string_view response,
+                            std::string& json) {
+  std::unique_ptr<pb::Message> message = NewMessage(*method.output_type());
+  if (!message->ParseFromArray(response.data(), static_cast<int>(response.size()))) {
+    return {grpc::StatusCode::INTERNAL, "the server's answer could not be decoded"};
+  }
+  pb::util::JsonPrintOptions options;
+  options.always_print_primitive_fields = true;
+  json.clear();
+  const auto printed = pb::util::MessageToJsonString(*message, &json, options);
+  if (!printed.ok()) {
+    return {grpc::StatusCode::INTERNAL,
+            "the server's answer could not be written as JSON: " + std::string(printed.message())};
+  }
+  return grpc::Status::OK;
+}
+
+int HttpStatusFor(grpc::StatusCode code) {
+  switch (code) {
+    case grpc::StatusCode::OK:
+      return 200;
+    case grpc::StatusCode::CANCELLED:
+      return 499;
+    case grpc::StatusCode::INVALID_ARGUMENT:
+    case grpc::StatusCode::FAILED_PRECONDITION:
+    case grpc::StatusCode::OUT_OF_RANGE:
+      return 400;
+    case grpc::StatusCode::DEADLINE_EXCEEDED:
+      return 504;
+    case grpc::StatusCode::NOT_FOUND:
+      return 404;
+    case grpc::StatusCode::ALREADY_EXISTS:
+    case grpc::StatusCode::ABORTED:
+      return 409;
+    case grpc::StatusCode::PERMISSION_DENIED:
+      return 403;
+    case grpc::StatusCode::UNAUTHENTICATED:
+      return 401;
+    case grpc::StatusCode::RESOURCE_EXHAUSTED:
+      return 429;
+    case grpc::StatusCode::UNIMPLEMENTED:
+      return 501;
+    case grpc::StatusCode::UNAVAILABLE:
+      return 503;
+    default:
+      return 500;
+  }
+}
+
+std::string ErrorJson(const grpc::Status& status) {
+  return nlohmann::ordered_json{{"code", static_cast<int>(status.error_code())},
+                                {"status", StatusCodeName(status.error_code())},
+                                {"message", status.error_message()}}
+      .dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
+}
+
+}  // namespace sightline::server

@@ -1,0 +1,156 @@
+#include "server/metered_model_store.h"
+
+namespace sightline::server {
+
+namespace {
+
+const storage::Status& StatusOf(const storage::Status& status) { return status; }
+template <typename T>
+const storage::Status& StatusOf(const storage::StatusOr<T>& result) {
+  return result.status();
+}
+
+std::string_view ResultName(storage::Code code) {
+  switch (code) {
+    case storage::Code::kOk:
+      return "ok";
+    case storage::Code::kNotFound:
+      return "not_found";
+    case storage::Code::kAlreadyExists:
+      return "already_exists";
+    case storage::Code::kInvalidArgument:
+      return "invalid_argument";
+    case storage::Code::kFailedPrecondition:
+      return "failed_precondition";
+    case storage::Code::kAborted:
+      return "aborted";
+    case storage::Code::kUnavailable:
+      return "unavailable";
+    case storage::Code::kDataLoss:
+      return "data_loss";
+    case storage::Code::kInternal:
+      return "internal";
+  }
+  return "internal";
+}
+
+}  // namespace
+
+template <typename Call>
+auto MeteredModelStore::Timed(std::string_view operation, Call call) {
+  const auto start = std::chrono::steady_clock::now();
+  auto result = call();
+  metrics_.ObserveStore(
+      operation, ResultName(StatusOf(result).code()),
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  return result;
+}
+
+using storage::Page;
+using storage::PageRequest;
+using storage::Status;
+using storage::StatusOr;
+
+StatusOr<v1::Demonstration> MeteredModelStore::PutDemonstration(const v1::Demonstration& demo) {
+  return Timed("PutDemonstration", [&] { return store_.PutDemonstration(demo); });
+}
+StatusOr<v1::Demonstration> MeteredModelStore::GetDemonstration(std::string_view id,
+                                                                bool include_snapshots) {
+  return Timed("GetDemonstration", [&] { return store_.GetDemonstration(id, include_snapshots); });
+}
+StatusOr<Page<v1::Demonstration>> MeteredModelStore::ListDemonstrations(std::string_view category,
+                                                                        const PageRequest& page) {
+  return Timed("ListDemonstrations", [&] { return store_.ListDemonstrations(category, page); });
+}
+Status MeteredModelStore::DeleteDemonstration(std::string_view id) {
+  return Timed("DeleteDemonstration", [&] { return store_.DeleteDemonstration(id); });
+}
+StatusOr<std::vector<v1::Demonstration>> MeteredModelStore::LoadCategory(
+    std::string_view category) {
+  return Timed("LoadCategory", [&] { return store_.LoadCategory(category); });
+}
+StatusOr<v1::SceneModel> MeteredModelStore::PutModel(const v1::SceneModel& model) {
+  return Timed("PutModel", [&] { return store_.PutModel(model); });
+}
+StatusOr<v1::SceneModel> MeteredModelStore::GetModel(std::string_view name, int64_t version,
+                                                     bool full) {
+  return Timed("GetModel", [&] { return store_.GetModel(name, version, full); });
+}
+StatusOr<Page<v1::SceneModel>> MeteredModelStore::ListModels(std::string_view name,
+                                                             const PageRequest& page) {
+  return Timed("ListModels", [&] { return store_.ListModels(name, page); });
+}
+StatusOr<int> MeteredModelStore::DeleteModel(std::string_view name, int64_t version) {
+  return Timed("DeleteModel", [&] { return store_.DeleteModel(name, version); });
+}
+StatusOr<std::map<std::string, int64_t>> MeteredModelStore::LatestModelVersions() {
+  return Timed("LatestModelVersions", [&] { return store_.LatestModelVersions(); });
+}
+StatusOr<bool> MeteredModelStore::WaitForModelChange(std::chrono::milliseconds timeout) {
+  return store_.WaitForModelChange(timeout);
+}
+StatusOr<v1::Job> MeteredModelStore::CreateJob(const v1::Job& job) {
+  return Timed("CreateJob", [&] { return store_.CreateJob(job); });
+}
+StatusOr<v1::Job> MeteredModelStore::GetJob(std::string_view id) {
+  return Timed("GetJob", [&] { return store_.GetJob(id); });
+}
+StatusOr<Page<v1::Job>> MeteredModelStore::ListJobs(std::string_view category,
+                                                    const PageRequest& page) {
+  return Timed("ListJobs", [&] { return store_.ListJobs(category, page); });
+}
+StatusOr<std::optional<v1::Job>> MeteredModelStore::ClaimJob(std::string_view worker,
+                                                             std::chrono::seconds lease) {
+  return Timed("ClaimJob", [&] { return store_.ClaimJob(worker, lease); });
+}
+Status MeteredModelStore::UpdateJob(std::string_view worker, const v1::Job& job,
+                                    std::chrono::seconds lease) {
+  return Timed("UpdateJob", [&] { return store_.UpdateJob(worker, job, lease); });
+}
+StatusOr<v1::SceneModel> MeteredModelStore::CompleteJob(std::string_view worker, const v1::Job& job,
+                                                        const v1::SceneModel& model) {
+  return Timed("CompleteJob", [&] { return store_.CompleteJob(worker, job, model); });
+}
+StatusOr<v1::Job> MeteredModelStore::CancelJob(std::string_view id) {
+  return Timed("CancelJob", [&] { return store_.CancelJob(id); });
+}
+Status MeteredModelStore::ReleaseJobs(std::string_view worker) {
+  return Timed("ReleaseJobs", [&] { return store_.ReleaseJobs(worker); });
+}
+StatusOr<v1::Environment> MeteredModelStore::PutEnvironment(const v1::Environment& environment) {
+  return Timed("PutEnvironment", [&] { return store_.PutEnvironment(environment); });
+}
+StatusOr<v1::Environment> MeteredModelStore::GetEnvironment(std::string_view name, int64_t version,
+                                                            bool include_cells) {
+  return Timed("GetEnvironment",
+               [&] { return store_.GetEnvironment(name, version, include_cells); });
+}
+StatusOr<Page<v1::Environment>> MeteredModelStore::ListEnvironments(const PageRequest& page) {
+  return Timed("ListEnvironments", [&] { return store_.ListEnvironments(page); });
+}
+StatusOr<int> MeteredModelStore::DeleteEnvironment(std::string_view name, int64_t version) {
+  return Timed("DeleteEnvironment", [&] { return store_.DeleteEnvironment(name, version); });
+}
+StatusOr<v1::SearchSession> MeteredModelStore::CreateSearch(const v1::SearchSession& session) {
+  return Timed("CreateSearch", [&] { return store_.CreateSearch(session); });
+}
+StatusOr<v1::SearchSession> MeteredModelStore::GetSearch(std::string_view id) {
+  return Timed("GetSearch", [&] { return store_.GetSearch(id); });
+}
+StatusOr<v1::SearchSession> MeteredModelStore::UpdateSearch(const v1::SearchSession& session) {
+  return Timed("UpdateSearch", [&] { return store_.UpdateSearch(session); });
+}
+StatusOr<int> MeteredModelStore::ExpireSearches(
+    std::chrono::system_clock::time_point idle_before,
+    std::chrono::system_clock::time_point delete_before) {
+  return Timed("ExpireSearches", [&] { return store_.ExpireSearches(idle_before, delete_before); });
+}
+Status MeteredModelStore::ExportRecords(const std::function<Status(const v1::StoreRecord&)>& sink) {
+  return store_.ExportRecords(sink);
+}
+Status MeteredModelStore::ImportRecords(
+    const std::function<StatusOr<std::optional<v1::StoreRecord>>()>& next) {
+  return store_.ImportRecords(next);
+}
+
+}  // namespace sightline::server

@@ -1,0 +1,380 @@
+// TLS on the gRPC port: server certificates, mTLS, reload on SIGHUP, the
+// startup checks of --tls-cert/--tls-key and the plaintext rule, and the
+// `sightline` CLI's --ca-file/--cert/--key, and the same on the HTTPS port
+// of --http-listen. Certificates are made for each test with the openssl
+// command.
+
+#include <grpcpp/grpcpp.h>
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+
+#include "grpc/health/v1/health.grpc.pb.h"
+#include "tests/integration/server_process.h"
+
+// Last: its <resolv.h> defines _res, which breaks headers included after it.
+#include <httplib.h>
+
+namespace sightline::integration {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A CA, or a certificate and its key.
+struct Pem {
+  fs::path cert;
+  fs::path key;
+};
+
+class Tls : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ca1_ = MakeCa("ca1");
+    ca2_ = MakeCa("ca2");
+    server1_ = MakeLeaf("server1", ca1_, "localhost", "serverAuth",
+                        "subjectAltName=IP:127.0.0.1,DNS:localhost");
+    server2_ = MakeLeaf("server2", ca2_, "localhost", "serverAuth",
+                        "subjectAltName=IP:127.0.0.1,DNS:localhost");
+    client1_ = MakeLeaf("client1", ca1_, "robot-1", "clientAuth", "");
+    client2_ = MakeLeaf("client2", ca2_, "robot-2", "clientAuth", "");
+    // The files the server is pointed at; the tests replace their contents.
+    served_ = {dir() / "served.pem", dir() / "served.key"};
+    fs::copy_file(server1_.cert, served_.cert);
+    fs::copy_file(server1_.key, served_.key);
+  }
+
+  const fs::path& dir() const { return dir_.path(); }
+
+  void Openssl(std::vector<std::string> args) {
+    args.insert(args.begin(), {"/usr/bin/env", "openssl"});
+    const CliResult result = RunProgram(args, dir(), Seconds(60));
+    ASSERT_EQ(result.code(), 0) << "openssl failed: " << result.err;
+  }
+
+  Pem MakeCa(const std::string& name) {
+    Pem ca{dir() / (name + ".pem"), dir() / (name + ".key")};
+    Openssl({"req", "-x509", "-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:P-256", "-nodes",
+             "-keyout", ca.key.string(), "-out", ca.cert.string(), "-days", "2", "-subj",
+             "/CN=Sightline test " + name, "-addext", "basicConstraints=critical,CA:TRUE",
+             "-addext", "keyUsage=critical,keyCertSign,cRLSign"});
+    return ca;
+  }
+
+  Pem MakeLeaf(const std::string& name, const Pem& ca, const std::string& common_name,
+               const std::string& usage, const std::string& san) {
+    Pem leaf{dir() / (name + ".pem"), dir() / (name + ".key")};
+    const fs::path csr = dir() / (name + ".csr");
+    const fs::path extensions = dir() / (name + ".ext");
+    std::ofstream(extensions) << "extendedKeyUsage=" << usage << "\n" << san << "\n";
+    Openssl({"req", "-new", "-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:P-256", "-nodes",
+             "-keyout", leaf.key.string(), "-out", csr.string(), "-subj", "/CN=" + common_name});
+    Openssl({"x509", "-req", "-in", csr.string(), "-CA", ca.cert.string(), "-CAkey",
+             ca.key.string(), "-CAcreateserial", "-days", "2", "-out", leaf.cert.string(),
+             "-extfile", extensions.string()});
+    return leaf;
+  }
+
+  std::unique_ptr<ServerProcess> StartServer(std::vector<std::string> extra_args) {
+    return std::make_unique<ServerProcess>(
+        ServerProcess::Options{dir(), dir() / "sightline.db", std::move(extra_args)});
+  }
+  std::vector<std::string> TlsArgs() const {
+    return {"--tls-cert", served_.cert.string(), "--tls-key", served_.key.string()};
+  }
+
+  // sightlined run to its end with these flags (expected to refuse to start).
+  CliResult RunServer(std::vector<std::string> args) {
+    args.insert(args.begin(),
+                {SIGHTLINE_SIGHTLINED, "--store", "sqlite://" + (dir() / "refused.db").string()});
+    return RunProgram(args, dir(), Seconds(60));
+  }
+
+  static std::string ReadText(const fs::path& path) { return ReadFileText(path); }
+  // Replaces `to` in one rename, as a deployment tool would.
+  void Replace(const fs::path& to, const std::string& text) {
+    const fs::path next = to.string() + ".next";
+    std::ofstream(next, std::ios::binary) << text;
+    fs::rename(next, to);
+  }
+
+  TempDir dir_;
+  Pem ca1_, ca2_, server1_, server2_, client1_, client2_, served_;
+};
+
+std::shared_ptr<grpc::ChannelCredentials> Trusting(const Pem& ca, const Pem* client = nullptr) {
+  grpc::SslCredentialsOptions options;
+  options.pem_root_certs = ReadFileText(ca.cert);
+  if (client != nullptr) {
+    options.pem_cert_chain = ReadFileText(client->cert);
+    options.pem_private_key = ReadFileText(client->key);
+  }
+  return grpc::SslCredentials(options);
+}
+
+// A new channel with its own connection (no subchannel shared with earlier
+// channels), so each call makes a fresh handshake.
+std::shared_ptr<grpc::Channel> NewChannel(const std::string& address,
+                                          const std::shared_ptr<grpc::ChannelCredentials>& creds) {
+  grpc::ChannelArguments arguments;
+  arguments.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
+  return grpc::CreateCustomChannel(address, creds, arguments);
+}
+
+grpc::Status Check(const std::shared_ptr<grpc::Channel>& channel) {
+  auto health = grpc::health::v1::Health::NewStub(channel);
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(20));
+  grpc::health::v1::HealthCheckRequest request;
+  grpc::health::v1::HealthCheckResponse response;
+  return health->Check(&context, request, &response);
+}
+
+grpc::Status Check(const std::string& address,
+                   const std::shared_ptr<grpc::ChannelCredentials>& creds) {
+  return Check(NewChannel(address, creds));
+}
+
+std::string Text(const grpc::Status& status) {
+  return std::to_string(status.error_code()) + " " + status.error_message();
+}
+
+TEST_F(Tls, ClientTrustingTheServersCaConnectsAndOtherClientsFail) {
+  auto server = StartServer(TlsArgs());
+  ASSERT_EQ(server->LogLines("startup.serving").size(), 1u);
+  EXPECT_NE(server->LogLines("startup.serving")[0].find("\"tls\":\"tls\""), std::string::npos)
+      << server->LogText();
+
+  const grpc::Status trusted = Check(server->address(), Trusting(ca1_));
+  EXPECT_TRUE(trusted.ok()) << Text(trusted);
+  const grpc::Status wrong_ca = Check(server->address(), Trusting(ca2_));
+  EXPECT_EQ(wrong_ca.error_code(), grpc::StatusCode::UNAVAILABLE) << Text(wrong_ca);
+  const grpc::Status plaintext = Check(server->address(), grpc::InsecureChannelCredentials());
+  EXPECT_FALSE(plaintext.ok());
+  // Without --tls-client-ca a client certificate is neither asked for nor in the way.
+  const grpc::Status with_cert = Check(server->address(), Trusting(ca1_, &client1_));
+  EXPECT_TRUE(with_cert.ok()) << Text(with_cert);
+}
+
+TEST_F(Tls, MutualTlsRequiresAClientCertificateSignedByTheClientCa) {
+  std::vector<std::string> args = TlsArgs();
+  args.insert(args.end(), {"--tls-client-ca", ca1_.cert.string()});
+  auto server = StartServer(args);
+  EXPECT_NE(server->LogLines("startup.serving")[0].find("\"tls\":\"mtls\""), std::string::npos)
+      << server->LogText();
+
+  const grpc::Status no_cert = Check(server->address(), Trusting(ca1_));
+  EXPECT_FALSE(no_cert.ok());
+  const grpc::Status other_ca = Check(server->address(), Trusting(ca1_, &client2_));
+  EXPECT_FALSE(other_ca.ok());
+  const grpc::Status signed_cert = Check(server->address(), Trusting(ca1_, &client1_));
+  EXPECT_TRUE(signed_cert.ok()) << Text(signed_cert);
+}
+
+TEST_F(Tls, SighupServesTheReplacedCertificateToNewConnections) {
+  auto server = StartServer(TlsArgs());
+  auto open_before = NewChannel(server->address(), Trusting(ca1_));
+  ASSERT_TRUE(Check(open_before).ok());
+
+  Replace(served_.key, ReadText(server2_.key));
+  Replace(served_.cert, ReadText(server2_.cert));
+  kill(server->pid(), SIGHUP);
+  EXPECT_TRUE(server->WaitForLog({"\"tls.reloaded\""}, Seconds(10))) << server->LogText();
+  // The reload is done when it is logged; the poll bounds it anyway.
+  EXPECT_TRUE(PollUntil([&] { return Check(server->address(), Trusting(ca2_)).ok(); }, Seconds(10),
+                        std::chrono::milliseconds(100)))
+      << server->LogText();
+  const grpc::Status old_ca = Check(server->address(), Trusting(ca1_));
+  EXPECT_EQ(old_ca.error_code(), grpc::StatusCode::UNAVAILABLE) << Text(old_ca);
+  // The connection opened before the reload carries on with the old certificate.
+  const grpc::Status still_open = Check(open_before);
+  EXPECT_TRUE(still_open.ok()) << Text(still_open);
+}
+
+// GET /healthz over HTTPS on `port`, trusting `ca`, presenting `client` if
+// given; the HTTP status, or 0 when the handshake failed.
+int HttpsHealth(int port, const Pem& ca, const Pem* client) {
+  auto https = client == nullptr
+                   ? std::make_unique<httplib::SSLClient>("127.0.0.1", port)
+                   : std::make_unique<httplib::SSLClient>("127.0.0.1", port, client->cert.string(),
+                                                          client->key.string());
+  https->set_ca_cert_path(ca.cert.string().c_str());
+  https->enable_server_certificate_verification(true);
+  https->set_connection_timeout(std::chrono::seconds(10));
+  https->set_read_timeout(std::chrono::seconds(20));
+  auto answer = https->Get("/healthz");
+  return answer ? answer->status : 0;
+}
+
+TEST_F(Tls, HttpsPortHasTheSameCertificateClientCheckAndReload) {
+  std::vector<std::string> args = TlsArgs();
+  args.insert(args.end(), {"--tls-client-ca", ca1_.cert.string(), "--http-listen", "127.0.0.1:0"});
+  auto server = StartServer(args);
+  const int port = server->http_port();
+  ASSERT_GT(port, 0) << server->LogText();
+
+  EXPECT_EQ(HttpsHealth(port, ca1_, &client1_), 200);
+  EXPECT_EQ(HttpsHealth(port, ca2_, &client1_), 0) << "a server certificate of the wrong CA";
+  EXPECT_EQ(HttpsHealth(port, ca1_, nullptr), 0) << "no client certificate";
+  EXPECT_EQ(HttpsHealth(port, ca1_, &client2_), 0) << "a client certificate of another CA";
+  httplib::Client plain("127.0.0.1", port);
+  plain.set_read_timeout(std::chrono::seconds(10));
+  auto plain_answer = plain.Get("/healthz");
+  EXPECT_TRUE(!plain_answer || plain_answer->status != 200) << "plaintext on the HTTPS port";
+  // An RPC over HTTPS reaches the API.
+  httplib::SSLClient https("127.0.0.1", port, client1_.cert.string(), client1_.key.string());
+  https.set_ca_cert_path(ca1_.cert.string().c_str());
+  https.enable_server_certificate_verification(true);
+  auto listed = https.Post("/v1/ModelService/ListModels", "{}", "application/json");
+  ASSERT_TRUE(listed);
+  EXPECT_EQ(listed->status, 200) << listed->body;
+
+  // SIGHUP: new HTTPS connections get the CA2 certificate, as gRPC ones do.
+  Replace(served_.key, ReadText(server2_.key));
+  Replace(served_.cert, ReadText(server2_.cert));
+  kill(server->pid(), SIGHUP);
+  ASSERT_TRUE(server->WaitForLog({"\"tls.reloaded\""}, Seconds(10))) << server->LogText();
+  EXPECT_TRUE(PollUntil([&] { return HttpsHealth(port, ca2_, &client1_) == 200; }, Seconds(10),
+                        std::chrono::milliseconds(100)));
+  EXPECT_EQ(HttpsHealth(port, ca1_, &client1_), 0);
+  EXPECT_TRUE(Check(server->address(), Trusting(ca2_, &client1_)).ok());
+}
+
+TEST_F(Tls, SighupWithABrokenKeyKeepsTheOldCertificate) {
+  auto server = StartServer(TlsArgs());
+  Replace(served_.key, "-----BEGIN PRIVATE KEY-----\nnot a key\n-----END PRIVATE KEY-----\n");
+  kill(server->pid(), SIGHUP);
+  ASSERT_TRUE(server->WaitForLog({"\"tls.reload_failed\"", "--tls-key"}, Seconds(10)))
+      << server->LogText();
+  EXPECT_TRUE(server->LogLines("tls.reloaded").empty());
+
+  // A key of another certificate is refused as well.
+  Replace(served_.key, ReadText(server2_.key));
+  kill(server->pid(), SIGHUP);
+  ASSERT_TRUE(server->WaitForLog({"\"tls.reload_failed\"", "does not belong"}, Seconds(10)))
+      << server->LogText();
+  EXPECT_TRUE(server->running());
+  const grpc::Status old_cert = Check(server->address(), Trusting(ca1_));
+  EXPECT_TRUE(old_cert.ok()) << Text(old_cert);
+  EXPECT_FALSE(Check(server->address(), Trusting(ca2_)).ok());
+}
+
+TEST_F(Tls, SighupWithoutTlsIsLoggedAndIgnored) {
+  auto server = StartServer({});
+  EXPECT_NE(server->LogLines("startup.serving")[0].find("\"tls\":\"off\""), std::string::npos);
+  kill(server->pid(), SIGHUP);
+  EXPECT_TRUE(server->WaitForLog({"\"tls.reload_skipped\""}, Seconds(10))) << server->LogText();
+  EXPECT_TRUE(server->running());
+  EXPECT_TRUE(Check(server->address(), grpc::InsecureChannelCredentials()).ok());
+}
+
+TEST_F(Tls, StartupRefusesIncompleteOrMismatchedFiles) {
+  const CliResult no_key =
+      RunServer({"--listen", "127.0.0.1:0", "--tls-cert", served_.cert.string()});
+  EXPECT_EQ(no_key.code(), 2) << no_key.err;
+  EXPECT_NE(no_key.err.find("--tls-key"), std::string::npos) << no_key.err;
+
+  const CliResult no_cert =
+      RunServer({"--listen", "127.0.0.1:0", "--tls-key", served_.key.string()});
+  EXPECT_EQ(no_cert.code(), 2) << no_cert.err;
+  EXPECT_NE(no_cert.err.find("--tls-cert"), std::string::npos) << no_cert.err;
+
+  const CliResult mismatched =
+      RunServer({"--listen", "127.0.0.1:0", "--tls-cert", server1_.cert.string(), "--tls-key",
+                 server2_.key.string()});
+  EXPECT_EQ(mismatched.code(), 2) << mismatched.err;
+  EXPECT_NE(mismatched.err.find("does not belong"), std::string::npos) << mismatched.err;
+  EXPECT_NE(mismatched.err.find(server2_.key.string()), std::string::npos) << mismatched.err;
+
+  const CliResult missing =
+      RunServer({"--listen", "127.0.0.1:0", "--tls-cert", (dir() / "absent.pem").string(),
+                 "--tls-key", served_.key.string()});
+  EXPECT_EQ(missing.code(), 2) << missing.err;
+  EXPECT_NE(missing.err.find("--tls-cert " + (dir() / "absent.pem").string()), std::string::npos)
+      << missing.err;
+
+  const CliResult bad_ca =
+      RunServer({"--listen", "127.0.0.1:0", "--tls-cert", served_.cert.string(), "--tls-key",
+                 served_.key.string(), "--tls-client-ca", served_.key.string()});
+  EXPECT_EQ(bad_ca.code(), 2) << bad_ca.err;
+  EXPECT_NE(bad_ca.err.find("--tls-client-ca"), std::string::npos) << bad_ca.err;
+}
+
+TEST_F(Tls, PlaintextOnAllInterfacesOnlyWhenAskedFor) {
+  const CliResult refused = RunServer({"--listen", "0.0.0.0:0"});
+  EXPECT_EQ(refused.code(), 2) << refused.err;
+  EXPECT_NE(refused.err.find("\"startup.plaintext_refused\""), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("--plaintext"), std::string::npos) << refused.err;
+
+  ChildProcess asked(
+      {SIGHTLINE_SIGHTLINED, "--store", "sqlite://" + (dir() / "plaintext.db").string(), "--listen",
+       "0.0.0.0:0", "--plaintext", "--log-format", "json"},
+      dir() / "plaintext.out", dir() / "plaintext.log");
+  EXPECT_TRUE(PollUntil(
+      [&] {
+        return ReadFileText(dir() / "plaintext.log").find("\"startup.serving\"") !=
+                   std::string::npos ||
+               !asked.running();
+      },
+      Seconds(60)));
+  const std::string log = ReadFileText(dir() / "plaintext.log");
+  EXPECT_NE(log.find("\"startup.serving\""), std::string::npos) << log;
+  EXPECT_NE(log.find("\"tls\":\"off\""), std::string::npos) << log;
+  asked.Signal(SIGTERM);
+  const auto status = asked.Wait(Seconds(60));
+  ASSERT_TRUE(status.has_value());
+  EXPECT_EQ(*status, ExitStatus::Code(0));
+
+  // With TLS all interfaces are fine.
+  std::vector<std::string> argv = {SIGHTLINE_SIGHTLINED,
+                                   "--store",
+                                   "sqlite://" + (dir() / "tls.db").string(),
+                                   "--listen",
+                                   "0.0.0.0:0",
+                                   "--log-format",
+                                   "json"};
+  for (const std::string& arg : TlsArgs()) argv.push_back(arg);
+  ChildProcess tls(argv, dir() / "tls.out", dir() / "tls.log");
+  EXPECT_TRUE(PollUntil(
+      [&] {
+        return ReadFileText(dir() / "tls.log").find("\"startup.serving\"") != std::string::npos ||
+               !tls.running();
+      },
+      Seconds(60)));
+  EXPECT_NE(ReadFileText(dir() / "tls.log").find("\"tls\":\"tls\""), std::string::npos)
+      << ReadFileText(dir() / "tls.log");
+}
+
+TEST_F(Tls, CliConnectsWithCaFileAndClientCertificate) {
+  std::vector<std::string> args = TlsArgs();
+  args.insert(args.end(), {"--tls-client-ca", ca1_.cert.string()});
+  auto server = StartServer(args);
+  auto cli = [&](std::vector<std::string> flags) {
+    flags.insert(flags.begin(), {SIGHTLINE_CLI, "--server", server->address(), "--timeout", "20"});
+    return RunProgram(flags, dir());
+  };
+
+  const CliResult ok = cli({"--ca-file", ca1_.cert.string(), "--cert", client1_.cert.string(),
+                            "--key", client1_.key.string(), "models"});
+  EXPECT_EQ(ok.code(), 0) << ok.err;
+
+  const CliResult no_cert = cli({"--ca-file", ca1_.cert.string(), "models"});
+  EXPECT_EQ(no_cert.code(), 5) << no_cert.err;  // UNAVAILABLE
+
+  const CliResult plaintext = cli({"models"});
+  EXPECT_EQ(plaintext.code(), 5) << plaintext.err;
+
+  const std::string absent = (dir() / "absent-ca.pem").string();
+  const CliResult missing = cli({"--ca-file", absent, "models"});
+  EXPECT_EQ(missing.code(), 2) << missing.err;
+  EXPECT_NE(missing.err.find("--ca-file " + absent), std::string::npos) << missing.err;
+
+  const CliResult key_alone =
+      cli({"--ca-file", ca1_.cert.string(), "--key", client1_.key.string(), "models"});
+  EXPECT_EQ(key_alone.code(), 2) << key_alone.err;
+  EXPECT_NE(key_alone.err.find("--cert"), std::string::npos) << key_alone.err;
+}
+
+}  // namespace
+}  // namespace sightline::integration
