@@ -81,7 +81,8 @@ void HttpGateway::Route() {
       ReplyError(res, ResolveHttpMethod(req.path, method));
     } else {
       ReplyError(res, {grpc::StatusCode::INVALID_ARGUMENT,
-                       "request: HTTP status " + std::to_string(status)});
+                       "request: not an HTTP request this server can read (HTTP " +
+                           std::to_string(status) + "); a POST needs a body or Content-Length: 0"});
     }
     res.status = status;
     return httplib::Server::HandlerResponse::Handled;
