@@ -27,6 +27,11 @@ spec:
       labels:
         app.kubernetes.io/name: sightline
         app.kubernetes.io/component: server
+      # /metrics on the HTTP port (docs/http.md), for Prometheus' pod discovery.
+      annotations:
+        prometheus.io/scrape: "true"
+        prometheus.io/port: "8080"
+        prometheus.io/path: /metrics
     spec:
       # More than SIGHTLINE_SHUTDOWN_GRACE (configmap.yaml): SIGTERM drains
       # (health NOT_SERVING, calls finish, a learning job goes back to the queue).
@@ -64,6 +69,8 @@ spec:
             - --store-pool=$(SIGHTLINE_STORE_POOL)
             - --store-timeout=$(SIGHTLINE_STORE_TIMEOUT)
             - --log-format=$(SIGHTLINE_LOG_FORMAT)
+            # HTTP/JSON API, /metrics, /healthz, /readyz.
+            - --http-listen=0.0.0.0:8080
             # The kubelet's grpc: probes below speak plaintext only, so TLS
             # ends in front of the pod (ingress or service mesh). Serving TLS
             # here instead: mount a kubernetes.io/tls secret, replace this
@@ -84,6 +91,9 @@ spec:
           ports:
             - name: grpc
               containerPort: 50051
+              protocol: TCP
+            - name: http
+              containerPort: 8080
               protocol: TCP
           # Native gRPC probes (Kubernetes >= 1.24) of grpc.health.v1.Health,
           # service "": SERVING while serving, NOT_SERVING while draining.

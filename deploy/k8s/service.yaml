@@ -1,4 +1,4 @@
-# In-cluster address: sightlined:50051. gRPC keeps one HTTP/2 connection per
+# In-cluster address: sightlined:50051 (gRPC), sightlined:8080 (HTTP/JSON). gRPC keeps one HTTP/2 connection per
 # client, so a ClusterIP spreads connections, not calls; clients that need
 # per-call balancing go through an L7 proxy or service mesh.
 apiVersion: v1
@@ -19,3 +19,9 @@ spec:
       targetPort: grpc
       protocol: TCP
       appProtocol: grpc
+    # HTTP/JSON API (docs/http.md); also where /metrics is scraped.
+    - name: http
+      port: 8080
+      targetPort: http
+      protocol: TCP
+      appProtocol: http
