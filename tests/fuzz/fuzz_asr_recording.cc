@@ -17,7 +17,7 @@
 
 namespace {
 
-// The scratch file, removed at exit.
+// The scratch file, removed at exit (with SQLite's journal files).
 class ScratchFile {
  public:
   ScratchFile() {
@@ -30,7 +30,15 @@ class ScratchFile {
     close(fd);
     path_ = pattern;
   }
-  ~ScratchFile() { unlink(path_.c_str()); }
+  ~ScratchFile() {
+    unlink(path_.c_str());
+    RemoveJournals();
+  }
+  // An input whose header says WAL makes SQLite leave -wal and -shm files.
+  void RemoveJournals() const {
+    unlink((path_ + "-wal").c_str());
+    unlink((path_ + "-shm").c_str());
+  }
   ScratchFile(const ScratchFile&) = delete;
   ScratchFile& operator=(const ScratchFile&) = delete;
 
@@ -56,5 +64,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     sightline::formats::ImportAsrRecording(path);
   } catch (const sightline::formats::FormatError&) {
   }
+  scratch.RemoveJournals();
   return 0;
 }
