@@ -18,6 +18,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <string>
 #include <thread>
@@ -220,6 +221,9 @@ int Run(int argc, char** argv) {
 }  // namespace sightline::bench
 
 int main(int argc, char** argv) {
+  // HTTPS writes go through OpenSSL; a closed connection must fail the call,
+  // not raise SIGPIPE.
+  std::signal(SIGPIPE, SIG_IGN);
   try {
     return sightline::bench::Run(argc, argv);
   } catch (const std::exception& e) {

@@ -196,6 +196,10 @@ int Serve(int argc, char** argv) {
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
 
+  // A client that hangs up while an HTTPS answer is written makes OpenSSL's
+  // write() raise SIGPIPE, which would end the process; the write fails instead.
+  std::signal(SIGPIPE, SIG_IGN);
+
   // Signals are taken by one thread with sigwait, never in a handler.
   sigset_t signals;
   sigemptyset(&signals);

@@ -31,6 +31,9 @@ struct Pem {
 class Tls : public ::testing::Test {
  protected:
   void SetUp() override {
+    // httplib's HTTPS client writes through OpenSSL, whose write() to a
+    // connection the server closed (a refused handshake) raises SIGPIPE.
+    std::signal(SIGPIPE, SIG_IGN);
     ca1_ = MakeCa("ca1");
     ca2_ = MakeCa("ca2");
     server1_ = MakeLeaf("server1", ca1_, "localhost", "serverAuth",
