@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <httplib.h>
 
+#include <csignal>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -390,6 +391,10 @@ Transcript Scenario::Run() {
 
 class HttpApi : public ::testing::Test {
  protected:
+  // A write to a connection the server already closed (a body over the
+  // limit is refused before it is read) must fail, not raise SIGPIPE.
+  void SetUp() override { std::signal(SIGPIPE, SIG_IGN); }
+
   std::unique_ptr<ServerProcess> Start(const std::filesystem::path& db,
                                        std::vector<std::string> extra = {}) {
     std::vector<std::string> args = {"--http-listen", "127.0.0.1:0", "--shutdown-grace", "2"};
