@@ -21,4 +21,6 @@ target_link_libraries(core_real_data_tests PRIVATE
   sightline_core sightline_convert sightline_formats GTest::gtest GTest::gtest_main sightline_warnings)
 target_compile_definitions(core_real_data_tests PRIVATE SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(core_real_data_tests PRIVATE ${PROJECT_SOURCE_DIR})
-gtest_discover_tests(core_real_data_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+# A high COST makes ctest start these first: two of them take five minutes,
+# and started late they would run alone at the end of the suite.
+gtest_discover_tests(core_real_data_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 COST 1000)

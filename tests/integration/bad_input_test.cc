@@ -26,7 +26,9 @@ class BadInput : public ServerTest {
     ServerTest::SetUp();
     if (HasFatalFailure()) return;
     UploadExamples();
-    const v1::Job job = LearnAndWait("breakfast_setting");
+    // Star: these tests are about the requests, not the topology, and the
+    // default selection takes ten times longer under the sanitizers.
+    const v1::Job job = LearnAndWait("breakfast_setting", v1::TOPOLOGY_STRATEGY_STAR);
     ASSERT_EQ(job.state(), v1::JOB_STATE_SUCCEEDED) << job.ShortDebugString();
   }
 

@@ -33,7 +33,11 @@ class CliEndToEnd : public ServerTest {
     return document;
   }
 
-  void LearnWithCli(const std::string& category, std::vector<std::string> flags = {}) {
+  // Star unless told otherwise: most tests need a model, not a selected
+  // topology, and the default selection takes ten times longer under the
+  // sanitizers.
+  void LearnWithCli(const std::string& category,
+                    std::vector<std::string> flags = {"--topology", "star"}) {
     flags.insert(flags.begin(), {"learn", category});
     const CliResult result = Cli(flags);
     ASSERT_EQ(result.code(), 0) << result.err;
@@ -576,7 +580,7 @@ TEST_F(CliEndToEnd, SameIdempotencyKeyWithOtherContentIsAlreadyExistsAndExitsFou
 TEST_F(CliEndToEnd, DeleteModelAndDeleteDemoTakeEffectForTheNextCommandAtOnce) {
   const json uploaded = CliJson({"upload", breakfast_file_});
   LearnWithCli("breakfast_setting");
-  LearnWithCli("breakfast_setting", {"--topology", "star"});
+  LearnWithCli("breakfast_setting", {"--topology", "complete"});
   const std::string query = ExampleQueryPath("breakfast_complete");
   EXPECT_EQ(CliJson({"recognize", query})["instances"][0]["modelVersion"], "2");
 

@@ -22,7 +22,9 @@ class ModelLifecycle : public ServerTest {
     ServerTest::SetUp();
     if (HasFatalFailure()) return;
     UploadExamples();
-    const v1::Job job = LearnAndWait("breakfast_setting");
+    // Star: the lifecycle, not the topology, is under test here (the default
+    // selection takes ten times longer under the sanitizers).
+    const v1::Job job = LearnAndWait("breakfast_setting", v1::TOPOLOGY_STRATEGY_STAR);
     ASSERT_EQ(job.state(), v1::JOB_STATE_SUCCEEDED) << job.ShortDebugString();
   }
 
