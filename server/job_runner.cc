@@ -90,9 +90,13 @@ void JobRunner::Start() {
     workers_.emplace_back([this] { WorkerLoop(); });
 }
 
-void JobRunner::Stop() {
+void JobRunner::RequestStop() {
   stopping_ = true;
   Notify();
+}
+
+void JobRunner::Stop() {
+  RequestStop();
   for (auto& worker : workers_) {
     if (worker.joinable()) worker.join();
   }

@@ -35,7 +35,11 @@ class JobRunner {
   ~JobRunner();
 
   void Start();
-  // Stops claiming, lets a running job reach its next step, releases it.
+  // Stops claiming and tells a running job to stop at its next step;
+  // returns at once.
+  void RequestStop();
+  // RequestStop, waits for the running job to stop and puts it back in the
+  // queue.
   void Stop();
 
   // A job was queued or changed here; wakes workers and watchers.

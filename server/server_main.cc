@@ -9,6 +9,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <fstream>
+#include <future>
 #include <sstream>
 #include <thread>
 
@@ -357,8 +358,18 @@ int Serve(int argc, char** argv) {
   shutting_down = true;
   server->GetHealthCheckService()->SetServingStatus(false);
   jobs.Notify();
-  server->Shutdown(std::chrono::system_clock::now() +
-                   std::chrono::milliseconds(static_cast<int>(grace_s * 1000)));
+  const auto deadline = std::chrono::system_clock::now() +
+                        std::chrono::milliseconds(static_cast<int>(grace_s * 1000));
+  // A running job gets the grace period and no more: gRPC's Shutdown may
+  // take longer than its deadline to wind down connections and threads.
+  std::promise<void> rpcs_done;
+  std::thread stop_jobs([&jobs, deadline, done = rpcs_done.get_future()] {
+    done.wait_until(deadline);
+    jobs.RequestStop();
+  });
+  server->Shutdown(deadline);
+  rpcs_done.set_value();
+  stop_jobs.join();
   if (http) http->Stop();
   jobs.Stop();
   server->Wait();

@@ -190,11 +190,12 @@ TEST_F(PersistenceAndShutdown, JobQueuedWithNoWaitRightBeforeSigtermIsFinishedBy
 }
 
 TEST_F(PersistenceAndShutdown, JobRunningAtSigtermIsReleasedAndTheRestartedServerFinishesItAtOnce) {
-  // Jobs go on running during the grace period (the server waits that long
-  // for RPCs, and for idle client connections, before it stops its job
-  // workers). A short grace makes the stop land inside the learning step.
+  // A job goes on running during the grace period, and the learning step
+  // can be as short as 0.2 s on a fast machine (the writing after it, which
+  // a stop does not interrupt, takes longer): without grace the stop lands
+  // inside the learning step.
   StopServer();
-  StartServer({"--shutdown-grace", "0.2"});
+  StartServer({"--shutdown-grace", "0"});
   UploadOrDie(SlowScene());
   const v1::Job job = StartLearning("slow_category");
   WaitUntilLearning(job.id());
