@@ -476,11 +476,22 @@ TEST_F(HttpApi, HealthReadinessAndMetrics) {
   ASSERT_TRUE(missing);
   EXPECT_EQ(missing->status, 404);
 
-  auto metrics = client.Get("/metrics");
-  ASSERT_TRUE(metrics);
-  ASSERT_EQ(metrics->status, 200);
-  const std::string& text = metrics->body;
-  EXPECT_TRUE(metrics->get_header_value("Content-Type").starts_with("text/plain"));
+  // An HTTP request is counted once its answer is written (httplib's
+  // logger), so a scrape right after the 404 may come before its count.
+  const std::string counted_404 =
+      "sightline_http_requests_total{route=\"/v1/ModelService/GetModel\",status=\"404\"} 1\n";
+  std::string text;
+  std::string content_type;
+  EXPECT_TRUE(PollUntil(
+      [&] {
+        auto metrics = client.Get("/metrics");
+        if (!metrics || metrics->status != 200) return false;
+        text = metrics->body;
+        content_type = metrics->get_header_value("Content-Type");
+        return text.find(counted_404) != std::string::npos;
+      },
+      Seconds(10)));
+  EXPECT_TRUE(content_type.starts_with("text/plain")) << content_type;
   auto has = [&](const std::string& line) {
     EXPECT_NE(text.find(line), std::string::npos) << "missing: " << line << "\n" << text;
   };
@@ -495,7 +506,7 @@ TEST_F(HttpApi, HealthReadinessAndMetrics) {
   has("sightline_store_duration_seconds_count{operation=\"ListModels\",result=\"ok\"} 3\n");
   has("sightline_store_duration_seconds_count{operation=\"GetModel\",result=\"not_found\"}");
   has("sightline_http_requests_total{route=\"/healthz\",status=\"200\"} 1\n");
-  has("sightline_http_requests_total{route=\"/v1/ModelService/GetModel\",status=\"404\"} 1\n");
+  has(counted_404);
   has("sightline_model_cache_models 0\n");
   has("sightline_jobs_running 0\n");
   has("sightline_jobs_finished_total{outcome=\"succeeded\"} 0\n");
