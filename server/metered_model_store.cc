@@ -145,6 +145,18 @@ StatusOr<int> MeteredModelStore::ExpireSearches(
     std::chrono::system_clock::time_point delete_before) {
   return Timed("ExpireSearches", [&] { return store_.ExpireSearches(idle_before, delete_before); });
 }
+StatusOr<v1::Token> MeteredModelStore::PutToken(const v1::StoredToken& token) {
+  return Timed("PutToken", [&] { return store_.PutToken(token); });
+}
+StatusOr<v1::StoredToken> MeteredModelStore::GetToken(std::string_view id) {
+  return Timed("GetToken", [&] { return store_.GetToken(id); });
+}
+StatusOr<Page<v1::Token>> MeteredModelStore::ListTokens(const PageRequest& page) {
+  return Timed("ListTokens", [&] { return store_.ListTokens(page); });
+}
+StatusOr<v1::Token> MeteredModelStore::RevokeToken(std::string_view id) {
+  return Timed("RevokeToken", [&] { return store_.RevokeToken(id); });
+}
 Status MeteredModelStore::ExportRecords(const std::function<Status(const v1::StoreRecord&)>& sink) {
   return store_.ExportRecords(sink);
 }

@@ -53,6 +53,11 @@ class MeteredModelStore final : public storage::ModelStore {
   storage::StatusOr<int> ExpireSearches(
       std::chrono::system_clock::time_point idle_before,
       std::chrono::system_clock::time_point delete_before) override;
+  storage::StatusOr<v1::Token> PutToken(const v1::StoredToken& token) override;
+  storage::StatusOr<v1::StoredToken> GetToken(std::string_view id) override;
+  storage::StatusOr<storage::Page<v1::Token>> ListTokens(const storage::PageRequest& page) override;
+  storage::StatusOr<v1::Token> RevokeToken(std::string_view id) override;
+
   storage::Status ExportRecords(
       const std::function<storage::Status(const v1::StoreRecord&)>& sink) override;
   storage::Status ImportRecords(

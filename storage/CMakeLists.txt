@@ -14,10 +14,12 @@ add_library(sightline_storage
   postgres/postgres_model_store.cc
   postgres/postgres_models.cc
   postgres/postgres_searches.cc
+  postgres/postgres_tokens.cc
   postgres/version_counter.cc
   records.cc
   search_rules.cc
   store_records.cc
+  token_rules.cc
   sqlite/connection.cc
   sqlite/error.cc
   sqlite/migrations.cc
@@ -28,6 +30,7 @@ add_library(sightline_storage
   sqlite/sqlite_model_store.cc
   sqlite/sqlite_models.cc
   sqlite/sqlite_searches.cc
+  sqlite/sqlite_tokens.cc
   sqlite/statement.cc
   sqlite/version_counter.cc)
 target_include_directories(sightline_storage PUBLIC ${PROJECT_SOURCE_DIR})

@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "sightline/v1/admin.pb.h"
 #include "sightline/v1/demonstration.pb.h"
 #include "sightline/v1/model.pb.h"
 #include "sightline/v1/search.pb.h"
@@ -207,12 +208,30 @@ class ModelStore {
   virtual StatusOr<int> ExpireSearches(std::chrono::system_clock::time_point idle_before,
                                        std::chrono::system_clock::time_point delete_before) = 0;
 
+  // --- Access tokens ----------------------------------------------------
+  // Stores a new token as given (its id is part of its secret, so the caller
+  // chooses it; created_at is set here and returned). ALREADY_EXISTS if the
+  // id is taken, INVALID_ARGUMENT without id, salt or key hash.
+  virtual StatusOr<v1::Token> PutToken(const v1::StoredToken& token) = 0;
+
+  // The stored token with its salt and key hash, revoked ones too. NOT_FOUND
+  // if no token has this id, DATA_LOSS if its row is unreadable.
+  virtual StatusOr<v1::StoredToken> GetToken(std::string_view id) = 0;
+
+  // Tokens (without salt and hash), oldest first, revoked ones included.
+  virtual StatusOr<Page<v1::Token>> ListTokens(const PageRequest& page) = 0;
+
+  // Marks the token revoked at now and returns it; a revoked token is
+  // returned unchanged. NOT_FOUND if no token has this id.
+  virtual StatusOr<v1::Token> RevokeToken(std::string_view id) = 0;
+
   // --- Whole store: export and import (sightline admin export|import) ----
   // Passes every record of the store to `sink`, in the order of
   // sightline/v1/store_export.proto (without header and trailer, which are
   // the file's): demonstrations with snapshots by upload, models in full by
   // name and version, model counters, jobs by creation, environments with
-  // cells by name and version, environment counters, search sessions by id.
+  // cells by name and version, environment counters, search sessions by id,
+  // tokens by creation.
   // Read in one transaction, so the records are one consistent state.
   // Returns the first error of `sink`, or DATA_LOSS if a stored record
   // fails its checksum.

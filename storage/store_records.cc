@@ -100,13 +100,28 @@ Status CheckImportRecord(const v1::StoreRecord& record, int64_t index) {
         return Bad(index, what, Code::kInvalidArgument, "state: unknown");
       return Status::Ok();
     }
+    case v1::StoreRecord::kToken: {
+      const v1::StoredToken& token = record.token();
+      const std::string what = "token '" + token.token().id() + "'";
+      if (token.token().id().empty())
+        return Bad(index, what, Code::kInvalidArgument, "id: required");
+      if (token.token().role() == v1::ROLE_UNSPECIFIED || !v1::Role_IsValid(token.token().role()))
+        return Bad(index, what, Code::kInvalidArgument, "role: unknown");
+      if (token.salt().empty() || token.key_sha256().size() != 32)
+        return Bad(index, what, Code::kDataLoss, "salt or key_sha256 missing");
+      if (token.token().revoked() != token.token().has_revoked_at())
+        return Bad(index, what, Code::kInvalidArgument,
+                   "revoked_at: must be set exactly when the token is revoked");
+      return Status::Ok();
+    }
     case v1::StoreRecord::kHeader:
     case v1::StoreRecord::kTrailer:
     case v1::StoreRecord::RECORD_NOT_SET:
       break;
   }
   return Bad(index, "no data", Code::kInvalidArgument,
-             "expected a demonstration, model, counter, job, environment or search session");
+             "expected a demonstration, model, counter, job, environment, search session or "
+             "token");
 }
 
 }  // namespace sightline::storage

@@ -28,6 +28,7 @@ COPY core core
 COPY convert convert
 COPY formats formats
 COPY storage storage
+COPY auth auth
 COPY server server
 COPY clients clients
 COPY examples examples

@@ -12,8 +12,8 @@ namespace {
 // not collide with another application's lock on a shared server by chance.
 constexpr int64_t kMigrationLock = 0x7369676874'6c696eLL;
 
-// The same tables as the SQLite backend (storage/sqlite/migrations.cc, its
-// migrations 1–3), with PostgreSQL types: timestamps are BIGINT microseconds
+// The same tables as the SQLite backend (storage/sqlite/migrations.cc: its
+// migrations 1–3 are version 1 here, its 4 is 2), with PostgreSQL types: timestamps are BIGINT microseconds
 // since the Unix epoch, protobuf columns hold deterministic serializations.
 constexpr Migration kMigrations[] = {
     {1, "demonstrations, models, jobs, environments, search sessions", R"sql(
@@ -88,6 +88,18 @@ CREATE TABLE search_sessions (
   body          BYTEA NOT NULL     -- v1.SearchSession; agrees with the columns above
 );
 CREATE INDEX search_sessions_by_update ON search_sessions (updated_at_us);
+)sql"},
+    // SQLite's migration 4.
+    {2, "access tokens", R"sql(
+CREATE TABLE tokens (
+  seq           BIGINT GENERATED ALWAYS AS IDENTITY PRIMARY KEY,  -- creation order, the paging key
+  id            TEXT COLLATE "C" NOT NULL UNIQUE,
+  namespace     TEXT COLLATE "C" NOT NULL,
+  role          INTEGER NOT NULL,  -- v1.Role number
+  created_at_us BIGINT NOT NULL,
+  revoked_at_us BIGINT,            -- NULL while valid
+  body          BYTEA NOT NULL     -- v1.StoredToken; agrees with the columns above
+);
 )sql"},
 };
 

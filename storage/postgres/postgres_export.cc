@@ -16,6 +16,7 @@
 #include "storage/postgres/postgres_model_store.h"
 #include "storage/records.h"
 #include "storage/search_rules.h"
+#include "storage/token_rules.h"
 #include "storage/status_macros.h"
 #include "storage/store_records.h"
 
@@ -190,6 +191,27 @@ Status InsertRecord(Connection& db, const v1::StoreRecord& record) {
                   .Bytes(body))
           .status();
     }
+    case v1::StoreRecord::kToken: {
+      const v1::StoredToken& token = record.token();
+      SIGHTLINE_ASSIGN_OR_RETURN(const std::string body, DeterministicBytes(token));
+      Params params;
+      params.Text(token.token().id())
+          .Text(token.token().namespace_())
+          .Int(int64_t{token.token().role()})
+          .Int(TimestampToMicros(token.token().created_at()));
+      if (token.token().revoked()) {
+        params.Int(TimestampToMicros(token.token().revoked_at()));
+      } else {
+        params.Null();
+      }
+      params.Bytes(body);
+      return db
+          .Exec(
+              "INSERT INTO tokens (id, namespace, role, created_at_us, revoked_at_us, body)"
+              " VALUES ($1, $2, $3, $4, $5, $6)",
+              params)
+          .status();
+    }
     case v1::StoreRecord::kHeader:
     case v1::StoreRecord::kTrailer:
     case v1::StoreRecord::RECORD_NOT_SET:
@@ -262,6 +284,13 @@ Status PostgresModelStore::ExportRecords(
                                                                     ReadSearch(rows, row));
                                          return sink(record);
                                        }));
+  SIGHTLINE_RETURN_IF_ERROR(
+      ForEachRow(*db, "SELECT id, body FROM tokens ORDER BY seq",
+                 [&](const Result& rows, int row) -> Status {
+                   SIGHTLINE_ASSIGN_OR_RETURN(*record.mutable_token(),
+                                              ParseToken(rows.Text(row, 0), rows.Bytes(row, 1)));
+                   return sink(record);
+                 }));
   return txn.Commit();
 }
 
@@ -274,7 +303,7 @@ Status PostgresModelStore::ImportRecords(
   // checked next still holds when the records land.
   SIGHTLINE_RETURN_IF_ERROR(
       db->ExecScript("LOCK TABLE demonstrations, models, model_names, jobs, environments,"
-                     " environment_names, search_sessions IN EXCLUSIVE MODE"));
+                     " environment_names, search_sessions, tokens IN EXCLUSIVE MODE"));
   {
     SIGHTLINE_ASSIGN_OR_RETURN(
         const Result used,
@@ -282,7 +311,7 @@ Status PostgresModelStore::ImportRecords(
                  " OR EXISTS (SELECT 1 FROM model_names) OR EXISTS (SELECT 1 FROM jobs)"
                  " OR EXISTS (SELECT 1 FROM environments)"
                  " OR EXISTS (SELECT 1 FROM environment_names)"
-                 " OR EXISTS (SELECT 1 FROM search_sessions)"));
+                 " OR EXISTS (SELECT 1 FROM search_sessions) OR EXISTS (SELECT 1 FROM tokens)"));
     if (used.Bool(0, 0)) {
       return Status(Code::kFailedPrecondition, "store is not empty: import into a new store");
     }

@@ -62,6 +62,11 @@ class PostgresModelStore final : public ModelStore {
   StatusOr<int> ExpireSearches(std::chrono::system_clock::time_point idle_before,
                                std::chrono::system_clock::time_point delete_before) override;
 
+  StatusOr<v1::Token> PutToken(const v1::StoredToken& token) override;
+  StatusOr<v1::StoredToken> GetToken(std::string_view id) override;
+  StatusOr<Page<v1::Token>> ListTokens(const PageRequest& page) override;
+  StatusOr<v1::Token> RevokeToken(std::string_view id) override;
+
   Status ExportRecords(const std::function<Status(const v1::StoreRecord&)>& sink) override;
   Status ImportRecords(
       const std::function<StatusOr<std::optional<v1::StoreRecord>>()>& next) override;

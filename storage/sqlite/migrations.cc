@@ -94,6 +94,20 @@ CREATE TABLE search_sessions (
 );
 CREATE INDEX search_sessions_by_update ON search_sessions (updated_at_us);
 )sql"},
+    // Access tokens. `body` is the v1.StoredToken (with the salted key hash,
+    // never the key); the columns beside it are for listing and for an
+    // operator's SELECT.
+    {4, "access tokens", R"sql(
+CREATE TABLE tokens (
+  seq           INTEGER PRIMARY KEY AUTOINCREMENT,  -- creation order, the paging key
+  id            TEXT NOT NULL UNIQUE,
+  namespace     TEXT NOT NULL,
+  role          INTEGER NOT NULL,  -- v1.Role number
+  created_at_us INTEGER NOT NULL,
+  revoked_at_us INTEGER,           -- NULL while valid
+  body          BLOB NOT NULL      -- v1.StoredToken; agrees with the columns above
+);
+)sql"},
 };
 
 StatusOr<int64_t> CurrentVersion(Connection& db) {

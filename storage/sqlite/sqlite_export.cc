@@ -18,6 +18,7 @@
 #include "storage/sqlite/sqlite_model_store.h"
 #include "storage/status_macros.h"
 #include "storage/store_records.h"
+#include "storage/token_rules.h"
 
 namespace sightline::storage::sqlite {
 namespace {
@@ -122,6 +123,14 @@ StatusOr<v1::StoreRecord> ReadSearchRecord(const Statement& row) {
   return record;
 }
 
+// (id, body): the token with its salt and key hash.
+StatusOr<v1::StoreRecord> ReadTokenRecord(const Statement& row) {
+  SIGHTLINE_ASSIGN_OR_RETURN(v1::StoredToken token, ParseToken(row.Text(0), row.Blob(1)));
+  v1::StoreRecord record;
+  record.mutable_token()->Swap(&token);
+  return record;
+}
+
 // --- Import ---------------------------------------------------------------
 
 Status CheckEmpty(Connection& db) {
@@ -129,7 +138,7 @@ Status CheckEmpty(Connection& db) {
       "SELECT EXISTS (SELECT 1 FROM demonstrations) OR EXISTS (SELECT 1 FROM models)"
       " OR EXISTS (SELECT 1 FROM model_names) OR EXISTS (SELECT 1 FROM jobs)"
       " OR EXISTS (SELECT 1 FROM environments) OR EXISTS (SELECT 1 FROM environment_names)"
-      " OR EXISTS (SELECT 1 FROM search_sessions)");
+      " OR EXISTS (SELECT 1 FROM search_sessions) OR EXISTS (SELECT 1 FROM tokens)");
   SIGHTLINE_ASSIGN_OR_RETURN(const bool row, query.Step());
   if (row && query.Int(0) != 0) {
     return Status(Code::kFailedPrecondition, "store is not empty: import into a new store");
@@ -233,6 +242,24 @@ Status InsertSearch(Connection& db, const v1::SearchSession& session) {
   return insert.Run();
 }
 
+Status InsertToken(Connection& db, const v1::StoredToken& token) {
+  SIGHTLINE_ASSIGN_OR_RETURN(const std::string body, DeterministicBytes(token));
+  Statement insert = db.Prepare(
+      "INSERT INTO tokens (id, namespace, role, created_at_us, revoked_at_us, body)"
+      " VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
+  insert.Bind(1, token.token().id())
+      .Bind(2, token.token().namespace_())
+      .Bind(3, int64_t{token.token().role()})
+      .Bind(4, TimestampToMicros(token.token().created_at()));
+  if (token.token().revoked()) {
+    insert.Bind(5, TimestampToMicros(token.token().revoked_at()));
+  } else {
+    insert.BindNull(5);
+  }
+  insert.BindBlob(6, body);
+  return insert.Run();
+}
+
 // Writes one record that passed CheckImportRecord.
 Status InsertRecord(Connection& db, const v1::StoreRecord& record) {
   switch (record.record_case()) {
@@ -252,6 +279,8 @@ Status InsertRecord(Connection& db, const v1::StoreRecord& record) {
                           record.environment_counter().last_version());
     case v1::StoreRecord::kSearch:
       return InsertSearch(db, record.search());
+    case v1::StoreRecord::kToken:
+      return InsertToken(db, record.token());
     case v1::StoreRecord::kHeader:
     case v1::StoreRecord::kTrailer:
     case v1::StoreRecord::RECORD_NOT_SET:
@@ -280,6 +309,8 @@ std::string Describe(const v1::StoreRecord& record) {
       return "environment counter '" + record.environment_counter().name() + "'";
     case v1::StoreRecord::kSearch:
       return "search session '" + record.search().id() + "'";
+    case v1::StoreRecord::kToken:
+      return "token '" + record.token().token().id() + "'";
     case v1::StoreRecord::kHeader:
     case v1::StoreRecord::kTrailer:
     case v1::StoreRecord::RECORD_NOT_SET:
@@ -329,6 +360,8 @@ Status SqliteModelStore::ExportRecords(const Sink& sink) {
       sink));
   SIGHTLINE_RETURN_IF_ERROR(
       ExportRows(*db_, "SELECT id, body FROM search_sessions ORDER BY id", ReadSearchRecord, sink));
+  SIGHTLINE_RETURN_IF_ERROR(
+      ExportRows(*db_, "SELECT id, body FROM tokens ORDER BY seq", ReadTokenRecord, sink));
   return txn.End();
 }
 

@@ -15,7 +15,8 @@ add_executable(storage_tests
   search_contract_test.cc
   sqlite_model_store_test.cc
   temp_dir.cc
-  test_records.cc)
+  test_records.cc
+  token_contract_test.cc)
 target_link_libraries(storage_tests PRIVATE
   sightline_storage sightline_test_support SQLite::SQLite3 Threads::Threads
   GTest::gtest GTest::gmock GTest::gtest_main sightline_warnings)

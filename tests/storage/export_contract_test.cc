@@ -42,6 +42,9 @@ class Export : public StoreTest {
     search->set_state(v1::SEARCH_COMPLETE);
     ASSERT_TRUE(IsOk(store_->UpdateSearch(*search)));
     search_id_ = search->id();
+    ASSERT_TRUE(IsOk(store_->PutToken(Token(1, v1::ROLE_ADMIN))));
+    ASSERT_TRUE(IsOk(store_->PutToken(Token(2))));
+    ASSERT_TRUE(IsOk(store_->RevokeToken("token-2")));
   }
 
   static std::vector<v1::StoreRecord> ExportAll(ModelStore& store) {
@@ -118,6 +121,12 @@ class Export : public StoreTest {
     auto search_actual = actual.GetSearch(search_id);
     ASSERT_TRUE(IsOk(search) && IsOk(search_actual));
     EXPECT_TRUE(ProtoEqual(*search, *search_actual));
+    for (const std::string id : {"token-1", "token-2"}) {
+      auto token = expected.GetToken(id);
+      auto token_actual = actual.GetToken(id);
+      ASSERT_TRUE(IsOk(token) && IsOk(token_actual));
+      EXPECT_TRUE(ProtoEqual(*token, *token_actual));
+    }
   }
 
   std::string search_id_;
@@ -134,7 +143,8 @@ TEST_P(Export, RecordsComeInTheDocumentedOrderWithEverythingKept) {
   EXPECT_EQ(kinds, (std::vector<R::RecordCase>{R::kDemonstration, R::kDemonstration, R::kModel,
                                                R::kModel, R::kModel, R::kModelCounter,
                                                R::kModelCounter, R::kJob, R::kJob, R::kEnvironment,
-                                               R::kEnvironmentCounter, R::kSearch}));
+                                               R::kEnvironmentCounter, R::kSearch, R::kToken,
+                                               R::kToken}));
   ASSERT_EQ(records.size(), kinds.size());
   // Demonstrations by upload, with their snapshots.
   EXPECT_EQ(records[0].demonstration().category(), "breakfast");
@@ -159,6 +169,12 @@ TEST_P(Export, RecordsComeInTheDocumentedOrderWithEverythingKept) {
   EXPECT_GT(records[9].environment().map().cells().size(), 0u);
   EXPECT_EQ(records[10].environment_counter().last_version(), 2);
   EXPECT_EQ(records[11].search().revision(), 2);
+  // Tokens by creation, with their salted hashes and revocation.
+  EXPECT_EQ(records[12].token().token().role(), v1::ROLE_ADMIN);
+  EXPECT_EQ(records[12].token().key_sha256().size(), 32u);
+  EXPECT_FALSE(records[12].token().token().revoked());
+  EXPECT_TRUE(records[13].token().token().revoked());
+  EXPECT_TRUE(records[13].token().token().has_revoked_at());
 }
 
 TEST_P(Export, ImportedIntoANewStoreOfEveryBackendEverythingReadsTheSame) {

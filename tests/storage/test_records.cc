@@ -102,6 +102,17 @@ v1::SearchSession Search(int seed) {
   return session;
 }
 
+v1::StoredToken Token(int seed, v1::Role role) {
+  v1::StoredToken token;
+  token.mutable_token()->set_id("token-" + std::to_string(seed));
+  token.mutable_token()->set_role(role);
+  token.mutable_token()->set_namespace_("ns-" + std::to_string(seed));
+  token.mutable_token()->set_description("robot " + std::to_string(seed));
+  token.set_salt(std::string(16, static_cast<char>('a' + seed % 26)));
+  token.set_key_sha256(std::string(32, static_cast<char>(seed)));
+  return token;
+}
+
 v1::Demonstration WithoutSnapshots(v1::Demonstration demo) {
   demo.clear_snapshots();
   return demo;

@@ -7,6 +7,7 @@
 #include "sightline/v1/demonstration.pb.h"
 #include "sightline/v1/model.pb.h"
 #include "sightline/v1/search.pb.h"
+#include "sightline/v1/store_export.pb.h"
 
 namespace sightline::storage::testing {
 
@@ -28,6 +29,10 @@ v1::Environment Environment(const std::string& name, int seed);
 // An ACTIVE search for breakfast in environment "lab" with one found cup;
 // the robot's position and the seed vary with `seed`.
 v1::SearchSession Search(int seed);
+
+// A token "token-<seed>" of `role` in namespace "ns-<seed>", with a salt and
+// key hash that vary with `seed` (not a real hash: the store only keeps it).
+v1::StoredToken Token(int seed, v1::Role role = v1::ROLE_ROBOT);
 
 // The same message with its repeated snapshots removed, for comparing
 // metadata.
