@@ -93,9 +93,16 @@ int Run(int argc, char** argv) {
   clients::ChannelSecurity security;
   clients::AddChannelSecurityOptions(app, security);
   CLI11_PARSE(app, argc, argv);
-  std::shared_ptr<grpc::ChannelCredentials> credentials;
+  // A channel per thread, with its own connection (local subchannel pool):
+  // two robots, not two callers multiplexed on one connection.
+  std::vector<std::shared_ptr<grpc::Channel>> channels;
   try {
-    credentials = clients::MakeChannelCredentials(security);
+    grpc::ChannelArguments arguments;
+    arguments.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
+    for (int index = 0; index < threads; ++index) {
+      channels.push_back(
+          clients::OpenChannel(servers[index % servers.size()], security, arguments));
+    }
   } catch (const clients::ChannelSecurityError& e) {
     std::fprintf(stderr, "grpc_load: %s\n", e.what());
     return 2;
@@ -119,13 +126,8 @@ int Run(int argc, char** argv) {
   Clock::time_point deadline;
 
   auto client = [&](int index) {
-    // A channel per thread, with its own connection (local subchannel pool):
-    // two robots, not two callers multiplexed on one connection.
-    grpc::ChannelArguments arguments;
-    arguments.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
     const std::string& server = servers[index % servers.size()];
-    auto channel = grpc::CreateCustomChannel(server, credentials, arguments);
-    auto stub = v1::RecognitionService::NewStub(channel);
+    auto stub = v1::RecognitionService::NewStub(channels[index]);
     std::unique_ptr<httplib::Client> web;
     std::string body;
     if (http) {
@@ -137,6 +139,7 @@ int Run(int argc, char** argv) {
       web->set_keep_alive(true);
       web->set_tcp_nodelay(true);
       if (!security.ca_file.empty()) web->set_ca_cert_path(security.ca_file.c_str());
+      if (!security.token.empty()) web->set_bearer_token_auth(security.token);
       google::protobuf::util::MessageToJsonString(request, &body);
     }
     ThreadResult& result = results[index];

@@ -1,15 +1,16 @@
 #!/usr/bin/env bash
-# Front-door benchmark: what TLS and the HTTP/JSON gateway cost a Recognize
-# round trip (bench/RESULTS.md, "Front door").
+# Front-door benchmark: what TLS, token checks and the HTTP/JSON gateway
+# cost a Recognize round trip (bench/RESULTS.md, "Front door").
 #
 #   bench/run_front_door_bench.sh [--build-dir DIR] [--seconds N] [--rounds N] [--threads N]
 #
 # Builds nothing. Makes a throwaway CA and server certificate with openssl,
-# starts two sightlined on 127.0.0.1 with fresh SQLite stores: one plaintext
-# (gRPC + HTTP), one with TLS (gRPC + HTTPS, same certificate). Uploads
-# story_1 to both and learns its four categories as stars. Then, --rounds
-# times, runs grpc_load for --seconds against each of grpc, grpcs, http and
-# https in turn (interleaved, so drift of the machine hits all four alike),
+# starts three sightlined on 127.0.0.1 with fresh SQLite stores: one
+# plaintext (gRPC + HTTP), one with TLS (gRPC + HTTPS, same certificate), one
+# plaintext with --auth on and a robot token made on its store. Uploads
+# story_1 to each and learns its four categories as stars. Then, --rounds
+# times, runs grpc_load for --seconds against each of grpc, grpcs, token,
+# http and https in turn (interleaved, so drift of the machine hits all alike),
 # and prints each transport's median p50/p99 over the rounds and its ratio
 # to plaintext gRPC. Every step is bounded by a timeout; both servers are
 # stopped at the end, on error or on Ctrl-C.
@@ -79,26 +80,35 @@ start() {
 }
 start plain
 start tls --tls-cert "$work/server.pem" --tls-key "$work/server.key"
-echo "servers     plain grpc :$plain_grpc http :$plain_http; tls grpcs :$tls_grpc https :$tls_http"
+# The tokens are made on the store before its server starts, as a deployment is set up.
+new_token() {
+  timeout 60 "$sightline" admin token create --role "$1" --namespace default --store "sqlite://$work/auth.db" 2>/dev/null
+}
+trainer_token="$(new_token trainer)"
+robot_token="$(new_token robot)"
+start auth --auth on
+echo "servers     plain grpc :$plain_grpc http :$plain_http; tls grpcs :$tls_grpc https :$tls_http; auth grpc :$auth_grpc"
 
-for server in "127.0.0.1:$plain_grpc" "127.0.0.1:$tls_grpc"; do
-  tls_flags=()
-  [[ $server == "127.0.0.1:$tls_grpc" ]] && tls_flags=(--ca-file "$work/ca.pem")
-  cli() { timeout 300 "$sightline" --server "$server" "${tls_flags[@]}" "$@"; }
+for server in "127.0.0.1:$plain_grpc" "127.0.0.1:$tls_grpc" "127.0.0.1:$auth_grpc"; do
+  flags=()
+  [[ $server == "127.0.0.1:$tls_grpc" ]] && flags=(--ca-file "$work/ca.pem")
+  [[ $server == "127.0.0.1:$auth_grpc" ]] && flags=(--token "$trainer_token")
+  cli() { timeout 300 "$sightline" --server "$server" "${flags[@]}" "$@"; }
   cli upload "$data/demonstrations/story_1.json" --object-db "$data/env/object_database.json" >/dev/null
   for category in Gedeck_Ende gedeck Gedeck_Schrank_2 Spuelkorb_3; do
     cli learn "$category" --topology star >/dev/null 2>"$work/learn.err" || { cat "$work/learn.err" >&2; exit 1; }
   done
 done
-echo "learned     story_1, 4 categories, star, on both"
+echo "learned     story_1, 4 categories, star, on all three"
 
 declare -A targets=(
   [grpc]="--server 127.0.0.1:$plain_grpc"
   [grpcs]="--server 127.0.0.1:$tls_grpc --ca-file $work/ca.pem"
+  [token]="--server 127.0.0.1:$auth_grpc --token $robot_token"
   [http]="--server 127.0.0.1:$plain_http --http"
   [https]="--server 127.0.0.1:$tls_http --http --ca-file $work/ca.pem"
 )
-order=(grpc grpcs http https)
+order=(grpc grpcs token http https)
 for round in $(seq "$rounds"); do
   for transport in "${order[@]}"; do
     # shellcheck disable=SC2086

@@ -10,6 +10,7 @@ add_library(sightline_cli STATIC
   sightline/admin_commands.cc
   sightline/run.cc
   sightline/session.cc
+  sightline/token_commands.cc
   sightline/topology_arg.cc
   sightline/learn_arguments.cc
   sightline/dot.cc
@@ -22,7 +23,7 @@ add_library(sightline_cli STATIC
   sightline/search_commands.cc)
 target_include_directories(sightline_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sightline_cli
-  PUBLIC sightline_channel sightline_requests sightline_proto sightline_formats sightline_storage gRPC::grpc++ protobuf::libprotobuf CLI11::CLI11
+  PUBLIC sightline_channel sightline_requests sightline_auth sightline_proto sightline_formats sightline_storage gRPC::grpc++ protobuf::libprotobuf CLI11::CLI11
          OpenSSL::Crypto Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE sightline_warnings)
 

@@ -1,9 +1,12 @@
 #pragma once
 // How every client (the `sightline` CLI, sightline-sim, bench/grpc_load)
-// secures its channel to sightlined: the --ca-file, --cert, --key and --tls
-// options and the gRPC channel credentials they select.
+// secures its channel to sightlined: the --ca-file, --cert, --key, --tls and
+// --token options, the gRPC channel credentials they select and the bearer
+// token sent with every call.
 
+#include <grpcpp/channel.h>
 #include <grpcpp/security/credentials.h>
+#include <grpcpp/support/channel_arguments.h>
 
 #include <CLI/CLI.hpp>
 #include <memory>
@@ -17,6 +20,7 @@ struct ChannelSecurity {
   std::string cert_file;  // --cert: PEM client certificate for mTLS, with key_file
   std::string key_file;   // --key: PEM private key of cert_file
   bool tls = false;       // --tls: TLS trusting the system's roots (when no ca_file)
+  std::string token;      // --token or SIGHTLINE_TOKEN: "sl_<id>_<key>", sent as a bearer token
 
   // Whether any option asks for TLS; false means plaintext.
   bool uses_tls() const { return tls || !ca_file.empty() || !cert_file.empty(); }
@@ -29,11 +33,20 @@ class ChannelSecurityError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Adds --ca-file, --cert, --key and --tls to `app`, writing to `security`.
+// Adds --ca-file, --cert, --key, --tls and --token to `app`, writing to
+// `security`.
 void AddChannelSecurityOptions(CLI::App& app, ChannelSecurity& security);
 
 // Plaintext credentials when no option is set, else SSL credentials with the
 // files read now. Throws ChannelSecurityError.
 std::shared_ptr<grpc::ChannelCredentials> MakeChannelCredentials(const ChannelSecurity& security);
+
+// A channel to `target` with MakeChannelCredentials(security) that sends
+// "authorization: Bearer <token>" with every call when a token is set
+// (plaintext too: the server refuses tokens only where auth is off).
+// Throws ChannelSecurityError.
+std::shared_ptr<grpc::Channel> OpenChannel(const std::string& target,
+                                           const ChannelSecurity& security,
+                                           const grpc::ChannelArguments& arguments = {});
 
 }  // namespace sightline::clients

@@ -2,6 +2,8 @@
 #
 #   echo "SIGHTLINE_PG_PASSWORD=$(openssl rand -hex 16)" > deploy/.env
 #   docker compose -f deploy/compose.yaml up -d --build
+#   export SIGHTLINE_TOKEN=$(docker compose -f deploy/compose.yaml exec sightlined \
+#     sh -c 'sightline admin token create --role admin --namespace default --store "$SIGHTLINE_STORE"')
 #   sightline --server 127.0.0.1:50051 models      # replicas: ports 50051-50053
 #
 # deploy/.env is read because deploy/ is the project directory. Keep it out of

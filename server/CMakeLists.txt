@@ -13,6 +13,8 @@ target_link_libraries(sightline_requests
 
 # sightlined: gRPC services around core/ and storage/.
 add_library(sightline_server
+  access_control.cc
+  admin_service.cc
   demonstration_service.cc
   environment_cache.cc
   environment_service.cc
@@ -27,7 +29,6 @@ add_library(sightline_server
   model_service.cc
   next_view.cc
   pem.cc
-  pending_services.cc
   recognize_categories.cc
   recognition_service.cc
   rpc_metrics.cc
@@ -35,7 +36,8 @@ add_library(sightline_server
   tls_credentials.cc)
 target_include_directories(sightline_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sightline_server
-  PUBLIC sightline_core sightline_convert sightline_requests sightline_storage sightline_proto
+  PUBLIC sightline_core sightline_convert sightline_requests sightline_storage sightline_auth
+         sightline_proto
          gRPC::grpc++ nlohmann_json::nlohmann_json
   PRIVATE gRPC::grpc OpenSSL::SSL OpenSSL::Crypto PkgConfig::HTTPLIB sightline_warnings)
 

@@ -8,6 +8,9 @@ grpc::Status DemonstrationService::UploadDemonstration(
     grpc::ServerContext* context, grpc::ServerReader<v1::UploadDemonstrationRequest>* reader,
     v1::Demonstration* response) {
   RpcLog rpc(c_.log, "UploadDemonstration");
+  Caller caller;
+  if (auto s = c_.access.Check(*context, "/sightline.v1.DemonstrationService/UploadDemonstration", caller); !s.ok())
+    return rpc.Done(s);
   v1::UploadDemonstrationRequest part;
   if (!reader->Read(&part)) {
     return rpc.Done(
@@ -73,10 +76,13 @@ grpc::Status DemonstrationService::UploadDemonstration(
   return rpc.Done(grpc::Status::OK);
 }
 
-grpc::Status DemonstrationService::ListDemonstrations(grpc::ServerContext*,
+grpc::Status DemonstrationService::ListDemonstrations(grpc::ServerContext* context,
                                                       const v1::ListDemonstrationsRequest* request,
                                                       v1::ListDemonstrationsResponse* response) {
   RpcLog rpc(c_.log, "ListDemonstrations");
+  Caller caller;
+  if (auto s = c_.access.Check(*context, "/sightline.v1.DemonstrationService/ListDemonstrations", caller); !s.ok())
+    return rpc.Done(s);
   if (!request->category().empty()) {
     if (auto s = ValidateName(request->category(), "category", c_.limits); !s.ok())
       return rpc.Done(s);
@@ -91,10 +97,13 @@ grpc::Status DemonstrationService::ListDemonstrations(grpc::ServerContext*,
   return rpc.Done(grpc::Status::OK);
 }
 
-grpc::Status DemonstrationService::GetDemonstration(grpc::ServerContext*,
+grpc::Status DemonstrationService::GetDemonstration(grpc::ServerContext* context,
                                                     const v1::GetDemonstrationRequest* request,
                                                     v1::Demonstration* response) {
   RpcLog rpc(c_.log, "GetDemonstration");
+  Caller caller;
+  if (auto s = c_.access.Check(*context, "/sightline.v1.DemonstrationService/GetDemonstration", caller); !s.ok())
+    return rpc.Done(s);
   if (auto s = ValidateId(request->id(), "id", c_.limits); !s.ok()) return rpc.Done(s);
   auto demo = c_.store.GetDemonstration(request->id(), request->include_snapshots());
   if (!demo.ok()) return rpc.Done(ToGrpc(demo.status()));
@@ -103,9 +112,12 @@ grpc::Status DemonstrationService::GetDemonstration(grpc::ServerContext*,
 }
 
 grpc::Status DemonstrationService::DeleteDemonstration(
-    grpc::ServerContext*, const v1::DeleteDemonstrationRequest* request,
+    grpc::ServerContext* context, const v1::DeleteDemonstrationRequest* request,
     v1::DeleteDemonstrationResponse*) {
   RpcLog rpc(c_.log, "DeleteDemonstration");
+  Caller caller;
+  if (auto s = c_.access.Check(*context, "/sightline.v1.DemonstrationService/DeleteDemonstration", caller); !s.ok())
+    return rpc.Done(s);
   if (auto s = ValidateId(request->id(), "id", c_.limits); !s.ok()) return rpc.Done(s);
   return rpc.Done(ToGrpc(c_.store.DeleteDemonstration(request->id())));
 }

@@ -5,10 +5,13 @@
 
 namespace sightline::server {
 
-grpc::Status EnvironmentService::PutEnvironment(grpc::ServerContext*,
+grpc::Status EnvironmentService::PutEnvironment(grpc::ServerContext* context,
                                                 const v1::PutEnvironmentRequest* request,
                                                 v1::Environment* response) {
   RpcLog rpc(c_.log, "PutEnvironment");
+  Caller caller;
+  if (auto s = c_.access.Check(*context, "/sightline.v1.EnvironmentService/PutEnvironment", caller); !s.ok())
+    return rpc.Done(s);
   const v1::Environment& environment = request->environment();
   if (auto s = ValidateName(environment.name(), "environment.name", c_.limits); !s.ok())
     return rpc.Done(s);
@@ -24,10 +27,13 @@ grpc::Status EnvironmentService::PutEnvironment(grpc::ServerContext*,
   return rpc.Done(grpc::Status::OK);
 }
 
-grpc::Status EnvironmentService::GetEnvironment(grpc::ServerContext*,
+grpc::Status EnvironmentService::GetEnvironment(grpc::ServerContext* context,
                                                 const v1::GetEnvironmentRequest* request,
                                                 v1::Environment* response) {
   RpcLog rpc(c_.log, "GetEnvironment");
+  Caller caller;
+  if (auto s = c_.access.Check(*context, "/sightline.v1.EnvironmentService/GetEnvironment", caller); !s.ok())
+    return rpc.Done(s);
   if (auto s = ValidateName(request->name(), "name", c_.limits); !s.ok()) return rpc.Done(s);
   if (request->version() < 0) return rpc.Done(Invalid("version", "must not be negative"));
   auto environment =
@@ -37,10 +43,13 @@ grpc::Status EnvironmentService::GetEnvironment(grpc::ServerContext*,
   return rpc.Done(grpc::Status::OK);
 }
 
-grpc::Status EnvironmentService::ListEnvironments(grpc::ServerContext*,
+grpc::Status EnvironmentService::ListEnvironments(grpc::ServerContext* context,
                                                   const v1::ListEnvironmentsRequest* request,
                                                   v1::ListEnvironmentsResponse* response) {
   RpcLog rpc(c_.log, "ListEnvironments");
+  Caller caller;
+  if (auto s = c_.access.Check(*context, "/sightline.v1.EnvironmentService/ListEnvironments", caller); !s.ok())
+    return rpc.Done(s);
   if (request->page_size() < 0) return rpc.Done(Invalid("page_size", "must not be negative"));
   auto page = c_.store.ListEnvironments({request->page_size(), request->page_token()});
   if (!page.ok()) return rpc.Done(ToGrpc(page.status()));
@@ -49,10 +58,13 @@ grpc::Status EnvironmentService::ListEnvironments(grpc::ServerContext*,
   return rpc.Done(grpc::Status::OK);
 }
 
-grpc::Status EnvironmentService::DeleteEnvironment(grpc::ServerContext*,
+grpc::Status EnvironmentService::DeleteEnvironment(grpc::ServerContext* context,
                                                    const v1::DeleteEnvironmentRequest* request,
                                                    v1::DeleteEnvironmentResponse*) {
   RpcLog rpc(c_.log, "DeleteEnvironment");
+  Caller caller;
+  if (auto s = c_.access.Check(*context, "/sightline.v1.EnvironmentService/DeleteEnvironment", caller); !s.ok())
+    return rpc.Done(s);
   if (auto s = ValidateName(request->name(), "name", c_.limits); !s.ok()) return rpc.Done(s);
   if (request->version() < 0) return rpc.Done(Invalid("version", "must not be negative"));
   auto deleted = c_.store.DeleteEnvironment(request->name(), request->version());

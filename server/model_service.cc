@@ -20,9 +20,12 @@ void ToBasicView(v1::SceneModel& model) {
 
 }  // namespace
 
-grpc::Status ModelService::Learn(grpc::ServerContext*, const v1::LearnRequest* request,
+grpc::Status ModelService::Learn(grpc::ServerContext* context, const v1::LearnRequest* request,
                                  v1::Job* response) {
   RpcLog rpc(c_.log, "Learn");
+  Caller caller;
+  if (auto s = c_.access.Check(*context, "/sightline.v1.ModelService/Learn", caller); !s.ok())
+    return rpc.Done(s);
   if (auto s = ValidateLearn(*request, c_.limits); !s.ok()) return rpc.Done(s);
   // Fail fast on a category nobody uploaded, rather than in the job.
   auto demos = c_.store.ListDemonstrations(request->category(), {1, ""});
@@ -42,9 +45,12 @@ grpc::Status ModelService::Learn(grpc::ServerContext*, const v1::LearnRequest* r
   return rpc.Done(grpc::Status::OK);
 }
 
-grpc::Status ModelService::GetJob(grpc::ServerContext*, const v1::GetJobRequest* request,
+grpc::Status ModelService::GetJob(grpc::ServerContext* context, const v1::GetJobRequest* request,
                                   v1::Job* response) {
   RpcLog rpc(c_.log, "GetJob");
+  Caller caller;
+  if (auto s = c_.access.Check(*context, "/sightline.v1.ModelService/GetJob", caller); !s.ok())
+    return rpc.Done(s);
   if (auto s = ValidateId(request->id(), "id", c_.limits); !s.ok()) return rpc.Done(s);
   auto job = c_.store.GetJob(request->id());
   if (!job.ok()) return rpc.Done(ToGrpc(job.status()));
@@ -56,6 +62,9 @@ grpc::Status ModelService::WatchJob(grpc::ServerContext* context,
                                     const v1::WatchJobRequest* request,
                                     grpc::ServerWriter<v1::Job>* writer) {
   RpcLog rpc(c_.log, "WatchJob");
+  Caller caller;
+  if (auto s = c_.access.Check(*context, "/sightline.v1.ModelService/WatchJob", caller); !s.ok())
+    return rpc.Done(s);
   if (auto s = ValidateId(request->id(), "id", c_.limits); !s.ok()) return rpc.Done(s);
   v1::Job last;
   bool sent = false;
@@ -78,9 +87,12 @@ grpc::Status ModelService::WatchJob(grpc::ServerContext* context,
   }
 }
 
-grpc::Status ModelService::CancelJob(grpc::ServerContext*, const v1::CancelJobRequest* request,
+grpc::Status ModelService::CancelJob(grpc::ServerContext* context, const v1::CancelJobRequest* request,
                                      v1::Job* response) {
   RpcLog rpc(c_.log, "CancelJob");
+  Caller caller;
+  if (auto s = c_.access.Check(*context, "/sightline.v1.ModelService/CancelJob", caller); !s.ok())
+    return rpc.Done(s);
   if (auto s = ValidateId(request->id(), "id", c_.limits); !s.ok()) return rpc.Done(s);
   auto job = c_.store.CancelJob(request->id());
   if (!job.ok()) return rpc.Done(ToGrpc(job.status()));
@@ -89,9 +101,12 @@ grpc::Status ModelService::CancelJob(grpc::ServerContext*, const v1::CancelJobRe
   return rpc.Done(grpc::Status::OK);
 }
 
-grpc::Status ModelService::ListJobs(grpc::ServerContext*, const v1::ListJobsRequest* request,
+grpc::Status ModelService::ListJobs(grpc::ServerContext* context, const v1::ListJobsRequest* request,
                                     v1::ListJobsResponse* response) {
   RpcLog rpc(c_.log, "ListJobs");
+  Caller caller;
+  if (auto s = c_.access.Check(*context, "/sightline.v1.ModelService/ListJobs", caller); !s.ok())
+    return rpc.Done(s);
   if (!request->category().empty()) {
     if (auto s = ValidateName(request->category(), "category", c_.limits); !s.ok())
       return rpc.Done(s);
@@ -105,9 +120,12 @@ grpc::Status ModelService::ListJobs(grpc::ServerContext*, const v1::ListJobsRequ
   return rpc.Done(grpc::Status::OK);
 }
 
-grpc::Status ModelService::ListModels(grpc::ServerContext*, const v1::ListModelsRequest* request,
+grpc::Status ModelService::ListModels(grpc::ServerContext* context, const v1::ListModelsRequest* request,
                                       v1::ListModelsResponse* response) {
   RpcLog rpc(c_.log, "ListModels");
+  Caller caller;
+  if (auto s = c_.access.Check(*context, "/sightline.v1.ModelService/ListModels", caller); !s.ok())
+    return rpc.Done(s);
   if (!request->name().empty()) {
     if (auto s = ValidateName(request->name(), "name", c_.limits); !s.ok()) return rpc.Done(s);
   }
@@ -120,9 +138,12 @@ grpc::Status ModelService::ListModels(grpc::ServerContext*, const v1::ListModels
   return rpc.Done(grpc::Status::OK);
 }
 
-grpc::Status ModelService::GetModel(grpc::ServerContext*, const v1::GetModelRequest* request,
+grpc::Status ModelService::GetModel(grpc::ServerContext* context, const v1::GetModelRequest* request,
                                     v1::SceneModel* response) {
   RpcLog rpc(c_.log, "GetModel");
+  Caller caller;
+  if (auto s = c_.access.Check(*context, "/sightline.v1.ModelService/GetModel", caller); !s.ok())
+    return rpc.Done(s);
   if (auto s = ValidateName(request->name(), "name", c_.limits); !s.ok()) return rpc.Done(s);
   if (request->version() < 0)
     return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, "version: must not be negative"});
@@ -133,9 +154,12 @@ grpc::Status ModelService::GetModel(grpc::ServerContext*, const v1::GetModelRequ
   return rpc.Done(grpc::Status::OK);
 }
 
-grpc::Status ModelService::DeleteModel(grpc::ServerContext*, const v1::DeleteModelRequest* request,
+grpc::Status ModelService::DeleteModel(grpc::ServerContext* context, const v1::DeleteModelRequest* request,
                                        v1::DeleteModelResponse* response) {
   RpcLog rpc(c_.log, "DeleteModel");
+  Caller caller;
+  if (auto s = c_.access.Check(*context, "/sightline.v1.ModelService/DeleteModel", caller); !s.ok())
+    return rpc.Done(s);
   if (auto s = ValidateName(request->name(), "name", c_.limits); !s.ok()) return rpc.Done(s);
   if (request->version() < 0)
     return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, "version: must not be negative"});
@@ -148,9 +172,12 @@ grpc::Status ModelService::DeleteModel(grpc::ServerContext*, const v1::DeleteMod
   return rpc.Done(grpc::Status::OK);
 }
 
-grpc::Status ModelService::ExportModel(grpc::ServerContext*, const v1::ExportModelRequest* request,
+grpc::Status ModelService::ExportModel(grpc::ServerContext* context, const v1::ExportModelRequest* request,
                                        v1::SceneModel* response) {
   RpcLog rpc(c_.log, "ExportModel");
+  Caller caller;
+  if (auto s = c_.access.Check(*context, "/sightline.v1.ModelService/ExportModel", caller); !s.ok())
+    return rpc.Done(s);
   if (auto s = ValidateName(request->name(), "name", c_.limits); !s.ok()) return rpc.Done(s);
   auto model = c_.store.GetModel(request->name(), request->version(), /*full=*/true);
   if (!model.ok()) return rpc.Done(ToGrpc(model.status()));
@@ -158,9 +185,12 @@ grpc::Status ModelService::ExportModel(grpc::ServerContext*, const v1::ExportMod
   return rpc.Done(grpc::Status::OK);
 }
 
-grpc::Status ModelService::ImportModel(grpc::ServerContext*, const v1::ImportModelRequest* request,
+grpc::Status ModelService::ImportModel(grpc::ServerContext* context, const v1::ImportModelRequest* request,
                                        v1::SceneModel* response) {
   RpcLog rpc(c_.log, "ImportModel");
+  Caller caller;
+  if (auto s = c_.access.Check(*context, "/sightline.v1.ModelService/ImportModel", caller); !s.ok())
+    return rpc.Done(s);
   const v1::SceneModel& model = request->model();
   if (auto s = ValidateName(model.name(), "model.name", c_.limits); !s.ok()) return rpc.Done(s);
   if (model.isms_size() == 0)

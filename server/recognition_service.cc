@@ -31,6 +31,9 @@ grpc::Status RecognitionService::Recognize(grpc::ServerContext* context,
                                            const v1::RecognizeRequest* request,
                                            v1::RecognizeResponse* response) {
   RpcLog rpc(c_.log, "Recognize");
+  Caller caller;
+  if (auto s = c_.access.Check(*context, "/sightline.v1.RecognitionService/Recognize", caller); !s.ok())
+    return rpc.Done(s);
   if (auto s = ValidateRecognize(*request, c_.limits); !s.ok()) return rpc.Done(s);
   RecognizeQuery query = QueryOf(request->categories(), request->model_versions());
   query.options.min_confidence = request->min_confidence();
@@ -53,6 +56,9 @@ grpc::Status RecognitionService::PredictPoses(grpc::ServerContext* context,
                                               const v1::PredictPosesRequest* request,
                                               v1::PredictPosesResponse* response) {
   RpcLog rpc(c_.log, "PredictPoses");
+  Caller caller;
+  if (auto s = c_.access.Check(*context, "/sightline.v1.RecognitionService/PredictPoses", caller); !s.ok())
+    return rpc.Done(s);
   if (auto s = ValidatePredictPoses(*request, c_.limits); !s.ok()) return rpc.Done(s);
   RecognizeQuery query = QueryOf(request->categories(), request->model_versions());
   query.options.min_confidence = request->min_confidence();
@@ -93,6 +99,9 @@ grpc::Status RecognitionService::NextBestView(grpc::ServerContext* context,
                                               const v1::NextBestViewRequest* request,
                                               v1::NextBestViewResponse* response) {
   RpcLog rpc(c_.log, "NextBestView");
+  Caller caller;
+  if (auto s = c_.access.Check(*context, "/sightline.v1.RecognitionService/NextBestView", caller); !s.ok())
+    return rpc.Done(s);
   if (auto s = ValidateNextBestView(*request, c_.limits); !s.ok()) return rpc.Done(s);
   auto environment = c_.environments.Get(request->environment(), request->environment_version());
   if (!environment.ok()) {

@@ -178,6 +178,9 @@ grpc::Status SearchService::StartSearch(grpc::ServerContext* context,
                                         const v1::StartSearchRequest* request,
                                         v1::SearchSession* response) {
   RpcLog rpc(c_.log, "StartSearch");
+  Caller caller;
+  if (auto s = c_.access.Check(*context, "/sightline.v1.SearchService/StartSearch", caller); !s.ok())
+    return rpc.Done(s);
   if (auto s = ValidateStartSearch(*request, c_.limits); !s.ok()) return rpc.Done(s);
   v1::SearchSession session;
   for (int i = 0; i < request->categories_size(); ++i) {
@@ -234,6 +237,9 @@ grpc::Status SearchService::ReportDetections(grpc::ServerContext* context,
                                              const v1::ReportDetectionsRequest* request,
                                              v1::ReportDetectionsResponse* response) {
   RpcLog rpc(c_.log, "ReportDetections");
+  Caller caller;
+  if (auto s = c_.access.Check(*context, "/sightline.v1.SearchService/ReportDetections", caller); !s.ok())
+    return rpc.Done(s);
   if (auto s = ValidateReportDetections(*request, c_.limits); !s.ok()) return rpc.Done(s);
   int new_objects = 0;
   auto change = [&](v1::SearchSession& session) -> grpc::Status {
@@ -263,6 +269,9 @@ grpc::Status SearchService::NextView(grpc::ServerContext* context,
                                      const v1::NextViewRequest* request,
                                      v1::NextBestViewResponse* response) {
   RpcLog rpc(c_.log, "NextView");
+  Caller caller;
+  if (auto s = c_.access.Check(*context, "/sightline.v1.SearchService/NextView", caller); !s.ok())
+    return rpc.Done(s);
   if (auto s = ValidateId(request->session_id(), "session_id", c_.limits); !s.ok())
     return rpc.Done(s);
   if (request->has_robot()) {
@@ -351,17 +360,23 @@ grpc::Status SearchService::NextView(grpc::ServerContext* context,
   return rpc.Done(Modify(request->session_id(), change, session));
 }
 
-grpc::Status SearchService::GetSearch(grpc::ServerContext*, const v1::GetSearchRequest* request,
+grpc::Status SearchService::GetSearch(grpc::ServerContext* context, const v1::GetSearchRequest* request,
                                       v1::SearchSession* response) {
   RpcLog rpc(c_.log, "GetSearch");
+  Caller caller;
+  if (auto s = c_.access.Check(*context, "/sightline.v1.SearchService/GetSearch", caller); !s.ok())
+    return rpc.Done(s);
   if (auto s = ValidateId(request->session_id(), "session_id", c_.limits); !s.ok())
     return rpc.Done(s);
   return rpc.Done(Load(request->session_id(), *response));
 }
 
-grpc::Status SearchService::EndSearch(grpc::ServerContext*, const v1::EndSearchRequest* request,
+grpc::Status SearchService::EndSearch(grpc::ServerContext* context, const v1::EndSearchRequest* request,
                                       v1::SearchSession* response) {
   RpcLog rpc(c_.log, "EndSearch");
+  Caller caller;
+  if (auto s = c_.access.Check(*context, "/sightline.v1.SearchService/EndSearch", caller); !s.ok())
+    return rpc.Done(s);
   if (auto s = ValidateId(request->session_id(), "session_id", c_.limits); !s.ok())
     return rpc.Done(s);
   v1::SearchSession session;

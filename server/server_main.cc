@@ -149,6 +149,17 @@ int Serve(int argc, char** argv) {
                  "re-read on SIGHUP (env SIGHTLINE_TLS_CLIENT_CA)");
   app.add_flag("--plaintext", plaintext,
                "serve without TLS on a non-loopback --listen address (loopback needs no flag)");
+  std::string auth_mode = "auto";
+  app.add_option("--auth", auth_mode,
+                 "on | off | auto: whether calls need a bearer token (auto: on unless --listen "
+                 "and --http-listen are both loopback; env SIGHTLINE_AUTH)")
+      ->check(CLI::IsMember({"on", "off", "auto"}))
+      ->envname("SIGHTLINE_AUTH");
+  double token_cache_s = 1;
+  app.add_option("--token-cache", token_cache_s,
+                 "seconds a verified token is trusted before the store is read again: how long "
+                 "a revocation through another replica takes to bite")
+      ->check(CLI::Range(0.0, 3600.0));
   CLI11_PARSE(app, argc, argv);
 
   Logger log(log_format == "json" ? Logger::Format::kJson : Logger::Format::kText);
@@ -156,6 +167,10 @@ int Serve(int argc, char** argv) {
   // TLS is checked before anything else starts, so a bad file ends the
   // process with a message naming it instead of a gRPC abort later.
   std::unique_ptr<sightline::server::ServerTls> tls;
+  const bool loopback =
+      sightline::server::IsLoopbackListenAddress(listen) &&
+      (http_listen.empty() || sightline::server::IsLoopbackListenAddress(http_listen));
+  const bool auth = auth_mode == "on" || (auth_mode == "auto" && !loopback);
   {
     std::string invalid;
     if (tls_files.cert.empty() != tls_files.key.empty())
@@ -176,9 +191,6 @@ int Serve(int argc, char** argv) {
       log.Error("startup.tls_invalid", {{"error", invalid}});
       return 2;
     }
-    const bool loopback =
-        sightline::server::IsLoopbackListenAddress(listen) &&
-        (http_listen.empty() || sightline::server::IsLoopbackListenAddress(http_listen));
     if (!tls && !plaintext && !loopback) {
       log.Error("startup.plaintext_refused",
                 {{"listen", listen},
@@ -245,7 +257,11 @@ int Serve(int argc, char** argv) {
        std::chrono::milliseconds(500), symmetries});
   std::atomic<bool> shutting_down{false};
   sightline::server::EnvironmentCache environment_cache(metered_store, kCachedEnvironments);
+  sightline::server::AccessControl access(
+      metered_store,
+      {auth, std::chrono::milliseconds(static_cast<int64_t>(token_cache_s * 1000))});
   sightline::server::ServiceContext context{metered_store,
+                                            access,
                                             cache,
                                             jobs,
                                             log,
@@ -262,7 +278,7 @@ int Serve(int argc, char** argv) {
   sightline::server::RecognitionService recognition(context);
   sightline::server::EnvironmentService environments(context);
   sightline::server::SearchService search(context);
-  sightline::server::AdminService admin;
+  sightline::server::AdminService admin(context);
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -319,7 +335,12 @@ int Serve(int argc, char** argv) {
                                {"worker", worker_id},
                                {"threads", threads},
                                {"tls", tls_mode},
+                               {"auth", auth ? "on" : "off"},
                                {"http_port", http_port}});
+  if (!auth && !loopback) {
+    log.Warn("startup.auth_off", {{"error", "--auth off on a non-loopback address: anyone who "
+                                            "reaches the port may read and change every model"}});
+  }
 
   // Model versions written by other replicas reach this one's cache as soon
   // as the store tells (PostgreSQL NOTIFY); --model-refresh polls besides.

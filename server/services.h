@@ -13,6 +13,7 @@
 #include "core/next_best_view/prediction_cloud.h"
 #include "core/scene_object.h"
 #include "core/search/demonstrated_places.h"
+#include "server/access_control.h"
 #include "server/environment_cache.h"
 #include "server/job_runner.h"
 #include "server/logger.h"
@@ -30,6 +31,7 @@ namespace sightline::server {
 // What the services share.
 struct ServiceContext {
   storage::ModelStore& store;
+  AccessControl& access;
   ModelCache& cache;
   JobRunner& jobs;
   Logger& log;
@@ -160,17 +162,19 @@ class SearchService final : public v1::SearchService::Service {
       demonstrated_;
 };
 
-// Services of later milestones: every method answers UNIMPLEMENTED and says
-// which piece of work brings it.
-
+// Access tokens (docs/security.md): created, listed and revoked by admins.
 class AdminService final : public v1::AdminService::Service {
  public:
+  explicit AdminService(ServiceContext context) : c_(context) {}
   grpc::Status CreateToken(grpc::ServerContext*, const v1::CreateTokenRequest*,
                            v1::CreateTokenResponse*) override;
   grpc::Status ListTokens(grpc::ServerContext*, const v1::ListTokensRequest*,
                           v1::ListTokensResponse*) override;
   grpc::Status RevokeToken(grpc::ServerContext*, const v1::RevokeTokenRequest*,
                            v1::RevokeTokenResponse*) override;
+
+ private:
+  ServiceContext c_;
 };
 
 }  // namespace sightline::server

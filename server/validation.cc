@@ -125,6 +125,18 @@ grpc::Status ValidateId(const std::string& id, const std::string& field, const L
   return grpc::Status::OK;
 }
 
+grpc::Status ValidateCreateToken(const v1::CreateTokenRequest& request, const Limits& limits) {
+  if (request.role() == v1::ROLE_UNSPECIFIED || !v1::Role_IsValid(request.role())) {
+    return Invalid("role", "must be ROLE_ROBOT, ROLE_TRAINER or ROLE_ADMIN");
+  }
+  if (auto s = ValidateName(request.namespace_(), "namespace", limits); !s.ok()) return s;
+  if (static_cast<int>(request.description().size()) > limits.max_string_length) {
+    return Invalid("description",
+                   "longer than " + std::to_string(limits.max_string_length) + " characters");
+  }
+  return grpc::Status::OK;
+}
+
 grpc::Status ValidateHeader(const v1::DemonstrationHeader& header, const Limits& limits) {
   if (auto s = ValidateName(header.category(), "header.category", limits); !s.ok()) return s;
   if (static_cast<int>(header.idempotency_key().size()) > limits.max_name_length) {

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "google/protobuf/repeated_ptr_field.h"
+#include "sightline/v1/admin.pb.h"
 #include "sightline/v1/demonstration.pb.h"
 #include "sightline/v1/model.pb.h"
 #include "sightline/v1/recognition.pb.h"
@@ -44,5 +45,7 @@ grpc::Status ValidateParameters(const v1::RecognitionParameters& parameters,
 grpc::Status ValidateLearn(const v1::LearnRequest& request, const Limits& limits);
 grpc::Status ValidateRecognize(const v1::RecognizeRequest& request, const Limits& limits);
 grpc::Status ValidateId(const std::string& id, const std::string& field, const Limits& limits);
+// A known role, a valid namespace name, a description within the string limit.
+grpc::Status ValidateCreateToken(const v1::CreateTokenRequest& request, const Limits& limits);
 
 }  // namespace sightline::server

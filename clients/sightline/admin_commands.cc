@@ -82,6 +82,9 @@ void Count(const Record& record, v1::StoreExportTrailer& counts) {
     case Record::kSearch:
       counts.set_searches(counts.searches() + 1);
       break;
+    case Record::kToken:
+      counts.set_tokens(counts.tokens() + 1);
+      break;
     default:
       break;
   }
@@ -91,7 +94,8 @@ std::string Summary(const v1::StoreExportTrailer& counts) {
   return std::to_string(counts.demonstrations()) + " demonstrations, " +
          std::to_string(counts.models()) + " model versions, " + std::to_string(counts.jobs()) +
          " jobs, " + std::to_string(counts.environments()) + " environment versions, " +
-         std::to_string(counts.searches()) + " search sessions";
+         std::to_string(counts.searches()) + " search sessions, " +
+         std::to_string(counts.tokens()) + " tokens";
 }
 
 void Migrate(Session&, const AdminOptions& options) {
@@ -213,7 +217,8 @@ CLI::App* AddAdmin(CLI::App& admin, Session& session, const std::string& name,
 void AddAdminCommands(CLI::App& app, Session& session) {
   auto options = std::make_shared<AdminOptions>();
   auto* admin = app.add_subcommand(
-      "admin", "Commands on a store itself, run where the store is reachable (no server needed)");
+      "admin",
+      "Commands on a store itself, run where the store is reachable (no server needed); tokens");
   admin->require_subcommand(1);
   AddAdmin(*admin, session, "migrate", "Bring a store's schema to this build's version", options,
            Migrate);
@@ -225,6 +230,7 @@ void AddAdminCommands(CLI::App& app, Session& session) {
       ->add_option("--in", options->file, "export file to read")
       ->required()
       ->check(CLI::ExistingFile);
+  AddTokenCommands(*admin, session);
 }
 
 }  // namespace sightline::cli

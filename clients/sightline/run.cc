@@ -14,6 +14,7 @@ constexpr const char* kFooter = R"(
 Server: --server, else $SIGHTLINE_SERVER, else localhost:50051.
 TLS: --ca-file ($SIGHTLINE_CA_FILE) or --tls; client certificate: --cert and
 --key ($SIGHTLINE_CERT, $SIGHTLINE_KEY). Without them: plaintext.
+Token: --token, else $SIGHTLINE_TOKEN (needed unless the server runs --auth off).
 Exit codes:
   0  success
   1  the server answered with an error not listed below
@@ -22,6 +23,7 @@ Exit codes:
   4  request rejected: INVALID_ARGUMENT, FAILED_PRECONDITION, ALREADY_EXISTS
   5  server unreachable: UNAVAILABLE, DEADLINE_EXCEEDED
   6  the learning job FAILED or was CANCELLED
+  7  not allowed: UNAUTHENTICATED (no or a bad token), PERMISSION_DENIED
 See docs/cli.md.)";
 
 }  // namespace

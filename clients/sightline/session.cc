@@ -23,6 +23,9 @@ int ExitCodeFor(grpc::StatusCode code) {
     case grpc::StatusCode::UNAVAILABLE:
     case grpc::StatusCode::DEADLINE_EXCEEDED:
       return kExitUnavailable;
+    case grpc::StatusCode::UNAUTHENTICATED:
+    case grpc::StatusCode::PERMISSION_DENIED:
+      return kExitDenied;
     default:
       return kExitServerError;
   }
@@ -45,13 +48,11 @@ std::string Session::ServerAddress() const {
 
 std::shared_ptr<grpc::Channel> Session::Channel() {
   if (!channel_) {
-    std::shared_ptr<grpc::ChannelCredentials> credentials;
     try {
-      credentials = clients::MakeChannelCredentials(options.security);
+      channel_ = clients::OpenChannel(ServerAddress(), options.security);
     } catch (const clients::ChannelSecurityError& e) {
       throw InputError(e.what());
     }
-    channel_ = grpc::CreateChannel(ServerAddress(), credentials);
   }
   return channel_;
 }

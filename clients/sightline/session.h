@@ -25,6 +25,7 @@ enum ExitCode {
   kExitRejected = 4,     // INVALID_ARGUMENT, FAILED_PRECONDITION, ALREADY_EXISTS
   kExitUnavailable = 5,  // UNAVAILABLE, DEADLINE_EXCEEDED
   kExitJobFailed = 6,    // the learning job ended FAILED or CANCELLED
+  kExitDenied = 7,       // UNAUTHENTICATED, PERMISSION_DENIED
 };
 
 // Ends the running command. `code` is the gRPC code name for server errors

@@ -75,7 +75,7 @@ int Run(const Arguments& args, std::ostream& out) {
     return 0;
   }
   if (args.server.empty()) throw std::runtime_error("--server is required");
-  ServerClient client(args.server, clients::MakeChannelCredentials(args.security));
+  ServerClient client(clients::OpenChannel(args.server, args.security));
   EnsureEnvironment(client, args.environment, world.env, out);
   SearchGoal goal = GoalFromModels(client.ListModels());
   goal.environment = args.environment;

@@ -43,10 +43,8 @@ RpcError::RpcError(const std::string& method, const grpc::Status& status)
                          status.error_message()),
       code_(status.error_code()) {}
 
-ServerClient::ServerClient(const std::string& address,
-                           const std::shared_ptr<grpc::ChannelCredentials>& credentials,
-                           std::chrono::seconds timeout)
-    : channel_(grpc::CreateChannel(address, credentials)),
+ServerClient::ServerClient(std::shared_ptr<grpc::Channel> channel, std::chrono::seconds timeout)
+    : channel_(std::move(channel)),
       models_(v1::ModelService::NewStub(channel_)),
       recognition_(v1::RecognitionService::NewStub(channel_)),
       environments_(v1::EnvironmentService::NewStub(channel_)),

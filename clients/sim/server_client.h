@@ -30,8 +30,7 @@ class RpcError : public std::runtime_error {
 
 class ServerClient {
  public:
-  ServerClient(const std::string& address,
-               const std::shared_ptr<grpc::ChannelCredentials>& credentials,
+  ServerClient(std::shared_ptr<grpc::Channel> channel,
                std::chrono::seconds timeout = std::chrono::seconds(300));
 
   // Every model's newest version (all pages).

@@ -16,13 +16,14 @@ TEST(ExitCodes, FollowTheDocumentedTable) {
   EXPECT_EQ(ExitCodeFor(grpc::StatusCode::OK), 0);
   EXPECT_EQ(ExitCodeFor(grpc::StatusCode::INTERNAL), 1);
   EXPECT_EQ(ExitCodeFor(grpc::StatusCode::UNIMPLEMENTED), 1);
-  EXPECT_EQ(ExitCodeFor(grpc::StatusCode::PERMISSION_DENIED), 1);
   EXPECT_EQ(ExitCodeFor(grpc::StatusCode::NOT_FOUND), 3);
   EXPECT_EQ(ExitCodeFor(grpc::StatusCode::INVALID_ARGUMENT), 4);
   EXPECT_EQ(ExitCodeFor(grpc::StatusCode::FAILED_PRECONDITION), 4);
   EXPECT_EQ(ExitCodeFor(grpc::StatusCode::ALREADY_EXISTS), 4);
   EXPECT_EQ(ExitCodeFor(grpc::StatusCode::UNAVAILABLE), 5);
   EXPECT_EQ(ExitCodeFor(grpc::StatusCode::DEADLINE_EXCEEDED), 5);
+  EXPECT_EQ(ExitCodeFor(grpc::StatusCode::UNAUTHENTICATED), 7);
+  EXPECT_EQ(ExitCodeFor(grpc::StatusCode::PERMISSION_DENIED), 7);
 }
 
 TEST(RpcError, CarriesCodeNameAndServerMessage) {

@@ -22,5 +22,5 @@ endfunction()
 
 sightline_fuzz_target(fuzz_demonstration_json sightline_formats)
 sightline_fuzz_target(fuzz_asr_recording sightline_formats)
-sightline_fuzz_target(fuzz_request_validation sightline_requests sightline_convert)
+sightline_fuzz_target(fuzz_request_validation sightline_requests sightline_convert sightline_auth)
 sightline_fuzz_target(fuzz_http_transcoder sightline_requests)

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <string>
 
+#include "auth/token_secret.h"
 #include "convert/occupancy_map_conversion.h"
 #include "convert/proto_conversion.h"
 #include "convert/search_conversion.h"
@@ -112,6 +113,20 @@ void NextView(const v1::NextViewRequest& request) {
   convert::ToCore(request.robot());
 }
 
+void CreateToken(const v1::CreateTokenRequest& request) {
+  server::ValidateCreateToken(request, kLimits);
+}
+
+// The bearer secret of an `authorization` header, checked as AccessControl
+// checks it against a stored token.
+void BearerSecret(const std::uint8_t* data, std::size_t size) {
+  const std::string secret(reinterpret_cast<const char*>(data), size);
+  const std::optional<sightline::auth::PresentedSecret> presented =
+      sightline::auth::ParseSecret(secret);
+  if (!presented.has_value()) return;
+  sightline::auth::KeyMatches(presented->key, std::string(16, 's'), std::string(32, 'h'));
+}
+
 // Parses the bytes as a `Request` and hands it to `handle` if they parse.
 template <typename Request>
 void Run(void (*handle)(const Request&), const std::uint8_t* data, std::size_t size) {
@@ -126,7 +141,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::uint8_t* message = data + 1;
   const std::size_t length = size - 1;
   // The selector wraps around, so every first byte picks a request type.
-  switch (data[0] % 9) {
+  switch (data[0] % 11) {
     case 0:
       Run(Recognize, message, length);
       break;
@@ -153,6 +168,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       break;
     case 8:
       Run(NextView, message, length);
+      break;
+    case 9:
+      Run(CreateToken, message, length);
+      break;
+    case 10:
+      BearerSecret(message, length);
       break;
   }
   return 0;

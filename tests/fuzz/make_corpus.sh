@@ -93,4 +93,10 @@ encode start_search 6 StartSearchRequest "categories: \"breakfast\" environment:
 encode report_detections 7 ReportDetectionsRequest "session_id: \"search-0123456789abcdef\" view $view
   objects $(object Cup 1 0.1 0.2)"
 encode next_view 8 NextViewRequest "session_id: \"search-0123456789abcdef\" robot { x: 2 y: 0.5 yaw_deg: 180 }"
+encode create_token 9 CreateTokenRequest "role: ROLE_ROBOT namespace: \"lab\" description: \"robot 1\""
+# Selector 10 is a bearer secret as the authorization header carries it, not a message.
+{
+  printf '\x0a'
+  printf 'sl_0123456789abcdef_%s' "$(printf '0123456789abcdef%.0s' 1 2 3 4)"
+} >"$req/bearer_secret.bin"
 du -sh corpus

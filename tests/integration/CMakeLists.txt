@@ -33,6 +33,7 @@ add_executable(integration_tests
   server_process.cc
   tcp_relay.cc
   integration_fixture.cc
+  access_test.cc
   active_search_test.cc
   cli_end_to_end_test.cc
   persistence_and_shutdown_test.cc
@@ -47,7 +48,7 @@ add_executable(integration_tests
   tls_test.cc)
 target_include_directories(integration_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(integration_tests PRIVATE
-  sightline_proto integration_grpc_std_proto sightline_formats sightline_server PkgConfig::HTTPLIB sightline_test_support gRPC::grpc++ protobuf::libprotobuf
+  sightline_proto integration_grpc_std_proto sightline_formats sightline_server sightline_auth PkgConfig::HTTPLIB sightline_test_support gRPC::grpc++ protobuf::libprotobuf
   nlohmann_json::nlohmann_json Eigen3::Eigen Threads::Threads GTest::gtest GTest::gtest_main sightline_warnings)
 target_compile_definitions(integration_tests PRIVATE
   SIGHTLINE_SIGHTLINED="$<TARGET_FILE:sightlined>"

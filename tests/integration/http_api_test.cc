@@ -146,7 +146,7 @@ bool Varies(const pb::FieldDescriptor& field) {
   const std::string& name = field.name();
   static const std::set<std::string> kNames = {"id",         "sha256",     "brief_report",
                                                "best_cost",  "page_token", "next_page_token",
-                                               "duration_s", "message"};
+                                               "duration_s", "message",    "secret"};
   auto ends = [&](std::string_view suffix) { return name.ends_with(suffix); };
   return kNames.contains(name) || ends("_id") || ends("_ids") || ends("_us") || ends("_at") ||
          (field.message_type() != nullptr &&
@@ -367,10 +367,19 @@ Transcript Scenario::Run() {
   get_search.set_session_id("no-such-session");
   Step("SearchService", "GetSearch", {&get_search});
 
-  // Tokens (not served yet: the same UNIMPLEMENTED both ways).
+  // Tokens (auth is off on loopback: every caller is an admin).
   v1::CreateTokenRequest create_token;
   create_token.set_role(v1::ROLE_ROBOT);
-  Step("AdminService", "CreateToken", {&create_token});
+  Step("AdminService", "CreateToken", {&create_token});  // no namespace
+  create_token.set_namespace_("lab");
+  create_token.set_description("robot 1");
+  const auto created =
+      One<v1::CreateTokenResponse>("AdminService", "CreateToken", create_token);
+  Step("AdminService", "ListTokens", {&all_tokens});
+  v1::RevokeTokenRequest revoke;
+  revoke.set_id(created.token().id());
+  Step("AdminService", "RevokeToken", {&revoke});
+  Step("AdminService", "RevokeToken", {&revoke});  // twice: no error
   Step("AdminService", "ListTokens", {&all_tokens});
   Step("AdminService", "RevokeToken", {&no_token});
 
@@ -444,7 +453,8 @@ TEST_F(HttpApi, EveryRpcAnswersOverHttpAsOverGrpc) {
   EXPECT_NE(all_steps.find("RecognitionService/Recognize -> 0 \ninstances"), std::string::npos);
   EXPECT_NE(all_steps.find("RecognitionService/Recognize -> 3 objects[0].pose"), std::string::npos);
   EXPECT_NE(all_steps.find("ModelService/GetModel -> 5 "), std::string::npos);
-  EXPECT_NE(all_steps.find("AdminService/CreateToken -> 12 "), std::string::npos);
+  EXPECT_NE(all_steps.find("AdminService/CreateToken -> 3 namespace: "), std::string::npos);
+  EXPECT_NE(all_steps.find("revoked: true"), std::string::npos);
 }
 
 TEST_F(HttpApi, HealthReadinessAndMetrics) {

@@ -163,7 +163,7 @@ ServerProcess::ServerProcess(Options options) : options_(std::move(options)) {
   log_path_ = options_.dir / UniqueName("sightlined", ".log");
   std::vector<std::string> argv = {SIGHTLINE_SIGHTLINED,
                                    "--listen",
-                                   "127.0.0.1:" + std::to_string(options_.port),
+                                   options_.listen_host + ":" + std::to_string(options_.port),
                                    "--store",
                                    options_.store_url.empty()
                                        ? "sqlite://" + fs::absolute(options_.db_path).string()

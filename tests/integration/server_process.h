@@ -91,6 +91,7 @@ class ServerProcess {
     int port = 0;                 // 0: a free one
     Seconds startup_timeout{90};  // sanitizer builds start slowly
     std::string store_url = {};   // another store instead of db_path (postgresql://...)
+    std::string listen_host = "127.0.0.1";  // "0.0.0.0": all interfaces; address() stays loopback
   };
 
   // Starts the server and waits until it logs startup.serving; throws

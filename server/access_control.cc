@@ -1,0 +1,103 @@
+#include "server/access_control.h"
+
+#include <optional>
+#include <utility>
+
+#include "auth/access_policy.h"
+#include "auth/token_secret.h"
+#include "storage/grpc_status.h"
+
+namespace sightline::server {
+namespace {
+
+// Cached tokens beyond this are dropped wholesale: a flood of distinct valid
+// tokens cannot grow the cache without bound.
+constexpr std::size_t kMaxCachedTokens = 10000;
+
+grpc::Status Unauthenticated(const std::string& why) {
+  return {grpc::StatusCode::UNAUTHENTICATED,
+          why + " (send \"authorization: Bearer <token>\"; sightline admin token create makes one)"};
+}
+
+// The bearer secret of the call, if it sent one.
+std::optional<std::string_view> BearerSecret(const grpc::ServerContext& context) {
+  const auto& metadata = context.client_metadata();
+  const auto found = metadata.find("authorization");
+  if (found == metadata.end()) return std::nullopt;
+  const std::string_view value(found->second.data(), found->second.size());
+  constexpr std::string_view kScheme = "Bearer ";
+  if (!value.starts_with(kScheme)) return std::string_view{};
+  return value.substr(kScheme.size());
+}
+
+}  // namespace
+
+AccessControl::AccessControl(storage::ModelStore& store, Options options)
+    : store_(store), options_(options) {}
+
+grpc::Status AccessControl::Check(const grpc::ServerContext& context, std::string_view method,
+                                  Caller& caller) {
+  const std::optional<v1::Role> required = auth::RequiredRole(method);
+  if (!required.has_value()) {
+    return {grpc::StatusCode::INTERNAL, "no access rule for " + std::string(method)};
+  }
+  if (!options_.enabled) {
+    caller = Caller{"", v1::ROLE_ADMIN, std::string(kOpenNamespace)};
+    return grpc::Status::OK;
+  }
+  const std::optional<std::string_view> secret = BearerSecret(context);
+  if (!secret.has_value()) return Unauthenticated("authorization: no token");
+  const std::optional<auth::PresentedSecret> presented = auth::ParseSecret(*secret);
+  if (!presented.has_value()) {
+    return Unauthenticated("authorization: not a Sightline token (\"sl_<id>_<key>\")");
+  }
+  storage::StatusOr<v1::StoredToken> stored = Lookup(presented->id);
+  if (!stored.ok()) {
+    if (stored.status().code() == storage::Code::kNotFound) {
+      return Unauthenticated("authorization: unknown token " + presented->id);
+    }
+    return storage::ToGrpc(stored.status());
+  }
+  if (!auth::KeyMatches(presented->key, stored->salt(), stored->key_sha256())) {
+    return Unauthenticated("authorization: wrong key for token " + presented->id);
+  }
+  const v1::Token& token = stored->token();
+  if (token.revoked()) return Unauthenticated("authorization: token " + token.id() + " is revoked");
+  if (!auth::Allows(token.role(), *required)) {
+    return {grpc::StatusCode::PERMISSION_DENIED,
+            std::string(method) + " needs role " + std::string(auth::RoleName(*required)) +
+                "; token " + token.id() + " has role " + std::string(auth::RoleName(token.role()))};
+  }
+  caller = Caller{token.id(), token.role(), token.namespace_()};
+  return grpc::Status::OK;
+}
+
+storage::StatusOr<v1::StoredToken> AccessControl::Lookup(const std::string& id) {
+  const auto now = std::chrono::steady_clock::now();
+  uint64_t generation = 0;
+  {
+    std::lock_guard lock(mutex_);
+    const auto found = cache_.find(id);
+    if (found != cache_.end() && now - found->second.fetched < options_.cache_lifetime) {
+      return found->second.token;
+    }
+    generation = generation_;
+  }
+  storage::StatusOr<v1::StoredToken> stored = store_.GetToken(id);
+  if (!stored.ok()) return stored;
+  std::lock_guard lock(mutex_);
+  // A read that overlapped a revocation may predate it: answer this call
+  // with it, but do not keep it.
+  if (generation != generation_) return stored;
+  if (cache_.size() >= kMaxCachedTokens) cache_.clear();
+  cache_[id] = Cached{*stored, now};
+  return stored;
+}
+
+void AccessControl::Forget(std::string_view token_id) {
+  std::lock_guard lock(mutex_);
+  ++generation_;
+  if (const auto found = cache_.find(token_id); found != cache_.end()) cache_.erase(found);
+}
+
+}  // namespace sightline::server

@@ -1,0 +1,72 @@
+#pragma once
+// Who is calling, and may they: every sightline.v1 handler starts with
+// AccessControl::Check. It reads the bearer token from the call's
+// `authorization` metadata (gRPC, or the HTTP gateway passing the header
+// on), verifies it against the store and checks the role the method needs
+// (auth/access_policy.h). Verified tokens are cached briefly, so a call costs
+// one hash and a map lookup; a revocation through this server takes effect
+// at once, one through another replica within the cache's lifetime.
+
+#include <grpcpp/server_context.h>
+
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <string>
+#include <string_view>
+
+#include "sightline/v1/admin.pb.h"
+#include "sightline/v1/store_export.pb.h"
+#include "storage/model_store.h"
+
+namespace sightline::server {
+
+// The namespace every call works in when auth is off.
+inline constexpr std::string_view kOpenNamespace = "default";
+
+struct Caller {
+  std::string token_id;  // empty when auth is off
+  v1::Role role = v1::ROLE_UNSPECIFIED;
+  std::string space;  // the namespace ("namespace" is a keyword)
+};
+
+class AccessControl {
+ public:
+  struct Options {
+    bool enabled = true;
+    // How long a verified token is trusted without reading the store again:
+    // the longest a revocation through another replica takes to bite.
+    std::chrono::milliseconds cache_lifetime{1000};
+  };
+
+  AccessControl(storage::ModelStore& store, Options options);
+
+  // Fills `caller` and returns OK if the call may go on. UNAUTHENTICATED if
+  // it has no token, a malformed, unknown or revoked one, or the wrong key;
+  // PERMISSION_DENIED if the token's role may not call `method`
+  // ("/sightline.v1.ModelService/Learn"); UNAVAILABLE if the store cannot
+  // be asked. With auth off every call is an admin's in kOpenNamespace.
+  grpc::Status Check(const grpc::ServerContext& context, std::string_view method, Caller& caller);
+
+  // Forgets a token revoked through this server, so its next use is refused.
+  void Forget(std::string_view token_id);
+
+  bool enabled() const { return options_.enabled; }
+
+ private:
+  struct Cached {
+    v1::StoredToken token;
+    std::chrono::steady_clock::time_point fetched;
+  };
+  // The stored token `id`, from the cache while it is fresh.
+  storage::StatusOr<v1::StoredToken> Lookup(const std::string& id);
+
+  storage::ModelStore& store_;
+  const Options options_;
+  std::mutex mutex_;
+  std::map<std::string, Cached, std::less<>> cache_;  // guarded by mutex_
+  uint64_t generation_ = 0;  // counts Forget calls; guarded by mutex_
+};
+
+}  // namespace sightline::server

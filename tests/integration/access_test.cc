@@ -1,0 +1,281 @@
+// Tokens, roles and auth over the wire (docs/security.md). The server runs
+// with --auth on; its first admin token is made on its store with
+// `sightline admin token create --store`, as an operator bootstraps a
+// deployment, and the robot and trainer tokens through the server. Every
+// method of the API is called with no token, bad tokens and each role.
+
+#include <google/protobuf/descriptor.h>
+#include <google/protobuf/message.h>
+#include <gtest/gtest.h>
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "auth/access_policy.h"
+#include "server/forwarded_call.h"
+#include "server/http_transcoder.h"
+#include "sightline/v1/admin.grpc.pb.h"
+#include "sightline/v1/search.grpc.pb.h"
+#include "tests/integration/integration_fixture.h"
+
+#include <httplib.h>  // after Eigen-using headers: resolv.h defines _res
+
+namespace sightline::integration {
+namespace {
+
+namespace pb = google::protobuf;
+
+std::vector<const pb::MethodDescriptor*> AllMethods() {
+  std::vector<const pb::MethodDescriptor*> methods;
+  for (const pb::FileDescriptor* file :
+       {v1::CreateTokenRequest::descriptor()->file(), v1::Demonstration::descriptor()->file(),
+        v1::LearnRequest::descriptor()->file(), v1::RecognizeRequest::descriptor()->file(),
+        v1::StartSearchRequest::descriptor()->file()}) {
+    for (int s = 0; s < file->service_count(); ++s) {
+      for (int m = 0; m < file->service(s)->method_count(); ++m)
+        methods.push_back(file->service(s)->method(m));
+    }
+  }
+  return methods;
+}
+
+std::string Trimmed(std::string text) {
+  while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+  return text;
+}
+
+class Access : public ServerTest {
+ protected:
+  void SetUp() override {
+    ServerTest::SetUp();
+    if (HasFatalFailure()) return;
+    StopServer();
+    admin_ = CreateOnStore("admin", "default");
+    StartServer({"--auth", "on", "--http-listen", "127.0.0.1:0"});
+  }
+
+  std::string StoreUrl() const { return "sqlite://" + db_path().string(); }
+
+  // `sightline admin token create --store`: the secret is stdout.
+  std::string CreateOnStore(const std::string& role, const std::string& space) {
+    const CliResult made = RawCli({"admin", "token", "create", "--role", role, "--namespace",
+                                   space, "--store", StoreUrl()});
+    EXPECT_EQ(made.code(), 0) << made.err;
+    return Trimmed(made.out);
+  }
+
+  // The same through the server, with the admin token.
+  std::string CreateThroughServer(const std::string& role, const std::string& space) {
+    const CliResult made =
+        Cli({"--token", admin_, "admin", "token", "create", "--role", role, "--namespace", space});
+    EXPECT_EQ(made.code(), 0) << made.err;
+    return Trimmed(made.out);
+  }
+
+  static std::string IdOf(const std::string& secret) { return secret.substr(3, 16); }
+
+  // `method` with one empty request (a default message of its input type),
+  // over gRPC, with `secret` as bearer token (none if empty).
+  grpc::Status Call(const pb::MethodDescriptor& method, const std::string& secret) {
+    grpc::GenericStub stub(channel());
+    server::ForwardedCall::Metadata metadata;
+    if (!secret.empty()) metadata.emplace_back("authorization", "Bearer " + secret);
+    server::ForwardedCall call(stub, server::GrpcMethodName(method), metadata,
+                               std::chrono::system_clock::now() + std::chrono::seconds(60));
+    call.Write("");  // the empty message of any type
+    call.WritesDone();
+    std::string ignored;
+    while (call.Read(ignored)) {
+    }
+    return call.Finish();
+  }
+
+  grpc::Status Recognize(const std::string& secret) {
+    grpc::ClientContext context;
+    SetDeadline(context);
+    if (!secret.empty()) context.AddMetadata("authorization", "Bearer " + secret);
+    v1::RecognizeRequest request;
+    for (auto& object : ExampleQuery("breakfast_complete")) *request.add_objects() = object;
+    v1::RecognizeResponse response;
+    return recognition().Recognize(&context, request, &response);
+  }
+
+  std::string admin_;
+};
+
+TEST_F(Access, NoTokenOrABadOneIsUnauthenticatedForEveryMethod) {
+  std::string wrong_key = admin_;
+  wrong_key.back() = wrong_key.back() == '0' ? '1' : '0';
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"", "no token"},
+      {"not-a-token", "not a Sightline token"},
+      {"sl_0000000000000000_" + std::string(64, '0'), "unknown token"},
+      {wrong_key, "wrong key"}};
+  for (const pb::MethodDescriptor* method : AllMethods()) {
+    for (const auto& [secret, why] : bad) {
+      const grpc::Status status = Call(*method, secret);
+      EXPECT_EQ(status.error_code(), grpc::StatusCode::UNAUTHENTICATED)
+          << method->full_name() << " with " << why << ": " << StatusText(status);
+      EXPECT_NE(status.error_message().find(why), std::string::npos) << status.error_message();
+    }
+  }
+  // The same over HTTP: 401 and the gRPC code in the body.
+  httplib::Client web("127.0.0.1", server().http_port());
+  for (const pb::MethodDescriptor* method : AllMethods()) {
+    const std::string path = "/v1/" + method->service()->name() + "/" + method->name();
+    const auto answer =
+        web.Post(path, method->client_streaming() ? "[]" : "{}", "application/json");
+    ASSERT_TRUE(answer) << path;
+    EXPECT_EQ(answer->status, 401) << path << ": " << answer->body;
+    EXPECT_NE(answer->body.find("\"UNAUTHENTICATED\""), std::string::npos) << answer->body;
+  }
+  const auto with_token =
+      web.Post("/v1/ModelService/ListModels", {{"Authorization", "Bearer " + admin_}}, "{}",
+               "application/json");
+  ASSERT_TRUE(with_token);
+  EXPECT_EQ(with_token->status, 200) << with_token->body;
+}
+
+TEST_F(Access, EachRoleMayCallExactlyTheMethodsOfItsRole) {
+  const std::map<v1::Role, std::string> tokens = {
+      {v1::ROLE_ROBOT, CreateThroughServer("robot", "default")},
+      {v1::ROLE_TRAINER, CreateThroughServer("trainer", "default")},
+      {v1::ROLE_ADMIN, admin_}};
+  for (const auto& [role, secret] : tokens) {
+    for (const pb::MethodDescriptor* method : AllMethods()) {
+      const std::string name = server::GrpcMethodName(*method);
+      const grpc::Status status = Call(*method, secret);
+      SCOPED_TRACE(name + " as " + std::string(auth::RoleName(role)) + ": " + StatusText(status));
+      EXPECT_NE(status.error_code(), grpc::StatusCode::UNAUTHENTICATED);
+      if (auth::Allows(role, *auth::RequiredRole(name))) {
+        // Allowed: whatever the empty request gets, it is not a denial.
+        EXPECT_NE(status.error_code(), grpc::StatusCode::PERMISSION_DENIED);
+      } else {
+        EXPECT_EQ(status.error_code(), grpc::StatusCode::PERMISSION_DENIED);
+        EXPECT_NE(status.error_message().find("needs role"), std::string::npos);
+      }
+    }
+  }
+}
+
+TEST_F(Access, ARobotRecognizesButCannotUploadLearnOrDelete) {
+  const std::string robot = CreateThroughServer("robot", "default");
+  const std::string trainer = CreateThroughServer("trainer", "default");
+  // The trainer uploads and learns; the robot recognizes with the model.
+  const CliResult uploaded =
+      Cli({"--token", trainer, "upload", (kExamplesDir / "breakfast.json").string()});
+  ASSERT_EQ(uploaded.code(), 0) << uploaded.err;
+  const CliResult learned =
+      Cli({"--token", trainer, "learn", "breakfast_setting", "--topology", "star"});
+  ASSERT_EQ(learned.code(), 0) << learned.err;
+  ASSERT_TRUE(Recognize(robot).ok());
+
+  const CliResult upload =
+      Cli({"--token", robot, "upload", (kExamplesDir / "breakfast.json").string()});
+  EXPECT_EQ(upload.code(), 7) << upload.err;
+  EXPECT_NE(upload.err.find("PERMISSION_DENIED"), std::string::npos) << upload.err;
+  const CliResult learn = Cli({"--token", robot, "learn", "breakfast_setting"});
+  EXPECT_EQ(learn.code(), 7) << learn.err;
+  const CliResult demos = Cli({"--token", trainer, "--json", "demos"});
+  ASSERT_EQ(demos.code(), 0) << demos.err;
+  const std::string demo_id =
+      nlohmann::json::parse(demos.out)["demonstrations"][0]["id"].get<std::string>();
+  EXPECT_EQ(Cli({"--token", robot, "delete-demo", demo_id}).code(), 7);
+  EXPECT_EQ(Cli({"--token", robot, "delete-model", "breakfast_setting"}).code(), 7);
+  EXPECT_EQ(Cli({"--token", robot, "admin", "token", "list"}).code(), 7);
+  EXPECT_EQ(Cli({"--token", trainer, "admin", "token", "list"}).code(), 7);
+  // Nothing the robot tried changed anything.
+  EXPECT_EQ(Cli({"--token", trainer, "demo", demo_id}).code(), 0);
+  EXPECT_EQ(Cli({"--token", robot, "model", "breakfast_setting"}).code(), 0);
+  EXPECT_TRUE(Recognize(robot).ok());
+}
+
+TEST_F(Access, ARevokedTokenIsRefusedFromTheNextCall) {
+  const std::string robot = CreateThroughServer("robot", "default");
+  ASSERT_TRUE(Recognize(robot).ok());
+  // Used once, so the server holds it verified in its cache.
+  const CliResult revoked = Cli({"--token", admin_, "admin", "token", "revoke", IdOf(robot)});
+  ASSERT_EQ(revoked.code(), 0) << revoked.err;
+  EXPECT_NE(revoked.out.find("revoked"), std::string::npos) << revoked.out;
+  const grpc::Status after = Recognize(robot);
+  EXPECT_EQ(after.error_code(), grpc::StatusCode::UNAUTHENTICATED) << StatusText(after);
+  EXPECT_NE(after.error_message().find("revoked"), std::string::npos) << after.error_message();
+
+  // Revoked on the store behind the server's back (another replica, or an
+  // operator): refused once the cache lifetime has passed, here at once.
+  StopServer();
+  StartServer({"--auth", "on", "--token-cache", "0"});
+  const std::string second = CreateThroughServer("robot", "default");
+  ASSERT_TRUE(Recognize(second).ok());
+  const CliResult on_store =
+      RawCli({"admin", "token", "revoke", IdOf(second), "--store", StoreUrl()});
+  ASSERT_EQ(on_store.code(), 0) << on_store.err;
+  EXPECT_EQ(Recognize(second).error_code(), grpc::StatusCode::UNAUTHENTICATED);
+  EXPECT_TRUE(Recognize(admin_).ok());
+}
+
+TEST_F(Access, TokensAreListedWithoutSecretsAndTheCliTakesOneFromTheEnvironment) {
+  const std::string robot = CreateThroughServer("robot", "lab");
+  const CliResult listed = Cli({"--token", admin_, "--json", "admin", "token", "list"});
+  ASSERT_EQ(listed.code(), 0) << listed.err;
+  EXPECT_EQ(listed.out.find(robot.substr(20)), std::string::npos) << "a key was listed";
+  const nlohmann::json tokens = nlohmann::json::parse(listed.out)["tokens"];
+  ASSERT_EQ(tokens.size(), 2u);
+  EXPECT_EQ(tokens[1]["id"], IdOf(robot));
+  EXPECT_EQ(tokens[1]["role"], "ROLE_ROBOT");
+  EXPECT_EQ(tokens[1]["namespace"], "lab");
+  // What the store holds of a token is its hash, not its key.
+  const CliResult dump = RunProgram({"/usr/bin/sqlite3", db_path().string(), ".dump tokens"}, dir());
+  ASSERT_EQ(dump.code(), 0) << dump.err;
+  EXPECT_NE(dump.out.find(IdOf(robot)), std::string::npos);
+  EXPECT_EQ(dump.out.find(robot.substr(20)), std::string::npos);
+
+  const CliResult without = Cli({"models"});
+  EXPECT_EQ(without.code(), 7) << without.err;
+  EXPECT_NE(without.err.find("UNAUTHENTICATED"), std::string::npos) << without.err;
+  const CliResult from_env =
+      RunProgram({"/usr/bin/env", "SIGHTLINE_TOKEN=" + robot, SIGHTLINE_CLI, "--server",
+                  server().address(), "models"},
+                 dir());
+  EXPECT_EQ(from_env.code(), 0) << from_env.err;
+}
+
+TEST_F(Access, AuthIsOnByDefaultOffLoopbackAndOffByDefaultOnIt) {
+  // On loopback alone no token is needed unless --auth on.
+  StopServer();
+  StartServer();
+  EXPECT_TRUE(server().WaitForLog({"startup.serving", "\"auth\":\"off\""}, Seconds(5)))
+      << server().LogText();
+  EXPECT_TRUE(Recognize("").ok());
+  StopServer();
+
+  // On all interfaces it is on unless turned off, which is logged.
+  const auto unauthenticated = [](const ServerProcess& process) {
+    auto stub = v1::RecognitionService::NewStub(
+        grpc::CreateChannel(process.address(), grpc::InsecureChannelCredentials()));
+    grpc::ClientContext context;
+    SetDeadline(context);
+    v1::RecognizeResponse response;
+    return stub->Recognize(&context, v1::RecognizeRequest(), &response).error_code() ==
+           grpc::StatusCode::UNAUTHENTICATED;
+  };
+  {
+    ServerProcess open({.dir = dir(), .db_path = db_path(), .extra_args = {"--plaintext"},
+                        .listen_host = "0.0.0.0"});
+    EXPECT_TRUE(open.WaitForLog({"startup.serving", "\"auth\":\"on\""}, Seconds(5)))
+        << open.LogText();
+    EXPECT_TRUE(unauthenticated(open));
+  }
+  ServerProcess off({.dir = dir(),
+                     .db_path = db_path(),
+                     .extra_args = {"--plaintext", "--auth", "off"},
+                     .listen_host = "0.0.0.0"});
+  EXPECT_TRUE(off.WaitForLog({"startup.auth_off"}, Seconds(5))) << off.LogText();
+  EXPECT_FALSE(unauthenticated(off));
+  off.Terminate(kExitTimeout);
+  StartServer();  // the fixture's, which TearDown stops and checks
+}
+
+}  // namespace
+}  // namespace sightline::integration
