@@ -1,5 +1,4 @@
-// The parts of the API that are not Sightline's own logic: methods of later
-// milestones (UNIMPLEMENTED, saying what brings them), and the standard gRPC
+// The parts of the API that are not Sightline's own logic: the standard gRPC
 // health checking and server reflection services.
 
 #include <google/protobuf/descriptor.h>
@@ -10,40 +9,12 @@
 
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "grpc/reflection/v1alpha/reflection.grpc.pb.h"
-#include "sightline/v1/admin.grpc.pb.h"
 #include "tests/integration/integration_fixture.h"
 
 namespace sightline::integration {
 namespace {
 
-class Protocol : public ServerTest {
- protected:
-  void ExpectPending(const grpc::Status& status, const std::string& method,
-                     const std::string& brings) {
-    EXPECT_EQ(status.error_code(), grpc::StatusCode::UNIMPLEMENTED) << StatusText(status);
-    EXPECT_TRUE(
-        status.error_message().starts_with(method + " is not implemented yet: it arrives with "))
-        << status.error_message();
-    EXPECT_NE(status.error_message().find(brings), std::string::npos) << status.error_message();
-    // And the server carries on.
-    grpc::ClientContext context;
-    SetDeadline(context);
-    v1::ListModelsRequest request;
-    v1::ListModelsResponse response;
-    EXPECT_TRUE(models().ListModels(&context, request, &response).ok());
-  }
-};
-
-TEST_F(Protocol, AdminServiceCreateTokenIsUnimplementedAndSaysTheFrontDoorBringsIt) {
-  auto stub = v1::AdminService::NewStub(channel());
-  grpc::ClientContext context;
-  SetDeadline(context);
-  v1::CreateTokenRequest request;
-  request.set_role(v1::ROLE_ROBOT);
-  v1::CreateTokenResponse response;
-  ExpectPending(stub->CreateToken(&context, request, &response), "AdminService.CreateToken",
-                "front door");
-}
+using Protocol = ServerTest;
 
 TEST_F(Protocol, HealthCheckReportsServingAndNotFoundForAnUnknownService) {
   auto health = grpc::health::v1::Health::NewStub(channel());

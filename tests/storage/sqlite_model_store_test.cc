@@ -22,6 +22,15 @@
 namespace sightline::storage::testing {
 namespace {
 
+// "1,2,...,n": an upgraded store has run every migration this build has, once.
+std::string EveryMigrationVersion() {
+  std::string versions;
+  for (const sqlite::Migration& migration : sqlite::Migrations()) {
+    versions += (versions.empty() ? "" : ",") + std::to_string(migration.version);
+  }
+  return versions;
+}
+
 using ::testing::HasSubstr;
 using ::testing::Not;
 
@@ -108,7 +117,7 @@ TEST_F(SqliteStore, SchemaVersionRecordsEveryMigrationOnce) {
             std::to_string(sqlite::Migrations().size()));
   EXPECT_EQ(raw.QueryText("SELECT MAX(version) FROM schema_version"), newest);
   for (const char* table : {"demonstrations", "models", "jobs", "model_names", "environments",
-                            "environment_names", "search_sessions"}) {
+                            "environment_names", "search_sessions", "tokens"}) {
     EXPECT_EQ(
         raw.QueryText(std::string("SELECT name FROM sqlite_schema WHERE name = '") + table + "'"),
         table);
@@ -236,7 +245,7 @@ TEST_F(SqliteV1Database, UpgradeKeepsEveryRecordAndContinuesEachNamesNumbering) 
   ASSERT_NE(store, nullptr);
   RawSqlite raw(Path());
   EXPECT_EQ(raw.QueryText("SELECT group_concat(version) FROM schema_version ORDER BY version"),
-            "1,2,3");
+            EveryMigrationVersion());
   EXPECT_EQ(raw.QueryText("SELECT applied_at_us FROM schema_version WHERE version = 1"), "1");
   EXPECT_EQ(Counters(), "breakfast=4,dinner=1");  // seeded from the rows
 
@@ -325,7 +334,7 @@ TEST_F(SqliteV2Database, UpgradeKeepsModelsAndCountersAndAddsEnvironmentsAndSear
   ASSERT_NE(store, nullptr);
   RawSqlite raw(Path());
   EXPECT_EQ(raw.QueryText("SELECT group_concat(version) FROM schema_version ORDER BY version"),
-            "1,2,3");
+            EveryMigrationVersion());
   EXPECT_EQ(raw.QueryText("SELECT group_concat(applied_at_us) FROM schema_version"
                           " WHERE version < 3 ORDER BY version"),
             "1,2");  // the old versions did not run again
