@@ -15,8 +15,9 @@ namespace {
 constexpr std::size_t kMaxCachedTokens = 10000;
 
 grpc::Status Unauthenticated(const std::string& why) {
-  return {grpc::StatusCode::UNAUTHENTICATED,
-          why + " (send \"authorization: Bearer <token>\"; sightline admin token create makes one)"};
+  return {
+      grpc::StatusCode::UNAUTHENTICATED,
+      why + " (send \"authorization: Bearer <token>\"; sightline admin token create makes one)"};
 }
 
 // The bearer secret of the call, if it sent one.

@@ -66,7 +66,7 @@ class AccessControl {
   const Options options_;
   std::mutex mutex_;
   std::map<std::string, Cached, std::less<>> cache_;  // guarded by mutex_
-  uint64_t generation_ = 0;  // counts Forget calls; guarded by mutex_
+  uint64_t generation_ = 0;                           // counts Forget calls; guarded by mutex_
 };
 
 }  // namespace sightline::server

@@ -14,17 +14,15 @@ grpc::Status AdminService::CreateToken(grpc::ServerContext* context,
                                        v1::CreateTokenResponse* response) {
   RpcLog rpc(c_.log, "CreateToken");
   Caller caller;
-  if (auto s = c_.access.Check(*context, "/sightline.v1.AdminService/CreateToken", caller);
-      !s.ok())
+  if (auto s = c_.access.Check(*context, "/sightline.v1.AdminService/CreateToken", caller); !s.ok())
     return rpc.Done(s);
   if (auto s = ValidateCreateToken(*request, c_.limits); !s.ok()) return rpc.Done(s);
   const std::optional<auth::IssuedSecret> issued = auth::IssueSecret();
   if (!issued.has_value()) {
     return rpc.Done({grpc::StatusCode::INTERNAL, "no randomness for a new token"});
   }
-  auto stored = c_.store.PutToken(auth::StoredTokenOf(*issued, request->role(),
-                                                      request->namespace_(),
-                                                      request->description()));
+  auto stored = c_.store.PutToken(
+      auth::StoredTokenOf(*issued, request->role(), request->namespace_(), request->description()));
   if (!stored.ok()) return rpc.Done(ToGrpc(stored.status()));
   c_.log.Info("token.created", {{"token", stored->id()},
                                 {"role", auth::RoleName(stored->role())},
@@ -55,8 +53,7 @@ grpc::Status AdminService::RevokeToken(grpc::ServerContext* context,
                                        v1::RevokeTokenResponse* response) {
   RpcLog rpc(c_.log, "RevokeToken");
   Caller caller;
-  if (auto s = c_.access.Check(*context, "/sightline.v1.AdminService/RevokeToken", caller);
-      !s.ok())
+  if (auto s = c_.access.Check(*context, "/sightline.v1.AdminService/RevokeToken", caller); !s.ok())
     return rpc.Done(s);
   if (auto s = ValidateId(request->id(), "id", c_.limits); !s.ok()) return rpc.Done(s);
   auto revoked = c_.store.RevokeToken(request->id());

@@ -9,7 +9,9 @@ grpc::Status DemonstrationService::UploadDemonstration(
     v1::Demonstration* response) {
   RpcLog rpc(c_.log, "UploadDemonstration");
   Caller caller;
-  if (auto s = c_.access.Check(*context, "/sightline.v1.DemonstrationService/UploadDemonstration", caller); !s.ok())
+  if (auto s = c_.access.Check(*context, "/sightline.v1.DemonstrationService/UploadDemonstration",
+                               caller);
+      !s.ok())
     return rpc.Done(s);
   v1::UploadDemonstrationRequest part;
   if (!reader->Read(&part)) {
@@ -81,7 +83,9 @@ grpc::Status DemonstrationService::ListDemonstrations(grpc::ServerContext* conte
                                                       v1::ListDemonstrationsResponse* response) {
   RpcLog rpc(c_.log, "ListDemonstrations");
   Caller caller;
-  if (auto s = c_.access.Check(*context, "/sightline.v1.DemonstrationService/ListDemonstrations", caller); !s.ok())
+  if (auto s = c_.access.Check(*context, "/sightline.v1.DemonstrationService/ListDemonstrations",
+                               caller);
+      !s.ok())
     return rpc.Done(s);
   if (!request->category().empty()) {
     if (auto s = ValidateName(request->category(), "category", c_.limits); !s.ok())
@@ -102,7 +106,9 @@ grpc::Status DemonstrationService::GetDemonstration(grpc::ServerContext* context
                                                     v1::Demonstration* response) {
   RpcLog rpc(c_.log, "GetDemonstration");
   Caller caller;
-  if (auto s = c_.access.Check(*context, "/sightline.v1.DemonstrationService/GetDemonstration", caller); !s.ok())
+  if (auto s =
+          c_.access.Check(*context, "/sightline.v1.DemonstrationService/GetDemonstration", caller);
+      !s.ok())
     return rpc.Done(s);
   if (auto s = ValidateId(request->id(), "id", c_.limits); !s.ok()) return rpc.Done(s);
   auto demo = c_.store.GetDemonstration(request->id(), request->include_snapshots());
@@ -116,7 +122,9 @@ grpc::Status DemonstrationService::DeleteDemonstration(
     v1::DeleteDemonstrationResponse*) {
   RpcLog rpc(c_.log, "DeleteDemonstration");
   Caller caller;
-  if (auto s = c_.access.Check(*context, "/sightline.v1.DemonstrationService/DeleteDemonstration", caller); !s.ok())
+  if (auto s = c_.access.Check(*context, "/sightline.v1.DemonstrationService/DeleteDemonstration",
+                               caller);
+      !s.ok())
     return rpc.Done(s);
   if (auto s = ValidateId(request->id(), "id", c_.limits); !s.ok()) return rpc.Done(s);
   return rpc.Done(ToGrpc(c_.store.DeleteDemonstration(request->id())));

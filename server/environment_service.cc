@@ -10,7 +10,8 @@ grpc::Status EnvironmentService::PutEnvironment(grpc::ServerContext* context,
                                                 v1::Environment* response) {
   RpcLog rpc(c_.log, "PutEnvironment");
   Caller caller;
-  if (auto s = c_.access.Check(*context, "/sightline.v1.EnvironmentService/PutEnvironment", caller); !s.ok())
+  if (auto s = c_.access.Check(*context, "/sightline.v1.EnvironmentService/PutEnvironment", caller);
+      !s.ok())
     return rpc.Done(s);
   const v1::Environment& environment = request->environment();
   if (auto s = ValidateName(environment.name(), "environment.name", c_.limits); !s.ok())
@@ -32,7 +33,8 @@ grpc::Status EnvironmentService::GetEnvironment(grpc::ServerContext* context,
                                                 v1::Environment* response) {
   RpcLog rpc(c_.log, "GetEnvironment");
   Caller caller;
-  if (auto s = c_.access.Check(*context, "/sightline.v1.EnvironmentService/GetEnvironment", caller); !s.ok())
+  if (auto s = c_.access.Check(*context, "/sightline.v1.EnvironmentService/GetEnvironment", caller);
+      !s.ok())
     return rpc.Done(s);
   if (auto s = ValidateName(request->name(), "name", c_.limits); !s.ok()) return rpc.Done(s);
   if (request->version() < 0) return rpc.Done(Invalid("version", "must not be negative"));
@@ -48,7 +50,9 @@ grpc::Status EnvironmentService::ListEnvironments(grpc::ServerContext* context,
                                                   v1::ListEnvironmentsResponse* response) {
   RpcLog rpc(c_.log, "ListEnvironments");
   Caller caller;
-  if (auto s = c_.access.Check(*context, "/sightline.v1.EnvironmentService/ListEnvironments", caller); !s.ok())
+  if (auto s =
+          c_.access.Check(*context, "/sightline.v1.EnvironmentService/ListEnvironments", caller);
+      !s.ok())
     return rpc.Done(s);
   if (request->page_size() < 0) return rpc.Done(Invalid("page_size", "must not be negative"));
   auto page = c_.store.ListEnvironments({request->page_size(), request->page_token()});
@@ -63,7 +67,9 @@ grpc::Status EnvironmentService::DeleteEnvironment(grpc::ServerContext* context,
                                                    v1::DeleteEnvironmentResponse*) {
   RpcLog rpc(c_.log, "DeleteEnvironment");
   Caller caller;
-  if (auto s = c_.access.Check(*context, "/sightline.v1.EnvironmentService/DeleteEnvironment", caller); !s.ok())
+  if (auto s =
+          c_.access.Check(*context, "/sightline.v1.EnvironmentService/DeleteEnvironment", caller);
+      !s.ok())
     return rpc.Done(s);
   if (auto s = ValidateName(request->name(), "name", c_.limits); !s.ok()) return rpc.Done(s);
   if (request->version() < 0) return rpc.Done(Invalid("version", "must not be negative"));

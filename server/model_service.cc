@@ -87,8 +87,8 @@ grpc::Status ModelService::WatchJob(grpc::ServerContext* context,
   }
 }
 
-grpc::Status ModelService::CancelJob(grpc::ServerContext* context, const v1::CancelJobRequest* request,
-                                     v1::Job* response) {
+grpc::Status ModelService::CancelJob(grpc::ServerContext* context,
+                                     const v1::CancelJobRequest* request, v1::Job* response) {
   RpcLog rpc(c_.log, "CancelJob");
   Caller caller;
   if (auto s = c_.access.Check(*context, "/sightline.v1.ModelService/CancelJob", caller); !s.ok())
@@ -101,7 +101,8 @@ grpc::Status ModelService::CancelJob(grpc::ServerContext* context, const v1::Can
   return rpc.Done(grpc::Status::OK);
 }
 
-grpc::Status ModelService::ListJobs(grpc::ServerContext* context, const v1::ListJobsRequest* request,
+grpc::Status ModelService::ListJobs(grpc::ServerContext* context,
+                                    const v1::ListJobsRequest* request,
                                     v1::ListJobsResponse* response) {
   RpcLog rpc(c_.log, "ListJobs");
   Caller caller;
@@ -120,7 +121,8 @@ grpc::Status ModelService::ListJobs(grpc::ServerContext* context, const v1::List
   return rpc.Done(grpc::Status::OK);
 }
 
-grpc::Status ModelService::ListModels(grpc::ServerContext* context, const v1::ListModelsRequest* request,
+grpc::Status ModelService::ListModels(grpc::ServerContext* context,
+                                      const v1::ListModelsRequest* request,
                                       v1::ListModelsResponse* response) {
   RpcLog rpc(c_.log, "ListModels");
   Caller caller;
@@ -138,8 +140,8 @@ grpc::Status ModelService::ListModels(grpc::ServerContext* context, const v1::Li
   return rpc.Done(grpc::Status::OK);
 }
 
-grpc::Status ModelService::GetModel(grpc::ServerContext* context, const v1::GetModelRequest* request,
-                                    v1::SceneModel* response) {
+grpc::Status ModelService::GetModel(grpc::ServerContext* context,
+                                    const v1::GetModelRequest* request, v1::SceneModel* response) {
   RpcLog rpc(c_.log, "GetModel");
   Caller caller;
   if (auto s = c_.access.Check(*context, "/sightline.v1.ModelService/GetModel", caller); !s.ok())
@@ -154,7 +156,8 @@ grpc::Status ModelService::GetModel(grpc::ServerContext* context, const v1::GetM
   return rpc.Done(grpc::Status::OK);
 }
 
-grpc::Status ModelService::DeleteModel(grpc::ServerContext* context, const v1::DeleteModelRequest* request,
+grpc::Status ModelService::DeleteModel(grpc::ServerContext* context,
+                                       const v1::DeleteModelRequest* request,
                                        v1::DeleteModelResponse* response) {
   RpcLog rpc(c_.log, "DeleteModel");
   Caller caller;
@@ -172,7 +175,8 @@ grpc::Status ModelService::DeleteModel(grpc::ServerContext* context, const v1::D
   return rpc.Done(grpc::Status::OK);
 }
 
-grpc::Status ModelService::ExportModel(grpc::ServerContext* context, const v1::ExportModelRequest* request,
+grpc::Status ModelService::ExportModel(grpc::ServerContext* context,
+                                       const v1::ExportModelRequest* request,
                                        v1::SceneModel* response) {
   RpcLog rpc(c_.log, "ExportModel");
   Caller caller;
@@ -185,7 +189,8 @@ grpc::Status ModelService::ExportModel(grpc::ServerContext* context, const v1::E
   return rpc.Done(grpc::Status::OK);
 }
 
-grpc::Status ModelService::ImportModel(grpc::ServerContext* context, const v1::ImportModelRequest* request,
+grpc::Status ModelService::ImportModel(grpc::ServerContext* context,
+                                       const v1::ImportModelRequest* request,
                                        v1::SceneModel* response) {
   RpcLog rpc(c_.log, "ImportModel");
   Caller caller;

@@ -32,7 +32,8 @@ grpc::Status RecognitionService::Recognize(grpc::ServerContext* context,
                                            v1::RecognizeResponse* response) {
   RpcLog rpc(c_.log, "Recognize");
   Caller caller;
-  if (auto s = c_.access.Check(*context, "/sightline.v1.RecognitionService/Recognize", caller); !s.ok())
+  if (auto s = c_.access.Check(*context, "/sightline.v1.RecognitionService/Recognize", caller);
+      !s.ok())
     return rpc.Done(s);
   if (auto s = ValidateRecognize(*request, c_.limits); !s.ok()) return rpc.Done(s);
   RecognizeQuery query = QueryOf(request->categories(), request->model_versions());
@@ -57,7 +58,8 @@ grpc::Status RecognitionService::PredictPoses(grpc::ServerContext* context,
                                               v1::PredictPosesResponse* response) {
   RpcLog rpc(c_.log, "PredictPoses");
   Caller caller;
-  if (auto s = c_.access.Check(*context, "/sightline.v1.RecognitionService/PredictPoses", caller); !s.ok())
+  if (auto s = c_.access.Check(*context, "/sightline.v1.RecognitionService/PredictPoses", caller);
+      !s.ok())
     return rpc.Done(s);
   if (auto s = ValidatePredictPoses(*request, c_.limits); !s.ok()) return rpc.Done(s);
   RecognizeQuery query = QueryOf(request->categories(), request->model_versions());
@@ -100,7 +102,8 @@ grpc::Status RecognitionService::NextBestView(grpc::ServerContext* context,
                                               v1::NextBestViewResponse* response) {
   RpcLog rpc(c_.log, "NextBestView");
   Caller caller;
-  if (auto s = c_.access.Check(*context, "/sightline.v1.RecognitionService/NextBestView", caller); !s.ok())
+  if (auto s = c_.access.Check(*context, "/sightline.v1.RecognitionService/NextBestView", caller);
+      !s.ok())
     return rpc.Done(s);
   if (auto s = ValidateNextBestView(*request, c_.limits); !s.ok()) return rpc.Done(s);
   auto environment = c_.environments.Get(request->environment(), request->environment_version());

@@ -179,7 +179,8 @@ grpc::Status SearchService::StartSearch(grpc::ServerContext* context,
                                         v1::SearchSession* response) {
   RpcLog rpc(c_.log, "StartSearch");
   Caller caller;
-  if (auto s = c_.access.Check(*context, "/sightline.v1.SearchService/StartSearch", caller); !s.ok())
+  if (auto s = c_.access.Check(*context, "/sightline.v1.SearchService/StartSearch", caller);
+      !s.ok())
     return rpc.Done(s);
   if (auto s = ValidateStartSearch(*request, c_.limits); !s.ok()) return rpc.Done(s);
   v1::SearchSession session;
@@ -238,7 +239,8 @@ grpc::Status SearchService::ReportDetections(grpc::ServerContext* context,
                                              v1::ReportDetectionsResponse* response) {
   RpcLog rpc(c_.log, "ReportDetections");
   Caller caller;
-  if (auto s = c_.access.Check(*context, "/sightline.v1.SearchService/ReportDetections", caller); !s.ok())
+  if (auto s = c_.access.Check(*context, "/sightline.v1.SearchService/ReportDetections", caller);
+      !s.ok())
     return rpc.Done(s);
   if (auto s = ValidateReportDetections(*request, c_.limits); !s.ok()) return rpc.Done(s);
   int new_objects = 0;
@@ -360,7 +362,8 @@ grpc::Status SearchService::NextView(grpc::ServerContext* context,
   return rpc.Done(Modify(request->session_id(), change, session));
 }
 
-grpc::Status SearchService::GetSearch(grpc::ServerContext* context, const v1::GetSearchRequest* request,
+grpc::Status SearchService::GetSearch(grpc::ServerContext* context,
+                                      const v1::GetSearchRequest* request,
                                       v1::SearchSession* response) {
   RpcLog rpc(c_.log, "GetSearch");
   Caller caller;
@@ -371,7 +374,8 @@ grpc::Status SearchService::GetSearch(grpc::ServerContext* context, const v1::Ge
   return rpc.Done(Load(request->session_id(), *response));
 }
 
-grpc::Status SearchService::EndSearch(grpc::ServerContext* context, const v1::EndSearchRequest* request,
+grpc::Status SearchService::EndSearch(grpc::ServerContext* context,
+                                      const v1::EndSearchRequest* request,
                                       v1::SearchSession* response) {
   RpcLog rpc(c_.log, "EndSearch");
   Caller caller;

@@ -258,8 +258,7 @@ int Serve(int argc, char** argv) {
   std::atomic<bool> shutting_down{false};
   sightline::server::EnvironmentCache environment_cache(metered_store, kCachedEnvironments);
   sightline::server::AccessControl access(
-      metered_store,
-      {auth, std::chrono::milliseconds(static_cast<int64_t>(token_cache_s * 1000))});
+      metered_store, {auth, std::chrono::milliseconds(static_cast<int64_t>(token_cache_s * 1000))});
   sightline::server::ServiceContext context{metered_store,
                                             access,
                                             cache,
@@ -338,8 +337,9 @@ int Serve(int argc, char** argv) {
                                {"auth", auth ? "on" : "off"},
                                {"http_port", http_port}});
   if (!auth && !loopback) {
-    log.Warn("startup.auth_off", {{"error", "--auth off on a non-loopback address: anyone who "
-                                            "reaches the port may read and change every model"}});
+    log.Warn("startup.auth_off", {{"error",
+                                   "--auth off on a non-loopback address: anyone who "
+                                   "reaches the port may read and change every model"}});
   }
 
   // Model versions written by other replicas reach this one's cache as soon

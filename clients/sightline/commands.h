@@ -19,7 +19,7 @@ void AddModelCommands(CLI::App& app, Session& session);  // learn, job, models, 
 void AddRecognizeCommand(CLI::App& app, Session& session);  // recognize
 // put-env, envs, delete-env, predict, nbv
 void AddSearchCommands(CLI::App& app, Session& session);
-void AddAdminCommands(CLI::App& app, Session& session);  // admin migrate|export|import|token
+void AddAdminCommands(CLI::App& app, Session& session);    // admin migrate|export|import|token
 void AddTokenCommands(CLI::App& admin, Session& session);  // admin token create|list|revoke
 
 }  // namespace sightline::cli

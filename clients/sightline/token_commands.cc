@@ -70,8 +70,8 @@ void Create(Session& session, const TokenOptions& options) {
     }
     const std::optional<auth::IssuedSecret> issued = auth::IssueSecret();
     if (!issued.has_value()) throw CommandError(kExitServerError, "INTERNAL", "no randomness");
-    *response.mutable_token() = OrThrow(OpenStore(url)->PutToken(auth::StoredTokenOf(
-        *issued, request.role(), request.namespace_(), request.description())));
+    *response.mutable_token() = OrThrow(OpenStore(url)->PutToken(
+        auth::StoredTokenOf(*issued, request.role(), request.namespace_(), request.description())));
     response.set_secret(issued->secret);
   } else {
     grpc::ClientContext context;
@@ -158,19 +158,18 @@ CLI::App* AddToken(CLI::App& token, Session& session, const std::string& name,
 
 void AddTokenCommands(CLI::App& admin, Session& session) {
   auto options = std::make_shared<TokenOptions>();
-  auto* token = admin.add_subcommand("token", "Bearer tokens: who may call what, in which namespace");
+  auto* token =
+      admin.add_subcommand("token", "Bearer tokens: who may call what, in which namespace");
   token->require_subcommand(1);
-  auto* create = AddToken(*token, session, "create",
-                          "Make a token; prints its secret once", options, Create);
+  auto* create =
+      AddToken(*token, session, "create", "Make a token; prints its secret once", options, Create);
   create->add_option("--role", options->role, "robot | trainer | admin")
       ->required()
       ->check(CLI::IsMember({"robot", "trainer", "admin"}));
-  create->add_option("--namespace", options->space, "the namespace the token works in")
-      ->required();
+  create->add_option("--namespace", options->space, "the namespace the token works in")->required();
   create->add_option("--description", options->description, "who or what holds it");
   AddToken(*token, session, "list", "List tokens (never their secrets)", options, List);
-  AddToken(*token, session, "revoke", "Revoke a token; it is refused from then on", options,
-           Revoke)
+  AddToken(*token, session, "revoke", "Revoke a token; it is refused from then on", options, Revoke)
       ->add_option("id", options->id, "the token's id (the 16 hex digits after sl_)")
       ->required();
 }

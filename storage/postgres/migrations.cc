@@ -13,8 +13,8 @@ namespace {
 constexpr int64_t kMigrationLock = 0x7369676874'6c696eLL;
 
 // The same tables as the SQLite backend (storage/sqlite/migrations.cc: its
-// migrations 1–3 are version 1 here, its 4 is 2), with PostgreSQL types: timestamps are BIGINT microseconds
-// since the Unix epoch, protobuf columns hold deterministic serializations.
+// migrations 1–3 are version 1 here, its 4 is 2), with PostgreSQL types: timestamps are BIGINT
+// microseconds since the Unix epoch, protobuf columns hold deterministic serializations.
 constexpr Migration kMigrations[] = {
     {1, "demonstrations, models, jobs, environments, search sessions", R"sql(
 CREATE TABLE demonstrations (

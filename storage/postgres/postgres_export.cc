@@ -16,9 +16,9 @@
 #include "storage/postgres/postgres_model_store.h"
 #include "storage/records.h"
 #include "storage/search_rules.h"
-#include "storage/token_rules.h"
 #include "storage/status_macros.h"
 #include "storage/store_records.h"
+#include "storage/token_rules.h"
 
 namespace sightline::storage::postgres {
 namespace {
@@ -284,13 +284,12 @@ Status PostgresModelStore::ExportRecords(
                                                                     ReadSearch(rows, row));
                                          return sink(record);
                                        }));
-  SIGHTLINE_RETURN_IF_ERROR(
-      ForEachRow(*db, "SELECT id, body FROM tokens ORDER BY seq",
-                 [&](const Result& rows, int row) -> Status {
-                   SIGHTLINE_ASSIGN_OR_RETURN(*record.mutable_token(),
-                                              ParseToken(rows.Text(row, 0), rows.Bytes(row, 1)));
-                   return sink(record);
-                 }));
+  SIGHTLINE_RETURN_IF_ERROR(ForEachRow(
+      *db, "SELECT id, body FROM tokens ORDER BY seq", [&](const Result& rows, int row) -> Status {
+        SIGHTLINE_ASSIGN_OR_RETURN(*record.mutable_token(),
+                                   ParseToken(rows.Text(row, 0), rows.Bytes(row, 1)));
+        return sink(record);
+      }));
   return txn.Commit();
 }
 

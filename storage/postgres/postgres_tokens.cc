@@ -45,8 +45,8 @@ StatusOr<v1::Token> PostgresModelStore::PutToken(const v1::StoredToken& token) {
 
 StatusOr<v1::StoredToken> PostgresModelStore::GetToken(std::string_view id) {
   SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
-  SIGHTLINE_ASSIGN_OR_RETURN(const Result rows,
-                             db->Exec("SELECT id, body FROM tokens WHERE id = $1", Params().Text(id)));
+  SIGHTLINE_ASSIGN_OR_RETURN(
+      const Result rows, db->Exec("SELECT id, body FROM tokens WHERE id = $1", Params().Text(id)));
   if (rows.rows() == 0) return TokenNotFound(id);
   return ReadToken(rows, 0);
 }

@@ -55,8 +55,9 @@ TEST(AccessPolicy, RobotsReadAndRecognizeTrainersChangeAdminsManageTokens) {
   EXPECT_EQ(RequiredRole("/sightline.v1.ModelService/GetModel"), v1::ROLE_ROBOT);
   for (const char* write :
        {"/sightline.v1.DemonstrationService/UploadDemonstration",
-        "/sightline.v1.DemonstrationService/DeleteDemonstration", "/sightline.v1.ModelService/Learn",
-        "/sightline.v1.ModelService/DeleteModel", "/sightline.v1.ModelService/ImportModel",
+        "/sightline.v1.DemonstrationService/DeleteDemonstration",
+        "/sightline.v1.ModelService/Learn", "/sightline.v1.ModelService/DeleteModel",
+        "/sightline.v1.ModelService/ImportModel",
         "/sightline.v1.EnvironmentService/PutEnvironment"}) {
     EXPECT_EQ(RequiredRole(write), v1::ROLE_TRAINER) << write;
   }

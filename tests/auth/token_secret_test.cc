@@ -58,9 +58,9 @@ TEST(TokenSecret, AnythingButTheIssuedFormIsRefused) {
   const std::string bad[] = {
       "",
       "sl_",
-      good.substr(0, good.size() - 1),  // one digit short
-      good + "0",                       // one too many
-      "xx" + good.substr(2),            // another prefix
+      good.substr(0, good.size() - 1),             // one digit short
+      good + "0",                                  // one too many
+      "xx" + good.substr(2),                       // another prefix
       good.substr(0, 19) + "-" + good.substr(20),  // no separator
       upper,                                       // not lower-case hex
       "Bearer " + good,

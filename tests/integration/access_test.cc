@@ -7,6 +7,7 @@
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/message.h>
 #include <gtest/gtest.h>
+#include <httplib.h>  // after Eigen-using headers: resolv.h defines _res
 
 #include <map>
 #include <string>
@@ -18,8 +19,6 @@
 #include "sightline/v1/admin.grpc.pb.h"
 #include "sightline/v1/search.grpc.pb.h"
 #include "tests/integration/integration_fixture.h"
-
-#include <httplib.h>  // after Eigen-using headers: resolv.h defines _res
 
 namespace sightline::integration {
 namespace {
@@ -59,8 +58,8 @@ class Access : public ServerTest {
 
   // `sightline admin token create --store`: the secret is stdout.
   std::string CreateOnStore(const std::string& role, const std::string& space) {
-    const CliResult made = RawCli({"admin", "token", "create", "--role", role, "--namespace",
-                                   space, "--store", StoreUrl()});
+    const CliResult made = RawCli(
+        {"admin", "token", "create", "--role", role, "--namespace", space, "--store", StoreUrl()});
     EXPECT_EQ(made.code(), 0) << made.err;
     return Trimmed(made.out);
   }
@@ -226,7 +225,8 @@ TEST_F(Access, TokensAreListedWithoutSecretsAndTheCliTakesOneFromTheEnvironment)
   EXPECT_EQ(tokens[1]["role"], "ROLE_ROBOT");
   EXPECT_EQ(tokens[1]["namespace"], "lab");
   // What the store holds of a token is its hash, not its key.
-  const CliResult dump = RunProgram({"/usr/bin/sqlite3", db_path().string(), ".dump tokens"}, dir());
+  const CliResult dump =
+      RunProgram({"/usr/bin/sqlite3", db_path().string(), ".dump tokens"}, dir());
   ASSERT_EQ(dump.code(), 0) << dump.err;
   EXPECT_NE(dump.out.find(IdOf(robot)), std::string::npos);
   EXPECT_EQ(dump.out.find(robot.substr(20)), std::string::npos);
@@ -234,10 +234,9 @@ TEST_F(Access, TokensAreListedWithoutSecretsAndTheCliTakesOneFromTheEnvironment)
   const CliResult without = Cli({"models"});
   EXPECT_EQ(without.code(), 7) << without.err;
   EXPECT_NE(without.err.find("UNAUTHENTICATED"), std::string::npos) << without.err;
-  const CliResult from_env =
-      RunProgram({"/usr/bin/env", "SIGHTLINE_TOKEN=" + robot, SIGHTLINE_CLI, "--server",
-                  server().address(), "models"},
-                 dir());
+  const CliResult from_env = RunProgram({"/usr/bin/env", "SIGHTLINE_TOKEN=" + robot, SIGHTLINE_CLI,
+                                         "--server", server().address(), "models"},
+                                        dir());
   EXPECT_EQ(from_env.code(), 0) << from_env.err;
 }
 
@@ -261,7 +260,9 @@ TEST_F(Access, AuthIsOnByDefaultOffLoopbackAndOffByDefaultOnIt) {
            grpc::StatusCode::UNAUTHENTICATED;
   };
   {
-    ServerProcess open({.dir = dir(), .db_path = db_path(), .extra_args = {"--plaintext"},
+    ServerProcess open({.dir = dir(),
+                        .db_path = db_path(),
+                        .extra_args = {"--plaintext"},
                         .listen_host = "0.0.0.0"});
     EXPECT_TRUE(open.WaitForLog({"startup.serving", "\"auth\":\"on\""}, Seconds(5)))
         << open.LogText();

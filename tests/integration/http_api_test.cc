@@ -373,8 +373,7 @@ Transcript Scenario::Run() {
   Step("AdminService", "CreateToken", {&create_token});  // no namespace
   create_token.set_namespace_("lab");
   create_token.set_description("robot 1");
-  const auto created =
-      One<v1::CreateTokenResponse>("AdminService", "CreateToken", create_token);
+  const auto created = One<v1::CreateTokenResponse>("AdminService", "CreateToken", create_token);
   Step("AdminService", "ListTokens", {&all_tokens});
   v1::RevokeTokenRequest revoke;
   revoke.set_id(created.token().id());

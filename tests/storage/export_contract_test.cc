@@ -140,11 +140,10 @@ TEST_P(Export, RecordsComeInTheDocumentedOrderWithEverythingKept) {
   std::vector<v1::StoreRecord::RecordCase> kinds;
   for (const auto& record : records) kinds.push_back(record.record_case());
   using R = v1::StoreRecord;
-  EXPECT_EQ(kinds, (std::vector<R::RecordCase>{R::kDemonstration, R::kDemonstration, R::kModel,
-                                               R::kModel, R::kModel, R::kModelCounter,
-                                               R::kModelCounter, R::kJob, R::kJob, R::kEnvironment,
-                                               R::kEnvironmentCounter, R::kSearch, R::kToken,
-                                               R::kToken}));
+  EXPECT_EQ(kinds, (std::vector<R::RecordCase>{
+                       R::kDemonstration, R::kDemonstration, R::kModel, R::kModel, R::kModel,
+                       R::kModelCounter, R::kModelCounter, R::kJob, R::kJob, R::kEnvironment,
+                       R::kEnvironmentCounter, R::kSearch, R::kToken, R::kToken}));
   ASSERT_EQ(records.size(), kinds.size());
   // Demonstrations by upload, with their snapshots.
   EXPECT_EQ(records[0].demonstration().category(), "breakfast");

@@ -110,8 +110,8 @@ TEST_P(Tokens, ListIsOldestFirstInPagesWithoutSecretsAndKeepsRevokedOnes) {
   EXPECT_EQ(pages, 3);
   EXPECT_EQ(ids, (std::vector<std::string>{"token-1", "token-2", "token-3", "token-4", "token-5",
                                            "token-6", "token-7"}));
-  EXPECT_TRUE(HasCode(store_->ListTokens({.page_size = 3, .page_token = "zz"}),
-                      Code::kInvalidArgument));
+  EXPECT_TRUE(
+      HasCode(store_->ListTokens({.page_size = 3, .page_token = "zz"}), Code::kInvalidArgument));
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, Tokens, ::testing::ValuesIn(AllBackends()), BackendName);
