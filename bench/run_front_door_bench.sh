@@ -86,7 +86,7 @@ new_token() {
 }
 trainer_token="$(new_token trainer)"
 robot_token="$(new_token robot)"
-start auth --auth on
+start auth --auth on --rate-limit 0  # the bench measures the check, not the limit
 echo "servers     plain grpc :$plain_grpc http :$plain_http; tls grpcs :$tls_grpc https :$tls_http; auth grpc :$auth_grpc"
 
 for server in "127.0.0.1:$plain_grpc" "127.0.0.1:$tls_grpc" "127.0.0.1:$auth_grpc"; do

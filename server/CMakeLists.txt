@@ -15,6 +15,7 @@ target_link_libraries(sightline_requests
 add_library(sightline_server
   access_control.cc
   admin_service.cc
+  call_budget.cc
   demonstration_service.cc
   environment_cache.cc
   environment_service.cc
@@ -29,6 +30,7 @@ add_library(sightline_server
   model_service.cc
   next_view.cc
   pem.cc
+  rate_limiter.cc
   recognize_categories.cc
   recognition_service.cc
   rpc_metrics.cc

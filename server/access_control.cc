@@ -1,5 +1,6 @@
 #include "server/access_control.h"
 
+#include <algorithm>
 #include <optional>
 #include <utility>
 
@@ -31,10 +32,22 @@ std::optional<std::string_view> BearerSecret(const grpc::ServerContext& context)
   return value.substr(kScheme.size());
 }
 
+std::string RateExceeded(const std::string& token_id, const RateLimiter::Options& rate) {
+  const auto number = [](double value) {
+    std::string text = std::to_string(value);
+    text.erase(text.find_last_not_of('0') + 1);
+    if (text.back() == '.') text.pop_back();
+    return text;
+  };
+  return "rate limit: token " + token_id + " sent more than " + number(rate.per_second) +
+         " requests per second (--rate-limit; bursts of " + number(std::max(1.0, rate.burst)) +
+         ", --rate-burst); retry later";
+}
+
 }  // namespace
 
 AccessControl::AccessControl(storage::ModelStore& store, Options options)
-    : store_(store), options_(options) {}
+    : store_(store), options_(options), rate_(options.rate) {}
 
 grpc::Status AccessControl::Check(const grpc::ServerContext& context, std::string_view method,
                                   Caller& caller) {
@@ -64,6 +77,9 @@ grpc::Status AccessControl::Check(const grpc::ServerContext& context, std::strin
   }
   const v1::Token& token = stored->token();
   if (token.revoked()) return Unauthenticated("authorization: token " + token.id() + " is revoked");
+  if (!rate_.Admit(token.id(), std::chrono::steady_clock::now())) {
+    return {grpc::StatusCode::RESOURCE_EXHAUSTED, RateExceeded(token.id(), options_.rate)};
+  }
   if (!auth::Allows(token.role(), *required)) {
     return {grpc::StatusCode::PERMISSION_DENIED,
             std::string(method) + " needs role " + std::string(auth::RoleName(*required)) +

@@ -16,6 +16,7 @@
 #include <string>
 #include <string_view>
 
+#include "server/rate_limiter.h"
 #include "sightline/v1/admin.pb.h"
 #include "sightline/v1/store_export.pb.h"
 #include "storage/model_store.h"
@@ -38,6 +39,9 @@ class AccessControl {
     // How long a verified token is trusted without reading the store again:
     // the longest a revocation through another replica takes to bite.
     std::chrono::milliseconds cache_lifetime{1000};
+    // Requests per second and burst allowed to each token; none with auth off,
+    // where callers have no identity.
+    RateLimiter::Options rate;
   };
 
   AccessControl(storage::ModelStore& store, Options options);
@@ -45,8 +49,9 @@ class AccessControl {
   // Fills `caller` and returns OK if the call may go on. UNAUTHENTICATED if
   // it has no token, a malformed, unknown or revoked one, or the wrong key;
   // PERMISSION_DENIED if the token's role may not call `method`
-  // ("/sightline.v1.ModelService/Learn"); UNAVAILABLE if the store cannot
-  // be asked. With auth off every call is an admin's in kOpenNamespace.
+  // ("/sightline.v1.ModelService/Learn"); RESOURCE_EXHAUSTED if the token
+  // is over its request rate; UNAVAILABLE if the store cannot be asked. With auth off every call is
+  // an admin's in kOpenNamespace.
   grpc::Status Check(const grpc::ServerContext& context, std::string_view method, Caller& caller);
 
   // Forgets a token revoked through this server, so its next use is refused.
@@ -64,6 +69,7 @@ class AccessControl {
 
   storage::ModelStore& store_;
   const Options options_;
+  RateLimiter rate_;
   std::mutex mutex_;
   std::map<std::string, Cached, std::less<>> cache_;  // guarded by mutex_
   uint64_t generation_ = 0;                           // counts Forget calls; guarded by mutex_

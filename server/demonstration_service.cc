@@ -8,6 +8,7 @@ grpc::Status DemonstrationService::UploadDemonstration(
     grpc::ServerContext* context, grpc::ServerReader<v1::UploadDemonstrationRequest>* reader,
     v1::Demonstration* response) {
   RpcLog rpc(c_.log, "UploadDemonstration");
+  const CallBudget budget(*context, c_.max_call);
   Caller caller;
   if (auto s = c_.access.Check(*context, "/sightline.v1.DemonstrationService/UploadDemonstration",
                                caller);
@@ -32,6 +33,7 @@ grpc::Status DemonstrationService::UploadDemonstration(
   const int expected = part.header().snapshot_count();
   int message = 1;
   while (reader->Read(&part)) {
+    if (auto s = budget.Check(); !s.ok()) return rpc.Done(s);
     const std::string where = "message " + std::to_string(message++);
     if (!part.has_batch()) {
       return rpc.Done(
@@ -39,11 +41,9 @@ grpc::Status DemonstrationService::UploadDemonstration(
     }
     for (auto& snapshot : *part.mutable_batch()->mutable_snapshots()) {
       const int index = demo.snapshots_size();
-      if (index >= c_.limits.max_snapshots_per_demonstration) {
-        return rpc.Done({grpc::StatusCode::RESOURCE_EXHAUSTED,
-                         "snapshots: more than " +
-                             std::to_string(c_.limits.max_snapshots_per_demonstration) +
-                             " snapshots in one demonstration"});
+      if (index >= c_.limits.max_snapshots_per_demonstration.value) {
+        return rpc.Done(OverLimit("snapshots", index + 1LL,
+                                  c_.limits.max_snapshots_per_demonstration, "snapshots"));
       }
       if (auto s = ValidateObjects(snapshot.objects(),
                                    "snapshots[" + std::to_string(index) + "].objects",

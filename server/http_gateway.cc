@@ -105,7 +105,8 @@ void HttpGateway::Route() {
   });
 
   auto stub = std::make_shared<grpc::GenericStub>(channel_);
-  http_->Post(R"(/v1/[^/]+/[^/]+)", [stub](const httplib::Request& req, httplib::Response& res) {
+  http_->Post(R"(/v1/[^/]+/[^/]+)", [stub, max_call = options_.max_call](
+                                        const httplib::Request& req, httplib::Response& res) {
     const pb::MethodDescriptor* method = nullptr;
     if (auto s = ResolveHttpMethod(req.path, method); !s.ok()) return ReplyError(res, s);
     std::vector<std::string> requests;
@@ -114,7 +115,8 @@ void HttpGateway::Route() {
     ForwardedCall::Metadata metadata = {{kTransportMetadata, "http"}};
     if (req.has_header("Authorization"))
       metadata.emplace_back("authorization", req.get_header_value("Authorization"));
-    auto call = std::make_shared<ForwardedCall>(*stub, GrpcMethodName(*method), metadata);
+    auto call = std::make_shared<ForwardedCall>(*stub, GrpcMethodName(*method), metadata,
+                                                std::chrono::system_clock::now() + max_call);
     for (const std::string& request : requests) {
       if (!call->Write(request)) break;
     }

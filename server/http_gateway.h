@@ -7,6 +7,7 @@
 
 #include <openssl/ssl.h>
 
+#include <chrono>
 #include <functional>
 #include <memory>
 #include <string>
@@ -29,6 +30,8 @@ class HttpGateway {
     std::string listen;       // host:port; port 0 picks a free one
     int threads = 4;          // requests served at once
     size_t max_body_bytes{};  // larger bodies get 413 / RESOURCE_EXHAUSTED
+    // The deadline of every forwarded call: HTTP clients cannot send one.
+    std::chrono::seconds max_call{300};
     // Set: HTTPS, and called once for the server's SSL context; kept for
     // the gateway's lifetime (it may own what the context points to).
     std::function<bool(SSL_CTX&)> configure_tls;

@@ -31,6 +31,7 @@ grpc::Status RecognitionService::Recognize(grpc::ServerContext* context,
                                            const v1::RecognizeRequest* request,
                                            v1::RecognizeResponse* response) {
   RpcLog rpc(c_.log, "Recognize");
+  const CallBudget budget(*context, c_.max_call);
   Caller caller;
   if (auto s = c_.access.Check(*context, "/sightline.v1.RecognitionService/Recognize", caller);
       !s.ok())
@@ -42,7 +43,7 @@ grpc::Status RecognitionService::Recognize(grpc::ServerContext* context,
       request->max_instances_per_category() == 0 ? 1 : request->max_instances_per_category();
   if (request->has_parameters()) query.parameters = &request->parameters();
   std::vector<RecognizedInstance> instances;
-  if (auto s = RecognizeCategories(context, c_.cache, query, convert::ToCore(request->objects()),
+  if (auto s = RecognizeCategories(budget, c_.cache, query, convert::ToCore(request->objects()),
                                    instances);
       !s.ok())
     return rpc.Done(s);
@@ -57,6 +58,7 @@ grpc::Status RecognitionService::PredictPoses(grpc::ServerContext* context,
                                               const v1::PredictPosesRequest* request,
                                               v1::PredictPosesResponse* response) {
   RpcLog rpc(c_.log, "PredictPoses");
+  const CallBudget budget(*context, c_.max_call);
   Caller caller;
   if (auto s = c_.access.Check(*context, "/sightline.v1.RecognitionService/PredictPoses", caller);
       !s.ok())
@@ -69,7 +71,7 @@ grpc::Status RecognitionService::PredictPoses(grpc::ServerContext* context,
                                     : request->max_instances_per_category();
   const std::vector<core::ObjectObservation> objects = convert::ToCore(request->objects());
   std::vector<RecognizedInstance> instances;
-  if (auto s = RecognizeCategories(context, c_.cache, query, objects, instances); !s.ok())
+  if (auto s = RecognizeCategories(budget, c_.cache, query, objects, instances); !s.ok())
     return rpc.Done(s);
 
   std::vector<core::PredictionSource> sources;
@@ -101,6 +103,7 @@ grpc::Status RecognitionService::NextBestView(grpc::ServerContext* context,
                                               const v1::NextBestViewRequest* request,
                                               v1::NextBestViewResponse* response) {
   RpcLog rpc(c_.log, "NextBestView");
+  const CallBudget budget(*context, c_.max_call);
   Caller caller;
   if (auto s = c_.access.Check(*context, "/sightline.v1.RecognitionService/NextBestView", caller);
       !s.ok())
@@ -111,8 +114,7 @@ grpc::Status RecognitionService::NextBestView(grpc::ServerContext* context,
     const grpc::Status s = ToGrpc(environment.status());
     return rpc.Done({s.error_code(), "environment: " + s.error_message()});
   }
-  if (context->IsCancelled())
-    return rpc.Done({grpc::StatusCode::CANCELLED, "cancelled by the client"});
+  if (auto s = budget.Check(); !s.ok()) return rpc.Done(s);
 
   core::NormalTable normals = c_.normals;
   convert::MergeNormals(request->object_types(), normals);

@@ -6,7 +6,7 @@
 
 namespace sightline::server {
 
-grpc::Status RecognizeCategories(grpc::ServerContext* context, ModelCache& cache,
+grpc::Status RecognizeCategories(const CallBudget& budget, ModelCache& cache,
                                  const RecognizeQuery& query,
                                  const std::vector<core::ObjectObservation>& objects,
                                  std::vector<RecognizedInstance>& out) {
@@ -17,8 +17,7 @@ grpc::Status RecognizeCategories(grpc::ServerContext* context, ModelCache& cache
     for (const auto& [name, version] : *latest) categories.push_back(name);
   }
   for (size_t i = 0; i < categories.size(); ++i) {
-    if (context != nullptr && context->IsCancelled())
-      return {grpc::StatusCode::CANCELLED, "cancelled by the client"};
+    if (auto s = budget.Check(); !s.ok()) return s;
     const std::string& name = categories[i];
     const auto pinned = query.versions.find(name);
     const int64_t version = pinned == query.versions.end() ? 0 : pinned->second;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/scene_recognizer.h"
+#include "server/call_budget.h"
 #include "server/model_cache.h"
 #include "sightline/v1/types.pb.h"
 
@@ -29,9 +30,9 @@ struct RecognizedInstance {
 };
 
 // Instances of every category, best first (ties keep the category order).
-// NOT_FOUND naming categories[i] for an unknown model; CANCELLED if the
-// client gave up.
-grpc::Status RecognizeCategories(grpc::ServerContext* context, ModelCache& cache,
+// NOT_FOUND naming categories[i] for an unknown model; the budget's status
+// once it is spent.
+grpc::Status RecognizeCategories(const CallBudget& budget, ModelCache& cache,
                                  const RecognizeQuery& query,
                                  const std::vector<core::ObjectObservation>& objects,
                                  std::vector<RecognizedInstance>& out);

@@ -48,14 +48,14 @@ grpc::Status NotActive(const v1::SearchSession& session) {
                                                      "; start a new one"};
 }
 
-grpc::Status RecognizeFound(grpc::ServerContext* context, ModelCache& cache,
+grpc::Status RecognizeFound(const CallBudget& budget, ModelCache& cache,
                             const v1::SearchSession& session,
                             std::vector<RecognizedInstance>& out) {
   RecognizeQuery query;
   query.categories.assign(session.categories().begin(), session.categories().end());
   query.versions.insert(session.model_versions().begin(), session.model_versions().end());
   query.options.max_instances = kPredictingInstances;
-  return RecognizeCategories(context, cache, query, convert::ToCore(session.found_objects()), out);
+  return RecognizeCategories(budget, cache, query, convert::ToCore(session.found_objects()), out);
 }
 
 // The best instance per sought category; a category is complete when that
@@ -178,6 +178,7 @@ grpc::Status SearchService::StartSearch(grpc::ServerContext* context,
                                         const v1::StartSearchRequest* request,
                                         v1::SearchSession* response) {
   RpcLog rpc(c_.log, "StartSearch");
+  const CallBudget budget(*context, c_.max_call);
   Caller caller;
   if (auto s = c_.access.Check(*context, "/sightline.v1.SearchService/StartSearch", caller);
       !s.ok())
@@ -222,7 +223,7 @@ grpc::Status SearchService::StartSearch(grpc::ServerContext* context,
   *session.mutable_searched_views() = request->searched_views();
   session.set_search_demonstrated_places(request->search_demonstrated_places());
   std::vector<RecognizedInstance> instances;
-  if (auto s = RecognizeFound(context, c_.cache, session, instances); !s.ok()) return rpc.Done(s);
+  if (auto s = RecognizeFound(budget, c_.cache, session, instances); !s.ok()) return rpc.Done(s);
   Judge(session, instances);
   auto created = c_.store.CreateSearch(session);
   if (!created.ok()) return rpc.Done(ToGrpc(created.status()));
@@ -238,6 +239,7 @@ grpc::Status SearchService::ReportDetections(grpc::ServerContext* context,
                                              const v1::ReportDetectionsRequest* request,
                                              v1::ReportDetectionsResponse* response) {
   RpcLog rpc(c_.log, "ReportDetections");
+  const CallBudget budget(*context, c_.max_call);
   Caller caller;
   if (auto s = c_.access.Check(*context, "/sightline.v1.SearchService/ReportDetections", caller);
       !s.ok())
@@ -254,7 +256,7 @@ grpc::Status SearchService::ReportDetections(grpc::ServerContext* context,
     *session.add_searched_views() = request->view();
     *session.mutable_robot() = request->view().robot();
     std::vector<RecognizedInstance> instances;
-    if (auto s = RecognizeFound(context, c_.cache, session, instances); !s.ok()) return s;
+    if (auto s = RecognizeFound(budget, c_.cache, session, instances); !s.ok()) return s;
     Judge(session, instances);
     return grpc::Status::OK;
   };
@@ -271,6 +273,7 @@ grpc::Status SearchService::NextView(grpc::ServerContext* context,
                                      const v1::NextViewRequest* request,
                                      v1::NextBestViewResponse* response) {
   RpcLog rpc(c_.log, "NextView");
+  const CallBudget budget(*context, c_.max_call);
   Caller caller;
   if (auto s = c_.access.Check(*context, "/sightline.v1.SearchService/NextView", caller); !s.ok())
     return rpc.Done(s);
@@ -283,7 +286,7 @@ grpc::Status SearchService::NextView(grpc::ServerContext* context,
     if (session.state() != v1::SEARCH_ACTIVE) return NotActive(session);
     if (request->has_robot()) *session.mutable_robot() = request->robot();
     std::vector<RecognizedInstance> instances;
-    if (auto s = RecognizeFound(context, c_.cache, session, instances); !s.ok()) return s;
+    if (auto s = RecognizeFound(budget, c_.cache, session, instances); !s.ok()) return s;
     const std::set<std::string> complete = Judge(session, instances);
 
     // Complete categories need no more looking.

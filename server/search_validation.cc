@@ -9,13 +9,6 @@ bool Finite(double v) { return std::isfinite(v); }
 
 bool Finite(const v1::Vector3& v) { return Finite(v.x()) && Finite(v.y()) && Finite(v.z()); }
 
-grpc::Status TooMany(const std::string& field, long long count, long long limit,
-                     const std::string& what) {
-  return {grpc::StatusCode::RESOURCE_EXHAUSTED, field + ": " + std::to_string(count) + " " + what +
-                                                    " exceed the limit of " +
-                                                    std::to_string(limit)};
-}
-
 grpc::Status ValidateCategories(const google::protobuf::RepeatedPtrField<std::string>& categories,
                                 const google::protobuf::Map<std::string, int64_t>& versions,
                                 const Limits& limits) {
@@ -66,8 +59,8 @@ grpc::Status ValidateAngleRange(bool has_min, double min, bool has_max, double m
 grpc::Status ValidatePredictedPoses(
     const google::protobuf::RepeatedPtrField<v1::PredictedPose>& poses, const std::string& field,
     const Limits& limits) {
-  if (poses.size() > limits.max_predicted_poses)
-    return TooMany(field, poses.size(), limits.max_predicted_poses, "predicted poses");
+  if (poses.size() > limits.max_predicted_poses.value)
+    return OverLimit(field, poses.size(), limits.max_predicted_poses, "predicted poses");
   for (int i = 0; i < poses.size(); ++i) {
     const std::string path = field + "[" + std::to_string(i) + "]";
     const v1::PredictedPose& p = poses[i];
@@ -100,8 +93,8 @@ grpc::Status ValidateObjectTypes(const google::protobuf::RepeatedPtrField<v1::Ob
 // As many views as the limit allows, each one valid like ReportDetections.view.
 grpc::Status ValidateViews(const google::protobuf::RepeatedPtrField<v1::View>& views,
                            const std::string& field, const Limits& limits) {
-  if (views.size() > limits.max_searched_views)
-    return TooMany(field, views.size(), limits.max_searched_views, "views");
+  if (views.size() > limits.max_searched_views.value)
+    return OverLimit(field, views.size(), limits.max_searched_views, "views");
   for (int i = 0; i < views.size(); ++i)
     if (auto s = ValidateView(views[i], field + "[" + std::to_string(i) + "]", limits); !s.ok())
       return s;
@@ -118,9 +111,9 @@ grpc::Status ValidatePredictPoses(const v1::PredictPosesRequest& request, const 
   if (auto s = ValidateCategories(request.categories(), request.model_versions(), limits); !s.ok())
     return s;
   if (request.pose_budget() < 0) return Invalid("pose_budget", "must not be negative");
-  if (request.pose_budget() > limits.max_predicted_poses)
-    return TooMany("pose_budget", request.pose_budget(), limits.max_predicted_poses,
-                   "predicted poses");
+  if (request.pose_budget() > limits.max_predicted_poses.value)
+    return OverLimit("pose_budget", request.pose_budget(), limits.max_predicted_poses,
+                     "predicted poses");
   if (auto s = ValidateConfidence(request.min_confidence(), "min_confidence"); !s.ok()) return s;
   if (request.max_instances_per_category() < -1)
     return Invalid("max_instances_per_category", "must be -1 (all), 0 (default 3) or positive");
@@ -249,13 +242,13 @@ grpc::Status ValidateOccupancyMap(const v1::OccupancyMap& map, const std::string
     return Invalid(field, "is empty: width and height must be positive (got " +
                               std::to_string(map.width()) + " x " + std::to_string(map.height()) +
                               ")");
-  if (map.width() > limits.max_map_side)
-    return TooMany(field + ".width", map.width(), limits.max_map_side, "cells");
-  if (map.height() > limits.max_map_side)
-    return TooMany(field + ".height", map.height(), limits.max_map_side, "cells");
+  if (map.width() > limits.max_map_side.value)
+    return OverLimit(field + ".width", map.width(), limits.max_map_side, "cells");
+  if (map.height() > limits.max_map_side.value)
+    return OverLimit(field + ".height", map.height(), limits.max_map_side, "cells");
   const long long cells = static_cast<long long>(map.width()) * map.height();
-  if (cells > limits.max_map_cells)
-    return TooMany(field, cells, limits.max_map_cells, "cells (width * height)");
+  if (cells > limits.max_map_cells.value)
+    return OverLimit(field, cells, limits.max_map_cells, "cells (width * height)");
   if (!(Finite(map.resolution()) && map.resolution() > 0.0 && map.resolution() <= 10.0))
     return Invalid(field + ".resolution", "must be in (0, 10] metres per cell");
   if (!map.has_origin()) return Invalid(field + ".origin", "is required");
@@ -301,9 +294,9 @@ grpc::Status ValidateStartSearch(const v1::StartSearchRequest& request, const Li
     return Invalid("completion", "unknown value " + std::to_string(request.completion()));
   if (auto s = ValidateNbvParameters(request.parameters(), "parameters"); !s.ok()) return s;
   if (request.pose_budget() < 0) return Invalid("pose_budget", "must not be negative");
-  if (request.pose_budget() > limits.max_predicted_poses)
-    return TooMany("pose_budget", request.pose_budget(), limits.max_predicted_poses,
-                   "predicted poses");
+  if (request.pose_budget() > limits.max_predicted_poses.value)
+    return OverLimit("pose_budget", request.pose_budget(), limits.max_predicted_poses,
+                     "predicted poses");
   if (auto s = ValidateViews(request.searched_views(), "searched_views", limits); !s.ok()) return s;
   return ValidateObjects(request.objects(), "objects", limits.max_objects_per_request, limits);
 }

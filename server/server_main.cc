@@ -160,7 +160,27 @@ int Serve(int argc, char** argv) {
                  "seconds a verified token is trusted before the store is read again: how long "
                  "a revocation through another replica takes to bite")
       ->check(CLI::Range(0.0, 3600.0));
+  sightline::server::RateLimiter::Options rate{200, 400};
+  app.add_option("--rate-limit", rate.per_second,
+                 "requests per second each token may make, on average (0: no limit; applies "
+                 "with auth on)")
+      ->check(CLI::Range(0.0, 1e9));
+  app.add_option("--rate-burst", rate.burst,
+                 "requests a token may make at once, above --rate-limit (default twice it)")
+      ->check(CLI::Range(1.0, 1e9));
+  int max_call_s = 300;
+  app.add_option("--max-call-seconds", max_call_s,
+                 "longest a call may run, whatever the client's deadline (WatchJob over gRPC "
+                 "excepted: it lasts the job)")
+      ->check(CLI::Range(1, 24 * 3600));
+  sightline::server::Limits limits;
+  for (sightline::server::Limit* limit : limits.Settable()) {
+    app.add_option(std::string(limit->flag), limit->value,
+                   "most " + std::string(limit->help) + " accepted")
+        ->check(CLI::Range(1LL, 1LL << 40));
+  }
   CLI11_PARSE(app, argc, argv);
+  if (app.count("--rate-burst") == 0) rate.burst = 2 * rate.per_second;
 
   Logger log(log_format == "json" ? Logger::Format::kJson : Logger::Format::kText);
 
@@ -258,13 +278,14 @@ int Serve(int argc, char** argv) {
   std::atomic<bool> shutting_down{false};
   sightline::server::EnvironmentCache environment_cache(metered_store, kCachedEnvironments);
   sightline::server::AccessControl access(
-      metered_store, {auth, std::chrono::milliseconds(static_cast<int64_t>(token_cache_s * 1000))});
+      metered_store,
+      {auth, std::chrono::milliseconds(static_cast<int64_t>(token_cache_s * 1000)), rate});
   sightline::server::ServiceContext context{metered_store,
                                             access,
                                             cache,
                                             jobs,
                                             log,
-                                            {},
+                                            limits,
                                             shutting_down,
                                             environment_cache,
                                             symmetries,
@@ -272,6 +293,7 @@ int Serve(int argc, char** argv) {
                                             nbv_threads,
                                             std::chrono::seconds(session_timeout_s),
                                             std::chrono::seconds(session_retention_s)};
+  context.max_call = std::chrono::seconds(max_call_s);
   sightline::server::DemonstrationService demonstrations(context);
   sightline::server::ModelService models(context);
   sightline::server::RecognitionService recognition(context);
@@ -317,6 +339,7 @@ int Serve(int argc, char** argv) {
         server->InProcessChannel(arguments), metrics, ready,
         sightline::server::HttpGateway::Options{
             http_listen, threads, static_cast<size_t>(max_message_mb) << 20,
+            std::chrono::seconds(max_call_s),
             tls ? sightline::server::HttpsContextSetup(*tls) : nullptr});
     std::string error;
     http_port = http->Start(error);

@@ -14,6 +14,7 @@
 #include "core/scene_object.h"
 #include "core/search/demonstrated_places.h"
 #include "server/access_control.h"
+#include "server/call_budget.h"
 #include "server/environment_cache.h"
 #include "server/job_runner.h"
 #include "server/logger.h"
@@ -45,6 +46,7 @@ struct ServiceContext {
   // retention is deleted.
   std::chrono::seconds session_timeout{1800};
   std::chrono::seconds session_retention{7 * 24 * 3600};
+  std::chrono::seconds max_call{300};  // the longest a call may run (CallBudget)
 };
 
 class DemonstrationService final : public v1::DemonstrationService::Service {

@@ -61,6 +61,13 @@ grpc::Status ValidateSelection(const v1::LearnRequest& request) {
 
 }  // namespace
 
+grpc::Status OverLimit(const std::string& field, long long count, const Limit& limit,
+                       const std::string& what) {
+  return {grpc::StatusCode::RESOURCE_EXHAUSTED,
+          field + ": " + std::to_string(count) + " " + what + " exceed the limit of " +
+              std::to_string(limit.value) + " (" + std::string(limit.flag) + ")"};
+}
+
 grpc::Status Invalid(const std::string& field, const std::string& message) {
   return {grpc::StatusCode::INVALID_ARGUMENT, field + ": " + message};
 }
@@ -83,11 +90,9 @@ grpc::Status ValidatePose(const v1::Pose& pose, const std::string& field) {
 
 grpc::Status ValidateObjects(
     const google::protobuf::RepeatedPtrField<v1::ObjectObservation>& objects,
-    const std::string& field, int max_objects, const Limits& limits) {
-  if (objects.size() > max_objects) {
-    return {grpc::StatusCode::RESOURCE_EXHAUSTED, field + ": " + std::to_string(objects.size()) +
-                                                      " objects exceed the limit of " +
-                                                      std::to_string(max_objects)};
+    const std::string& field, const Limit& max_objects, const Limits& limits) {
+  if (objects.size() > max_objects.value) {
+    return OverLimit(field, objects.size(), max_objects, "objects");
   }
   std::map<std::pair<std::string, std::string>, int> seen;
   for (int i = 0; i < objects.size(); ++i) {
@@ -189,9 +194,8 @@ grpc::Status ValidateLearn(const v1::LearnRequest& request, const Limits& limits
     default:
       return Invalid("strategy", "unknown value " + std::to_string(request.strategy()));
   }
-  if (request.relations_size() > limits.max_relations) {
-    return {grpc::StatusCode::RESOURCE_EXHAUSTED,
-            "relations: more than " + std::to_string(limits.max_relations)};
+  if (request.relations_size() > limits.max_relations.value) {
+    return OverLimit("relations", request.relations_size(), limits.max_relations, "relations");
   }
   for (int i = 0; i < request.relations_size(); ++i) {
     const std::string path = "relations[" + std::to_string(i) + "]";

@@ -6,6 +6,8 @@
 #include <grpcpp/support/status.h>
 
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "google/protobuf/repeated_ptr_field.h"
 #include "sightline/v1/admin.pb.h"
@@ -16,19 +18,45 @@
 
 namespace sightline::server {
 
-struct Limits {
-  int max_objects_per_request = 10000;
-  int max_objects_per_snapshot = 1000;
-  int max_snapshots_per_demonstration = 100000;
-  int max_name_length = 128;
-  int max_string_length = 256;
-  int max_relations = 10000;
-  int max_predicted_poses = 100000;
-  int max_searched_views = 10000;
-  int max_map_side = 10000;            // cells
-  long long max_map_cells = 25000000;  // width * height
+// A limit an operator sets with `flag`; a refusal names the flag.
+struct Limit {
+  long long value;
+  std::string_view flag;
+  std::string_view help;
 };
 
+struct Limits {
+  Limit max_objects_per_request{10000, "--max-objects",
+                                "objects in one Recognize, PredictPoses or NextBestView request"};
+  Limit max_objects_per_snapshot{1000, "--max-snapshot-objects",
+                                 "objects in one snapshot of a demonstration"};
+  Limit max_snapshots_per_demonstration{100000, "--max-snapshots",
+                                        "snapshots in one demonstration"};
+  Limit max_relations{10000, "--max-relations", "relations in one Learn request"};
+  Limit max_predicted_poses{100000, "--max-predicted-poses",
+                            "predicted poses in one request, and a request's pose_budget"};
+  Limit max_searched_views{10000, "--max-views", "views searched so far, sent with one request"};
+  Limit max_map_side{10000, "--max-map-side", "cells along either side of an occupancy map"};
+  Limit max_map_cells{25000000, "--max-map-cells", "cells of an occupancy map (width * height)"};
+  int max_name_length = 128;
+  int max_string_length = 256;
+
+  // The limits above that an operator can set, for the server's flags.
+  std::vector<Limit*> Settable() {
+    return {&max_objects_per_request,
+            &max_objects_per_snapshot,
+            &max_snapshots_per_demonstration,
+            &max_relations,
+            &max_predicted_poses,
+            &max_searched_views,
+            &max_map_side,
+            &max_map_cells};
+  }
+};
+
+// RESOURCE_EXHAUSTED "field: <count> <what> exceed the limit of <value> (<flag>)".
+grpc::Status OverLimit(const std::string& field, long long count, const Limit& limit,
+                       const std::string& what);
 // INVALID_ARGUMENT "field: message".
 grpc::Status Invalid(const std::string& field, const std::string& message);
 // A pose with a finite position and a finite, non-zero quaternion.
@@ -37,7 +65,7 @@ grpc::Status ValidatePose(const v1::Pose& pose, const std::string& field);
 // `field` is the path of the checked value, e.g. "objects" or "batch.snapshots[3].objects".
 grpc::Status ValidateObjects(
     const google::protobuf::RepeatedPtrField<v1::ObjectObservation>& objects,
-    const std::string& field, int max_objects, const Limits& limits);
+    const std::string& field, const Limit& max_objects, const Limits& limits);
 grpc::Status ValidateName(const std::string& name, const std::string& field, const Limits& limits);
 grpc::Status ValidateHeader(const v1::DemonstrationHeader& header, const Limits& limits);
 grpc::Status ValidateParameters(const v1::RecognitionParameters& parameters,

@@ -64,7 +64,7 @@ void UploadDemonstration(const v1::UploadDemonstrationRequest& request) {
     return;
   }
   const auto& snapshots = request.batch().snapshots();
-  if (snapshots.size() > kLimits.max_snapshots_per_demonstration) return;
+  if (snapshots.size() > kLimits.max_snapshots_per_demonstration.value) return;
   for (int i = 0; i < snapshots.size(); ++i) {
     if (!server::ValidateObjects(snapshots[i].objects(),
                                  "snapshots[" + std::to_string(i) + "].objects",

@@ -214,6 +214,29 @@ TEST_F(Access, ARevokedTokenIsRefusedFromTheNextCall) {
   EXPECT_TRUE(Recognize(admin_).ok());
 }
 
+TEST_F(Access, ATokenOverItsRateIsResourceExhaustedNamingTheLimitOverGrpcAndHttp) {
+  StopServer();
+  // A bucket of 3 that refills in 100 s: the fourth call is over the rate
+  // however slow the machine.
+  StartServer({"--auth", "on", "--http-listen", "127.0.0.1:0", "--rate-limit", "0.01",
+               "--rate-burst", "3"});
+  const std::string robot = CreateOnStore("robot", "default");
+  for (int i = 0; i < 3; ++i) ASSERT_TRUE(Recognize(robot).ok()) << "call " << i;
+  const grpc::Status over = Recognize(robot);
+  EXPECT_EQ(over.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << StatusText(over);
+  for (const std::string& named : {std::string("--rate-limit"), IdOf(robot)}) {
+    EXPECT_NE(over.error_message().find(named), std::string::npos) << over.error_message();
+  }
+  httplib::Client web("127.0.0.1", server().http_port());
+  const auto refused = web.Post("/v1/ModelService/ListModels",
+                                {{"Authorization", "Bearer " + robot}}, "{}", "application/json");
+  ASSERT_TRUE(refused);
+  EXPECT_EQ(refused->status, 429) << refused->body;
+  EXPECT_NE(refused->body.find("RESOURCE_EXHAUSTED"), std::string::npos) << refused->body;
+  // Another token has its own bucket.
+  EXPECT_TRUE(Recognize(admin_).ok());
+}
+
 TEST_F(Access, TokensAreListedWithoutSecretsAndTheCliTakesOneFromTheEnvironment) {
   const std::string robot = CreateThroughServer("robot", "lab");
   const CliResult listed = Cli({"--token", admin_, "--json", "admin", "token", "list"});

@@ -145,7 +145,7 @@ TEST_F(BadInput, TenThousandAndOneObjectsIsResourceExhaustedNamingObjectsButTenT
                                     0.01 * request.objects_size(), 5, 0);
   }
   EXPECT_RPC_ERROR(Recognize(request), grpc::StatusCode::RESOURCE_EXHAUSTED,
-                   "objects: 10001 objects exceed the limit of 10000");
+                   "objects: 10001 objects exceed the limit of 10000 (--max-objects)");
 
   request.mutable_objects()->RemoveLast();
   v1::RecognizeResponse response;
@@ -153,6 +153,31 @@ TEST_F(BadInput, TenThousandAndOneObjectsIsResourceExhaustedNamingObjectsButTenT
   ASSERT_TRUE(status.ok()) << StatusText(status);
   ASSERT_GE(response.instances_size(), 1);
   EXPECT_GE(response.instances(0).confidence(), 0.99);
+}
+
+TEST_F(BadInput, LimitsAreSetByFlagsAndARefusalNamesTheFlag) {
+  StopServer();
+  StartServer({"--max-objects", "3", "--max-snapshots", "2", "--max-snapshot-objects", "2"});
+  v1::RecognizeRequest request = CompleteQuery();
+  while (request.objects_size() > 3) request.mutable_objects()->RemoveLast();
+  EXPECT_TRUE(Recognize(request).ok());
+  *request.add_objects() = Object("Clutter", "c", 1, 1, 0);
+  EXPECT_RPC_ERROR(Recognize(request), grpc::StatusCode::RESOURCE_EXHAUSTED,
+                   "objects: 4 objects exceed the limit of 3 (--max-objects)");
+
+  v1::Demonstration stored;
+  EXPECT_RPC_ERROR(Upload(UploadMessages(SyntheticScene("long", 3, 2)), &stored),
+                   grpc::StatusCode::RESOURCE_EXHAUSTED,
+                   "snapshots: 3 snapshots exceed the limit of 2 (--max-snapshots)");
+  EXPECT_RPC_ERROR(
+      Upload(UploadMessages(SyntheticScene("wide", 2, 3)), &stored),
+      grpc::StatusCode::RESOURCE_EXHAUSTED,
+      "snapshots[0].objects: 3 objects exceed the limit of 2 (--max-snapshot-objects)");
+  EXPECT_TRUE(ListDemonstrations("long").empty());
+  EXPECT_TRUE(ListDemonstrations("wide").empty());
+  EXPECT_TRUE(Upload(UploadMessages(SyntheticScene("fits", 2, 2)), &stored).ok());
+  StopServer();
+  StartServer();  // the defaults, for TearDown's full query
 }
 
 TEST_F(BadInput, DuplicateTypeAndIdIsInvalidArgumentNamingTheSecondObject) {

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <thread>
 
 #include "tests/integration/integration_fixture.h"
 #include "tests/integration/tcp_relay.h"
@@ -71,6 +72,29 @@ TEST_F(UploadInterruption, StreamCancelledAfterHeaderAndBatchesStoresNothing) {
   const v1::Demonstration stored = UploadOrDie(scene);
   EXPECT_EQ(stored.snapshot_count(), 64 * 12);
   EXPECT_EQ(ListDemonstrations("cancelled_upload").size(), 1u);
+}
+
+TEST_F(UploadInterruption, AnUploadStalledPastMaxCallSecondsIsDeadlineExceededAndStoresNothing) {
+  StopServer();
+  StartServer({"--max-call-seconds", "1"});
+  const auto messages = UploadMessages(SyntheticScene("stalled_upload", 4, 3));
+  ASSERT_GE(messages.size(), 2u);
+
+  grpc::ClientContext context;
+  SetDeadline(context);  // the client's own deadline is far longer than the server's cap
+  v1::Demonstration response;
+  auto writer = demos().UploadDemonstration(&context, &response);
+  ASSERT_TRUE(writer->Write(messages[0]));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  for (std::size_t i = 1; i < messages.size(); ++i) writer->Write(messages[i]);
+  writer->WritesDone();
+  const grpc::Status status = writer->Finish();
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << StatusText(status);
+  EXPECT_NE(status.error_message().find("--max-call-seconds 1"), std::string::npos)
+      << status.error_message();
+  EXPECT_TRUE(ListDemonstrations("stalled_upload").empty());
+  // A prompt upload of the same scene goes through.
+  EXPECT_EQ(UploadOrDie(SyntheticScene("stalled_upload", 4, 3)).snapshot_count(), 4);
 }
 
 TEST_F(UploadInterruption, ManyUploadsCancelledRightAfterTheirLastBatchNeverStoreAnything) {

@@ -1,0 +1,35 @@
+#include "server/rate_limiter.h"
+
+#include <algorithm>
+
+namespace sightline::server {
+
+RateLimiter::RateLimiter(Options options) : options_(options) {}
+
+bool RateLimiter::Admit(std::string_view key, std::chrono::steady_clock::time_point now) {
+  if (!enabled()) return true;
+  const double capacity = std::max(1.0, options_.burst);
+  const auto refilled = [&](const Bucket& bucket) {
+    const double seconds = std::chrono::duration<double>(now - bucket.updated).count();
+    return std::min(capacity, bucket.tokens + std::max(0.0, seconds) * options_.per_second);
+  };
+  std::lock_guard lock(mutex_);
+  auto found = buckets_.find(key);
+  if (found == buckets_.end()) {
+    if (buckets_.size() >= sweep_at_) {
+      std::erase_if(buckets_,
+                    [&](const auto& entry) { return refilled(entry.second) >= capacity; });
+      // If most callers are busy, sweep again only when their number doubled.
+      sweep_at_ = std::max(kMaxBuckets, 2 * buckets_.size());
+    }
+    found = buckets_.emplace(std::string(key), Bucket{capacity, now}).first;
+  }
+  Bucket& bucket = found->second;
+  bucket.tokens = refilled(bucket);
+  bucket.updated = std::max(bucket.updated, now);
+  if (bucket.tokens < 1.0) return false;
+  bucket.tokens -= 1.0;
+  return true;
+}
+
+}  // namespace sightline::server
