@@ -157,6 +157,7 @@ StatusOr<Page<v1::Token>> MeteredModelStore::ListTokens(const PageRequest& page)
 StatusOr<v1::Token> MeteredModelStore::RevokeToken(std::string_view id) {
   return Timed("RevokeToken", [&] { return store_.RevokeToken(id); });
 }
+Status MeteredModelStore::CheckIntegrity() { return store_.CheckIntegrity(); }
 Status MeteredModelStore::ExportRecords(const std::function<Status(const v1::StoreRecord&)>& sink) {
   return store_.ExportRecords(sink);
 }

@@ -58,6 +58,7 @@ class MeteredModelStore final : public storage::ModelStore {
   storage::StatusOr<storage::Page<v1::Token>> ListTokens(const storage::PageRequest& page) override;
   storage::StatusOr<v1::Token> RevokeToken(std::string_view id) override;
 
+  storage::Status CheckIntegrity() override;
   storage::Status ExportRecords(
       const std::function<storage::Status(const v1::StoreRecord&)>& sink) override;
   storage::Status ImportRecords(

@@ -18,6 +18,7 @@ add_library(sightline_storage
   postgres/version_counter.cc
   records.cc
   search_rules.cc
+  store_check.cc
   store_records.cc
   token_rules.cc
   sqlite/connection.cc

@@ -237,6 +237,13 @@ class ModelStore {
   // fails its checksum.
   virtual Status ExportRecords(const std::function<Status(const v1::StoreRecord&)>& sink) = 0;
 
+  // The backend's own check of its files, below the records: SQLite's
+  // integrity_check and foreign_key_check (DATA_LOSS naming what they
+  // report). PostgreSQL has no such check without extensions and keeps its
+  // pages consistent through its write-ahead log: OK if it answers.
+  // CheckStore (storage/store_check.h) adds the checks of every record.
+  virtual Status CheckIntegrity() = 0;
+
   // Writes the records `next` yields (nullopt after the last) into this
   // store, keeping ids, versions, counters, revisions and timestamps, in
   // one transaction: an error of `next` or of any record (CheckImportRecord;

@@ -1,4 +1,4 @@
-// sightline admin migrate | export | import: commands on the store itself,
+// sightline admin migrate | check | export | import: commands on the store itself,
 // not on a server (docs/operations.md). An export is a file of delimited
 // StoreRecord messages (sightline/v1/store_export.proto) between a header
 // and a trailer; an import goes into an empty store in one transaction.
@@ -20,6 +20,7 @@
 #include "clients/sightline/commands.h"
 #include "storage/grpc_status.h"
 #include "storage/model_store.h"
+#include "storage/store_check.h"
 
 namespace sightline::cli {
 namespace {
@@ -101,6 +102,15 @@ std::string Summary(const v1::StoreExportTrailer& counts) {
 void Migrate(Session&, const AdminOptions& options) {
   OpenStore(options);  // opening migrates
   std::cout << "store " << SourceOf(options) << ": schema is current\n";
+}
+
+void Check(Session&, const AdminOptions& options) {
+  std::unique_ptr<storage::ModelStore> store = OpenStore(options);
+  v1::StoreExportTrailer counts;
+  const storage::Status status =
+      storage::CheckStore(*store, [&](const Record& record) { Count(record, counts); });
+  if (!status.ok()) throw StoreError(status);
+  std::cout << "store " << SourceOf(options) << " is consistent: " << Summary(counts) << "\n";
 }
 
 void Export(Session&, const AdminOptions& options) {
@@ -222,6 +232,10 @@ void AddAdminCommands(CLI::App& app, Session& session) {
   admin->require_subcommand(1);
   AddAdmin(*admin, session, "migrate", "Bring a store's schema to this build's version", options,
            Migrate);
+  AddAdmin(*admin, session, "check",
+           "Check that a store is whole: the backend's own check, then every record's checksum "
+           "and fields and the version counters",
+           options, Check);
   AddAdmin(*admin, session, "export", "Write every record of a store to a file", options, Export)
       ->add_option("--out", options->file, "export file to write")
       ->required();

@@ -223,6 +223,13 @@ Status InsertRecord(Connection& db, const v1::StoreRecord& record) {
 
 }  // namespace
 
+Status PostgresModelStore::CheckIntegrity() {
+  // Nothing below the records to check without extensions (amcheck): the
+  // server keeps its pages consistent. Whether it answers is still news.
+  SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
+  return db->ExecScript("SELECT 1");
+}
+
 Status PostgresModelStore::ExportRecords(
     const std::function<Status(const v1::StoreRecord&)>& sink) {
   SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());

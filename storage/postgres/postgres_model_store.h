@@ -68,6 +68,7 @@ class PostgresModelStore final : public ModelStore {
   StatusOr<v1::Token> RevokeToken(std::string_view id) override;
 
   Status ExportRecords(const std::function<Status(const v1::StoreRecord&)>& sink) override;
+  Status CheckIntegrity() override;
   Status ImportRecords(
       const std::function<StatusOr<std::optional<v1::StoreRecord>>()>& next) override;
 

@@ -321,6 +321,34 @@ std::string Describe(const v1::StoreRecord& record) {
 
 }  // namespace
 
+Status SqliteModelStore::CheckIntegrity() {
+  std::lock_guard lock(mu_);
+  // Each check's rows, "ok" alone when integrity_check finds nothing. A page
+  // so damaged that a check cannot even step through it is reported too.
+  const auto problems_of = [&](std::string_view pragma,
+                               const std::function<std::string(const Statement&)>& problem) {
+    std::string problems;
+    Statement check = db_->Prepare(pragma);
+    while (true) {
+      StatusOr<bool> row = check.Step();
+      if (!row.ok()) return problems + "; " + row.status().message();
+      if (!*row) return problems;
+      problems += problem(check);
+    }
+  };
+  const std::string problems =
+      problems_of("PRAGMA integrity_check",
+                  [](const Statement& row) {
+                    const std::string line = row.Text(0);
+                    return line == "ok" ? std::string() : "; " + line;
+                  }) +
+      problems_of("PRAGMA foreign_key_check", [](const Statement& row) {
+        return "; a row of " + row.Text(0) + " refers to a missing row of " + row.Text(2);
+      });
+  if (problems.empty()) return Status::Ok();
+  return Status(Code::kDataLoss, "SQLite integrity check: " + problems.substr(2));
+}
+
 Status SqliteModelStore::ExportRecords(const Sink& sink) {
   // mu_ is held throughout: `sink` must not call back into this store.
   std::lock_guard lock(mu_);

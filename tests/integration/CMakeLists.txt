@@ -36,6 +36,7 @@ add_executable(integration_tests
   access_test.cc
   active_search_test.cc
   cli_end_to_end_test.cc
+  crash_consistency_test.cc
   persistence_and_shutdown_test.cc
   upload_interruption_test.cc
   bad_input_test.cc

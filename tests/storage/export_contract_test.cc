@@ -11,6 +11,7 @@
 
 #include "assertions.h"
 #include "backends.h"
+#include "storage/store_check.h"
 #include "test_records.h"
 
 namespace sightline::storage::testing {
@@ -292,6 +293,33 @@ TEST_P(Export, ARecordDamagedInTheStoreIsDataLossOnExport) {
   const Status status = store_->ExportRecords([](const v1::StoreRecord&) { return Status::Ok(); });
   EXPECT_TRUE(HasCode(status, Code::kDataLoss));
   EXPECT_THAT(status.message(), HasSubstr("breakfast"));
+}
+
+TEST_P(Export, CheckStorePassesAWholeStoreAndSeesEveryRecord) {
+  Populate();
+  int seen = 0;
+  const Status status = CheckStore(*store_, [&](const v1::StoreRecord&) { ++seen; });
+  EXPECT_TRUE(IsOk(status));
+  EXPECT_EQ(seen, static_cast<int>(ExportAll(*store_).size()));
+  EXPECT_TRUE(IsOk(CheckStore(NewStore(GetParam()), [](const v1::StoreRecord&) {})));
+}
+
+TEST_P(Export, CheckStoreFindsDamagedSnapshotsAndMapsAsDataLossNamingTheRecord) {
+  Populate();
+  StatusOr<Page<v1::Demonstration>> demos = store_->ListDemonstrations("coffee", {});
+  ASSERT_TRUE(IsOk(demos));
+  ASSERT_EQ(demos->items.size(), 1u);
+  GetParam().corrupt_snapshots(url_, demos->items[0].id());
+  Status status = CheckStore(*store_, [](const v1::StoreRecord&) {});
+  EXPECT_TRUE(HasCode(status, Code::kDataLoss));
+  EXPECT_THAT(status.message(), HasSubstr(demos->items[0].id()));
+
+  ASSERT_TRUE(IsOk(store_->DeleteDemonstration(demos->items[0].id())));
+  ASSERT_TRUE(IsOk(CheckStore(*store_, [](const v1::StoreRecord&) {})));
+  GetParam().corrupt_environment(url_, "lab", 1);
+  status = CheckStore(*store_, [](const v1::StoreRecord&) {});
+  EXPECT_TRUE(HasCode(status, Code::kDataLoss));
+  EXPECT_THAT(status.message(), HasSubstr("lab"));
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, Export, ::testing::ValuesIn(AllBackends()), BackendName);

@@ -16,6 +16,7 @@
 #include "storage/model_store.h"
 #include "storage/records.h"
 #include "storage/sqlite/migrations.h"
+#include "storage/store_check.h"
 #include "temp_dir.h"
 #include "test_records.h"
 
@@ -94,6 +95,50 @@ TEST_F(SqliteStore, UnreachablePostgresqlIsUnavailableNamingTheUrlWithoutItsPass
   EXPECT_THAT(store.status().message(), Not(HasSubstr("x2")));
   EXPECT_TRUE(HasCode(OpenModelStore("postgresql://127.0.0.1:1/x", {.pool_size = 0}),
                       Code::kInvalidArgument));
+}
+
+TEST_F(SqliteStore, CheckStoreFindsACounterBelowAStoredVersion) {
+  {
+    std::unique_ptr<ModelStore> store = Open();
+    ASSERT_NE(store, nullptr);
+    ASSERT_TRUE(IsOk(store->PutModel(Model("breakfast", 1))));
+    ASSERT_TRUE(IsOk(store->PutModel(Model("breakfast", 2))));
+    ASSERT_TRUE(IsOk(CheckStore(*store, [](const v1::StoreRecord&) {})));
+  }
+  RawSqlite(Path()).Exec("UPDATE model_names SET last_version = 1 WHERE name = 'breakfast'");
+  std::unique_ptr<ModelStore> store = Open();
+  const Status status = CheckStore(*store, [](const v1::StoreRecord&) {});
+  EXPECT_TRUE(HasCode(status, Code::kDataLoss));
+  EXPECT_THAT(status.message(),
+              HasSubstr("model breakfast: version 2 is stored but the counter is at 1"));
+
+  RawSqlite(Path()).Exec("DELETE FROM model_names");
+  EXPECT_THAT(CheckStore(*store, [](const v1::StoreRecord&) {}).message(),
+              HasSubstr("has no version counter"));
+}
+
+TEST_F(SqliteStore, CheckStoreFindsADamagedPageOfTheFile) {
+  {
+    std::unique_ptr<ModelStore> store = Open();
+    ASSERT_NE(store, nullptr);
+    for (int seed = 1; seed <= 40; ++seed) ASSERT_TRUE(IsOk(store->PutModel(Model("m", seed, 50))));
+  }  // closed: the write-ahead log is checkpointed into the file
+  const std::uintmax_t size = std::filesystem::file_size(Path());
+  const std::uintmax_t page = 4096;
+  ASSERT_GE(size, 8 * page);
+  {
+    // A failing disk: the first bytes of a page in the middle (its b-tree
+    // header, or an overflow page's next-page number) become 0xff.
+    std::fstream file(Path(), std::ios::in | std::ios::out | std::ios::binary);
+    file.seekp(static_cast<std::streamoff>(size / page / 2 * page));
+    const std::string garbage(8, '\xff');
+    file.write(garbage.data(), static_cast<std::streamsize>(garbage.size()));
+  }
+  std::unique_ptr<ModelStore> store = Open();
+  ASSERT_NE(store, nullptr);
+  const Status status = CheckStore(*store, [](const v1::StoreRecord&) {});
+  EXPECT_TRUE(HasCode(status, Code::kDataLoss)) << status.message();
+  EXPECT_THAT(status.message(), HasSubstr("SQLite integrity check"));
 }
 
 TEST_F(SqliteStore, JournalModeIsWal) {
