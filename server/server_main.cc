@@ -228,6 +228,11 @@ int Serve(int argc, char** argv) {
   // recognition itself (bench/RESULTS.md). Keep freed memory for reuse.
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  // With that, every malloc arena keeps its peak, and glibc gives each busy
+  // thread its own (up to 8 per core): under a soak the resident memory
+  // climbed for minutes, though nothing leaked (bench/RESULTS.md, "Soak").
+  // Two arenas keep it flat at the same Recognize throughput.
+  mallopt(M_ARENA_MAX, 2);
 
   // A client that hangs up while an HTTPS answer is written makes OpenSSL's
   // write() raise SIGPIPE, which would end the process; the write fails instead.

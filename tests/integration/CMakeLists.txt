@@ -46,6 +46,7 @@ add_executable(integration_tests
   topology_selection_test.cc
   protocol_test.cc
   real_data_search_test.cc
+  soak_test.cc
   tls_test.cc)
 target_include_directories(integration_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(integration_tests PRIVATE
