@@ -24,7 +24,7 @@
 namespace sightline::server {
 
 // The namespace every call works in when auth is off.
-inline constexpr std::string_view kOpenNamespace = "default";
+inline constexpr std::string_view kOpenNamespace = storage::kDefaultNamespace;
 
 struct Caller {
   std::string token_id;  // empty when auth is off

@@ -69,7 +69,7 @@ grpc::Status DemonstrationService::UploadDemonstration(
     return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT,
                      "snapshots: a demonstration needs at least one snapshot"});
   }
-  auto stored = c_.store.PutDemonstration(demo);
+  auto stored = c_.store.PutDemonstration(caller.space, demo);
   if (!stored.ok()) return rpc.Done(ToGrpc(stored.status()));
   *response = *stored;
   c_.log.Info("demonstration.stored", {{"id", stored->id()},
@@ -93,7 +93,7 @@ grpc::Status DemonstrationService::ListDemonstrations(grpc::ServerContext* conte
   }
   if (request->page_size() < 0)
     return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, "page_size: must not be negative"});
-  auto page = c_.store.ListDemonstrations(request->category(),
+  auto page = c_.store.ListDemonstrations(caller.space, request->category(),
                                           {request->page_size(), request->page_token()});
   if (!page.ok()) return rpc.Done(ToGrpc(page.status()));
   for (auto& demo : page->items) *response->add_demonstrations() = std::move(demo);
@@ -111,7 +111,7 @@ grpc::Status DemonstrationService::GetDemonstration(grpc::ServerContext* context
       !s.ok())
     return rpc.Done(s);
   if (auto s = ValidateId(request->id(), "id", c_.limits); !s.ok()) return rpc.Done(s);
-  auto demo = c_.store.GetDemonstration(request->id(), request->include_snapshots());
+  auto demo = c_.store.GetDemonstration(caller.space, request->id(), request->include_snapshots());
   if (!demo.ok()) return rpc.Done(ToGrpc(demo.status()));
   *response = std::move(*demo);
   return rpc.Done(grpc::Status::OK);
@@ -127,7 +127,7 @@ grpc::Status DemonstrationService::DeleteDemonstration(
       !s.ok())
     return rpc.Done(s);
   if (auto s = ValidateId(request->id(), "id", c_.limits); !s.ok()) return rpc.Done(s);
-  return rpc.Done(ToGrpc(c_.store.DeleteDemonstration(request->id())));
+  return rpc.Done(ToGrpc(c_.store.DeleteDemonstration(caller.space, request->id())));
 }
 
 }  // namespace sightline::server

@@ -7,13 +7,13 @@
 namespace sightline::server {
 
 storage::StatusOr<std::shared_ptr<const EnvironmentCache::Entry>> EnvironmentCache::Get(
-    const std::string& name, int64_t version) {
+    const std::string& space, const std::string& name, int64_t version) {
   if (version == 0) {
-    auto newest = store_.GetEnvironment(name, 0, false);
+    auto newest = store_.GetEnvironment(space, name, 0, false);
     if (!newest.ok()) return newest.status();
     version = newest->version();
   }
-  const std::pair<std::string, int64_t> key{name, version};
+  const Key key{space, name, version};
   {
     std::lock_guard lock(mutex_);
     auto it = std::find_if(entries_.begin(), entries_.end(),
@@ -24,7 +24,7 @@ storage::StatusOr<std::shared_ptr<const EnvironmentCache::Entry>> EnvironmentCac
     }
   }
   // Prepared outside the lock: other maps stay available meanwhile.
-  auto stored = store_.GetEnvironment(name, version, true);
+  auto stored = store_.GetEnvironment(space, name, version, true);
   if (!stored.ok()) return stored.status();
   core::OccupancyMap map = convert::ToCore(stored->map());
   stored->mutable_map()->clear_cells();
@@ -35,9 +35,10 @@ storage::StatusOr<std::shared_ptr<const EnvironmentCache::Entry>> EnvironmentCac
   return std::shared_ptr<const Entry>(entry);
 }
 
-void EnvironmentCache::Forget(const std::string& name) {
+void EnvironmentCache::Forget(const std::string& space, const std::string& name) {
   std::lock_guard lock(mutex_);
-  entries_.remove_if([&](const auto& entry) { return entry.first.first == name; });
+  entries_.remove_if(
+      [&](const auto& entry) { return entry.first.space == space && entry.first.name == name; });
 }
 
 }  // namespace sightline::server

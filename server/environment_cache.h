@@ -27,18 +27,26 @@ class EnvironmentCache {
   EnvironmentCache(storage::ModelStore& store, size_t capacity)
       : store_(store), capacity_(capacity) {}
 
-  // The given version, or the newest for version 0. NOT_FOUND if absent.
-  storage::StatusOr<std::shared_ptr<const Entry>> Get(const std::string& name, int64_t version);
+  // The given version of `name` in namespace `space`, or the newest for
+  // version 0. NOT_FOUND if absent.
+  storage::StatusOr<std::shared_ptr<const Entry>> Get(const std::string& space,
+                                                      const std::string& name, int64_t version);
 
-  // Forget cached versions of `name` (after it was deleted).
-  void Forget(const std::string& name);
+  // Forget cached versions of `name` in `space` (after it was deleted).
+  void Forget(const std::string& space, const std::string& name);
 
  private:
   storage::ModelStore& store_;
   const size_t capacity_;
   std::mutex mutex_;
   // Most recently used first.
-  std::list<std::pair<std::pair<std::string, int64_t>, std::shared_ptr<const Entry>>> entries_;
+  struct Key {
+    std::string space;
+    std::string name;
+    int64_t version = 0;
+    bool operator==(const Key&) const = default;
+  };
+  std::list<std::pair<Key, std::shared_ptr<const Entry>>> entries_;
 };
 
 }  // namespace sightline::server

@@ -22,7 +22,7 @@ grpc::Status EnvironmentService::PutEnvironment(grpc::ServerContext* context,
   v1::Environment clean;
   clean.set_name(environment.name());
   *clean.mutable_map() = environment.map();
-  auto stored = c_.store.PutEnvironment(clean);
+  auto stored = c_.store.PutEnvironment(caller.space, clean);
   if (!stored.ok()) return rpc.Done(ToGrpc(stored.status()));
   *response = std::move(*stored);
   return rpc.Done(grpc::Status::OK);
@@ -38,8 +38,8 @@ grpc::Status EnvironmentService::GetEnvironment(grpc::ServerContext* context,
     return rpc.Done(s);
   if (auto s = ValidateName(request->name(), "name", c_.limits); !s.ok()) return rpc.Done(s);
   if (request->version() < 0) return rpc.Done(Invalid("version", "must not be negative"));
-  auto environment =
-      c_.store.GetEnvironment(request->name(), request->version(), request->include_cells());
+  auto environment = c_.store.GetEnvironment(caller.space, request->name(), request->version(),
+                                             request->include_cells());
   if (!environment.ok()) return rpc.Done(ToGrpc(environment.status()));
   *response = std::move(*environment);
   return rpc.Done(grpc::Status::OK);
@@ -55,7 +55,8 @@ grpc::Status EnvironmentService::ListEnvironments(grpc::ServerContext* context,
       !s.ok())
     return rpc.Done(s);
   if (request->page_size() < 0) return rpc.Done(Invalid("page_size", "must not be negative"));
-  auto page = c_.store.ListEnvironments({request->page_size(), request->page_token()});
+  auto page =
+      c_.store.ListEnvironments(caller.space, {request->page_size(), request->page_token()});
   if (!page.ok()) return rpc.Done(ToGrpc(page.status()));
   for (auto& environment : page->items) *response->add_environments() = std::move(environment);
   response->set_next_page_token(page->next_page_token);
@@ -73,9 +74,9 @@ grpc::Status EnvironmentService::DeleteEnvironment(grpc::ServerContext* context,
     return rpc.Done(s);
   if (auto s = ValidateName(request->name(), "name", c_.limits); !s.ok()) return rpc.Done(s);
   if (request->version() < 0) return rpc.Done(Invalid("version", "must not be negative"));
-  auto deleted = c_.store.DeleteEnvironment(request->name(), request->version());
+  auto deleted = c_.store.DeleteEnvironment(caller.space, request->name(), request->version());
   if (!deleted.ok()) return rpc.Done(ToGrpc(deleted.status()));
-  c_.environments.Forget(request->name());
+  c_.environments.Forget(caller.space, request->name());
   return rpc.Done(grpc::Status::OK);
 }
 

@@ -163,14 +163,15 @@ void JobRunner::Fail(v1::Job& job, int code, const std::string& message) {
 }
 
 void JobRunner::Run(v1::Job job) {
-  log_.Info("job.started", {{"job", job.id()}, {"category", job.category()}});
+  log_.Info("job.started",
+            {{"job", job.id()}, {"namespace", job.namespace_()}, {"category", job.category()}});
   ++running_;
   struct Finished {
     std::atomic<int>& running;
     ~Finished() { --running; }
   } finished{running_};
   if (!Progress(job, "loading", 0.05, "reading demonstrations")) return;
-  auto demos = store_.LoadCategory(job.category());
+  auto demos = store_.LoadCategory(job.namespace_(), job.category());
   if (!demos.ok()) {
     // The store is unreachable: leave the job to be retried after its lease.
     log_.Warn("job.load_failed", {{"job", job.id()}, {"error", demos.status().message()}});

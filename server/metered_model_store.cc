@@ -51,53 +51,63 @@ using storage::PageRequest;
 using storage::Status;
 using storage::StatusOr;
 
-StatusOr<v1::Demonstration> MeteredModelStore::PutDemonstration(const v1::Demonstration& demo) {
-  return Timed("PutDemonstration", [&] { return store_.PutDemonstration(demo); });
+StatusOr<v1::Demonstration> MeteredModelStore::PutDemonstration(std::string_view space,
+                                                                const v1::Demonstration& demo) {
+  return Timed("PutDemonstration", [&] { return store_.PutDemonstration(space, demo); });
 }
-StatusOr<v1::Demonstration> MeteredModelStore::GetDemonstration(std::string_view id,
+StatusOr<v1::Demonstration> MeteredModelStore::GetDemonstration(std::string_view space,
+                                                                std::string_view id,
                                                                 bool include_snapshots) {
-  return Timed("GetDemonstration", [&] { return store_.GetDemonstration(id, include_snapshots); });
+  return Timed("GetDemonstration",
+               [&] { return store_.GetDemonstration(space, id, include_snapshots); });
 }
-StatusOr<Page<v1::Demonstration>> MeteredModelStore::ListDemonstrations(std::string_view category,
+StatusOr<Page<v1::Demonstration>> MeteredModelStore::ListDemonstrations(std::string_view space,
+                                                                        std::string_view category,
                                                                         const PageRequest& page) {
-  return Timed("ListDemonstrations", [&] { return store_.ListDemonstrations(category, page); });
+  return Timed("ListDemonstrations",
+               [&] { return store_.ListDemonstrations(space, category, page); });
 }
-Status MeteredModelStore::DeleteDemonstration(std::string_view id) {
-  return Timed("DeleteDemonstration", [&] { return store_.DeleteDemonstration(id); });
+Status MeteredModelStore::DeleteDemonstration(std::string_view space, std::string_view id) {
+  return Timed("DeleteDemonstration", [&] { return store_.DeleteDemonstration(space, id); });
 }
 StatusOr<std::vector<v1::Demonstration>> MeteredModelStore::LoadCategory(
-    std::string_view category) {
-  return Timed("LoadCategory", [&] { return store_.LoadCategory(category); });
+    std::string_view space, std::string_view category) {
+  return Timed("LoadCategory", [&] { return store_.LoadCategory(space, category); });
 }
-StatusOr<v1::SceneModel> MeteredModelStore::PutModel(const v1::SceneModel& model) {
-  return Timed("PutModel", [&] { return store_.PutModel(model); });
+StatusOr<v1::SceneModel> MeteredModelStore::PutModel(std::string_view space,
+                                                     const v1::SceneModel& model) {
+  return Timed("PutModel", [&] { return store_.PutModel(space, model); });
 }
-StatusOr<v1::SceneModel> MeteredModelStore::GetModel(std::string_view name, int64_t version,
-                                                     bool full) {
-  return Timed("GetModel", [&] { return store_.GetModel(name, version, full); });
+StatusOr<v1::SceneModel> MeteredModelStore::GetModel(std::string_view space, std::string_view name,
+                                                     int64_t version, bool full) {
+  return Timed("GetModel", [&] { return store_.GetModel(space, name, version, full); });
 }
-StatusOr<Page<v1::SceneModel>> MeteredModelStore::ListModels(std::string_view name,
+StatusOr<Page<v1::SceneModel>> MeteredModelStore::ListModels(std::string_view space,
+                                                             std::string_view name,
                                                              const PageRequest& page) {
-  return Timed("ListModels", [&] { return store_.ListModels(name, page); });
+  return Timed("ListModels", [&] { return store_.ListModels(space, name, page); });
 }
-StatusOr<int> MeteredModelStore::DeleteModel(std::string_view name, int64_t version) {
-  return Timed("DeleteModel", [&] { return store_.DeleteModel(name, version); });
+StatusOr<int> MeteredModelStore::DeleteModel(std::string_view space, std::string_view name,
+                                             int64_t version) {
+  return Timed("DeleteModel", [&] { return store_.DeleteModel(space, name, version); });
 }
-StatusOr<std::map<std::string, int64_t>> MeteredModelStore::LatestModelVersions() {
-  return Timed("LatestModelVersions", [&] { return store_.LatestModelVersions(); });
+StatusOr<std::map<std::string, int64_t>> MeteredModelStore::LatestModelVersions(
+    std::string_view space) {
+  return Timed("LatestModelVersions", [&] { return store_.LatestModelVersions(space); });
 }
 StatusOr<bool> MeteredModelStore::WaitForModelChange(std::chrono::milliseconds timeout) {
   return store_.WaitForModelChange(timeout);
 }
-StatusOr<v1::Job> MeteredModelStore::CreateJob(const v1::Job& job) {
-  return Timed("CreateJob", [&] { return store_.CreateJob(job); });
+StatusOr<v1::Job> MeteredModelStore::CreateJob(std::string_view space, const v1::Job& job) {
+  return Timed("CreateJob", [&] { return store_.CreateJob(space, job); });
 }
-StatusOr<v1::Job> MeteredModelStore::GetJob(std::string_view id) {
-  return Timed("GetJob", [&] { return store_.GetJob(id); });
+StatusOr<v1::Job> MeteredModelStore::GetJob(std::string_view space, std::string_view id) {
+  return Timed("GetJob", [&] { return store_.GetJob(space, id); });
 }
-StatusOr<Page<v1::Job>> MeteredModelStore::ListJobs(std::string_view category,
+StatusOr<Page<v1::Job>> MeteredModelStore::ListJobs(std::string_view space,
+                                                    std::string_view category,
                                                     const PageRequest& page) {
-  return Timed("ListJobs", [&] { return store_.ListJobs(category, page); });
+  return Timed("ListJobs", [&] { return store_.ListJobs(space, category, page); });
 }
 StatusOr<std::optional<v1::Job>> MeteredModelStore::ClaimJob(std::string_view worker,
                                                              std::chrono::seconds lease) {
@@ -111,34 +121,41 @@ StatusOr<v1::SceneModel> MeteredModelStore::CompleteJob(std::string_view worker,
                                                         const v1::SceneModel& model) {
   return Timed("CompleteJob", [&] { return store_.CompleteJob(worker, job, model); });
 }
-StatusOr<v1::Job> MeteredModelStore::CancelJob(std::string_view id) {
-  return Timed("CancelJob", [&] { return store_.CancelJob(id); });
+StatusOr<v1::Job> MeteredModelStore::CancelJob(std::string_view space, std::string_view id) {
+  return Timed("CancelJob", [&] { return store_.CancelJob(space, id); });
 }
 Status MeteredModelStore::ReleaseJobs(std::string_view worker) {
   return Timed("ReleaseJobs", [&] { return store_.ReleaseJobs(worker); });
 }
-StatusOr<v1::Environment> MeteredModelStore::PutEnvironment(const v1::Environment& environment) {
-  return Timed("PutEnvironment", [&] { return store_.PutEnvironment(environment); });
+StatusOr<v1::Environment> MeteredModelStore::PutEnvironment(std::string_view space,
+                                                            const v1::Environment& environment) {
+  return Timed("PutEnvironment", [&] { return store_.PutEnvironment(space, environment); });
 }
-StatusOr<v1::Environment> MeteredModelStore::GetEnvironment(std::string_view name, int64_t version,
+StatusOr<v1::Environment> MeteredModelStore::GetEnvironment(std::string_view space,
+                                                            std::string_view name, int64_t version,
                                                             bool include_cells) {
   return Timed("GetEnvironment",
-               [&] { return store_.GetEnvironment(name, version, include_cells); });
+               [&] { return store_.GetEnvironment(space, name, version, include_cells); });
 }
-StatusOr<Page<v1::Environment>> MeteredModelStore::ListEnvironments(const PageRequest& page) {
-  return Timed("ListEnvironments", [&] { return store_.ListEnvironments(page); });
+StatusOr<Page<v1::Environment>> MeteredModelStore::ListEnvironments(std::string_view space,
+                                                                    const PageRequest& page) {
+  return Timed("ListEnvironments", [&] { return store_.ListEnvironments(space, page); });
 }
-StatusOr<int> MeteredModelStore::DeleteEnvironment(std::string_view name, int64_t version) {
-  return Timed("DeleteEnvironment", [&] { return store_.DeleteEnvironment(name, version); });
+StatusOr<int> MeteredModelStore::DeleteEnvironment(std::string_view space, std::string_view name,
+                                                   int64_t version) {
+  return Timed("DeleteEnvironment", [&] { return store_.DeleteEnvironment(space, name, version); });
 }
-StatusOr<v1::SearchSession> MeteredModelStore::CreateSearch(const v1::SearchSession& session) {
-  return Timed("CreateSearch", [&] { return store_.CreateSearch(session); });
+StatusOr<v1::SearchSession> MeteredModelStore::CreateSearch(std::string_view space,
+                                                            const v1::SearchSession& session) {
+  return Timed("CreateSearch", [&] { return store_.CreateSearch(space, session); });
 }
-StatusOr<v1::SearchSession> MeteredModelStore::GetSearch(std::string_view id) {
-  return Timed("GetSearch", [&] { return store_.GetSearch(id); });
+StatusOr<v1::SearchSession> MeteredModelStore::GetSearch(std::string_view space,
+                                                         std::string_view id) {
+  return Timed("GetSearch", [&] { return store_.GetSearch(space, id); });
 }
-StatusOr<v1::SearchSession> MeteredModelStore::UpdateSearch(const v1::SearchSession& session) {
-  return Timed("UpdateSearch", [&] { return store_.UpdateSearch(session); });
+StatusOr<v1::SearchSession> MeteredModelStore::UpdateSearch(std::string_view space,
+                                                            const v1::SearchSession& session) {
+  return Timed("UpdateSearch", [&] { return store_.UpdateSearch(space, session); });
 }
 StatusOr<int> MeteredModelStore::ExpireSearches(
     std::chrono::system_clock::time_point idle_before,

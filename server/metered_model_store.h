@@ -13,25 +13,30 @@ class MeteredModelStore final : public storage::ModelStore {
   MeteredModelStore(storage::ModelStore& store, Metrics& metrics)
       : store_(store), metrics_(metrics) {}
 
-  storage::StatusOr<v1::Demonstration> PutDemonstration(const v1::Demonstration& demo) override;
-  storage::StatusOr<v1::Demonstration> GetDemonstration(std::string_view id,
+  storage::StatusOr<v1::Demonstration> PutDemonstration(std::string_view space,
+                                                        const v1::Demonstration& demo) override;
+  storage::StatusOr<v1::Demonstration> GetDemonstration(std::string_view space, std::string_view id,
                                                         bool include_snapshots) override;
   storage::StatusOr<storage::Page<v1::Demonstration>> ListDemonstrations(
-      std::string_view category, const storage::PageRequest& page) override;
-  storage::Status DeleteDemonstration(std::string_view id) override;
+      std::string_view space, std::string_view category, const storage::PageRequest& page) override;
+  storage::Status DeleteDemonstration(std::string_view space, std::string_view id) override;
   storage::StatusOr<std::vector<v1::Demonstration>> LoadCategory(
-      std::string_view category) override;
-  storage::StatusOr<v1::SceneModel> PutModel(const v1::SceneModel& model) override;
-  storage::StatusOr<v1::SceneModel> GetModel(std::string_view name, int64_t version,
-                                             bool full) override;
+      std::string_view space, std::string_view category) override;
+  storage::StatusOr<v1::SceneModel> PutModel(std::string_view space,
+                                             const v1::SceneModel& model) override;
+  storage::StatusOr<v1::SceneModel> GetModel(std::string_view space, std::string_view name,
+                                             int64_t version, bool full) override;
   storage::StatusOr<storage::Page<v1::SceneModel>> ListModels(
-      std::string_view name, const storage::PageRequest& page) override;
-  storage::StatusOr<int> DeleteModel(std::string_view name, int64_t version) override;
-  storage::StatusOr<std::map<std::string, int64_t>> LatestModelVersions() override;
+      std::string_view space, std::string_view name, const storage::PageRequest& page) override;
+  storage::StatusOr<int> DeleteModel(std::string_view space, std::string_view name,
+                                     int64_t version) override;
+  storage::StatusOr<std::map<std::string, int64_t>> LatestModelVersions(
+      std::string_view space) override;
   storage::StatusOr<bool> WaitForModelChange(std::chrono::milliseconds timeout) override;
-  storage::StatusOr<v1::Job> CreateJob(const v1::Job& job) override;
-  storage::StatusOr<v1::Job> GetJob(std::string_view id) override;
-  storage::StatusOr<storage::Page<v1::Job>> ListJobs(std::string_view category,
+  storage::StatusOr<v1::Job> CreateJob(std::string_view space, const v1::Job& job) override;
+  storage::StatusOr<v1::Job> GetJob(std::string_view space, std::string_view id) override;
+  storage::StatusOr<storage::Page<v1::Job>> ListJobs(std::string_view space,
+                                                     std::string_view category,
                                                      const storage::PageRequest& page) override;
   storage::StatusOr<std::optional<v1::Job>> ClaimJob(std::string_view worker,
                                                      std::chrono::seconds lease) override;
@@ -39,17 +44,22 @@ class MeteredModelStore final : public storage::ModelStore {
                             std::chrono::seconds lease) override;
   storage::StatusOr<v1::SceneModel> CompleteJob(std::string_view worker, const v1::Job& job,
                                                 const v1::SceneModel& model) override;
-  storage::StatusOr<v1::Job> CancelJob(std::string_view id) override;
+  storage::StatusOr<v1::Job> CancelJob(std::string_view space, std::string_view id) override;
   storage::Status ReleaseJobs(std::string_view worker) override;
-  storage::StatusOr<v1::Environment> PutEnvironment(const v1::Environment& environment) override;
-  storage::StatusOr<v1::Environment> GetEnvironment(std::string_view name, int64_t version,
-                                                    bool include_cells) override;
+  storage::StatusOr<v1::Environment> PutEnvironment(std::string_view space,
+                                                    const v1::Environment& environment) override;
+  storage::StatusOr<v1::Environment> GetEnvironment(std::string_view space, std::string_view name,
+                                                    int64_t version, bool include_cells) override;
   storage::StatusOr<storage::Page<v1::Environment>> ListEnvironments(
-      const storage::PageRequest& page) override;
-  storage::StatusOr<int> DeleteEnvironment(std::string_view name, int64_t version) override;
-  storage::StatusOr<v1::SearchSession> CreateSearch(const v1::SearchSession& session) override;
-  storage::StatusOr<v1::SearchSession> GetSearch(std::string_view id) override;
-  storage::StatusOr<v1::SearchSession> UpdateSearch(const v1::SearchSession& session) override;
+      std::string_view space, const storage::PageRequest& page) override;
+  storage::StatusOr<int> DeleteEnvironment(std::string_view space, std::string_view name,
+                                           int64_t version) override;
+  storage::StatusOr<v1::SearchSession> CreateSearch(std::string_view space,
+                                                    const v1::SearchSession& session) override;
+  storage::StatusOr<v1::SearchSession> GetSearch(std::string_view space,
+                                                 std::string_view id) override;
+  storage::StatusOr<v1::SearchSession> UpdateSearch(std::string_view space,
+                                                    const v1::SearchSession& session) override;
   storage::StatusOr<int> ExpireSearches(
       std::chrono::system_clock::time_point idle_before,
       std::chrono::system_clock::time_point delete_before) override;

@@ -4,33 +4,35 @@
 
 namespace sightline::server {
 
-storage::StatusOr<std::map<std::string, int64_t>> ModelCache::Latest() {
+storage::StatusOr<std::map<std::string, int64_t>> ModelCache::Latest(const std::string& space) {
   uint64_t generation = 0;
   {
     std::lock_guard lock(mutex_);
-    if (latest_valid_ && std::chrono::steady_clock::now() - latest_at_ < refresh_) return latest_;
+    const auto known = latest_.find(space);
+    if (known != latest_.end() &&
+        std::chrono::steady_clock::now() - known->second.read_at < refresh_)
+      return known->second.versions;
     generation = generation_;
   }
-  auto latest = store_.LatestModelVersions();
+  auto latest = store_.LatestModelVersions(space);
   if (!latest.ok()) return latest.status();
   std::lock_guard lock(mutex_);
   // Current when this call began, so right for this caller; but not kept.
   if (generation != generation_ || writes_running_ > 0) return *latest;
-  latest_ = *latest;
-  latest_at_ = std::chrono::steady_clock::now();
-  latest_valid_ = true;
+  latest_[space] = Newest{*latest, std::chrono::steady_clock::now()};
   // Versions no longer in the store (deleted) leave the cache too.
   std::erase_if(entries_, [&](const auto& entry) {
-    auto it = latest_.find(entry.first.first);
-    return it == latest_.end() || entry.first.second > it->second;
+    if (entry.first.space != space) return false;
+    auto it = latest->find(entry.first.name);
+    return it == latest->end() || entry.first.version > it->second;
   });
-  return latest_;
+  return *latest;
 }
 
-storage::StatusOr<std::shared_ptr<const ModelCache::Entry>> ModelCache::Get(const std::string& name,
-                                                                            int64_t version) {
+storage::StatusOr<std::shared_ptr<const ModelCache::Entry>> ModelCache::Get(
+    const std::string& space, const std::string& name, int64_t version) {
   if (version == 0) {
-    auto latest = Latest();
+    auto latest = Latest(space);
     if (!latest.ok()) return latest.status();
     auto it = latest->find(name);
     if (it == latest->end()) {
@@ -40,9 +42,9 @@ storage::StatusOr<std::shared_ptr<const ModelCache::Entry>> ModelCache::Get(cons
   }
   {
     std::lock_guard lock(mutex_);
-    if (auto it = entries_.find({name, version}); it != entries_.end()) return it->second;
+    if (auto it = entries_.find({space, name, version}); it != entries_.end()) return it->second;
   }
-  auto model = store_.GetModel(name, version, /*full=*/true);
+  auto model = store_.GetModel(space, name, version, /*full=*/true);
   if (!model.ok()) return model.status();
   // Compiling happens outside the lock; two threads may race to compile the
   // same model, and the first to finish wins.
@@ -53,7 +55,7 @@ storage::StatusOr<std::shared_ptr<const ModelCache::Entry>> ModelCache::Get(cons
     for (auto& member : *ism.mutable_members()) member.clear_relations();
   }
   std::lock_guard lock(mutex_);
-  auto [it, inserted] = entries_.emplace(std::make_pair(name, version), std::move(entry));
+  auto [it, inserted] = entries_.emplace(Key{space, name, version}, std::move(entry));
   return it->second;
 }
 
@@ -67,7 +69,7 @@ ModelCache::WriteGuard::~WriteGuard() {
   std::lock_guard lock(cache_.mutex_);
   --cache_.writes_running_;
   ++cache_.generation_;
-  cache_.latest_valid_ = false;
+  cache_.latest_.clear();
   cache_.entries_
       .clear();  // writes are rare; recompiling is cheap next to serving a deleted version
 }
@@ -75,7 +77,7 @@ ModelCache::WriteGuard::~WriteGuard() {
 void ModelCache::Changed() {
   std::lock_guard lock(mutex_);
   ++generation_;
-  latest_valid_ = false;
+  latest_.clear();
 }
 
 size_t ModelCache::size() const {

@@ -1,8 +1,8 @@
 #pragma once
-// Scene models compiled for recognition, kept in memory. The newest version
-// of a model is looked up in the store at most once per refresh interval
-// (and at once after this process wrote one), so a model learned by another
-// process is used within that interval.
+// Scene models compiled for recognition, kept in memory, per namespace. The
+// newest versions of a namespace's models are looked up in the store at most
+// once per refresh interval (and at once after this process wrote one), so a
+// model learned by another process is used within that interval.
 
 #include <chrono>
 #include <cstdint>
@@ -27,11 +27,13 @@ class ModelCache {
   ModelCache(storage::ModelStore& store, std::chrono::milliseconds refresh)
       : store_(store), refresh_(refresh) {}
 
-  // The given version, or the newest for version 0. NOT_FOUND if absent.
-  storage::StatusOr<std::shared_ptr<const Entry>> Get(const std::string& name, int64_t version);
+  // The given version of `name` in namespace `space`, or the newest for
+  // version 0. NOT_FOUND if absent.
+  storage::StatusOr<std::shared_ptr<const Entry>> Get(const std::string& space,
+                                                      const std::string& name, int64_t version);
 
-  // The newest version of every model.
-  storage::StatusOr<std::map<std::string, int64_t>> Latest();
+  // The newest version of every model of namespace `space`.
+  storage::StatusOr<std::map<std::string, int64_t>> Latest(const std::string& space);
 
   // Held around a local write to the store, from before it until after it
   // committed: no store read that overlaps the write is cached (it may
@@ -59,10 +61,18 @@ class ModelCache {
   storage::ModelStore& store_;
   const std::chrono::milliseconds refresh_;
   mutable std::mutex mutex_;
-  std::map<std::pair<std::string, int64_t>, std::shared_ptr<const Entry>> entries_;
-  std::map<std::string, int64_t> latest_;
-  std::chrono::steady_clock::time_point latest_at_{};
-  bool latest_valid_ = false;
+  struct Key {
+    std::string space;
+    std::string name;
+    int64_t version = 0;
+    auto operator<=>(const Key&) const = default;
+  };
+  struct Newest {
+    std::map<std::string, int64_t> versions;
+    std::chrono::steady_clock::time_point read_at;
+  };
+  std::map<Key, std::shared_ptr<const Entry>> entries_;
+  std::map<std::string, Newest> latest_;  // by namespace; cleared to invalidate
   // Bumped when a write starts and when it ends; a read caches its answer
   // only if no write started or ended while it ran and none is running.
   uint64_t generation_ = 0;

@@ -28,7 +28,7 @@ grpc::Status ModelService::Learn(grpc::ServerContext* context, const v1::LearnRe
     return rpc.Done(s);
   if (auto s = ValidateLearn(*request, c_.limits); !s.ok()) return rpc.Done(s);
   // Fail fast on a category nobody uploaded, rather than in the job.
-  auto demos = c_.store.ListDemonstrations(request->category(), {1, ""});
+  auto demos = c_.store.ListDemonstrations(caller.space, request->category(), {1, ""});
   if (!demos.ok()) return rpc.Done(ToGrpc(demos.status()));
   if (demos->items.empty()) {
     return rpc.Done({grpc::StatusCode::FAILED_PRECONDITION, "category: no demonstrations of '" +
@@ -38,7 +38,7 @@ grpc::Status ModelService::Learn(grpc::ServerContext* context, const v1::LearnRe
   v1::Job job;
   job.set_category(request->category());
   *job.mutable_request() = *request;
-  auto created = c_.store.CreateJob(job);
+  auto created = c_.store.CreateJob(caller.space, job);
   if (!created.ok()) return rpc.Done(ToGrpc(created.status()));
   c_.jobs.Notify();
   *response = std::move(*created);
@@ -52,7 +52,7 @@ grpc::Status ModelService::GetJob(grpc::ServerContext* context, const v1::GetJob
   if (auto s = c_.access.Check(*context, "/sightline.v1.ModelService/GetJob", caller); !s.ok())
     return rpc.Done(s);
   if (auto s = ValidateId(request->id(), "id", c_.limits); !s.ok()) return rpc.Done(s);
-  auto job = c_.store.GetJob(request->id());
+  auto job = c_.store.GetJob(caller.space, request->id());
   if (!job.ok()) return rpc.Done(ToGrpc(job.status()));
   *response = std::move(*job);
   return rpc.Done(grpc::Status::OK);
@@ -72,7 +72,7 @@ grpc::Status ModelService::WatchJob(grpc::ServerContext* context,
   // local progress wakes the loop at once.
   while (true) {
     const uint64_t seen = c_.jobs.changes();
-    auto job = c_.store.GetJob(request->id());
+    auto job = c_.store.GetJob(caller.space, request->id());
     if (!job.ok()) return rpc.Done(ToGrpc(job.status()));
     if (!sent || !google::protobuf::util::MessageDifferencer::Equals(last, *job)) {
       if (!writer->Write(*job)) return rpc.Done({grpc::StatusCode::CANCELLED, "watcher went away"});
@@ -94,7 +94,7 @@ grpc::Status ModelService::CancelJob(grpc::ServerContext* context,
   if (auto s = c_.access.Check(*context, "/sightline.v1.ModelService/CancelJob", caller); !s.ok())
     return rpc.Done(s);
   if (auto s = ValidateId(request->id(), "id", c_.limits); !s.ok()) return rpc.Done(s);
-  auto job = c_.store.CancelJob(request->id());
+  auto job = c_.store.CancelJob(caller.space, request->id());
   if (!job.ok()) return rpc.Done(ToGrpc(job.status()));
   c_.jobs.Notify();
   *response = std::move(*job);
@@ -114,7 +114,8 @@ grpc::Status ModelService::ListJobs(grpc::ServerContext* context,
   }
   if (request->page_size() < 0)
     return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, "page_size: must not be negative"});
-  auto page = c_.store.ListJobs(request->category(), {request->page_size(), request->page_token()});
+  auto page = c_.store.ListJobs(caller.space, request->category(),
+                                {request->page_size(), request->page_token()});
   if (!page.ok()) return rpc.Done(ToGrpc(page.status()));
   for (auto& job : page->items) *response->add_jobs() = std::move(job);
   response->set_next_page_token(page->next_page_token);
@@ -133,7 +134,8 @@ grpc::Status ModelService::ListModels(grpc::ServerContext* context,
   }
   if (request->page_size() < 0)
     return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, "page_size: must not be negative"});
-  auto page = c_.store.ListModels(request->name(), {request->page_size(), request->page_token()});
+  auto page = c_.store.ListModels(caller.space, request->name(),
+                                  {request->page_size(), request->page_token()});
   if (!page.ok()) return rpc.Done(ToGrpc(page.status()));
   for (auto& model : page->items) *response->add_models() = std::move(model);
   response->set_next_page_token(page->next_page_token);
@@ -149,7 +151,7 @@ grpc::Status ModelService::GetModel(grpc::ServerContext* context,
   if (auto s = ValidateName(request->name(), "name", c_.limits); !s.ok()) return rpc.Done(s);
   if (request->version() < 0)
     return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, "version: must not be negative"});
-  auto model = c_.store.GetModel(request->name(), request->version(),
+  auto model = c_.store.GetModel(caller.space, request->name(), request->version(),
                                  request->view() == v1::MODEL_VIEW_FULL);
   if (!model.ok()) return rpc.Done(ToGrpc(model.status()));
   *response = std::move(*model);
@@ -168,7 +170,7 @@ grpc::Status ModelService::DeleteModel(grpc::ServerContext* context,
     return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, "version: must not be negative"});
   auto deleted = [&] {
     const ModelCache::WriteGuard writing = c_.cache.Writing();
-    return c_.store.DeleteModel(request->name(), request->version());
+    return c_.store.DeleteModel(caller.space, request->name(), request->version());
   }();
   if (!deleted.ok()) return rpc.Done(ToGrpc(deleted.status()));
   response->set_deleted_versions(*deleted);
@@ -183,7 +185,7 @@ grpc::Status ModelService::ExportModel(grpc::ServerContext* context,
   if (auto s = c_.access.Check(*context, "/sightline.v1.ModelService/ExportModel", caller); !s.ok())
     return rpc.Done(s);
   if (auto s = ValidateName(request->name(), "name", c_.limits); !s.ok()) return rpc.Done(s);
-  auto model = c_.store.GetModel(request->name(), request->version(), /*full=*/true);
+  auto model = c_.store.GetModel(caller.space, request->name(), request->version(), /*full=*/true);
   if (!model.ok()) return rpc.Done(ToGrpc(model.status()));
   *response = std::move(*model);
   return rpc.Done(grpc::Status::OK);
@@ -242,7 +244,7 @@ grpc::Status ModelService::ImportModel(grpc::ServerContext* context,
   copy.clear_version();
   auto stored = [&] {
     const ModelCache::WriteGuard writing = c_.cache.Writing();
-    return c_.store.PutModel(copy);
+    return c_.store.PutModel(caller.space, copy);
   }();
   if (!stored.ok()) return rpc.Done(ToGrpc(stored.status()));
   *response = std::move(*stored);

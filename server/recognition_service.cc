@@ -17,9 +17,11 @@ namespace {
 constexpr int kDefaultPredictingInstances = 3;
 constexpr int kDefaultPoseBudget = 1000;
 
-RecognizeQuery QueryOf(const google::protobuf::RepeatedPtrField<std::string>& categories,
+RecognizeQuery QueryOf(const std::string& space,
+                       const google::protobuf::RepeatedPtrField<std::string>& categories,
                        const google::protobuf::Map<std::string, int64_t>& versions) {
   RecognizeQuery query;
+  query.space = space;
   query.categories.assign(categories.begin(), categories.end());
   query.versions.insert(versions.begin(), versions.end());
   return query;
@@ -37,7 +39,7 @@ grpc::Status RecognitionService::Recognize(grpc::ServerContext* context,
       !s.ok())
     return rpc.Done(s);
   if (auto s = ValidateRecognize(*request, c_.limits); !s.ok()) return rpc.Done(s);
-  RecognizeQuery query = QueryOf(request->categories(), request->model_versions());
+  RecognizeQuery query = QueryOf(caller.space, request->categories(), request->model_versions());
   query.options.min_confidence = request->min_confidence();
   query.options.max_instances =
       request->max_instances_per_category() == 0 ? 1 : request->max_instances_per_category();
@@ -64,7 +66,7 @@ grpc::Status RecognitionService::PredictPoses(grpc::ServerContext* context,
       !s.ok())
     return rpc.Done(s);
   if (auto s = ValidatePredictPoses(*request, c_.limits); !s.ok()) return rpc.Done(s);
-  RecognizeQuery query = QueryOf(request->categories(), request->model_versions());
+  RecognizeQuery query = QueryOf(caller.space, request->categories(), request->model_versions());
   query.options.min_confidence = request->min_confidence();
   query.options.max_instances = request->max_instances_per_category() == 0
                                     ? kDefaultPredictingInstances
@@ -109,7 +111,8 @@ grpc::Status RecognitionService::NextBestView(grpc::ServerContext* context,
       !s.ok())
     return rpc.Done(s);
   if (auto s = ValidateNextBestView(*request, c_.limits); !s.ok()) return rpc.Done(s);
-  auto environment = c_.environments.Get(request->environment(), request->environment_version());
+  auto environment =
+      c_.environments.Get(caller.space, request->environment(), request->environment_version());
   if (!environment.ok()) {
     const grpc::Status s = ToGrpc(environment.status());
     return rpc.Done({s.error_code(), "environment: " + s.error_message()});

@@ -12,7 +12,7 @@ grpc::Status RecognizeCategories(const CallBudget& budget, ModelCache& cache,
                                  std::vector<RecognizedInstance>& out) {
   std::vector<std::string> categories = query.categories;
   if (categories.empty()) {
-    auto latest = cache.Latest();
+    auto latest = cache.Latest(query.space);
     if (!latest.ok()) return ToGrpc(latest.status());
     for (const auto& [name, version] : *latest) categories.push_back(name);
   }
@@ -21,7 +21,7 @@ grpc::Status RecognizeCategories(const CallBudget& budget, ModelCache& cache,
     const std::string& name = categories[i];
     const auto pinned = query.versions.find(name);
     const int64_t version = pinned == query.versions.end() ? 0 : pinned->second;
-    auto entry = cache.Get(name, version);
+    auto entry = cache.Get(query.space, name, version);
     if (!entry.ok()) {
       if (entry.status().code() == storage::Code::kNotFound) {
         return {grpc::StatusCode::NOT_FOUND,

@@ -17,7 +17,8 @@
 namespace sightline::server {
 
 struct RecognizeQuery {
-  std::vector<std::string> categories;      // empty: every stored model
+  std::string space;                        // the caller's namespace: its models only
+  std::vector<std::string> categories;      // empty: every model of the namespace
   std::map<std::string, int64_t> versions;  // pinned; others use the newest
   core::RecognitionOptions options;
   // Overrides of the models' tolerances; fields <= 0 keep the model's.

@@ -52,6 +52,7 @@ grpc::Status RecognizeFound(const CallBudget& budget, ModelCache& cache,
                             const v1::SearchSession& session,
                             std::vector<RecognizedInstance>& out) {
   RecognizeQuery query;
+  query.space = session.namespace_();
   query.categories.assign(session.categories().begin(), session.categories().end());
   query.versions.insert(session.model_versions().begin(), session.model_versions().end());
   query.options.max_instances = kPredictingInstances;
@@ -105,9 +106,10 @@ void SearchService::SweepExpired() {
   }
 }
 
-grpc::Status SearchService::Load(const std::string& id, v1::SearchSession& out) {
+grpc::Status SearchService::Load(const std::string& space, const std::string& id,
+                                 v1::SearchSession& out) {
   SweepExpired();
-  auto session = c_.store.GetSearch(id);
+  auto session = c_.store.GetSearch(space, id);
   if (!session.ok()) {
     if (session.status().code() == storage::Code::kNotFound)
       return {grpc::StatusCode::NOT_FOUND,
@@ -120,10 +122,10 @@ grpc::Status SearchService::Load(const std::string& id, v1::SearchSession& out) 
   if (out.state() == v1::SEARCH_ACTIVE && idle_s > c_.session_timeout.count()) {
     out.set_state(v1::SEARCH_EXPIRED);
     // A concurrent call may have renewed it meanwhile: then that one stands.
-    if (auto expired = c_.store.UpdateSearch(out); expired.ok()) {
+    if (auto expired = c_.store.UpdateSearch(space, out); expired.ok()) {
       out = std::move(*expired);
     } else {
-      auto reread = c_.store.GetSearch(id);
+      auto reread = c_.store.GetSearch(space, id);
       if (!reread.ok()) return ToGrpc(reread.status());
       out = std::move(*reread);
     }
@@ -132,17 +134,18 @@ grpc::Status SearchService::Load(const std::string& id, v1::SearchSession& out) 
 }
 
 storage::StatusOr<std::shared_ptr<const std::vector<core::DemonstratedObject>>>
-SearchService::Demonstrated(const std::string& category, int64_t version) {
-  const std::pair<std::string, int64_t> key{category, version};
+SearchService::Demonstrated(const std::string& space, const std::string& category,
+                            int64_t version) {
+  const std::tuple<std::string, std::string, int64_t> key{space, category, version};
   {
     std::lock_guard lock(demonstrated_mutex_);
     if (const auto it = demonstrated_.find(key); it != demonstrated_.end()) return it->second;
   }
-  auto model = c_.cache.Get(category, version);
+  auto model = c_.cache.Get(space, category, version);
   if (!model.ok()) return model.status();
   std::vector<core::Snapshot> snapshots;
   for (const std::string& id : (*model)->info.demonstration_ids()) {
-    auto demonstration = c_.store.GetDemonstration(id, true);
+    auto demonstration = c_.store.GetDemonstration(space, id, true);
     // A demonstration deleted since learning adds no places.
     if (!demonstration.ok() && demonstration.status().code() == storage::Code::kNotFound) continue;
     if (!demonstration.ok()) return demonstration.status();
@@ -158,13 +161,13 @@ SearchService::Demonstrated(const std::string& category, int64_t version) {
   return demonstrated_.try_emplace(key, std::move(objects)).first->second;
 }
 
-grpc::Status SearchService::Modify(const std::string& id, const Change& change,
-                                   v1::SearchSession& out) {
+grpc::Status SearchService::Modify(const std::string& space, const std::string& id,
+                                   const Change& change, v1::SearchSession& out) {
   for (int attempt = 1;; ++attempt) {
     v1::SearchSession session;
-    if (auto s = Load(id, session); !s.ok()) return s;
+    if (auto s = Load(space, id, session); !s.ok()) return s;
     if (auto s = change(session); !s.ok()) return s;
-    auto updated = c_.store.UpdateSearch(session);
+    auto updated = c_.store.UpdateSearch(space, session);
     if (updated.ok()) {
       out = std::move(*updated);
       return grpc::Status::OK;
@@ -185,11 +188,12 @@ grpc::Status SearchService::StartSearch(grpc::ServerContext* context,
     return rpc.Done(s);
   if (auto s = ValidateStartSearch(*request, c_.limits); !s.ok()) return rpc.Done(s);
   v1::SearchSession session;
+  session.set_namespace_(caller.space);  // what RecognizeFound reads; the store sets it too
   for (int i = 0; i < request->categories_size(); ++i) {
     const std::string& name = request->categories(i);
     if (session.model_versions().count(name) > 0)
       return rpc.Done(Invalid("categories[" + std::to_string(i) + "]", "duplicate of " + name));
-    auto model = c_.cache.Get(name, 0);
+    auto model = c_.cache.Get(caller.space, name, 0);
     if (!model.ok()) {
       const grpc::Status s = ToGrpc(model.status());
       return rpc.Done(
@@ -198,7 +202,7 @@ grpc::Status SearchService::StartSearch(grpc::ServerContext* context,
     (*session.mutable_model_versions())[name] = (*model)->info.version();
     session.add_categories(name);
   }
-  auto environment = c_.environments.Get(request->environment(), 0);
+  auto environment = c_.environments.Get(caller.space, request->environment(), 0);
   if (!environment.ok()) {
     const grpc::Status s = ToGrpc(environment.status());
     return rpc.Done({s.error_code(), "environment: " + s.error_message()});
@@ -225,7 +229,7 @@ grpc::Status SearchService::StartSearch(grpc::ServerContext* context,
   std::vector<RecognizedInstance> instances;
   if (auto s = RecognizeFound(budget, c_.cache, session, instances); !s.ok()) return rpc.Done(s);
   Judge(session, instances);
-  auto created = c_.store.CreateSearch(session);
+  auto created = c_.store.CreateSearch(caller.space, session);
   if (!created.ok()) return rpc.Done(ToGrpc(created.status()));
   *response = std::move(*created);
   c_.log.Info("search.started", {{"session", response->id()},
@@ -261,7 +265,8 @@ grpc::Status SearchService::ReportDetections(grpc::ServerContext* context,
     return grpc::Status::OK;
   };
   v1::SearchSession session;
-  if (auto s = Modify(request->session_id(), change, session); !s.ok()) return rpc.Done(s);
+  if (auto s = Modify(caller.space, request->session_id(), change, session); !s.ok())
+    return rpc.Done(s);
   *response->mutable_instances() = session.instances();
   response->set_complete(session.complete());
   response->set_new_objects(new_objects);
@@ -308,7 +313,8 @@ grpc::Status SearchService::NextView(grpc::ServerContext* context,
       *session.add_predictions() = convert::ToProto(pose, source_category[pose.instance]);
     session.set_views_requested(session.views_requested() + 1);
 
-    auto environment = c_.environments.Get(session.environment(), session.environment_version());
+    auto environment = c_.environments.Get(session.namespace_(), session.environment(),
+                                           session.environment_version());
     if (!environment.ok()) {
       const grpc::Status s = ToGrpc(environment.status());
       return {s.error_code(),
@@ -330,7 +336,8 @@ grpc::Status SearchService::NextView(grpc::ServerContext* context,
       for (const std::string& category : session.categories())
         if (complete.count(category) == 0) incomplete.push_back(category);
       for (const std::string& category : incomplete) {
-        auto objects = Demonstrated(category, session.model_versions().at(category));
+        auto objects =
+            Demonstrated(session.namespace_(), category, session.model_versions().at(category));
         if (!objects.ok()) return ToGrpc(objects.status());
         for (core::PredictedPose& place : core::DemonstratedPlaces(
                  **objects, found, session.pose_budget() / incomplete.size())) {
@@ -362,7 +369,7 @@ grpc::Status SearchService::NextView(grpc::ServerContext* context,
     return grpc::Status::OK;
   };
   v1::SearchSession session;
-  return rpc.Done(Modify(request->session_id(), change, session));
+  return rpc.Done(Modify(caller.space, request->session_id(), change, session));
 }
 
 grpc::Status SearchService::GetSearch(grpc::ServerContext* context,
@@ -374,7 +381,7 @@ grpc::Status SearchService::GetSearch(grpc::ServerContext* context,
     return rpc.Done(s);
   if (auto s = ValidateId(request->session_id(), "session_id", c_.limits); !s.ok())
     return rpc.Done(s);
-  return rpc.Done(Load(request->session_id(), *response));
+  return rpc.Done(Load(caller.space, request->session_id(), *response));
 }
 
 grpc::Status SearchService::EndSearch(grpc::ServerContext* context,
@@ -387,7 +394,7 @@ grpc::Status SearchService::EndSearch(grpc::ServerContext* context,
   if (auto s = ValidateId(request->session_id(), "session_id", c_.limits); !s.ok())
     return rpc.Done(s);
   v1::SearchSession session;
-  if (auto s = Load(request->session_id(), session); !s.ok()) return rpc.Done(s);
+  if (auto s = Load(caller.space, request->session_id(), session); !s.ok()) return rpc.Done(s);
   // Ending a session that is over already changes nothing.
   if (session.state() != v1::SEARCH_ACTIVE) {
     *response = std::move(session);
@@ -397,7 +404,7 @@ grpc::Status SearchService::EndSearch(grpc::ServerContext* context,
     if (s.state() == v1::SEARCH_ACTIVE) s.set_state(v1::SEARCH_ENDED);
     return grpc::Status::OK;
   };
-  return rpc.Done(Modify(request->session_id(), change, *response));
+  return rpc.Done(Modify(caller.space, request->session_id(), change, *response));
 }
 
 }  // namespace sightline::server

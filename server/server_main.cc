@@ -339,7 +339,10 @@ int Serve(int argc, char** argv) {
     arguments.SetMaxReceiveMessageSize(-1);
     arguments.SetMaxSendMessageSize(-1);
     // Ready: not shutting down and the store answers.
-    auto ready = [&] { return !shutting_down && store->LatestModelVersions().ok(); };
+    auto ready = [&] {
+      return !shutting_down &&
+             store->LatestModelVersions(sightline::storage::kDefaultNamespace).ok();
+    };
     http = std::make_unique<sightline::server::HttpGateway>(
         server->InProcessChannel(arguments), metrics, ready,
         sightline::server::HttpGateway::Options{

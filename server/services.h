@@ -9,6 +9,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <tuple>
 
 #include "core/next_best_view/prediction_cloud.h"
 #include "core/scene_object.h"
@@ -146,20 +147,23 @@ class SearchService final : public v1::SearchService::Service {
 
  private:
   using Change = std::function<grpc::Status(v1::SearchSession&)>;
-  // Reads the session, applies `change` and writes it back, again from a
-  // fresh read if another call changed it meanwhile.
-  grpc::Status Modify(const std::string& id, const Change& change, v1::SearchSession& out);
-  // The stored session; an idle ACTIVE one is expired first.
-  grpc::Status Load(const std::string& id, v1::SearchSession& out);
+  // Reads the session of namespace `space`, applies `change` and writes it
+  // back, again from a fresh read if another call changed it meanwhile.
+  grpc::Status Modify(const std::string& space, const std::string& id, const Change& change,
+                      v1::SearchSession& out);
+  // The stored session of namespace `space`; an idle ACTIVE one is expired
+  // first.
+  grpc::Status Load(const std::string& space, const std::string& id, v1::SearchSession& out);
   void SweepExpired();
-  // The demonstrated objects of a model version, read once from the store.
+  // The demonstrated objects of a model version of namespace `space`, read
+  // once from the store.
   storage::StatusOr<std::shared_ptr<const std::vector<core::DemonstratedObject>>> Demonstrated(
-      const std::string& category, int64_t version);
+      const std::string& space, const std::string& category, int64_t version);
 
   ServiceContext c_;
   std::atomic<int64_t> last_sweep_s_{0};
   std::mutex demonstrated_mutex_;
-  std::map<std::pair<std::string, int64_t>,
+  std::map<std::tuple<std::string, std::string, int64_t>,
            std::shared_ptr<const std::vector<core::DemonstratedObject>>>
       demonstrated_;
 };

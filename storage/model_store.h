@@ -40,6 +40,20 @@ struct Page {
   std::string next_page_token;  // empty on the last page
 };
 
+// The namespace of records stored before namespaces existed, and of every
+// call while the server runs without auth.
+inline constexpr std::string_view kDefaultNamespace = "default";
+
+// Namespaces: every demonstration, model, job, environment and search
+// session belongs to one namespace, `space` below ("namespace" is a C++
+// keyword), the namespace of the token that made it. A call with `space`
+// sees only that namespace's records: another namespace's record is absent
+// (NOT_FOUND, the same as a record that never existed), names and versions
+// are counted per namespace, and an idempotency key is looked up in the
+// namespace only. Records returned carry their namespace. An empty `space`
+// is INVALID_ARGUMENT. Calls without `space` work on the whole store: the
+// job queue (a worker learns for every namespace; the job it claims names
+// its namespace), session expiry, tokens, export and import.
 class ModelStore {
  public:
   virtual ~ModelStore() = default;
@@ -53,24 +67,27 @@ class ModelStore {
   // (equal messages in the same order) and snapshots (equal sha256). Then the
   // stored demonstration is returned and nothing is written; if any of them
   // differs, ALREADY_EXISTS naming the differing fields.
-  virtual StatusOr<v1::Demonstration> PutDemonstration(const v1::Demonstration& demo) = 0;
+  virtual StatusOr<v1::Demonstration> PutDemonstration(std::string_view space,
+                                                       const v1::Demonstration& demo) = 0;
 
   // NOT_FOUND if no demonstration has this id. Snapshots only if asked for;
   // DATA_LOSS if they then fail their checksum.
-  virtual StatusOr<v1::Demonstration> GetDemonstration(std::string_view id,
+  virtual StatusOr<v1::Demonstration> GetDemonstration(std::string_view space, std::string_view id,
                                                        bool include_snapshots) = 0;
 
   // Demonstrations (without snapshots), oldest first; all categories when
   // `category` is empty.
-  virtual StatusOr<Page<v1::Demonstration>> ListDemonstrations(std::string_view category,
+  virtual StatusOr<Page<v1::Demonstration>> ListDemonstrations(std::string_view space,
+                                                               std::string_view category,
                                                                const PageRequest& page) = 0;
 
   // NOT_FOUND if no demonstration has this id.
-  virtual Status DeleteDemonstration(std::string_view id) = 0;
+  virtual Status DeleteDemonstration(std::string_view space, std::string_view id) = 0;
 
   // Every demonstration of `category` with its snapshots, oldest first; an
   // empty vector if there is none. DATA_LOSS if any fails its checksum.
-  virtual StatusOr<std::vector<v1::Demonstration>> LoadCategory(std::string_view category) = 0;
+  virtual StatusOr<std::vector<v1::Demonstration>> LoadCategory(std::string_view space,
+                                                                std::string_view category) = 0;
 
   // --- Models -----------------------------------------------------------
   // Writes `model` as the next version of model.name() and returns it with
@@ -81,27 +98,30 @@ class ModelStore {
   // gets the number after the highest ever assigned, so a client that pinned
   // a version never silently gets other content under that number. The next
   // version is therefore not always the newest stored one + 1.
-  virtual StatusOr<v1::SceneModel> PutModel(const v1::SceneModel& model) = 0;
+  virtual StatusOr<v1::SceneModel> PutModel(std::string_view space,
+                                            const v1::SceneModel& model) = 0;
 
   // The given version, or the newest for version 0; NOT_FOUND if absent,
   // DATA_LOSS if the stored bytes fail their checksum, INVALID_ARGUMENT for a
   // negative version (also in DeleteModel). `full` = false clears
   // the stored relation poses (the BASIC view).
-  virtual StatusOr<v1::SceneModel> GetModel(std::string_view name, int64_t version, bool full) = 0;
+  virtual StatusOr<v1::SceneModel> GetModel(std::string_view space, std::string_view name,
+                                            int64_t version, bool full) = 0;
 
   // BASIC views ordered by name; the newest version of every model when
   // `name` is empty, else every version of that model, newest first.
   // DATA_LOSS if a listed model fails its checksum.
-  virtual StatusOr<Page<v1::SceneModel>> ListModels(std::string_view name,
+  virtual StatusOr<Page<v1::SceneModel>> ListModels(std::string_view space, std::string_view name,
                                                     const PageRequest& page) = 0;
 
   // Deletes one version, or all versions for version 0. Returns how many
   // were deleted; NOT_FOUND if none matched. The deleted numbers stay used
   // up (see PutModel).
-  virtual StatusOr<int> DeleteModel(std::string_view name, int64_t version) = 0;
+  virtual StatusOr<int> DeleteModel(std::string_view space, std::string_view name,
+                                    int64_t version) = 0;
 
   // Newest version per model name: a cheap query for cache invalidation.
-  virtual StatusOr<std::map<std::string, int64_t>> LatestModelVersions() = 0;
+  virtual StatusOr<std::map<std::string, int64_t>> LatestModelVersions(std::string_view space) = 0;
 
   // Waits up to `timeout` for a model version to be written or deleted
   // through any handle on this store, in any process. True if one may have
@@ -118,13 +138,14 @@ class ModelStore {
   // Stores a new job (request and category from `job`; the category falls
   // back to request.category) in state QUEUED and returns it with id and
   // created_at set.
-  virtual StatusOr<v1::Job> CreateJob(const v1::Job& job) = 0;
+  virtual StatusOr<v1::Job> CreateJob(std::string_view space, const v1::Job& job) = 0;
 
   // NOT_FOUND if no job has this id.
-  virtual StatusOr<v1::Job> GetJob(std::string_view id) = 0;
+  virtual StatusOr<v1::Job> GetJob(std::string_view space, std::string_view id) = 0;
 
   // Newest first; all categories when `category` is empty.
-  virtual StatusOr<Page<v1::Job>> ListJobs(std::string_view category, const PageRequest& page) = 0;
+  virtual StatusOr<Page<v1::Job>> ListJobs(std::string_view space, std::string_view category,
+                                           const PageRequest& page) = 0;
 
   // Claims the oldest QUEUED job, or a RUNNING one whose lease has expired
   // (its worker died), for `worker`: sets it RUNNING with a lease until
@@ -143,7 +164,7 @@ class ModelStore {
                            std::chrono::seconds lease) = 0;
 
   // In one transaction: stores `model` (job_id set to the job's) as the next
-  // version and marks the job SUCCEEDED with that version, job.progress and
+  // version in the job's namespace and marks the job SUCCEEDED with that version, job.progress and
   // job.summary (the model's summary if the job has none). Returns the model.
   // FAILED_PRECONDITION (and no model written) if the job is no longer held
   // by `worker`.
@@ -152,7 +173,7 @@ class ModelStore {
 
   // Marks a QUEUED or RUNNING job CANCELLED; a finished job is returned
   // unchanged. NOT_FOUND if no job has this id.
-  virtual StatusOr<v1::Job> CancelJob(std::string_view id) = 0;
+  virtual StatusOr<v1::Job> CancelJob(std::string_view space, std::string_view id) = 0;
 
   // Puts jobs held by `worker` back to QUEUED (graceful shutdown: another
   // start resumes them). INVALID_ARGUMENT for an empty worker.
@@ -164,39 +185,44 @@ class ModelStore {
   // set and the map's cells cleared; the values passed in for those are
   // ignored. Versions are never reused, as for models, and are counted
   // separately from them. INVALID_ARGUMENT if the name is empty.
-  virtual StatusOr<v1::Environment> PutEnvironment(const v1::Environment& environment) = 0;
+  virtual StatusOr<v1::Environment> PutEnvironment(std::string_view space,
+                                                   const v1::Environment& environment) = 0;
 
   // The given version, or the newest for version 0; the map's cells only if
   // asked for, DATA_LOSS if they then fail their checksum (without cells the
   // map's width, height, resolution and origin are read, the cells are not
   // touched). NOT_FOUND if absent, INVALID_ARGUMENT for a negative version
   // (also in Delete).
-  virtual StatusOr<v1::Environment> GetEnvironment(std::string_view name, int64_t version,
-                                                   bool include_cells) = 0;
+  virtual StatusOr<v1::Environment> GetEnvironment(std::string_view space, std::string_view name,
+                                                   int64_t version, bool include_cells) = 0;
 
   // The newest version of every environment, by name, without cells.
-  virtual StatusOr<Page<v1::Environment>> ListEnvironments(const PageRequest& page) = 0;
+  virtual StatusOr<Page<v1::Environment>> ListEnvironments(std::string_view space,
+                                                           const PageRequest& page) = 0;
 
   // Deletes one version, or all for version 0; returns how many. NOT_FOUND
   // if none matched. The deleted numbers stay used up.
-  virtual StatusOr<int> DeleteEnvironment(std::string_view name, int64_t version) = 0;
+  virtual StatusOr<int> DeleteEnvironment(std::string_view space, std::string_view name,
+                                          int64_t version) = 0;
 
   // --- Search sessions --------------------------------------------------
   // Stores `session` (its state as given) as a new session and returns it
   // with id (random, unguessable), revision 1, created_at and updated_at
   // set; the values passed in for those are ignored.
-  virtual StatusOr<v1::SearchSession> CreateSearch(const v1::SearchSession& session) = 0;
+  virtual StatusOr<v1::SearchSession> CreateSearch(std::string_view space,
+                                                   const v1::SearchSession& session) = 0;
 
   // NOT_FOUND if no session has this id, DATA_LOSS if its stored record is
   // unreadable.
-  virtual StatusOr<v1::SearchSession> GetSearch(std::string_view id) = 0;
+  virtual StatusOr<v1::SearchSession> GetSearch(std::string_view space, std::string_view id) = 0;
 
   // Replaces the session with id session.id() if its stored revision is
   // still session.revision(); returns it with the revision incremented,
   // updated_at now and created_at the stored one. NOT_FOUND if absent;
   // ABORTED, and nothing written, if it was changed since (the caller
   // re-reads and retries).
-  virtual StatusOr<v1::SearchSession> UpdateSearch(const v1::SearchSession& session) = 0;
+  virtual StatusOr<v1::SearchSession> UpdateSearch(std::string_view space,
+                                                   const v1::SearchSession& session) = 0;
 
   // Marks every ACTIVE session last updated before `idle_before` EXPIRED and
   // deletes sessions of any state last updated before `delete_before`.
@@ -229,9 +255,10 @@ class ModelStore {
   // Passes every record of the store to `sink`, in the order of
   // sightline/v1/store_export.proto (without header and trailer, which are
   // the file's): demonstrations with snapshots by upload, models in full by
-  // name and version, model counters, jobs by creation, environments with
-  // cells by name and version, environment counters, search sessions by id,
-  // tokens by creation.
+  // namespace, name and version, model counters, jobs by creation,
+  // environments with cells by namespace, name and version, environment
+  // counters, search sessions by id, tokens by creation. Every record names
+  // its namespace.
   // Read in one transaction, so the records are one consistent state.
   // Returns the first error of `sink`, or DATA_LOSS if a stored record
   // fails its checksum.

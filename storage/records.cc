@@ -102,6 +102,8 @@ Status CheckName(std::string_view field, std::string_view name) {
   return Status(Code::kInvalidArgument, std::string(field) + ": required");
 }
 
+Status CheckNamespace(std::string_view space) { return CheckName("namespace", space); }
+
 Status CheckVersion(int64_t version) {
   if (version >= 0) return Status::Ok();
   return Status(Code::kInvalidArgument,
@@ -199,7 +201,8 @@ StatusOr<DemonstrationToInsert> PrepareDemonstration(const v1::Demonstration& up
 
 Status DemonstrationNotFound(std::string_view id) { return NotFound("demonstration", id); }
 
-StatusOr<v1::Demonstration> DemonstrationWithObjectTypes(std::string_view id,
+StatusOr<v1::Demonstration> DemonstrationWithObjectTypes(std::string_view space,
+                                                         std::string_view id,
                                                          const std::string& object_types) {
   v1::Demonstration demo;
   // The bytes are a Demonstration holding only object_types.
@@ -207,6 +210,7 @@ StatusOr<v1::Demonstration> DemonstrationWithObjectTypes(std::string_view id,
     return DemonstrationDataLoss(id, "unreadable object types");
   }
   demo.set_id(std::string(id));
+  demo.set_namespace_(std::string(space));
   return demo;
 }
 
@@ -224,10 +228,13 @@ Status AttachSnapshots(v1::Demonstration& demo, const std::string& snapshots) {
 }
 
 StatusOr<std::string> ModelChecksumBytes(const v1::SceneModel& model) {
-  if (model.sha256().empty() && !model.has_created_at()) return DeterministicBytes(model);
+  if (model.sha256().empty() && !model.has_created_at() && model.namespace_().empty()) {
+    return DeterministicBytes(model);
+  }
   v1::SceneModel cleared = model;  // models are large: copy only when needed
   cleared.clear_sha256();
   cleared.clear_created_at();
+  cleared.clear_namespace_();
   return DeterministicBytes(cleared);
 }
 
@@ -239,18 +246,22 @@ void ClearRelationPoses(v1::SceneModel& model) {
   }
 }
 
-StatusOr<std::string> PrepareModel(v1::SceneModel& model, int64_t version, int64_t now_us) {
+StatusOr<std::string> PrepareModel(v1::SceneModel& model, std::string_view space, int64_t version,
+                                   int64_t now_us) {
   model.set_version(version);
   model.clear_sha256();  // cleared first, so ModelChecksumBytes need not copy
   model.clear_created_at();
+  model.clear_namespace_();
   SIGHTLINE_ASSIGN_OR_RETURN(std::string bytes, ModelChecksumBytes(model));
   SIGHTLINE_ASSIGN_OR_RETURN(*model.mutable_sha256(), Sha256Hex(bytes));
   *model.mutable_created_at() = MicrosToTimestamp(now_us);
+  model.set_namespace_(std::string(space));
   return bytes;
 }
 
-StatusOr<v1::SceneModel> VerifyModel(std::string_view name, int64_t version, int64_t created_at_us,
-                                     std::string_view sha256, const std::string& bytes, bool full) {
+StatusOr<v1::SceneModel> VerifyModel(std::string_view space, std::string_view name, int64_t version,
+                                     int64_t created_at_us, std::string_view sha256,
+                                     const std::string& bytes, bool full) {
   SIGHTLINE_ASSIGN_OR_RETURN(std::string actual, Sha256Hex(bytes));
   if (actual != sha256) {
     return Status(Code::kDataLoss, Describe("model", name, version) + " failed its checksum");
@@ -262,6 +273,7 @@ StatusOr<v1::SceneModel> VerifyModel(std::string_view name, int64_t version, int
   }
   model.set_sha256(std::move(actual));
   *model.mutable_created_at() = MicrosToTimestamp(created_at_us);
+  model.set_namespace_(std::string(space));
   if (!full) ClearRelationPoses(model);
   return model;
 }
@@ -284,10 +296,12 @@ StatusOr<EnvironmentToInsert> PrepareEnvironment(const v1::Environment& environm
   return out;
 }
 
-StatusOr<v1::Environment> EnvironmentWithoutCells(std::string_view name, int64_t version,
-                                                  int64_t created_at_us, std::string_view sha256,
+StatusOr<v1::Environment> EnvironmentWithoutCells(std::string_view space, std::string_view name,
+                                                  int64_t version, int64_t created_at_us,
+                                                  std::string_view sha256,
                                                   const std::string& header) {
   v1::Environment environment;
+  environment.set_namespace_(std::string(space));
   environment.set_name(std::string(name));
   environment.set_version(version);
   if (!environment.mutable_map()->ParseFromString(header)) {

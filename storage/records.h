@@ -58,6 +58,8 @@ int64_t TimestampToMicros(const google::protobuf::Timestamp& timestamp);
 // or "version" otherwise.
 Status CheckName(std::string_view field, std::string_view name);
 Status CheckVersion(int64_t version);
+// INVALID_ARGUMENT for an empty namespace.
+Status CheckNamespace(std::string_view space);
 
 // Schema migrations, as every backend runs them: FAILED_PRECONDITION if the
 // database's schema version `current` is newer than this build's `newest`;
@@ -116,7 +118,8 @@ Status DemonstrationNotFound(std::string_view id);
 
 // A demonstration `id` with the object_types stored as `object_types`; the
 // caller fills in the other columns. DATA_LOSS if the bytes do not parse.
-StatusOr<v1::Demonstration> DemonstrationWithObjectTypes(std::string_view id,
+StatusOr<v1::Demonstration> DemonstrationWithObjectTypes(std::string_view space,
+                                                         std::string_view id,
                                                          const std::string& object_types);
 
 // Adds the snapshots stored as `snapshots` to `demo`, whose sha256 is the
@@ -124,7 +127,7 @@ StatusOr<v1::Demonstration> DemonstrationWithObjectTypes(std::string_view id,
 Status AttachSnapshots(v1::Demonstration& demo, const std::string& snapshots);
 
 // The bytes a model is stored as and checksummed over: its deterministic
-// serialization with sha256 and created_at cleared (name and version stay,
+// serialization with sha256, created_at and namespace cleared (name and version stay,
 // so a row cannot pass for another version). SceneModel.sha256 is Sha256Hex
 // of these bytes.
 StatusOr<std::string> ModelChecksumBytes(const v1::SceneModel& model);
@@ -133,15 +136,18 @@ StatusOr<std::string> ModelChecksumBytes(const v1::SceneModel& model);
 // relation_count kept.
 void ClearRelationPoses(v1::SceneModel& model);
 
-// Stamps `model` as version `version` written at `now_us` (sha256 and
-// created_at set) and returns the bytes to store: ModelChecksumBytes.
-StatusOr<std::string> PrepareModel(v1::SceneModel& model, int64_t version, int64_t now_us);
+// Stamps `model` as version `version` of namespace `space` written at
+// `now_us` (sha256, created_at and namespace set) and returns the bytes to
+// store: ModelChecksumBytes.
+StatusOr<std::string> PrepareModel(v1::SceneModel& model, std::string_view space, int64_t version,
+                                   int64_t now_us);
 
 // The model a stored row holds, verified: `bytes` must hash to `sha256` and
 // parse to the model `name` version `version` (DATA_LOSS otherwise). The
 // BASIC view unless `full`.
-StatusOr<v1::SceneModel> VerifyModel(std::string_view name, int64_t version, int64_t created_at_us,
-                                     std::string_view sha256, const std::string& bytes, bool full);
+StatusOr<v1::SceneModel> VerifyModel(std::string_view space, std::string_view name, int64_t version,
+                                     int64_t created_at_us, std::string_view sha256,
+                                     const std::string& bytes, bool full);
 
 // NOT_FOUND for `name` version `version`, or for the name at version 0.
 Status ModelNotFound(std::string_view name, int64_t version);
@@ -159,8 +165,9 @@ StatusOr<EnvironmentToInsert> PrepareEnvironment(const v1::Environment& environm
 
 // An environment row without its cells: the map's header parsed from
 // `header` (DATA_LOSS if it does not).
-StatusOr<v1::Environment> EnvironmentWithoutCells(std::string_view name, int64_t version,
-                                                  int64_t created_at_us, std::string_view sha256,
+StatusOr<v1::Environment> EnvironmentWithoutCells(std::string_view space, std::string_view name,
+                                                  int64_t version, int64_t created_at_us,
+                                                  std::string_view sha256,
                                                   const std::string& header);
 
 // Replaces the map of `environment`, whose sha256 is the stored one, by the

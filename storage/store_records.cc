@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "storage/model_store.h"
 #include "storage/records.h"
 #include "storage/status_macros.h"
 
@@ -17,6 +18,10 @@ std::string Versioned(const std::string& kind, const std::string& name, int64_t 
 }
 
 }  // namespace
+
+std::string ImportedNamespace(std::string_view recorded) {
+  return std::string(recorded.empty() ? kDefaultNamespace : recorded);
+}
 
 StatusOr<std::string> SearchBodyOf(const v1::SearchSession& session) {
   return DeterministicBytes(session);

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 
 #include "sightline/v1/store_export.pb.h"
 #include "storage/records.h"
@@ -19,6 +20,10 @@ namespace sightline::storage {
 // (DATA_LOSS otherwise: the file was damaged). Messages start with
 // "record <index> (<what>)", index counting from 1 in the file.
 Status CheckImportRecord(const v1::StoreRecord& record, int64_t index);
+
+// The namespace an imported record goes to: the one it names, or
+// kDefaultNamespace for a record exported before namespaces existed.
+std::string ImportedNamespace(std::string_view recorded);
 
 // A search session's body: the message with its revision and timestamps,
 // as UpdateSearch stores it.

@@ -13,8 +13,9 @@ namespace {
 constexpr int64_t kMigrationLock = 0x7369676874'6c696eLL;
 
 // The same tables as the SQLite backend (storage/sqlite/migrations.cc: its
-// migrations 1–3 are version 1 here, its 4 is 2), with PostgreSQL types: timestamps are BIGINT
-// microseconds since the Unix epoch, protobuf columns hold deterministic serializations.
+// migrations 1–3 are version 1 here, its 4 is 2, its 5 is 3), with PostgreSQL
+// types: timestamps are BIGINT microseconds since the Unix epoch, protobuf
+// columns hold deterministic serializations.
 constexpr Migration kMigrations[] = {
     {1, "demonstrations, models, jobs, environments, search sessions", R"sql(
 CREATE TABLE demonstrations (
@@ -100,6 +101,50 @@ CREATE TABLE tokens (
   revoked_at_us BIGINT,            -- NULL while valid
   body          BYTEA NOT NULL     -- v1.StoredToken; agrees with the columns above
 );
+)sql"},
+    // SQLite's migration 5. Rows stored before namespaces belong to the
+    // default one; the column then loses its default, so a write that forgets
+    // the namespace fails instead of landing there. Names and versions are
+    // counted per namespace; ids of demonstrations, jobs and sessions stay
+    // unique across the store.
+    {3, "namespaces", R"sql(
+ALTER TABLE demonstrations ADD COLUMN namespace TEXT COLLATE "C" NOT NULL DEFAULT 'default';
+ALTER TABLE models ADD COLUMN namespace TEXT COLLATE "C" NOT NULL DEFAULT 'default';
+ALTER TABLE model_names ADD COLUMN namespace TEXT COLLATE "C" NOT NULL DEFAULT 'default';
+ALTER TABLE jobs ADD COLUMN namespace TEXT COLLATE "C" NOT NULL DEFAULT 'default';
+ALTER TABLE environments ADD COLUMN namespace TEXT COLLATE "C" NOT NULL DEFAULT 'default';
+ALTER TABLE environment_names ADD COLUMN namespace TEXT COLLATE "C" NOT NULL DEFAULT 'default';
+ALTER TABLE search_sessions ADD COLUMN namespace TEXT COLLATE "C" NOT NULL DEFAULT 'default';
+ALTER TABLE demonstrations ALTER COLUMN namespace DROP DEFAULT;
+ALTER TABLE models ALTER COLUMN namespace DROP DEFAULT;
+ALTER TABLE model_names ALTER COLUMN namespace DROP DEFAULT;
+ALTER TABLE jobs ALTER COLUMN namespace DROP DEFAULT;
+ALTER TABLE environments ALTER COLUMN namespace DROP DEFAULT;
+ALTER TABLE environment_names ALTER COLUMN namespace DROP DEFAULT;
+ALTER TABLE search_sessions ALTER COLUMN namespace DROP DEFAULT;
+
+-- An idempotency key is looked up in its namespace only.
+ALTER TABLE demonstrations DROP CONSTRAINT demonstrations_idempotency_key_key;
+ALTER TABLE demonstrations ADD CONSTRAINT demonstrations_namespace_idempotency_key_key
+  UNIQUE (namespace, idempotency_key);  -- NULLs (no key) still do not collide
+
+-- Names and versions are per namespace; the keys keep their names.
+ALTER TABLE models DROP CONSTRAINT models_pkey;
+ALTER TABLE models ADD CONSTRAINT models_pkey PRIMARY KEY (namespace, name, version);
+ALTER TABLE model_names DROP CONSTRAINT model_names_pkey;
+ALTER TABLE model_names ADD CONSTRAINT model_names_pkey PRIMARY KEY (namespace, name);
+ALTER TABLE environments DROP CONSTRAINT environments_pkey;
+ALTER TABLE environments ADD CONSTRAINT environments_pkey PRIMARY KEY (namespace, name, version);
+ALTER TABLE environment_names DROP CONSTRAINT environment_names_pkey;
+ALTER TABLE environment_names ADD CONSTRAINT environment_names_pkey PRIMARY KEY (namespace, name);
+
+-- Category listings are within a namespace.
+DROP INDEX demonstrations_by_category;
+CREATE INDEX demonstrations_by_category ON demonstrations (namespace, category, seq);
+DROP INDEX jobs_by_category;
+CREATE INDEX jobs_by_category ON jobs (namespace, category, seq);
+CREATE INDEX demonstrations_by_namespace ON demonstrations (namespace, seq);
+CREATE INDEX jobs_by_namespace ON jobs (namespace, seq);
 )sql"},
 };
 

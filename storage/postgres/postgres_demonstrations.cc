@@ -1,6 +1,7 @@
 // PostgresModelStore: demonstrations. One row per upload, snapshots in one
-// BYTEA, so an upload is visible entirely or not at all. The unique
-// idempotency_key decides races between replicas receiving the same retry.
+// BYTEA, so an upload is visible entirely or not at all. The idempotency_key,
+// unique in its namespace, decides races between replicas receiving the same
+// retry.
 
 #include <string>
 #include <utility>
@@ -22,8 +23,8 @@ constexpr std::string_view kListing = "demonstrations";
 // `snapshots` or `seq` selects it next, as column kExtraColumn.
 #define DEMONSTRATION_COLUMNS                                                           \
   "id, category, source, idempotency_key, object_types, snapshot_count, object_count, " \
-  "sha256, created_at_us"
-constexpr int kExtraColumn = 9;
+  "sha256, created_at_us, namespace"
+constexpr int kExtraColumn = 10;
 
 // How often an upload looks again when the holder of its idempotency key is
 // deleted between the conflicting INSERT and the read of that holder.
@@ -31,8 +32,9 @@ constexpr int kKeyAttempts = 3;
 
 // The metadata of demonstration row `row`, without snapshots.
 StatusOr<v1::Demonstration> ReadDemonstration(const Result& rows, int row) {
-  SIGHTLINE_ASSIGN_OR_RETURN(v1::Demonstration demo,
-                             DemonstrationWithObjectTypes(rows.Text(row, 0), rows.Bytes(row, 4)));
+  SIGHTLINE_ASSIGN_OR_RETURN(
+      v1::Demonstration demo,
+      DemonstrationWithObjectTypes(rows.Text(row, 9), rows.Text(row, 0), rows.Bytes(row, 4)));
   demo.set_category(rows.Text(row, 1));
   demo.set_source(rows.Text(row, 2));
   demo.set_idempotency_key(rows.Text(row, 3));  // NULL reads as ""
@@ -51,11 +53,14 @@ StatusOr<v1::Demonstration> ReadDemonstrationWithSnapshots(const Result& rows, i
   return demo;
 }
 
-StatusOr<v1::Demonstration> PostgresModelStore::PutDemonstration(const v1::Demonstration& demo) {
+StatusOr<v1::Demonstration> PostgresModelStore::PutDemonstration(std::string_view space,
+                                                                 const v1::Demonstration& demo) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckNamespace(space));
   // Serializing and hashing are the expensive part: done before taking a
   // connection.
   SIGHTLINE_ASSIGN_OR_RETURN(DemonstrationToInsert prepared, PrepareDemonstration(demo));
   v1::Demonstration& stored = prepared.demo;
+  stored.set_namespace_(std::string(space));
 
   SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
   Transaction txn(*db);
@@ -74,6 +79,7 @@ StatusOr<v1::Demonstration> PostgresModelStore::PutDemonstration(const v1::Demon
       .Int(stored.object_count())
       .Text(stored.sha256())
       .Int(now)
+      .Text(space)
       .Bytes(prepared.snapshots);
   // The key is claimed by the INSERT itself, not by a read before it: of
   // two replicas storing one key at once, one inserts and the other, after
@@ -83,8 +89,8 @@ StatusOr<v1::Demonstration> PostgresModelStore::PutDemonstration(const v1::Demon
     SIGHTLINE_ASSIGN_OR_RETURN(
         const Result inserted,
         db->Exec("INSERT INTO demonstrations (" DEMONSTRATION_COLUMNS
-                 ", snapshots) VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10)"
-                 " ON CONFLICT (idempotency_key) DO NOTHING",
+                 ", snapshots) VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11)"
+                 " ON CONFLICT (namespace, idempotency_key) DO NOTHING",
                  insert));
     if (inserted.Affected() == 1) {
       SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
@@ -92,8 +98,9 @@ StatusOr<v1::Demonstration> PostgresModelStore::PutDemonstration(const v1::Demon
     }
     SIGHTLINE_ASSIGN_OR_RETURN(
         const Result existing,
-        db->Exec("SELECT " DEMONSTRATION_COLUMNS " FROM demonstrations WHERE idempotency_key = $1",
-                 Params().Text(stored.idempotency_key())));
+        db->Exec("SELECT " DEMONSTRATION_COLUMNS
+                 " FROM demonstrations WHERE namespace = $1 AND idempotency_key = $2",
+                 Params().Text(space).Text(stored.idempotency_key())));
     if (existing.rows() == 1) {
       // Nothing was written: the transaction rolls back on return.
       SIGHTLINE_ASSIGN_OR_RETURN(v1::Demonstration holder, ReadDemonstration(existing, 0));
@@ -105,60 +112,70 @@ StatusOr<v1::Demonstration> PostgresModelStore::PutDemonstration(const v1::Demon
                                     "' is being stored and deleted concurrently; retry");
 }
 
-StatusOr<v1::Demonstration> PostgresModelStore::GetDemonstration(std::string_view id,
+StatusOr<v1::Demonstration> PostgresModelStore::GetDemonstration(std::string_view space,
+                                                                 std::string_view id,
                                                                  bool include_snapshots) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckNamespace(space));
   SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
   SIGHTLINE_ASSIGN_OR_RETURN(
       const Result rows,
       db->Exec(include_snapshots
-                   ? "SELECT " DEMONSTRATION_COLUMNS ", snapshots FROM demonstrations WHERE id = $1"
-                   : "SELECT " DEMONSTRATION_COLUMNS " FROM demonstrations WHERE id = $1",
-               Params().Text(id)));
+                   ? "SELECT " DEMONSTRATION_COLUMNS
+                     ", snapshots FROM demonstrations WHERE id = $1 AND namespace = $2"
+                   : "SELECT " DEMONSTRATION_COLUMNS
+                     " FROM demonstrations WHERE id = $1 AND namespace = $2",
+               Params().Text(id).Text(space)));
   if (rows.rows() == 0) return DemonstrationNotFound(id);
   return include_snapshots ? ReadDemonstrationWithSnapshots(rows, 0) : ReadDemonstration(rows, 0);
 }
 
-StatusOr<Page<v1::Demonstration>> PostgresModelStore::ListDemonstrations(std::string_view category,
+StatusOr<Page<v1::Demonstration>> PostgresModelStore::ListDemonstrations(std::string_view space,
+                                                                         std::string_view category,
                                                                          const PageRequest& page) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckNamespace(space));
   SIGHTLINE_ASSIGN_OR_RETURN(const std::optional<int64_t> after,
                              DecodeIntPageToken(kListing, page.page_token));
   const int size = EffectivePageSize(page);
   Params params;
-  params.Int(after.value_or(0)).Int(int64_t{size} + 1);
+  params.Int(after.value_or(0)).Int(int64_t{size} + 1).Text(space);
   if (!category.empty()) params.Text(category);
   SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
   SIGHTLINE_ASSIGN_OR_RETURN(
       const Result rows,
       db->Exec(category.empty() ? "SELECT " DEMONSTRATION_COLUMNS
-                                  ", seq FROM demonstrations WHERE seq > $1 ORDER BY seq LIMIT $2"
+                                  ", seq FROM demonstrations WHERE seq > $1 AND namespace = $3"
+                                  " ORDER BY seq LIMIT $2"
                                 : "SELECT " DEMONSTRATION_COLUMNS
-                                  ", seq FROM demonstrations WHERE seq > $1 AND category = $3"
-                                  " ORDER BY seq LIMIT $2",
+                                  ", seq FROM demonstrations WHERE seq > $1 AND namespace = $3"
+                                  " AND category = $4 ORDER BY seq LIMIT $2",
                params));
   return ReadPage<v1::Demonstration>(rows, size, ReadDemonstration, [](const Result& r, int row) {
     return EncodePageToken(kListing, r.Int(row, kExtraColumn));
   });
 }
 
-Status PostgresModelStore::DeleteDemonstration(std::string_view id) {
+Status PostgresModelStore::DeleteDemonstration(std::string_view space, std::string_view id) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckNamespace(space));
   SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
   Transaction txn(*db);
   SIGHTLINE_RETURN_IF_ERROR(txn.Begin());
-  SIGHTLINE_ASSIGN_OR_RETURN(
-      const Result deleted,
-      db->Exec("DELETE FROM demonstrations WHERE id = $1", Params().Text(id)));
+  SIGHTLINE_ASSIGN_OR_RETURN(const Result deleted,
+                             db->Exec("DELETE FROM demonstrations WHERE id = $1 AND namespace = $2",
+                                      Params().Text(id).Text(space)));
   if (deleted.Affected() == 0) return DemonstrationNotFound(id);
   return txn.Commit();
 }
 
 StatusOr<std::vector<v1::Demonstration>> PostgresModelStore::LoadCategory(
-    std::string_view category) {
+    std::string_view space, std::string_view category) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckNamespace(space));
   SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
   SIGHTLINE_ASSIGN_OR_RETURN(
       const Result rows,
-      db->Exec("SELECT " DEMONSTRATION_COLUMNS ", snapshots FROM demonstrations WHERE category = $1"
+      db->Exec("SELECT " DEMONSTRATION_COLUMNS
+               ", snapshots FROM demonstrations WHERE namespace = $1 AND category = $2"
                " ORDER BY seq",
-               Params().Text(category)));
+               Params().Text(space).Text(category)));
   std::vector<v1::Demonstration> demos;
   demos.reserve(static_cast<size_t>(rows.rows()));
   for (int row = 0; row < rows.rows(); ++row) {

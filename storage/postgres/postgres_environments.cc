@@ -20,13 +20,13 @@ constexpr std::string_view kListing = "environments";
 
 // Selected by every query below, in this order; a query that needs the
 // cells selects `map` next, as column kMapColumn.
-#define ENVIRONMENT_COLUMNS "name, version, created_at_us, sha256, header"
-constexpr int kMapColumn = 5;
+#define ENVIRONMENT_COLUMNS "name, version, created_at_us, sha256, header, namespace"
+constexpr int kMapColumn = 6;
 
 // Environment row `row` without its cells.
 StatusOr<v1::Environment> ReadEnvironment(const Result& rows, int row) {
-  return EnvironmentWithoutCells(rows.Text(row, 0), rows.Int(row, 1), rows.Int(row, 2),
-                                 rows.Text(row, 3), rows.Bytes(row, 4));
+  return EnvironmentWithoutCells(rows.Text(row, 5), rows.Text(row, 0), rows.Int(row, 1),
+                                 rows.Int(row, 2), rows.Text(row, 3), rows.Bytes(row, 4));
 }
 
 // Environment row `row` with the whole map, checked against the stored sha256.
@@ -38,36 +38,42 @@ StatusOr<v1::Environment> ReadEnvironmentWithCells(const Result& rows, int row) 
 
 }  // namespace
 
-StatusOr<v1::Environment> PostgresModelStore::PutEnvironment(const v1::Environment& environment) {
+StatusOr<v1::Environment> PostgresModelStore::PutEnvironment(std::string_view space,
+                                                             const v1::Environment& environment) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckNamespace(space));
   // Serializing and hashing a large map are the expensive part: done before
   // taking a connection.
   SIGHTLINE_ASSIGN_OR_RETURN(EnvironmentToInsert prepared, PrepareEnvironment(environment));
   v1::Environment& stored = prepared.environment;
+  stored.set_namespace_(std::string(space));
 
   SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
   Transaction txn(*db);
   SIGHTLINE_RETURN_IF_ERROR(txn.Begin());
   SIGHTLINE_ASSIGN_OR_RETURN(const int64_t version,
-                             NextVersion(*db, "environment_names", stored.name()));
+                             NextVersion(*db, "environment_names", space, stored.name()));
   stored.set_version(version);
   const int64_t now = NowMicros();
   *stored.mutable_created_at() = MicrosToTimestamp(now);
   SIGHTLINE_RETURN_IF_ERROR(db->Exec("INSERT INTO environments (" ENVIRONMENT_COLUMNS
-                                     ", map) VALUES ($1, $2, $3, $4, $5, $6)",
+                                     ", map) VALUES ($1, $2, $3, $4, $5, $6, $7)",
                                      Params()
                                          .Text(stored.name())
                                          .Int(version)
                                          .Int(now)
                                          .Text(stored.sha256())
                                          .Bytes(prepared.header)
+                                         .Text(space)
                                          .Bytes(prepared.map))
                                 .status());
   SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
   return std::move(stored);
 }
 
-StatusOr<v1::Environment> PostgresModelStore::GetEnvironment(std::string_view name, int64_t version,
+StatusOr<v1::Environment> PostgresModelStore::GetEnvironment(std::string_view space,
+                                                             std::string_view name, int64_t version,
                                                              bool include_cells) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckNamespace(space));
   SIGHTLINE_RETURN_IF_ERROR(CheckVersion(version));
   const std::string columns = include_cells ? ENVIRONMENT_COLUMNS ", map" : ENVIRONMENT_COLUMNS;
   SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
@@ -75,16 +81,19 @@ StatusOr<v1::Environment> PostgresModelStore::GetEnvironment(std::string_view na
       const Result rows,
       version == 0
           ? db->Exec("SELECT " + columns +
-                         " FROM environments WHERE name = $1"
+                         " FROM environments WHERE namespace = $1 AND name = $2"
                          " ORDER BY version DESC LIMIT 1",
-                     Params().Text(name))
-          : db->Exec("SELECT " + columns + " FROM environments WHERE name = $1 AND version = $2",
-                     Params().Text(name).Int(version)));
+                     Params().Text(space).Text(name))
+          : db->Exec("SELECT " + columns +
+                         " FROM environments WHERE namespace = $1 AND name = $2 AND version = $3",
+                     Params().Text(space).Text(name).Int(version)));
   if (rows.rows() == 0) return EnvironmentNotFound(name, version);
   return include_cells ? ReadEnvironmentWithCells(rows, 0) : ReadEnvironment(rows, 0);
 }
 
-StatusOr<Page<v1::Environment>> PostgresModelStore::ListEnvironments(const PageRequest& page) {
+StatusOr<Page<v1::Environment>> PostgresModelStore::ListEnvironments(std::string_view space,
+                                                                     const PageRequest& page) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckNamespace(space));
   SIGHTLINE_ASSIGN_OR_RETURN(const std::optional<std::string> after,
                              DecodePageToken(kListing, page.page_token));
   const int size = EffectivePageSize(page);
@@ -95,14 +104,17 @@ StatusOr<Page<v1::Environment>> PostgresModelStore::ListEnvironments(const PageR
   SIGHTLINE_ASSIGN_OR_RETURN(
       const Result rows,
       db->Exec("SELECT DISTINCT ON (name) " ENVIRONMENT_COLUMNS
-               " FROM environments WHERE name > $1 ORDER BY name, version DESC LIMIT $2",
-               Params().Text(after.value_or("")).Int(int64_t{size} + 1)));
+               " FROM environments WHERE namespace = $1 AND name > $2"
+               " ORDER BY name, version DESC LIMIT $3",
+               Params().Text(space).Text(after.value_or("")).Int(int64_t{size} + 1)));
   return ReadPage<v1::Environment>(rows, size, ReadEnvironment, [](const Result& r, int row) {
     return EncodePageToken(kListing, r.Text(row, 0));
   });
 }
 
-StatusOr<int> PostgresModelStore::DeleteEnvironment(std::string_view name, int64_t version) {
+StatusOr<int> PostgresModelStore::DeleteEnvironment(std::string_view space, std::string_view name,
+                                                    int64_t version) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckNamespace(space));
   SIGHTLINE_RETURN_IF_ERROR(CheckVersion(version));
   SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
   Transaction txn(*db);
@@ -110,9 +122,11 @@ StatusOr<int> PostgresModelStore::DeleteEnvironment(std::string_view name, int64
   // environment_names is left alone: the numbers stay used up.
   SIGHTLINE_ASSIGN_OR_RETURN(
       const Result deleted,
-      version == 0 ? db->Exec("DELETE FROM environments WHERE name = $1", Params().Text(name))
-                   : db->Exec("DELETE FROM environments WHERE name = $1 AND version = $2",
-                              Params().Text(name).Int(version)));
+      version == 0
+          ? db->Exec("DELETE FROM environments WHERE namespace = $1 AND name = $2",
+                     Params().Text(space).Text(name))
+          : db->Exec("DELETE FROM environments WHERE namespace = $1 AND name = $2 AND version = $3",
+                     Params().Text(space).Text(name).Int(version)));
   if (deleted.Affected() == 0) return EnvironmentNotFound(name, version);
   SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
   return deleted.Affected();

@@ -3,7 +3,7 @@
 // server-side cursors, so a store of many gigabytes is streamed a few rows
 // at a time; an import is one transaction that locks every table against
 // writers, refuses a store that holds anything and keeps every id, version,
-// counter, revision and timestamp of the records.
+// counter, revision, timestamp and namespace of the records.
 
 #include <cstdint>
 #include <functional>
@@ -44,61 +44,74 @@ Status ForEachRow(Connection& db, std::string_view select, EachRow each) {
   return db.ExecScript("CLOSE export_rows");
 }
 
-// Row `row` of (id, job, worker, lease_until_us, updated_at_us).
+// Row `row` of (id, job, namespace, worker, lease_until_us, updated_at_us);
+// the job's namespace is the column's, as GetJob reads it.
 StatusOr<v1::JobRecord> ReadJobRecord(const Result& rows, int row) {
   v1::JobRecord record;
   SIGHTLINE_ASSIGN_OR_RETURN(*record.mutable_job(),
                              ParseJob(rows.Text(row, 0), rows.Bytes(row, 1)));
-  record.set_worker(rows.Text(row, 2));             // NULL reads as ""
-  record.set_lease_until_micros(rows.Int(row, 3));  // NULL reads as 0
-  record.set_updated_at_micros(rows.Int(row, 4));
+  record.mutable_job()->set_namespace_(rows.Text(row, 2));
+  record.set_worker(rows.Text(row, 3));             // NULL reads as ""
+  record.set_lease_until_micros(rows.Int(row, 4));  // NULL reads as 0
+  record.set_updated_at_micros(rows.Int(row, 5));
   return record;
 }
 
-// Row `row` of (name, version, created_at_us, sha256, header, map): the
-// environment as GetEnvironment(name, version, true) returns it, verified.
+// Row `row` of (name, version, created_at_us, sha256, header, namespace,
+// map): the environment as GetEnvironment(namespace, name, version, true)
+// returns it, verified.
 StatusOr<v1::Environment> ReadEnvironment(const Result& rows, int row) {
   SIGHTLINE_ASSIGN_OR_RETURN(
       v1::Environment environment,
-      EnvironmentWithoutCells(rows.Text(row, 0), rows.Int(row, 1), rows.Int(row, 2),
-                              rows.Text(row, 3), rows.Bytes(row, 4)));
-  SIGHTLINE_RETURN_IF_ERROR(AttachCells(environment, rows.Bytes(row, 5)));
+      EnvironmentWithoutCells(rows.Text(row, 5), rows.Text(row, 0), rows.Int(row, 1),
+                              rows.Int(row, 2), rows.Text(row, 3), rows.Bytes(row, 4)));
+  SIGHTLINE_RETURN_IF_ERROR(AttachCells(environment, rows.Bytes(row, 6)));
   return environment;
 }
 
-// Row `row` of (id, body): the session as GetSearch returns it.
+// Row `row` of (id, body, namespace): the session as GetSearch returns it.
 StatusOr<v1::SearchSession> ReadSearch(const Result& rows, int row) {
-  return ParseSearch(rows.Text(row, 0), rows.Bytes(row, 1));
+  SIGHTLINE_ASSIGN_OR_RETURN(v1::SearchSession session,
+                             ParseSearch(rows.Text(row, 0), rows.Bytes(row, 1)));
+  session.set_namespace_(rows.Text(row, 2));
+  return session;
 }
 
-// Row `row` of (name, last_version).
+// Row `row` of (name, last_version, namespace).
 v1::VersionCounter ReadCounter(const Result& rows, int row) {
   v1::VersionCounter counter;
   counter.set_name(rows.Text(row, 0));
   counter.set_last_version(rows.Int(row, 1));
+  counter.set_namespace_(rows.Text(row, 2));
   return counter;
 }
 
-// Raises `counter_table`'s number for `name` to at least `version`.
-Status RaiseCounter(Connection& db, std::string_view counter_table, std::string_view name,
-                    int64_t version) {
+// Raises `counter_table`'s number for `name` in namespace `space` to at
+// least `version`.
+Status RaiseCounter(Connection& db, std::string_view counter_table, std::string_view space,
+                    std::string_view name, int64_t version) {
   return db
       .Exec("INSERT INTO " + std::string(counter_table) +
-                " AS c (name, last_version) VALUES ($1, $2) ON CONFLICT (name) DO UPDATE"
+                " AS c (namespace, name, last_version) VALUES ($1, $2, $3)"
+                " ON CONFLICT (namespace, name) DO UPDATE"
                 " SET last_version = GREATEST(c.last_version, EXCLUDED.last_version)",
-            Params().Text(name).Int(version))
+            Params().Text(space).Text(name).Int(version))
       .status();
 }
 
 // Inside the import's transaction: the rows of one record, checked by
-// CheckImportRecord, with the columns and bytes its Put method would write.
+// CheckImportRecord, with the columns and bytes its Put method would write,
+// in the namespace ImportedNamespace gives it.
 Status InsertRecord(Connection& db, const v1::StoreRecord& record) {
   switch (record.record_case()) {
     case v1::StoreRecord::kDemonstration: {
       const v1::Demonstration& demo = record.demonstration();
       SIGHTLINE_ASSIGN_OR_RETURN(const DemonstrationBlobs blobs, DemonstrationBlobsOf(demo));
       Params params;
-      params.Text(demo.id()).Text(demo.category()).Text(demo.source());
+      params.Text(ImportedNamespace(demo.namespace_()))
+          .Text(demo.id())
+          .Text(demo.category())
+          .Text(demo.source());
       if (demo.idempotency_key().empty()) {
         params.Null();  // as PutDemonstration: NULLs do not collide under UNIQUE
       } else {
@@ -112,35 +125,41 @@ Status InsertRecord(Connection& db, const v1::StoreRecord& record) {
           .Bytes(blobs.snapshots);
       return db
           .Exec(
-              "INSERT INTO demonstrations (id, category, source, idempotency_key, object_types,"
-              " snapshot_count, object_count, sha256, created_at_us, snapshots)"
-              " VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10)",
+              "INSERT INTO demonstrations (namespace, id, category, source, idempotency_key,"
+              " object_types, snapshot_count, object_count, sha256, created_at_us, snapshots)"
+              " VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11)",
               params)
           .status();
     }
     case v1::StoreRecord::kModel: {
       const v1::SceneModel& model = record.model();
+      const std::string space = ImportedNamespace(model.namespace_());
       SIGHTLINE_ASSIGN_OR_RETURN(const std::string bytes, ModelChecksumBytes(model));
-      SIGHTLINE_RETURN_IF_ERROR(db.Exec("INSERT INTO models (name, version, created_at_us, sha256,"
-                                        " bytes) VALUES ($1, $2, $3, $4, $5)",
-                                        Params()
-                                            .Text(model.name())
-                                            .Int(model.version())
-                                            .Int(TimestampToMicros(model.created_at()))
-                                            .Text(model.sha256())
-                                            .Bytes(bytes))
-                                    .status());
-      return RaiseCounter(db, "model_names", model.name(), model.version());
+      SIGHTLINE_RETURN_IF_ERROR(
+          db.Exec("INSERT INTO models (namespace, name, version, created_at_us, sha256, bytes)"
+                  " VALUES ($1, $2, $3, $4, $5, $6)",
+                  Params()
+                      .Text(space)
+                      .Text(model.name())
+                      .Int(model.version())
+                      .Int(TimestampToMicros(model.created_at()))
+                      .Text(model.sha256())
+                      .Bytes(bytes))
+              .status());
+      return RaiseCounter(db, "model_names", space, model.name(), model.version());
     }
-    case v1::StoreRecord::kModelCounter:
-      return RaiseCounter(db, "model_names", record.model_counter().name(),
-                          record.model_counter().last_version());
+    case v1::StoreRecord::kModelCounter: {
+      const v1::VersionCounter& counter = record.model_counter();
+      return RaiseCounter(db, "model_names", ImportedNamespace(counter.namespace_()),
+                          counter.name(), counter.last_version());
+    }
     case v1::StoreRecord::kJob: {
       const v1::JobRecord& job_record = record.job();
-      const v1::Job& job = job_record.job();
+      v1::Job job = job_record.job();
+      job.set_namespace_(ImportedNamespace(job.namespace_()));  // in its bytes too, as CreateJob
       SIGHTLINE_ASSIGN_OR_RETURN(const std::string bytes, DeterministicBytes(job));
       Params params;
-      params.Text(job.id()).Text(job.category()).Int(int64_t{job.state()});
+      params.Text(job.id()).Text(job.namespace_()).Text(job.category()).Int(int64_t{job.state()});
       if (job_record.worker().empty()) {
         params.Null().Null();  // held by nobody, as the job writers leave it
       } else {
@@ -151,18 +170,20 @@ Status InsertRecord(Connection& db, const v1::StoreRecord& record) {
           .Int(job_record.updated_at_micros());
       return db
           .Exec(
-              "INSERT INTO jobs (id, category, state, worker, lease_until_us, job,"
-              " created_at_us, updated_at_us) VALUES ($1, $2, $3, $4, $5, $6, $7, $8)",
+              "INSERT INTO jobs (id, namespace, category, state, worker, lease_until_us, job,"
+              " created_at_us, updated_at_us) VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9)",
               params)
           .status();
     }
     case v1::StoreRecord::kEnvironment: {
       const v1::Environment& environment = record.environment();
+      const std::string space = ImportedNamespace(environment.namespace_());
       SIGHTLINE_ASSIGN_OR_RETURN(const EnvironmentBlobs blobs, EnvironmentBlobsOf(environment));
       SIGHTLINE_RETURN_IF_ERROR(
-          db.Exec("INSERT INTO environments (name, version, created_at_us, sha256, header, map)"
-                  " VALUES ($1, $2, $3, $4, $5, $6)",
+          db.Exec("INSERT INTO environments (namespace, name, version, created_at_us, sha256,"
+                  " header, map) VALUES ($1, $2, $3, $4, $5, $6, $7)",
                   Params()
+                      .Text(space)
                       .Text(environment.name())
                       .Int(environment.version())
                       .Int(TimestampToMicros(environment.created_at()))
@@ -170,20 +191,25 @@ Status InsertRecord(Connection& db, const v1::StoreRecord& record) {
                       .Bytes(blobs.header)
                       .Bytes(blobs.map))
               .status());
-      return RaiseCounter(db, "environment_names", environment.name(), environment.version());
+      return RaiseCounter(db, "environment_names", space, environment.name(),
+                          environment.version());
     }
-    case v1::StoreRecord::kEnvironmentCounter:
-      return RaiseCounter(db, "environment_names", record.environment_counter().name(),
-                          record.environment_counter().last_version());
+    case v1::StoreRecord::kEnvironmentCounter: {
+      const v1::VersionCounter& counter = record.environment_counter();
+      return RaiseCounter(db, "environment_names", ImportedNamespace(counter.namespace_()),
+                          counter.name(), counter.last_version());
+    }
     case v1::StoreRecord::kSearch: {
-      const v1::SearchSession& session = record.search();
+      v1::SearchSession session = record.search();
+      session.set_namespace_(ImportedNamespace(session.namespace_()));  // in its body too
       SIGHTLINE_ASSIGN_OR_RETURN(const std::string body, SearchBodyOf(session));
       return db
           .Exec(
-              "INSERT INTO search_sessions (id, revision, state, created_at_us, updated_at_us,"
-              " body) VALUES ($1, $2, $3, $4, $5, $6)",
+              "INSERT INTO search_sessions (id, namespace, revision, state, created_at_us,"
+              " updated_at_us, body) VALUES ($1, $2, $3, $4, $5, $6, $7)",
               Params()
                   .Text(session.id())
+                  .Text(session.namespace_())
                   .Int(session.revision())
                   .Int(int64_t{session.state()})
                   .Int(TimestampToMicros(session.created_at()))
@@ -244,53 +270,57 @@ Status PostgresModelStore::ExportRecords(
   SIGHTLINE_RETURN_IF_ERROR(ForEachRow(
       *db,
       "SELECT id, category, source, idempotency_key, object_types, snapshot_count, object_count,"
-      " sha256, created_at_us, snapshots FROM demonstrations ORDER BY seq",
+      " sha256, created_at_us, namespace, snapshots FROM demonstrations ORDER BY seq",
       [&](const Result& rows, int row) -> Status {
         SIGHTLINE_ASSIGN_OR_RETURN(*record.mutable_demonstration(),
                                    ReadDemonstrationWithSnapshots(rows, row));
         return sink(record);
       }));
+  SIGHTLINE_RETURN_IF_ERROR(
+      ForEachRow(*db,
+                 "SELECT name, version, created_at_us, sha256, bytes, namespace FROM models"
+                 " ORDER BY namespace, name, version",
+                 [&](const Result& rows, int row) -> Status {
+                   SIGHTLINE_ASSIGN_OR_RETURN(
+                       *record.mutable_model(),
+                       VerifyModel(rows.Text(row, 5), rows.Text(row, 0), rows.Int(row, 1),
+                                   rows.Int(row, 2), rows.Text(row, 3), rows.Bytes(row, 4),
+                                   /*full=*/true));
+                   return sink(record);
+                 }));
   SIGHTLINE_RETURN_IF_ERROR(ForEachRow(
-      *db, "SELECT name, version, created_at_us, sha256, bytes FROM models ORDER BY name, version",
+      *db, "SELECT name, last_version, namespace FROM model_names ORDER BY namespace, name",
       [&](const Result& rows, int row) -> Status {
-        SIGHTLINE_ASSIGN_OR_RETURN(
-            *record.mutable_model(),
-            VerifyModel(rows.Text(row, 0), rows.Int(row, 1), rows.Int(row, 2), rows.Text(row, 3),
-                        rows.Bytes(row, 4), /*full=*/true));
+        *record.mutable_model_counter() = ReadCounter(rows, row);
         return sink(record);
       }));
-  SIGHTLINE_RETURN_IF_ERROR(ForEachRow(*db,
-                                       "SELECT name, last_version FROM model_names ORDER BY name",
-                                       [&](const Result& rows, int row) -> Status {
-                                         *record.mutable_model_counter() = ReadCounter(rows, row);
-                                         return sink(record);
-                                       }));
   SIGHTLINE_RETURN_IF_ERROR(ForEachRow(
-      *db, "SELECT id, job, worker, lease_until_us, updated_at_us FROM jobs ORDER BY seq",
+      *db,
+      "SELECT id, job, namespace, worker, lease_until_us, updated_at_us FROM jobs ORDER BY seq",
       [&](const Result& rows, int row) -> Status {
         SIGHTLINE_ASSIGN_OR_RETURN(*record.mutable_job(), ReadJobRecord(rows, row));
         return sink(record);
       }));
   SIGHTLINE_RETURN_IF_ERROR(ForEachRow(
       *db,
-      "SELECT name, version, created_at_us, sha256, header, map FROM environments"
-      " ORDER BY name, version",
+      "SELECT name, version, created_at_us, sha256, header, namespace, map FROM environments"
+      " ORDER BY namespace, name, version",
       [&](const Result& rows, int row) -> Status {
         SIGHTLINE_ASSIGN_OR_RETURN(*record.mutable_environment(), ReadEnvironment(rows, row));
         return sink(record);
       }));
+  SIGHTLINE_RETURN_IF_ERROR(ForEachRow(
+      *db, "SELECT name, last_version, namespace FROM environment_names ORDER BY namespace, name",
+      [&](const Result& rows, int row) -> Status {
+        *record.mutable_environment_counter() = ReadCounter(rows, row);
+        return sink(record);
+      }));
   SIGHTLINE_RETURN_IF_ERROR(
-      ForEachRow(*db, "SELECT name, last_version FROM environment_names ORDER BY name",
+      ForEachRow(*db, "SELECT id, body, namespace FROM search_sessions ORDER BY id",
                  [&](const Result& rows, int row) -> Status {
-                   *record.mutable_environment_counter() = ReadCounter(rows, row);
+                   SIGHTLINE_ASSIGN_OR_RETURN(*record.mutable_search(), ReadSearch(rows, row));
                    return sink(record);
                  }));
-  SIGHTLINE_RETURN_IF_ERROR(ForEachRow(*db, "SELECT id, body FROM search_sessions ORDER BY id",
-                                       [&](const Result& rows, int row) -> Status {
-                                         SIGHTLINE_ASSIGN_OR_RETURN(*record.mutable_search(),
-                                                                    ReadSearch(rows, row));
-                                         return sink(record);
-                                       }));
   SIGHTLINE_RETURN_IF_ERROR(ForEachRow(
       *db, "SELECT id, body FROM tokens ORDER BY seq", [&](const Result& rows, int row) -> Status {
         SIGHTLINE_ASSIGN_OR_RETURN(*record.mutable_token(),

@@ -2,7 +2,8 @@
 // row until its lease runs out; any worker may then claim it again, and the
 // old holder's writes are refused. Replicas claim with FOR UPDATE SKIP LOCKED,
 // so two never get the same job; every other write locks the job's row
-// (FOR UPDATE) before checking its holder and state.
+// (FOR UPDATE) before checking its holder and state. The queue spans every
+// namespace: workers learn for all of them, each job in its own.
 
 #include <limits>
 #include <string>
@@ -21,29 +22,35 @@ namespace {
 
 constexpr std::string_view kListing = "jobs";
 
-// Row `row` of (id, job, ...).
+// Row `row` of (id, job, namespace, ...). The namespace is the column's: a
+// job stored before namespaces does not name it in its bytes.
 StatusOr<v1::Job> ReadJob(const Result& rows, int row) {
-  return ParseJob(rows.Text(row, 0), rows.Bytes(row, 1));
+  SIGHTLINE_ASSIGN_OR_RETURN(v1::Job job, ParseJob(rows.Text(row, 0), rows.Bytes(row, 1)));
+  job.set_namespace_(rows.Text(row, 2));
+  return job;
 }
 
-// Inside a transaction on `db`: the job, its row locked until the
-// transaction ends.
-StatusOr<v1::Job> LockJob(Connection& db, std::string_view id) {
+// Inside a transaction on `db`: the job of namespace `space`, its row locked
+// until the transaction ends.
+StatusOr<v1::Job> LockJob(Connection& db, std::string_view space, std::string_view id) {
   SIGHTLINE_ASSIGN_OR_RETURN(
       const Result rows,
-      db.Exec("SELECT id, job FROM jobs WHERE id = $1 FOR UPDATE", Params().Text(id)));
+      db.Exec("SELECT id, job, namespace FROM jobs WHERE id = $1 AND namespace = $2 FOR UPDATE",
+              Params().Text(id).Text(space)));
   if (rows.rows() == 0) return JobNotFound(id);
   return ReadJob(rows, 0);
 }
 
-// As LockJob, and FAILED_PRECONDITION unless `worker` holds the job.
+// As LockJob in any namespace (workers serve them all), and
+// FAILED_PRECONDITION unless `worker` holds the job.
 StatusOr<v1::Job> LockHeldJob(Connection& db, std::string_view worker, std::string_view id) {
   SIGHTLINE_ASSIGN_OR_RETURN(
       const Result rows,
-      db.Exec("SELECT id, job, worker FROM jobs WHERE id = $1 FOR UPDATE", Params().Text(id)));
+      db.Exec("SELECT id, job, namespace, worker FROM jobs WHERE id = $1 FOR UPDATE",
+              Params().Text(id)));
   if (rows.rows() == 0) return JobNotFound(id);
   SIGHTLINE_ASSIGN_OR_RETURN(v1::Job job, ReadJob(rows, 0));
-  const std::string holder = rows.IsNull(0, 2) ? "" : rows.Text(0, 2);  // NULL: nobody
+  const std::string holder = rows.IsNull(0, 3) ? "" : rows.Text(0, 3);  // NULL: nobody
   SIGHTLINE_RETURN_IF_ERROR(CheckHeldBy(job, holder, worker));
   return job;
 }
@@ -70,18 +77,21 @@ Status WriteJob(Connection& db, const v1::Job& job, std::string_view worker, int
 
 }  // namespace
 
-StatusOr<v1::Job> PostgresModelStore::CreateJob(const v1::Job& job) {
+StatusOr<v1::Job> PostgresModelStore::CreateJob(std::string_view space, const v1::Job& job) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckNamespace(space));
   const int64_t now = NowMicros();
   SIGHTLINE_ASSIGN_OR_RETURN(v1::Job stored, NewJob(job, now));
+  stored.set_namespace_(std::string(space));
   SIGHTLINE_ASSIGN_OR_RETURN(const std::string bytes, DeterministicBytes(stored));
 
   SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
   // One statement: a transaction of its own.
   SIGHTLINE_RETURN_IF_ERROR(
-      db->Exec("INSERT INTO jobs (id, category, state, job, created_at_us, updated_at_us)"
-               " VALUES ($1, $2, $3, $4, $5, $5)",
+      db->Exec("INSERT INTO jobs (id, namespace, category, state, job, created_at_us,"
+               " updated_at_us) VALUES ($1, $2, $3, $4, $5, $6, $6)",
                Params()
                    .Text(stored.id())
+                   .Text(space)
                    .Text(stored.category())
                    .Int(int64_t{stored.state()})
                    .Bytes(bytes)
@@ -90,32 +100,40 @@ StatusOr<v1::Job> PostgresModelStore::CreateJob(const v1::Job& job) {
   return stored;
 }
 
-StatusOr<v1::Job> PostgresModelStore::GetJob(std::string_view id) {
+StatusOr<v1::Job> PostgresModelStore::GetJob(std::string_view space, std::string_view id) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckNamespace(space));
   SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
-  SIGHTLINE_ASSIGN_OR_RETURN(const Result rows,
-                             db->Exec("SELECT id, job FROM jobs WHERE id = $1", Params().Text(id)));
+  SIGHTLINE_ASSIGN_OR_RETURN(
+      const Result rows,
+      db->Exec("SELECT id, job, namespace FROM jobs WHERE id = $1 AND namespace = $2",
+               Params().Text(id).Text(space)));
   if (rows.rows() == 0) return JobNotFound(id);
   return ReadJob(rows, 0);
 }
 
-StatusOr<Page<v1::Job>> PostgresModelStore::ListJobs(std::string_view category,
+StatusOr<Page<v1::Job>> PostgresModelStore::ListJobs(std::string_view space,
+                                                     std::string_view category,
                                                      const PageRequest& page) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckNamespace(space));
   SIGHTLINE_ASSIGN_OR_RETURN(const std::optional<int64_t> before,
                              DecodeIntPageToken(kListing, page.page_token));
   const int size = EffectivePageSize(page);
   Params params;
-  params.Int(before.value_or(std::numeric_limits<int64_t>::max())).Int(int64_t{size} + 1);
+  params.Int(before.value_or(std::numeric_limits<int64_t>::max()))
+      .Int(int64_t{size} + 1)
+      .Text(space);
   if (!category.empty()) params.Text(category);
   SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
   SIGHTLINE_ASSIGN_OR_RETURN(
       const Result rows,
-      db->Exec(category.empty()
-                   ? "SELECT id, job, seq FROM jobs WHERE seq < $1 ORDER BY seq DESC LIMIT $2"
-                   : "SELECT id, job, seq FROM jobs WHERE seq < $1 AND category = $3"
-                     " ORDER BY seq DESC LIMIT $2",
+      db->Exec(category.empty() ? "SELECT id, job, namespace, seq FROM jobs"
+                                  " WHERE seq < $1 AND namespace = $3 ORDER BY seq DESC LIMIT $2"
+                                : "SELECT id, job, namespace, seq FROM jobs"
+                                  " WHERE seq < $1 AND namespace = $3 AND category = $4"
+                                  " ORDER BY seq DESC LIMIT $2",
                params));
   return ReadPage<v1::Job>(rows, size, ReadJob, [](const Result& r, int row) {
-    return EncodePageToken(kListing, r.Int(row, 2));
+    return EncodePageToken(kListing, r.Int(row, 3));
   });
 }
 
@@ -133,7 +151,7 @@ StatusOr<std::optional<v1::Job>> PostgresModelStore::ClaimJob(std::string_view w
     // right now is passed over, not waited for; one it has just claimed no
     // longer matches when re-checked after its commit.
     SIGHTLINE_ASSIGN_OR_RETURN(const Result rows,
-                               db->Exec("SELECT id, job FROM jobs"
+                               db->Exec("SELECT id, job, namespace FROM jobs"
                                         " WHERE state = $1 OR (state = $2 AND lease_until_us <= $3)"
                                         " ORDER BY seq LIMIT 1 FOR UPDATE SKIP LOCKED",
                                         Params()
@@ -176,7 +194,9 @@ StatusOr<v1::SceneModel> PostgresModelStore::CompleteJob(std::string_view worker
   SIGHTLINE_ASSIGN_OR_RETURN(v1::Job stored, LockHeldJob(*db, worker, job.id()));
   v1::SceneModel to_store = model;
   to_store.set_job_id(stored.id());
-  SIGHTLINE_ASSIGN_OR_RETURN(v1::SceneModel written, InsertModel(*db, std::move(to_store)));
+  // In the namespace of the stored job, whatever `job` names.
+  SIGHTLINE_ASSIGN_OR_RETURN(v1::SceneModel written,
+                             InsertModel(*db, stored.namespace_(), std::move(to_store)));
   const int64_t now = NowMicros();
   MarkSucceeded(stored, job, written, now);
   SIGHTLINE_RETURN_IF_ERROR(WriteJob(*db, stored, "", 0, now));
@@ -184,11 +204,12 @@ StatusOr<v1::SceneModel> PostgresModelStore::CompleteJob(std::string_view worker
   return written;
 }
 
-StatusOr<v1::Job> PostgresModelStore::CancelJob(std::string_view id) {
+StatusOr<v1::Job> PostgresModelStore::CancelJob(std::string_view space, std::string_view id) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckNamespace(space));
   SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
   Transaction txn(*db);
   SIGHTLINE_RETURN_IF_ERROR(txn.Begin());
-  SIGHTLINE_ASSIGN_OR_RETURN(v1::Job job, LockJob(*db, id));
+  SIGHTLINE_ASSIGN_OR_RETURN(v1::Job job, LockJob(*db, space, id));
   if (IsFinished(job.state())) return job;
   const int64_t now = NowMicros();
   MarkCancelled(job, now);
@@ -206,7 +227,8 @@ Status PostgresModelStore::ReleaseJobs(std::string_view worker) {
   {
     // Locked in seq order, as every other multi-row locker of jobs would.
     SIGHTLINE_ASSIGN_OR_RETURN(const Result rows,
-                               db->Exec("SELECT id, job FROM jobs WHERE state = $1 AND worker = $2"
+                               db->Exec("SELECT id, job, namespace FROM jobs"
+                                        " WHERE state = $1 AND worker = $2"
                                         " ORDER BY seq FOR UPDATE",
                                         Params().Int(int64_t{v1::JOB_STATE_RUNNING}).Text(worker)));
     for (int row = 0; row < rows.rows(); ++row) {

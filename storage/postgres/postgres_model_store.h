@@ -22,43 +22,54 @@ class PostgresModelStore final : public ModelStore {
   static StatusOr<std::unique_ptr<ModelStore>> Open(const std::string& conninfo,
                                                     PoolOptions options);
 
-  StatusOr<v1::Demonstration> PutDemonstration(const v1::Demonstration& demo) override;
-  StatusOr<v1::Demonstration> GetDemonstration(std::string_view id,
+  StatusOr<v1::Demonstration> PutDemonstration(std::string_view space,
+                                               const v1::Demonstration& demo) override;
+  StatusOr<v1::Demonstration> GetDemonstration(std::string_view space, std::string_view id,
                                                bool include_snapshots) override;
-  StatusOr<Page<v1::Demonstration>> ListDemonstrations(std::string_view category,
+  StatusOr<Page<v1::Demonstration>> ListDemonstrations(std::string_view space,
+                                                       std::string_view category,
                                                        const PageRequest& page) override;
-  Status DeleteDemonstration(std::string_view id) override;
-  StatusOr<std::vector<v1::Demonstration>> LoadCategory(std::string_view category) override;
+  Status DeleteDemonstration(std::string_view space, std::string_view id) override;
+  StatusOr<std::vector<v1::Demonstration>> LoadCategory(std::string_view space,
+                                                        std::string_view category) override;
 
-  StatusOr<v1::SceneModel> PutModel(const v1::SceneModel& model) override;
-  StatusOr<v1::SceneModel> GetModel(std::string_view name, int64_t version, bool full) override;
-  StatusOr<Page<v1::SceneModel>> ListModels(std::string_view name,
+  StatusOr<v1::SceneModel> PutModel(std::string_view space, const v1::SceneModel& model) override;
+  StatusOr<v1::SceneModel> GetModel(std::string_view space, std::string_view name, int64_t version,
+                                    bool full) override;
+  StatusOr<Page<v1::SceneModel>> ListModels(std::string_view space, std::string_view name,
                                             const PageRequest& page) override;
-  StatusOr<int> DeleteModel(std::string_view name, int64_t version) override;
-  StatusOr<std::map<std::string, int64_t>> LatestModelVersions() override;
+  StatusOr<int> DeleteModel(std::string_view space, std::string_view name,
+                            int64_t version) override;
+  StatusOr<std::map<std::string, int64_t>> LatestModelVersions(std::string_view space) override;
   StatusOr<bool> WaitForModelChange(std::chrono::milliseconds timeout) override;
 
-  StatusOr<v1::Job> CreateJob(const v1::Job& job) override;
-  StatusOr<v1::Job> GetJob(std::string_view id) override;
-  StatusOr<Page<v1::Job>> ListJobs(std::string_view category, const PageRequest& page) override;
+  StatusOr<v1::Job> CreateJob(std::string_view space, const v1::Job& job) override;
+  StatusOr<v1::Job> GetJob(std::string_view space, std::string_view id) override;
+  StatusOr<Page<v1::Job>> ListJobs(std::string_view space, std::string_view category,
+                                   const PageRequest& page) override;
   StatusOr<std::optional<v1::Job>> ClaimJob(std::string_view worker,
                                             std::chrono::seconds lease) override;
   Status UpdateJob(std::string_view worker, const v1::Job& job,
                    std::chrono::seconds lease) override;
   StatusOr<v1::SceneModel> CompleteJob(std::string_view worker, const v1::Job& job,
                                        const v1::SceneModel& model) override;
-  StatusOr<v1::Job> CancelJob(std::string_view id) override;
+  StatusOr<v1::Job> CancelJob(std::string_view space, std::string_view id) override;
   Status ReleaseJobs(std::string_view worker) override;
 
-  StatusOr<v1::Environment> PutEnvironment(const v1::Environment& environment) override;
-  StatusOr<v1::Environment> GetEnvironment(std::string_view name, int64_t version,
-                                           bool include_cells) override;
-  StatusOr<Page<v1::Environment>> ListEnvironments(const PageRequest& page) override;
-  StatusOr<int> DeleteEnvironment(std::string_view name, int64_t version) override;
+  StatusOr<v1::Environment> PutEnvironment(std::string_view space,
+                                           const v1::Environment& environment) override;
+  StatusOr<v1::Environment> GetEnvironment(std::string_view space, std::string_view name,
+                                           int64_t version, bool include_cells) override;
+  StatusOr<Page<v1::Environment>> ListEnvironments(std::string_view space,
+                                                   const PageRequest& page) override;
+  StatusOr<int> DeleteEnvironment(std::string_view space, std::string_view name,
+                                  int64_t version) override;
 
-  StatusOr<v1::SearchSession> CreateSearch(const v1::SearchSession& session) override;
-  StatusOr<v1::SearchSession> GetSearch(std::string_view id) override;
-  StatusOr<v1::SearchSession> UpdateSearch(const v1::SearchSession& session) override;
+  StatusOr<v1::SearchSession> CreateSearch(std::string_view space,
+                                           const v1::SearchSession& session) override;
+  StatusOr<v1::SearchSession> GetSearch(std::string_view space, std::string_view id) override;
+  StatusOr<v1::SearchSession> UpdateSearch(std::string_view space,
+                                           const v1::SearchSession& session) override;
   StatusOr<int> ExpireSearches(std::chrono::system_clock::time_point idle_before,
                                std::chrono::system_clock::time_point delete_before) override;
 
@@ -77,8 +88,10 @@ class PostgresModelStore final : public ModelStore {
       : conninfo_(conninfo), pool_(std::move(conninfo), options) {}
 
   // Inside a caller's transaction on `db`: the next version of model.name()
-  // stored, and every replica notified when the transaction commits.
-  static StatusOr<v1::SceneModel> InsertModel(Connection& db, v1::SceneModel model);
+  // in namespace `space` stored, and every replica notified when the
+  // transaction commits.
+  static StatusOr<v1::SceneModel> InsertModel(Connection& db, std::string_view space,
+                                              v1::SceneModel model);
 
   const std::string conninfo_;
   Pool pool_;

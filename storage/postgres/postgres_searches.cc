@@ -20,9 +20,13 @@ namespace {
 // never lock the same rows in opposite orders (a deadlock).
 constexpr int64_t kExpiryLock = 0x7369676874'657870LL;
 
-// Row `row` of (id, body, ...).
+// Row `row` of (id, body, namespace, ...). The namespace is the column's: a
+// session stored before namespaces does not name it in its body.
 StatusOr<v1::SearchSession> ReadSearch(const Result& rows, int row) {
-  return ParseSearch(rows.Text(row, 0), rows.Bytes(row, 1));
+  SIGHTLINE_ASSIGN_OR_RETURN(v1::SearchSession session,
+                             ParseSearch(rows.Text(row, 0), rows.Bytes(row, 1)));
+  session.set_namespace_(rows.Text(row, 2));
+  return session;
 }
 
 // Rewrites the session's row, columns and body from `session`.
@@ -43,18 +47,22 @@ Status WriteSearch(Connection& db, const v1::SearchSession& session) {
 
 }  // namespace
 
-StatusOr<v1::SearchSession> PostgresModelStore::CreateSearch(const v1::SearchSession& session) {
+StatusOr<v1::SearchSession> PostgresModelStore::CreateSearch(std::string_view space,
+                                                             const v1::SearchSession& session) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckNamespace(space));
   const int64_t now = NowMicros();
   SIGHTLINE_ASSIGN_OR_RETURN(v1::SearchSession stored, NewSearch(session, now));
+  stored.set_namespace_(std::string(space));
   SIGHTLINE_ASSIGN_OR_RETURN(const std::string body, DeterministicBytes(stored));
 
   SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
   // One statement: a transaction of its own.
   SIGHTLINE_RETURN_IF_ERROR(
-      db->Exec("INSERT INTO search_sessions (id, revision, state, created_at_us, updated_at_us,"
-               " body) VALUES ($1, $2, $3, $4, $4, $5)",
+      db->Exec("INSERT INTO search_sessions (id, namespace, revision, state, created_at_us,"
+               " updated_at_us, body) VALUES ($1, $2, $3, $4, $5, $5, $6)",
                Params()
                    .Text(stored.id())
+                   .Text(space)
                    .Int(stored.revision())
                    .Int(int64_t{stored.state()})
                    .Int(now)
@@ -63,16 +71,21 @@ StatusOr<v1::SearchSession> PostgresModelStore::CreateSearch(const v1::SearchSes
   return stored;
 }
 
-StatusOr<v1::SearchSession> PostgresModelStore::GetSearch(std::string_view id) {
+StatusOr<v1::SearchSession> PostgresModelStore::GetSearch(std::string_view space,
+                                                          std::string_view id) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckNamespace(space));
   SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
   SIGHTLINE_ASSIGN_OR_RETURN(
       const Result rows,
-      db->Exec("SELECT id, body FROM search_sessions WHERE id = $1", Params().Text(id)));
+      db->Exec("SELECT id, body, namespace FROM search_sessions WHERE id = $1 AND namespace = $2",
+               Params().Text(id).Text(space)));
   if (rows.rows() == 0) return SearchNotFound(id);
   return ReadSearch(rows, 0);
 }
 
-StatusOr<v1::SearchSession> PostgresModelStore::UpdateSearch(const v1::SearchSession& session) {
+StatusOr<v1::SearchSession> PostgresModelStore::UpdateSearch(std::string_view space,
+                                                             const v1::SearchSession& session) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckNamespace(space));
   SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
   // The row lock holds from the revision check to the commit: a concurrent
   // update of the same revision waits here, then sees the new revision.
@@ -80,15 +93,16 @@ StatusOr<v1::SearchSession> PostgresModelStore::UpdateSearch(const v1::SearchSes
   SIGHTLINE_RETURN_IF_ERROR(txn.Begin());
   int64_t created_at_us = 0;
   {
-    SIGHTLINE_ASSIGN_OR_RETURN(
-        const Result rows,
-        db->Exec("SELECT revision, created_at_us FROM search_sessions WHERE id = $1 FOR UPDATE",
-                 Params().Text(session.id())));
+    SIGHTLINE_ASSIGN_OR_RETURN(const Result rows,
+                               db->Exec("SELECT revision, created_at_us FROM search_sessions"
+                                        " WHERE id = $1 AND namespace = $2 FOR UPDATE",
+                                        Params().Text(session.id()).Text(space)));
     if (rows.rows() == 0) return SearchNotFound(session.id());
     SIGHTLINE_RETURN_IF_ERROR(CheckRevision(session, rows.Int(0, 0)));
     created_at_us = rows.Int(0, 1);
   }
   v1::SearchSession stored = Revised(session, created_at_us, NowMicros());
+  stored.set_namespace_(std::string(space));  // whatever the caller's copy says
   SIGHTLINE_RETURN_IF_ERROR(WriteSearch(*db, stored));
   SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
   return stored;
@@ -112,7 +126,8 @@ StatusOr<int> PostgresModelStore::ExpireSearches(
     // row is re-checked, and is no longer idle.
     SIGHTLINE_ASSIGN_OR_RETURN(
         const Result rows,
-        db->Exec("SELECT id, body FROM search_sessions WHERE state = $1 AND updated_at_us < $2"
+        db->Exec("SELECT id, body, namespace FROM search_sessions"
+                 " WHERE state = $1 AND updated_at_us < $2"
                  " ORDER BY id FOR UPDATE",
                  Params().Int(int64_t{v1::SEARCH_ACTIVE}).Int(ToMicros(idle_before))));
     for (int row = 0; row < rows.rows(); ++row) {

@@ -8,7 +8,7 @@
 namespace sightline::storage::sqlite {
 
 // A row of (id, category, source, idempotency_key, object_types,
-// snapshot_count, object_count, sha256, created_at_us, snapshots): the
+// snapshot_count, object_count, sha256, created_at_us, namespace, snapshots): the
 // demonstration as GetDemonstration(id, true) returns it, its snapshots
 // checked against the stored sha256.
 StatusOr<v1::Demonstration> ReadDemonstrationWithSnapshots(const Statement& row);

@@ -108,6 +108,95 @@ CREATE TABLE tokens (
   body          BLOB NOT NULL      -- v1.StoredToken; agrees with the columns above
 );
 )sql"},
+    // Namespaces. Names, versions and idempotency keys become per namespace,
+    // so the tables keyed by them are rebuilt (SQLite cannot change a key in
+    // place); the others gain a column. Every existing row goes to 'default',
+    // the namespace of a server without auth. The demonstrations' AUTOINCREMENT
+    // counter is carried over, so a sequence number is never handed out twice.
+    {5, "namespaces", R"sql(
+CREATE TABLE demonstrations_new (
+  seq             INTEGER PRIMARY KEY AUTOINCREMENT,
+  id              TEXT NOT NULL UNIQUE,
+  namespace       TEXT NOT NULL,
+  category        TEXT NOT NULL,
+  source          TEXT NOT NULL,
+  idempotency_key TEXT,
+  object_types    BLOB NOT NULL,
+  snapshot_count  INTEGER NOT NULL,
+  object_count    INTEGER NOT NULL,
+  sha256          TEXT NOT NULL,
+  created_at_us   INTEGER NOT NULL,
+  snapshots       BLOB NOT NULL,
+  UNIQUE (namespace, idempotency_key)
+);
+INSERT INTO demonstrations_new
+  SELECT seq, id, 'default', category, source, idempotency_key, object_types, snapshot_count,
+         object_count, sha256, created_at_us, snapshots
+  FROM demonstrations;
+DELETE FROM sqlite_sequence WHERE name = 'demonstrations_new';
+INSERT INTO sqlite_sequence (name, seq)
+  SELECT 'demonstrations_new', seq FROM sqlite_sequence WHERE name = 'demonstrations';
+DROP TABLE demonstrations;
+ALTER TABLE demonstrations_new RENAME TO demonstrations;
+CREATE INDEX demonstrations_by_category ON demonstrations (namespace, category, seq);
+CREATE INDEX demonstrations_by_namespace ON demonstrations (namespace, seq);
+
+CREATE TABLE models_new (
+  namespace     TEXT NOT NULL,
+  name          TEXT NOT NULL,
+  version       INTEGER NOT NULL CHECK (version > 0),
+  created_at_us INTEGER NOT NULL,
+  sha256        TEXT NOT NULL,
+  bytes         BLOB NOT NULL,     -- v1.SceneModel without sha256, created_at, namespace
+  PRIMARY KEY (namespace, name, version)
+);
+INSERT INTO models_new
+  SELECT 'default', name, version, created_at_us, sha256, bytes FROM models;
+DROP TABLE models;
+ALTER TABLE models_new RENAME TO models;
+
+CREATE TABLE model_names_new (
+  namespace    TEXT NOT NULL,
+  name         TEXT NOT NULL,
+  last_version INTEGER NOT NULL CHECK (last_version > 0),
+  PRIMARY KEY (namespace, name)
+) WITHOUT ROWID;
+INSERT INTO model_names_new SELECT 'default', name, last_version FROM model_names;
+DROP TABLE model_names;
+ALTER TABLE model_names_new RENAME TO model_names;
+
+CREATE TABLE environments_new (
+  namespace     TEXT NOT NULL,
+  name          TEXT NOT NULL,
+  version       INTEGER NOT NULL CHECK (version > 0),
+  created_at_us INTEGER NOT NULL,
+  sha256        TEXT NOT NULL,
+  header        BLOB NOT NULL,
+  map           BLOB NOT NULL,
+  PRIMARY KEY (namespace, name, version)
+);
+INSERT INTO environments_new
+  SELECT 'default', name, version, created_at_us, sha256, header, map FROM environments;
+DROP TABLE environments;
+ALTER TABLE environments_new RENAME TO environments;
+
+CREATE TABLE environment_names_new (
+  namespace    TEXT NOT NULL,
+  name         TEXT NOT NULL,
+  last_version INTEGER NOT NULL CHECK (last_version > 0),
+  PRIMARY KEY (namespace, name)
+) WITHOUT ROWID;
+INSERT INTO environment_names_new SELECT 'default', name, last_version FROM environment_names;
+DROP TABLE environment_names;
+ALTER TABLE environment_names_new RENAME TO environment_names;
+
+ALTER TABLE jobs ADD COLUMN namespace TEXT NOT NULL DEFAULT 'default';
+DROP INDEX jobs_by_category;
+CREATE INDEX jobs_by_category ON jobs (namespace, category, seq);
+CREATE INDEX jobs_by_namespace ON jobs (namespace, seq);
+
+ALTER TABLE search_sessions ADD COLUMN namespace TEXT NOT NULL DEFAULT 'default';
+)sql"},
 };
 
 StatusOr<int64_t> CurrentVersion(Connection& db) {

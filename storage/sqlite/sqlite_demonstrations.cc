@@ -22,13 +22,13 @@ constexpr std::string_view kListing = "demonstrations";
 // `snapshots` or `seq` selects it next, as column kExtraColumn.
 #define DEMONSTRATION_COLUMNS                                                           \
   "id, category, source, idempotency_key, object_types, snapshot_count, object_count, " \
-  "sha256, created_at_us"
-constexpr int kExtraColumn = 9;
+  "sha256, created_at_us, namespace"
+constexpr int kExtraColumn = 10;
 
 // The metadata of a demonstration row, without snapshots.
 StatusOr<v1::Demonstration> ReadDemonstration(const Statement& row) {
   SIGHTLINE_ASSIGN_OR_RETURN(v1::Demonstration demo,
-                             DemonstrationWithObjectTypes(row.Text(0), row.Blob(4)));
+                             DemonstrationWithObjectTypes(row.Text(9), row.Text(0), row.Blob(4)));
   demo.set_category(row.Text(1));
   demo.set_source(row.Text(2));
   demo.set_idempotency_key(row.Text(3));  // NULL reads as ""
@@ -47,18 +47,22 @@ StatusOr<v1::Demonstration> ReadDemonstrationWithSnapshots(const Statement& row)
   return demo;
 }
 
-StatusOr<v1::Demonstration> SqliteModelStore::PutDemonstration(const v1::Demonstration& demo) {
+StatusOr<v1::Demonstration> SqliteModelStore::PutDemonstration(std::string_view space,
+                                                               const v1::Demonstration& demo) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckNamespace(space));
   // Serializing and hashing are the expensive part: done before the lock.
   SIGHTLINE_ASSIGN_OR_RETURN(DemonstrationToInsert prepared, PrepareDemonstration(demo));
   v1::Demonstration& stored = prepared.demo;
+  stored.set_namespace_(std::string(space));
 
   std::lock_guard lock(mu_);
   Transaction txn(*db_);
   SIGHTLINE_RETURN_IF_ERROR(txn.Begin());
   if (!demo.idempotency_key().empty()) {
-    Statement query = db_->Prepare("SELECT " DEMONSTRATION_COLUMNS
-                                   " FROM demonstrations WHERE idempotency_key = ?1");
-    query.Bind(1, demo.idempotency_key());
+    Statement query =
+        db_->Prepare("SELECT " DEMONSTRATION_COLUMNS
+                     " FROM demonstrations WHERE namespace = ?1 AND idempotency_key = ?2");
+    query.Bind(1, space).Bind(2, demo.idempotency_key());
     SIGHTLINE_ASSIGN_OR_RETURN(const bool found, query.Step());
     if (found) {
       SIGHTLINE_ASSIGN_OR_RETURN(v1::Demonstration existing, ReadDemonstration(query));
@@ -68,8 +72,9 @@ StatusOr<v1::Demonstration> SqliteModelStore::PutDemonstration(const v1::Demonst
 
   const int64_t now = NowMicros();
   *stored.mutable_created_at() = MicrosToTimestamp(now);
-  Statement insert = db_->Prepare("INSERT INTO demonstrations (" DEMONSTRATION_COLUMNS
-                                  ", snapshots) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
+  Statement insert =
+      db_->Prepare("INSERT INTO demonstrations (" DEMONSTRATION_COLUMNS
+                   ", snapshots) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)");
   insert.Bind(1, stored.id()).Bind(2, stored.category()).Bind(3, stored.source());
   if (stored.idempotency_key().empty()) {
     insert.BindNull(4);  // NULLs do not collide under UNIQUE; "" would
@@ -81,61 +86,71 @@ StatusOr<v1::Demonstration> SqliteModelStore::PutDemonstration(const v1::Demonst
       .Bind(7, int64_t{stored.object_count()})
       .Bind(8, stored.sha256())
       .Bind(9, now)
-      .BindBlob(10, prepared.snapshots);
+      .Bind(10, space)
+      .BindBlob(11, prepared.snapshots);
   SIGHTLINE_RETURN_IF_ERROR(insert.Run());
   SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
   return std::move(stored);
 }
 
-StatusOr<v1::Demonstration> SqliteModelStore::GetDemonstration(std::string_view id,
+StatusOr<v1::Demonstration> SqliteModelStore::GetDemonstration(std::string_view space,
+                                                               std::string_view id,
                                                                bool include_snapshots) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckNamespace(space));
   std::lock_guard lock(mu_);
-  Statement query = db_->Prepare(include_snapshots ? "SELECT " DEMONSTRATION_COLUMNS
-                                                     ", snapshots FROM demonstrations WHERE id = ?1"
-                                                   : "SELECT " DEMONSTRATION_COLUMNS
-                                                     " FROM demonstrations WHERE id = ?1");
-  query.Bind(1, id);
+  Statement query = db_->Prepare(
+      include_snapshots ? "SELECT " DEMONSTRATION_COLUMNS
+                          ", snapshots FROM demonstrations WHERE id = ?1 AND namespace = ?2"
+                        : "SELECT " DEMONSTRATION_COLUMNS
+                          " FROM demonstrations WHERE id = ?1 AND namespace = ?2");
+  query.Bind(1, id).Bind(2, space);
   SIGHTLINE_ASSIGN_OR_RETURN(const bool found, query.Step());
   if (!found) return DemonstrationNotFound(id);
   return include_snapshots ? ReadDemonstrationWithSnapshots(query) : ReadDemonstration(query);
 }
 
-StatusOr<Page<v1::Demonstration>> SqliteModelStore::ListDemonstrations(std::string_view category,
+StatusOr<Page<v1::Demonstration>> SqliteModelStore::ListDemonstrations(std::string_view space,
+                                                                       std::string_view category,
                                                                        const PageRequest& page) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckNamespace(space));
   SIGHTLINE_ASSIGN_OR_RETURN(const std::optional<int64_t> after,
                              DecodeIntPageToken(kListing, page.page_token));
   const int size = EffectivePageSize(page);
   std::lock_guard lock(mu_);
   Statement query = db_->Prepare(
       category.empty() ? "SELECT " DEMONSTRATION_COLUMNS
-                         ", seq FROM demonstrations WHERE seq > ?1 ORDER BY seq LIMIT ?2"
+                         ", seq FROM demonstrations WHERE namespace = ?3 AND seq > ?1"
+                         " ORDER BY seq LIMIT ?2"
                        : "SELECT " DEMONSTRATION_COLUMNS
-                         ", seq FROM demonstrations WHERE seq > ?1 AND category = ?3"
-                         " ORDER BY seq LIMIT ?2");
-  query.Bind(1, after.value_or(0)).Bind(2, int64_t{size} + 1);
-  if (!category.empty()) query.Bind(3, category);
+                         ", seq FROM demonstrations WHERE namespace = ?3 AND category = ?4"
+                         " AND seq > ?1 ORDER BY seq LIMIT ?2");
+  query.Bind(1, after.value_or(0)).Bind(2, int64_t{size} + 1).Bind(3, space);
+  if (!category.empty()) query.Bind(4, category);
   return ReadPage<v1::Demonstration>(query, size, ReadDemonstration, [](const Statement& row) {
     return EncodePageToken(kListing, row.Int(kExtraColumn));
   });
 }
 
-Status SqliteModelStore::DeleteDemonstration(std::string_view id) {
+Status SqliteModelStore::DeleteDemonstration(std::string_view space, std::string_view id) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckNamespace(space));
   std::lock_guard lock(mu_);
   Transaction txn(*db_);
   SIGHTLINE_RETURN_IF_ERROR(txn.Begin());
-  Statement remove = db_->Prepare("DELETE FROM demonstrations WHERE id = ?1");
-  remove.Bind(1, id);
+  Statement remove = db_->Prepare("DELETE FROM demonstrations WHERE id = ?1 AND namespace = ?2");
+  remove.Bind(1, id).Bind(2, space);
   SIGHTLINE_RETURN_IF_ERROR(remove.Run());
   if (db_->Changes() == 0) return DemonstrationNotFound(id);
   return txn.Commit();
 }
 
-StatusOr<std::vector<v1::Demonstration>> SqliteModelStore::LoadCategory(std::string_view category) {
+StatusOr<std::vector<v1::Demonstration>> SqliteModelStore::LoadCategory(std::string_view space,
+                                                                        std::string_view category) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckNamespace(space));
   std::lock_guard lock(mu_);
   Statement query = db_->Prepare("SELECT " DEMONSTRATION_COLUMNS
-                                 ", snapshots FROM demonstrations WHERE category = ?1"
-                                 " ORDER BY seq");
-  query.Bind(1, category);
+                                 ", snapshots FROM demonstrations WHERE namespace = ?1"
+                                 " AND category = ?2 ORDER BY seq");
+  query.Bind(1, space).Bind(2, category);
   std::vector<v1::Demonstration> demos;
   while (true) {
     SIGHTLINE_ASSIGN_OR_RETURN(const bool row, query.Step());

@@ -75,25 +75,28 @@ StatusOr<v1::StoreRecord> ReadDemonstrationRecord(const Statement& row) {
   return record;
 }
 
-// (name, version, created_at_us, sha256, bytes): the full view, verified.
+// (name, version, created_at_us, sha256, bytes, namespace): the full view,
+// verified.
 StatusOr<v1::StoreRecord> ReadModelRecord(const Statement& row) {
-  SIGHTLINE_ASSIGN_OR_RETURN(
-      v1::SceneModel model,
-      VerifyModel(row.Text(0), row.Int(1), row.Int(2), row.Text(3), row.Blob(4), /*full=*/true));
+  SIGHTLINE_ASSIGN_OR_RETURN(v1::SceneModel model,
+                             VerifyModel(row.Text(5), row.Text(0), row.Int(1), row.Int(2),
+                                         row.Text(3), row.Blob(4), /*full=*/true));
   v1::StoreRecord record;
   record.mutable_model()->Swap(&model);
   return record;
 }
 
-// (name, last_version) of model_names or environment_names.
+// (name, last_version, namespace) of model_names or environment_names.
 void ReadCounter(const Statement& row, v1::VersionCounter& counter) {
   counter.set_name(row.Text(0));
   counter.set_last_version(row.Int(1));
+  counter.set_namespace_(row.Text(2));
 }
 
-// (id, job, worker, lease_until_us, updated_at_us).
+// (id, job, worker, lease_until_us, updated_at_us, namespace).
 StatusOr<v1::StoreRecord> ReadJobRecord(const Statement& row) {
   SIGHTLINE_ASSIGN_OR_RETURN(v1::Job job, ParseJob(row.Text(0), row.Blob(1)));
+  job.set_namespace_(row.Text(5));
   v1::StoreRecord record;
   v1::JobRecord& out = *record.mutable_job();
   out.mutable_job()->Swap(&job);
@@ -103,21 +106,22 @@ StatusOr<v1::StoreRecord> ReadJobRecord(const Statement& row) {
   return record;
 }
 
-// (name, version, created_at_us, sha256, header, map): what
-// GetEnvironment(name, version, true) returns, the map checked against sha256.
+// (name, version, created_at_us, sha256, header, namespace, map): what
+// GetEnvironment returns with cells, the map checked against sha256.
 StatusOr<v1::StoreRecord> ReadEnvironmentRecord(const Statement& row) {
-  SIGHTLINE_ASSIGN_OR_RETURN(
-      v1::Environment environment,
-      EnvironmentWithoutCells(row.Text(0), row.Int(1), row.Int(2), row.Text(3), row.Blob(4)));
-  SIGHTLINE_RETURN_IF_ERROR(AttachCells(environment, row.Blob(5)));
+  SIGHTLINE_ASSIGN_OR_RETURN(v1::Environment environment,
+                             EnvironmentWithoutCells(row.Text(5), row.Text(0), row.Int(1),
+                                                     row.Int(2), row.Text(3), row.Blob(4)));
+  SIGHTLINE_RETURN_IF_ERROR(AttachCells(environment, row.Blob(6)));
   v1::StoreRecord record;
   record.mutable_environment()->Swap(&environment);
   return record;
 }
 
-// (id, body): the session as GetSearch returns it.
+// (id, body, namespace): the session as GetSearch returns it.
 StatusOr<v1::StoreRecord> ReadSearchRecord(const Statement& row) {
   SIGHTLINE_ASSIGN_OR_RETURN(v1::SearchSession session, ParseSearch(row.Text(0), row.Blob(1)));
+  session.set_namespace_(row.Text(2));
   v1::StoreRecord record;
   record.mutable_search()->Swap(&session);
   return record;
@@ -146,16 +150,16 @@ Status CheckEmpty(Connection& db) {
   return Status::Ok();
 }
 
-// Raises the counter of `name` in `counter_table` (model_names or
-// environment_names, never user input: it is spliced into the SQL) to at
-// least `version`.
-Status RaiseCounter(Connection& db, std::string_view counter_table, std::string_view name,
-                    int64_t version) {
+// Raises the counter of `name` in namespace `recorded` (as ImportedNamespace
+// reads it) in `counter_table` (model_names or environment_names, never user
+// input: it is spliced into the SQL) to at least `version`.
+Status RaiseCounter(Connection& db, std::string_view counter_table, std::string_view recorded,
+                    std::string_view name, int64_t version) {
   Statement upsert = db.Prepare("INSERT INTO " + std::string(counter_table) +
-                                " (name, last_version) VALUES (?1, ?2)"
-                                " ON CONFLICT (name) DO UPDATE"
+                                " (namespace, name, last_version) VALUES (?1, ?2, ?3)"
+                                " ON CONFLICT (namespace, name) DO UPDATE"
                                 " SET last_version = MAX(last_version, excluded.last_version)");
-  upsert.Bind(1, name).Bind(2, version);
+  upsert.Bind(1, ImportedNamespace(recorded)).Bind(2, name).Bind(3, version);
   return upsert.Run();
 }
 
@@ -163,8 +167,8 @@ Status InsertDemonstration(Connection& db, const v1::Demonstration& demo) {
   SIGHTLINE_ASSIGN_OR_RETURN(const DemonstrationBlobs blobs, DemonstrationBlobsOf(demo));
   Statement insert = db.Prepare(
       "INSERT INTO demonstrations (id, category, source, idempotency_key, object_types,"
-      " snapshot_count, object_count, sha256, created_at_us, snapshots)"
-      " VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
+      " snapshot_count, object_count, sha256, created_at_us, snapshots, namespace)"
+      " VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)");
   insert.Bind(1, demo.id()).Bind(2, demo.category()).Bind(3, demo.source());
   if (demo.idempotency_key().empty()) {
     insert.BindNull(4);  // as PutDemonstration: NULLs do not collide under UNIQUE
@@ -176,23 +180,25 @@ Status InsertDemonstration(Connection& db, const v1::Demonstration& demo) {
       .Bind(7, int64_t{demo.object_count()})
       .Bind(8, demo.sha256())
       .Bind(9, TimestampToMicros(demo.created_at()))
-      .BindBlob(10, blobs.snapshots);
+      .BindBlob(10, blobs.snapshots)
+      .Bind(11, ImportedNamespace(demo.namespace_()));
   return insert.Run();
 }
 
 Status InsertModel(Connection& db, const v1::SceneModel& model) {
   SIGHTLINE_ASSIGN_OR_RETURN(const std::string bytes, ModelChecksumBytes(model));
   Statement insert = db.Prepare(
-      "INSERT INTO models (name, version, created_at_us, sha256, bytes)"
-      " VALUES (?1, ?2, ?3, ?4, ?5)");
-  insert.Bind(1, model.name())
+      "INSERT INTO models (name, version, created_at_us, sha256, bytes, namespace)"
+      " VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
+  insert.Bind(6, ImportedNamespace(model.namespace_()))
+      .Bind(1, model.name())
       .Bind(2, model.version())
       .Bind(3, TimestampToMicros(model.created_at()))
       .Bind(4, model.sha256())
       .BindBlob(5, bytes);
   SIGHTLINE_RETURN_IF_ERROR(insert.Run());
   // A file without counter records still never hands this number out again.
-  return RaiseCounter(db, "model_names", model.name(), model.version());
+  return RaiseCounter(db, "model_names", model.namespace_(), model.name(), model.version());
 }
 
 Status InsertJob(Connection& db, const v1::JobRecord& record) {
@@ -200,7 +206,7 @@ Status InsertJob(Connection& db, const v1::JobRecord& record) {
   SIGHTLINE_ASSIGN_OR_RETURN(const std::string bytes, DeterministicBytes(job));
   Statement insert = db.Prepare(
       "INSERT INTO jobs (id, category, state, worker, lease_until_us, job, created_at_us,"
-      " updated_at_us) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
+      " updated_at_us, namespace) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
   insert.Bind(1, job.id()).Bind(2, job.category()).Bind(3, int64_t{job.state()});
   if (record.worker().empty()) {  // as WriteJobLocked: no holder, no lease
     insert.BindNull(4).BindNull(5);
@@ -209,36 +215,41 @@ Status InsertJob(Connection& db, const v1::JobRecord& record) {
   }
   insert.BindBlob(6, bytes)
       .Bind(7, TimestampToMicros(job.created_at()))
-      .Bind(8, record.updated_at_micros());
+      .Bind(8, record.updated_at_micros())
+      .Bind(9, ImportedNamespace(job.namespace_()));
   return insert.Run();
 }
 
 Status InsertEnvironment(Connection& db, const v1::Environment& environment) {
   SIGHTLINE_ASSIGN_OR_RETURN(const EnvironmentBlobs blobs, EnvironmentBlobsOf(environment));
   Statement insert = db.Prepare(
-      "INSERT INTO environments (name, version, created_at_us, sha256, header, map)"
-      " VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
+      "INSERT INTO environments (name, version, created_at_us, sha256, header, map, namespace)"
+      " VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)");
   insert.Bind(1, environment.name())
       .Bind(2, environment.version())
       .Bind(3, TimestampToMicros(environment.created_at()))
       .Bind(4, environment.sha256())
       .BindBlob(5, blobs.header)
-      .BindBlob(6, blobs.map);
+      .BindBlob(6, blobs.map)
+      .Bind(7, ImportedNamespace(environment.namespace_()));
   SIGHTLINE_RETURN_IF_ERROR(insert.Run());
-  return RaiseCounter(db, "environment_names", environment.name(), environment.version());
+  return RaiseCounter(db, "environment_names", environment.namespace_(), environment.name(),
+                      environment.version());
 }
 
 Status InsertSearch(Connection& db, const v1::SearchSession& session) {
   SIGHTLINE_ASSIGN_OR_RETURN(const std::string body, SearchBodyOf(session));
   Statement insert = db.Prepare(
-      "INSERT INTO search_sessions (id, revision, state, created_at_us, updated_at_us, body)"
-      " VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
+      "INSERT INTO search_sessions"
+      " (id, revision, state, created_at_us, updated_at_us, body, namespace)"
+      " VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)");
   insert.Bind(1, session.id())
       .Bind(2, session.revision())
       .Bind(3, int64_t{session.state()})
       .Bind(4, TimestampToMicros(session.created_at()))
       .Bind(5, TimestampToMicros(session.updated_at()))
-      .BindBlob(6, body);
+      .BindBlob(6, body)
+      .Bind(7, ImportedNamespace(session.namespace_()));
   return insert.Run();
 }
 
@@ -268,14 +279,15 @@ Status InsertRecord(Connection& db, const v1::StoreRecord& record) {
     case v1::StoreRecord::kModel:
       return InsertModel(db, record.model());
     case v1::StoreRecord::kModelCounter:
-      return RaiseCounter(db, "model_names", record.model_counter().name(),
-                          record.model_counter().last_version());
+      return RaiseCounter(db, "model_names", record.model_counter().namespace_(),
+                          record.model_counter().name(), record.model_counter().last_version());
     case v1::StoreRecord::kJob:
       return InsertJob(db, record.job());
     case v1::StoreRecord::kEnvironment:
       return InsertEnvironment(db, record.environment());
     case v1::StoreRecord::kEnvironmentCounter:
-      return RaiseCounter(db, "environment_names", record.environment_counter().name(),
+      return RaiseCounter(db, "environment_names", record.environment_counter().namespace_(),
+                          record.environment_counter().name(),
                           record.environment_counter().last_version());
     case v1::StoreRecord::kSearch:
       return InsertSearch(db, record.search());
@@ -357,13 +369,15 @@ Status SqliteModelStore::ExportRecords(const Sink& sink) {
   SIGHTLINE_RETURN_IF_ERROR(ExportRows(
       *db_,
       "SELECT id, category, source, idempotency_key, object_types, snapshot_count, object_count,"
-      " sha256, created_at_us, snapshots FROM demonstrations ORDER BY seq",
+      " sha256, created_at_us, namespace, snapshots FROM demonstrations ORDER BY seq",
       ReadDemonstrationRecord, sink));
+  SIGHTLINE_RETURN_IF_ERROR(
+      ExportRows(*db_,
+                 "SELECT name, version, created_at_us, sha256, bytes, namespace FROM models"
+                 " ORDER BY namespace, name, version",
+                 ReadModelRecord, sink));
   SIGHTLINE_RETURN_IF_ERROR(ExportRows(
-      *db_, "SELECT name, version, created_at_us, sha256, bytes FROM models ORDER BY name, version",
-      ReadModelRecord, sink));
-  SIGHTLINE_RETURN_IF_ERROR(ExportRows(
-      *db_, "SELECT name, last_version FROM model_names ORDER BY name",
+      *db_, "SELECT name, last_version, namespace FROM model_names ORDER BY namespace, name",
       [](const Statement& row) -> StatusOr<v1::StoreRecord> {
         v1::StoreRecord record;
         ReadCounter(row, *record.mutable_model_counter());
@@ -371,23 +385,24 @@ Status SqliteModelStore::ExportRecords(const Sink& sink) {
       },
       sink));
   SIGHTLINE_RETURN_IF_ERROR(ExportRows(
-      *db_, "SELECT id, job, worker, lease_until_us, updated_at_us FROM jobs ORDER BY seq",
+      *db_,
+      "SELECT id, job, worker, lease_until_us, updated_at_us, namespace FROM jobs ORDER BY seq",
       ReadJobRecord, sink));
   SIGHTLINE_RETURN_IF_ERROR(
       ExportRows(*db_,
-                 "SELECT name, version, created_at_us, sha256, header, map FROM environments"
-                 " ORDER BY name, version",
+                 "SELECT name, version, created_at_us, sha256, header, namespace, map"
+                 " FROM environments ORDER BY namespace, name, version",
                  ReadEnvironmentRecord, sink));
   SIGHTLINE_RETURN_IF_ERROR(ExportRows(
-      *db_, "SELECT name, last_version FROM environment_names ORDER BY name",
+      *db_, "SELECT name, last_version, namespace FROM environment_names ORDER BY namespace, name",
       [](const Statement& row) -> StatusOr<v1::StoreRecord> {
         v1::StoreRecord record;
         ReadCounter(row, *record.mutable_environment_counter());
         return record;
       },
       sink));
-  SIGHTLINE_RETURN_IF_ERROR(
-      ExportRows(*db_, "SELECT id, body FROM search_sessions ORDER BY id", ReadSearchRecord, sink));
+  SIGHTLINE_RETURN_IF_ERROR(ExportRows(
+      *db_, "SELECT id, body, namespace FROM search_sessions ORDER BY id", ReadSearchRecord, sink));
   SIGHTLINE_RETURN_IF_ERROR(
       ExportRows(*db_, "SELECT id, body FROM tokens ORDER BY seq", ReadTokenRecord, sink));
   return txn.End();

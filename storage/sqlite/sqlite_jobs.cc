@@ -19,14 +19,19 @@ namespace {
 
 constexpr std::string_view kListing = "jobs";
 
-// A row starting (id, job, ...).
-StatusOr<v1::Job> ReadJob(const Statement& row) { return ParseJob(row.Text(0), row.Blob(1)); }
+// A row starting (id, job, namespace, ...).
+StatusOr<v1::Job> ReadJob(const Statement& row) {
+  SIGHTLINE_ASSIGN_OR_RETURN(v1::Job job, ParseJob(row.Text(0), row.Blob(1)));
+  job.set_namespace_(row.Text(2));
+  return job;
+}
 
 }  // namespace
 
-StatusOr<v1::Job> SqliteModelStore::LoadJobLocked(std::string_view id) {
-  Statement query = db_->Prepare("SELECT id, job FROM jobs WHERE id = ?1");
-  query.Bind(1, id);
+StatusOr<v1::Job> SqliteModelStore::LoadJobLocked(std::string_view space, std::string_view id) {
+  Statement query =
+      db_->Prepare("SELECT id, job, namespace FROM jobs WHERE id = ?1 AND namespace = ?2");
+  query.Bind(1, id).Bind(2, space);
   SIGHTLINE_ASSIGN_OR_RETURN(const bool found, query.Step());
   if (!found) return JobNotFound(id);
   return ReadJob(query);
@@ -34,12 +39,12 @@ StatusOr<v1::Job> SqliteModelStore::LoadJobLocked(std::string_view id) {
 
 StatusOr<v1::Job> SqliteModelStore::LoadHeldJobLocked(std::string_view worker,
                                                       std::string_view id) {
-  Statement query = db_->Prepare("SELECT id, job, worker FROM jobs WHERE id = ?1");
+  Statement query = db_->Prepare("SELECT id, job, namespace, worker FROM jobs WHERE id = ?1");
   query.Bind(1, id);
   SIGHTLINE_ASSIGN_OR_RETURN(const bool found, query.Step());
   if (!found) return JobNotFound(id);
   SIGHTLINE_ASSIGN_OR_RETURN(v1::Job job, ReadJob(query));
-  SIGHTLINE_RETURN_IF_ERROR(CheckHeldBy(job, query.Text(2), worker));  // NULL reads as ""
+  SIGHTLINE_RETURN_IF_ERROR(CheckHeldBy(job, query.Text(3), worker));  // NULL reads as ""
   return job;
 }
 
@@ -59,46 +64,55 @@ Status SqliteModelStore::WriteJobLocked(const v1::Job& job, std::string_view wor
   return update.Run();
 }
 
-StatusOr<v1::Job> SqliteModelStore::CreateJob(const v1::Job& job) {
+StatusOr<v1::Job> SqliteModelStore::CreateJob(std::string_view space, const v1::Job& job) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckNamespace(space));
   const int64_t now = NowMicros();
   SIGHTLINE_ASSIGN_OR_RETURN(v1::Job stored, NewJob(job, now));
+  stored.set_namespace_(std::string(space));
   SIGHTLINE_ASSIGN_OR_RETURN(const std::string bytes, DeterministicBytes(stored));
 
   std::lock_guard lock(mu_);
   Transaction txn(*db_);
   SIGHTLINE_RETURN_IF_ERROR(txn.Begin());
   Statement insert = db_->Prepare(
-      "INSERT INTO jobs (id, category, state, job, created_at_us, updated_at_us)"
-      " VALUES (?1, ?2, ?3, ?4, ?5, ?5)");
+      "INSERT INTO jobs (id, category, state, job, created_at_us, updated_at_us, namespace)"
+      " VALUES (?1, ?2, ?3, ?4, ?5, ?5, ?6)");
   insert.Bind(1, stored.id())
       .Bind(2, stored.category())
       .Bind(3, int64_t{stored.state()})
       .BindBlob(4, bytes)
-      .Bind(5, now);
+      .Bind(5, now)
+      .Bind(6, space);
   SIGHTLINE_RETURN_IF_ERROR(insert.Run());
   SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
   return stored;
 }
 
-StatusOr<v1::Job> SqliteModelStore::GetJob(std::string_view id) {
+StatusOr<v1::Job> SqliteModelStore::GetJob(std::string_view space, std::string_view id) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckNamespace(space));
   std::lock_guard lock(mu_);
-  return LoadJobLocked(id);
+  return LoadJobLocked(space, id);
 }
 
-StatusOr<Page<v1::Job>> SqliteModelStore::ListJobs(std::string_view category,
+StatusOr<Page<v1::Job>> SqliteModelStore::ListJobs(std::string_view space,
+                                                   std::string_view category,
                                                    const PageRequest& page) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckNamespace(space));
   SIGHTLINE_ASSIGN_OR_RETURN(const std::optional<int64_t> before,
                              DecodeIntPageToken(kListing, page.page_token));
   const int size = EffectivePageSize(page);
   std::lock_guard lock(mu_);
   Statement query = db_->Prepare(
-      category.empty() ? "SELECT id, job, seq FROM jobs WHERE seq < ?1 ORDER BY seq DESC LIMIT ?2"
-                       : "SELECT id, job, seq FROM jobs WHERE seq < ?1 AND category = ?3"
-                         " ORDER BY seq DESC LIMIT ?2");
-  query.Bind(1, before.value_or(std::numeric_limits<int64_t>::max())).Bind(2, int64_t{size} + 1);
-  if (!category.empty()) query.Bind(3, category);
+      category.empty() ? "SELECT id, job, namespace, seq FROM jobs WHERE namespace = ?3"
+                         " AND seq < ?1 ORDER BY seq DESC LIMIT ?2"
+                       : "SELECT id, job, namespace, seq FROM jobs WHERE namespace = ?3"
+                         " AND category = ?4 AND seq < ?1 ORDER BY seq DESC LIMIT ?2");
+  query.Bind(1, before.value_or(std::numeric_limits<int64_t>::max()))
+      .Bind(2, int64_t{size} + 1)
+      .Bind(3, space);
+  if (!category.empty()) query.Bind(4, category);
   return ReadPage<v1::Job>(query, size, ReadJob, [](const Statement& row) {
-    return EncodePageToken(kListing, row.Int(2));
+    return EncodePageToken(kListing, row.Int(3));
   });
 }
 
@@ -113,7 +127,7 @@ StatusOr<std::optional<v1::Job>> SqliteModelStore::ClaimJob(std::string_view wor
   v1::Job job;
   {
     Statement query = db_->Prepare(
-        "SELECT id, job FROM jobs"
+        "SELECT id, job, namespace FROM jobs"
         " WHERE state = ?1 OR (state = ?2 AND lease_until_us <= ?3)"
         " ORDER BY seq LIMIT 1");
     query.Bind(1, int64_t{v1::JOB_STATE_QUEUED})
@@ -153,7 +167,9 @@ StatusOr<v1::SceneModel> SqliteModelStore::CompleteJob(std::string_view worker, 
   SIGHTLINE_ASSIGN_OR_RETURN(v1::Job stored, LoadHeldJobLocked(worker, job.id()));
   v1::SceneModel to_store = model;
   to_store.set_job_id(stored.id());
-  SIGHTLINE_ASSIGN_OR_RETURN(v1::SceneModel written, InsertModelLocked(std::move(to_store)));
+  // The model goes where the job was asked for, whoever runs it.
+  SIGHTLINE_ASSIGN_OR_RETURN(v1::SceneModel written,
+                             InsertModelLocked(stored.namespace_(), std::move(to_store)));
   const int64_t now = NowMicros();
   MarkSucceeded(stored, job, written, now);
   SIGHTLINE_RETURN_IF_ERROR(WriteJobLocked(stored, "", 0, now));
@@ -161,11 +177,12 @@ StatusOr<v1::SceneModel> SqliteModelStore::CompleteJob(std::string_view worker, 
   return written;
 }
 
-StatusOr<v1::Job> SqliteModelStore::CancelJob(std::string_view id) {
+StatusOr<v1::Job> SqliteModelStore::CancelJob(std::string_view space, std::string_view id) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckNamespace(space));
   std::lock_guard lock(mu_);
   Transaction txn(*db_);
   SIGHTLINE_RETURN_IF_ERROR(txn.Begin());
-  SIGHTLINE_ASSIGN_OR_RETURN(v1::Job job, LoadJobLocked(id));
+  SIGHTLINE_ASSIGN_OR_RETURN(v1::Job job, LoadJobLocked(space, id));
   if (IsFinished(job.state())) return job;
   const int64_t now = NowMicros();
   MarkCancelled(job, now);
@@ -181,7 +198,8 @@ Status SqliteModelStore::ReleaseJobs(std::string_view worker) {
   SIGHTLINE_RETURN_IF_ERROR(txn.Begin());
   std::vector<v1::Job> held;
   {
-    Statement query = db_->Prepare("SELECT id, job FROM jobs WHERE state = ?1 AND worker = ?2");
+    Statement query =
+        db_->Prepare("SELECT id, job, namespace FROM jobs WHERE state = ?1 AND worker = ?2");
     query.Bind(1, int64_t{v1::JOB_STATE_RUNNING}).Bind(2, worker);
     while (true) {
       SIGHTLINE_ASSIGN_OR_RETURN(const bool row, query.Step());

@@ -15,9 +15,11 @@
 namespace sightline::storage::sqlite {
 namespace {
 
-// A row starting (id, body, ...).
+// A row starting (id, body, namespace, ...).
 StatusOr<v1::SearchSession> ReadSearch(const Statement& row) {
-  return ParseSearch(row.Text(0), row.Blob(1));
+  SIGHTLINE_ASSIGN_OR_RETURN(v1::SearchSession session, ParseSearch(row.Text(0), row.Blob(1)));
+  session.set_namespace_(row.Text(2));
+  return session;
 }
 
 }  // namespace
@@ -35,37 +37,47 @@ Status SqliteModelStore::WriteSearchLocked(const v1::SearchSession& session) {
   return update.Run();
 }
 
-StatusOr<v1::SearchSession> SqliteModelStore::CreateSearch(const v1::SearchSession& session) {
+StatusOr<v1::SearchSession> SqliteModelStore::CreateSearch(std::string_view space,
+                                                           const v1::SearchSession& session) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckNamespace(space));
   const int64_t now = NowMicros();
   SIGHTLINE_ASSIGN_OR_RETURN(v1::SearchSession stored, NewSearch(session, now));
+  stored.set_namespace_(std::string(space));
   SIGHTLINE_ASSIGN_OR_RETURN(const std::string body, DeterministicBytes(stored));
 
   std::lock_guard lock(mu_);
   Transaction txn(*db_);
   SIGHTLINE_RETURN_IF_ERROR(txn.Begin());
   Statement insert = db_->Prepare(
-      "INSERT INTO search_sessions (id, revision, state, created_at_us, updated_at_us, body)"
-      " VALUES (?1, ?2, ?3, ?4, ?4, ?5)");
+      "INSERT INTO search_sessions"
+      " (id, revision, state, created_at_us, updated_at_us, body, namespace)"
+      " VALUES (?1, ?2, ?3, ?4, ?4, ?5, ?6)");
   insert.Bind(1, stored.id())
       .Bind(2, stored.revision())
       .Bind(3, int64_t{stored.state()})
       .Bind(4, now)
-      .BindBlob(5, body);
+      .BindBlob(5, body)
+      .Bind(6, space);
   SIGHTLINE_RETURN_IF_ERROR(insert.Run());
   SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
   return stored;
 }
 
-StatusOr<v1::SearchSession> SqliteModelStore::GetSearch(std::string_view id) {
+StatusOr<v1::SearchSession> SqliteModelStore::GetSearch(std::string_view space,
+                                                        std::string_view id) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckNamespace(space));
   std::lock_guard lock(mu_);
-  Statement query = db_->Prepare("SELECT id, body FROM search_sessions WHERE id = ?1");
-  query.Bind(1, id);
+  Statement query = db_->Prepare(
+      "SELECT id, body, namespace FROM search_sessions WHERE id = ?1 AND namespace = ?2");
+  query.Bind(1, id).Bind(2, space);
   SIGHTLINE_ASSIGN_OR_RETURN(const bool found, query.Step());
   if (!found) return SearchNotFound(id);
   return ReadSearch(query);
 }
 
-StatusOr<v1::SearchSession> SqliteModelStore::UpdateSearch(const v1::SearchSession& session) {
+StatusOr<v1::SearchSession> SqliteModelStore::UpdateSearch(std::string_view space,
+                                                           const v1::SearchSession& session) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckNamespace(space));
   std::lock_guard lock(mu_);
   // BEGIN IMMEDIATE holds the write lock from the revision check to the
   // write, so no other handle can slip a write in between.
@@ -73,15 +85,17 @@ StatusOr<v1::SearchSession> SqliteModelStore::UpdateSearch(const v1::SearchSessi
   SIGHTLINE_RETURN_IF_ERROR(txn.Begin());
   int64_t created_at_us = 0;
   {
-    Statement query =
-        db_->Prepare("SELECT revision, created_at_us FROM search_sessions WHERE id = ?1");
-    query.Bind(1, session.id());
+    Statement query = db_->Prepare(
+        "SELECT revision, created_at_us FROM search_sessions"
+        " WHERE id = ?1 AND namespace = ?2");
+    query.Bind(1, session.id()).Bind(2, space);
     SIGHTLINE_ASSIGN_OR_RETURN(const bool found, query.Step());
     if (!found) return SearchNotFound(session.id());
     SIGHTLINE_RETURN_IF_ERROR(CheckRevision(session, query.Int(0)));
     created_at_us = query.Int(1);
   }
   v1::SearchSession stored = Revised(session, created_at_us, NowMicros());
+  stored.set_namespace_(std::string(space));
   SIGHTLINE_RETURN_IF_ERROR(WriteSearchLocked(stored));
   SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
   return stored;
@@ -102,7 +116,8 @@ StatusOr<int> SqliteModelStore::ExpireSearches(
   std::vector<v1::SearchSession> idle;
   {
     Statement query = db_->Prepare(
-        "SELECT id, body FROM search_sessions WHERE state = ?1 AND updated_at_us < ?2");
+        "SELECT id, body, namespace FROM search_sessions"
+        " WHERE state = ?1 AND updated_at_us < ?2");
     query.Bind(1, int64_t{v1::SEARCH_ACTIVE}).Bind(2, ToMicros(idle_before));
     while (true) {
       SIGHTLINE_ASSIGN_OR_RETURN(const bool row, query.Step());

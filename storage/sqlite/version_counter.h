@@ -11,11 +11,11 @@
 
 namespace sightline::storage::sqlite {
 
-// Counts `name` up in `counter_table` (a table of this schema, never user
+// Counts `name` of namespace `space` up in `counter_table` (a table of this schema, never user
 // input: it is spliced into the SQL) and returns the new number, 1 for a
 // name it has not seen. Runs inside the caller's transaction, which covers
 // counter and row, so a failed insert uses up nothing.
 StatusOr<int64_t> NextVersion(Connection& db, std::string_view counter_table,
-                              std::string_view name);
+                              std::string_view space, std::string_view name);
 
 }  // namespace sightline::storage::sqlite

@@ -190,6 +190,126 @@ TEST_F(Access, ARobotRecognizesButCannotUploadLearnOrDelete) {
   EXPECT_TRUE(Recognize(robot).ok());
 }
 
+// What the acceptance asks: one team's models, demonstrations, jobs,
+// environments and sessions are absent for another team's tokens (NOT_FOUND,
+// the same as for what never existed), over the CLI, gRPC and HTTP.
+TEST_F(Access, NamespaceACannotListReadOrRecognizeWithNamespaceBsRecords) {
+  const std::string trainer_b = CreateThroughServer("trainer", "team-b");
+  const std::string robot_b = CreateThroughServer("robot", "team-b");
+  const std::string trainer_a = CreateThroughServer("trainer", "team-a");
+  const std::string robot_a = CreateThroughServer("robot", "team-a");
+  const std::string example = (kExamplesDir / "breakfast.json").string();
+  ASSERT_EQ(Cli({"--token", trainer_b, "upload", example}).code(), 0);
+  const CliResult learned =
+      Cli({"--token", trainer_b, "--json", "learn", "breakfast_setting", "--topology", "star"});
+  ASSERT_EQ(learned.code(), 0) << learned.err;
+  const std::string job_id = nlohmann::json::parse(learned.out)["id"].get<std::string>();
+  const CliResult demos_b = Cli({"--token", trainer_b, "--json", "demos"});
+  ASSERT_EQ(demos_b.code(), 0) << demos_b.err;
+  const nlohmann::json demos_b_json = nlohmann::json::parse(demos_b.out);
+  ASSERT_EQ(demos_b_json["demonstrations"].size(), 2u);
+  EXPECT_EQ(demos_b_json["demonstrations"][0]["namespace"], "team-b");
+  const std::string demo_id = demos_b_json["demonstrations"][0]["id"].get<std::string>();
+  ASSERT_EQ(Cli({"--token", trainer_b, "put-env", (kExamplesDir / "env" / "lab_map.json").string(),
+                 "--name", "lab"})
+                .code(),
+            0);
+
+  // Team B sees its own.
+  const auto recognize = [&](const std::string& secret, const std::vector<std::string>& categories,
+                             v1::RecognizeResponse& response) {
+    grpc::ClientContext context;
+    SetDeadline(context);
+    context.AddMetadata("authorization", "Bearer " + secret);
+    v1::RecognizeRequest request;
+    for (auto& object : ExampleQuery("breakfast_complete")) *request.add_objects() = object;
+    for (const std::string& category : categories) request.add_categories(category);
+    return recognition().Recognize(&context, request, &response);
+  };
+  v1::RecognizeResponse seen_by_b;
+  ASSERT_TRUE(recognize(robot_b, {"breakfast_setting"}, seen_by_b).ok());
+  ASSERT_EQ(seen_by_b.instances_size(), 1);
+  EXPECT_EQ(Cli({"--token", robot_b, "model", "breakfast_setting"}).code(), 0);
+
+  // Team A sees none of it: listings are empty, reads are NOT_FOUND.
+  const CliResult models_a = Cli({"--token", robot_a, "--json", "models"});
+  ASSERT_EQ(models_a.code(), 0) << models_a.err;
+  EXPECT_TRUE(nlohmann::json::parse(models_a.out)["models"].empty()) << models_a.out;
+  const CliResult demos_a = Cli({"--token", trainer_a, "--json", "demos"});
+  ASSERT_EQ(demos_a.code(), 0) << demos_a.err;
+  EXPECT_TRUE(nlohmann::json::parse(demos_a.out)["demonstrations"].empty()) << demos_a.out;
+  const CliResult envs_a = Cli({"--token", robot_a, "--json", "envs"});
+  ASSERT_EQ(envs_a.code(), 0) << envs_a.err;
+  EXPECT_TRUE(nlohmann::json::parse(envs_a.out)["environments"].empty()) << envs_a.out;
+  const CliResult model_a = Cli({"--token", robot_a, "model", "breakfast_setting"});
+  EXPECT_EQ(model_a.code(), 3) << model_a.err;
+  EXPECT_NE(model_a.err.find("NOT_FOUND"), std::string::npos) << model_a.err;
+  EXPECT_EQ(Cli({"--token", trainer_a, "demo", demo_id}).code(), 3);
+  EXPECT_EQ(Cli({"--token", trainer_a, "job", job_id}).code(), 3);
+  EXPECT_EQ(Cli({"--token", trainer_a, "delete-demo", demo_id}).code(), 3);
+  EXPECT_EQ(Cli({"--token", trainer_a, "delete-model", "breakfast_setting"}).code(), 3);
+  EXPECT_EQ(Cli({"--token", trainer_a, "delete-env", "lab"}).code(), 3);
+  v1::RecognizeResponse seen_by_a;
+  const grpc::Status named = recognize(robot_a, {"breakfast_setting"}, seen_by_a);
+  EXPECT_EQ(named.error_code(), grpc::StatusCode::NOT_FOUND) << StatusText(named);
+  EXPECT_NE(named.error_message().find("categories[0]"), std::string::npos);
+  ASSERT_TRUE(recognize(robot_a, {}, seen_by_a).ok());  // every model of team A: none
+  EXPECT_EQ(seen_by_a.instances_size(), 0);
+  // A search session: team B may start one on its model and map, team A
+  // may neither start the same nor read B's.
+  const auto search = v1::SearchService::NewStub(channel());
+  const auto start = [&](const std::string& secret, v1::SearchSession& session) {
+    grpc::ClientContext context;
+    SetDeadline(context);
+    context.AddMetadata("authorization", "Bearer " + secret);
+    v1::StartSearchRequest request;
+    request.add_categories("breakfast_setting");
+    request.set_environment("lab");
+    for (auto& object : ExampleQuery("breakfast_complete")) *request.add_objects() = object;
+    return search->StartSearch(&context, request, &session);
+  };
+  v1::SearchSession session_b;
+  const grpc::Status started_b = start(robot_b, session_b);
+  ASSERT_TRUE(started_b.ok()) << StatusText(started_b);
+  EXPECT_EQ(session_b.namespace_(), "team-b");
+  v1::SearchSession session_a;
+  const grpc::Status started_a = start(robot_a, session_a);
+  EXPECT_EQ(started_a.error_code(), grpc::StatusCode::NOT_FOUND) << StatusText(started_a);
+  {
+    grpc::ClientContext context;
+    SetDeadline(context);
+    context.AddMetadata("authorization", "Bearer " + robot_a);
+    v1::GetSearchRequest request;
+    request.set_session_id(session_b.id());
+    const grpc::Status read = search->GetSearch(&context, request, &session_a);
+    EXPECT_EQ(read.error_code(), grpc::StatusCode::NOT_FOUND) << StatusText(read);
+  }
+  // HTTP answers the same.
+  httplib::Client web("127.0.0.1", server().http_port());
+  const httplib::Headers as_a = {{"Authorization", "Bearer " + robot_a}};
+  const auto get_a = web.Post("/v1/ModelService/GetModel", as_a, R"({"name": "breakfast_setting"})",
+                              "application/json");
+  ASSERT_TRUE(get_a);
+  EXPECT_EQ(get_a->status, 404) << get_a->body;
+  const auto list_a = web.Post("/v1/ModelService/ListModels", as_a, "{}", "application/json");
+  ASSERT_TRUE(list_a);
+  EXPECT_EQ(list_a->status, 200) << list_a->body;
+  EXPECT_EQ(list_a->body.find("breakfast_setting"), std::string::npos) << list_a->body;
+
+  // Team A's own model of the same name starts at version 1 and leaves B's alone.
+  ASSERT_EQ(Cli({"--token", trainer_a, "upload", example}).code(), 0);
+  const CliResult learned_a =
+      Cli({"--token", trainer_a, "--json", "learn", "breakfast_setting", "--topology", "star"});
+  ASSERT_EQ(learned_a.code(), 0) << learned_a.err;
+  const CliResult model_json_a = Cli({"--token", robot_a, "--json", "model", "breakfast_setting"});
+  ASSERT_EQ(model_json_a.code(), 0) << model_json_a.err;
+  EXPECT_EQ(nlohmann::json::parse(model_json_a.out)["version"], "1");
+  EXPECT_EQ(nlohmann::json::parse(model_json_a.out)["namespace"], "team-a");
+  EXPECT_EQ(Cli({"--token", trainer_b, "demo", demo_id}).code(), 0);  // B's still there
+  ASSERT_TRUE(recognize(robot_b, {"breakfast_setting"}, seen_by_b).ok());
+  EXPECT_EQ(seen_by_b.instances_size(), 1);
+}
+
 TEST_F(Access, ARevokedTokenIsRefusedFromTheNextCall) {
   const std::string robot = CreateThroughServer("robot", "default");
   ASSERT_TRUE(Recognize(robot).ok());

@@ -12,6 +12,7 @@ add_executable(storage_tests
   raw_postgres.cc
   raw_sqlite.cc
   records_test.cc
+  namespace_contract_test.cc
   search_contract_test.cc
   sqlite_model_store_test.cc
   temp_dir.cc

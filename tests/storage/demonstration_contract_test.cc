@@ -22,7 +22,7 @@ using ::testing::StartsWith;
 class Demonstrations : public StoreTest {
  protected:
   v1::Demonstration Put(const v1::Demonstration& demo) {
-    StatusOr<v1::Demonstration> stored = store_->PutDemonstration(demo);
+    StatusOr<v1::Demonstration> stored = store_->PutDemonstration(kDefaultNamespace, demo);
     EXPECT_TRUE(IsOk(stored));
     return stored.ok() ? *stored : v1::Demonstration();
   }
@@ -57,11 +57,12 @@ TEST_P(Demonstrations, GetReturnsWhatPutStored) {
   const v1::Demonstration demo = Demo("breakfast", 4, 2);
   const v1::Demonstration stored = Put(demo);
 
-  StatusOr<v1::Demonstration> metadata = store_->GetDemonstration(stored.id(), false);
+  StatusOr<v1::Demonstration> metadata =
+      store_->GetDemonstration(kDefaultNamespace, stored.id(), false);
   ASSERT_TRUE(IsOk(metadata));
   EXPECT_TRUE(ProtoEqual(stored, *metadata));
 
-  StatusOr<v1::Demonstration> full = store_->GetDemonstration(stored.id(), true);
+  StatusOr<v1::Demonstration> full = store_->GetDemonstration(kDefaultNamespace, stored.id(), true);
   ASSERT_TRUE(IsOk(full));
   EXPECT_TRUE(ProtoEqual(stored, WithoutSnapshots(*full)));
   v1::Demonstration expected_snapshots;
@@ -78,7 +79,7 @@ TEST_P(Demonstrations, EmptyDemonstrationRoundTrips) {
   EXPECT_EQ(stored.snapshot_count(), 0);
   EXPECT_EQ(stored.object_count(), 0);
 
-  StatusOr<v1::Demonstration> full = store_->GetDemonstration(stored.id(), true);
+  StatusOr<v1::Demonstration> full = store_->GetDemonstration(kDefaultNamespace, stored.id(), true);
   ASSERT_TRUE(IsOk(full));
   EXPECT_TRUE(ProtoEqual(stored, *full));
 }
@@ -97,18 +98,19 @@ TEST_P(Demonstrations, RetryWithSameKeyAndContentReturnsTheStoredOne) {
   const v1::Demonstration retry = Put(Demo("breakfast", 3, 1, "upload-7"));
   EXPECT_TRUE(ProtoEqual(first, retry));  // same id, same created_at
 
-  StatusOr<Page<v1::Demonstration>> all = store_->ListDemonstrations("", {});
+  StatusOr<Page<v1::Demonstration>> all = store_->ListDemonstrations(kDefaultNamespace, "", {});
   ASSERT_TRUE(IsOk(all));
   EXPECT_EQ(all->items.size(), 1u);
 }
 
 TEST_P(Demonstrations, SameKeyWithOtherContentIsAlreadyExists) {
   const v1::Demonstration first = Put(Demo("breakfast", 3, 1, "upload-7"));
-  StatusOr<v1::Demonstration> other = store_->PutDemonstration(Demo("breakfast", 3, 2, "upload-7"));
+  StatusOr<v1::Demonstration> other =
+      store_->PutDemonstration(kDefaultNamespace, Demo("breakfast", 3, 2, "upload-7"));
   EXPECT_TRUE(HasCode(other, Code::kAlreadyExists));
   EXPECT_THAT(other.status().message(), HasSubstr("upload-7"));
 
-  StatusOr<Page<v1::Demonstration>> all = store_->ListDemonstrations("", {});
+  StatusOr<Page<v1::Demonstration>> all = store_->ListDemonstrations(kDefaultNamespace, "", {});
   ASSERT_TRUE(IsOk(all));
   ASSERT_EQ(all->items.size(), 1u);
   EXPECT_EQ(all->items[0].id(), first.id());
@@ -155,7 +157,7 @@ TEST_P(Demonstrations, SameKeyWithAnyOtherFieldIsAlreadyExistsNamingIt) {
   for (const OtherUpload& other : OtherUploads()) {
     v1::Demonstration changed = original;
     other.change(changed);
-    StatusOr<v1::Demonstration> result = store_->PutDemonstration(changed);
+    StatusOr<v1::Demonstration> result = store_->PutDemonstration(kDefaultNamespace, changed);
     EXPECT_TRUE(HasCode(result, Code::kAlreadyExists)) << other.field;
     EXPECT_THAT(result.status().message(), HasSubstr("upload-7")) << other.field;
     EXPECT_THAT(result.status().message(), HasSubstr(first.id())) << other.field;
@@ -164,7 +166,7 @@ TEST_P(Demonstrations, SameKeyWithAnyOtherFieldIsAlreadyExistsNamingIt) {
   }
 
   // Nothing was written, and the original upload still counts as a retry.
-  StatusOr<Page<v1::Demonstration>> all = store_->ListDemonstrations("", {});
+  StatusOr<Page<v1::Demonstration>> all = store_->ListDemonstrations(kDefaultNamespace, "", {});
   ASSERT_TRUE(IsOk(all));
   ASSERT_EQ(all->items.size(), 1u);
   EXPECT_TRUE(ProtoEqual(first, all->items[0]));
@@ -175,7 +177,7 @@ TEST_P(Demonstrations, SameKeyWithSeveralOtherFieldsNamesEveryOne) {
   const v1::Demonstration first = Put(Demo("breakfast", 3, 1, "upload-7"));
   v1::Demonstration changed = Demo("dinner", 3, 1, "upload-7");
   changed.clear_object_types();
-  StatusOr<v1::Demonstration> result = store_->PutDemonstration(changed);
+  StatusOr<v1::Demonstration> result = store_->PutDemonstration(kDefaultNamespace, changed);
   EXPECT_TRUE(HasCode(result, Code::kAlreadyExists));
   EXPECT_THAT(result.status().message(), HasSubstr("differs in category, object_types)"));
   // The key alone ties uploads together: under a new key it is a new demonstration.
@@ -201,19 +203,23 @@ TEST_P(Demonstrations, UploadsWithoutKeyAreNeverMerged) {
 }
 
 TEST_P(Demonstrations, UnknownIdIsNotFound) {
-  EXPECT_TRUE(HasCode(store_->GetDemonstration("demo-0000000000000000", false), Code::kNotFound));
-  EXPECT_TRUE(HasCode(store_->GetDemonstration("demo-0000000000000000", true), Code::kNotFound));
-  EXPECT_TRUE(HasCode(store_->DeleteDemonstration("demo-0000000000000000"), Code::kNotFound));
+  EXPECT_TRUE(HasCode(store_->GetDemonstration(kDefaultNamespace, "demo-0000000000000000", false),
+                      Code::kNotFound));
+  EXPECT_TRUE(HasCode(store_->GetDemonstration(kDefaultNamespace, "demo-0000000000000000", true),
+                      Code::kNotFound));
+  EXPECT_TRUE(HasCode(store_->DeleteDemonstration(kDefaultNamespace, "demo-0000000000000000"),
+                      Code::kNotFound));
 }
 
 TEST_P(Demonstrations, DeleteRemovesOnlyThatDemonstration) {
   const v1::Demonstration keep = Put(Demo("breakfast", 1, 1));
   const v1::Demonstration drop = Put(Demo("breakfast", 1, 2));
-  ASSERT_TRUE(IsOk(store_->DeleteDemonstration(drop.id())));
+  ASSERT_TRUE(IsOk(store_->DeleteDemonstration(kDefaultNamespace, drop.id())));
 
-  EXPECT_TRUE(HasCode(store_->GetDemonstration(drop.id(), false), Code::kNotFound));
-  EXPECT_TRUE(HasCode(store_->DeleteDemonstration(drop.id()), Code::kNotFound));
-  EXPECT_TRUE(IsOk(store_->GetDemonstration(keep.id(), false)));
+  EXPECT_TRUE(
+      HasCode(store_->GetDemonstration(kDefaultNamespace, drop.id(), false), Code::kNotFound));
+  EXPECT_TRUE(HasCode(store_->DeleteDemonstration(kDefaultNamespace, drop.id()), Code::kNotFound));
+  EXPECT_TRUE(IsOk(store_->GetDemonstration(kDefaultNamespace, keep.id(), false)));
 }
 
 TEST_P(Demonstrations, ListIsOldestFirstAndFiltersByCategory) {
@@ -221,7 +227,7 @@ TEST_P(Demonstrations, ListIsOldestFirstAndFiltersByCategory) {
   const v1::Demonstration b = Put(Demo("dinner", 1, 2));
   const v1::Demonstration c = Put(Demo("breakfast", 1, 3));
 
-  StatusOr<Page<v1::Demonstration>> all = store_->ListDemonstrations("", {});
+  StatusOr<Page<v1::Demonstration>> all = store_->ListDemonstrations(kDefaultNamespace, "", {});
   ASSERT_TRUE(IsOk(all));
   ASSERT_EQ(all->items.size(), 3u);
   EXPECT_EQ(all->items[0].id(), a.id());
@@ -230,13 +236,15 @@ TEST_P(Demonstrations, ListIsOldestFirstAndFiltersByCategory) {
   EXPECT_EQ(all->next_page_token, "");
   for (const v1::Demonstration& demo : all->items) EXPECT_EQ(demo.snapshots_size(), 0);
 
-  StatusOr<Page<v1::Demonstration>> breakfast = store_->ListDemonstrations("breakfast", {});
+  StatusOr<Page<v1::Demonstration>> breakfast =
+      store_->ListDemonstrations(kDefaultNamespace, "breakfast", {});
   ASSERT_TRUE(IsOk(breakfast));
   ASSERT_EQ(breakfast->items.size(), 2u);
   EXPECT_TRUE(ProtoEqual(a, breakfast->items[0]));
   EXPECT_TRUE(ProtoEqual(c, breakfast->items[1]));
 
-  StatusOr<Page<v1::Demonstration>> none = store_->ListDemonstrations("lunch", {});
+  StatusOr<Page<v1::Demonstration>> none =
+      store_->ListDemonstrations(kDefaultNamespace, "lunch", {});
   ASSERT_TRUE(IsOk(none));
   EXPECT_TRUE(none->items.empty());
 }
@@ -249,7 +257,8 @@ TEST_P(Demonstrations, PagesOfThreeWalkSevenInOrder) {
   std::vector<size_t> page_sizes;
   PageRequest request{.page_size = 3};
   do {
-    StatusOr<Page<v1::Demonstration>> page = store_->ListDemonstrations("breakfast", request);
+    StatusOr<Page<v1::Demonstration>> page =
+        store_->ListDemonstrations(kDefaultNamespace, "breakfast", request);
     ASSERT_TRUE(IsOk(page));
     page_sizes.push_back(page->items.size());
     for (const v1::Demonstration& demo : page->items) listed.push_back(demo.id());
@@ -262,11 +271,12 @@ TEST_P(Demonstrations, PagesOfThreeWalkSevenInOrder) {
 
 TEST_P(Demonstrations, ExactlyFullLastPageHasNoToken) {
   for (int i = 0; i < 6; ++i) Put(Demo("breakfast", 1, i));
-  StatusOr<Page<v1::Demonstration>> first = store_->ListDemonstrations("", {.page_size = 3});
+  StatusOr<Page<v1::Demonstration>> first =
+      store_->ListDemonstrations(kDefaultNamespace, "", {.page_size = 3});
   ASSERT_TRUE(IsOk(first));
   ASSERT_NE(first->next_page_token, "");
-  StatusOr<Page<v1::Demonstration>> second =
-      store_->ListDemonstrations("", {.page_size = 3, .page_token = first->next_page_token});
+  StatusOr<Page<v1::Demonstration>> second = store_->ListDemonstrations(
+      kDefaultNamespace, "", {.page_size = 3, .page_token = first->next_page_token});
   ASSERT_TRUE(IsOk(second));
   EXPECT_EQ(second->items.size(), 3u);
   EXPECT_EQ(second->next_page_token, "");
@@ -274,7 +284,8 @@ TEST_P(Demonstrations, ExactlyFullLastPageHasNoToken) {
 
 TEST_P(Demonstrations, PageSizeDefaultsToFifty) {
   for (int i = 0; i < 51; ++i) Put(Demo("breakfast", 0, i));
-  StatusOr<Page<v1::Demonstration>> page = store_->ListDemonstrations("", {.page_size = 0});
+  StatusOr<Page<v1::Demonstration>> page =
+      store_->ListDemonstrations(kDefaultNamespace, "", {.page_size = 0});
   ASSERT_TRUE(IsOk(page));
   EXPECT_EQ(page->items.size(), 50u);
   EXPECT_NE(page->next_page_token, "");
@@ -284,7 +295,7 @@ TEST_P(Demonstrations, MalformedPageTokenIsInvalidArgument) {
   Put(Demo("breakfast", 1, 1));
   for (const char* token : {"not a token", "abc", "zz", "6a6f62733a31"}) {  // last: "jobs:1"
     StatusOr<Page<v1::Demonstration>> page =
-        store_->ListDemonstrations("", {.page_size = 3, .page_token = token});
+        store_->ListDemonstrations(kDefaultNamespace, "", {.page_size = 3, .page_token = token});
     EXPECT_TRUE(HasCode(page, Code::kInvalidArgument)) << token;
     EXPECT_THAT(page.status().message(), StartsWith("page_token: ")) << token;
   }
@@ -295,7 +306,8 @@ TEST_P(Demonstrations, LoadCategoryReturnsSnapshotsOldestFirst) {
   Put(Demo("dinner", 5, 2));
   const v1::Demonstration c = Put(Demo("breakfast", 3, 3));
 
-  StatusOr<std::vector<v1::Demonstration>> loaded = store_->LoadCategory("breakfast");
+  StatusOr<std::vector<v1::Demonstration>> loaded =
+      store_->LoadCategory(kDefaultNamespace, "breakfast");
   ASSERT_TRUE(IsOk(loaded));
   ASSERT_EQ(loaded->size(), 2u);
   EXPECT_EQ((*loaded)[0].id(), a.id());
@@ -304,7 +316,7 @@ TEST_P(Demonstrations, LoadCategoryReturnsSnapshotsOldestFirst) {
   EXPECT_EQ((*loaded)[1].snapshots_size(), 3);
   EXPECT_TRUE(ProtoEqual(Demo("breakfast", 3, 3).snapshots(2), (*loaded)[1].snapshots(2)));
 
-  StatusOr<std::vector<v1::Demonstration>> none = store_->LoadCategory("lunch");
+  StatusOr<std::vector<v1::Demonstration>> none = store_->LoadCategory(kDefaultNamespace, "lunch");
   ASSERT_TRUE(IsOk(none));
   EXPECT_TRUE(none->empty());
 }
@@ -313,12 +325,12 @@ TEST_P(Demonstrations, CorruptedSnapshotsAreDataLoss) {
   const v1::Demonstration stored = Put(Demo("breakfast", 3, 1));
   GetParam().corrupt_snapshots(url_, stored.id());
 
-  StatusOr<v1::Demonstration> full = store_->GetDemonstration(stored.id(), true);
+  StatusOr<v1::Demonstration> full = store_->GetDemonstration(kDefaultNamespace, stored.id(), true);
   EXPECT_TRUE(HasCode(full, Code::kDataLoss));
   EXPECT_THAT(full.status().message(), HasSubstr(stored.id()));
-  EXPECT_TRUE(HasCode(store_->LoadCategory("breakfast"), Code::kDataLoss));
+  EXPECT_TRUE(HasCode(store_->LoadCategory(kDefaultNamespace, "breakfast"), Code::kDataLoss));
   // The metadata alone is still readable, so the damaged upload can be found and deleted.
-  EXPECT_TRUE(IsOk(store_->GetDemonstration(stored.id(), false)));
+  EXPECT_TRUE(IsOk(store_->GetDemonstration(kDefaultNamespace, stored.id(), false)));
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, Demonstrations, ::testing::ValuesIn(AllBackends()), BackendName);

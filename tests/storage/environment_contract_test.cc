@@ -18,7 +18,7 @@ using ::testing::StartsWith;
 class Environments : public StoreTest {
  protected:
   v1::Environment Put(const v1::Environment& environment) {
-    StatusOr<v1::Environment> stored = store_->PutEnvironment(environment);
+    StatusOr<v1::Environment> stored = store_->PutEnvironment(kDefaultNamespace, environment);
     EXPECT_TRUE(IsOk(stored));
     return stored.ok() ? *stored : v1::Environment();
   }
@@ -26,7 +26,7 @@ class Environments : public StoreTest {
   // The version of `name` that GetEnvironment(name, 0) finds, or 0 (and a
   // failure) if none.
   int64_t Newest(const std::string& name) {
-    StatusOr<v1::Environment> newest = store_->GetEnvironment(name, 0, false);
+    StatusOr<v1::Environment> newest = store_->GetEnvironment(kDefaultNamespace, name, 0, false);
     EXPECT_TRUE(IsOk(newest));
     return newest.ok() ? newest->version() : 0;
   }
@@ -64,12 +64,13 @@ TEST_P(Environments, PutSetsVersionCreatedAtAndChecksumAndClearsCells) {
   *expected.mutable_map() = WithoutCells(Environment("lab", 1).map());
   *expected.mutable_created_at() = stored.created_at();
   expected.set_sha256(stored.sha256());
+  expected.set_namespace_(std::string(kDefaultNamespace));
   EXPECT_TRUE(ProtoEqual(expected, stored));
 }
 
 TEST_P(Environments, GetWithCellsReturnsTheWholeMap) {
   const v1::Environment stored = Put(Environment("lab", 1));
-  StatusOr<v1::Environment> got = store_->GetEnvironment("lab", 1, true);
+  StatusOr<v1::Environment> got = store_->GetEnvironment(kDefaultNamespace, "lab", 1, true);
   ASSERT_TRUE(IsOk(got));
   EXPECT_TRUE(ProtoEqual(Environment("lab", 1).map(), got->map()));
   EXPECT_EQ(got->map().cells().size(), 24u);
@@ -81,7 +82,7 @@ TEST_P(Environments, GetWithCellsReturnsTheWholeMap) {
 
 TEST_P(Environments, GetWithoutCellsReturnsWhatPutReturned) {
   const v1::Environment stored = Put(Environment("lab", 1));
-  StatusOr<v1::Environment> got = store_->GetEnvironment("lab", 1, false);
+  StatusOr<v1::Environment> got = store_->GetEnvironment(kDefaultNamespace, "lab", 1, false);
   ASSERT_TRUE(IsOk(got));
   EXPECT_TRUE(ProtoEqual(stored, *got));
   EXPECT_TRUE(got->map().cells().empty());
@@ -91,31 +92,34 @@ TEST_P(Environments, VersionZeroIsTheNewest) {
   Put(Environment("lab", 1));
   Put(Environment("lab", 2));
   Put(Environment("kitchen", 3));
-  StatusOr<v1::Environment> newest = store_->GetEnvironment("lab", 0, true);
+  StatusOr<v1::Environment> newest = store_->GetEnvironment(kDefaultNamespace, "lab", 0, true);
   ASSERT_TRUE(IsOk(newest));
   EXPECT_EQ(newest->version(), 2);
   EXPECT_TRUE(ProtoEqual(Environment("lab", 2).map(), newest->map()));
 
-  StatusOr<v1::Environment> pinned = store_->GetEnvironment("lab", 1, true);
+  StatusOr<v1::Environment> pinned = store_->GetEnvironment(kDefaultNamespace, "lab", 1, true);
   ASSERT_TRUE(IsOk(pinned));
   EXPECT_TRUE(ProtoEqual(Environment("lab", 1).map(), pinned->map()));
 }
 
 TEST_P(Environments, AbsentEnvironmentsAreNotFound) {
-  EXPECT_TRUE(HasCode(store_->GetEnvironment("lab", 0, true), Code::kNotFound));
+  EXPECT_TRUE(HasCode(store_->GetEnvironment(kDefaultNamespace, "lab", 0, true), Code::kNotFound));
   Put(Environment("lab", 1));
-  StatusOr<v1::Environment> missing = store_->GetEnvironment("lab", 2, false);
+  StatusOr<v1::Environment> missing = store_->GetEnvironment(kDefaultNamespace, "lab", 2, false);
   EXPECT_TRUE(HasCode(missing, Code::kNotFound));
   EXPECT_THAT(missing.status().message(), HasSubstr("'lab' version 2"));
-  EXPECT_TRUE(HasCode(store_->GetEnvironment("kitchen", 1, true), Code::kNotFound));
-  EXPECT_TRUE(HasCode(store_->DeleteEnvironment("kitchen", 0), Code::kNotFound));
+  EXPECT_TRUE(
+      HasCode(store_->GetEnvironment(kDefaultNamespace, "kitchen", 1, true), Code::kNotFound));
+  EXPECT_TRUE(HasCode(store_->DeleteEnvironment(kDefaultNamespace, "kitchen", 0), Code::kNotFound));
 }
 
 TEST_P(Environments, NegativeVersionsAndEmptyNamesAreInvalid) {
   Put(Environment("lab", 1));
-  EXPECT_TRUE(HasCode(store_->GetEnvironment("lab", -1, true), Code::kInvalidArgument));
-  EXPECT_TRUE(HasCode(store_->DeleteEnvironment("lab", -1), Code::kInvalidArgument));
-  StatusOr<v1::Environment> unnamed = store_->PutEnvironment(Environment("", 2));
+  EXPECT_TRUE(
+      HasCode(store_->GetEnvironment(kDefaultNamespace, "lab", -1, true), Code::kInvalidArgument));
+  EXPECT_TRUE(
+      HasCode(store_->DeleteEnvironment(kDefaultNamespace, "lab", -1), Code::kInvalidArgument));
+  StatusOr<v1::Environment> unnamed = store_->PutEnvironment(kDefaultNamespace, Environment("", 2));
   EXPECT_TRUE(HasCode(unnamed, Code::kInvalidArgument));
   EXPECT_THAT(unnamed.status().message(), HasSubstr("environment.name"));
   // Nothing was deleted or written by the refused calls.
@@ -125,46 +129,46 @@ TEST_P(Environments, NegativeVersionsAndEmptyNamesAreInvalid) {
 
 TEST_P(Environments, DeleteOneVersionKeepsTheOthers) {
   for (int seed = 1; seed <= 3; ++seed) Put(Environment("lab", seed));
-  StatusOr<int> deleted = store_->DeleteEnvironment("lab", 3);
+  StatusOr<int> deleted = store_->DeleteEnvironment(kDefaultNamespace, "lab", 3);
   ASSERT_TRUE(IsOk(deleted));
   EXPECT_EQ(*deleted, 1);
 
-  EXPECT_TRUE(HasCode(store_->GetEnvironment("lab", 3, true), Code::kNotFound));
-  EXPECT_TRUE(IsOk(store_->GetEnvironment("lab", 1, true)));
+  EXPECT_TRUE(HasCode(store_->GetEnvironment(kDefaultNamespace, "lab", 3, true), Code::kNotFound));
+  EXPECT_TRUE(IsOk(store_->GetEnvironment(kDefaultNamespace, "lab", 1, true)));
   EXPECT_EQ(Newest("lab"), 2);
-  EXPECT_TRUE(HasCode(store_->DeleteEnvironment("lab", 3), Code::kNotFound));
+  EXPECT_TRUE(HasCode(store_->DeleteEnvironment(kDefaultNamespace, "lab", 3), Code::kNotFound));
 }
 
 TEST_P(Environments, DeleteVersionZeroDeletesEveryVersionOfThatName) {
   for (int seed = 1; seed <= 3; ++seed) Put(Environment("lab", seed));
   Put(Environment("kitchen", 4));
-  StatusOr<int> deleted = store_->DeleteEnvironment("lab", 0);
+  StatusOr<int> deleted = store_->DeleteEnvironment(kDefaultNamespace, "lab", 0);
   ASSERT_TRUE(IsOk(deleted));
   EXPECT_EQ(*deleted, 3);
 
-  EXPECT_TRUE(HasCode(store_->GetEnvironment("lab", 0, true), Code::kNotFound));
-  EXPECT_TRUE(HasCode(store_->DeleteEnvironment("lab", 0), Code::kNotFound));
+  EXPECT_TRUE(HasCode(store_->GetEnvironment(kDefaultNamespace, "lab", 0, true), Code::kNotFound));
+  EXPECT_TRUE(HasCode(store_->DeleteEnvironment(kDefaultNamespace, "lab", 0), Code::kNotFound));
   EXPECT_EQ(Newest("kitchen"), 1);
 }
 
 TEST_P(Environments, DeletedVersionNumbersAreNeverReused) {
   for (int seed = 1; seed <= 3; ++seed) Put(Environment("lab", seed));
-  ASSERT_TRUE(IsOk(store_->DeleteEnvironment("lab", 3)));
+  ASSERT_TRUE(IsOk(store_->DeleteEnvironment(kDefaultNamespace, "lab", 3)));
   EXPECT_EQ(Put(Environment("lab", 4)).version(), 4);
   // A robot that pinned version 3 is told it is gone, never given seed 4's map.
-  EXPECT_TRUE(HasCode(store_->GetEnvironment("lab", 3, true), Code::kNotFound));
+  EXPECT_TRUE(HasCode(store_->GetEnvironment(kDefaultNamespace, "lab", 3, true), Code::kNotFound));
 
-  ASSERT_TRUE(IsOk(store_->DeleteEnvironment("lab", 0)));
+  ASSERT_TRUE(IsOk(store_->DeleteEnvironment(kDefaultNamespace, "lab", 0)));
   EXPECT_EQ(Put(Environment("lab", 5)).version(), 5);
-  EXPECT_TRUE(HasCode(store_->GetEnvironment("lab", 1, true), Code::kNotFound));
+  EXPECT_TRUE(HasCode(store_->GetEnvironment(kDefaultNamespace, "lab", 1, true), Code::kNotFound));
   // Each name has its own count.
   EXPECT_EQ(Put(Environment("kitchen", 6)).version(), 1);
 }
 
 TEST_P(Environments, NumbersAreSeparateFromModels) {
   Put(Environment("breakfast", 1));
-  ASSERT_TRUE(IsOk(store_->PutModel(Model("breakfast", 1))));
-  StatusOr<v1::SceneModel> model = store_->PutModel(Model("breakfast", 2));
+  ASSERT_TRUE(IsOk(store_->PutModel(kDefaultNamespace, Model("breakfast", 1))));
+  StatusOr<v1::SceneModel> model = store_->PutModel(kDefaultNamespace, Model("breakfast", 2));
   ASSERT_TRUE(IsOk(model));
   EXPECT_EQ(model->version(), 2);
   EXPECT_EQ(Put(Environment("breakfast", 2)).version(), 2);
@@ -176,7 +180,7 @@ TEST_P(Environments, ListGivesNewestOfEachByNameWithoutCells) {
   const v1::Environment lab = Put(Environment("lab", 3));
   Put(Environment("office", 4));
 
-  StatusOr<Page<v1::Environment>> page = store_->ListEnvironments({});
+  StatusOr<Page<v1::Environment>> page = store_->ListEnvironments(kDefaultNamespace, {});
   ASSERT_TRUE(IsOk(page));
   ASSERT_EQ(page->items.size(), 3u);
   EXPECT_EQ(page->items[0].name(), "kitchen");
@@ -190,7 +194,7 @@ TEST_P(Environments, ListGivesNewestOfEachByNameWithoutCells) {
 }
 
 TEST_P(Environments, EmptyStoreListsNothing) {
-  StatusOr<Page<v1::Environment>> page = store_->ListEnvironments({});
+  StatusOr<Page<v1::Environment>> page = store_->ListEnvironments(kDefaultNamespace, {});
   ASSERT_TRUE(IsOk(page));
   EXPECT_TRUE(page->items.empty());
   EXPECT_EQ(page->next_page_token, "");
@@ -207,7 +211,7 @@ TEST_P(Environments, PagesOfThreeWalkSevenNames) {
   std::vector<size_t> page_sizes;
   PageRequest request{.page_size = 3};
   do {
-    StatusOr<Page<v1::Environment>> page = store_->ListEnvironments(request);
+    StatusOr<Page<v1::Environment>> page = store_->ListEnvironments(kDefaultNamespace, request);
     ASSERT_TRUE(IsOk(page));
     page_sizes.push_back(page->items.size());
     for (const v1::Environment& environment : page->items) {
@@ -221,17 +225,19 @@ TEST_P(Environments, PagesOfThreeWalkSevenNames) {
 }
 
 TEST_P(Environments, MalformedOrForeignPageTokenIsInvalidArgument) {
-  ASSERT_TRUE(IsOk(store_->PutModel(Model("breakfast", 1))));
-  ASSERT_TRUE(IsOk(store_->PutModel(Model("dinner", 2))));
-  StatusOr<Page<v1::SceneModel>> models = store_->ListModels("", {.page_size = 1});
+  ASSERT_TRUE(IsOk(store_->PutModel(kDefaultNamespace, Model("breakfast", 1))));
+  ASSERT_TRUE(IsOk(store_->PutModel(kDefaultNamespace, Model("dinner", 2))));
+  StatusOr<Page<v1::SceneModel>> models =
+      store_->ListModels(kDefaultNamespace, "", {.page_size = 1});
   ASSERT_TRUE(IsOk(models));
   ASSERT_NE(models->next_page_token, "");
 
   // A token of the model listing does not page environments.
   StatusOr<Page<v1::Environment>> foreign =
-      store_->ListEnvironments({.page_token = models->next_page_token});
+      store_->ListEnvironments(kDefaultNamespace, {.page_token = models->next_page_token});
   EXPECT_TRUE(HasCode(foreign, Code::kInvalidArgument));
-  StatusOr<Page<v1::Environment>> garbage = store_->ListEnvironments({.page_token = "%%"});
+  StatusOr<Page<v1::Environment>> garbage =
+      store_->ListEnvironments(kDefaultNamespace, {.page_token = "%%"});
   EXPECT_TRUE(HasCode(garbage, Code::kInvalidArgument));
   EXPECT_THAT(garbage.status().message(), StartsWith("page_token: "));
 }
@@ -241,17 +247,17 @@ TEST_P(Environments, CorruptedMapIsDataLossWhenItsCellsAreRead) {
   Put(Environment("lab", 2));
   GetParam().corrupt_environment(url_, "lab", 2);
 
-  StatusOr<v1::Environment> got = store_->GetEnvironment("lab", 2, true);
+  StatusOr<v1::Environment> got = store_->GetEnvironment(kDefaultNamespace, "lab", 2, true);
   EXPECT_TRUE(HasCode(got, Code::kDataLoss));
   EXPECT_THAT(got.status().message(), HasSubstr("'lab' version 2"));
-  EXPECT_TRUE(HasCode(store_->GetEnvironment("lab", 0, true), Code::kDataLoss));
+  EXPECT_TRUE(HasCode(store_->GetEnvironment(kDefaultNamespace, "lab", 0, true), Code::kDataLoss));
   // Metadata reads do not touch the cells; other versions are untouched, and
   // the damaged one can still be deleted.
-  EXPECT_TRUE(IsOk(store_->GetEnvironment("lab", 2, false)));
-  EXPECT_TRUE(IsOk(store_->ListEnvironments({})));
-  EXPECT_TRUE(IsOk(store_->GetEnvironment("lab", 1, true)));
-  EXPECT_TRUE(IsOk(store_->DeleteEnvironment("lab", 2)));
-  EXPECT_TRUE(IsOk(store_->GetEnvironment("lab", 0, true)));
+  EXPECT_TRUE(IsOk(store_->GetEnvironment(kDefaultNamespace, "lab", 2, false)));
+  EXPECT_TRUE(IsOk(store_->ListEnvironments(kDefaultNamespace, {})));
+  EXPECT_TRUE(IsOk(store_->GetEnvironment(kDefaultNamespace, "lab", 1, true)));
+  EXPECT_TRUE(IsOk(store_->DeleteEnvironment(kDefaultNamespace, "lab", 2)));
+  EXPECT_TRUE(IsOk(store_->GetEnvironment(kDefaultNamespace, "lab", 0, true)));
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, Environments, ::testing::ValuesIn(AllBackends()), BackendName);

@@ -26,22 +26,24 @@ class Export : public StoreTest {
   // deleted versions (counters), a job held under a lease, a session with
   // revision > 1.
   void Populate() {
-    ASSERT_TRUE(IsOk(store_->PutDemonstration(Demo("breakfast", 3, 1, "upload-1"))));
-    ASSERT_TRUE(IsOk(store_->PutDemonstration(Demo("coffee", 2, 2))));
+    ASSERT_TRUE(
+        IsOk(store_->PutDemonstration(kDefaultNamespace, Demo("breakfast", 3, 1, "upload-1"))));
+    ASSERT_TRUE(IsOk(store_->PutDemonstration(kDefaultNamespace, Demo("coffee", 2, 2))));
     for (int seed = 1; seed <= 3; ++seed)
-      ASSERT_TRUE(IsOk(store_->PutModel(Model("breakfast", seed))));
-    ASSERT_TRUE(IsOk(store_->PutModel(Model("coffee", 4))));
-    ASSERT_TRUE(IsOk(store_->DeleteModel("breakfast", 3)));  // the next number stays 4
-    ASSERT_TRUE(IsOk(store_->CreateJob(LearnJob("breakfast"))));
-    ASSERT_TRUE(IsOk(store_->CreateJob(LearnJob("coffee"))));
+      ASSERT_TRUE(IsOk(store_->PutModel(kDefaultNamespace, Model("breakfast", seed))));
+    ASSERT_TRUE(IsOk(store_->PutModel(kDefaultNamespace, Model("coffee", 4))));
+    ASSERT_TRUE(
+        IsOk(store_->DeleteModel(kDefaultNamespace, "breakfast", 3)));  // the next number stays 4
+    ASSERT_TRUE(IsOk(store_->CreateJob(kDefaultNamespace, LearnJob("breakfast"))));
+    ASSERT_TRUE(IsOk(store_->CreateJob(kDefaultNamespace, LearnJob("coffee"))));
     ASSERT_TRUE(IsOk(store_->ClaimJob("worker-a", seconds(60))));
-    ASSERT_TRUE(IsOk(store_->PutEnvironment(Environment("lab", 1))));
-    ASSERT_TRUE(IsOk(store_->PutEnvironment(Environment("lab", 2))));
-    ASSERT_TRUE(IsOk(store_->DeleteEnvironment("lab", 2)));
-    StatusOr<v1::SearchSession> search = store_->CreateSearch(Search(1));
+    ASSERT_TRUE(IsOk(store_->PutEnvironment(kDefaultNamespace, Environment("lab", 1))));
+    ASSERT_TRUE(IsOk(store_->PutEnvironment(kDefaultNamespace, Environment("lab", 2))));
+    ASSERT_TRUE(IsOk(store_->DeleteEnvironment(kDefaultNamespace, "lab", 2)));
+    StatusOr<v1::SearchSession> search = store_->CreateSearch(kDefaultNamespace, Search(1));
     ASSERT_TRUE(IsOk(search));
     search->set_state(v1::SEARCH_COMPLETE);
-    ASSERT_TRUE(IsOk(store_->UpdateSearch(*search)));
+    ASSERT_TRUE(IsOk(store_->UpdateSearch(kDefaultNamespace, *search)));
     search_id_ = search->id();
     ASSERT_TRUE(IsOk(store_->PutToken(Token(1, v1::ROLE_ADMIN))));
     ASSERT_TRUE(IsOk(store_->PutToken(Token(2))));
@@ -80,46 +82,47 @@ class Export : public StoreTest {
   // Everything a client can read, for comparing two stores.
   static void ExpectSameContent(ModelStore& expected, ModelStore& actual,
                                 const std::string& search_id) {
-    auto demos = expected.ListDemonstrations("", {.page_size = 1000});
-    auto demos_actual = actual.ListDemonstrations("", {.page_size = 1000});
+    auto demos = expected.ListDemonstrations(kDefaultNamespace, "", {.page_size = 1000});
+    auto demos_actual = actual.ListDemonstrations(kDefaultNamespace, "", {.page_size = 1000});
     ASSERT_TRUE(IsOk(demos) && IsOk(demos_actual));
     ASSERT_EQ(demos->items.size(), demos_actual->items.size());
     for (size_t i = 0; i < demos->items.size(); ++i) {
       EXPECT_TRUE(ProtoEqual(demos->items[i], demos_actual->items[i]));
-      auto full = expected.GetDemonstration(demos->items[i].id(), true);
-      auto full_actual = actual.GetDemonstration(demos->items[i].id(), true);
+      auto full = expected.GetDemonstration(kDefaultNamespace, demos->items[i].id(), true);
+      auto full_actual = actual.GetDemonstration(kDefaultNamespace, demos->items[i].id(), true);
       ASSERT_TRUE(IsOk(full) && IsOk(full_actual));
       EXPECT_TRUE(ProtoEqual(*full, *full_actual));
     }
     for (const std::string name : {"breakfast", "coffee"}) {
-      auto versions = expected.ListModels(name, {.page_size = 1000});
-      auto versions_actual = actual.ListModels(name, {.page_size = 1000});
+      auto versions = expected.ListModels(kDefaultNamespace, name, {.page_size = 1000});
+      auto versions_actual = actual.ListModels(kDefaultNamespace, name, {.page_size = 1000});
       ASSERT_TRUE(IsOk(versions) && IsOk(versions_actual));
       ASSERT_EQ(versions->items.size(), versions_actual->items.size()) << name;
       for (size_t i = 0; i < versions->items.size(); ++i) {
-        auto full = expected.GetModel(name, versions->items[i].version(), true);
-        auto full_actual = actual.GetModel(name, versions->items[i].version(), true);
+        auto full = expected.GetModel(kDefaultNamespace, name, versions->items[i].version(), true);
+        auto full_actual =
+            actual.GetModel(kDefaultNamespace, name, versions->items[i].version(), true);
         ASSERT_TRUE(IsOk(full) && IsOk(full_actual));
         EXPECT_TRUE(ProtoEqual(*full, *full_actual));
       }
     }
-    auto latest = expected.LatestModelVersions();
-    auto latest_actual = actual.LatestModelVersions();
+    auto latest = expected.LatestModelVersions(kDefaultNamespace);
+    auto latest_actual = actual.LatestModelVersions(kDefaultNamespace);
     ASSERT_TRUE(IsOk(latest) && IsOk(latest_actual));
     EXPECT_EQ(*latest, *latest_actual);
-    auto jobs = expected.ListJobs("", {.page_size = 1000});
-    auto jobs_actual = actual.ListJobs("", {.page_size = 1000});
+    auto jobs = expected.ListJobs(kDefaultNamespace, "", {.page_size = 1000});
+    auto jobs_actual = actual.ListJobs(kDefaultNamespace, "", {.page_size = 1000});
     ASSERT_TRUE(IsOk(jobs) && IsOk(jobs_actual));
     ASSERT_EQ(jobs->items.size(), jobs_actual->items.size());
     for (size_t i = 0; i < jobs->items.size(); ++i) {
       EXPECT_TRUE(ProtoEqual(jobs->items[i], jobs_actual->items[i]));
     }
-    auto environment = expected.GetEnvironment("lab", 0, true);
-    auto environment_actual = actual.GetEnvironment("lab", 0, true);
+    auto environment = expected.GetEnvironment(kDefaultNamespace, "lab", 0, true);
+    auto environment_actual = actual.GetEnvironment(kDefaultNamespace, "lab", 0, true);
     ASSERT_TRUE(IsOk(environment) && IsOk(environment_actual));
     EXPECT_TRUE(ProtoEqual(*environment, *environment_actual));
-    auto search = expected.GetSearch(search_id);
-    auto search_actual = actual.GetSearch(search_id);
+    auto search = expected.GetSearch(kDefaultNamespace, search_id);
+    auto search_actual = actual.GetSearch(kDefaultNamespace, search_id);
     ASSERT_TRUE(IsOk(search) && IsOk(search_actual));
     EXPECT_TRUE(ProtoEqual(*search, *search_actual));
     for (const std::string id : {"token-1", "token-2"}) {
@@ -190,10 +193,10 @@ TEST_P(Export, ImportedIntoANewStoreOfEveryBackendEverythingReadsTheSame) {
     ASSERT_EQ(again.size(), records.size());
     for (size_t i = 0; i < records.size(); ++i) EXPECT_TRUE(ProtoEqual(records[i], again[i])) << i;
     // Counters came along: numbers used before are not handed out again.
-    auto next_model = target.PutModel(Model("breakfast", 9));
+    auto next_model = target.PutModel(kDefaultNamespace, Model("breakfast", 9));
     ASSERT_TRUE(IsOk(next_model));
     EXPECT_EQ(next_model->version(), 4);
-    auto next_environment = target.PutEnvironment(Environment("lab", 9));
+    auto next_environment = target.PutEnvironment(kDefaultNamespace, Environment("lab", 9));
     ASSERT_TRUE(IsOk(next_environment));
     EXPECT_EQ(next_environment->version(), 3);
     // The lease came along: the running job is not claimable yet, the queued one is.
@@ -202,7 +205,7 @@ TEST_P(Export, ImportedIntoANewStoreOfEveryBackendEverythingReadsTheSame) {
     ASSERT_TRUE(claimed->has_value());
     EXPECT_EQ((*claimed)->category(), "coffee");
     // The idempotency key came along: a retry of the upload is recognized.
-    auto retried = target.PutDemonstration(Demo("breakfast", 3, 1, "upload-1"));
+    auto retried = target.PutDemonstration(kDefaultNamespace, Demo("breakfast", 3, 1, "upload-1"));
     ASSERT_TRUE(IsOk(retried));
     EXPECT_EQ(retried->id(), records[0].demonstration().id());
   }
@@ -214,11 +217,11 @@ TEST_P(Export, ImportIntoAStoreThatHoldsAnythingIsRefusedAndChangesNothing) {
   for (const Backend& backend : AllBackends()) {
     SCOPED_TRACE("into " + backend.name);
     ModelStore& target = NewStore(backend);
-    ASSERT_TRUE(IsOk(target.PutEnvironment(Environment("other", 3))));
+    ASSERT_TRUE(IsOk(target.PutEnvironment(kDefaultNamespace, Environment("other", 3))));
     const Status status = ImportAll(target, records);
     EXPECT_TRUE(HasCode(status, Code::kFailedPrecondition));
     EXPECT_THAT(status.message(), HasSubstr("not empty"));
-    auto demos = target.ListDemonstrations("", {});
+    auto demos = target.ListDemonstrations(kDefaultNamespace, "", {});
     ASSERT_TRUE(IsOk(demos));
     EXPECT_TRUE(demos->items.empty());
   }
@@ -266,7 +269,7 @@ TEST_P(Export, ADamagedOrCutOffImportLeavesTheNewStoreEmpty) {
       EXPECT_TRUE(HasCode(status, c.code));
       EXPECT_THAT(status.message(), HasSubstr(c.message));
       // Nothing of it stayed: the same import goes through afterwards.
-      auto latest = target.LatestModelVersions();
+      auto latest = target.LatestModelVersions(kDefaultNamespace);
       ASSERT_TRUE(IsOk(latest));
       EXPECT_TRUE(latest->empty());
       EXPECT_TRUE(IsOk(ImportAll(target, records)));
@@ -306,7 +309,8 @@ TEST_P(Export, CheckStorePassesAWholeStoreAndSeesEveryRecord) {
 
 TEST_P(Export, CheckStoreFindsDamagedSnapshotsAndMapsAsDataLossNamingTheRecord) {
   Populate();
-  StatusOr<Page<v1::Demonstration>> demos = store_->ListDemonstrations("coffee", {});
+  StatusOr<Page<v1::Demonstration>> demos =
+      store_->ListDemonstrations(kDefaultNamespace, "coffee", {});
   ASSERT_TRUE(IsOk(demos));
   ASSERT_EQ(demos->items.size(), 1u);
   GetParam().corrupt_snapshots(url_, demos->items[0].id());
@@ -314,7 +318,7 @@ TEST_P(Export, CheckStoreFindsDamagedSnapshotsAndMapsAsDataLossNamingTheRecord) 
   EXPECT_TRUE(HasCode(status, Code::kDataLoss));
   EXPECT_THAT(status.message(), HasSubstr(demos->items[0].id()));
 
-  ASSERT_TRUE(IsOk(store_->DeleteDemonstration(demos->items[0].id())));
+  ASSERT_TRUE(IsOk(store_->DeleteDemonstration(kDefaultNamespace, demos->items[0].id())));
   ASSERT_TRUE(IsOk(CheckStore(*store_, [](const v1::StoreRecord&) {})));
   GetParam().corrupt_environment(url_, "lab", 1);
   status = CheckStore(*store_, [](const v1::StoreRecord&) {});

@@ -21,7 +21,7 @@ constexpr seconds kLease(60);
 class Jobs : public StoreTest {
  protected:
   v1::Job Create(const std::string& category) {
-    StatusOr<v1::Job> job = store_->CreateJob(LearnJob(category));
+    StatusOr<v1::Job> job = store_->CreateJob(kDefaultNamespace, LearnJob(category));
     EXPECT_TRUE(IsOk(job));
     return job.ok() ? *job : v1::Job();
   }
@@ -41,7 +41,7 @@ class Jobs : public StoreTest {
   }
 
   v1::Job Get(const std::string& id) {
-    StatusOr<v1::Job> job = store_->GetJob(id);
+    StatusOr<v1::Job> job = store_->GetJob(kDefaultNamespace, id);
     EXPECT_TRUE(IsOk(job));
     return job.ok() ? *job : v1::Job();
   }
@@ -63,7 +63,7 @@ TEST_P(Jobs, CreateTakesOnlyRequestAndCategory) {
   request.set_category("");  // falls back to the request's category
   request.set_state(v1::JOB_STATE_SUCCEEDED);
   request.set_model_version(7);
-  StatusOr<v1::Job> job = store_->CreateJob(request);
+  StatusOr<v1::Job> job = store_->CreateJob(kDefaultNamespace, request);
   ASSERT_TRUE(IsOk(job));
   EXPECT_EQ(job->category(), "breakfast");
   EXPECT_EQ(job->state(), v1::JOB_STATE_QUEUED);
@@ -71,8 +71,9 @@ TEST_P(Jobs, CreateTakesOnlyRequestAndCategory) {
 }
 
 TEST_P(Jobs, UnknownJobIsNotFound) {
-  EXPECT_TRUE(HasCode(store_->GetJob("job-0000000000000000"), Code::kNotFound));
-  EXPECT_TRUE(HasCode(store_->CancelJob("job-0000000000000000"), Code::kNotFound));
+  EXPECT_TRUE(HasCode(store_->GetJob(kDefaultNamespace, "job-0000000000000000"), Code::kNotFound));
+  EXPECT_TRUE(
+      HasCode(store_->CancelJob(kDefaultNamespace, "job-0000000000000000"), Code::kNotFound));
   v1::Job unknown = LearnJob("breakfast");
   unknown.set_id("job-0000000000000000");
   unknown.set_state(v1::JOB_STATE_RUNNING);
@@ -119,7 +120,7 @@ TEST_P(Jobs, ExpiredLeaseIsTakenOverAndTheOldHolderLocksOut) {
   EXPECT_THAT(late.message(), HasSubstr(job.id()));
   EXPECT_TRUE(
       HasCode(store_->CompleteJob("w1", dead, Model("breakfast", 1)), Code::kFailedPrecondition));
-  EXPECT_TRUE(HasCode(store_->GetModel("breakfast", 0, false), Code::kNotFound));
+  EXPECT_TRUE(HasCode(store_->GetModel(kDefaultNamespace, "breakfast", 0, false), Code::kNotFound));
 
   EXPECT_TRUE(IsOk(store_->UpdateJob("w2", taken, kLease)));
 }
@@ -171,7 +172,7 @@ TEST_P(Jobs, UpdateCannotSucceedOrQueueAJob) {
 }
 
 TEST_P(Jobs, CompleteWritesTheModelAndFinishesTheJobTogether) {
-  ASSERT_TRUE(IsOk(store_->PutModel(Model("breakfast", 1))));
+  ASSERT_TRUE(IsOk(store_->PutModel(kDefaultNamespace, Model("breakfast", 1))));
   Create("breakfast");
   v1::Job job = Claim("w1");
   job.mutable_summary()->set_termination("converged");
@@ -188,7 +189,7 @@ TEST_P(Jobs, CompleteWritesTheModelAndFinishesTheJobTogether) {
   EXPECT_EQ(done.summary().termination(), "converged");
   EXPECT_TRUE(done.has_finished_at());
 
-  StatusOr<v1::SceneModel> stored = store_->GetModel("breakfast", 0, true);
+  StatusOr<v1::SceneModel> stored = store_->GetModel(kDefaultNamespace, "breakfast", 0, true);
   ASSERT_TRUE(IsOk(stored));
   EXPECT_TRUE(ProtoEqual(*model, *stored));
   EXPECT_TRUE(NothingToClaim("w2"));
@@ -197,9 +198,9 @@ TEST_P(Jobs, CompleteWritesTheModelAndFinishesTheJobTogether) {
 }
 
 TEST_P(Jobs, CompleteNeverReusesADeletedVersionNumber) {
-  ASSERT_TRUE(IsOk(store_->PutModel(Model("breakfast", 1))));
-  ASSERT_TRUE(IsOk(store_->PutModel(Model("breakfast", 2))));
-  ASSERT_TRUE(IsOk(store_->DeleteModel("breakfast", 2)));
+  ASSERT_TRUE(IsOk(store_->PutModel(kDefaultNamespace, Model("breakfast", 1))));
+  ASSERT_TRUE(IsOk(store_->PutModel(kDefaultNamespace, Model("breakfast", 2))));
+  ASSERT_TRUE(IsOk(store_->DeleteModel(kDefaultNamespace, "breakfast", 2)));
   Create("breakfast");
   const v1::Job job = Claim("w1");
   StatusOr<v1::SceneModel> model = store_->CompleteJob("w1", job, Model("breakfast", 3));
@@ -218,14 +219,14 @@ TEST_P(Jobs, CompleteWithoutJobSummaryTakesTheModels) {
 TEST_P(Jobs, CompleteAfterCancelWritesNoModel) {
   Create("breakfast");
   const v1::Job job = Claim("w1");
-  StatusOr<v1::Job> cancelled = store_->CancelJob(job.id());
+  StatusOr<v1::Job> cancelled = store_->CancelJob(kDefaultNamespace, job.id());
   ASSERT_TRUE(IsOk(cancelled));
 
   StatusOr<v1::SceneModel> model = store_->CompleteJob("w1", job, Model("breakfast", 1));
   EXPECT_TRUE(HasCode(model, Code::kFailedPrecondition));
   EXPECT_THAT(model.status().message(), HasSubstr("CANCELLED"));
-  EXPECT_TRUE(HasCode(store_->GetModel("breakfast", 0, false), Code::kNotFound));
-  StatusOr<std::map<std::string, int64_t>> latest = store_->LatestModelVersions();
+  EXPECT_TRUE(HasCode(store_->GetModel(kDefaultNamespace, "breakfast", 0, false), Code::kNotFound));
+  StatusOr<std::map<std::string, int64_t>> latest = store_->LatestModelVersions(kDefaultNamespace);
   ASSERT_TRUE(IsOk(latest));
   EXPECT_TRUE(latest->empty());
   EXPECT_EQ(Get(job.id()).state(), v1::JOB_STATE_CANCELLED);
@@ -240,7 +241,7 @@ TEST_P(Jobs, CompleteWithAnInvalidModelLeavesTheJobRunning) {
 
 TEST_P(Jobs, CancelFinishesQueuedAndRunningJobsOnly) {
   const v1::Job queued = Create("breakfast");
-  StatusOr<v1::Job> cancelled = store_->CancelJob(queued.id());
+  StatusOr<v1::Job> cancelled = store_->CancelJob(kDefaultNamespace, queued.id());
   ASSERT_TRUE(IsOk(cancelled));
   EXPECT_EQ(cancelled->state(), v1::JOB_STATE_CANCELLED);
   EXPECT_TRUE(cancelled->has_finished_at());
@@ -251,7 +252,7 @@ TEST_P(Jobs, CancelFinishesQueuedAndRunningJobsOnly) {
   const v1::Job running = Claim("w1");
   ASSERT_TRUE(IsOk(store_->CompleteJob("w1", running, Model("breakfast", 1))));
   const v1::Job succeeded = Get(running.id());
-  StatusOr<v1::Job> unchanged = store_->CancelJob(running.id());
+  StatusOr<v1::Job> unchanged = store_->CancelJob(kDefaultNamespace, running.id());
   ASSERT_TRUE(IsOk(unchanged));
   EXPECT_TRUE(ProtoEqual(succeeded, *unchanged));
   EXPECT_TRUE(ProtoEqual(succeeded, Get(running.id())));
@@ -280,7 +281,7 @@ TEST_P(Jobs, ListIsNewestFirstFiltersByCategoryAndPages) {
   std::vector<size_t> page_sizes;
   PageRequest request{.page_size = 3};
   do {
-    StatusOr<Page<v1::Job>> page = store_->ListJobs("", request);
+    StatusOr<Page<v1::Job>> page = store_->ListJobs(kDefaultNamespace, "", request);
     ASSERT_TRUE(IsOk(page));
     page_sizes.push_back(page->items.size());
     for (const v1::Job& job : page->items) listed.push_back(job.id());
@@ -289,13 +290,14 @@ TEST_P(Jobs, ListIsNewestFirstFiltersByCategoryAndPages) {
   EXPECT_EQ(page_sizes, (std::vector<size_t>{3, 3, 1}));
   EXPECT_EQ(listed, std::vector<std::string>(ids.rbegin(), ids.rend()));
 
-  StatusOr<Page<v1::Job>> dinner = store_->ListJobs("dinner", {});
+  StatusOr<Page<v1::Job>> dinner = store_->ListJobs(kDefaultNamespace, "dinner", {});
   ASSERT_TRUE(IsOk(dinner));
   ASSERT_EQ(dinner->items.size(), 3u);
   EXPECT_EQ(dinner->items[0].id(), ids[5]);
   EXPECT_EQ(dinner->items[2].id(), ids[1]);
 
-  EXPECT_TRUE(HasCode(store_->ListJobs("", {.page_token = "0"}), Code::kInvalidArgument));
+  EXPECT_TRUE(HasCode(store_->ListJobs(kDefaultNamespace, "", {.page_token = "0"}),
+                      Code::kInvalidArgument));
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, Jobs, ::testing::ValuesIn(AllBackends()), BackendName);

@@ -25,7 +25,7 @@ using ::testing::StartsWith;
 class Models : public StoreTest {
  protected:
   v1::SceneModel Put(const v1::SceneModel& model) {
-    StatusOr<v1::SceneModel> stored = store_->PutModel(model);
+    StatusOr<v1::SceneModel> stored = store_->PutModel(kDefaultNamespace, model);
     EXPECT_TRUE(IsOk(stored));
     return stored.ok() ? *stored : v1::SceneModel();
   }
@@ -71,12 +71,13 @@ TEST_P(Models, PutSetsVersionCreatedAtAndChecksumOverTheRest) {
   expected.set_version(1);
   expected.set_sha256(stored.sha256());
   *expected.mutable_created_at() = stored.created_at();
+  expected.set_namespace_(std::string(kDefaultNamespace));
   EXPECT_TRUE(ProtoEqual(expected, stored));
 }
 
 TEST_P(Models, GetFullReturnsWhatPutStored) {
   const v1::SceneModel stored = Put(Model("breakfast", 1));
-  StatusOr<v1::SceneModel> got = store_->GetModel("breakfast", 1, true);
+  StatusOr<v1::SceneModel> got = store_->GetModel(kDefaultNamespace, "breakfast", 1, true);
   ASSERT_TRUE(IsOk(got));
   EXPECT_TRUE(ProtoEqual(stored, *got));
 }
@@ -85,18 +86,18 @@ TEST_P(Models, VersionZeroIsTheNewest) {
   Put(Model("breakfast", 1));
   const v1::SceneModel newest = Put(Model("breakfast", 2));
   Put(Model("dinner", 3));
-  StatusOr<v1::SceneModel> got = store_->GetModel("breakfast", 0, true);
+  StatusOr<v1::SceneModel> got = store_->GetModel(kDefaultNamespace, "breakfast", 0, true);
   ASSERT_TRUE(IsOk(got));
   EXPECT_TRUE(ProtoEqual(newest, *got));
 
-  StatusOr<v1::SceneModel> pinned = store_->GetModel("breakfast", 1, true);
+  StatusOr<v1::SceneModel> pinned = store_->GetModel(kDefaultNamespace, "breakfast", 1, true);
   ASSERT_TRUE(IsOk(pinned));
   EXPECT_EQ(pinned->summary().brief_report(), "seed 1");
 }
 
 TEST_P(Models, BasicViewClearsRelationPosesButKeepsCounts) {
   const v1::SceneModel stored = Put(Model("breakfast", 1, /*poses=*/3));
-  StatusOr<v1::SceneModel> basic = store_->GetModel("breakfast", 1, false);
+  StatusOr<v1::SceneModel> basic = store_->GetModel(kDefaultNamespace, "breakfast", 1, false);
   ASSERT_TRUE(IsOk(basic));
   EXPECT_FALSE(HasRelationPoses(*basic));
   EXPECT_EQ(basic->isms(1).members(0).relation_count(), 3);
@@ -108,87 +109,89 @@ TEST_P(Models, BasicViewClearsRelationPosesButKeepsCounts) {
 }
 
 TEST_P(Models, AbsentModelsAreNotFound) {
-  EXPECT_TRUE(HasCode(store_->GetModel("breakfast", 0, true), Code::kNotFound));
+  EXPECT_TRUE(HasCode(store_->GetModel(kDefaultNamespace, "breakfast", 0, true), Code::kNotFound));
   Put(Model("breakfast", 1));
-  StatusOr<v1::SceneModel> missing = store_->GetModel("breakfast", 2, true);
+  StatusOr<v1::SceneModel> missing = store_->GetModel(kDefaultNamespace, "breakfast", 2, true);
   EXPECT_TRUE(HasCode(missing, Code::kNotFound));
   EXPECT_THAT(missing.status().message(), HasSubstr("version 2"));
-  EXPECT_TRUE(HasCode(store_->GetModel("dinner", 1, false), Code::kNotFound));
+  EXPECT_TRUE(HasCode(store_->GetModel(kDefaultNamespace, "dinner", 1, false), Code::kNotFound));
 }
 
 TEST_P(Models, NegativeVersionsAreInvalid) {
   Put(Model("breakfast", 1));
-  EXPECT_TRUE(HasCode(store_->GetModel("breakfast", -1, true), Code::kInvalidArgument));
-  EXPECT_TRUE(HasCode(store_->DeleteModel("breakfast", -1), Code::kInvalidArgument));
+  EXPECT_TRUE(
+      HasCode(store_->GetModel(kDefaultNamespace, "breakfast", -1, true), Code::kInvalidArgument));
+  EXPECT_TRUE(
+      HasCode(store_->DeleteModel(kDefaultNamespace, "breakfast", -1), Code::kInvalidArgument));
 }
 
 TEST_P(Models, ModelWithoutNameIsInvalid) {
-  EXPECT_TRUE(HasCode(store_->PutModel(Model("", 1)), Code::kInvalidArgument));
+  EXPECT_TRUE(HasCode(store_->PutModel(kDefaultNamespace, Model("", 1)), Code::kInvalidArgument));
 }
 
 TEST_P(Models, DeleteOneVersionKeepsTheOthers) {
   for (int seed = 1; seed <= 3; ++seed) Put(Model("breakfast", seed));
-  StatusOr<int> deleted = store_->DeleteModel("breakfast", 3);
+  StatusOr<int> deleted = store_->DeleteModel(kDefaultNamespace, "breakfast", 3);
   ASSERT_TRUE(IsOk(deleted));
   EXPECT_EQ(*deleted, 1);
 
-  EXPECT_TRUE(HasCode(store_->GetModel("breakfast", 3, true), Code::kNotFound));
-  EXPECT_TRUE(IsOk(store_->GetModel("breakfast", 1, true)));
-  StatusOr<v1::SceneModel> newest = store_->GetModel("breakfast", 0, false);
+  EXPECT_TRUE(HasCode(store_->GetModel(kDefaultNamespace, "breakfast", 3, true), Code::kNotFound));
+  EXPECT_TRUE(IsOk(store_->GetModel(kDefaultNamespace, "breakfast", 1, true)));
+  StatusOr<v1::SceneModel> newest = store_->GetModel(kDefaultNamespace, "breakfast", 0, false);
   ASSERT_TRUE(IsOk(newest));
   EXPECT_EQ(newest->version(), 2);
-  EXPECT_TRUE(HasCode(store_->DeleteModel("breakfast", 3), Code::kNotFound));
+  EXPECT_TRUE(HasCode(store_->DeleteModel(kDefaultNamespace, "breakfast", 3), Code::kNotFound));
 }
 
 TEST_P(Models, DeleteVersionZeroDeletesEveryVersion) {
   for (int seed = 1; seed <= 3; ++seed) Put(Model("breakfast", seed));
   Put(Model("dinner", 4));
-  StatusOr<int> deleted = store_->DeleteModel("breakfast", 0);
+  StatusOr<int> deleted = store_->DeleteModel(kDefaultNamespace, "breakfast", 0);
   ASSERT_TRUE(IsOk(deleted));
   EXPECT_EQ(*deleted, 3);
 
-  EXPECT_TRUE(HasCode(store_->GetModel("breakfast", 0, true), Code::kNotFound));
-  EXPECT_TRUE(HasCode(store_->DeleteModel("breakfast", 0), Code::kNotFound));
-  StatusOr<std::map<std::string, int64_t>> latest = store_->LatestModelVersions();
+  EXPECT_TRUE(HasCode(store_->GetModel(kDefaultNamespace, "breakfast", 0, true), Code::kNotFound));
+  EXPECT_TRUE(HasCode(store_->DeleteModel(kDefaultNamespace, "breakfast", 0), Code::kNotFound));
+  StatusOr<std::map<std::string, int64_t>> latest = store_->LatestModelVersions(kDefaultNamespace);
   ASSERT_TRUE(IsOk(latest));
   EXPECT_THAT(*latest, ElementsAre(Pair("dinner", 1)));
 }
 
 TEST_P(Models, DeletedNewestVersionNumberIsNeverReused) {
   for (int seed = 1; seed <= 3; ++seed) Put(Model("breakfast", seed));
-  ASSERT_TRUE(IsOk(store_->DeleteModel("breakfast", 3)));
+  ASSERT_TRUE(IsOk(store_->DeleteModel(kDefaultNamespace, "breakfast", 3)));
 
   const v1::SceneModel next = Put(Model("breakfast", 4));
   EXPECT_EQ(next.version(), 4);
   // A client that pinned version 3 is told it is gone, never given seed 4.
-  EXPECT_TRUE(HasCode(store_->GetModel("breakfast", 3, true), Code::kNotFound));
-  StatusOr<v1::SceneModel> newest = store_->GetModel("breakfast", 0, true);
+  EXPECT_TRUE(HasCode(store_->GetModel(kDefaultNamespace, "breakfast", 3, true), Code::kNotFound));
+  StatusOr<v1::SceneModel> newest = store_->GetModel(kDefaultNamespace, "breakfast", 0, true);
   ASSERT_TRUE(IsOk(newest));
   EXPECT_TRUE(ProtoEqual(next, *newest));
-  StatusOr<Page<v1::SceneModel>> versions = store_->ListModels("breakfast", {});
+  StatusOr<Page<v1::SceneModel>> versions = store_->ListModels(kDefaultNamespace, "breakfast", {});
   ASSERT_TRUE(IsOk(versions));
   EXPECT_EQ(Versions(*versions), (std::vector<int64_t>{4, 2, 1}));
-  StatusOr<std::map<std::string, int64_t>> latest = store_->LatestModelVersions();
+  StatusOr<std::map<std::string, int64_t>> latest = store_->LatestModelVersions(kDefaultNamespace);
   ASSERT_TRUE(IsOk(latest));
   EXPECT_THAT(*latest, ElementsAre(Pair("breakfast", 4)));
 
   // Deleting the newest again, and again, keeps counting up.
-  ASSERT_TRUE(IsOk(store_->DeleteModel("breakfast", 4)));
-  ASSERT_TRUE(IsOk(store_->DeleteModel("breakfast", 2)));
+  ASSERT_TRUE(IsOk(store_->DeleteModel(kDefaultNamespace, "breakfast", 4)));
+  ASSERT_TRUE(IsOk(store_->DeleteModel(kDefaultNamespace, "breakfast", 2)));
   EXPECT_EQ(Put(Model("breakfast", 5)).version(), 5);
 }
 
 TEST_P(Models, DeletingEveryVersionKeepsTheCount) {
   for (int seed = 1; seed <= 3; ++seed) Put(Model("breakfast", seed));
   Put(Model("dinner", 4));
-  ASSERT_TRUE(IsOk(store_->DeleteModel("breakfast", 0)));
-  StatusOr<std::map<std::string, int64_t>> gone = store_->LatestModelVersions();
+  ASSERT_TRUE(IsOk(store_->DeleteModel(kDefaultNamespace, "breakfast", 0)));
+  StatusOr<std::map<std::string, int64_t>> gone = store_->LatestModelVersions(kDefaultNamespace);
   ASSERT_TRUE(IsOk(gone));
   EXPECT_THAT(*gone, ElementsAre(Pair("dinner", 1)));  // no versions, no entry
 
   EXPECT_EQ(Put(Model("breakfast", 5)).version(), 4);
-  EXPECT_TRUE(HasCode(store_->GetModel("breakfast", 1, true), Code::kNotFound));
-  StatusOr<Page<v1::SceneModel>> versions = store_->ListModels("breakfast", {});
+  EXPECT_TRUE(HasCode(store_->GetModel(kDefaultNamespace, "breakfast", 1, true), Code::kNotFound));
+  StatusOr<Page<v1::SceneModel>> versions = store_->ListModels(kDefaultNamespace, "breakfast", {});
   ASSERT_TRUE(IsOk(versions));
   EXPECT_EQ(Versions(*versions), (std::vector<int64_t>{4}));
   // Each name has its own count.
@@ -198,7 +201,7 @@ TEST_P(Models, DeletingEveryVersionKeepsTheCount) {
 
 TEST_P(Models, FailedPutUsesUpNoVersion) {
   Put(Model("breakfast", 1));
-  EXPECT_TRUE(HasCode(store_->PutModel(Model("", 2)), Code::kInvalidArgument));
+  EXPECT_TRUE(HasCode(store_->PutModel(kDefaultNamespace, Model("", 2)), Code::kInvalidArgument));
   EXPECT_EQ(Put(Model("breakfast", 3)).version(), 2);
 }
 
@@ -208,7 +211,7 @@ TEST_P(Models, ListWithoutNameGivesNewestOfEachByName) {
   Put(Model("dinner", 3));
   Put(Model("lunch", 4));
 
-  StatusOr<Page<v1::SceneModel>> page = store_->ListModels("", {});
+  StatusOr<Page<v1::SceneModel>> page = store_->ListModels(kDefaultNamespace, "", {});
   ASSERT_TRUE(IsOk(page));
   ASSERT_EQ(page->items.size(), 3u);
   EXPECT_EQ(page->items[0].name(), "breakfast");
@@ -222,12 +225,12 @@ TEST_P(Models, ListWithoutNameGivesNewestOfEachByName) {
 TEST_P(Models, ListWithNameGivesEveryVersionNewestFirst) {
   for (int seed = 1; seed <= 3; ++seed) Put(Model("breakfast", seed));
   Put(Model("dinner", 4));
-  StatusOr<Page<v1::SceneModel>> page = store_->ListModels("breakfast", {});
+  StatusOr<Page<v1::SceneModel>> page = store_->ListModels(kDefaultNamespace, "breakfast", {});
   ASSERT_TRUE(IsOk(page));
   EXPECT_EQ(Versions(*page), (std::vector<int64_t>{3, 2, 1}));
   for (const v1::SceneModel& model : page->items) EXPECT_FALSE(HasRelationPoses(model));
 
-  StatusOr<Page<v1::SceneModel>> none = store_->ListModels("lunch", {});
+  StatusOr<Page<v1::SceneModel>> none = store_->ListModels(kDefaultNamespace, "lunch", {});
   ASSERT_TRUE(IsOk(none));
   EXPECT_TRUE(none->items.empty());
 }
@@ -242,7 +245,7 @@ TEST_P(Models, PagesOfThreeWalkSevenNames) {
   std::vector<size_t> page_sizes;
   PageRequest request{.page_size = 3};
   do {
-    StatusOr<Page<v1::SceneModel>> page = store_->ListModels("", request);
+    StatusOr<Page<v1::SceneModel>> page = store_->ListModels(kDefaultNamespace, "", request);
     ASSERT_TRUE(IsOk(page));
     page_sizes.push_back(page->items.size());
     for (const v1::SceneModel& model : page->items) listed.push_back(model.name());
@@ -257,7 +260,8 @@ TEST_P(Models, PagesOfThreeWalkSevenVersions) {
   std::vector<std::vector<int64_t>> pages;
   PageRequest request{.page_size = 3};
   do {
-    StatusOr<Page<v1::SceneModel>> page = store_->ListModels("breakfast", request);
+    StatusOr<Page<v1::SceneModel>> page =
+        store_->ListModels(kDefaultNamespace, "breakfast", request);
     ASSERT_TRUE(IsOk(page));
     pages.push_back(Versions(*page));
     request.page_token = page->next_page_token;
@@ -268,28 +272,30 @@ TEST_P(Models, PagesOfThreeWalkSevenVersions) {
 TEST_P(Models, MalformedOrForeignPageTokenIsInvalidArgument) {
   Put(Model("breakfast", 1));
   Put(Model("breakfast", 2));
-  StatusOr<Page<v1::SceneModel>> versions = store_->ListModels("breakfast", {.page_size = 1});
+  StatusOr<Page<v1::SceneModel>> versions =
+      store_->ListModels(kDefaultNamespace, "breakfast", {.page_size = 1});
   ASSERT_TRUE(IsOk(versions));
   ASSERT_NE(versions->next_page_token, "");
 
   // A token of the version listing does not page the name listing.
   StatusOr<Page<v1::SceneModel>> names =
-      store_->ListModels("", {.page_token = versions->next_page_token});
+      store_->ListModels(kDefaultNamespace, "", {.page_token = versions->next_page_token});
   EXPECT_TRUE(HasCode(names, Code::kInvalidArgument));
-  StatusOr<Page<v1::SceneModel>> garbage = store_->ListModels("breakfast", {.page_token = "%%"});
+  StatusOr<Page<v1::SceneModel>> garbage =
+      store_->ListModels(kDefaultNamespace, "breakfast", {.page_token = "%%"});
   EXPECT_TRUE(HasCode(garbage, Code::kInvalidArgument));
   EXPECT_THAT(garbage.status().message(), StartsWith("page_token: "));
 }
 
 TEST_P(Models, LatestVersionsNamesEveryModel) {
-  StatusOr<std::map<std::string, int64_t>> empty = store_->LatestModelVersions();
+  StatusOr<std::map<std::string, int64_t>> empty = store_->LatestModelVersions(kDefaultNamespace);
   ASSERT_TRUE(IsOk(empty));
   EXPECT_TRUE(empty->empty());
 
   Put(Model("breakfast", 1));
   Put(Model("breakfast", 2));
   Put(Model("dinner", 3));
-  StatusOr<std::map<std::string, int64_t>> latest = store_->LatestModelVersions();
+  StatusOr<std::map<std::string, int64_t>> latest = store_->LatestModelVersions(kDefaultNamespace);
   ASSERT_TRUE(IsOk(latest));
   EXPECT_THAT(*latest, ElementsAre(Pair("breakfast", 2), Pair("dinner", 1)));
 }
@@ -300,17 +306,17 @@ TEST_P(Models, CorruptedBytesAreDataLossNamingModelAndVersion) {
   GetParam().corrupt_model(url_, "breakfast", 2);
 
   for (bool full : {true, false}) {
-    StatusOr<v1::SceneModel> got = store_->GetModel("breakfast", 2, full);
+    StatusOr<v1::SceneModel> got = store_->GetModel(kDefaultNamespace, "breakfast", 2, full);
     EXPECT_TRUE(HasCode(got, Code::kDataLoss));
     EXPECT_THAT(got.status().message(), HasSubstr("'breakfast'"));
     EXPECT_THAT(got.status().message(), HasSubstr("version 2"));
   }
-  EXPECT_TRUE(HasCode(store_->GetModel("breakfast", 0, true), Code::kDataLoss));
-  EXPECT_TRUE(HasCode(store_->ListModels("breakfast", {}), Code::kDataLoss));
+  EXPECT_TRUE(HasCode(store_->GetModel(kDefaultNamespace, "breakfast", 0, true), Code::kDataLoss));
+  EXPECT_TRUE(HasCode(store_->ListModels(kDefaultNamespace, "breakfast", {}), Code::kDataLoss));
   // Other versions are untouched, and the damaged one can still be deleted.
-  EXPECT_TRUE(IsOk(store_->GetModel("breakfast", 1, true)));
-  EXPECT_TRUE(IsOk(store_->DeleteModel("breakfast", 2)));
-  EXPECT_TRUE(IsOk(store_->GetModel("breakfast", 0, true)));
+  EXPECT_TRUE(IsOk(store_->GetModel(kDefaultNamespace, "breakfast", 1, true)));
+  EXPECT_TRUE(IsOk(store_->DeleteModel(kDefaultNamespace, "breakfast", 2)));
+  EXPECT_TRUE(IsOk(store_->GetModel(kDefaultNamespace, "breakfast", 0, true)));
 }
 
 // Writers on separate threads must get versions 1..N, each exactly once.
@@ -323,7 +329,8 @@ void ExpectGaplessVersions(std::vector<ModelStore*> stores, int threads_per_stor
     for (int t = 0; t < threads_per_store; ++t) {
       threads.emplace_back([&, store, t] {
         for (int i = 0; i < puts_per_thread; ++i) {
-          StatusOr<v1::SceneModel> stored = store->PutModel(Model("breakfast", t * 100 + i));
+          StatusOr<v1::SceneModel> stored =
+              store->PutModel(kDefaultNamespace, Model("breakfast", t * 100 + i));
           std::lock_guard lock(mu);
           EXPECT_TRUE(IsOk(stored));
           if (stored.ok()) versions.push_back(stored->version());
@@ -339,7 +346,8 @@ void ExpectGaplessVersions(std::vector<ModelStore*> stores, int threads_per_stor
   std::sort(versions.begin(), versions.end());
   EXPECT_EQ(versions, expected);
 
-  StatusOr<std::map<std::string, int64_t>> latest = stores[0]->LatestModelVersions();
+  StatusOr<std::map<std::string, int64_t>> latest =
+      stores[0]->LatestModelVersions(kDefaultNamespace);
   ASSERT_TRUE(IsOk(latest));
   EXPECT_THAT(*latest, ElementsAre(Pair("breakfast", total)));
 }

@@ -38,19 +38,19 @@ void WaitUntil(system_clock::time_point time) {
 class Searches : public StoreTest {
  protected:
   v1::SearchSession Create(const v1::SearchSession& session) {
-    StatusOr<v1::SearchSession> created = store_->CreateSearch(session);
+    StatusOr<v1::SearchSession> created = store_->CreateSearch(kDefaultNamespace, session);
     EXPECT_TRUE(IsOk(created));
     return created.ok() ? *created : v1::SearchSession();
   }
 
   v1::SearchSession Get(const std::string& id) {
-    StatusOr<v1::SearchSession> session = store_->GetSearch(id);
+    StatusOr<v1::SearchSession> session = store_->GetSearch(kDefaultNamespace, id);
     EXPECT_TRUE(IsOk(session));
     return session.ok() ? *session : v1::SearchSession();
   }
 
   v1::SearchSession Update(const v1::SearchSession& session) {
-    StatusOr<v1::SearchSession> updated = store_->UpdateSearch(session);
+    StatusOr<v1::SearchSession> updated = store_->UpdateSearch(kDefaultNamespace, session);
     EXPECT_TRUE(IsOk(updated));
     return updated.ok() ? *updated : v1::SearchSession();
   }
@@ -80,6 +80,7 @@ TEST_P(Searches, CreateSetsIdRevisionOneAndTimestamps) {
   expected.set_revision(1);
   *expected.mutable_created_at() = created.created_at();
   *expected.mutable_updated_at() = created.updated_at();
+  expected.set_namespace_(std::string(kDefaultNamespace));
   EXPECT_TRUE(ProtoEqual(expected, created));
   EXPECT_TRUE(ProtoEqual(created, Get(created.id())));
 }
@@ -93,13 +94,13 @@ TEST_P(Searches, IdsDiffer) {
 }
 
 TEST_P(Searches, UnknownSessionIsNotFound) {
-  StatusOr<v1::SearchSession> missing = store_->GetSearch(kUnknownId);
+  StatusOr<v1::SearchSession> missing = store_->GetSearch(kDefaultNamespace, kUnknownId);
   EXPECT_TRUE(HasCode(missing, Code::kNotFound));
   EXPECT_THAT(missing.status().message(), HasSubstr(std::string(kUnknownId)));
   v1::SearchSession unknown = Search(1);
   unknown.set_id(std::string(kUnknownId));
   unknown.set_revision(1);
-  EXPECT_TRUE(HasCode(store_->UpdateSearch(unknown), Code::kNotFound));
+  EXPECT_TRUE(HasCode(store_->UpdateSearch(kDefaultNamespace, unknown), Code::kNotFound));
 }
 
 TEST_P(Searches, UpdateReplacesTheSessionAndCountsTheRevisionUp) {
@@ -133,7 +134,7 @@ TEST_P(Searches, SecondUpdateFromTheSameReadIsAbortedAndLosesNothing) {
   second.add_found_objects()->set_type("Plate");
 
   ASSERT_EQ(Update(first).revision(), 2);
-  StatusOr<v1::SearchSession> stale = store_->UpdateSearch(second);
+  StatusOr<v1::SearchSession> stale = store_->UpdateSearch(kDefaultNamespace, second);
   EXPECT_TRUE(HasCode(stale, Code::kAborted));
   EXPECT_THAT(stale.status().message(), HasSubstr("changed"));
   const v1::SearchSession after_refusal = Get(created.id());
@@ -184,10 +185,10 @@ TEST_P(Searches, ConcurrentReadModifyWritesThroughTwoHandlesLoseNoUpdate) {
       threads.emplace_back([&, store] {
         for (int i = 0; i < kIncrementsPerThread; ++i) {
           for (int attempt = 0; attempt < 1000; ++attempt) {
-            StatusOr<v1::SearchSession> read = store->GetSearch(created.id());
+            StatusOr<v1::SearchSession> read = store->GetSearch(kDefaultNamespace, created.id());
             if (read.ok()) read->set_views_requested(read->views_requested() + 1);
             StatusOr<v1::SearchSession> written =
-                read.ok() ? store->UpdateSearch(*read) : read.status();
+                read.ok() ? store->UpdateSearch(kDefaultNamespace, *read) : read.status();
             if (written.status().code() == Code::kAborted) continue;  // re-read and retry
             std::lock_guard lock(mu);
             EXPECT_TRUE(IsOk(written));
@@ -230,7 +231,7 @@ TEST_P(Searches, ExpireMarksIdleActiveSessionsExpiredAndNothingElse) {
   // A replica still holding the active session cannot revive it unknowingly.
   v1::SearchSession late = idle;
   late.set_views_requested(1);
-  EXPECT_TRUE(HasCode(store_->UpdateSearch(late), Code::kAborted));
+  EXPECT_TRUE(HasCode(store_->UpdateSearch(kDefaultNamespace, late), Code::kAborted));
   EXPECT_EQ(Get(idle.id()).state(), v1::SEARCH_EXPIRED);
 
   // Expired sessions are not ACTIVE: a second run finds nothing.
@@ -252,7 +253,8 @@ TEST_P(Searches, DeleteBeforeRemovesOldSessionsOfAnyState) {
   ASSERT_TRUE(IsOk(expired));
   EXPECT_EQ(*expired, 0);  // deleted, not counted as expired
   for (const v1::SearchSession* old : {&active, &complete, &ended}) {
-    EXPECT_TRUE(HasCode(store_->GetSearch(old->id()), Code::kNotFound)) << old->id();
+    EXPECT_TRUE(HasCode(store_->GetSearch(kDefaultNamespace, old->id()), Code::kNotFound))
+        << old->id();
   }
   EXPECT_TRUE(ProtoEqual(fresh, Get(fresh.id())));
 }
@@ -267,7 +269,7 @@ TEST_P(Searches, ExpiredSessionsAreDeletedCountingFromTheirLastChange) {
 
   // Expiring was no change by the robot, so the same cut-off deletes it.
   ASSERT_TRUE(IsOk(store_->ExpireSearches(kNever, cutoff)));
-  EXPECT_TRUE(HasCode(store_->GetSearch(session.id()), Code::kNotFound));
+  EXPECT_TRUE(HasCode(store_->GetSearch(kDefaultNamespace, session.id()), Code::kNotFound));
 }
 
 TEST_P(Searches, ExpireOnAnEmptyStoreDoesNothing) {

@@ -101,8 +101,8 @@ TEST_F(SqliteStore, CheckStoreFindsACounterBelowAStoredVersion) {
   {
     std::unique_ptr<ModelStore> store = Open();
     ASSERT_NE(store, nullptr);
-    ASSERT_TRUE(IsOk(store->PutModel(Model("breakfast", 1))));
-    ASSERT_TRUE(IsOk(store->PutModel(Model("breakfast", 2))));
+    ASSERT_TRUE(IsOk(store->PutModel(kDefaultNamespace, Model("breakfast", 1))));
+    ASSERT_TRUE(IsOk(store->PutModel(kDefaultNamespace, Model("breakfast", 2))));
     ASSERT_TRUE(IsOk(CheckStore(*store, [](const v1::StoreRecord&) {})));
   }
   RawSqlite(Path()).Exec("UPDATE model_names SET last_version = 1 WHERE name = 'breakfast'");
@@ -110,7 +110,8 @@ TEST_F(SqliteStore, CheckStoreFindsACounterBelowAStoredVersion) {
   const Status status = CheckStore(*store, [](const v1::StoreRecord&) {});
   EXPECT_TRUE(HasCode(status, Code::kDataLoss));
   EXPECT_THAT(status.message(),
-              HasSubstr("model breakfast: version 2 is stored but the counter is at 1"));
+              HasSubstr("model breakfast (namespace default): version 2 is stored but the"
+                        " counter is at 1"));
 
   RawSqlite(Path()).Exec("DELETE FROM model_names");
   EXPECT_THAT(CheckStore(*store, [](const v1::StoreRecord&) {}).message(),
@@ -121,7 +122,8 @@ TEST_F(SqliteStore, CheckStoreFindsADamagedPageOfTheFile) {
   {
     std::unique_ptr<ModelStore> store = Open();
     ASSERT_NE(store, nullptr);
-    for (int seed = 1; seed <= 40; ++seed) ASSERT_TRUE(IsOk(store->PutModel(Model("m", seed, 50))));
+    for (int seed = 1; seed <= 40; ++seed)
+      ASSERT_TRUE(IsOk(store->PutModel(kDefaultNamespace, Model("m", seed, 50))));
   }  // closed: the write-ahead log is checkpointed into the file
   const std::uintmax_t size = std::filesystem::file_size(Path());
   const std::uintmax_t page = 4096;
@@ -173,7 +175,7 @@ TEST_F(SqliteStore, ReopeningRunsNoMigrationAgain) {
   {
     std::unique_ptr<ModelStore> store = Open();
     ASSERT_NE(store, nullptr);
-    ASSERT_TRUE(IsOk(store->PutModel(Model("breakfast", 1))));
+    ASSERT_TRUE(IsOk(store->PutModel(kDefaultNamespace, Model("breakfast", 1))));
   }
   const std::string applied =
       RawSqlite(Path()).QueryText("SELECT group_concat(applied_at_us) FROM schema_version");
@@ -183,7 +185,7 @@ TEST_F(SqliteStore, ReopeningRunsNoMigrationAgain) {
   ASSERT_NE(store, nullptr);
   EXPECT_EQ(RawSqlite(Path()).QueryText("SELECT group_concat(applied_at_us) FROM schema_version"),
             applied);
-  EXPECT_TRUE(IsOk(store->GetModel("breakfast", 1, true)));
+  EXPECT_TRUE(IsOk(store->GetModel(kDefaultNamespace, "breakfast", 1, true)));
 }
 
 // An SQL blob literal of `bytes`.
@@ -230,6 +232,7 @@ class SqliteV1Database : public SqliteStore {
         " VALUES ('" +
         name + "', " + std::to_string(version) + ", " + std::to_string(kCreatedUs + version) +
         ", '" + model.sha256() + "', " + BlobLiteral(bytes) + ")");
+    model.set_namespace_(std::string(kDefaultNamespace));  // where the upgrade puts it
     return model;
   }
 
@@ -253,6 +256,7 @@ class SqliteV1Database : public SqliteStore {
         std::to_string(stored.snapshot_count()) + ", " + std::to_string(stored.object_count()) +
         ", '" + stored.sha256() + "', " + std::to_string(kCreatedUs) + ", " +
         BlobLiteral(snapshots) + ")");
+    stored.set_namespace_(std::string(kDefaultNamespace));
     return stored;
   }
 
@@ -267,6 +271,7 @@ class SqliteV1Database : public SqliteStore {
         "', '" + category + "', " + std::to_string(int{v1::JOB_STATE_QUEUED}) + ", " +
         BlobLiteral(*DeterministicBytes(job)) + ", " + std::to_string(kCreatedUs) + ", " +
         std::to_string(kCreatedUs) + ")");
+    job.set_namespace_(std::string(kDefaultNamespace));
     return job;
   }
 
@@ -296,37 +301,44 @@ TEST_F(SqliteV1Database, UpgradeKeepsEveryRecordAndContinuesEachNamesNumbering) 
 
   // Everything written under version 1 reads back unchanged.
   for (const v1::SceneModel* model : {&breakfast_1, &breakfast_2, &breakfast_4, &dinner_1}) {
-    StatusOr<v1::SceneModel> got = store->GetModel(model->name(), model->version(), true);
+    StatusOr<v1::SceneModel> got =
+        store->GetModel(kDefaultNamespace, model->name(), model->version(), true);
     ASSERT_TRUE(IsOk(got));
     EXPECT_TRUE(ProtoEqual(*model, *got));
   }
-  StatusOr<std::map<std::string, int64_t>> latest = store->LatestModelVersions();
+  StatusOr<std::map<std::string, int64_t>> latest = store->LatestModelVersions(kDefaultNamespace);
   ASSERT_TRUE(IsOk(latest));
   EXPECT_EQ(*latest, (std::map<std::string, int64_t>{{"breakfast", 4}, {"dinner", 1}}));
-  StatusOr<v1::Demonstration> demo_again = store->GetDemonstration(demo.id(), true);
+  StatusOr<v1::Demonstration> demo_again =
+      store->GetDemonstration(kDefaultNamespace, demo.id(), true);
   ASSERT_TRUE(IsOk(demo_again));
   EXPECT_TRUE(ProtoEqual(demo, WithoutSnapshots(*demo_again)));
   EXPECT_EQ(demo_again->snapshots_size(), 3);
-  StatusOr<v1::Job> job_again = store->GetJob(job.id());
+  StatusOr<v1::Job> job_again = store->GetJob(kDefaultNamespace, job.id());
   ASSERT_TRUE(IsOk(job_again));
   EXPECT_TRUE(ProtoEqual(job, *job_again));
+  // They all went to the default namespace: another one sees none of them.
+  EXPECT_TRUE(HasCode(store->GetModel("team-b", "breakfast", 0, false), Code::kNotFound));
+  EXPECT_TRUE(HasCode(store->GetDemonstration("team-b", demo.id(), false), Code::kNotFound));
+  EXPECT_TRUE(HasCode(store->GetJob("team-b", job.id()), Code::kNotFound));
 
   // An old upload's key still works, with the whole upload compared.
-  StatusOr<v1::Demonstration> retry = store->PutDemonstration(Demo("breakfast", 3, 1, "upload-7"));
+  StatusOr<v1::Demonstration> retry =
+      store->PutDemonstration(kDefaultNamespace, Demo("breakfast", 3, 1, "upload-7"));
   ASSERT_TRUE(IsOk(retry));
   EXPECT_TRUE(ProtoEqual(demo, *retry));
-  EXPECT_TRUE(
-      HasCode(store->PutDemonstration(Demo("dinner", 3, 1, "upload-7")), Code::kAlreadyExists));
+  EXPECT_TRUE(HasCode(store->PutDemonstration(kDefaultNamespace, Demo("dinner", 3, 1, "upload-7")),
+                      Code::kAlreadyExists));
 
   // Numbering continues after the newest surviving version, then follows the counter.
-  StatusOr<v1::SceneModel> breakfast_5 = store->PutModel(Model("breakfast", 6));
+  StatusOr<v1::SceneModel> breakfast_5 = store->PutModel(kDefaultNamespace, Model("breakfast", 6));
   ASSERT_TRUE(IsOk(breakfast_5));
   EXPECT_EQ(breakfast_5->version(), 5);
-  StatusOr<v1::SceneModel> dinner_2 = store->PutModel(Model("dinner", 7));
+  StatusOr<v1::SceneModel> dinner_2 = store->PutModel(kDefaultNamespace, Model("dinner", 7));
   ASSERT_TRUE(IsOk(dinner_2));
   EXPECT_EQ(dinner_2->version(), 2);
-  ASSERT_TRUE(IsOk(store->DeleteModel("breakfast", 5)));
-  StatusOr<v1::SceneModel> breakfast_6 = store->PutModel(Model("breakfast", 8));
+  ASSERT_TRUE(IsOk(store->DeleteModel(kDefaultNamespace, "breakfast", 5)));
+  StatusOr<v1::SceneModel> breakfast_6 = store->PutModel(kDefaultNamespace, Model("breakfast", 8));
   ASSERT_TRUE(IsOk(breakfast_6));
   EXPECT_EQ(breakfast_6->version(), 6);
   EXPECT_EQ(Counters(), "breakfast=6,dinner=2");
@@ -336,7 +348,7 @@ TEST_F(SqliteV1Database, EmptyDatabaseUpgradesAndNumbersFromOne) {
   std::unique_ptr<ModelStore> store = Open();
   ASSERT_NE(store, nullptr);
   EXPECT_EQ(Counters(), "");
-  StatusOr<v1::SceneModel> model = store->PutModel(Model("breakfast", 1));
+  StatusOr<v1::SceneModel> model = store->PutModel(kDefaultNamespace, Model("breakfast", 1));
   ASSERT_TRUE(IsOk(model));
   EXPECT_EQ(model->version(), 1);
 }
@@ -346,12 +358,12 @@ TEST_F(SqliteV1Database, UpgradeThenDeleteEverythingKeepsTheSeededCount) {
   InsertModel("breakfast", 2, 2);
   std::unique_ptr<ModelStore> store = Open();
   ASSERT_NE(store, nullptr);
-  ASSERT_TRUE(IsOk(store->DeleteModel("breakfast", 0)));
+  ASSERT_TRUE(IsOk(store->DeleteModel(kDefaultNamespace, "breakfast", 0)));
   store.reset();
 
   store = Open();  // reopening runs no migration again, so nothing reseeds
   ASSERT_NE(store, nullptr);
-  StatusOr<v1::SceneModel> model = store->PutModel(Model("breakfast", 3));
+  StatusOr<v1::SceneModel> model = store->PutModel(kDefaultNamespace, Model("breakfast", 3));
   ASSERT_TRUE(IsOk(model));
   EXPECT_EQ(model->version(), 3);
 }
@@ -385,23 +397,25 @@ TEST_F(SqliteV2Database, UpgradeKeepsModelsAndCountersAndAddsEnvironmentsAndSear
             "1,2");  // the old versions did not run again
 
   for (const v1::SceneModel* model : {&breakfast_1, &breakfast_2}) {
-    StatusOr<v1::SceneModel> got = store->GetModel(model->name(), model->version(), true);
+    StatusOr<v1::SceneModel> got =
+        store->GetModel(kDefaultNamespace, model->name(), model->version(), true);
     ASSERT_TRUE(IsOk(got));
     EXPECT_TRUE(ProtoEqual(*model, *got));
   }
-  StatusOr<v1::SceneModel> breakfast_4 = store->PutModel(Model("breakfast", 4));
+  StatusOr<v1::SceneModel> breakfast_4 = store->PutModel(kDefaultNamespace, Model("breakfast", 4));
   ASSERT_TRUE(IsOk(breakfast_4));
   EXPECT_EQ(breakfast_4->version(), 4);  // the counter survived; 3 stays used up
   EXPECT_EQ(Counters(), "breakfast=4");
 
   // The new tables work from the first write on, numbering from one.
-  StatusOr<v1::Environment> breakfast_env = store->PutEnvironment(Environment("breakfast", 1));
+  StatusOr<v1::Environment> breakfast_env =
+      store->PutEnvironment(kDefaultNamespace, Environment("breakfast", 1));
   ASSERT_TRUE(IsOk(breakfast_env));
   EXPECT_EQ(breakfast_env->version(), 1);
-  EXPECT_TRUE(IsOk(store->GetEnvironment("breakfast", 1, true)));
-  StatusOr<v1::SearchSession> session = store->CreateSearch(Search(1));
+  EXPECT_TRUE(IsOk(store->GetEnvironment(kDefaultNamespace, "breakfast", 1, true)));
+  StatusOr<v1::SearchSession> session = store->CreateSearch(kDefaultNamespace, Search(1));
   ASSERT_TRUE(IsOk(session));
-  StatusOr<v1::SearchSession> session_again = store->GetSearch(session->id());
+  StatusOr<v1::SearchSession> session_again = store->GetSearch(kDefaultNamespace, session->id());
   ASSERT_TRUE(IsOk(session_again));
   EXPECT_TRUE(ProtoEqual(*session, *session_again));
 }
@@ -423,13 +437,13 @@ TEST_F(SqliteStore, LockedDatabaseIsUnavailableAfterTheBusyTimeout) {
   other.Exec("BEGIN IMMEDIATE");  // another process holds the write lock
 
   const auto start = std::chrono::steady_clock::now();
-  StatusOr<v1::SceneModel> model = store->PutModel(Model("breakfast", 1));
+  StatusOr<v1::SceneModel> model = store->PutModel(kDefaultNamespace, Model("breakfast", 1));
   const auto waited = std::chrono::steady_clock::now() - start;
   EXPECT_TRUE(HasCode(model, Code::kUnavailable));
   EXPECT_GE(waited, std::chrono::seconds(4));  // it waited instead of failing at once
   other.Exec("ROLLBACK");
 
-  EXPECT_TRUE(IsOk(store->PutModel(Model("breakfast", 1))));  // and recovers
+  EXPECT_TRUE(IsOk(store->PutModel(kDefaultNamespace, Model("breakfast", 1))));  // and recovers
 }
 
 }  // namespace
