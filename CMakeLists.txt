@@ -13,7 +13,7 @@ option(SIGHTLINE_WERROR "Treat warnings as errors" OFF)
 option(SIGHTLINE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SIGHTLINE_BUILD_TESTS "Build the tests" ON)
 option(SIGHTLINE_BUILD_BENCH "Build the benchmarks" ON)
-option(SIGHTLINE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; target fuzz_all)" OFF)
+option(SIGHTLINE_FUZZ "Also build the libFuzzer targets of tests/fuzz (clang only; target fuzz_all)" OFF)
 
 # Project warnings apply to our own targets only, never to generated code.
 add_library(sightline_warnings INTERFACE)
@@ -33,10 +33,9 @@ if(SIGHTLINE_FUZZ)
   if(NOT SIGHTLINE_BUILD_TESTS)
     message(FATAL_ERROR "SIGHTLINE_FUZZ=ON needs SIGHTLINE_BUILD_TESTS=ON (the targets live in tests/fuzz)")
   endif()
-  # Coverage and sanitizers for everything the fuzz targets link.
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
-                      -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  # Coverage instrumentation goes only into the fuzz targets and their own
+  # copies of the libraries they fuzz (tests/fuzz/CMakeLists.txt), so one
+  # build serves the tests and the fuzzers.
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -57,6 +56,7 @@ add_subdirectory(convert)
 add_subdirectory(formats)
 add_subdirectory(storage)
 add_subdirectory(auth)
+add_subdirectory(requests)
 add_subdirectory(server)
 add_subdirectory(clients)
 add_subdirectory(examples)

@@ -1,6 +1,6 @@
 #pragma once
 // The one place where API messages become core values and back. Inputs are
-// assumed validated (server/validation.h); conversion itself never fails.
+// assumed validated (requests/validation.h); conversion itself never fails.
 
 #include <string>
 #include <vector>

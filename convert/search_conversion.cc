@@ -134,4 +134,25 @@ void ToProto(const core::NbvResult& result, v1::NextBestViewResponse& out) {
   out.set_covered_poses(result.covered_poses);
 }
 
+void ToProto(const core::PlannedView& view, v1::NextBestViewResponse& out) {
+  ToProto(view.nbv, out);
+  out.set_active_poses(view.active_poses);
+}
+
+core::Completion ToCore(v1::CompletionRule rule) {
+  return rule == v1::ANY_CATEGORY ? core::Completion::kAnyCategory
+                                  : core::Completion::kAllCategories;
+}
+
+core::SearchStepOptions StepOptions(const v1::SearchSession& session) {
+  core::SearchStepOptions out;
+  out.judge.min_confidence = session.min_confidence();
+  out.judge.completion = ToCore(session.completion());
+  out.pose_budget = session.pose_budget();
+  out.seed = session.seed();
+  out.step = session.views_requested();
+  out.search_demonstrated_places = session.search_demonstrated_places();
+  return out;
+}
+
 }  // namespace sightline::convert

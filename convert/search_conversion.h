@@ -2,14 +2,16 @@
 // API messages of active search (pose prediction, next-best-view, search
 // sessions) to core values and back. Degrees in the API, radians in core;
 // unset optional fields take the core defaults. Inputs are validated
-// (server/search_validation.h); conversion never fails.
+// (requests/search_validation.h); conversion never fails.
 
 #include <string>
 #include <vector>
 
 #include "core/next_best_view/next_best_view.h"
 #include "core/predicted_pose.h"
+#include "core/search/search_step.h"
 #include "sightline/v1/recognition.pb.h"
+#include "sightline/v1/search.pb.h"
 #include "sightline/v1/types.pb.h"
 
 namespace sightline::convert {
@@ -34,5 +36,10 @@ void MergeNormals(const google::protobuf::RepeatedPtrField<v1::ObjectType>& type
                   core::NormalTable& table);
 
 void ToProto(const core::NbvResult& result, v1::NextBestViewResponse& out);
+void ToProto(const core::PlannedView& view, v1::NextBestViewResponse& out);
+
+core::Completion ToCore(v1::CompletionRule rule);
+// A session's next step, as started (StartSearch filled in the defaults).
+core::SearchStepOptions StepOptions(const v1::SearchSession& session);
 
 }  // namespace sightline::convert

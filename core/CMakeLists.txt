@@ -19,6 +19,7 @@ add_library(sightline_core
   scene_recognizer.cc
   search/demonstrated_places.cc
   search/detection_fusion.cc
+  search/search_step.cc
   symmetry.cc
   topology_selection/neighbourhood.cc
   topology_selection/optimizer.cc

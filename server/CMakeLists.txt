@@ -1,16 +1,3 @@
-# What the server does to requests without I/O: validation, the HTTP/JSON
-# mapping, status names. The services, the CLI and the fuzz targets
-# (tests/fuzz) use it.
-add_library(sightline_requests
-  http_transcoder.cc
-  search_validation.cc
-  status_code_name.cc
-  validation.cc)
-target_include_directories(sightline_requests PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sightline_requests
-  PUBLIC sightline_proto gRPC::grpc++
-  PRIVATE nlohmann_json::nlohmann_json sightline_warnings)
-
 # sightlined: gRPC services around core/ and storage/.
 add_library(sightline_server
   access_control.cc
@@ -33,17 +20,20 @@ add_library(sightline_server
   rate_limiter.cc
   recognize_categories.cc
   recognition_service.cc
-  rpc_metrics.cc
+  rpc_interceptor.cc
   search_service.cc
+  server_options.cc
+  sightlined.cc
   tls_credentials.cc)
 target_include_directories(sightline_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sightline_server
   PUBLIC sightline_core sightline_convert sightline_requests sightline_storage sightline_auth
          sightline_proto
          gRPC::grpc++ nlohmann_json::nlohmann_json
-  PRIVATE gRPC::grpc OpenSSL::SSL OpenSSL::Crypto PkgConfig::HTTPLIB sightline_warnings)
+  PRIVATE sightline_formats gRPC::grpc gRPC::grpc++_reflection OpenSSL::SSL OpenSSL::Crypto
+          PkgConfig::HTTPLIB CLI11::CLI11 Threads::Threads sightline_warnings)
 
+# main: flags -> ServerOptions -> Sightlined, then wait for a signal.
 add_executable(sightlined server_main.cc)
-target_link_libraries(sightlined PRIVATE
-  sightline_server sightline_formats gRPC::grpc++_reflection CLI11::CLI11 Threads::Threads sightline_warnings)
+target_link_libraries(sightlined PRIVATE sightline_server sightline_warnings)
 install(TARGETS sightlined RUNTIME DESTINATION bin)

@@ -6,7 +6,8 @@
 
 #include "auth/access_policy.h"
 #include "auth/token_secret.h"
-#include "storage/grpc_status.h"
+#include "requests/grpc_status.h"
+#include "server/rpc_interceptor.h"
 
 namespace sightline::server {
 namespace {
@@ -49,8 +50,8 @@ std::string RateExceeded(const std::string& token_id, const RateLimiter::Options
 AccessControl::AccessControl(storage::ModelStore& store, Options options)
     : store_(store), options_(options), rate_(options.rate) {}
 
-grpc::Status AccessControl::Check(const grpc::ServerContext& context, std::string_view method,
-                                  Caller& caller) {
+grpc::Status AccessControl::Check(const grpc::ServerContext& context, Caller& caller) {
+  const std::string_view method = CalledMethod(context);
   const std::optional<v1::Role> required = auth::RequiredRole(method);
   if (!required.has_value()) {
     return {grpc::StatusCode::INTERNAL, "no access rule for " + std::string(method)};
@@ -70,7 +71,7 @@ grpc::Status AccessControl::Check(const grpc::ServerContext& context, std::strin
     if (stored.status().code() == storage::Code::kNotFound) {
       return Unauthenticated("authorization: unknown token " + presented->id);
     }
-    return storage::ToGrpc(stored.status());
+    return requests::ToGrpc(stored.status());
   }
   if (!auth::KeyMatches(presented->key, stored->salt(), stored->key_sha256())) {
     return Unauthenticated("authorization: wrong key for token " + presented->id);

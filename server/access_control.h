@@ -1,6 +1,6 @@
 #pragma once
 // Who is calling, and may they: every sightline.v1 handler starts with
-// AccessControl::Check. It reads the bearer token from the call's
+// AccessControl::Check, the one check it repeats. It reads the bearer token from the call's
 // `authorization` metadata (gRPC, or the HTTP gateway passing the header
 // on), verifies it against the store and checks the role the method needs
 // (auth/access_policy.h). Verified tokens are cached briefly, so a call costs
@@ -48,11 +48,12 @@ class AccessControl {
 
   // Fills `caller` and returns OK if the call may go on. UNAUTHENTICATED if
   // it has no token, a malformed, unknown or revoked one, or the wrong key;
-  // PERMISSION_DENIED if the token's role may not call `method`
-  // ("/sightline.v1.ModelService/Learn"); RESOURCE_EXHAUSTED if the token
-  // is over its request rate; UNAVAILABLE if the store cannot be asked. With auth off every call is
-  // an admin's in kOpenNamespace.
-  grpc::Status Check(const grpc::ServerContext& context, std::string_view method, Caller& caller);
+  // PERMISSION_DENIED if the token's role may not call the call's method
+  // (as RpcInterceptor tagged it; auth/access_policy.h has the roles);
+  // RESOURCE_EXHAUSTED if the token is over its request rate; UNAVAILABLE if
+  // the store cannot be asked; INTERNAL for a method without an access rule.
+  // With auth off every call is an admin's in kOpenNamespace.
+  grpc::Status Check(const grpc::ServerContext& context, Caller& caller);
 
   // Forgets a token revoked through this server, so its next use is refused.
   void Forget(std::string_view token_id);

@@ -2,9 +2,9 @@
 
 #include <httplib.h>
 
+#include "requests/http_transcoder.h"
 #include "server/forwarded_call.h"
-#include "server/http_transcoder.h"
-#include "server/rpc_metrics.h"
+#include "server/rpc_interceptor.h"
 
 namespace sightline::server {
 
@@ -16,8 +16,8 @@ constexpr char kJson[] = "application/json";
 constexpr char kJsonLines[] = "application/x-ndjson";
 
 void ReplyError(httplib::Response& res, const grpc::Status& status) {
-  res.status = HttpStatusFor(status.error_code());
-  res.set_content(ErrorJson(status), kJson);
+  res.status = requests::HttpStatusFor(status.error_code());
+  res.set_content(requests::ErrorJson(status), kJson);
 }
 
 // The label /metrics counts a request under: its method for the API, else
@@ -25,7 +25,7 @@ void ReplyError(httplib::Response& res, const grpc::Status& status) {
 std::string RouteOf(const std::string& path) {
   if (path == "/healthz" || path == "/readyz" || path == "/metrics") return path;
   const pb::MethodDescriptor* method = nullptr;
-  if (ResolveHttpMethod(path, method).ok())
+  if (requests::ResolveHttpMethod(path, method).ok())
     return "/v1/" + method->service()->name() + "/" + method->name();
   return "other";
 }
@@ -71,14 +71,14 @@ void HttpGateway::Route() {
       ReplyError(res, {grpc::StatusCode::RESOURCE_EXHAUSTED,
                        "body: larger than the server's limit of " +
                            std::to_string(options_.max_body_bytes) + " bytes (--max-message-mb)"});
-    } else if (status == 404 && ResolveHttpMethod(req.path, method).ok()) {
+    } else if (status == 404 && requests::ResolveHttpMethod(req.path, method).ok()) {
       ReplyError(res, {grpc::StatusCode::UNIMPLEMENTED,
                        "method: " + req.method + " " + req.path + " takes POST"});
       res.set_header("Allow", "POST");
       res.status = 405;
       return httplib::Server::HandlerResponse::Handled;
     } else if (status == 404) {
-      ReplyError(res, ResolveHttpMethod(req.path, method));
+      ReplyError(res, requests::ResolveHttpMethod(req.path, method));
     } else {
       ReplyError(res, {grpc::StatusCode::INVALID_ARGUMENT,
                        "request: not an HTTP request this server can read (HTTP " +
@@ -108,14 +108,15 @@ void HttpGateway::Route() {
   http_->Post(R"(/v1/[^/]+/[^/]+)", [stub, max_call = options_.max_call](
                                         const httplib::Request& req, httplib::Response& res) {
     const pb::MethodDescriptor* method = nullptr;
-    if (auto s = ResolveHttpMethod(req.path, method); !s.ok()) return ReplyError(res, s);
+    if (auto s = requests::ResolveHttpMethod(req.path, method); !s.ok()) return ReplyError(res, s);
     std::vector<std::string> requests;
-    if (auto s = JsonToRequests(*method, req.body, requests); !s.ok()) return ReplyError(res, s);
+    if (auto s = requests::JsonToRequests(*method, req.body, requests); !s.ok())
+      return ReplyError(res, s);
 
     ForwardedCall::Metadata metadata = {{kTransportMetadata, "http"}};
     if (req.has_header("Authorization"))
       metadata.emplace_back("authorization", req.get_header_value("Authorization"));
-    auto call = std::make_shared<ForwardedCall>(*stub, GrpcMethodName(*method), metadata,
+    auto call = std::make_shared<ForwardedCall>(*stub, requests::GrpcMethodName(*method), metadata,
                                                 std::chrono::system_clock::now() + max_call);
     for (const std::string& request : requests) {
       if (!call->Write(request)) break;
@@ -131,7 +132,8 @@ void HttpGateway::Route() {
         return ReplyError(res, {grpc::StatusCode::INTERNAL, "the server sent no answer"});
       }
       std::string json;
-      if (auto s = ResponseToJson(*method, first, json); !s.ok()) return ReplyError(res, s);
+      if (auto s = requests::ResponseToJson(*method, first, json); !s.ok())
+        return ReplyError(res, s);
       return res.set_content(json, kJson);
     }
     // A stream of answers: one JSON object per line as they come; an error
@@ -144,9 +146,9 @@ void HttpGateway::Route() {
       bool open = true;
       do {
         std::string json;
-        if (auto s = ResponseToJson(*method, next, json); !s.ok()) {
+        if (auto s = requests::ResponseToJson(*method, next, json); !s.ok()) {
           call->Cancel();
-          send("{\"error\":" + ErrorJson(s) + "}\n");
+          send("{\"error\":" + requests::ErrorJson(s) + "}\n");
           open = false;
           break;
         }
@@ -159,7 +161,7 @@ void HttpGateway::Route() {
         return true;
       }
       if (const grpc::Status status = call->Finish(); !status.ok()) {
-        send("{\"error\":" + ErrorJson(status) + "}\n");
+        send("{\"error\":" + requests::ErrorJson(status) + "}\n");
       }
       sink.done();
       return true;

@@ -8,68 +8,13 @@
 #include <thread>
 
 #include "convert/proto_conversion.h"
+#include "convert/request_conversion.h"
 #include "core/learner.h"
 
 namespace sightline::server {
 namespace {
 
 using google::protobuf::util::TimeUtil;
-
-core::LearnOptions ToLearnOptions(const v1::LearnRequest& request, core::SymmetryTable symmetries,
-                                  int threads) {
-  core::LearnOptions options;
-  switch (request.strategy()) {
-    case v1::TOPOLOGY_STRATEGY_STAR:
-      options.strategy = core::TopologyStrategy::kStar;
-      break;
-    case v1::TOPOLOGY_STRATEGY_COMPLETE:
-      options.strategy = core::TopologyStrategy::kComplete;
-      break;
-    case v1::TOPOLOGY_STRATEGY_EXPLICIT:
-      options.strategy = core::TopologyStrategy::kExplicit;
-      break;
-    case v1::TOPOLOGY_STRATEGY_HEURISTIC:
-      options.strategy = core::TopologyStrategy::kHeuristic;
-      break;
-    default:
-      options.strategy = core::TopologyStrategy::kOptimized;
-      break;
-  }
-  // Unset (zero) selection options keep the library's defaults.
-  core::SelectionOptions& selection = options.selection;
-  switch (request.optimizer()) {
-    case v1::OPTIMIZER_HILL_CLIMBING:
-      selection.optimizer.kind = core::OptimizerKind::kHillClimbing;
-      break;
-    case v1::OPTIMIZER_SIMULATED_ANNEALING:
-      selection.optimizer.kind = core::OptimizerKind::kSimulatedAnnealing;
-      break;
-    case v1::OPTIMIZER_RECORD_HUNT:
-      selection.optimizer.kind = core::OptimizerKind::kRecordHunt;
-      break;
-    default:
-      break;
-  }
-  if (request.seed() != 0) selection.seed = request.seed();
-  if (request.time_budget_s() > 0) selection.optimizer.time_budget_s = request.time_budget_s();
-  if (request.max_evaluations() > 0)
-    selection.optimizer.max_evaluations = request.max_evaluations();
-  if (request.false_positive_weight() > 0)
-    selection.weights.false_positives = request.false_positive_weight();
-  if (request.runtime_weight() > 0) selection.weights.runtime = request.runtime_weight();
-  selection.evaluator.threads = threads;
-  for (const auto& relation : request.relations()) {
-    options.relations.push_back(
-        {{relation.a().type(), relation.a().id()}, {relation.b().type(), relation.b().id()}});
-  }
-  if (request.has_star_center()) {
-    options.star_center = core::ObjectKey{request.star_center().type(), request.star_center().id()};
-  }
-  convert::MergeSymmetries(request.object_types(), symmetries);
-  options.symmetries = std::move(symmetries);
-  options.parameters = convert::ToCore(request.parameters());
-  return options;
-}
 
 int LearnErrorCode(const std::string& field) {
   // A category that cannot be learned as it is (too few snapshots or
@@ -195,7 +140,7 @@ void JobRunner::Run(v1::Job job) {
     return;
   }
   core::LearnOptions options =
-      ToLearnOptions(job.request(), std::move(symmetries), options_.selection_threads);
+      convert::ToLearnOptions(job.request(), std::move(symmetries), options_.selection_threads);
   // Topology selection reports often; the store hears of it at most twice a
   // second. A step that reports nothing (a fixed topology of a large
   // category) may take longer than the lease, so a heartbeat renews it too;

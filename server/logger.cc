@@ -46,8 +46,8 @@ void Logger::Write(std::string_view level, std::string_view event, nlohmann::jso
     }
   }
   std::lock_guard lock(mutex_);
-  std::fprintf(stderr, "%s\n", line.c_str());
-  std::fflush(stderr);
+  std::fprintf(out_, "%s\n", line.c_str());
+  std::fflush(out_);
 }
 
 }  // namespace sightline::server

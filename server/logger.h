@@ -1,7 +1,8 @@
 #pragma once
-// Structured logs: one JSON object per line on stderr (or key=value text for
+// Structured logs: one JSON object per line (on stderr) (or key=value text for
 // people at a terminal), so log shippers need no parsing rules.
 
+#include <cstdio>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -12,7 +13,10 @@ namespace sightline::server {
 class Logger {
  public:
   enum class Format { kJson, kText };
-  explicit Logger(Format format = Format::kJson) : format_(format) {}
+  // Writes to `out` (not owned; stderr for sightlined, a file for a server
+  // run inside a test).
+  explicit Logger(Format format = Format::kJson, std::FILE* out = stderr)
+      : format_(format), out_(out) {}
 
   void Info(std::string_view event, nlohmann::json fields = nlohmann::json::object());
   void Warn(std::string_view event, nlohmann::json fields = nlohmann::json::object());
@@ -22,6 +26,7 @@ class Logger {
   void Write(std::string_view level, std::string_view event, nlohmann::json fields);
 
   Format format_;
+  std::FILE* out_;
   std::mutex mutex_;
 };
 

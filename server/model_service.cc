@@ -1,8 +1,7 @@
 #include <google/protobuf/util/message_differencer.h>
 
-#include "server/rpc_log.h"
+#include "requests/grpc_status.h"
 #include "server/services.h"
-#include "storage/grpc_status.h"
 
 namespace sightline::server {
 namespace {
@@ -22,50 +21,44 @@ void ToBasicView(v1::SceneModel& model) {
 
 grpc::Status ModelService::Learn(grpc::ServerContext* context, const v1::LearnRequest* request,
                                  v1::Job* response) {
-  RpcLog rpc(c_.log, "Learn");
   Caller caller;
-  if (auto s = c_.access.Check(*context, "/sightline.v1.ModelService/Learn", caller); !s.ok())
-    return rpc.Done(s);
-  if (auto s = ValidateLearn(*request, c_.limits); !s.ok()) return rpc.Done(s);
+  if (auto s = c_.access.Check(*context, caller); !s.ok()) return s;
+  if (auto s = requests::ValidateLearn(*request, c_.limits); !s.ok()) return s;
   // Fail fast on a category nobody uploaded, rather than in the job.
   auto demos = c_.store.ListDemonstrations(caller.space, request->category(), {1, ""});
-  if (!demos.ok()) return rpc.Done(ToGrpc(demos.status()));
+  if (!demos.ok()) return requests::ToGrpc(demos.status());
   if (demos->items.empty()) {
-    return rpc.Done({grpc::StatusCode::FAILED_PRECONDITION, "category: no demonstrations of '" +
-                                                                request->category() +
-                                                                "' are stored; upload some first"});
+    return {grpc::StatusCode::FAILED_PRECONDITION, "category: no demonstrations of '" +
+                                                       request->category() +
+                                                       "' are stored; upload some first"};
   }
   v1::Job job;
   job.set_category(request->category());
   *job.mutable_request() = *request;
   auto created = c_.store.CreateJob(caller.space, job);
-  if (!created.ok()) return rpc.Done(ToGrpc(created.status()));
+  if (!created.ok()) return requests::ToGrpc(created.status());
   c_.jobs.Notify();
   *response = std::move(*created);
-  return rpc.Done(grpc::Status::OK);
+  return grpc::Status::OK;
 }
 
 grpc::Status ModelService::GetJob(grpc::ServerContext* context, const v1::GetJobRequest* request,
                                   v1::Job* response) {
-  RpcLog rpc(c_.log, "GetJob");
   Caller caller;
-  if (auto s = c_.access.Check(*context, "/sightline.v1.ModelService/GetJob", caller); !s.ok())
-    return rpc.Done(s);
-  if (auto s = ValidateId(request->id(), "id", c_.limits); !s.ok()) return rpc.Done(s);
+  if (auto s = c_.access.Check(*context, caller); !s.ok()) return s;
+  if (auto s = requests::ValidateId(request->id(), "id", c_.limits); !s.ok()) return s;
   auto job = c_.store.GetJob(caller.space, request->id());
-  if (!job.ok()) return rpc.Done(ToGrpc(job.status()));
+  if (!job.ok()) return requests::ToGrpc(job.status());
   *response = std::move(*job);
-  return rpc.Done(grpc::Status::OK);
+  return grpc::Status::OK;
 }
 
 grpc::Status ModelService::WatchJob(grpc::ServerContext* context,
                                     const v1::WatchJobRequest* request,
                                     grpc::ServerWriter<v1::Job>* writer) {
-  RpcLog rpc(c_.log, "WatchJob");
   Caller caller;
-  if (auto s = c_.access.Check(*context, "/sightline.v1.ModelService/WatchJob", caller); !s.ok())
-    return rpc.Done(s);
-  if (auto s = ValidateId(request->id(), "id", c_.limits); !s.ok()) return rpc.Done(s);
+  if (auto s = c_.access.Check(*context, caller); !s.ok()) return s;
+  if (auto s = requests::ValidateId(request->id(), "id", c_.limits); !s.ok()) return s;
   v1::Job last;
   bool sent = false;
   // Polls the store, so a job run by another process is watched the same way;
@@ -73,170 +66,153 @@ grpc::Status ModelService::WatchJob(grpc::ServerContext* context,
   while (true) {
     const uint64_t seen = c_.jobs.changes();
     auto job = c_.store.GetJob(caller.space, request->id());
-    if (!job.ok()) return rpc.Done(ToGrpc(job.status()));
+    if (!job.ok()) return requests::ToGrpc(job.status());
     if (!sent || !google::protobuf::util::MessageDifferencer::Equals(last, *job)) {
-      if (!writer->Write(*job)) return rpc.Done({grpc::StatusCode::CANCELLED, "watcher went away"});
+      if (!writer->Write(*job)) return {grpc::StatusCode::CANCELLED, "watcher went away"};
       last = *job;
       sent = true;
     }
-    if (Finished(job->state())) return rpc.Done(grpc::Status::OK);
-    if (context->IsCancelled()) return rpc.Done({grpc::StatusCode::CANCELLED, "watch cancelled"});
+    if (Finished(job->state())) return grpc::Status::OK;
+    if (context->IsCancelled()) return {grpc::StatusCode::CANCELLED, "watch cancelled"};
     if (c_.shutting_down)
-      return rpc.Done({grpc::StatusCode::UNAVAILABLE, "server shutting down; watch again"});
+      return {grpc::StatusCode::UNAVAILABLE, "server shutting down; watch again"};
     c_.jobs.WaitForChange(seen, std::chrono::milliseconds(250));
   }
 }
 
 grpc::Status ModelService::CancelJob(grpc::ServerContext* context,
                                      const v1::CancelJobRequest* request, v1::Job* response) {
-  RpcLog rpc(c_.log, "CancelJob");
   Caller caller;
-  if (auto s = c_.access.Check(*context, "/sightline.v1.ModelService/CancelJob", caller); !s.ok())
-    return rpc.Done(s);
-  if (auto s = ValidateId(request->id(), "id", c_.limits); !s.ok()) return rpc.Done(s);
+  if (auto s = c_.access.Check(*context, caller); !s.ok()) return s;
+  if (auto s = requests::ValidateId(request->id(), "id", c_.limits); !s.ok()) return s;
   auto job = c_.store.CancelJob(caller.space, request->id());
-  if (!job.ok()) return rpc.Done(ToGrpc(job.status()));
+  if (!job.ok()) return requests::ToGrpc(job.status());
   c_.jobs.Notify();
   *response = std::move(*job);
-  return rpc.Done(grpc::Status::OK);
+  return grpc::Status::OK;
 }
 
 grpc::Status ModelService::ListJobs(grpc::ServerContext* context,
                                     const v1::ListJobsRequest* request,
                                     v1::ListJobsResponse* response) {
-  RpcLog rpc(c_.log, "ListJobs");
   Caller caller;
-  if (auto s = c_.access.Check(*context, "/sightline.v1.ModelService/ListJobs", caller); !s.ok())
-    return rpc.Done(s);
+  if (auto s = c_.access.Check(*context, caller); !s.ok()) return s;
   if (!request->category().empty()) {
-    if (auto s = ValidateName(request->category(), "category", c_.limits); !s.ok())
-      return rpc.Done(s);
+    if (auto s = requests::ValidateName(request->category(), "category", c_.limits); !s.ok())
+      return s;
   }
   if (request->page_size() < 0)
-    return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, "page_size: must not be negative"});
+    return {grpc::StatusCode::INVALID_ARGUMENT, "page_size: must not be negative"};
   auto page = c_.store.ListJobs(caller.space, request->category(),
                                 {request->page_size(), request->page_token()});
-  if (!page.ok()) return rpc.Done(ToGrpc(page.status()));
+  if (!page.ok()) return requests::ToGrpc(page.status());
   for (auto& job : page->items) *response->add_jobs() = std::move(job);
   response->set_next_page_token(page->next_page_token);
-  return rpc.Done(grpc::Status::OK);
+  return grpc::Status::OK;
 }
 
 grpc::Status ModelService::ListModels(grpc::ServerContext* context,
                                       const v1::ListModelsRequest* request,
                                       v1::ListModelsResponse* response) {
-  RpcLog rpc(c_.log, "ListModels");
   Caller caller;
-  if (auto s = c_.access.Check(*context, "/sightline.v1.ModelService/ListModels", caller); !s.ok())
-    return rpc.Done(s);
+  if (auto s = c_.access.Check(*context, caller); !s.ok()) return s;
   if (!request->name().empty()) {
-    if (auto s = ValidateName(request->name(), "name", c_.limits); !s.ok()) return rpc.Done(s);
+    if (auto s = requests::ValidateName(request->name(), "name", c_.limits); !s.ok()) return s;
   }
   if (request->page_size() < 0)
-    return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, "page_size: must not be negative"});
+    return {grpc::StatusCode::INVALID_ARGUMENT, "page_size: must not be negative"};
   auto page = c_.store.ListModels(caller.space, request->name(),
                                   {request->page_size(), request->page_token()});
-  if (!page.ok()) return rpc.Done(ToGrpc(page.status()));
+  if (!page.ok()) return requests::ToGrpc(page.status());
   for (auto& model : page->items) *response->add_models() = std::move(model);
   response->set_next_page_token(page->next_page_token);
-  return rpc.Done(grpc::Status::OK);
+  return grpc::Status::OK;
 }
 
 grpc::Status ModelService::GetModel(grpc::ServerContext* context,
                                     const v1::GetModelRequest* request, v1::SceneModel* response) {
-  RpcLog rpc(c_.log, "GetModel");
   Caller caller;
-  if (auto s = c_.access.Check(*context, "/sightline.v1.ModelService/GetModel", caller); !s.ok())
-    return rpc.Done(s);
-  if (auto s = ValidateName(request->name(), "name", c_.limits); !s.ok()) return rpc.Done(s);
+  if (auto s = c_.access.Check(*context, caller); !s.ok()) return s;
+  if (auto s = requests::ValidateName(request->name(), "name", c_.limits); !s.ok()) return s;
   if (request->version() < 0)
-    return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, "version: must not be negative"});
+    return {grpc::StatusCode::INVALID_ARGUMENT, "version: must not be negative"};
   auto model = c_.store.GetModel(caller.space, request->name(), request->version(),
                                  request->view() == v1::MODEL_VIEW_FULL);
-  if (!model.ok()) return rpc.Done(ToGrpc(model.status()));
+  if (!model.ok()) return requests::ToGrpc(model.status());
   *response = std::move(*model);
-  return rpc.Done(grpc::Status::OK);
+  return grpc::Status::OK;
 }
 
 grpc::Status ModelService::DeleteModel(grpc::ServerContext* context,
                                        const v1::DeleteModelRequest* request,
                                        v1::DeleteModelResponse* response) {
-  RpcLog rpc(c_.log, "DeleteModel");
   Caller caller;
-  if (auto s = c_.access.Check(*context, "/sightline.v1.ModelService/DeleteModel", caller); !s.ok())
-    return rpc.Done(s);
-  if (auto s = ValidateName(request->name(), "name", c_.limits); !s.ok()) return rpc.Done(s);
+  if (auto s = c_.access.Check(*context, caller); !s.ok()) return s;
+  if (auto s = requests::ValidateName(request->name(), "name", c_.limits); !s.ok()) return s;
   if (request->version() < 0)
-    return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, "version: must not be negative"});
+    return {grpc::StatusCode::INVALID_ARGUMENT, "version: must not be negative"};
   auto deleted = [&] {
     const ModelCache::WriteGuard writing = c_.cache.Writing();
     return c_.store.DeleteModel(caller.space, request->name(), request->version());
   }();
-  if (!deleted.ok()) return rpc.Done(ToGrpc(deleted.status()));
+  if (!deleted.ok()) return requests::ToGrpc(deleted.status());
   response->set_deleted_versions(*deleted);
-  return rpc.Done(grpc::Status::OK);
+  return grpc::Status::OK;
 }
 
 grpc::Status ModelService::ExportModel(grpc::ServerContext* context,
                                        const v1::ExportModelRequest* request,
                                        v1::SceneModel* response) {
-  RpcLog rpc(c_.log, "ExportModel");
   Caller caller;
-  if (auto s = c_.access.Check(*context, "/sightline.v1.ModelService/ExportModel", caller); !s.ok())
-    return rpc.Done(s);
-  if (auto s = ValidateName(request->name(), "name", c_.limits); !s.ok()) return rpc.Done(s);
+  if (auto s = c_.access.Check(*context, caller); !s.ok()) return s;
+  if (auto s = requests::ValidateName(request->name(), "name", c_.limits); !s.ok()) return s;
   auto model = c_.store.GetModel(caller.space, request->name(), request->version(), /*full=*/true);
-  if (!model.ok()) return rpc.Done(ToGrpc(model.status()));
+  if (!model.ok()) return requests::ToGrpc(model.status());
   *response = std::move(*model);
-  return rpc.Done(grpc::Status::OK);
+  return grpc::Status::OK;
 }
 
 grpc::Status ModelService::ImportModel(grpc::ServerContext* context,
                                        const v1::ImportModelRequest* request,
                                        v1::SceneModel* response) {
-  RpcLog rpc(c_.log, "ImportModel");
   Caller caller;
-  if (auto s = c_.access.Check(*context, "/sightline.v1.ModelService/ImportModel", caller); !s.ok())
-    return rpc.Done(s);
+  if (auto s = c_.access.Check(*context, caller); !s.ok()) return s;
   const v1::SceneModel& model = request->model();
-  if (auto s = ValidateName(model.name(), "model.name", c_.limits); !s.ok()) return rpc.Done(s);
+  if (auto s = requests::ValidateName(model.name(), "model.name", c_.limits); !s.ok()) return s;
   if (model.isms_size() == 0)
-    return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, "model.isms: must not be empty"});
+    return {grpc::StatusCode::INVALID_ARGUMENT, "model.isms: must not be empty"};
   // Indices must stay inside the model, or recognition would read out of bounds.
   const int objects = model.objects_size();
   for (int i = 0; i < model.isms_size(); ++i) {
     const auto& ism = model.isms(i);
     const std::string path = "model.isms[" + std::to_string(i) + "]";
     if (ism.reference_object() < 0 || ism.reference_object() >= objects) {
-      return rpc.Done(
-          {grpc::StatusCode::INVALID_ARGUMENT, path + ".reference_object: out of range"});
+      return {grpc::StatusCode::INVALID_ARGUMENT, path + ".reference_object: out of range"};
     }
     if (ism.anchor_object() < -1 || ism.anchor_object() >= objects) {
-      return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, path + ".anchor_object: out of range"});
+      return {grpc::StatusCode::INVALID_ARGUMENT, path + ".anchor_object: out of range"};
     }
     if (ism.parent() >= i || (i > 0 && ism.parent() < 0) || (i == 0 && ism.parent() != -1)) {
-      return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT,
-                       path + ".parent: must name an earlier ISM (-1 for the root)"});
+      return {grpc::StatusCode::INVALID_ARGUMENT,
+              path + ".parent: must name an earlier ISM (-1 for the root)"};
     }
     for (int m = 0; m < ism.members_size(); ++m) {
       const auto& member = ism.members(m);
       const std::string mpath = path + ".members[" + std::to_string(m) + "]";
       const bool sub = member.node_case() == v1::IsmMember::kSubIsm;
       if (sub && (member.sub_ism() <= i || member.sub_ism() >= model.isms_size())) {
-        return rpc.Done(
-            {grpc::StatusCode::INVALID_ARGUMENT, mpath + ".sub_ism: must name a later ISM"});
+        return {grpc::StatusCode::INVALID_ARGUMENT, mpath + ".sub_ism: must name a later ISM"};
       }
       if (!sub && (member.object() < 0 || member.object() >= objects)) {
-        return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT, mpath + ".object: out of range"});
+        return {grpc::StatusCode::INVALID_ARGUMENT, mpath + ".object: out of range"};
       }
       if (member.relations_size() % 7 != 0) {
-        return rpc.Done({grpc::StatusCode::INVALID_ARGUMENT,
-                         mpath + ".relations: must hold 7 numbers per pose"});
+        return {grpc::StatusCode::INVALID_ARGUMENT,
+                mpath + ".relations: must hold 7 numbers per pose"};
       }
       for (double v : member.relations()) {
         if (!std::isfinite(v))
-          return rpc.Done(
-              {grpc::StatusCode::INVALID_ARGUMENT, mpath + ".relations: must be finite"});
+          return {grpc::StatusCode::INVALID_ARGUMENT, mpath + ".relations: must be finite"};
       }
     }
   }
@@ -246,10 +222,10 @@ grpc::Status ModelService::ImportModel(grpc::ServerContext* context,
     const ModelCache::WriteGuard writing = c_.cache.Writing();
     return c_.store.PutModel(caller.space, copy);
   }();
-  if (!stored.ok()) return rpc.Done(ToGrpc(stored.status()));
+  if (!stored.ok()) return requests::ToGrpc(stored.status());
   *response = std::move(*stored);
   ToBasicView(*response);
-  return rpc.Done(grpc::Status::OK);
+  return grpc::Status::OK;
 }
 
 }  // namespace sightline::server

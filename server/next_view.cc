@@ -1,16 +1,18 @@
 #include "server/next_view.h"
 
+#include <utility>
+
 #include "convert/search_conversion.h"
 #include "core/next_best_view/next_best_view.h"
 
 namespace sightline::server {
 
-v1::NextBestViewResponse PlanNextView(
-    const EnvironmentCache::Entry& environment, std::vector<core::PredictedPose> poses,
-    const core::NormalTable& normals, const v1::RobotState& robot,
-    const v1::RobotModel& robot_model, const v1::CameraModel& camera,
-    const google::protobuf::RepeatedPtrField<v1::View>& searched_views,
-    const v1::NbvParameters& parameters, int threads) {
+core::PlannedView PlanView(const EnvironmentCache::Entry& environment,
+                           std::vector<core::PredictedPose> poses, const core::NormalTable& normals,
+                           const v1::RobotState& robot, const v1::RobotModel& robot_model,
+                           const v1::CameraModel& camera,
+                           const google::protobuf::RepeatedPtrField<v1::View>& searched_views,
+                           const v1::NbvParameters& parameters, int threads) {
   core::PredictionCloud cloud(std::move(poses), normals);
   core::NbvProblem problem;
   problem.cloud = &cloud;
@@ -23,9 +25,19 @@ v1::NextBestViewResponse PlanNextView(
     cloud.Invalidate(convert::ToCore(view), problem.camera, invalidation_deg);
   core::NbvOptions options = convert::ToCore(parameters);
   options.threads = threads;
+  return {core::NextBestView(problem, options), cloud.ActiveCount()};
+}
+
+v1::NextBestViewResponse PlanNextView(
+    const EnvironmentCache::Entry& environment, std::vector<core::PredictedPose> poses,
+    const core::NormalTable& normals, const v1::RobotState& robot,
+    const v1::RobotModel& robot_model, const v1::CameraModel& camera,
+    const google::protobuf::RepeatedPtrField<v1::View>& searched_views,
+    const v1::NbvParameters& parameters, int threads) {
   v1::NextBestViewResponse response;
-  convert::ToProto(core::NextBestView(problem, options), response);
-  response.set_active_poses(cloud.ActiveCount());
+  convert::ToProto(PlanView(environment, std::move(poses), normals, robot, robot_model, camera,
+                            searched_views, parameters, threads),
+                   response);
   return response;
 }
 

@@ -7,11 +7,20 @@
 
 #include "core/next_best_view/prediction_cloud.h"
 #include "core/predicted_pose.h"
+#include "core/search/search_step.h"
 #include "server/environment_cache.h"
 #include "sightline/v1/recognition.pb.h"
 
 namespace sightline::server {
 
+core::PlannedView PlanView(const EnvironmentCache::Entry& environment,
+                           std::vector<core::PredictedPose> poses, const core::NormalTable& normals,
+                           const v1::RobotState& robot, const v1::RobotModel& robot_model,
+                           const v1::CameraModel& camera,
+                           const google::protobuf::RepeatedPtrField<v1::View>& searched_views,
+                           const v1::NbvParameters& parameters, int threads);
+
+// PlanView as the API's response.
 v1::NextBestViewResponse PlanNextView(
     const EnvironmentCache::Entry& environment, std::vector<core::PredictedPose> poses,
     const core::NormalTable& normals, const v1::RobotState& robot,

@@ -4,18 +4,16 @@
 #include "convert/search_conversion.h"
 #include "core/next_best_view/next_best_view.h"
 #include "core/pose_prediction/pose_predictor.h"
+#include "requests/grpc_status.h"
+#include "requests/search_validation.h"
 #include "server/next_view.h"
 #include "server/recognize_categories.h"
-#include "server/rpc_log.h"
-#include "server/search_validation.h"
 #include "server/services.h"
-#include "storage/grpc_status.h"
 
 namespace sightline::server {
 namespace {
 
-constexpr int kDefaultPredictingInstances = 3;
-constexpr int kDefaultPoseBudget = 1000;
+constexpr int kDefaultPoseBudget = core::PredictionOptions{}.pose_budget;
 
 RecognizeQuery QueryOf(const std::string& space,
                        const google::protobuf::RepeatedPtrField<std::string>& categories,
@@ -32,49 +30,42 @@ RecognizeQuery QueryOf(const std::string& space,
 grpc::Status RecognitionService::Recognize(grpc::ServerContext* context,
                                            const v1::RecognizeRequest* request,
                                            v1::RecognizeResponse* response) {
-  RpcLog rpc(c_.log, "Recognize");
   const CallBudget budget(*context, c_.max_call);
   Caller caller;
-  if (auto s = c_.access.Check(*context, "/sightline.v1.RecognitionService/Recognize", caller);
-      !s.ok())
-    return rpc.Done(s);
-  if (auto s = ValidateRecognize(*request, c_.limits); !s.ok()) return rpc.Done(s);
+  if (auto s = c_.access.Check(*context, caller); !s.ok()) return s;
+  if (auto s = requests::ValidateRecognize(*request, c_.limits); !s.ok()) return s;
   RecognizeQuery query = QueryOf(caller.space, request->categories(), request->model_versions());
   query.options.min_confidence = request->min_confidence();
   query.options.max_instances =
       request->max_instances_per_category() == 0 ? 1 : request->max_instances_per_category();
-  if (request->has_parameters()) query.parameters = &request->parameters();
+  if (request->has_parameters()) query.overrides = request->parameters();
   std::vector<RecognizedInstance> instances;
   if (auto s = RecognizeCategories(budget, c_.cache, query, convert::ToCore(request->objects()),
                                    instances);
       !s.ok())
-    return rpc.Done(s);
+    return s;
   for (const RecognizedInstance& r : instances) {
     *response->add_instances() = convert::ToProto(r.instance, r.model->recognizer.model(),
                                                   r.model->info.version(), request->objects());
   }
-  return rpc.Done(grpc::Status::OK);
+  return grpc::Status::OK;
 }
 
 grpc::Status RecognitionService::PredictPoses(grpc::ServerContext* context,
                                               const v1::PredictPosesRequest* request,
                                               v1::PredictPosesResponse* response) {
-  RpcLog rpc(c_.log, "PredictPoses");
   const CallBudget budget(*context, c_.max_call);
   Caller caller;
-  if (auto s = c_.access.Check(*context, "/sightline.v1.RecognitionService/PredictPoses", caller);
-      !s.ok())
-    return rpc.Done(s);
-  if (auto s = ValidatePredictPoses(*request, c_.limits); !s.ok()) return rpc.Done(s);
+  if (auto s = c_.access.Check(*context, caller); !s.ok()) return s;
+  if (auto s = requests::ValidatePredictPoses(*request, c_.limits); !s.ok()) return s;
   RecognizeQuery query = QueryOf(caller.space, request->categories(), request->model_versions());
   query.options.min_confidence = request->min_confidence();
   query.options.max_instances = request->max_instances_per_category() == 0
-                                    ? kDefaultPredictingInstances
+                                    ? core::kPredictingInstances
                                     : request->max_instances_per_category();
   const std::vector<core::ObjectObservation> objects = convert::ToCore(request->objects());
   std::vector<RecognizedInstance> instances;
-  if (auto s = RecognizeCategories(budget, c_.cache, query, objects, instances); !s.ok())
-    return rpc.Done(s);
+  if (auto s = RecognizeCategories(budget, c_.cache, query, objects, instances); !s.ok()) return s;
 
   std::vector<core::PredictionSource> sources;
   for (const RecognizedInstance& r : instances)
@@ -98,26 +89,23 @@ grpc::Status RecognitionService::PredictPoses(grpc::ServerContext* context,
     pose.instance = index_of[pose.instance];
     *response->add_poses() = convert::ToProto(pose, category);
   }
-  return rpc.Done(grpc::Status::OK);
+  return grpc::Status::OK;
 }
 
 grpc::Status RecognitionService::NextBestView(grpc::ServerContext* context,
                                               const v1::NextBestViewRequest* request,
                                               v1::NextBestViewResponse* response) {
-  RpcLog rpc(c_.log, "NextBestView");
   const CallBudget budget(*context, c_.max_call);
   Caller caller;
-  if (auto s = c_.access.Check(*context, "/sightline.v1.RecognitionService/NextBestView", caller);
-      !s.ok())
-    return rpc.Done(s);
-  if (auto s = ValidateNextBestView(*request, c_.limits); !s.ok()) return rpc.Done(s);
+  if (auto s = c_.access.Check(*context, caller); !s.ok()) return s;
+  if (auto s = requests::ValidateNextBestView(*request, c_.limits); !s.ok()) return s;
   auto environment =
       c_.environments.Get(caller.space, request->environment(), request->environment_version());
   if (!environment.ok()) {
-    const grpc::Status s = ToGrpc(environment.status());
-    return rpc.Done({s.error_code(), "environment: " + s.error_message()});
+    const grpc::Status s = requests::ToGrpc(environment.status());
+    return {s.error_code(), "environment: " + s.error_message()};
   }
-  if (auto s = budget.Check(); !s.ok()) return rpc.Done(s);
+  if (auto s = budget.Check(); !s.ok()) return s;
 
   core::NormalTable normals = c_.normals;
   convert::MergeNormals(request->object_types(), normals);
@@ -127,7 +115,7 @@ grpc::Status RecognitionService::NextBestView(grpc::ServerContext* context,
   *response = PlanNextView(**environment, poses, normals, request->robot(), request->robot_model(),
                            request->camera(), request->searched_views(), request->parameters(),
                            c_.nbv_threads);
-  return rpc.Done(grpc::Status::OK);
+  return grpc::Status::OK;
 }
 
 }  // namespace sightline::server

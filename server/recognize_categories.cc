@@ -2,7 +2,8 @@
 
 #include <algorithm>
 
-#include "storage/grpc_status.h"
+#include "convert/request_conversion.h"
+#include "requests/grpc_status.h"
 
 namespace sightline::server {
 
@@ -13,7 +14,7 @@ grpc::Status RecognizeCategories(const CallBudget& budget, ModelCache& cache,
   std::vector<std::string> categories = query.categories;
   if (categories.empty()) {
     auto latest = cache.Latest(query.space);
-    if (!latest.ok()) return ToGrpc(latest.status());
+    if (!latest.ok()) return requests::ToGrpc(latest.status());
     for (const auto& [name, version] : *latest) categories.push_back(name);
   }
   for (size_t i = 0; i < categories.size(); ++i) {
@@ -27,17 +28,12 @@ grpc::Status RecognizeCategories(const CallBudget& budget, ModelCache& cache,
         return {grpc::StatusCode::NOT_FOUND,
                 "categories[" + std::to_string(i) + "]: " + entry.status().message()};
       }
-      return ToGrpc(entry.status());
+      return requests::ToGrpc(entry.status());
     }
     const core::SceneRecognizer& recognizer = (*entry)->recognizer;
     core::RecognitionOptions options = query.options;
-    if (query.parameters != nullptr) {
-      core::RecognitionParameters parameters = recognizer.model().parameters;
-      if (query.parameters->bin_size() > 0) parameters.bin_size = query.parameters->bin_size();
-      if (query.parameters->max_angle_deg() > 0)
-        parameters.max_angle_deg = query.parameters->max_angle_deg();
-      options.parameters = parameters;
-    }
+    if (query.overrides.has_value())
+      options.parameters = convert::WithOverrides(recognizer.model().parameters, *query.overrides);
     for (core::SceneInstance& instance : recognizer.Recognize(objects, options))
       out.push_back({*entry, std::move(instance)});
   }

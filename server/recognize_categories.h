@@ -6,6 +6,7 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,7 +23,7 @@ struct RecognizeQuery {
   std::map<std::string, int64_t> versions;  // pinned; others use the newest
   core::RecognitionOptions options;
   // Overrides of the models' tolerances; fields <= 0 keep the model's.
-  const v1::RecognitionParameters* parameters = nullptr;
+  std::optional<v1::RecognitionParameters> overrides;
 };
 
 struct RecognizedInstance {

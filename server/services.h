@@ -14,13 +14,13 @@
 #include "core/next_best_view/prediction_cloud.h"
 #include "core/scene_object.h"
 #include "core/search/demonstrated_places.h"
+#include "requests/validation.h"
 #include "server/access_control.h"
 #include "server/call_budget.h"
 #include "server/environment_cache.h"
 #include "server/job_runner.h"
 #include "server/logger.h"
 #include "server/model_cache.h"
-#include "server/validation.h"
 #include "sightline/v1/admin.grpc.pb.h"
 #include "sightline/v1/demonstration.grpc.pb.h"
 #include "sightline/v1/model.grpc.pb.h"
@@ -37,7 +37,7 @@ struct ServiceContext {
   ModelCache& cache;
   JobRunner& jobs;
   Logger& log;
-  Limits limits;
+  requests::Limits limits;
   std::atomic<bool>& shutting_down;
   EnvironmentCache& environments;
   const core::SymmetryTable& symmetries;  // of the object database

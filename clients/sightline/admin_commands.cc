@@ -18,7 +18,7 @@
 #include <memory>
 
 #include "clients/sightline/commands.h"
-#include "storage/grpc_status.h"
+#include "requests/grpc_status.h"
 #include "storage/model_store.h"
 #include "storage/store_check.h"
 
@@ -36,7 +36,9 @@ struct AdminOptions {
   std::string file;
 };
 
-CommandError StoreError(const storage::Status& status) { return RpcError(storage::ToGrpc(status)); }
+CommandError StoreError(const storage::Status& status) {
+  return RpcError(requests::ToGrpc(status));
+}
 
 std::unique_ptr<storage::ModelStore> OpenStore(const AdminOptions& options) {
   std::string url = options.store;

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "clients/channel_credentials.h"
-#include "server/status_code_name.h"
+#include "requests/status_code_name.h"
 
 namespace sightline::cli {
 
@@ -51,7 +51,7 @@ class CommandError : public std::runtime_error {
   bool json_printed_ = false;
 };
 
-using server::StatusCodeName;
+using requests::StatusCodeName;
 int ExitCodeFor(grpc::StatusCode code);
 // The error to throw for a failed RPC.
 CommandError RpcError(const grpc::Status& status);

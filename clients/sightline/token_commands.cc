@@ -14,9 +14,9 @@
 #include "auth/token_secret.h"
 #include "clients/sightline/commands.h"
 #include "clients/sightline/print.h"
-#include "server/validation.h"
+#include "requests/grpc_status.h"
+#include "requests/validation.h"
 #include "sightline/v1/admin.grpc.pb.h"
-#include "storage/grpc_status.h"
 #include "storage/model_store.h"
 
 namespace sightline::cli {
@@ -41,13 +41,13 @@ std::string StoreUrl(const TokenOptions& options) {
 
 std::unique_ptr<storage::ModelStore> OpenStore(const std::string& url) {
   auto store = storage::OpenModelStore(url);
-  if (!store.ok()) throw RpcError(storage::ToGrpc(store.status()));
+  if (!store.ok()) throw RpcError(requests::ToGrpc(store.status()));
   return std::move(*store);
 }
 
 template <typename T>
 T OrThrow(storage::StatusOr<T> result) {
-  if (!result.ok()) throw RpcError(storage::ToGrpc(result.status()));
+  if (!result.ok()) throw RpcError(requests::ToGrpc(result.status()));
   return std::move(*result);
 }
 
@@ -65,7 +65,7 @@ void Create(Session& session, const TokenOptions& options) {
   request.set_description(options.description);
   v1::CreateTokenResponse response;
   if (const std::string url = StoreUrl(options); !url.empty()) {
-    if (auto s = server::ValidateCreateToken(request, server::Limits{}); !s.ok()) {
+    if (auto s = requests::ValidateCreateToken(request, requests::Limits{}); !s.ok()) {
       throw CommandError(kExitUsage, "INVALID_ARGUMENT", "--" + s.error_message());
     }
     const std::optional<auth::IssuedSecret> issued = auth::IssueSecret();

@@ -19,6 +19,11 @@
 
 namespace sightline::core {
 
+// Recognized instances per category that predict when a caller names no
+// number (PredictPoses, search sessions): a few, since the best one may be
+// a wrong match of few objects.
+inline constexpr int kPredictingInstances = 3;
+
 struct PredictionOptions {
   int pose_budget = 1000;  // predicted poses over all instances and objects
   int draws = 20;          // instances drawn (with replacement) by confidence

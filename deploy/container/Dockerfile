@@ -29,6 +29,7 @@ COPY convert convert
 COPY formats formats
 COPY storage storage
 COPY auth auth
+COPY requests requests
 COPY server server
 COPY clients clients
 COPY examples examples

@@ -9,6 +9,7 @@ add_executable(core_tests
   symmetry_test.cc
   voting_space_test.cc
   scene_recognizer_test.cc
+  search_step_test.cc
   topology_search_test.cc
   topology_selection_test.cc)
 target_link_libraries(core_tests PRIVATE sightline_core GTest::gtest GTest::gtest_main sightline_warnings)
@@ -21,6 +22,8 @@ target_link_libraries(core_real_data_tests PRIVATE
   sightline_core sightline_convert sightline_formats GTest::gtest GTest::gtest_main sightline_warnings)
 target_compile_definitions(core_real_data_tests PRIVATE SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(core_real_data_tests PRIVATE ${PROJECT_SOURCE_DIR})
-# A high COST makes ctest start these first: two of them take five minutes,
-# and started late they would run alone at the end of the suite.
-gtest_discover_tests(core_real_data_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 COST 1000)
+# A high COST makes ctest start these first: two of them take minutes, and
+# started late they would run alone at the end of the suite. The label
+# `real_data` selects them for scripts/test's optimized pass.
+gtest_discover_tests(core_real_data_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 900 COST 1000 LABELS real_data)

@@ -67,7 +67,7 @@ def seconds(text):
 
 # --- what the code offers ---------------------------------------------------
 
-SERVER_MAIN = os.path.join(ROOT, "server", "server_main.cc")
+SERVER_MAIN = os.path.join(ROOT, "server", "server_options.cc")
 SERVER_FLAGS = set(re.findall(r"add_(?:option|flag)\(\s*\"(--[a-z0-9-]+)\"", read(SERVER_MAIN)))
 check(len(SERVER_FLAGS) > 5, SERVER_MAIN, "found no add_option(\"--flag\") calls to check flags against")
 
@@ -80,7 +80,7 @@ def flags_of(args):
 def check_flags(path, args, where):
     for flag in flags_of(args):
         check(flag in SERVER_FLAGS, path,
-              f"{where}: sightlined has no flag {flag} (server/server_main.cc)")
+              f"{where}: sightlined has no flag {flag} (server/server_options.cc)")
 
 
 def flag_value(args, flag):

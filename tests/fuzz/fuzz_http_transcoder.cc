@@ -1,4 +1,4 @@
-// libFuzzer target: the HTTP/JSON mapping of the API (server/http_transcoder.h).
+// libFuzzer target: the HTTP/JSON mapping of the API (requests/http_transcoder.h).
 // The input is "<path>\n<body>": the path goes through ResolveHttpMethod;
 // if it names a method, the body goes through JsonToRequests as that
 // method's request (an object, or for UploadDemonstration an array of them),
@@ -15,10 +15,9 @@
 #include <string_view>
 #include <vector>
 
-#include "server/http_transcoder.h"
+#include "requests/http_transcoder.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  namespace server = sightline::server;
   const std::string_view input(reinterpret_cast<const char*>(data), size);
   const size_t newline = input.find('\n');
   const std::string_view path = input.substr(0, newline);
@@ -26,18 +25,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       newline == std::string_view::npos ? std::string_view() : input.substr(newline + 1);
 
   const google::protobuf::MethodDescriptor* method = nullptr;
-  const grpc::Status resolved = server::ResolveHttpMethod(path, method);
-  if (!nlohmann::json::accept(server::ErrorJson(resolved))) std::abort();
+  const grpc::Status resolved = sightline::requests::ResolveHttpMethod(path, method);
+  if (!nlohmann::json::accept(sightline::requests::ErrorJson(resolved))) std::abort();
   if (resolved.ok() != (method != nullptr)) std::abort();
   if (method == nullptr) return 0;
 
   std::vector<std::string> requests;
-  const grpc::Status parsed = server::JsonToRequests(*method, body, requests);
-  if (!nlohmann::json::accept(server::ErrorJson(parsed))) std::abort();
+  const grpc::Status parsed = sightline::requests::JsonToRequests(*method, body, requests);
+  if (!nlohmann::json::accept(sightline::requests::ErrorJson(parsed))) std::abort();
   if (parsed.ok() && !method->client_streaming() && requests.size() != 1) std::abort();
 
   std::string json;
-  if (server::ResponseToJson(*method, body, json).ok() && !nlohmann::json::accept(json))
+  if (sightline::requests::ResponseToJson(*method, body, json).ok() &&
+      !nlohmann::json::accept(json))
     std::abort();
   return 0;
 }

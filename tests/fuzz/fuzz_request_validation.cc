@@ -1,7 +1,7 @@
 // libFuzzer target: the first byte picks one of the request messages the
 // server validates, the rest is parsed as that message in the protobuf wire
 // format. The request then goes through the server's validation
-// (server/validation.h, server/search_validation.h) and, only when that
+// (requests/validation.h, requests/search_validation.h) and, only when that
 // returns OK, through the convert/ calls its handler makes before core/
 // runs, as the server does. Validation answers with a status; conversion
 // must not fail. Any exception, crash or sanitizer report is a finding.
@@ -14,16 +14,16 @@
 #include "convert/occupancy_map_conversion.h"
 #include "convert/proto_conversion.h"
 #include "convert/search_conversion.h"
-#include "server/search_validation.h"
-#include "server/validation.h"
+#include "requests/search_validation.h"
+#include "requests/validation.h"
 
 namespace {
 
 namespace v1 = sightline::v1;
 namespace convert = sightline::convert;
-namespace server = sightline::server;
+namespace requests = sightline::requests;
 
-const server::Limits kLimits;
+const requests::Limits kLimits;
 
 // The conversions NextBestView, StartSearch and ReportDetections make of a
 // view, and of the robot and camera they plan for.
@@ -32,18 +32,18 @@ void ConvertViews(const google::protobuf::RepeatedPtrField<v1::View>& views) {
 }
 
 void Recognize(const v1::RecognizeRequest& request) {
-  if (!server::ValidateRecognize(request, kLimits).ok()) return;
+  if (!requests::ValidateRecognize(request, kLimits).ok()) return;
   convert::ToCore(request.objects());
   convert::ToCore(request.parameters());
 }
 
 void PredictPoses(const v1::PredictPosesRequest& request) {
-  if (!server::ValidatePredictPoses(request, kLimits).ok()) return;
+  if (!requests::ValidatePredictPoses(request, kLimits).ok()) return;
   convert::ToCore(request.objects());
 }
 
 void NextBestView(const v1::NextBestViewRequest& request) {
-  if (!server::ValidateNextBestView(request, kLimits).ok()) return;
+  if (!requests::ValidateNextBestView(request, kLimits).ok()) return;
   sightline::core::NormalTable normals;
   convert::MergeNormals(request.object_types(), normals);
   for (const v1::PredictedPose& pose : request.poses()) convert::ToCore(pose);
@@ -58,7 +58,7 @@ void NextBestView(const v1::NextBestViewRequest& request) {
 // One message of the upload stream: the header or a batch of snapshots.
 void UploadDemonstration(const v1::UploadDemonstrationRequest& request) {
   if (request.has_header()) {
-    if (!server::ValidateHeader(request.header(), kLimits).ok()) return;
+    if (!requests::ValidateHeader(request.header(), kLimits).ok()) return;
     sightline::core::SymmetryTable symmetries;
     convert::MergeSymmetries(request.header().object_types(), symmetries);
     return;
@@ -66,9 +66,9 @@ void UploadDemonstration(const v1::UploadDemonstrationRequest& request) {
   const auto& snapshots = request.batch().snapshots();
   if (snapshots.size() > kLimits.max_snapshots_per_demonstration.value) return;
   for (int i = 0; i < snapshots.size(); ++i) {
-    if (!server::ValidateObjects(snapshots[i].objects(),
-                                 "snapshots[" + std::to_string(i) + "].objects",
-                                 kLimits.max_objects_per_snapshot, kLimits)
+    if (!requests::ValidateObjects(snapshots[i].objects(),
+                                   "snapshots[" + std::to_string(i) + "].objects",
+                                   kLimits.max_objects_per_snapshot, kLimits)
              .ok()) {
       return;
     }
@@ -77,7 +77,7 @@ void UploadDemonstration(const v1::UploadDemonstrationRequest& request) {
 }
 
 void Learn(const v1::LearnRequest& request) {
-  if (!server::ValidateLearn(request, kLimits).ok()) return;
+  if (!requests::ValidateLearn(request, kLimits).ok()) return;
   sightline::core::SymmetryTable symmetries;
   convert::MergeSymmetries(request.object_types(), symmetries);
   convert::ToCore(request.parameters());
@@ -85,14 +85,14 @@ void Learn(const v1::LearnRequest& request) {
 
 void PutEnvironment(const v1::PutEnvironmentRequest& request) {
   const v1::Environment& environment = request.environment();
-  if (!server::ValidateName(environment.name(), "environment.name", kLimits).ok()) return;
+  if (!requests::ValidateName(environment.name(), "environment.name", kLimits).ok()) return;
   if (!environment.has_map()) return;
-  if (!server::ValidateOccupancyMap(environment.map(), "environment.map", kLimits).ok()) return;
+  if (!requests::ValidateOccupancyMap(environment.map(), "environment.map", kLimits).ok()) return;
   convert::ToCore(environment.map());
 }
 
 void StartSearch(const v1::StartSearchRequest& request) {
-  if (!server::ValidateStartSearch(request, kLimits).ok()) return;
+  if (!requests::ValidateStartSearch(request, kLimits).ok()) return;
   convert::ToCore(request.objects());
   convert::ToCore(request.robot_model());
   convert::ToCore(request.camera());
@@ -102,19 +102,19 @@ void StartSearch(const v1::StartSearchRequest& request) {
 }
 
 void ReportDetections(const v1::ReportDetectionsRequest& request) {
-  if (!server::ValidateReportDetections(request, kLimits).ok()) return;
+  if (!requests::ValidateReportDetections(request, kLimits).ok()) return;
   convert::ToCore(request.objects());
   convert::ToCore(request.view());
 }
 
 void NextView(const v1::NextViewRequest& request) {
-  if (!server::ValidateId(request.session_id(), "session_id", kLimits).ok()) return;
-  if (request.has_robot() && !server::ValidateRobotState(request.robot(), "robot").ok()) return;
+  if (!requests::ValidateId(request.session_id(), "session_id", kLimits).ok()) return;
+  if (request.has_robot() && !requests::ValidateRobotState(request.robot(), "robot").ok()) return;
   convert::ToCore(request.robot());
 }
 
 void CreateToken(const v1::CreateTokenRequest& request) {
-  server::ValidateCreateToken(request, kLimits);
+  requests::ValidateCreateToken(request, kLimits);
 }
 
 // The bearer secret of an `authorization` header, checked as AccessControl

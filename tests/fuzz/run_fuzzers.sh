@@ -17,7 +17,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 # Largest input per target: a few times its largest seed. Default 4096.
 declare -A max_len=([fuzz_demonstration_json]=8192 [fuzz_asr_recording]=16384)
 
-mapfile -t binaries < <(find "$build/tests/fuzz" -maxdepth 1 -type f -name 'fuzz_*' -perm -u+x | sort)
+mapfile -t binaries < <(find "$build/tests/fuzz" -maxdepth 1 -type f -name 'fuzz_*' ! -name '*_corpus' -perm -u+x | sort)
 if ((${#binaries[@]} == 0)); then
   echo "run_fuzzers: no fuzz targets in $build/tests/fuzz; build the target fuzz_all" >&2
   exit 2

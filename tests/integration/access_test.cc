@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "auth/access_policy.h"
+#include "requests/http_transcoder.h"
 #include "server/forwarded_call.h"
-#include "server/http_transcoder.h"
 #include "sightline/v1/admin.grpc.pb.h"
 #include "sightline/v1/search.grpc.pb.h"
 #include "tests/integration/integration_fixture.h"
@@ -80,7 +80,7 @@ class Access : public ServerTest {
     grpc::GenericStub stub(channel());
     server::ForwardedCall::Metadata metadata;
     if (!secret.empty()) metadata.emplace_back("authorization", "Bearer " + secret);
-    server::ForwardedCall call(stub, server::GrpcMethodName(method), metadata,
+    server::ForwardedCall call(stub, requests::GrpcMethodName(method), metadata,
                                std::chrono::system_clock::now() + std::chrono::seconds(60));
     call.Write("");  // the empty message of any type
     call.WritesDone();
@@ -143,7 +143,7 @@ TEST_F(Access, EachRoleMayCallExactlyTheMethodsOfItsRole) {
       {v1::ROLE_ADMIN, admin_}};
   for (const auto& [role, secret] : tokens) {
     for (const pb::MethodDescriptor* method : AllMethods()) {
-      const std::string name = server::GrpcMethodName(*method);
+      const std::string name = requests::GrpcMethodName(*method);
       const grpc::Status status = Call(*method, secret);
       SCOPED_TRACE(name + " as " + std::string(auth::RoleName(role)) + ": " + StatusText(status));
       EXPECT_NE(status.error_code(), grpc::StatusCode::UNAUTHENTICATED);
@@ -323,6 +323,7 @@ TEST_F(Access, ARevokedTokenIsRefusedFromTheNextCall) {
 
   // Revoked on the store behind the server's back (another replica, or an
   // operator): refused once the cache lifetime has passed, here at once.
+  Disconnect();
   StopServer();
   StartServer({"--auth", "on", "--token-cache", "0"});
   const std::string second = CreateThroughServer("robot", "default");
@@ -390,6 +391,7 @@ TEST_F(Access, AuthIsOnByDefaultOffLoopbackAndOffByDefaultOnIt) {
   EXPECT_TRUE(server().WaitForLog({"startup.serving", "\"auth\":\"off\""}, Seconds(5)))
       << server().LogText();
   EXPECT_TRUE(Recognize("").ok());
+  Disconnect();
   StopServer();
 
   // On all interfaces it is on unless turned off, which is logged.

@@ -94,12 +94,18 @@ class ActiveSearch : public ServerTest {
 
   void TearDown() override {
     if (!HasFatalFailure()) ExpectGoodRecognizeStillWorks();
+    Disconnect();
     ServerTest::TearDown();
   }
 
   void Connect() {
     environments_ = v1::EnvironmentService::NewStub(channel());
     search_ = v1::SearchService::NewStub(channel());
+  }
+  void Disconnect() {
+    environments_.reset();
+    search_.reset();
+    ServerTest::Disconnect();
   }
 
   grpc::Status PutEnvironment(const v1::PutEnvironmentRequest& request, v1::Environment* out) {
@@ -400,6 +406,7 @@ TEST_F(ActiveSearch, SessionsAreIsolatedAndSurviveARestart) {
   v1::ReportDetectionsResponse reported;
   ASSERT_TRUE(Report(report, &reported).ok());
 
+  Disconnect();
   StopServer();
   StartServer();
   Connect();

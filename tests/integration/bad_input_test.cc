@@ -1,6 +1,6 @@
 // Bad input over the wire: each is answered with the documented gRPC code
 // and a message that starts with the offending field's path
-// (server/validation.h), and the server goes on serving: every test ends
+// (requests/validation.h), and the server goes on serving: every test ends
 // with a good Recognize.
 
 #include <netinet/in.h>
@@ -58,16 +58,19 @@ class BadInput : public ServerTest {
 TEST_F(BadInput, NanPositionIsInvalidArgumentNamingThePosition) {
   v1::RecognizeRequest request = CompleteQuery();
   request.mutable_objects(0)->mutable_pose()->mutable_position()->set_x(kNaN);
-  EXPECT_RPC_ERROR(Recognize(request), grpc::StatusCode::INVALID_ARGUMENT, "objects[0].pose.position: ");
+  EXPECT_RPC_ERROR(Recognize(request), grpc::StatusCode::INVALID_ARGUMENT,
+                   "objects[0].pose.position: ");
 }
 
 TEST_F(BadInput, InfinitePositionIsInvalidArgumentNamingThePosition) {
   v1::RecognizeRequest request = CompleteQuery();
   request.mutable_objects(0)->mutable_pose()->mutable_position()->set_z(kInf);
-  EXPECT_RPC_ERROR(Recognize(request), grpc::StatusCode::INVALID_ARGUMENT, "objects[0].pose.position: ");
+  EXPECT_RPC_ERROR(Recognize(request), grpc::StatusCode::INVALID_ARGUMENT,
+                   "objects[0].pose.position: ");
   request = CompleteQuery();
   request.mutable_objects(4)->mutable_pose()->mutable_position()->set_y(-kInf);
-  EXPECT_RPC_ERROR(Recognize(request), grpc::StatusCode::INVALID_ARGUMENT, "objects[4].pose.position: ");
+  EXPECT_RPC_ERROR(Recognize(request), grpc::StatusCode::INVALID_ARGUMENT,
+                   "objects[4].pose.position: ");
 }
 
 TEST_F(BadInput, ZeroOrNanQuaternionIsInvalidArgumentNamingTheOrientation) {
@@ -83,7 +86,8 @@ TEST_F(BadInput, ZeroOrNanQuaternionIsInvalidArgumentNamingTheOrientation) {
 
   request = CompleteQuery();
   request.mutable_objects(2)->mutable_pose()->mutable_orientation()->set_x(kNaN);
-  EXPECT_RPC_ERROR(Recognize(request), grpc::StatusCode::INVALID_ARGUMENT, "objects[2].pose.orientation: ");
+  EXPECT_RPC_ERROR(Recognize(request), grpc::StatusCode::INVALID_ARGUMENT,
+                   "objects[2].pose.orientation: ");
   // Not normalized is fine: the server normalizes.
   request = CompleteQuery();
   auto* scaled = request.mutable_objects(0)->mutable_pose()->mutable_orientation();
@@ -111,7 +115,8 @@ TEST_F(BadInput, EmptyTypeIsInvalidArgumentNamingTheType) {
 TEST_F(BadInput, DetectorConfidenceOutsideZeroToOneIsInvalidArgument) {
   v1::RecognizeRequest request = CompleteQuery();
   request.mutable_objects(1)->set_confidence(1.5);
-  EXPECT_RPC_ERROR(Recognize(request), grpc::StatusCode::INVALID_ARGUMENT, "objects[1].confidence: ");
+  EXPECT_RPC_ERROR(Recognize(request), grpc::StatusCode::INVALID_ARGUMENT,
+                   "objects[1].confidence: ");
   request = CompleteQuery();
   request.set_min_confidence(kNaN);
   EXPECT_RPC_ERROR(Recognize(request), grpc::StatusCode::INVALID_ARGUMENT, "min_confidence: ");
@@ -196,7 +201,8 @@ TEST_F(BadInput, DuplicateTypeAndIdIsInvalidArgumentNamingTheSecondObject) {
   EXPECT_TRUE(Recognize(request).ok());
 }
 
-TEST_F(BadInput, CategoryWithOneSnapshotUploadsButItsJobFailsWithFailedPreconditionNamingSnapshots) {
+TEST_F(BadInput,
+       CategoryWithOneSnapshotUploadsButItsJobFailsWithFailedPreconditionNamingSnapshots) {
   const v1::Demonstration stored = UploadOrDie(SyntheticScene("one_snapshot", 1, 3));
   EXPECT_EQ(stored.snapshot_count(), 1);
 
@@ -242,8 +248,8 @@ TEST_F(BadInput, UnknownModelInRecognizeCategoriesIsNotFoundNamingTheEntry) {
 }
 
 TEST_F(BadInput, GetModelOfAnUnknownModelOrVersionIsNotFound) {
-  for (const auto& [name, version] : std::vector<std::pair<std::string, int>>{{"kitchen", 0},
-                                                                             {"breakfast_setting", 99}}) {
+  for (const auto& [name, version] :
+       std::vector<std::pair<std::string, int>>{{"kitchen", 0}, {"breakfast_setting", 99}}) {
     grpc::ClientContext context;
     SetDeadline(context);
     v1::GetModelRequest request;
@@ -251,7 +257,8 @@ TEST_F(BadInput, GetModelOfAnUnknownModelOrVersionIsNotFound) {
     request.set_version(version);
     v1::SceneModel model;
     const grpc::Status status = models().GetModel(&context, request, &model);
-    EXPECT_EQ(status.error_code(), grpc::StatusCode::NOT_FOUND) << name << ": " << StatusText(status);
+    EXPECT_EQ(status.error_code(), grpc::StatusCode::NOT_FOUND)
+        << name << ": " << StatusText(status);
   }
   grpc::ClientContext context;
   SetDeadline(context);
@@ -261,7 +268,8 @@ TEST_F(BadInput, GetModelOfAnUnknownModelOrVersionIsNotFound) {
   EXPECT_EQ(models().GetJob(&context, request, &job).error_code(), grpc::StatusCode::NOT_FOUND);
 }
 
-TEST_F(BadInput, ExplicitTopologyWithAnUnknownObjectFailsTheJobWithInvalidArgumentNamingTheRelation) {
+TEST_F(BadInput,
+       ExplicitTopologyWithAnUnknownObjectFailsTheJobWithInvalidArgumentNamingTheRelation) {
   v1::LearnRequest request;
   request.set_category("breakfast_setting");
   request.set_strategy(v1::TOPOLOGY_STRATEGY_EXPLICIT);
@@ -288,7 +296,8 @@ TEST_F(BadInput, ExplicitTopologyWithAnUnknownObjectFailsTheJobWithInvalidArgume
   EXPECT_RPC_ERROR(Learn(request, &job), grpc::StatusCode::INVALID_ARGUMENT, "relations: ");
   request.set_strategy(v1::TOPOLOGY_STRATEGY_EXPLICIT);
   request.mutable_relations(1)->mutable_b()->set_type("");
-  EXPECT_RPC_ERROR(Learn(request, &job), grpc::StatusCode::INVALID_ARGUMENT, "relations[1].b.type: ");
+  EXPECT_RPC_ERROR(Learn(request, &job), grpc::StatusCode::INVALID_ARGUMENT,
+                   "relations[1].b.type: ");
 
   // The failed job left version 1 as the newest.
   grpc::ClientContext context;
@@ -301,8 +310,8 @@ TEST_F(BadInput, ExplicitTopologyWithAnUnknownObjectFailsTheJobWithInvalidArgume
 }
 
 TEST_F(BadInput, InvalidCategoryNamesAreInvalidArgumentInEveryRpc) {
-  for (const std::string& name : {std::string("bad name"), std::string("a/b"), std::string("ünïcode"),
-                                  std::string(129, 'a')}) {
+  for (const std::string& name : {std::string("bad name"), std::string("a/b"),
+                                  std::string("ünïcode"), std::string(129, 'a')}) {
     SCOPED_TRACE(name);
     formats::DemonstrationUpload scene = SyntheticScene(name, 3, 2);
     v1::Demonstration stored;
@@ -333,8 +342,8 @@ TEST_F(BadInput, InvalidCategoryNamesAreInvalidArgumentInEveryRpc) {
 }
 
 TEST_F(BadInput, MalformedPageTokensAreInvalidArgumentNamingPageToken) {
-  for (const std::string& token : {std::string("zz"), std::string("abc"), std::string("not a token"),
-                                   std::string(1000, 'f')}) {
+  for (const std::string& token : {std::string("zz"), std::string("abc"),
+                                   std::string("not a token"), std::string(1000, 'f')}) {
     SCOPED_TRACE(token);
     {
       grpc::ClientContext context;
@@ -393,8 +402,8 @@ TEST_F(BadInput, MalformedPageTokensAreInvalidArgumentNamingPageToken) {
     v1::ListJobsRequest request;
     request.set_page_token(first.next_page_token());
     v1::ListJobsResponse response;
-    EXPECT_RPC_ERROR(models().ListJobs(&context, request, &response), grpc::StatusCode::INVALID_ARGUMENT,
-                     "page_token: ");
+    EXPECT_RPC_ERROR(models().ListJobs(&context, request, &response),
+                     grpc::StatusCode::INVALID_ARGUMENT, "page_token: ");
   }
   {
     grpc::ClientContext context;
@@ -417,7 +426,8 @@ class RawConnection {
     address.sin_family = AF_INET;
     address.sin_port = htons(static_cast<uint16_t>(port));
     address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    connected_ = fd_ >= 0 && connect(fd_, reinterpret_cast<sockaddr*>(&address), sizeof address) == 0;
+    connected_ =
+        fd_ >= 0 && connect(fd_, reinterpret_cast<sockaddr*>(&address), sizeof address) == 0;
   }
   ~RawConnection() {
     if (fd_ >= 0) close(fd_);

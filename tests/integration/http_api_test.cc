@@ -18,8 +18,8 @@
 #include <set>
 #include <sstream>
 
+#include "requests/http_transcoder.h"
 #include "server/forwarded_call.h"
-#include "server/http_transcoder.h"
 #include "sightline/v1/admin.pb.h"
 #include "sightline/v1/search.pb.h"
 #include "tests/integration/integration_fixture.h"
@@ -48,7 +48,7 @@ class GrpcTransport final : public Transport {
   explicit GrpcTransport(std::shared_ptr<grpc::Channel> channel) : stub_(std::move(channel)) {}
   Answer Call(const pb::MethodDescriptor& method,
               const std::vector<const pb::Message*>& requests) override {
-    server::ForwardedCall call(stub_, server::GrpcMethodName(method), {},
+    server::ForwardedCall call(stub_, requests::GrpcMethodName(method), {},
                                std::chrono::system_clock::now() + std::chrono::seconds(120));
     for (const pb::Message* request : requests) {
       if (!call.Write(request->SerializeAsString())) break;
@@ -114,8 +114,8 @@ class HttpTransport final : public Transport {
       answer.code = static_cast<grpc::StatusCode>(error.value("code", 2));
       answer.message = error.value("message", "");
       EXPECT_EQ(error.value("status", ""),
-                nlohmann::json::parse(server::ErrorJson({answer.code, ""})).value("status", ""));
-      EXPECT_EQ(result->status, server::HttpStatusFor(answer.code)) << result->body;
+                nlohmann::json::parse(requests::ErrorJson({answer.code, ""})).value("status", ""));
+      EXPECT_EQ(result->status, requests::HttpStatusFor(answer.code)) << result->body;
       return answer;
     }
     answer.code = grpc::StatusCode::OK;

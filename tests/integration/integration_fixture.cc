@@ -95,10 +95,7 @@ void ServerTest::TearDown() {
   if (server_ && !::testing::Test::HasFailure()) {
     EXPECT_TRUE(server_->running()) << "the server died during the test; its log:\n"
                                     << server_->LogText();
-    demos_.reset();
-    models_.reset();
-    recognition_.reset();
-    channel_.reset();
+    Disconnect();
     if (server_->running()) StopServer();
   }
   if (::testing::Test::HasFailure() && server_) {
@@ -106,6 +103,13 @@ void ServerTest::TearDown() {
               << server_->LogText() << "---- end of log ----\n";
   }
   server_.reset();
+}
+
+void ServerTest::Disconnect() {
+  demos_.reset();
+  models_.reset();
+  recognition_.reset();
+  channel_.reset();
 }
 
 void ServerTest::StartServer(std::vector<std::string> extra_args, int port) {

@@ -67,6 +67,11 @@ class ServerTest : public ::testing::Test {
   // logged. `took`: how long the server took to exit.
   void StopServer(Seconds* took = nullptr);
 
+  // Drops the fixture's channel and stubs (StartServer makes new ones): a
+  // server with no client connected need not wait out its grace period
+  // when stopped.
+  void Disconnect();
+
   ServerProcess& server() { return *server_; }
   std::shared_ptr<grpc::Channel> channel() { return channel_; }
   const std::filesystem::path& dir() const { return dir_.path(); }

@@ -64,7 +64,8 @@ class PersistenceAndShutdown : public ServerTest {
   // Lines of the log that mention the job with this event.
   std::size_t JobEvents(const std::string& event, const std::string& job_id) {
     std::size_t count = 0;
-    for (const auto& line : server().LogLines(event)) count += line.find(job_id) != std::string::npos;
+    for (const auto& line : server().LogLines(event))
+      count += line.find(job_id) != std::string::npos;
     return count;
   }
 };
@@ -117,7 +118,8 @@ TEST_F(PersistenceAndShutdown, ModelSurvivesARestartOnTheSameSqliteFileWithTheSa
   ASSERT_EQ(complete_after.instances_size(), 1);
   EXPECT_EQ(complete_after.instances(0).confidence(), complete_before.instances(0).confidence());
   EXPECT_TRUE(MessageDifferencer::Equals(complete_after, complete_before))
-      << complete_after.ShortDebugString() << "\nvs\n" << complete_before.ShortDebugString();
+      << complete_after.ShortDebugString() << "\nvs\n"
+      << complete_before.ShortDebugString();
   EXPECT_TRUE(MessageDifferencer::Equals(RecognizeQuery("breakfast_partial"), partial_before));
 
   // Demonstrations and the job are there too, and versions go on from 1.
@@ -175,7 +177,8 @@ TEST_F(PersistenceAndShutdown, SigtermWhileAWatchJobStreamIsOpenEndsItWithUnavai
   StartServer();
 }
 
-TEST_F(PersistenceAndShutdown, JobQueuedWithNoWaitRightBeforeSigtermIsFinishedByTheRestartedServer) {
+TEST_F(PersistenceAndShutdown,
+       JobQueuedWithNoWaitRightBeforeSigtermIsFinishedByTheRestartedServer) {
   UploadExamples();
   const CliResult queued = Cli({"--json", "learn", "breakfast_setting", "--no-wait"});
   ASSERT_EQ(queued.code(), 0) << queued.err;
@@ -225,6 +228,11 @@ TEST_F(PersistenceAndShutdown, JobRunningAtSigtermIsReleasedAndTheRestartedServe
 }
 
 TEST_F(PersistenceAndShutdown, JobOfAKilledServerIsWatchableAndTakenOverAfterItsLease) {
+  // A lease of 10 s instead of the default 30 s: long enough for the middle
+  // part below even under the sanitizers, and 20 s less to wait.
+  constexpr int kLeaseS = 10;
+  StopServer();
+  StartServer({"--job-lease", std::to_string(kLeaseS)});
   UploadOrDie(SlowScene());
   const v1::Job job = StartLearning("slow_category");
   WaitUntilLearning(job.id());
@@ -255,18 +263,17 @@ TEST_F(PersistenceAndShutdown, JobOfAKilledServerIsWatchableAndTakenOverAfterIts
   EXPECT_LT(Seconds(std::chrono::steady_clock::now() - signalled).count(), kShutdownGrace.count())
       << server().LogText();
 
-  // Once the lease (30 s) has run out, a server takes the job over and
-  // finishes it; the killed worker's half-done run left nothing behind.
+  // Once the lease has run out, a server takes the job over and finishes
+  // it; the killed worker's half-done run left nothing behind.
   StartServer();
-  const v1::Job done = WatchToEnd(job.id(), Seconds(30) + kJobTimeout);
+  const v1::Job done = WatchToEnd(job.id(), Seconds(kLeaseS) + kJobTimeout);
   EXPECT_EQ(done.state(), v1::JOB_STATE_SUCCEEDED) << done.ShortDebugString();
   EXPECT_EQ(done.model_version(), 1);
   EXPECT_GE(TimeUtil::TimestampToMilliseconds(done.started_at()) -
                 TimeUtil::TimestampToMilliseconds(job.created_at()),
-            25'000)
+            (kLeaseS - 2) * 1000)
       << "taken over before the lease ran out";
 }
 
 }  // namespace
 }  // namespace sightline::integration
-

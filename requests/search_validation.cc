@@ -1,8 +1,8 @@
-#include "server/search_validation.h"
+#include "requests/search_validation.h"
 
 #include <cmath>
 
-namespace sightline::server {
+namespace sightline::requests {
 namespace {
 
 bool Finite(double v) { return std::isfinite(v); }
@@ -309,4 +309,4 @@ grpc::Status ValidateReportDetections(const v1::ReportDetectionsRequest& request
   return ValidateObjects(request.objects(), "objects", limits.max_objects_per_request, limits);
 }
 
-}  // namespace sightline::server
+}  // namespace sightline::requests

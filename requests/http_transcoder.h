@@ -11,7 +11,7 @@
 #include <string_view>
 #include <vector>
 
-namespace sightline::server {
+namespace sightline::requests {
 
 // The method `/v1/<Service>/<Method>` names; NOT_FOUND naming the path if
 // there is none.
@@ -38,4 +38,4 @@ int HttpStatusFor(grpc::StatusCode code);
 // {"code": <gRPC code number>, "status": "<CODE_NAME>", "message": "..."}
 std::string ErrorJson(const grpc::Status& status);
 
-}  // namespace sightline::server
+}  // namespace sightline::requests

@@ -6,9 +6,9 @@
 
 #include "storage/status.h"
 
-namespace sightline::storage {
+namespace sightline::requests {
 
 // Found by argument-dependent lookup: ToGrpc(store.Get(...).status()).
-grpc::Status ToGrpc(const Status& status);
+grpc::Status ToGrpc(const storage::Status& status);
 
-}  // namespace sightline::storage
+}  // namespace sightline::requests

@@ -6,9 +6,9 @@
 
 #include <string>
 
-namespace sightline::server {
+namespace sightline::requests {
 
 // "OK", "CANCELLED", ...; "CODE_<n>" for a number no code has.
 std::string StatusCodeName(grpc::StatusCode code);
 
-}  // namespace sightline::server
+}  // namespace sightline::requests

@@ -16,7 +16,7 @@
 #include "sightline/v1/recognition.pb.h"
 #include "sightline/v1/types.pb.h"
 
-namespace sightline::server {
+namespace sightline::requests {
 
 // A limit an operator sets with `flag`; a refusal names the flag.
 struct Limit {
@@ -76,4 +76,4 @@ grpc::Status ValidateId(const std::string& id, const std::string& field, const L
 // A known role, a valid namespace name, a description within the string limit.
 grpc::Status ValidateCreateToken(const v1::CreateTokenRequest& request, const Limits& limits);
 
-}  // namespace sightline::server
+}  // namespace sightline::requests

@@ -1,29 +1,29 @@
-#include "storage/grpc_status.h"
+#include "requests/grpc_status.h"
 
-namespace sightline::storage {
+namespace sightline::requests {
 
-grpc::Status ToGrpc(const Status& status) {
+grpc::Status ToGrpc(const storage::Status& status) {
   switch (status.code()) {
-    case Code::kOk:
+    case storage::Code::kOk:
       return grpc::Status::OK;
-    case Code::kNotFound:
+    case storage::Code::kNotFound:
       return {grpc::StatusCode::NOT_FOUND, status.message()};
-    case Code::kAlreadyExists:
+    case storage::Code::kAlreadyExists:
       return {grpc::StatusCode::ALREADY_EXISTS, status.message()};
-    case Code::kInvalidArgument:
+    case storage::Code::kInvalidArgument:
       return {grpc::StatusCode::INVALID_ARGUMENT, status.message()};
-    case Code::kFailedPrecondition:
+    case storage::Code::kFailedPrecondition:
       return {grpc::StatusCode::FAILED_PRECONDITION, status.message()};
-    case Code::kAborted:
+    case storage::Code::kAborted:
       return {grpc::StatusCode::ABORTED, status.message()};
-    case Code::kUnavailable:
+    case storage::Code::kUnavailable:
       return {grpc::StatusCode::UNAVAILABLE, status.message()};
-    case Code::kDataLoss:
+    case storage::Code::kDataLoss:
       return {grpc::StatusCode::DATA_LOSS, status.message()};
-    case Code::kInternal:
+    case storage::Code::kInternal:
       break;
   }
   return {grpc::StatusCode::INTERNAL, status.message()};
 }
 
-}  // namespace sightline::storage
+}  // namespace sightline::requests

@@ -1,4 +1,4 @@
-#include "server/http_transcoder.h"
+#include "requests/http_transcoder.h"
 
 #include <google/protobuf/dynamic_message.h>
 #include <google/protobuf/util/json_util.h>
@@ -6,9 +6,9 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "server/status_code_name.h"
+#include "requests/status_code_name.h"
 
-namespace sightline::server {
+namespace sightline::requests {
 
 namespace {
 
@@ -159,4 +159,4 @@ std::string ErrorJson(const grpc::Status& status) {
       .dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 
-}  // namespace sightline::server
+}  // namespace sightline::requests

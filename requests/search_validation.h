@@ -1,17 +1,17 @@
 #pragma once
 // Validation of the active-search requests (pose prediction, next-best-view,
-// environments, search sessions), in the manner of server/validation.h:
+// environments, search sessions), in the manner of requests/validation.h:
 // INVALID_ARGUMENT or RESOURCE_EXHAUSTED with the offending field's path.
 
 #include <grpcpp/support/status.h>
 
 #include <string>
 
-#include "server/validation.h"
+#include "requests/validation.h"
 #include "sightline/v1/recognition.pb.h"
 #include "sightline/v1/search.pb.h"
 
-namespace sightline::server {
+namespace sightline::requests {
 
 grpc::Status ValidatePredictPoses(const v1::PredictPosesRequest& request, const Limits& limits);
 grpc::Status ValidateNextBestView(const v1::NextBestViewRequest& request, const Limits& limits);
@@ -26,4 +26,4 @@ grpc::Status ValidateStartSearch(const v1::StartSearchRequest& request, const Li
 grpc::Status ValidateReportDetections(const v1::ReportDetectionsRequest& request,
                                       const Limits& limits);
 
-}  // namespace sightline::server
+}  // namespace sightline::requests

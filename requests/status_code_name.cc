@@ -1,6 +1,6 @@
-#include "server/status_code_name.h"
+#include "requests/status_code_name.h"
 
-namespace sightline::server {
+namespace sightline::requests {
 
 std::string StatusCodeName(grpc::StatusCode code) {
   switch (code) {
@@ -43,4 +43,4 @@ std::string StatusCodeName(grpc::StatusCode code) {
   }
 }
 
-}  // namespace sightline::server
+}  // namespace sightline::requests

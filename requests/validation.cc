@@ -1,10 +1,10 @@
-#include "server/validation.h"
+#include "requests/validation.h"
 
 #include <cmath>
 #include <map>
 #include <utility>
 
-namespace sightline::server {
+namespace sightline::requests {
 namespace {
 
 bool Finite(double v) { return std::isfinite(v); }
@@ -247,4 +247,4 @@ grpc::Status ValidateRecognize(const v1::RecognizeRequest& request, const Limits
   return ValidateParameters(request.parameters(), "parameters");
 }
 
-}  // namespace sightline::server
+}  // namespace sightline::requests

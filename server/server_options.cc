@@ -1,0 +1,151 @@
+#include "server/server_options.h"
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cstdlib>
+#include <thread>
+
+namespace sightline::server {
+namespace {
+
+const char* EnvOr(const char* name, const char* fallback) {
+  const char* value = std::getenv(name);
+  return value != nullptr && *value != '\0' ? value : fallback;
+}
+
+template <typename Duration>
+Duration FromSeconds(double seconds) {
+  return std::chrono::duration_cast<Duration>(std::chrono::duration<double>(seconds));
+}
+
+}  // namespace
+
+int ServerOptions::DefaultThreads(int floor) {
+  return std::max(floor, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+std::optional<int> ParseServerOptions(int argc, char** argv, ServerOptions& o) {
+  CLI::App app{
+      "sightlined: learns scene category models from demonstrations and recognizes scenes for "
+      "robots"};
+  o.listen = EnvOr("SIGHTLINE_LISTEN", o.listen.c_str());
+  o.http_listen = EnvOr("SIGHTLINE_HTTP_LISTEN", o.http_listen.c_str());
+  o.store_url = EnvOr("SIGHTLINE_STORE", o.store_url.c_str());
+  o.tls = {EnvOr("SIGHTLINE_TLS_CERT", o.tls.cert.c_str()),
+           EnvOr("SIGHTLINE_TLS_KEY", o.tls.key.c_str()),
+           EnvOr("SIGHTLINE_TLS_CLIENT_CA", o.tls.client_ca.c_str())};
+  // Durations are flags in (fractional) seconds.
+  int session_timeout_s = static_cast<int>(o.session_timeout.count());
+  int session_retention_s = static_cast<int>(o.session_retention.count());
+  double grace_s = std::chrono::duration<double>(o.shutdown_grace).count();
+  int lease_s = static_cast<int>(o.job_lease.count());
+  double refresh_s = std::chrono::duration<double>(o.model_refresh).count();
+  double token_cache_s = std::chrono::duration<double>(o.token_cache).count();
+  int max_call_s = static_cast<int>(o.max_call.count());
+  std::string log_format = o.log_format == Logger::Format::kJson ? "json" : "text";
+  std::string auth = o.auth == ServerOptions::Auth::kOn    ? "on"
+                     : o.auth == ServerOptions::Auth::kOff ? "off"
+                                                           : "auto";
+
+  app.add_option("--listen", o.listen,
+                 "gRPC address host:port (env SIGHTLINE_LISTEN; port 0 picks a free one)");
+  app.add_option("--http-listen", o.http_listen,
+                 "HTTP/JSON, /metrics, /healthz and /readyz on host:port (env "
+                 "SIGHTLINE_HTTP_LISTEN; empty: off; port 0 picks a free one); TLS as --listen");
+  app.add_option(
+      "--store", o.store_url,
+      "model store URL, e.g. sqlite:///var/lib/sightline/sightline.db (env SIGHTLINE_STORE)");
+  app.add_option("--store-pool", o.store.pool_size,
+                 "PostgreSQL connections this process keeps open")
+      ->check(CLI::Range(1, 256));
+  app.add_option(
+         "--store-timeout", o.store.statement_timeout_ms,
+         "milliseconds one PostgreSQL statement may run before it is cancelled (0: no limit)")
+      ->check(CLI::Range(0, 3'600'000));
+  app.add_option("--object-db", o.object_db,
+                 "object database JSON: symmetry and surface normals of object types")
+      ->check(CLI::ExistingFile);
+  app.add_option("--threads", o.threads, "threads serving RPCs")->check(CLI::Range(1, 1024));
+  app.add_option("--learn-workers", o.learn_workers, "threads running learning jobs")
+      ->check(CLI::Range(1, 64));
+  app.add_option("--selection-threads", o.selection_threads,
+                 "threads one topology selection (strategy OPTIMIZED) evaluates with; default: "
+                 "all cores")
+      ->check(CLI::Range(1, 256));
+  app.add_option("--nbv-threads", o.nbv_threads,
+                 "threads one next-best-view request rates candidate views with; default: all "
+                 "cores")
+      ->check(CLI::Range(1, 256));
+  app.add_option("--session-timeout", session_timeout_s,
+                 "seconds a search session may stay idle before it expires")
+      ->check(CLI::Range(1, 30 * 24 * 3600));
+  app.add_option("--session-retention", session_retention_s,
+                 "seconds after its last change a search session (of any state) is deleted")
+      ->check(CLI::Range(1, 365 * 24 * 3600));
+  app.add_option("--job-lease", lease_s,
+                 "seconds a learning job stays claimed without a sign of life; a job of a "
+                 "crashed server is taken over after this")
+      ->check(CLI::Range(2, 3600));
+  app.add_option("--worker-id", o.worker_id, "this process's name in job leases");
+  app.add_option("--shutdown-grace", grace_s, "seconds in-flight RPCs get to finish on SIGTERM");
+  app.add_option("--model-refresh", refresh_s,
+                 "seconds between checks for model versions written elsewhere");
+  app.add_option("--max-message-mb", o.max_message_mb, "largest request accepted, MiB")
+      ->check(CLI::Range(1, 1024));
+  app.add_option("--log-format", log_format, "json | text")->check(CLI::IsMember({"json", "text"}));
+  app.add_option("--tls-cert", o.tls.cert,
+                 "PEM certificate chain of the gRPC port, with --tls-key; re-read on SIGHUP "
+                 "(env SIGHTLINE_TLS_CERT)");
+  app.add_option("--tls-key", o.tls.key,
+                 "PEM private key of --tls-cert; re-read on SIGHUP (env SIGHTLINE_TLS_KEY)");
+  app.add_option("--tls-client-ca", o.tls.client_ca,
+                 "PEM CA certificates: clients must present a certificate signed by one (mTLS); "
+                 "re-read on SIGHUP (env SIGHTLINE_TLS_CLIENT_CA)");
+  app.add_flag("--plaintext", o.plaintext,
+               "serve without TLS on a non-loopback --listen address (loopback needs no flag)");
+  app.add_option("--auth", auth,
+                 "on | off | auto: whether calls need a bearer token (auto: on unless --listen "
+                 "and --http-listen are both loopback; env SIGHTLINE_AUTH)")
+      ->check(CLI::IsMember({"on", "off", "auto"}))
+      ->envname("SIGHTLINE_AUTH");
+  app.add_option("--token-cache", token_cache_s,
+                 "seconds a verified token is trusted before the store is read again: how long "
+                 "a revocation through another replica takes to bite")
+      ->check(CLI::Range(0.0, 3600.0));
+  app.add_option("--rate-limit", o.rate.per_second,
+                 "requests per second each token may make, on average (0: no limit; applies "
+                 "with auth on)")
+      ->check(CLI::Range(0.0, 1e9));
+  app.add_option("--rate-burst", o.rate.burst,
+                 "requests a token may make at once, above --rate-limit (default twice it)")
+      ->check(CLI::Range(1.0, 1e9));
+  app.add_option("--max-call-seconds", max_call_s,
+                 "longest a call may run, whatever the client's deadline (WatchJob over gRPC "
+                 "excepted: it lasts the job)")
+      ->check(CLI::Range(1, 24 * 3600));
+  for (requests::Limit* limit : o.limits.Settable()) {
+    app.add_option(std::string(limit->flag), limit->value,
+                   "most " + std::string(limit->help) + " accepted")
+        ->check(CLI::Range(1LL, 1LL << 40));
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  if (app.count("--rate-burst") == 0) o.rate.burst = 2 * o.rate.per_second;
+  o.session_timeout = std::chrono::seconds(session_timeout_s);
+  o.session_retention = std::chrono::seconds(session_retention_s);
+  o.shutdown_grace = FromSeconds<std::chrono::milliseconds>(grace_s);
+  o.job_lease = std::chrono::seconds(lease_s);
+  o.model_refresh = FromSeconds<std::chrono::milliseconds>(refresh_s);
+  o.token_cache = FromSeconds<std::chrono::milliseconds>(token_cache_s);
+  o.max_call = std::chrono::seconds(max_call_s);
+  o.log_format = log_format == "json" ? Logger::Format::kJson : Logger::Format::kText;
+  o.auth = auth == "on"    ? ServerOptions::Auth::kOn
+           : auth == "off" ? ServerOptions::Auth::kOff
+                           : ServerOptions::Auth::kAuto;
+  return std::nullopt;
+}
+
+}  // namespace sightline::server

@@ -1,0 +1,64 @@
+#pragma once
+// Everything sightlined can be told, with its default: a plain struct that
+// ParseServerOptions fills from flags and environment, and that tests fill
+// directly to run a server in their own process (server/sightlined.h).
+
+#include <chrono>
+#include <optional>
+#include <string>
+
+#include "requests/validation.h"
+#include "server/logger.h"
+#include "server/rate_limiter.h"
+#include "server/tls_credentials.h"
+#include "storage/model_store.h"
+
+namespace sightline::server {
+
+struct ServerOptions {
+  enum class Auth { kOn, kOff, kAuto };
+
+  // gRPC on host:port; port 0 picks a free one (Sightlined::port() tells).
+  std::string listen = "127.0.0.1:50051";
+  // HTTP/JSON, /metrics, /healthz and /readyz on host:port; empty: off.
+  std::string http_listen;
+  std::string store_url = "sqlite://sightline.db";
+  storage::StoreOptions store;
+  // Object database JSON (symmetries and normals of object types); empty: none.
+  std::string object_db;
+  Logger::Format log_format = Logger::Format::kJson;
+  // This process's name in job leases; empty: "<host>-<pid>".
+  std::string worker_id;
+  int threads = DefaultThreads(2);            // serving RPCs, and HTTP requests at once
+  int learn_workers = 1;                      // learning jobs at once
+  int selection_threads = DefaultThreads(1);  // per topology selection
+  int nbv_threads = DefaultThreads(1);        // per next-best-view request
+  // A search session idle this long expires; one unchanged for the
+  // retention is deleted.
+  std::chrono::seconds session_timeout{1800};
+  std::chrono::seconds session_retention{7 * 24 * 3600};
+  std::chrono::milliseconds shutdown_grace{10'000};  // for in-flight RPCs and a running job
+  // A claimed job without a sign of life this long is taken over.
+  std::chrono::seconds job_lease{30};
+  std::chrono::milliseconds model_refresh{1000};  // polls for models written elsewhere
+  int max_message_mb = 64;                        // largest request accepted
+  TlsFiles tls;                                   // empty: no TLS
+  bool plaintext = false;                         // allows serving without TLS off loopback
+  Auth auth = Auth::kAuto;                        // kAuto: on unless both listeners are loopback
+  // How long a verified token is trusted before the store is read again.
+  std::chrono::milliseconds token_cache{1000};
+  RateLimiter::Options rate{200, 400};  // per token, with auth on
+  std::chrono::seconds max_call{300};   // the longest any call may run
+  requests::Limits limits;
+
+  // max(floor, the machine's cores).
+  static int DefaultThreads(int floor);
+};
+
+// Fills `options` from the command line and the SIGHTLINE_* environment
+// (flags win). Returns the process's exit code when it should end at once:
+// 0 after --help, CLI11's non-zero code (message printed) for a flag it
+// cannot take.
+std::optional<int> ParseServerOptions(int argc, char** argv, ServerOptions& options);
+
+}  // namespace sightline::server

@@ -1,0 +1,317 @@
+#include "server/sightlined.h"
+
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/grpcpp.h>
+#include <grpcpp/health_check_service_interface.h>
+#include <unistd.h>
+
+#include <array>
+#include <fstream>
+#include <future>
+#include <sstream>
+
+#include "convert/proto_conversion.h"
+#include "convert/search_conversion.h"
+#include "formats/demonstration_file.h"
+#include "server/environment_cache.h"
+#include "server/http_gateway.h"
+#include "server/https_identity.h"
+#include "server/job_runner.h"
+#include "server/metered_model_store.h"
+#include "server/metrics.h"
+#include "server/model_cache.h"
+#include "server/rpc_interceptor.h"
+#include "server/services.h"
+
+namespace sightline::server {
+namespace {
+
+// Prepared occupancy maps kept in memory (a 25M-cell map takes ~125 MB).
+constexpr size_t kCachedEnvironments = 8;
+
+std::string DefaultWorkerId() {
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  return std::string(host) + "-" + std::to_string(getpid());
+}
+
+}  // namespace
+
+// What the services share and the services themselves, built once the
+// store is open; members in dependency order, so they are destroyed in
+// reverse.
+class ServiceSet {
+ public:
+  ServiceSet(std::unique_ptr<storage::ModelStore> opened, const ServerOptions& o, bool auth,
+             const core::SymmetryTable& symmetries, const core::NormalTable& normals, Logger& log,
+             std::atomic<bool>& shutting_down)
+      : store(std::move(opened)),
+        metered_store(*store, metrics),
+        cache(metered_store, o.model_refresh),
+        jobs(metered_store, cache, log,
+             {o.worker_id, o.learn_workers, o.selection_threads, o.job_lease,
+              std::chrono::milliseconds(500), symmetries}),
+        environment_cache(metered_store, kCachedEnvironments),
+        access(metered_store, {auth, o.token_cache, o.rate}),
+        context{metered_store,
+                access,
+                cache,
+                jobs,
+                log,
+                o.limits,
+                shutting_down,
+                environment_cache,
+                symmetries,
+                normals,
+                o.nbv_threads,
+                o.session_timeout,
+                o.session_retention,
+                o.max_call},
+        demonstrations(context),
+        models(context),
+        recognition(context),
+        environments(context),
+        search(context),
+        admin(context) {
+    AddMetricCallbacks();
+  }
+
+  std::array<grpc::Service*, 6> Services() {
+    return {&demonstrations, &models, &recognition, &environments, &search, &admin};
+  }
+
+  std::unique_ptr<storage::ModelStore> store;
+  Metrics metrics;
+  MeteredModelStore metered_store;
+  ModelCache cache;
+  JobRunner jobs;
+  EnvironmentCache environment_cache;
+  AccessControl access;
+  ServiceContext context;
+  DemonstrationService demonstrations;
+  ModelService models;
+  RecognitionService recognition;
+  EnvironmentService environments;
+  SearchService search;
+  AdminService admin;
+
+ private:
+  // What /metrics reads from other parts when it is scraped.
+  void AddMetricCallbacks() {
+    using Samples = Metrics::Samples;
+    metrics.AddCallback("sightline_model_cache_models", "Model versions loaded for recognition.",
+                        "gauge", [this] {
+                          return Samples{{"", double(cache.size())}};
+                        });
+    metrics.AddCallback("sightline_jobs_running", "Learning jobs this process runs now.", "gauge",
+                        [this] {
+                          return Samples{{"", double(jobs.counts().running)}};
+                        });
+    metrics.AddCallback("sightline_jobs_finished_total",
+                        "Learning jobs this process finished, by outcome.", "counter", [this] {
+                          const auto counts = jobs.counts();
+                          return Samples{{"outcome=\"succeeded\"", double(counts.succeeded)},
+                                         {"outcome=\"failed\"", double(counts.failed)}};
+                        });
+  }
+};
+
+Sightlined::Sightlined(ServerOptions options, Logger& log)
+    : options_(std::move(options)), log_(log) {}
+
+Sightlined::~Sightlined() { Shutdown(std::chrono::system_clock::now()); }
+
+Sightlined::StartError Sightlined::CheckTls() {
+  const TlsFiles& files = options_.tls;
+  std::string invalid;
+  if (files.cert.empty() != files.key.empty())
+    invalid = files.cert.empty() ? "--tls-key needs --tls-cert" : "--tls-cert needs --tls-key";
+  else if (!files.client_ca.empty() && files.cert.empty())
+    invalid = "--tls-client-ca needs --tls-cert and --tls-key";
+  else if (options_.plaintext && !files.cert.empty())
+    invalid = "--plaintext contradicts --tls-cert";
+  if (invalid.empty() && !files.cert.empty()) {
+    try {
+      tls_ = std::make_unique<ServerTls>(files);
+    } catch (const TlsFileError& e) {
+      invalid = e.what();
+    }
+  }
+  if (!invalid.empty()) {
+    log_.Error("startup.tls_invalid", {{"error", invalid}});
+    return StartError::kInvalidConfig;
+  }
+  if (!tls_ && !options_.plaintext && !loopback_) {
+    log_.Error("startup.plaintext_refused",
+               {{"listen", options_.listen},
+                {"http_listen", options_.http_listen},
+                {"error",
+                 "refusing to serve without TLS on a non-loopback address: pass --tls-cert and "
+                 "--tls-key, or --plaintext"}});
+    return StartError::kInvalidConfig;
+  }
+  return StartError::kNone;
+}
+
+Sightlined::StartError Sightlined::LoadObjectDatabase() {
+  if (options_.object_db.empty()) return StartError::kNone;
+  std::ifstream in(options_.object_db);
+  std::stringstream text;
+  text << in.rdbuf();
+  try {
+    google::protobuf::RepeatedPtrField<v1::ObjectType> types;
+    for (auto& type : formats::ParseObjectDatabaseJson(text.str())) *types.Add() = type;
+    convert::MergeSymmetries(types, symmetries_);
+    convert::MergeNormals(types, normals_);
+  } catch (const formats::FormatError& e) {
+    log_.Error("startup.object_db_invalid", {{"file", options_.object_db}, {"error", e.what()}});
+    return StartError::kInvalidConfig;
+  }
+  return StartError::kNone;
+}
+
+Sightlined::StartError Sightlined::Start() {
+  if (options_.worker_id.empty()) options_.worker_id = DefaultWorkerId();
+  const ServerOptions& o = options_;
+  loopback_ = IsLoopbackListenAddress(o.listen) &&
+              (o.http_listen.empty() || IsLoopbackListenAddress(o.http_listen));
+  auth_ =
+      o.auth == ServerOptions::Auth::kOn || (o.auth == ServerOptions::Auth::kAuto && !loopback_);
+  // TLS is checked before anything else starts, so a bad file ends the
+  // process with a message naming it instead of a gRPC abort later.
+  if (StartError e = CheckTls(); e != StartError::kNone) return e;
+  if (StartError e = LoadObjectDatabase(); e != StartError::kNone) return e;
+
+  const std::string shown_store = storage::RedactedStoreUrl(o.store_url);
+  auto opened = storage::OpenModelStore(o.store_url, o.store);
+  if (!opened.ok()) {
+    log_.Error("startup.store_unavailable",
+               {{"store", shown_store}, {"error", opened.status().message()}});
+    return StartError::kStoreUnavailable;
+  }
+  services_ = std::make_unique<ServiceSet>(std::move(*opened), o, auth_, symmetries_, normals_,
+                                           log_, shutting_down_);
+
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  builder.AddListeningPort(
+      o.listen, tls_ ? tls_->GrpcCredentials() : grpc::InsecureServerCredentials(), &port_);
+  // gRPC binds with SO_REUSEPORT by default: a second server on a taken port
+  // would start and silently share its traffic instead of failing.
+  builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
+  builder.SetMaxReceiveMessageSize(o.max_message_mb * 1024 * 1024);
+  builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MAX_POLLERS, o.threads);
+  std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> interceptors;
+  interceptors.push_back(std::make_unique<RpcInterceptorFactory>(services_->metrics, log_));
+  builder.experimental().SetInterceptorCreators(std::move(interceptors));
+  // No thread quota: the sync server refuses any call that finds the quota
+  // used up (RESOURCE_EXHAUSTED "Server Threadpool Exhausted"), and every open
+  // WatchJob stream holds a thread for the whole job, so a cap of threads + 2
+  // let a few `sightline learn` watchers lock robots out of Recognize.
+  for (grpc::Service* service : services_->Services()) builder.RegisterService(service);
+  grpc_ = builder.BuildAndStart();
+  if (!grpc_ || port_ == 0) {
+    log_.Error("startup.listen_failed", {{"listen", o.listen}});
+    return StartError::kListenFailed;
+  }
+
+  if (!o.http_listen.empty()) {
+    grpc::ChannelArguments arguments;
+    arguments.SetMaxReceiveMessageSize(-1);
+    arguments.SetMaxSendMessageSize(-1);
+    // Ready: not shutting down and the store answers.
+    auto ready = [this] {
+      return !shutting_down_ &&
+             services_->store->LatestModelVersions(storage::kDefaultNamespace).ok();
+    };
+    http_ = std::make_unique<HttpGateway>(
+        grpc_->InProcessChannel(arguments), services_->metrics, ready,
+        HttpGateway::Options{o.http_listen, o.threads, static_cast<size_t>(o.max_message_mb) << 20,
+                             o.max_call, tls_ ? HttpsContextSetup(*tls_) : nullptr});
+    std::string error;
+    http_port_ = http_->Start(error);
+    if (http_port_ == 0) {
+      log_.Error("startup.http_listen_failed", {{"http_listen", o.http_listen}, {"error", error}});
+      return StartError::kListenFailed;
+    }
+  }
+  serving_ = true;
+  services_->jobs.Start();
+  grpc_->GetHealthCheckService()->SetServingStatus(true);
+  model_watch_ = std::thread([this] { WatchModels(); });
+  const std::string host = o.listen.substr(0, o.listen.rfind(':'));
+  const char* tls_mode = !tls_ ? "off" : tls_->requires_client_cert() ? "mtls" : "tls";
+  log_.Info("startup.serving", {{"listen", host + ":" + std::to_string(port_)},
+                                {"port", port_},
+                                {"store", shown_store},
+                                {"worker", o.worker_id},
+                                {"threads", o.threads},
+                                {"tls", tls_mode},
+                                {"auth", auth_ ? "on" : "off"},
+                                {"http_port", http_port_}});
+  if (!auth_ && !loopback_) {
+    log_.Warn("startup.auth_off", {{"error",
+                                    "--auth off on a non-loopback address: anyone who "
+                                    "reaches the port may read and change every model"}});
+  }
+  return StartError::kNone;
+}
+
+// Model versions written by other replicas reach this one's cache as soon
+// as the store tells (PostgreSQL NOTIFY); --model-refresh polls besides.
+void Sightlined::WatchModels() {
+  bool watching = true;
+  while (!shutting_down_) {
+    auto changed = services_->store->WaitForModelChange(std::chrono::milliseconds(500));
+    if (!changed.ok()) {
+      if (watching) log_.Warn("store.watch_failed", {{"error", changed.status().message()}});
+      watching = false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));
+      continue;
+    }
+    watching = true;
+    if (*changed) services_->cache.Changed();
+  }
+}
+
+void Sightlined::ReloadTls() {
+  if (!tls_) {
+    log_.Info("tls.reload_skipped", {{"reason", "TLS is off"}});
+    return;
+  }
+  try {
+    tls_->Reload();
+    log_.Info("tls.reloaded", {{"cert", options_.tls.cert},
+                               {"key", options_.tls.key},
+                               {"client_ca", options_.tls.client_ca}});
+  } catch (const TlsFileError& e) {
+    log_.Error("tls.reload_failed", {{"error", e.what()}});
+  }
+}
+
+void Sightlined::Shutdown(std::chrono::system_clock::time_point deadline) {
+  if (!serving_) return;
+  serving_ = false;
+  shutting_down_ = true;
+  grpc_->GetHealthCheckService()->SetServingStatus(false);
+  JobRunner& jobs = services_->jobs;
+  jobs.Notify();
+  // A running job gets the grace period and no more: gRPC's Shutdown may
+  // take longer than its deadline to wind down connections and threads.
+  std::promise<void> rpcs_done;
+  std::thread stop_jobs([&jobs, deadline, done = rpcs_done.get_future()] {
+    done.wait_until(deadline);
+    jobs.RequestStop();
+  });
+  grpc_->Shutdown(deadline);
+  rpcs_done.set_value();
+  stop_jobs.join();
+  if (http_) http_->Stop();
+  jobs.Stop();
+  grpc_->Wait();
+  model_watch_.join();
+  log_.Info("shutdown.done", {});
+}
+
+}  // namespace sightline::server
