@@ -247,4 +247,13 @@ grpc::Status ValidateRecognize(const v1::RecognizeRequest& request, const Limits
   return ValidateParameters(request.parameters(), "parameters");
 }
 
+grpc::Status ValidateListing(const std::string& filter, const std::string& field, int page_size,
+                             const Limits& limits) {
+  if (!filter.empty()) {
+    if (auto s = ValidateName(filter, field, limits); !s.ok()) return s;
+  }
+  if (page_size < 0) return Invalid("page_size", "must not be negative");
+  return grpc::Status::OK;
+}
+
 }  // namespace sightline::requests

@@ -73,6 +73,10 @@ grpc::Status ValidateParameters(const v1::RecognitionParameters& parameters,
 grpc::Status ValidateLearn(const v1::LearnRequest& request, const Limits& limits);
 grpc::Status ValidateRecognize(const v1::RecognizeRequest& request, const Limits& limits);
 grpc::Status ValidateId(const std::string& id, const std::string& field, const Limits& limits);
+// A listing's request: its name filter `filter` (empty: everything) is a
+// valid name, and its page size is not negative.
+grpc::Status ValidateListing(const std::string& filter, const std::string& field, int page_size,
+                             const Limits& limits);
 // A known role, a valid namespace name, a description within the string limit.
 grpc::Status ValidateCreateToken(const v1::CreateTokenRequest& request, const Limits& limits);
 

@@ -11,50 +11,50 @@ namespace sightline::server {
 grpc::Status AdminService::CreateToken(grpc::ServerContext* context,
                                        const v1::CreateTokenRequest* request,
                                        v1::CreateTokenResponse* response) {
-  Caller caller;
-  if (auto s = c_.access.Check(*context, caller); !s.ok()) return s;
-  if (auto s = requests::ValidateCreateToken(*request, c_.limits); !s.ok()) return s;
-  const std::optional<auth::IssuedSecret> issued = auth::IssueSecret();
-  if (!issued.has_value()) {
-    return {grpc::StatusCode::INTERNAL, "no randomness for a new token"};
-  }
-  auto stored = c_.store.PutToken(
-      auth::StoredTokenOf(*issued, request->role(), request->namespace_(), request->description()));
-  if (!stored.ok()) return requests::ToGrpc(stored.status());
-  c_.log.Info("token.created", {{"token", stored->id()},
-                                {"role", auth::RoleName(stored->role())},
-                                {"namespace", stored->namespace_()},
-                                {"by", caller.token_id}});
-  *response->mutable_token() = std::move(*stored);
-  response->set_secret(issued->secret);
-  return grpc::Status::OK;
+  return Serve(c_, *context, [&](const Call& call) -> grpc::Status {
+    if (auto s = requests::ValidateCreateToken(*request, c_.limits); !s.ok()) return s;
+    const std::optional<auth::IssuedSecret> issued = auth::IssueSecret();
+    if (!issued.has_value()) {
+      return {grpc::StatusCode::INTERNAL, "no randomness for a new token"};
+    }
+    auto stored = c_.store.PutToken(auth::StoredTokenOf(
+        *issued, request->role(), request->namespace_(), request->description()));
+    if (!stored.ok()) return requests::ToGrpc(stored.status());
+    c_.log.Info("token.created", {{"token", stored->id()},
+                                  {"role", auth::RoleName(stored->role())},
+                                  {"namespace", stored->namespace_()},
+                                  {"by", call.caller.token_id}});
+    *response->mutable_token() = std::move(*stored);
+    response->set_secret(issued->secret);
+    return grpc::Status::OK;
+  });
 }
 
 grpc::Status AdminService::ListTokens(grpc::ServerContext* context,
                                       const v1::ListTokensRequest* request,
                                       v1::ListTokensResponse* response) {
-  Caller caller;
-  if (auto s = c_.access.Check(*context, caller); !s.ok()) return s;
-  if (request->page_size() < 0) return requests::Invalid("page_size", "must not be negative");
-  auto page = c_.store.ListTokens({request->page_size(), request->page_token()});
-  if (!page.ok()) return requests::ToGrpc(page.status());
-  for (auto& token : page->items) *response->add_tokens() = std::move(token);
-  response->set_next_page_token(page->next_page_token);
-  return grpc::Status::OK;
+  return Serve(c_, *context, [&](const Call&) -> grpc::Status {
+    if (request->page_size() < 0) return requests::Invalid("page_size", "must not be negative");
+    auto page = c_.store.ListTokens({request->page_size(), request->page_token()});
+    if (!page.ok()) return requests::ToGrpc(page.status());
+    for (auto& token : page->items) *response->add_tokens() = std::move(token);
+    response->set_next_page_token(page->next_page_token);
+    return grpc::Status::OK;
+  });
 }
 
 grpc::Status AdminService::RevokeToken(grpc::ServerContext* context,
                                        const v1::RevokeTokenRequest* request,
                                        v1::RevokeTokenResponse* response) {
-  Caller caller;
-  if (auto s = c_.access.Check(*context, caller); !s.ok()) return s;
-  if (auto s = requests::ValidateId(request->id(), "id", c_.limits); !s.ok()) return s;
-  auto revoked = c_.store.RevokeToken(request->id());
-  if (!revoked.ok()) return requests::ToGrpc(revoked.status());
-  c_.access.Forget(request->id());
-  c_.log.Info("token.revoked", {{"token", request->id()}, {"by", caller.token_id}});
-  *response->mutable_token() = std::move(*revoked);
-  return grpc::Status::OK;
+  return Serve(c_, *context, [&](const Call& call) -> grpc::Status {
+    if (auto s = requests::ValidateId(request->id(), "id", c_.limits); !s.ok()) return s;
+    auto revoked = c_.store.RevokeToken(request->id());
+    if (!revoked.ok()) return requests::ToGrpc(revoked.status());
+    c_.access.Forget(request->id());
+    c_.log.Info("token.revoked", {{"token", request->id()}, {"by", call.caller.token_id}});
+    *response->mutable_token() = std::move(*revoked);
+    return grpc::Status::OK;
+  });
 }
 
 }  // namespace sightline::server

@@ -21,211 +21,209 @@ void ToBasicView(v1::SceneModel& model) {
 
 grpc::Status ModelService::Learn(grpc::ServerContext* context, const v1::LearnRequest* request,
                                  v1::Job* response) {
-  Caller caller;
-  if (auto s = c_.access.Check(*context, caller); !s.ok()) return s;
-  if (auto s = requests::ValidateLearn(*request, c_.limits); !s.ok()) return s;
-  // Fail fast on a category nobody uploaded, rather than in the job.
-  auto demos = c_.store.ListDemonstrations(caller.space, request->category(), {1, ""});
-  if (!demos.ok()) return requests::ToGrpc(demos.status());
-  if (demos->items.empty()) {
-    return {grpc::StatusCode::FAILED_PRECONDITION, "category: no demonstrations of '" +
-                                                       request->category() +
-                                                       "' are stored; upload some first"};
-  }
-  v1::Job job;
-  job.set_category(request->category());
-  *job.mutable_request() = *request;
-  auto created = c_.store.CreateJob(caller.space, job);
-  if (!created.ok()) return requests::ToGrpc(created.status());
-  c_.jobs.Notify();
-  *response = std::move(*created);
-  return grpc::Status::OK;
+  return Serve(c_, *context, [&](const Call& call) -> grpc::Status {
+    if (auto s = requests::ValidateLearn(*request, c_.limits); !s.ok()) return s;
+    // Fail fast on a category nobody uploaded, rather than in the job.
+    auto demos = c_.store.ListDemonstrations(call.caller.space, request->category(), {1, ""});
+    if (!demos.ok()) return requests::ToGrpc(demos.status());
+    if (demos->items.empty()) {
+      return {grpc::StatusCode::FAILED_PRECONDITION, "category: no demonstrations of '" +
+                                                         request->category() +
+                                                         "' are stored; upload some first"};
+    }
+    v1::Job job;
+    job.set_category(request->category());
+    *job.mutable_request() = *request;
+    auto created = c_.store.CreateJob(call.caller.space, job);
+    if (!created.ok()) return requests::ToGrpc(created.status());
+    c_.jobs.Notify();
+    *response = std::move(*created);
+    return grpc::Status::OK;
+  });
 }
 
 grpc::Status ModelService::GetJob(grpc::ServerContext* context, const v1::GetJobRequest* request,
                                   v1::Job* response) {
-  Caller caller;
-  if (auto s = c_.access.Check(*context, caller); !s.ok()) return s;
-  if (auto s = requests::ValidateId(request->id(), "id", c_.limits); !s.ok()) return s;
-  auto job = c_.store.GetJob(caller.space, request->id());
-  if (!job.ok()) return requests::ToGrpc(job.status());
-  *response = std::move(*job);
-  return grpc::Status::OK;
+  return Serve(c_, *context, [&](const Call& call) -> grpc::Status {
+    if (auto s = requests::ValidateId(request->id(), "id", c_.limits); !s.ok()) return s;
+    auto job = c_.store.GetJob(call.caller.space, request->id());
+    if (!job.ok()) return requests::ToGrpc(job.status());
+    *response = std::move(*job);
+    return grpc::Status::OK;
+  });
 }
 
 grpc::Status ModelService::WatchJob(grpc::ServerContext* context,
                                     const v1::WatchJobRequest* request,
                                     grpc::ServerWriter<v1::Job>* writer) {
-  Caller caller;
-  if (auto s = c_.access.Check(*context, caller); !s.ok()) return s;
-  if (auto s = requests::ValidateId(request->id(), "id", c_.limits); !s.ok()) return s;
-  v1::Job last;
-  bool sent = false;
-  // Polls the store, so a job run by another process is watched the same way;
-  // local progress wakes the loop at once.
-  while (true) {
-    const uint64_t seen = c_.jobs.changes();
-    auto job = c_.store.GetJob(caller.space, request->id());
-    if (!job.ok()) return requests::ToGrpc(job.status());
-    if (!sent || !google::protobuf::util::MessageDifferencer::Equals(last, *job)) {
-      if (!writer->Write(*job)) return {grpc::StatusCode::CANCELLED, "watcher went away"};
-      last = *job;
-      sent = true;
+  return Serve(c_, *context, [&](const Call& call) -> grpc::Status {
+    if (auto s = requests::ValidateId(request->id(), "id", c_.limits); !s.ok()) return s;
+    v1::Job last;
+    bool sent = false;
+    // Polls the store, so a job run by another process is watched the same way;
+    // local progress wakes the loop at once.
+    while (true) {
+      const uint64_t seen = c_.jobs.changes();
+      auto job = c_.store.GetJob(call.caller.space, request->id());
+      if (!job.ok()) return requests::ToGrpc(job.status());
+      if (!sent || !google::protobuf::util::MessageDifferencer::Equals(last, *job)) {
+        if (!writer->Write(*job)) return {grpc::StatusCode::CANCELLED, "watcher went away"};
+        last = *job;
+        sent = true;
+      }
+      if (Finished(job->state())) return grpc::Status::OK;
+      if (context->IsCancelled()) return {grpc::StatusCode::CANCELLED, "watch cancelled"};
+      if (c_.shutting_down)
+        return {grpc::StatusCode::UNAVAILABLE, "server shutting down; watch again"};
+      c_.jobs.WaitForChange(seen, std::chrono::milliseconds(250));
     }
-    if (Finished(job->state())) return grpc::Status::OK;
-    if (context->IsCancelled()) return {grpc::StatusCode::CANCELLED, "watch cancelled"};
-    if (c_.shutting_down)
-      return {grpc::StatusCode::UNAVAILABLE, "server shutting down; watch again"};
-    c_.jobs.WaitForChange(seen, std::chrono::milliseconds(250));
-  }
+  });
 }
 
 grpc::Status ModelService::CancelJob(grpc::ServerContext* context,
                                      const v1::CancelJobRequest* request, v1::Job* response) {
-  Caller caller;
-  if (auto s = c_.access.Check(*context, caller); !s.ok()) return s;
-  if (auto s = requests::ValidateId(request->id(), "id", c_.limits); !s.ok()) return s;
-  auto job = c_.store.CancelJob(caller.space, request->id());
-  if (!job.ok()) return requests::ToGrpc(job.status());
-  c_.jobs.Notify();
-  *response = std::move(*job);
-  return grpc::Status::OK;
+  return Serve(c_, *context, [&](const Call& call) -> grpc::Status {
+    if (auto s = requests::ValidateId(request->id(), "id", c_.limits); !s.ok()) return s;
+    auto job = c_.store.CancelJob(call.caller.space, request->id());
+    if (!job.ok()) return requests::ToGrpc(job.status());
+    c_.jobs.Notify();
+    *response = std::move(*job);
+    return grpc::Status::OK;
+  });
 }
 
 grpc::Status ModelService::ListJobs(grpc::ServerContext* context,
                                     const v1::ListJobsRequest* request,
                                     v1::ListJobsResponse* response) {
-  Caller caller;
-  if (auto s = c_.access.Check(*context, caller); !s.ok()) return s;
-  if (!request->category().empty()) {
-    if (auto s = requests::ValidateName(request->category(), "category", c_.limits); !s.ok())
+  return Serve(c_, *context, [&](const Call& call) -> grpc::Status {
+    if (auto s = requests::ValidateListing(request->category(), "category", request->page_size(),
+                                           c_.limits);
+        !s.ok())
       return s;
-  }
-  if (request->page_size() < 0)
-    return {grpc::StatusCode::INVALID_ARGUMENT, "page_size: must not be negative"};
-  auto page = c_.store.ListJobs(caller.space, request->category(),
-                                {request->page_size(), request->page_token()});
-  if (!page.ok()) return requests::ToGrpc(page.status());
-  for (auto& job : page->items) *response->add_jobs() = std::move(job);
-  response->set_next_page_token(page->next_page_token);
-  return grpc::Status::OK;
+    auto page = c_.store.ListJobs(call.caller.space, request->category(),
+                                  {request->page_size(), request->page_token()});
+    if (!page.ok()) return requests::ToGrpc(page.status());
+    for (auto& job : page->items) *response->add_jobs() = std::move(job);
+    response->set_next_page_token(page->next_page_token);
+    return grpc::Status::OK;
+  });
 }
 
 grpc::Status ModelService::ListModels(grpc::ServerContext* context,
                                       const v1::ListModelsRequest* request,
                                       v1::ListModelsResponse* response) {
-  Caller caller;
-  if (auto s = c_.access.Check(*context, caller); !s.ok()) return s;
-  if (!request->name().empty()) {
-    if (auto s = requests::ValidateName(request->name(), "name", c_.limits); !s.ok()) return s;
-  }
-  if (request->page_size() < 0)
-    return {grpc::StatusCode::INVALID_ARGUMENT, "page_size: must not be negative"};
-  auto page = c_.store.ListModels(caller.space, request->name(),
-                                  {request->page_size(), request->page_token()});
-  if (!page.ok()) return requests::ToGrpc(page.status());
-  for (auto& model : page->items) *response->add_models() = std::move(model);
-  response->set_next_page_token(page->next_page_token);
-  return grpc::Status::OK;
+  return Serve(c_, *context, [&](const Call& call) -> grpc::Status {
+    if (auto s =
+            requests::ValidateListing(request->name(), "name", request->page_size(), c_.limits);
+        !s.ok())
+      return s;
+    auto page = c_.store.ListModels(call.caller.space, request->name(),
+                                    {request->page_size(), request->page_token()});
+    if (!page.ok()) return requests::ToGrpc(page.status());
+    for (auto& model : page->items) *response->add_models() = std::move(model);
+    response->set_next_page_token(page->next_page_token);
+    return grpc::Status::OK;
+  });
 }
 
 grpc::Status ModelService::GetModel(grpc::ServerContext* context,
                                     const v1::GetModelRequest* request, v1::SceneModel* response) {
-  Caller caller;
-  if (auto s = c_.access.Check(*context, caller); !s.ok()) return s;
-  if (auto s = requests::ValidateName(request->name(), "name", c_.limits); !s.ok()) return s;
-  if (request->version() < 0)
-    return {grpc::StatusCode::INVALID_ARGUMENT, "version: must not be negative"};
-  auto model = c_.store.GetModel(caller.space, request->name(), request->version(),
-                                 request->view() == v1::MODEL_VIEW_FULL);
-  if (!model.ok()) return requests::ToGrpc(model.status());
-  *response = std::move(*model);
-  return grpc::Status::OK;
+  return Serve(c_, *context, [&](const Call& call) -> grpc::Status {
+    if (auto s = requests::ValidateName(request->name(), "name", c_.limits); !s.ok()) return s;
+    if (request->version() < 0)
+      return {grpc::StatusCode::INVALID_ARGUMENT, "version: must not be negative"};
+    auto model = c_.store.GetModel(call.caller.space, request->name(), request->version(),
+                                   request->view() == v1::MODEL_VIEW_FULL);
+    if (!model.ok()) return requests::ToGrpc(model.status());
+    *response = std::move(*model);
+    return grpc::Status::OK;
+  });
 }
 
 grpc::Status ModelService::DeleteModel(grpc::ServerContext* context,
                                        const v1::DeleteModelRequest* request,
                                        v1::DeleteModelResponse* response) {
-  Caller caller;
-  if (auto s = c_.access.Check(*context, caller); !s.ok()) return s;
-  if (auto s = requests::ValidateName(request->name(), "name", c_.limits); !s.ok()) return s;
-  if (request->version() < 0)
-    return {grpc::StatusCode::INVALID_ARGUMENT, "version: must not be negative"};
-  auto deleted = [&] {
-    const ModelCache::WriteGuard writing = c_.cache.Writing();
-    return c_.store.DeleteModel(caller.space, request->name(), request->version());
-  }();
-  if (!deleted.ok()) return requests::ToGrpc(deleted.status());
-  response->set_deleted_versions(*deleted);
-  return grpc::Status::OK;
+  return Serve(c_, *context, [&](const Call& call) -> grpc::Status {
+    if (auto s = requests::ValidateName(request->name(), "name", c_.limits); !s.ok()) return s;
+    if (request->version() < 0)
+      return {grpc::StatusCode::INVALID_ARGUMENT, "version: must not be negative"};
+    auto deleted = [&] {
+      const ModelCache::WriteGuard writing = c_.cache.Writing();
+      return c_.store.DeleteModel(call.caller.space, request->name(), request->version());
+    }();
+    if (!deleted.ok()) return requests::ToGrpc(deleted.status());
+    response->set_deleted_versions(*deleted);
+    return grpc::Status::OK;
+  });
 }
 
 grpc::Status ModelService::ExportModel(grpc::ServerContext* context,
                                        const v1::ExportModelRequest* request,
                                        v1::SceneModel* response) {
-  Caller caller;
-  if (auto s = c_.access.Check(*context, caller); !s.ok()) return s;
-  if (auto s = requests::ValidateName(request->name(), "name", c_.limits); !s.ok()) return s;
-  auto model = c_.store.GetModel(caller.space, request->name(), request->version(), /*full=*/true);
-  if (!model.ok()) return requests::ToGrpc(model.status());
-  *response = std::move(*model);
-  return grpc::Status::OK;
+  return Serve(c_, *context, [&](const Call& call) -> grpc::Status {
+    if (auto s = requests::ValidateName(request->name(), "name", c_.limits); !s.ok()) return s;
+    auto model =
+        c_.store.GetModel(call.caller.space, request->name(), request->version(), /*full=*/true);
+    if (!model.ok()) return requests::ToGrpc(model.status());
+    *response = std::move(*model);
+    return grpc::Status::OK;
+  });
 }
 
 grpc::Status ModelService::ImportModel(grpc::ServerContext* context,
                                        const v1::ImportModelRequest* request,
                                        v1::SceneModel* response) {
-  Caller caller;
-  if (auto s = c_.access.Check(*context, caller); !s.ok()) return s;
-  const v1::SceneModel& model = request->model();
-  if (auto s = requests::ValidateName(model.name(), "model.name", c_.limits); !s.ok()) return s;
-  if (model.isms_size() == 0)
-    return {grpc::StatusCode::INVALID_ARGUMENT, "model.isms: must not be empty"};
-  // Indices must stay inside the model, or recognition would read out of bounds.
-  const int objects = model.objects_size();
-  for (int i = 0; i < model.isms_size(); ++i) {
-    const auto& ism = model.isms(i);
-    const std::string path = "model.isms[" + std::to_string(i) + "]";
-    if (ism.reference_object() < 0 || ism.reference_object() >= objects) {
-      return {grpc::StatusCode::INVALID_ARGUMENT, path + ".reference_object: out of range"};
-    }
-    if (ism.anchor_object() < -1 || ism.anchor_object() >= objects) {
-      return {grpc::StatusCode::INVALID_ARGUMENT, path + ".anchor_object: out of range"};
-    }
-    if (ism.parent() >= i || (i > 0 && ism.parent() < 0) || (i == 0 && ism.parent() != -1)) {
-      return {grpc::StatusCode::INVALID_ARGUMENT,
-              path + ".parent: must name an earlier ISM (-1 for the root)"};
-    }
-    for (int m = 0; m < ism.members_size(); ++m) {
-      const auto& member = ism.members(m);
-      const std::string mpath = path + ".members[" + std::to_string(m) + "]";
-      const bool sub = member.node_case() == v1::IsmMember::kSubIsm;
-      if (sub && (member.sub_ism() <= i || member.sub_ism() >= model.isms_size())) {
-        return {grpc::StatusCode::INVALID_ARGUMENT, mpath + ".sub_ism: must name a later ISM"};
+  return Serve(c_, *context, [&](const Call& call) -> grpc::Status {
+    const v1::SceneModel& model = request->model();
+    if (auto s = requests::ValidateName(model.name(), "model.name", c_.limits); !s.ok()) return s;
+    if (model.isms_size() == 0)
+      return {grpc::StatusCode::INVALID_ARGUMENT, "model.isms: must not be empty"};
+    // Indices must stay inside the model, or recognition would read out of bounds.
+    const int objects = model.objects_size();
+    for (int i = 0; i < model.isms_size(); ++i) {
+      const auto& ism = model.isms(i);
+      const std::string path = "model.isms[" + std::to_string(i) + "]";
+      if (ism.reference_object() < 0 || ism.reference_object() >= objects) {
+        return {grpc::StatusCode::INVALID_ARGUMENT, path + ".reference_object: out of range"};
       }
-      if (!sub && (member.object() < 0 || member.object() >= objects)) {
-        return {grpc::StatusCode::INVALID_ARGUMENT, mpath + ".object: out of range"};
+      if (ism.anchor_object() < -1 || ism.anchor_object() >= objects) {
+        return {grpc::StatusCode::INVALID_ARGUMENT, path + ".anchor_object: out of range"};
       }
-      if (member.relations_size() % 7 != 0) {
+      if (ism.parent() >= i || (i > 0 && ism.parent() < 0) || (i == 0 && ism.parent() != -1)) {
         return {grpc::StatusCode::INVALID_ARGUMENT,
-                mpath + ".relations: must hold 7 numbers per pose"};
+                path + ".parent: must name an earlier ISM (-1 for the root)"};
       }
-      for (double v : member.relations()) {
-        if (!std::isfinite(v))
-          return {grpc::StatusCode::INVALID_ARGUMENT, mpath + ".relations: must be finite"};
+      for (int m = 0; m < ism.members_size(); ++m) {
+        const auto& member = ism.members(m);
+        const std::string mpath = path + ".members[" + std::to_string(m) + "]";
+        const bool sub = member.node_case() == v1::IsmMember::kSubIsm;
+        if (sub && (member.sub_ism() <= i || member.sub_ism() >= model.isms_size())) {
+          return {grpc::StatusCode::INVALID_ARGUMENT, mpath + ".sub_ism: must name a later ISM"};
+        }
+        if (!sub && (member.object() < 0 || member.object() >= objects)) {
+          return {grpc::StatusCode::INVALID_ARGUMENT, mpath + ".object: out of range"};
+        }
+        if (member.relations_size() % 7 != 0) {
+          return {grpc::StatusCode::INVALID_ARGUMENT,
+                  mpath + ".relations: must hold 7 numbers per pose"};
+        }
+        for (double v : member.relations()) {
+          if (!std::isfinite(v))
+            return {grpc::StatusCode::INVALID_ARGUMENT, mpath + ".relations: must be finite"};
+        }
       }
     }
-  }
-  v1::SceneModel copy = model;
-  copy.clear_version();
-  auto stored = [&] {
-    const ModelCache::WriteGuard writing = c_.cache.Writing();
-    return c_.store.PutModel(caller.space, copy);
-  }();
-  if (!stored.ok()) return requests::ToGrpc(stored.status());
-  *response = std::move(*stored);
-  ToBasicView(*response);
-  return grpc::Status::OK;
+    v1::SceneModel copy = model;
+    copy.clear_version();
+    auto stored = [&] {
+      const ModelCache::WriteGuard writing = c_.cache.Writing();
+      return c_.store.PutModel(call.caller.space, copy);
+    }();
+    if (!stored.ok()) return requests::ToGrpc(stored.status());
+    *response = std::move(*stored);
+    ToBasicView(*response);
+    return grpc::Status::OK;
+  });
 }
 
 }  // namespace sightline::server

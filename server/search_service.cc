@@ -191,181 +191,180 @@ grpc::Status SearchService::Modify(const std::string& space, const std::string& 
 grpc::Status SearchService::StartSearch(grpc::ServerContext* context,
                                         const v1::StartSearchRequest* request,
                                         v1::SearchSession* response) {
-  const CallBudget budget(*context, c_.max_call);
-  Caller caller;
-  if (auto s = c_.access.Check(*context, caller); !s.ok()) return s;
-  if (auto s = requests::ValidateStartSearch(*request, c_.limits); !s.ok()) return s;
-  v1::SearchSession session;
-  session.set_namespace_(caller.space);  // what RecognizeFound reads; the store sets it too
-  for (int i = 0; i < request->categories_size(); ++i) {
-    const std::string& name = request->categories(i);
-    if (session.model_versions().count(name) > 0)
-      return requests::Invalid("categories[" + std::to_string(i) + "]", "duplicate of " + name);
-    auto model = c_.cache.Get(caller.space, name, 0);
-    if (!model.ok()) {
-      const grpc::Status s = requests::ToGrpc(model.status());
-      return {s.error_code(), "categories[" + std::to_string(i) + "]: " + s.error_message()};
+  return Serve(c_, *context, [&](const Call& call) -> grpc::Status {
+    if (auto s = requests::ValidateStartSearch(*request, c_.limits); !s.ok()) return s;
+    v1::SearchSession session;
+    session.set_namespace_(call.caller.space);  // what RecognizeFound reads; the store sets it too
+    for (int i = 0; i < request->categories_size(); ++i) {
+      const std::string& name = request->categories(i);
+      if (session.model_versions().count(name) > 0)
+        return requests::Invalid("categories[" + std::to_string(i) + "]", "duplicate of " + name);
+      auto model = c_.cache.Get(call.caller.space, name, 0);
+      if (!model.ok()) {
+        const grpc::Status s = requests::ToGrpc(model.status());
+        return {s.error_code(), "categories[" + std::to_string(i) + "]: " + s.error_message()};
+      }
+      (*session.mutable_model_versions())[name] = (*model)->info.version();
+      session.add_categories(name);
     }
-    (*session.mutable_model_versions())[name] = (*model)->info.version();
-    session.add_categories(name);
-  }
-  auto environment = c_.environments.Get(caller.space, request->environment(), 0);
-  if (!environment.ok()) {
-    const grpc::Status s = requests::ToGrpc(environment.status());
-    return {s.error_code(), "environment: " + s.error_message()};
-  }
-  session.set_environment(request->environment());
-  session.set_environment_version((*environment)->info.version());
-  *session.mutable_robot_model() = request->robot_model();
-  *session.mutable_camera() = request->camera();
-  *session.mutable_robot() = request->robot();
-  session.set_min_confidence(request->min_confidence() > 0 ? request->min_confidence()
-                                                           : kDefaultMinConfidence);
-  session.set_completion(request->completion() == v1::COMPLETION_RULE_UNSPECIFIED
-                             ? v1::ALL_CATEGORIES
-                             : request->completion());
-  *session.mutable_parameters() = request->parameters();
-  session.set_pose_budget(request->pose_budget() > 0 ? request->pose_budget() : kDefaultPoseBudget);
-  session.set_seed(request->seed() == 0 ? 1 : request->seed());
-  session.set_state(v1::SEARCH_ACTIVE);
-  std::vector<core::ObjectObservation> found;
-  core::FuseDetections(found, convert::ToCore(request->objects()), {.symmetries = c_.symmetries});
-  SetFound(session, found);
-  *session.mutable_searched_views() = request->searched_views();
-  session.set_search_demonstrated_places(request->search_demonstrated_places());
-  std::vector<RecognizedInstance> instances;
-  if (auto s = RecognizeFound(budget, c_.cache, session, instances); !s.ok()) return s;
-  Judge(session, instances);
-  auto created = c_.store.CreateSearch(caller.space, session);
-  if (!created.ok()) return requests::ToGrpc(created.status());
-  *response = std::move(*created);
-  c_.log.Info("search.started", {{"session", response->id()},
-                                 {"categories", response->categories_size()},
-                                 {"objects", response->found_objects_size()},
-                                 {"searched_views", response->searched_views_size()}});
-  return grpc::Status::OK;
+    auto environment = c_.environments.Get(call.caller.space, request->environment(), 0);
+    if (!environment.ok()) {
+      const grpc::Status s = requests::ToGrpc(environment.status());
+      return {s.error_code(), "environment: " + s.error_message()};
+    }
+    session.set_environment(request->environment());
+    session.set_environment_version((*environment)->info.version());
+    *session.mutable_robot_model() = request->robot_model();
+    *session.mutable_camera() = request->camera();
+    *session.mutable_robot() = request->robot();
+    session.set_min_confidence(request->min_confidence() > 0 ? request->min_confidence()
+                                                             : kDefaultMinConfidence);
+    session.set_completion(request->completion() == v1::COMPLETION_RULE_UNSPECIFIED
+                               ? v1::ALL_CATEGORIES
+                               : request->completion());
+    *session.mutable_parameters() = request->parameters();
+    session.set_pose_budget(request->pose_budget() > 0 ? request->pose_budget()
+                                                       : kDefaultPoseBudget);
+    session.set_seed(request->seed() == 0 ? 1 : request->seed());
+    session.set_state(v1::SEARCH_ACTIVE);
+    std::vector<core::ObjectObservation> found;
+    core::FuseDetections(found, convert::ToCore(request->objects()), {.symmetries = c_.symmetries});
+    SetFound(session, found);
+    *session.mutable_searched_views() = request->searched_views();
+    session.set_search_demonstrated_places(request->search_demonstrated_places());
+    std::vector<RecognizedInstance> instances;
+    if (auto s = RecognizeFound(call.budget, c_.cache, session, instances); !s.ok()) return s;
+    Judge(session, instances);
+    auto created = c_.store.CreateSearch(call.caller.space, session);
+    if (!created.ok()) return requests::ToGrpc(created.status());
+    *response = std::move(*created);
+    c_.log.Info("search.started", {{"session", response->id()},
+                                   {"categories", response->categories_size()},
+                                   {"objects", response->found_objects_size()},
+                                   {"searched_views", response->searched_views_size()}});
+    return grpc::Status::OK;
+  });
 }
 
 grpc::Status SearchService::ReportDetections(grpc::ServerContext* context,
                                              const v1::ReportDetectionsRequest* request,
                                              v1::ReportDetectionsResponse* response) {
-  const CallBudget budget(*context, c_.max_call);
-  Caller caller;
-  if (auto s = c_.access.Check(*context, caller); !s.ok()) return s;
-  if (auto s = requests::ValidateReportDetections(*request, c_.limits); !s.ok()) return s;
-  int new_objects = 0;
-  auto change = [&](v1::SearchSession& session) -> grpc::Status {
-    if (session.state() != v1::SEARCH_ACTIVE) return NotActive(session);
-    std::vector<core::ObjectObservation> found = convert::ToCore(session.found_objects());
-    new_objects = core::FuseDetections(found, convert::ToCore(request->objects()),
-                                       {.symmetries = c_.symmetries})
-                      .new_objects;
-    SetFound(session, found);
-    *session.add_searched_views() = request->view();
-    *session.mutable_robot() = request->view().robot();
-    std::vector<RecognizedInstance> instances;
-    if (auto s = RecognizeFound(budget, c_.cache, session, instances); !s.ok()) return s;
-    Judge(session, instances);
+  return Serve(c_, *context, [&](const Call& call) -> grpc::Status {
+    if (auto s = requests::ValidateReportDetections(*request, c_.limits); !s.ok()) return s;
+    int new_objects = 0;
+    auto change = [&](v1::SearchSession& session) -> grpc::Status {
+      if (session.state() != v1::SEARCH_ACTIVE) return NotActive(session);
+      std::vector<core::ObjectObservation> found = convert::ToCore(session.found_objects());
+      new_objects = core::FuseDetections(found, convert::ToCore(request->objects()),
+                                         {.symmetries = c_.symmetries})
+                        .new_objects;
+      SetFound(session, found);
+      *session.add_searched_views() = request->view();
+      *session.mutable_robot() = request->view().robot();
+      std::vector<RecognizedInstance> instances;
+      if (auto s = RecognizeFound(call.budget, c_.cache, session, instances); !s.ok()) return s;
+      Judge(session, instances);
+      return grpc::Status::OK;
+    };
+    v1::SearchSession session;
+    if (auto s = Modify(call.caller.space, request->session_id(), change, session); !s.ok())
+      return s;
+    *response->mutable_instances() = session.instances();
+    response->set_complete(session.complete());
+    response->set_new_objects(new_objects);
+    *response->mutable_session() = std::move(session);
     return grpc::Status::OK;
-  };
-  v1::SearchSession session;
-  if (auto s = Modify(caller.space, request->session_id(), change, session); !s.ok()) return s;
-  *response->mutable_instances() = session.instances();
-  response->set_complete(session.complete());
-  response->set_new_objects(new_objects);
-  *response->mutable_session() = std::move(session);
-  return grpc::Status::OK;
+  });
 }
 
 grpc::Status SearchService::NextView(grpc::ServerContext* context,
                                      const v1::NextViewRequest* request,
                                      v1::NextBestViewResponse* response) {
-  const CallBudget budget(*context, c_.max_call);
-  Caller caller;
-  if (auto s = c_.access.Check(*context, caller); !s.ok()) return s;
-  if (auto s = requests::ValidateId(request->session_id(), "session_id", c_.limits); !s.ok())
-    return s;
-  if (request->has_robot()) {
-    if (auto s = requests::ValidateRobotState(request->robot(), "robot"); !s.ok()) return s;
-  }
-  auto change = [&](v1::SearchSession& session) -> grpc::Status {
-    if (session.state() != v1::SEARCH_ACTIVE) return NotActive(session);
-    if (request->has_robot()) *session.mutable_robot() = request->robot();
-    std::vector<RecognizedInstance> instances;
-    if (auto s = RecognizeFound(budget, c_.cache, session, instances); !s.ok()) return s;
-    auto environment = c_.environments.Get(session.namespace_(), session.environment(),
-                                           session.environment_version());
-    if (!environment.ok()) {
-      const grpc::Status s = requests::ToGrpc(environment.status());
-      return {s.error_code(),
-              "environment " + session.environment() + " of the session: " + s.error_message()};
+  return Serve(c_, *context, [&](const Call& call) -> grpc::Status {
+    if (auto s = requests::ValidateId(request->session_id(), "session_id", c_.limits); !s.ok())
+      return s;
+    if (request->has_robot()) {
+      if (auto s = requests::ValidateRobotState(request->robot(), "robot"); !s.ok()) return s;
     }
-    auto plan = [&](const std::vector<core::PredictedPose>& on) {
-      return PlanView(**environment, on, c_.normals, session.robot(), session.robot_model(),
-                      session.camera(), session.searched_views(), session.parameters(),
-                      c_.nbv_threads);
-    };
-    grpc::Status unavailable;  // why the demonstrated objects of a category could not be read
-    auto demonstrated = [&](const std::string& category)
-        -> std::shared_ptr<const std::vector<core::DemonstratedObject>> {
-      auto objects =
-          Demonstrated(session.namespace_(), category, session.model_versions().at(category));
-      if (!objects.ok()) {
-        unavailable = requests::ToGrpc(objects.status());
-        return nullptr;
+    auto change = [&](v1::SearchSession& session) -> grpc::Status {
+      if (session.state() != v1::SEARCH_ACTIVE) return NotActive(session);
+      if (request->has_robot()) *session.mutable_robot() = request->robot();
+      std::vector<RecognizedInstance> instances;
+      if (auto s = RecognizeFound(call.budget, c_.cache, session, instances); !s.ok()) return s;
+      auto environment = c_.environments.Get(session.namespace_(), session.environment(),
+                                             session.environment_version());
+      if (!environment.ok()) {
+        const grpc::Status s = requests::ToGrpc(environment.status());
+        return {s.error_code(),
+                "environment " + session.environment() + " of the session: " + s.error_message()};
       }
-      return *objects;
-    };
-    const core::SearchStepResult step =
-        core::SearchStep(Categories(session), ToCategoryInstances(instances),
-                         convert::ToCore(session.found_objects()), convert::StepOptions(session),
-                         plan, demonstrated);
-    if (!step.unavailable_category.empty()) return unavailable;
+      auto plan = [&](const std::vector<core::PredictedPose>& on) {
+        return PlanView(**environment, on, c_.normals, session.robot(), session.robot_model(),
+                        session.camera(), session.searched_views(), session.parameters(),
+                        c_.nbv_threads);
+      };
+      grpc::Status unavailable;  // why the demonstrated objects of a category could not be read
+      auto demonstrated = [&](const std::string& category)
+          -> std::shared_ptr<const std::vector<core::DemonstratedObject>> {
+        auto objects =
+            Demonstrated(session.namespace_(), category, session.model_versions().at(category));
+        if (!objects.ok()) {
+          unavailable = requests::ToGrpc(objects.status());
+          return nullptr;
+        }
+        return *objects;
+      };
+      const core::SearchStepResult step =
+          core::SearchStep(Categories(session), ToCategoryInstances(instances),
+                           convert::ToCore(session.found_objects()), convert::StepOptions(session),
+                           plan, demonstrated);
+      if (!step.unavailable_category.empty()) return unavailable;
 
-    SetJudgement(session, instances, step.judgement);
-    session.clear_predictions();
-    for (std::size_t i = 0; i < step.predictions.size(); ++i)
-      *session.add_predictions() =
-          convert::ToProto(step.predictions[i], step.prediction_categories[i]);
-    session.set_views_requested(session.views_requested() + 1);
-    response->Clear();
-    convert::ToProto(step.view, *response);
-    response->set_demonstrated(step.demonstrated);
-    return grpc::Status::OK;
-  };
-  v1::SearchSession session;
-  return Modify(caller.space, request->session_id(), change, session);
+      SetJudgement(session, instances, step.judgement);
+      session.clear_predictions();
+      for (std::size_t i = 0; i < step.predictions.size(); ++i)
+        *session.add_predictions() =
+            convert::ToProto(step.predictions[i], step.prediction_categories[i]);
+      session.set_views_requested(session.views_requested() + 1);
+      response->Clear();
+      convert::ToProto(step.view, *response);
+      response->set_demonstrated(step.demonstrated);
+      return grpc::Status::OK;
+    };
+    v1::SearchSession session;
+    return Modify(call.caller.space, request->session_id(), change, session);
+  });
 }
 
 grpc::Status SearchService::GetSearch(grpc::ServerContext* context,
                                       const v1::GetSearchRequest* request,
                                       v1::SearchSession* response) {
-  Caller caller;
-  if (auto s = c_.access.Check(*context, caller); !s.ok()) return s;
-  if (auto s = requests::ValidateId(request->session_id(), "session_id", c_.limits); !s.ok())
-    return s;
-  return Load(caller.space, request->session_id(), *response);
+  return Serve(c_, *context, [&](const Call& call) -> grpc::Status {
+    if (auto s = requests::ValidateId(request->session_id(), "session_id", c_.limits); !s.ok())
+      return s;
+    return Load(call.caller.space, request->session_id(), *response);
+  });
 }
 
 grpc::Status SearchService::EndSearch(grpc::ServerContext* context,
                                       const v1::EndSearchRequest* request,
                                       v1::SearchSession* response) {
-  Caller caller;
-  if (auto s = c_.access.Check(*context, caller); !s.ok()) return s;
-  if (auto s = requests::ValidateId(request->session_id(), "session_id", c_.limits); !s.ok())
-    return s;
-  v1::SearchSession session;
-  if (auto s = Load(caller.space, request->session_id(), session); !s.ok()) return s;
-  // Ending a session that is over already changes nothing.
-  if (session.state() != v1::SEARCH_ACTIVE) {
-    *response = std::move(session);
-    return grpc::Status::OK;
-  }
-  auto change = [](v1::SearchSession& s) {
-    if (s.state() == v1::SEARCH_ACTIVE) s.set_state(v1::SEARCH_ENDED);
-    return grpc::Status::OK;
-  };
-  return Modify(caller.space, request->session_id(), change, *response);
+  return Serve(c_, *context, [&](const Call& call) -> grpc::Status {
+    if (auto s = requests::ValidateId(request->session_id(), "session_id", c_.limits); !s.ok())
+      return s;
+    v1::SearchSession session;
+    if (auto s = Load(call.caller.space, request->session_id(), session); !s.ok()) return s;
+    // Ending a session that is over already changes nothing.
+    if (session.state() != v1::SEARCH_ACTIVE) {
+      *response = std::move(session);
+      return grpc::Status::OK;
+    }
+    auto change = [](v1::SearchSession& s) {
+      if (s.state() == v1::SEARCH_ACTIVE) s.set_state(v1::SEARCH_ENDED);
+      return grpc::Status::OK;
+    };
+    return Modify(call.caller.space, request->session_id(), change, *response);
+  });
 }
 
 }  // namespace sightline::server

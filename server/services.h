@@ -1,6 +1,7 @@
 #pragma once
-// The gRPC services of sightlined. Each method validates, converts, calls
-// core/ or storage/, converts back and maps errors; nothing else.
+// The gRPC services of sightlined. Each method is Serve(...) around a body
+// that validates, converts, calls core/ or storage/, converts back and maps
+// errors; nothing else.
 
 #include <atomic>
 #include <chrono>
@@ -49,6 +50,24 @@ struct ServiceContext {
   std::chrono::seconds session_retention{7 * 24 * 3600};
   std::chrono::seconds max_call{300};  // the longest a call may run (CallBudget)
 };
+
+// What every handler starts from: who calls and how long the call may run.
+struct Call {
+  const Caller& caller;
+  const CallBudget& budget;  // --max-call-seconds and the client's deadline
+};
+
+// The start every handler shares, and the only one: the call's budget, and
+// AccessControl::Check (its refusal is the call's answer). Then `body(call)`
+// validates, converts, calls core/ or the store and converts back.
+// Logging and metrics are RpcInterceptor's.
+template <typename Body>
+grpc::Status Serve(const ServiceContext& c, const grpc::ServerContext& context, Body&& body) {
+  const CallBudget budget(context, c.max_call);
+  Caller caller;
+  if (grpc::Status s = c.access.Check(context, caller); !s.ok()) return s;
+  return body(Call{caller, budget});
+}
 
 class DemonstrationService final : public v1::DemonstrationService::Service {
  public:

@@ -66,7 +66,9 @@ std::optional<Path> PlanPath(const OccupancyGrid& grid, const Eigen::Vector2d& f
   open.push({heuristic(*start), grid.Index(*start)});
   const std::size_t target = grid.Index(*goal);
   while (!open.empty()) {
-    const auto [f, index] = open.top();
+    // Not a structured binding: clang 14 cannot capture one in the lambda below.
+    const double f = open.top().first;
+    const std::size_t index = open.top().second;
     open.pop();
     if (index == target) break;
     const Cell c = grid.CellOf(index);
@@ -114,7 +116,8 @@ std::vector<double> PathDistances(const OccupancyGrid& grid, const Eigen::Vector
   distance[grid.Index(*start)] = 0;
   open.push({0, grid.Index(*start)});
   while (!open.empty()) {
-    const auto [d, index] = open.top();
+    const double d = open.top().first;  // not a structured binding: captured below
+    const std::size_t index = open.top().second;
     open.pop();
     if (d > distance[index]) continue;
     ForEachStep(grid, grid.CellOf(index), [&](const Cell& next, double step) {
