@@ -1,3 +1,9 @@
+# One call through a generic stub, as bytes: the HTTP gateway's way to its
+# own gRPC server; the integration tests call the API the same way.
+add_library(sightline_forwarded_call forwarded_call.cc)
+target_include_directories(sightline_forwarded_call PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sightline_forwarded_call PUBLIC gRPC::grpc++ PRIVATE sightline_warnings)
+
 # sightlined: gRPC services around core/ and storage/.
 add_library(sightline_server
   access_control.cc
@@ -6,7 +12,6 @@ add_library(sightline_server
   demonstration_service.cc
   environment_cache.cc
   environment_service.cc
-  forwarded_call.cc
   http_gateway.cc
   https_identity.cc
   job_runner.cc
@@ -28,6 +33,7 @@ add_library(sightline_server
 target_include_directories(sightline_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sightline_server
   PUBLIC sightline_core sightline_convert sightline_requests sightline_storage sightline_auth
+         sightline_forwarded_call
          sightline_proto
          gRPC::grpc++ nlohmann_json::nlohmann_json
   PRIVATE sightline_formats gRPC::grpc gRPC::grpc++_reflection OpenSSL::SSL OpenSSL::Crypto

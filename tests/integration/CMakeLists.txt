@@ -50,7 +50,7 @@ add_executable(integration_tests
   tls_test.cc)
 target_include_directories(integration_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(integration_tests PRIVATE
-  sightline_proto integration_grpc_std_proto sightline_formats sightline_server sightline_auth PkgConfig::HTTPLIB sightline_test_support gRPC::grpc++ protobuf::libprotobuf
+  sightline_proto integration_grpc_std_proto sightline_formats sightline_requests sightline_forwarded_call sightline_auth PkgConfig::HTTPLIB sightline_test_support gRPC::grpc++ protobuf::libprotobuf
   nlohmann_json::nlohmann_json Eigen3::Eigen Threads::Threads GTest::gtest GTest::gtest_main sightline_warnings)
 target_compile_definitions(integration_tests PRIVATE
   SIGHTLINE_SIGHTLINED="$<TARGET_FILE:sightlined>"
