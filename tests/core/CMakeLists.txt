@@ -24,6 +24,7 @@ target_compile_definitions(core_real_data_tests PRIVATE SIGHTLINE_SOURCE_DIR="${
 target_include_directories(core_real_data_tests PRIVATE ${PROJECT_SOURCE_DIR})
 # A high COST makes ctest start these first: two of them take minutes, and
 # started late they would run alone at the end of the suite. The label
-# `real_data` selects them for scripts/test's optimized pass.
+# `optimized` selects them for scripts/test's optimized pass: the sanitizer
+# pass samples the recordings.
 gtest_discover_tests(core_real_data_tests DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 900 COST 1000 LABELS real_data)
+  PROPERTIES TIMEOUT 900 COST 1000 LABELS optimized)

@@ -29,10 +29,24 @@ add_library(integration_grpc_std_proto STATIC ${it_gen_sources})
 target_include_directories(integration_grpc_std_proto SYSTEM PUBLIC ${it_gen_dir})
 target_link_libraries(integration_grpc_std_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
 
+# The server fixture (server_process.cc, integration_fixture.cc), compiled
+# once for every binary that starts sightlined: these tests, the soak and
+# the simulator's end-to-end tests.
+add_library(integration_fixture STATIC server_process.cc integration_fixture.cc)
+target_include_directories(integration_fixture PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(integration_fixture
+  PUBLIC sightline_proto sightline_formats gRPC::grpc++ protobuf::libprotobuf
+         nlohmann_json::nlohmann_json Threads::Threads GTest::gtest
+  PRIVATE sightline_warnings)
+target_compile_definitions(integration_fixture
+  PUBLIC SIGHTLINE_SIGHTLINED="$<TARGET_FILE:sightlined>"
+         SIGHTLINE_CLI="$<TARGET_FILE:sightline>"
+         SIGHTLINE_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
+         SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(integration_fixture sightlined sightline)
+
 add_executable(integration_tests
-  server_process.cc
   tcp_relay.cc
-  integration_fixture.cc
   access_test.cc
   active_search_test.cc
   cli_end_to_end_test.cc
@@ -46,20 +60,23 @@ add_executable(integration_tests
   topology_selection_test.cc
   protocol_test.cc
   real_data_search_test.cc
-  soak_test.cc
   tls_test.cc)
-target_include_directories(integration_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(integration_tests PRIVATE
-  sightline_proto integration_grpc_std_proto sightline_formats sightline_requests sightline_forwarded_call sightline_auth PkgConfig::HTTPLIB sightline_test_support gRPC::grpc++ protobuf::libprotobuf
-  nlohmann_json::nlohmann_json Eigen3::Eigen Threads::Threads GTest::gtest GTest::gtest_main sightline_warnings)
-target_compile_definitions(integration_tests PRIVATE
-  SIGHTLINE_SIGHTLINED="$<TARGET_FILE:sightlined>"
-  SIGHTLINE_CLI="$<TARGET_FILE:sightline>"
-  SIGHTLINE_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
-  SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(integration_tests sightlined sightline)
+  integration_fixture integration_grpc_std_proto sightline_requests sightline_forwarded_call
+  sightline_auth PkgConfig::HTTPLIB sightline_test_support Eigen3::Eigen GTest::gtest_main
+  sightline_warnings)
 # Each test starts its own server processes; run them one at a time so they
 # do not fight over the cores (and over timing) with each other.
 gtest_discover_tests(integration_tests
   DISCOVERY_TIMEOUT 120
   PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS integration)
+
+# The soak in a binary of its own: its memory check means nothing under
+# ASan, so scripts/test also builds and runs it optimized (label
+# `optimized`), without the rest.
+add_executable(soak_tests soak_test.cc)
+target_link_libraries(soak_tests PRIVATE
+  integration_fixture PkgConfig::HTTPLIB GTest::gtest_main sightline_warnings)
+gtest_discover_tests(soak_tests
+  DISCOVERY_TIMEOUT 120
+  PROPERTIES TIMEOUT 1800 RUN_SERIAL TRUE LABELS optimized)

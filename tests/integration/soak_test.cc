@@ -20,6 +20,13 @@
 
 #include "tests/integration/integration_fixture.h"
 
+// gcc says __SANITIZE_ADDRESS__; clang 14 only __has_feature.
+#if defined(__has_feature)
+#define SIGHTLINE_HAS_ASAN __has_feature(address_sanitizer)
+#else
+#define SIGHTLINE_HAS_ASAN 0
+#endif
+
 namespace sightline::integration {
 namespace {
 
@@ -145,7 +152,7 @@ class Soak : public ServerTest {
 
 TEST_F(Soak, MixedTrafficFromTwoThreadsAnswersEveryCallAndKeepsMemoryFlat) {
   const auto duration = SoakDuration();
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(__SANITIZE_ADDRESS__) || SIGHTLINE_HAS_ASAN
   // ASan holds freed memory in quarantine, so RSS says nothing here; the
   // traffic still runs, briefly, for the sanitizers to watch.
   const auto run_for = std::min(duration, std::chrono::seconds(20));
