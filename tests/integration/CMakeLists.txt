@@ -43,7 +43,7 @@ target_compile_definitions(integration_fixture
          SIGHTLINE_CLI="$<TARGET_FILE:sightline>"
          SIGHTLINE_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
          SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(integration_fixture sightlined sightline)
+add_dependencies(integration_fixture sightlined)
 
 add_executable(integration_tests
   tcp_relay.cc
@@ -65,6 +65,7 @@ target_link_libraries(integration_tests PRIVATE
   integration_fixture integration_grpc_std_proto sightline_requests sightline_forwarded_call
   sightline_auth PkgConfig::HTTPLIB sightline_test_support Eigen3::Eigen GTest::gtest_main
   sightline_warnings)
+add_dependencies(integration_tests sightline)  # the CLI they run
 # Each test starts its own server processes; run them one at a time so they
 # do not fight over the cores (and over timing) with each other.
 gtest_discover_tests(integration_tests
