@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/next_best_view/next_best_view.h"
+#include "core/pose_prediction/pose_predictor.h"
 #include "core/predicted_pose.h"
 #include "core/scene_instance.h"
 #include "core/scene_model.h"
@@ -59,7 +60,7 @@ struct SearchStepOptions {
   JudgeOptions judge;
   // Poses predicted per step; demonstrated places share it evenly over the
   // incomplete categories.
-  int pose_budget = 1000;
+  int pose_budget = PredictionOptions{}.pose_budget;
   // Prediction draws with seed + step: a fresh draw per step, the same for
   // the same session wherever it is computed.
   std::uint64_t seed = 1;
