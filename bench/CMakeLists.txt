@@ -3,8 +3,7 @@
 # it, say so and exit 0: a bench is not a test.
 add_library(sightline_bench_data INTERFACE)
 target_include_directories(sightline_bench_data INTERFACE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(sightline_bench_data INTERFACE SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(sightline_bench_data INTERFACE sightline_core sightline_convert sightline_formats)
+target_link_libraries(sightline_bench_data INTERFACE sightline_core sightline_convert sightline_formats sightline_build_paths)
 
 add_executable(recognition_bench recognition_bench.cc)
 target_link_libraries(recognition_bench PRIVATE sightline_bench_data benchmark::benchmark sightline_warnings)

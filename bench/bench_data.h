@@ -17,19 +17,15 @@
 
 #include "core/learner.h"
 #include "core/scene_recognizer.h"
+#include "tests/support/build_paths.h"
 #include "tests/support/scene_data.h"
-
-#ifndef SIGHTLINE_SOURCE_DIR
-#error "define SIGHTLINE_SOURCE_DIR (the repository root)"
-#endif
 
 namespace sightline::bench {
 
 inline std::filesystem::path DataSearchPath() {
   if (const char* dir = std::getenv("SIGHTLINE_DATA_DIR"); dir != nullptr && *dir != '\0')
     return dir;
-  return (std::filesystem::path(SIGHTLINE_SOURCE_DIR) / ".." / "shared" / "data")
-      .lexically_normal();
+  return (testing::SourceDir() / ".." / "shared" / "data").lexically_normal();
 }
 
 // The data directory, or nullopt after printing why nothing will run.

@@ -14,9 +14,12 @@
 #include "sightline/v1/model.pb.h"
 #include "sightline/v1/recognition.pb.h"
 #include "sightline/v1/search.pb.h"
+#include "tests/support/build_paths.h"
 
 namespace sightline::auth {
 namespace {
+
+using testing::SourceDir;
 
 namespace pb = google::protobuf;
 
@@ -71,7 +74,7 @@ TEST(AccessPolicy, RobotsReadAndRecognizeTrainersChangeAdminsManageTokens) {
 
 // docs/security.md lists, per role, the methods that need exactly that role.
 TEST(AccessPolicy, TheDocsTableSaysWhatThePolicySays) {
-  std::ifstream in(std::string(SIGHTLINE_SOURCE_DIR) + "/docs/security.md");
+  std::ifstream in(SourceDir() / "docs" / "security.md");
   std::stringstream text;
   text << in.rdbuf();
   std::map<std::string, std::set<std::string>> rows;  // role -> "Service/Method"s

@@ -8,9 +8,6 @@ add_executable(clients_tests
   print_test.cc
   session_test.cc
   cli_test.cc)
-target_link_libraries(clients_tests PRIVATE sightline_cli sightline_formats GTest::gtest_main sightline_warnings)
-target_compile_definitions(clients_tests PRIVATE
-  SIGHTLINE_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
-  SIGHTLINE_MAKE_EXAMPLES="$<TARGET_FILE:sightline-make-examples>")
+target_link_libraries(clients_tests PRIVATE sightline_cli sightline_formats sightline_build_paths GTest::gtest_main sightline_warnings)
 add_dependencies(clients_tests sightline-make-examples)
 gtest_discover_tests(clients_tests)

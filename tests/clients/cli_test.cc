@@ -10,11 +10,14 @@
 #include <sstream>
 
 #include "clients/sightline/commands.h"
+#include "tests/support/build_paths.h"
 
 namespace sightline::cli {
 namespace {
 
-const std::string kExamplesDir = SIGHTLINE_EXAMPLES_DIR;
+using testing::ExamplesDir;
+
+const std::string kExamplesDir = ExamplesDir();
 // Nothing listens on port 1; a command that got as far as an RPC would
 // exit 5 (unavailable), so exit 2 shows it stopped before connecting.
 const std::string kNoServer = "127.0.0.1:1";

@@ -14,13 +14,17 @@
 
 #include "formats/demonstration_file.h"
 #include "formats/occupancy_map_file.h"
+#include "tests/support/build_paths.h"
 
 namespace sightline {
 namespace {
 
+using testing::ExamplesDir;
+using testing::MakeExamplesProgram;
+
 namespace fs = std::filesystem;
 
-const fs::path kExamplesDir = SIGHTLINE_EXAMPLES_DIR;
+const fs::path kExamplesDir = ExamplesDir();
 
 const char* const kQueryFiles[] = {
     "breakfast_complete.json", "breakfast_partial.json",   "breakfast_cluttered.json",
@@ -58,7 +62,7 @@ class TempDir {
 TEST(ExampleData, GeneratorReproducesCommittedFilesByteForByte) {
   TempDir out;
   const std::string command =
-      "'" SIGHTLINE_MAKE_EXAMPLES "' --seed 1 --out '" + out.path().string() + "'";
+      "'" + MakeExamplesProgram() + "' --seed 1 --out '" + out.path().string() + "'";
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
 
   std::set<fs::path> written;

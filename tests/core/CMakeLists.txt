@@ -19,8 +19,8 @@ gtest_discover_tests(core_tests)
 add_executable(core_real_data_tests real_data_recognition_test.cc real_data_topology_test.cc
   real_data_prediction_test.cc real_data_nbv_test.cc)
 target_link_libraries(core_real_data_tests PRIVATE
-  sightline_core sightline_convert sightline_formats GTest::gtest GTest::gtest_main sightline_warnings)
-target_compile_definitions(core_real_data_tests PRIVATE SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  sightline_core sightline_convert sightline_formats sightline_build_paths GTest::gtest GTest::gtest_main
+  sightline_warnings)
 target_include_directories(core_real_data_tests PRIVATE ${PROJECT_SOURCE_DIR})
 # A high COST makes ctest start these first: two of them take minutes, and
 # started late they would run alone at the end of the suite. The label

@@ -5,7 +5,6 @@ add_executable(formats_tests
   asr_recording_test.cc
   real_data_test.cc)
 target_link_libraries(formats_tests PRIVATE
-  sightline_formats SQLite::SQLite3 GTest::gtest GTest::gmock GTest::gtest_main sightline_warnings)
-# tests/support/real_data.h finds ../shared/data relative to the repository.
-target_compile_definitions(formats_tests PRIVATE SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  sightline_formats sightline_build_paths SQLite::SQLite3 GTest::gtest GTest::gmock GTest::gtest_main
+  sightline_warnings)
 gtest_discover_tests(formats_tests)

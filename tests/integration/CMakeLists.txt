@@ -36,13 +36,8 @@ add_library(integration_fixture STATIC server_process.cc integration_fixture.cc)
 target_include_directories(integration_fixture PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(integration_fixture
   PUBLIC sightline_proto sightline_formats gRPC::grpc++ protobuf::libprotobuf
-         nlohmann_json::nlohmann_json Threads::Threads GTest::gtest
+         nlohmann_json::nlohmann_json Threads::Threads GTest::gtest sightline_build_paths
   PRIVATE sightline_warnings)
-target_compile_definitions(integration_fixture
-  PUBLIC SIGHTLINE_SIGHTLINED="$<TARGET_FILE:sightlined>"
-         SIGHTLINE_CLI="$<TARGET_FILE:sightline>"
-         SIGHTLINE_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
-         SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(integration_fixture sightlined)
 
 add_executable(integration_tests

@@ -19,9 +19,12 @@
 #include "sightline/v1/admin.grpc.pb.h"
 #include "sightline/v1/search.grpc.pb.h"
 #include "tests/integration/integration_fixture.h"
+#include "tests/support/build_paths.h"
 
 namespace sightline::integration {
 namespace {
+
+using testing::CliProgram;
 
 namespace pb = google::protobuf;
 
@@ -378,7 +381,7 @@ TEST_F(Access, TokensAreListedWithoutSecretsAndTheCliTakesOneFromTheEnvironment)
   const CliResult without = Cli({"models"});
   EXPECT_EQ(without.code(), 7) << without.err;
   EXPECT_NE(without.err.find("UNAUTHENTICATED"), std::string::npos) << without.err;
-  const CliResult from_env = RunProgram({"/usr/bin/env", "SIGHTLINE_TOKEN=" + robot, SIGHTLINE_CLI,
+  const CliResult from_env = RunProgram({"/usr/bin/env", "SIGHTLINE_TOKEN=" + robot, CliProgram(),
                                          "--server", server().address(), "models"},
                                         dir());
   EXPECT_EQ(from_env.code(), 0) << from_env.err;

@@ -8,15 +8,18 @@
 
 #include <algorithm>
 #include <cctype>
-#include <optional>
 #include <fstream>
 #include <functional>
+#include <optional>
 #include <set>
 
 #include "tests/integration/integration_fixture.h"
+#include "tests/support/build_paths.h"
 
 namespace sightline::integration {
 namespace {
+
+using testing::CliProgram;
 
 using nlohmann::json;
 
@@ -71,7 +74,9 @@ std::optional<std::vector<std::string>> MatchAt(const std::string& text, std::si
         while (end < text.size() && end - t < length && is_hex(text[end])) ++end;
         if (end - t != length || (end < text.size() && is_hex(text[end]))) return std::nullopt;
       } else if (name == "num") {
-        while (end < text.size() && (std::isdigit(static_cast<unsigned char>(text[end])) || text[end] == '.')) ++end;
+        while (end < text.size() &&
+               (std::isdigit(static_cast<unsigned char>(text[end])) || text[end] == '.'))
+          ++end;
       } else if (name == "ws") {
         while (end < text.size() && text[end] == ' ') ++end;
       }
@@ -130,7 +135,8 @@ TEST_F(CliEndToEnd, UploadBreakfastStoresTwoCategoriesAndReuploadIsANoOpWithTheS
   const CliResult table = Cli({"demos"});
   ASSERT_EQ(table.code(), 0) << table.err;
   EXPECT_TRUE(table.out.starts_with("ID ")) << table.out;
-  EXPECT_NE(table.out.find(breakfast_id + "  breakfast_setting  60 "), std::string::npos) << table.out;
+  EXPECT_NE(table.out.find(breakfast_id + "  breakfast_setting  60 "), std::string::npos)
+      << table.out;
   EXPECT_NE(table.out.find(coffee_id + "  coffee_corner "), std::string::npos) << table.out;
   EXPECT_NE(table.out.find("sightline-make-examples seed 1"), std::string::npos) << table.out;
 
@@ -143,7 +149,8 @@ TEST_F(CliEndToEnd, UploadBreakfastStoresTwoCategoriesAndReuploadIsANoOpWithTheS
   EXPECT_EQ(by_category["breakfast_setting"]["snapshotCount"], 60);
   EXPECT_EQ(by_category["coffee_corner"]["objectCount"], 4);
   // The default key: hex SHA-256 of category and snapshots (docs/cli.md).
-  EXPECT_TRUE(Match(by_category["breakfast_setting"]["idempotencyKey"].get<std::string>(), "{hex64}"));
+  EXPECT_TRUE(
+      Match(by_category["breakfast_setting"]["idempotencyKey"].get<std::string>(), "{hex64}"));
   EXPECT_EQ(CliJson({"demos", "--category", "coffee_corner"})["demonstrations"].size(), 1u);
 
   // `demo ID`: the object types of the file went along with the upload.
@@ -176,7 +183,8 @@ TEST_F(CliEndToEnd, LearnWithDefaultTopologyAndWithStarThenModelsAndModelShowThe
       << learned.out;
   EXPECT_NE(learned.out.find("  snapshots        60\n"), std::string::npos) << learned.out;
   EXPECT_NE(learned.out.find("  objects          6\n"), std::string::npos) << learned.out;
-  EXPECT_TRUE(Contains(learned.out, "  false positives  {num}% of {num} invalid test configurations\n"))
+  EXPECT_TRUE(
+      Contains(learned.out, "  false positives  {num}% of {num} invalid test configurations\n"))
       << learned.out;
   EXPECT_TRUE(Contains(learned.out, "  evaluations      {num}\n")) << learned.out;
   // stderr is a file: the progress is one line per change, with the search's
@@ -249,7 +257,8 @@ TEST_F(CliEndToEnd, LearnWithExplicitTopologyAndParametersStoresThemInTheModel) 
   EXPECT_EQ(model["parameters"]["binSize"], 0.05);
   EXPECT_EQ(model["parameters"]["maxAngleDeg"], 20.0);
   std::set<std::set<std::string>> pairs;
-  for (const auto& relation : model["topology"]) pairs.insert({Ref(relation["a"]), Ref(relation["b"])});
+  for (const auto& relation : model["topology"])
+    pairs.insert({Ref(relation["a"]), Ref(relation["b"])});
   EXPECT_EQ(pairs, (std::set<std::set<std::string>>{{"Cup#1", "Plate#1"},
                                                     {"Plate#1", "Knife#1"},
                                                     {"Knife#1", "Fork#1"},
@@ -288,7 +297,8 @@ TEST_F(CliEndToEnd, RecognizeCompleteQueryFindsBreakfastWithAllSixObjects) {
 
   const CliResult human = Cli({"recognize", ExampleQueryPath("breakfast_complete")});
   ASSERT_EQ(human.code(), 0) << human.err;
-  const auto header = MatchAt(human.out, 0, "breakfast_setting  version 1  confidence {num}%  coverage 6/6\n", true);
+  const auto header = MatchAt(
+      human.out, 0, "breakfast_setting  version 1  confidence {num}%  coverage 6/6\n", true);
   ASSERT_TRUE(header) << human.out;
   EXPECT_GE(std::stod((*header)[0]), 99.0) << human.out;
   EXPECT_EQ(human.out.find("missing"), std::string::npos) << human.out;
@@ -358,7 +368,8 @@ TEST_F(CliEndToEnd, RecognizeClutteredQueryUsesNoClutterObjectAndNotTheFarCup) {
     EXPECT_LT(input, 4) << slot << " matched clutter input " << input;
     slot_input[slot] = input;
   }
-  EXPECT_EQ(slot_input, (std::map<std::string, int>{{"Plate#1", 0}, {"Cup#1", 1}, {"Knife#1", 2}, {"Fork#1", 3}}));
+  EXPECT_EQ(slot_input, (std::map<std::string, int>{
+                            {"Plate#1", 0}, {"Cup#1", 1}, {"Knife#1", 2}, {"Fork#1", 3}}));
 
   const CliResult human = Cli({"recognize", ExampleQueryPath("breakfast_cluttered")});
   ASSERT_EQ(human.code(), 0) << human.err;
@@ -385,8 +396,8 @@ TEST_F(CliEndToEnd, RecognizeTwoScenesHonoursCategoryMinConfidenceAndMaxInstance
   EXPECT_GE(both["instances"][0]["confidence"].get<double>(),
             both["instances"][1]["confidence"].get<double>());
 
-  const json only_coffee =
-      CliJson({"recognize", ExampleQueryPath("coffee_and_breakfast"), "--category", "coffee_corner"});
+  const json only_coffee = CliJson(
+      {"recognize", ExampleQueryPath("coffee_and_breakfast"), "--category", "coffee_corner"});
   ASSERT_EQ(only_coffee["instances"].size(), 1u);
   EXPECT_EQ(only_coffee["instances"][0]["category"], "coffee_corner");
 
@@ -465,7 +476,8 @@ TEST_F(CliEndToEnd, MalformedOrMissingFileExitsTwoNamingTheFileAndUploadsNothing
 
   // A NaN would be refused by the server; the CLI refuses it first.
   const std::string nan_query = WriteFile(
-      "nan.json", R"({"objects": [{"type": "Cup", "id": "1", "position": [0, 0, "nan"], "orientation": [1, 0, 0, 0]}]})");
+      "nan.json",
+      R"({"objects": [{"type": "Cup", "id": "1", "position": [0, 0, "nan"], "orientation": [1, 0, 0, 0]}]})");
   EXPECT_EQ(Cli({"recognize", nan_query}).code(), 2);
 
   EXPECT_TRUE(ListDemonstrations().empty());
@@ -501,11 +513,13 @@ TEST_F(CliEndToEnd, NoServerListeningExitsFiveWithUnavailable) {
 TEST_F(CliEndToEnd, RejectedLearnExitsFourAndAFailedJobExitsSix) {
   const CliResult never = Cli({"learn", "never_uploaded"});
   EXPECT_EQ(never.code(), 4) << never.err;
-  EXPECT_TRUE(never.err.starts_with("sightline: learn: FAILED_PRECONDITION: category: ")) << never.err;
+  EXPECT_TRUE(never.err.starts_with("sightline: learn: FAILED_PRECONDITION: category: "))
+      << never.err;
 
   const CliResult bad_name = Cli({"learn", "no spaces allowed"});
   EXPECT_EQ(bad_name.code(), 4) << bad_name.err;
-  EXPECT_TRUE(bad_name.err.starts_with("sightline: learn: INVALID_ARGUMENT: category: ")) << bad_name.err;
+  EXPECT_TRUE(bad_name.err.starts_with("sightline: learn: INVALID_ARGUMENT: category: "))
+      << bad_name.err;
 
   // One snapshot uploads fine but cannot be learned from: the job fails.
   const std::string single = WriteFile(
@@ -514,7 +528,8 @@ TEST_F(CliEndToEnd, RejectedLearnExitsFourAndAFailedJobExitsSix) {
   ASSERT_EQ(uploaded.code(), 0) << uploaded.err;
   const CliResult failed = Cli({"learn", "single_snapshot"});
   EXPECT_EQ(failed.code(), 6) << failed.err;
-  EXPECT_TRUE(Contains(failed.err, "sightline: learn: FAILED_PRECONDITION: job job-{hex16} failed: snapshots: "))
+  EXPECT_TRUE(Contains(
+      failed.err, "sightline: learn: FAILED_PRECONDITION: job job-{hex16} failed: snapshots: "))
       << failed.err;
   // With --json the final Job is the document, not an error.
   const CliResult failed_json = Cli({"--json", "learn", "single_snapshot"});
@@ -545,7 +560,8 @@ TEST_F(CliEndToEnd, DemosReadsEveryPageOfMoreThanAThousandDemonstrations) {
   for (int i = 0; i < kCount; ++i) {
     formats::DemonstrationUpload scene;
     scene.header.set_category("paged");
-    for (int s = 0; s < 2; ++s) *scene.snapshots.emplace_back().add_objects() = Object("Cup", "1", i, s, 0);
+    for (int s = 0; s < 2; ++s)
+      *scene.snapshots.emplace_back().add_objects() = Object("Cup", "1", i, s, 0);
     v1::Demonstration stored;
     const grpc::Status status = Upload(UploadMessages(scene), &stored);
     ASSERT_TRUE(status.ok()) << i << ": " << StatusText(status);
@@ -563,8 +579,10 @@ TEST_F(CliEndToEnd, DemosReadsEveryPageOfMoreThanAThousandDemonstrations) {
 }
 
 TEST_F(CliEndToEnd, SameIdempotencyKeyWithOtherContentIsAlreadyExistsAndExitsFour) {
-  const std::string first = WriteFile("one.json", formats::WriteDemonstrationJson({SyntheticScene("keyed", 3, 2)}));
-  const std::string second = WriteFile("two.json", formats::WriteDemonstrationJson({SyntheticScene("keyed", 4, 2)}));
+  const std::string first =
+      WriteFile("one.json", formats::WriteDemonstrationJson({SyntheticScene("keyed", 3, 2)}));
+  const std::string second =
+      WriteFile("two.json", formats::WriteDemonstrationJson({SyntheticScene("keyed", 4, 2)}));
   const CliResult stored = Cli({"upload", first, "--idempotency-key", "recording-7"});
   ASSERT_EQ(stored.code(), 0) << stored.err;
   const CliResult again = Cli({"upload", first, "--idempotency-key", "recording-7"});
@@ -613,15 +631,17 @@ TEST_F(CliEndToEnd, DeleteModelAndDeleteDemoTakeEffectForTheNextCommandAtOnce) {
 
 TEST_F(CliEndToEnd, LearnOfAJobCancelledWhileItRunsExitsSix) {
   const auto file = dir() / "slow.json";
-  std::ofstream(file, std::ios::binary) << formats::WriteDemonstrationJson({SyntheticScene("slow_category", 5000, 20)});
+  std::ofstream(file, std::ios::binary)
+      << formats::WriteDemonstrationJson({SyntheticScene("slow_category", 5000, 20)});
   ASSERT_EQ(Cli({"upload", file.string()}).code(), 0);
 
   const auto out = dir() / "learn.out", err = dir() / "learn.err";
-  ChildProcess learn({SIGHTLINE_CLI, "--server", server().address(), "--timeout", "120", "learn", "slow_category"},
-                     out, err);
+  ChildProcess learn(
+      {CliProgram(), "--server", server().address(), "--timeout", "120", "learn", "slow_category"},
+      out, err);
   // The CLI draws one progress line per change on a non-terminal stderr.
-  ASSERT_TRUE(PollUntil([&] { return ReadFileText(err).find("learning") != std::string::npos; }, kJobTimeout,
-                        std::chrono::milliseconds(5)))
+  ASSERT_TRUE(PollUntil([&] { return ReadFileText(err).find("learning") != std::string::npos; },
+                        kJobTimeout, std::chrono::milliseconds(5)))
       << ReadFileText(err);
   grpc::ClientContext context;
   SetDeadline(context);
@@ -641,11 +661,13 @@ TEST_F(CliEndToEnd, LearnOfAJobCancelledWhileItRunsExitsSix) {
   const auto status = learn.Wait(kJobTimeout);
   ASSERT_TRUE(status.has_value()) << "the CLI did not notice the cancellation";
   EXPECT_EQ(*status, ExitStatus::Code(6)) << Describe(*status) << ReadFileText(err);
-  EXPECT_NE(ReadFileText(err).find("sightline: learn: CANCELLED: job " + cancel.id() + " cancelled"),
-            std::string::npos)
+  EXPECT_NE(
+      ReadFileText(err).find("sightline: learn: CANCELLED: job " + cancel.id() + " cancelled"),
+      std::string::npos)
       << ReadFileText(err);
   // The worker's run ends without writing a model, and the job stays cancelled.
-  EXPECT_TRUE(server().WaitForLog({"\"event\":\"job.abandoned\"", cancel.id()}, kJobTimeout)) << server().LogText();
+  EXPECT_TRUE(server().WaitForLog({"\"event\":\"job.abandoned\"", cancel.id()}, kJobTimeout))
+      << server().LogText();
   EXPECT_EQ(GetJob(cancel.id()).state(), v1::JOB_STATE_CANCELLED);
   EXPECT_EQ(Cli({"model", "slow_category"}).code(), 3);
 }

@@ -19,10 +19,13 @@
 
 #include "sightline/v1/model.grpc.pb.h"
 #include "tests/integration/integration_fixture.h"
+#include "tests/support/build_paths.h"
 #include "tests/support/postgres_server.h"
 
 namespace sightline::integration {
 namespace {
+
+using testing::CliProgram;
 
 using google::protobuf::util::TimeUtil;
 
@@ -345,16 +348,16 @@ TEST_F(Fleet, ASqliteStoreExportedAndImportedIntoPostgresqlRecognizesEveryQueryI
   const std::string file = (dir_.path() / "store.export").string();
   const std::string sqlite_url = "sqlite://" + db.string();
   const CliResult exported = RunProgram(
-      {SIGHTLINE_CLI, "admin", "export", "--store", sqlite_url, "--out", file}, dir_.path());
+      {CliProgram(), "admin", "export", "--store", sqlite_url, "--out", file}, dir_.path());
   ASSERT_EQ(exported.code(), 0) << exported.err;
   EXPECT_NE(exported.out.find("exported 2 demonstrations, 3 model versions"), std::string::npos)
       << exported.out;
   const CliResult imported =
-      RunProgram({SIGHTLINE_CLI, "admin", "import", "--store", url_, "--in", file}, dir_.path());
+      RunProgram({CliProgram(), "admin", "import", "--store", url_, "--in", file}, dir_.path());
   ASSERT_EQ(imported.code(), 0) << imported.err;
   // Imports never merge: a second one is refused (exit 4) and changes nothing.
   const CliResult again =
-      RunProgram({SIGHTLINE_CLI, "admin", "import", "--store", url_, "--in", file}, dir_.path());
+      RunProgram({CliProgram(), "admin", "import", "--store", url_, "--in", file}, dir_.path());
   EXPECT_EQ(again.code(), 4) << again.err;
   EXPECT_NE(again.err.find("not empty"), std::string::npos) << again.err;
 
@@ -384,25 +387,25 @@ TEST_F(Fleet, ACutOffExportFileIsRefusedNamingWhereItEndsAndTheStoreStaysEmpty) 
     ASSERT_TRUE(single.Terminate(kExitTimeout).has_value());
   }
   const std::string file = (dir_.path() / "store.export").string();
-  ASSERT_EQ(RunProgram({SIGHTLINE_CLI, "admin", "export", "--store", "sqlite://" + db.string(),
+  ASSERT_EQ(RunProgram({CliProgram(), "admin", "export", "--store", "sqlite://" + db.string(),
                         "--out", file},
                        dir_.path())
                 .code(),
             0);
   std::filesystem::resize_file(file, std::filesystem::file_size(file) - 10);
   const CliResult cut =
-      RunProgram({SIGHTLINE_CLI, "admin", "import", "--store", url_, "--in", file}, dir_.path());
+      RunProgram({CliProgram(), "admin", "import", "--store", url_, "--in", file}, dir_.path());
   EXPECT_EQ(cut.code(), 1) << cut.err;
   EXPECT_NE(cut.err.find("DATA_LOSS"), std::string::npos) << cut.err;
   EXPECT_NE(cut.err.find("store.export"), std::string::npos) << cut.err;
   // Nothing was written: the store is still empty, so an intact file imports.
-  ASSERT_EQ(RunProgram({SIGHTLINE_CLI, "admin", "export", "--store", "sqlite://" + db.string(),
+  ASSERT_EQ(RunProgram({CliProgram(), "admin", "export", "--store", "sqlite://" + db.string(),
                         "--out", file},
                        dir_.path())
                 .code(),
             0);
   const CliResult whole =
-      RunProgram({SIGHTLINE_CLI, "admin", "import", "--store", url_, "--in", file}, dir_.path());
+      RunProgram({CliProgram(), "admin", "import", "--store", url_, "--in", file}, dir_.path());
   EXPECT_EQ(whole.code(), 0) << whole.err;
 }
 

@@ -23,9 +23,13 @@
 #include "sightline/v1/admin.pb.h"
 #include "sightline/v1/search.pb.h"
 #include "tests/integration/integration_fixture.h"
+#include "tests/support/build_paths.h"
 
 namespace sightline::integration {
 namespace {
+
+using testing::ExamplesDir;
+using testing::SourceDir;
 
 namespace pb = google::protobuf;
 
@@ -592,7 +596,7 @@ TEST_F(HttpApi, ErrorsHaveTheGrpcCodeAndAJsonBody) {
 TEST_F(HttpApi, TheCurlExamplesOfTheDocsWork) {
   if (std::system("command -v curl >/dev/null 2>&1") != 0) GTEST_SKIP() << "curl is not installed";
   auto server = Start(dir_.path() / "s.db");
-  std::ifstream doc(std::string(SIGHTLINE_SOURCE_DIR) + "/docs/http.md");
+  std::ifstream doc(SourceDir() / "docs" / "http.md");
   ASSERT_TRUE(doc) << "docs/http.md";
   std::vector<std::string> commands;
   for (std::string line; std::getline(doc, line);) {
@@ -604,7 +608,7 @@ TEST_F(HttpApi, TheCurlExamplesOfTheDocsWork) {
       text.replace(at, from.size(), to);
     return text;
   };
-  const std::string examples = std::string(SIGHTLINE_SOURCE_DIR) + "/examples";
+  const std::string examples = ExamplesDir().string();
   for (const std::string& written : commands) {
     std::string command =
         replace_all(written, "localhost:8080", "127.0.0.1:" + std::to_string(server->http_port()));

@@ -6,8 +6,11 @@
 
 #include "formats/occupancy_map_file.h"
 #include "sightline/v1/search.grpc.pb.h"
+#include "tests/support/build_paths.h"
 
 namespace sightline::integration {
+
+using testing::CliProgram;
 
 void SetDeadline(grpc::ClientContext& context, Seconds timeout) {
   context.set_deadline(std::chrono::system_clock::now() +
@@ -146,14 +149,14 @@ void ServerTest::StopServer(Seconds* took_out) {
 }
 
 CliResult ServerTest::Cli(const std::vector<std::string>& args) {
-  std::vector<std::string> argv = {SIGHTLINE_CLI, "--server", server_->address(), "--timeout",
+  std::vector<std::string> argv = {CliProgram(), "--server", server_->address(), "--timeout",
                                    std::to_string(static_cast<int>(kJobTimeout.count()))};
   argv.insert(argv.end(), args.begin(), args.end());
   return RunProgram(argv, dir_.path(), kJobTimeout + Seconds(30));
 }
 
 CliResult ServerTest::RawCli(const std::vector<std::string>& args) {
-  std::vector<std::string> argv = {SIGHTLINE_CLI};
+  std::vector<std::string> argv = {CliProgram()};
   argv.insert(argv.end(), args.begin(), args.end());
   return RunProgram(argv, dir_.path(), kJobTimeout + Seconds(30));
 }

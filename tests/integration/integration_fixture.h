@@ -17,10 +17,11 @@
 #include "sightline/v1/model.grpc.pb.h"
 #include "sightline/v1/recognition.grpc.pb.h"
 #include "tests/integration/server_process.h"
+#include "tests/support/build_paths.h"
 
 namespace sightline::integration {
 
-const std::filesystem::path kExamplesDir = SIGHTLINE_EXAMPLES_DIR;
+const std::filesystem::path kExamplesDir = ::sightline::testing::ExamplesDir();
 
 // The scene categories of the real story_1 demonstrations.
 inline const std::vector<std::string> kStory1Categories = {"Gedeck_Ende", "gedeck",

@@ -15,10 +15,14 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "tests/support/build_paths.h"
+
 extern char** environ;
 
 namespace sightline::integration {
 namespace {
+
+using testing::SightlinedProgram;
 
 namespace fs = std::filesystem;
 
@@ -161,7 +165,7 @@ CliResult RunProgram(const std::vector<std::string>& argv, const fs::path& work_
 
 ServerProcess::ServerProcess(Options options) : options_(std::move(options)) {
   log_path_ = options_.dir / UniqueName("sightlined", ".log");
-  std::vector<std::string> argv = {SIGHTLINE_SIGHTLINED,
+  std::vector<std::string> argv = {SightlinedProgram(),
                                    "--listen",
                                    options_.listen_host + ":" + std::to_string(options_.port),
                                    "--store",

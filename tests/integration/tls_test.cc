@@ -13,12 +13,16 @@
 
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "tests/integration/server_process.h"
+#include "tests/support/build_paths.h"
 
 // Last: its <resolv.h> defines _res, which breaks headers included after it.
 #include <httplib.h>
 
 namespace sightline::integration {
 namespace {
+
+using testing::CliProgram;
+using testing::SightlinedProgram;
 
 namespace fs = std::filesystem;
 
@@ -90,7 +94,7 @@ class Tls : public ::testing::Test {
   // sightlined run to its end with these flags (expected to refuse to start).
   CliResult RunServer(std::vector<std::string> args) {
     args.insert(args.begin(),
-                {SIGHTLINE_SIGHTLINED, "--store", "sqlite://" + (dir() / "refused.db").string()});
+                {SightlinedProgram(), "--store", "sqlite://" + (dir() / "refused.db").string()});
     return RunProgram(args, dir(), Seconds(60));
   }
 
@@ -311,7 +315,7 @@ TEST_F(Tls, PlaintextOnAllInterfacesOnlyWhenAskedFor) {
   EXPECT_NE(refused.err.find("--plaintext"), std::string::npos) << refused.err;
 
   ChildProcess asked(
-      {SIGHTLINE_SIGHTLINED, "--store", "sqlite://" + (dir() / "plaintext.db").string(), "--listen",
+      {SightlinedProgram(), "--store", "sqlite://" + (dir() / "plaintext.db").string(), "--listen",
        "0.0.0.0:0", "--plaintext", "--log-format", "json"},
       dir() / "plaintext.out", dir() / "plaintext.log");
   EXPECT_TRUE(PollUntil(
@@ -330,7 +334,7 @@ TEST_F(Tls, PlaintextOnAllInterfacesOnlyWhenAskedFor) {
   EXPECT_EQ(*status, ExitStatus::Code(0));
 
   // With TLS all interfaces are fine.
-  std::vector<std::string> argv = {SIGHTLINE_SIGHTLINED,
+  std::vector<std::string> argv = {SightlinedProgram(),
                                    "--store",
                                    "sqlite://" + (dir() / "tls.db").string(),
                                    "--listen",
@@ -354,7 +358,7 @@ TEST_F(Tls, CliConnectsWithCaFileAndClientCertificate) {
   args.insert(args.end(), {"--tls-client-ca", ca1_.cert.string()});
   auto server = StartServer(args);
   auto cli = [&](std::vector<std::string> flags) {
-    flags.insert(flags.begin(), {SIGHTLINE_CLI, "--server", server->address(), "--timeout", "20"});
+    flags.insert(flags.begin(), {CliProgram(), "--server", server->address(), "--timeout", "20"});
     return RunProgram(flags, dir());
   };
 

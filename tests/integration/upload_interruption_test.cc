@@ -9,18 +9,21 @@
 
 #include "tests/integration/integration_fixture.h"
 #include "tests/integration/tcp_relay.h"
+#include "tests/support/build_paths.h"
 
 namespace sightline::integration {
 namespace {
+
+using testing::CliProgram;
 
 class UploadInterruption : public ServerTest {
  protected:
   // The server has finished the UploadDemonstration call with this code
   // (its one "rpc" log line per call).
   bool ServerLoggedUpload(const std::string& code, Seconds timeout = Seconds(30)) {
-    return server().WaitForLog({"\"event\":\"rpc\"", "\"method\":\"UploadDemonstration\"",
-                                "\"code\":\"" + code + "\""},
-                               timeout);
+    return server().WaitForLog(
+        {"\"event\":\"rpc\"", "\"method\":\"UploadDemonstration\"", "\"code\":\"" + code + "\""},
+        timeout);
   }
 
   // The codes of the UploadDemonstration calls the server has finished, once
@@ -32,7 +35,8 @@ class UploadInterruption : public ServerTest {
           codes.clear();
           for (const auto& line : server().LogLines("rpc")) {
             const auto record = nlohmann::json::parse(line);
-            if (record.value("method", "") == "UploadDemonstration") codes.push_back(record.value("code", ""));
+            if (record.value("method", "") == "UploadDemonstration")
+              codes.push_back(record.value("code", ""));
           }
           return codes.size() >= count;
         },
@@ -136,9 +140,11 @@ TEST_F(UploadInterruption, HeaderSnapshotCountOtherThanTheStreamIsAbortedAndStor
     v1::Demonstration response;
     const grpc::Status status = Upload(UploadMessages(scene, 4), &response);
     EXPECT_RPC_ERROR(status, grpc::StatusCode::ABORTED, "snapshots: ");
-    EXPECT_NE(status.error_message().find("announced " + std::to_string(announced)), std::string::npos)
+    EXPECT_NE(status.error_message().find("announced " + std::to_string(announced)),
+              std::string::npos)
         << status.error_message();
-    EXPECT_NE(status.error_message().find("nothing stored"), std::string::npos) << status.error_message();
+    EXPECT_NE(status.error_message().find("nothing stored"), std::string::npos)
+        << status.error_message();
   }
   EXPECT_TRUE(ListDemonstrations("counted").empty());
 
@@ -156,14 +162,17 @@ TEST_F(UploadInterruption, BadSnapshotInALaterBatchFailsTheWholeUploadNamingIt) 
                    "snapshots[130].objects[2].pose.position: ");
 
   // A stream that does not start with its header, and one that repeats it.
-  std::vector<v1::UploadDemonstrationRequest> headless = UploadMessages(SyntheticScene("late_error", 5, 3));
+  std::vector<v1::UploadDemonstrationRequest> headless =
+      UploadMessages(SyntheticScene("late_error", 5, 3));
   headless.erase(headless.begin());
   EXPECT_RPC_ERROR(Upload(headless, &response), grpc::StatusCode::INVALID_ARGUMENT, "header: ");
-  std::vector<v1::UploadDemonstrationRequest> twice = UploadMessages(SyntheticScene("late_error", 5, 3));
+  std::vector<v1::UploadDemonstrationRequest> twice =
+      UploadMessages(SyntheticScene("late_error", 5, 3));
   twice.push_back(twice.front());
   EXPECT_RPC_ERROR(Upload(twice, &response), grpc::StatusCode::INVALID_ARGUMENT, "header: ");
   // A header alone: no snapshots.
-  EXPECT_RPC_ERROR(Upload({twice.front()}, &response), grpc::StatusCode::INVALID_ARGUMENT, "snapshots: ");
+  EXPECT_RPC_ERROR(Upload({twice.front()}, &response), grpc::StatusCode::INVALID_ARGUMENT,
+                   "snapshots: ");
 
   EXPECT_TRUE(ListDemonstrations().empty());
 }
@@ -180,7 +189,7 @@ TEST_F(UploadInterruption, CliKilledMidUploadOfABigFileStoresNothingOfTheInterru
   // when the big stream is well under way.
   TcpRelay relay(server().port());
   const auto out = dir() / "killed-cli.out";
-  ChildProcess cli({SIGHTLINE_CLI, "--server", "127.0.0.1:" + std::to_string(relay.port()), "upload",
+  ChildProcess cli({CliProgram(), "--server", "127.0.0.1:" + std::to_string(relay.port()), "upload",
                     file.string()},
                    out, dir() / "killed-cli.err");
   ASSERT_TRUE(PollUntil([&] { return ReadFileText(out).find("small_first") != std::string::npos; },

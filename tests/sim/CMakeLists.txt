@@ -7,14 +7,12 @@ add_executable(sim_tests
   picture_test.cc
   episode_test.cc)
 target_include_directories(sim_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(sim_tests PRIVATE sightline_sim GTest::gtest_main sightline_warnings)
-target_compile_definitions(sim_tests PRIVATE SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(sim_tests PRIVATE sightline_sim sightline_build_paths GTest::gtest_main sightline_warnings)
 gtest_discover_tests(sim_tests)
 
 add_executable(sim_end_to_end_tests end_to_end_test.cc)
 target_link_libraries(sim_end_to_end_tests PRIVATE
   sightline_sim integration_fixture GTest::gtest_main sightline_warnings)
-target_compile_definitions(sim_end_to_end_tests PRIVATE SIGHTLINE_SIM="$<TARGET_FILE:sightline-sim>")
 add_dependencies(sim_end_to_end_tests sightlined sightline-sim)
 gtest_discover_tests(sim_end_to_end_tests
   DISCOVERY_TIMEOUT 120

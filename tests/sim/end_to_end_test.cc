@@ -15,10 +15,13 @@
 #include "clients/sim/report.h"
 #include "sightline/v1/search.grpc.pb.h"
 #include "tests/integration/integration_fixture.h"
+#include "tests/support/build_paths.h"
 #include "tests/support/real_data.h"
 
 namespace sightline::integration {
 namespace {
+
+using testing::SimProgram;
 
 nlohmann::json ReadJson(const std::filesystem::path& path) {
   std::ifstream in(path);
@@ -82,7 +85,7 @@ class SimEndToEnd : public ServerTest {
                                    std::vector<std::string> extra_args = {}) {
     const auto summary_file = dir() / (strategy + "_summary.json");
     std::vector<std::string> args = {
-        SIGHTLINE_SIM,   "--server",       server().address(),   "--world", kExampleWorld.string(),
+        SimProgram(),    "--server",       server().address(),   "--world", kExampleWorld.string(),
         "--environment", "kitchen",        "--completion",       "all",     "--strategy",
         strategy,        "--summary-json", summary_file.string()};
     args.insert(args.end(), extra_args.begin(), extra_args.end());
@@ -136,7 +139,7 @@ TEST_F(SimEndToEnd, AsrCompletesTheMovedPlaceSettingWithConsistentDetections) {
   const auto summary_file = dir() / "summary.json", trace_file = dir() / "trace.json";
   const auto picture_file = dir() / "picture.svg";
   const CliResult run =
-      RunProgram({SIGHTLINE_SIM, "--server", server().address(), "--world", world_file.string(),
+      RunProgram({SimProgram(), "--server", server().address(), "--world", world_file.string(),
                   "--strategy", "asr", "--max-views", "60", "--summary-json", summary_file.string(),
                   "--trace-json", trace_file.string(), "--picture", picture_file.string()},
                  dir(), Seconds(540));
@@ -167,7 +170,7 @@ TEST_F(SimEndToEnd, CoverageNeedsMoreViewsThanAsr) {
   auto run = [&](const std::string& strategy) {
     const auto summary_file = dir() / (strategy + ".json");
     const CliResult result =
-        RunProgram({SIGHTLINE_SIM, "--server", server().address(), "--world", world_file.string(),
+        RunProgram({SimProgram(), "--server", server().address(), "--world", world_file.string(),
                     "--strategy", strategy, "--summary-json", summary_file.string()},
                    dir(), Seconds(540));
     EXPECT_EQ(result.code(), 0) << result.out << result.err;
@@ -215,11 +218,11 @@ TEST_F(SimEndToEnd, AnEpisodeContinuesItsSessionAcrossAServerRestart) {
   auto sim = [&](const std::string& name) {
     // From start 1 the session guides about ten views: time to restart the
     // server within it.
-    return RunProgram({SIGHTLINE_SIM, "--server", server().address(), "--world",
-                       world_file.string(), "--strategy", "asr", "--start", "1", "--summary-json",
-                       (dir() / (name + "-summary.json")).string(), "--trace-json",
-                       (dir() / (name + "-trace.json")).string()},
-                      dir(), Seconds(1500));
+    return RunProgram(
+        {SimProgram(), "--server", server().address(), "--world", world_file.string(), "--strategy",
+         "asr", "--start", "1", "--summary-json", (dir() / (name + "-summary.json")).string(),
+         "--trace-json", (dir() / (name + "-trace.json")).string()},
+        dir(), Seconds(1500));
   };
   const CliResult reference = sim("reference");
   ASSERT_EQ(reference.code(), 0) << reference.out << reference.err;

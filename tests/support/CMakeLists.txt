@@ -1,5 +1,7 @@
-# Helpers the test areas share. Header-only ones (real_data.h, ...) need no
-# target; sightline_test_support holds the compiled ones:
+# Helpers the test areas share. Header-only ones (scene_data.h, ...) need no
+# target; the compiled ones:
+#   build_paths.h      the checkout and the built programs (sightline_build_paths,
+#                      defined in build_paths.cmake: benchmarks use it too)
 #   postgres_server.h  a throwaway PostgreSQL per test process, or the one of
 #                      the whole ctest run (the `postgres` fixture below).
 find_package(PostgreSQL REQUIRED)  # libpq (libpq-dev)

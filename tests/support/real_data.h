@@ -6,8 +6,8 @@
 // which declares `const std::filesystem::path data_dir` or, if the data is
 // missing, skips the test, except under CI=true, where it fails: CI must not
 // pass by silently skipping. Skipping and failing return from the enclosing
-// function, so use it in a TEST body (or another void function). The test target defines SIGHTLINE_SOURCE_DIR:
-//   target_compile_definitions(x PRIVATE SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+// function, so use it in a TEST body (or another void function). The test
+// target links sightline_build_paths.
 
 #include <gtest/gtest.h>
 
@@ -17,9 +17,7 @@
 #include <string_view>
 #include <system_error>
 
-#ifndef SIGHTLINE_SOURCE_DIR
-#error "define SIGHTLINE_SOURCE_DIR (the repository root) for tests that use real data"
-#endif
+#include "tests/support/build_paths.h"
 
 namespace sightline::testing {
 
@@ -28,8 +26,7 @@ inline std::filesystem::path RealDataSearchPath() {
   if (const char* dir = std::getenv("SIGHTLINE_DATA_DIR"); dir != nullptr && *dir != '\0') {
     return dir;
   }
-  return (std::filesystem::path(SIGHTLINE_SOURCE_DIR) / ".." / "shared" / "data")
-      .lexically_normal();
+  return (SourceDir() / ".." / "shared" / "data").lexically_normal();
 }
 
 inline std::optional<std::filesystem::path> RealDataDir() {
