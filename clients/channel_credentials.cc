@@ -93,8 +93,10 @@ class BearerTokenFactory final : public grpc::experimental::ClientInterceptorFac
 
 std::shared_ptr<grpc::Channel> OpenChannel(const std::string& target,
                                            const ChannelSecurity& security,
-                                           const grpc::ChannelArguments& arguments) {
+                                           const grpc::ChannelArguments& given) {
   std::shared_ptr<grpc::ChannelCredentials> credentials = MakeChannelCredentials(security);
+  grpc::ChannelArguments arguments = given;
+  arguments.SetMaxReceiveMessageSize(1 << 30);
   if (security.token.empty()) return grpc::CreateCustomChannel(target, credentials, arguments);
   std::vector<std::unique_ptr<grpc::experimental::ClientInterceptorFactoryInterface>> creators;
   creators.push_back(std::make_unique<BearerTokenFactory>(security.token));

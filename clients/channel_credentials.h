@@ -43,8 +43,9 @@ std::shared_ptr<grpc::ChannelCredentials> MakeChannelCredentials(const ChannelSe
 
 // A channel to `target` with MakeChannelCredentials(security) that sends
 // "authorization: Bearer <token>" with every call when a token is set
-// (plaintext too: the server refuses tokens only where auth is off).
-// Throws ChannelSecurityError.
+// (plaintext too: the server refuses tokens only where auth is off), and
+// takes answers of up to 1 GiB: gRPC's default of 4 MB is less than a
+// prediction at the server's largest pose budget. Throws ChannelSecurityError.
 std::shared_ptr<grpc::Channel> OpenChannel(const std::string& target,
                                            const ChannelSecurity& security,
                                            const grpc::ChannelArguments& arguments = {});

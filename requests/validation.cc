@@ -8,6 +8,7 @@ namespace sightline::requests {
 namespace {
 
 bool Finite(double v) { return std::isfinite(v); }
+bool Bounded(double v) { return std::abs(v) <= kMaxCoordinate; }
 
 grpc::Status ValidateObject(const v1::ObjectObservation& o, const std::string& field,
                             const Limits& limits) {
@@ -78,10 +79,16 @@ grpc::Status ValidatePose(const v1::Pose& pose, const std::string& field) {
   if (!Finite(p.x()) || !Finite(p.y()) || !Finite(p.z())) {
     return Invalid(field + ".position", "must be finite (got NaN or infinity)");
   }
+  if (!Bounded(p.x()) || !Bounded(p.y()) || !Bounded(p.z())) {
+    return Invalid(field + ".position", "must be within ±10000 m on every axis");
+  }
   const auto& q = pose.orientation();
   if (!pose.has_orientation()) return Invalid(field + ".orientation", "is required");
   if (!Finite(q.w()) || !Finite(q.x()) || !Finite(q.y()) || !Finite(q.z())) {
     return Invalid(field + ".orientation", "must be finite (got NaN or infinity)");
+  }
+  if (!Bounded(q.w()) || !Bounded(q.x()) || !Bounded(q.y()) || !Bounded(q.z())) {
+    return Invalid(field + ".orientation", "components must be within ±10000");
   }
   const double norm = std::sqrt(q.w() * q.w() + q.x() * q.x() + q.y() * q.y() + q.z() * q.z());
   if (!(norm > 1e-9)) return Invalid(field + ".orientation", "quaternion has zero norm");
@@ -149,13 +156,24 @@ grpc::Status ValidateHeader(const v1::DemonstrationHeader& header, const Limits&
                    "longer than " + std::to_string(limits.max_name_length) + " characters");
   }
   if (header.snapshot_count() < 0) return Invalid("header.snapshot_count", "must not be negative");
+  if (static_cast<int>(header.source().size()) > limits.max_source_length) {
+    return Invalid("header.source",
+                   "longer than " + std::to_string(limits.max_source_length) + " characters");
+  }
   for (int i = 0; i < header.object_types_size(); ++i) {
     const auto& type = header.object_types(i);
     const std::string path = "header.object_types[" + std::to_string(i) + "]";
     if (type.type().empty()) return Invalid(path + ".type", "must not be empty");
+    if (static_cast<int>(type.type().size()) > limits.max_string_length) {
+      return Invalid(path + ".type",
+                     "longer than " + std::to_string(limits.max_string_length) + " characters");
+    }
+    if (!v1::Symmetry_IsValid(type.symmetry()))
+      return Invalid(path + ".symmetry", "not a Symmetry value");
     const auto& a = type.axis();
-    if (!Finite(a.x()) || !Finite(a.y()) || !Finite(a.z()))
-      return Invalid(path + ".axis", "must be finite");
+    if (!Finite(a.x()) || !Finite(a.y()) || !Finite(a.z()) || !Bounded(a.x()) || !Bounded(a.y()) ||
+        !Bounded(a.z()))
+      return Invalid(path + ".axis", "must be finite, each component within ±10000");
   }
   return grpc::Status::OK;
 }

@@ -40,6 +40,7 @@ struct Limits {
   Limit max_map_cells{25000000, "--max-map-cells", "cells of an occupancy map (width * height)"};
   int max_name_length = 128;
   int max_string_length = 256;
+  int max_source_length = 4096;  // a demonstration's source: a file path, a note
 
   // The limits above that an operator can set, for the server's flags.
   std::vector<Limit*> Settable() {
@@ -59,7 +60,12 @@ grpc::Status OverLimit(const std::string& field, long long count, const Limit& l
                        const std::string& what);
 // INVALID_ARGUMENT "field: message".
 grpc::Status Invalid(const std::string& field, const std::string& message);
-// A pose with a finite position and a finite, non-zero quaternion.
+// Coordinates are metres in a robot's world; larger ones are input errors,
+// and squares of them overflow (learning made NaN relations of 1e308).
+inline constexpr double kMaxCoordinate = 1e4;
+
+// A pose with a position within ±kMaxCoordinate and a non-zero quaternion
+// with components within ±kMaxCoordinate.
 grpc::Status ValidatePose(const v1::Pose& pose, const std::string& field);
 
 // `field` is the path of the checked value, e.g. "objects" or "batch.snapshots[3].objects".

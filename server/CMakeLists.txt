@@ -4,6 +4,20 @@ add_library(sightline_forwarded_call forwarded_call.cc)
 target_include_directories(sightline_forwarded_call PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sightline_forwarded_call PUBLIC gRPC::grpc++ PRIVATE sightline_warnings)
 
+# The HTTP/JSON port: its sockets and time limits, what it admits, and the
+# forwarding of API calls to the gRPC server (a library of its own so that
+# its fuzz target need not build the whole server).
+add_library(sightline_http_gateway
+  http_admission.cc
+  http_gateway.cc
+  http_listener.cc
+  http_stream.cc
+  metrics.cc)
+target_include_directories(sightline_http_gateway PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sightline_http_gateway
+  PUBLIC sightline_requests sightline_forwarded_call gRPC::grpc++ PkgConfig::HTTPLIB OpenSSL::SSL
+  PRIVATE Threads::Threads sightline_warnings)
+
 # sightlined: gRPC services around core/ and storage/.
 add_library(sightline_server
   access_control.cc
@@ -12,12 +26,10 @@ add_library(sightline_server
   demonstration_service.cc
   environment_cache.cc
   environment_service.cc
-  http_gateway.cc
   https_identity.cc
   job_runner.cc
   logger.cc
   metered_model_store.cc
-  metrics.cc
   model_cache.cc
   model_service.cc
   next_view.cc
@@ -29,11 +41,12 @@ add_library(sightline_server
   search_service.cc
   server_options.cc
   sightlined.cc
+  stream_guard.cc
   tls_credentials.cc)
 target_include_directories(sightline_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sightline_server
   PUBLIC sightline_core sightline_convert sightline_requests sightline_storage sightline_auth
-         sightline_forwarded_call
+         sightline_forwarded_call sightline_http_gateway
          sightline_proto
          gRPC::grpc++ nlohmann_json::nlohmann_json
   PRIVATE sightline_formats gRPC::grpc gRPC::grpc++_reflection OpenSSL::SSL OpenSSL::Crypto

@@ -7,10 +7,29 @@ grpc::Status DemonstrationService::UploadDemonstration(
     grpc::ServerContext* context, grpc::ServerReader<v1::UploadDemonstrationRequest>* reader,
     v1::Demonstration* response) {
   return Serve(c_, *context, [&](const Call& call) -> grpc::Status {
+    grpc::Status refused;
+    const auto stream = c_.streams.Open(*context, StreamGuard::Limits::kIdleAndTime, refused);
+    if (!stream) return refused;
+    // A stream the guard ended: the client sees CANCELLED; the log says why.
+    const auto ended_by_server = [&]() -> std::optional<grpc::Status> {
+      switch (stream->ended()) {
+        case StreamGuard::Ended::kIdle:
+          return grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED,
+                              "stream: no message within --stream-idle-seconds; nothing stored");
+        case StreamGuard::Ended::kTime:
+          return grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED,
+                              "stream: longer than --max-call-seconds; nothing stored");
+        case StreamGuard::Ended::kNo:
+          break;
+      }
+      return std::nullopt;
+    };
     v1::UploadDemonstrationRequest part;
     if (!reader->Read(&part)) {
+      if (auto ended = ended_by_server()) return *ended;
       return {grpc::StatusCode::INVALID_ARGUMENT, "header: the stream ended before its header"};
     }
+    stream->Touch();
     if (!part.has_header()) {
       return {grpc::StatusCode::INVALID_ARGUMENT,
               "header: the first message must carry the header"};
@@ -25,6 +44,7 @@ grpc::Status DemonstrationService::UploadDemonstration(
     const int expected = part.header().snapshot_count();
     int message = 1;
     while (reader->Read(&part)) {
+      stream->Touch();
       if (auto s = call.budget.Check(); !s.ok()) return s;
       const std::string where = "message " + std::to_string(message++);
       if (!part.has_batch()) {
@@ -46,6 +66,7 @@ grpc::Status DemonstrationService::UploadDemonstration(
       }
     }
     // A cancelled client also ends the stream; only a clean end may store.
+    if (auto ended = ended_by_server()) return *ended;
     if (context->IsCancelled()) {
       return {grpc::StatusCode::CANCELLED, "upload cancelled by the client; nothing stored"};
     }

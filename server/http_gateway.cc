@@ -2,8 +2,12 @@
 
 #include <httplib.h>
 
+#include <algorithm>
+#include <charconv>
+
 #include "requests/http_transcoder.h"
 #include "server/forwarded_call.h"
+#include "server/http_admission.h"
 #include "server/rpc_interceptor.h"
 
 namespace sightline::server {
@@ -14,6 +18,34 @@ namespace pb = google::protobuf;
 
 constexpr char kJson[] = "application/json";
 constexpr char kJsonLines[] = "application/x-ndjson";
+constexpr char kApiPath[] = R"(/v1/[^/]+/[^/]+)";
+constexpr size_t kRequestsPerConnection = 1000;
+// How long a connection may wait for its first request, and between two.
+constexpr std::chrono::milliseconds kFirstRequestWait{10'000};
+constexpr std::chrono::milliseconds kKeepAlive{5'000};
+
+// Each connection is served start to end on one thread (HttpListener), so
+// these tell the connection loop of the request this thread answers now
+// that the connection must not be reused (its body was refused unread, or
+// the request could not be parsed), and how much of a refused body to read
+// and discard first: closing on unread bytes resets the connection, and a
+// client still sending would lose the answer.
+thread_local bool close_after_response = false;
+thread_local size_t drain_after_response = 0;
+
+// What to discard of a refused body: what it declares, up to twice the
+// limit; a chunked one, up to the limit. More is an attack, and is reset.
+void DrainRefusedBody(const httplib::Request& req, size_t limit) {
+  close_after_response = true;
+  if (req.has_header("Transfer-Encoding")) {
+    drain_after_response = limit;
+    return;
+  }
+  size_t length = 0;
+  const std::string value = req.get_header_value("Content-Length");
+  const auto [end, error] = std::from_chars(value.data(), value.data() + value.size(), length);
+  drain_after_response = error == std::errc() ? std::min(length, 2 * limit) : 0;
+}
 
 void ReplyError(httplib::Response& res, const grpc::Status& status) {
   res.status = requests::HttpStatusFor(status.error_code());
@@ -30,42 +62,81 @@ std::string RouteOf(const std::string& path) {
   return "other";
 }
 
+// Writes a whole response where httplib never saw a request to answer.
+void WriteAndClose(HttpStream& stream, int http_status, const char* reason,
+                   const grpc::Status& status) {
+  const std::string body = requests::ErrorJson(status);
+  const std::string response = "HTTP/1.1 " + std::to_string(http_status) + " " + reason +
+                               "\r\nContent-Type: application/json\r\nConnection: close\r\n"
+                               "Content-Length: " +
+                               std::to_string(body.size()) + "\r\n\r\n" + body;
+  stream.write(response.data(), response.size());
+}
+
+std::string ErrorMessageFor(int status) {
+  switch (status) {
+    case 400:
+      return "request: not an HTTP request this server can read";
+    case 414:
+      return "request: the request line is longer than this server reads";
+    default:
+      return "request: not an HTTP request this server can read (HTTP " + std::to_string(status) +
+             ")";
+  }
+}
+
 }  // namespace
+
+// httplib's request parsing, routing and response writing, run by this
+// gateway's own connection loop on its own streams.
+class HttpGateway::Router : public httplib::Server {
+ public:
+  using httplib::Server::process_request;
+  // httplib ends streamed (chunked) responses once its own listening socket
+  // is gone. This gateway listens through HttpListener, so it marks
+  // httplib's as there while serving, and gone when it stops.
+  void SetServing(bool serving) { svr_sock_ = serving ? 0 : INVALID_SOCKET; }
+};
 
 HttpGateway::HttpGateway(std::shared_ptr<grpc::Channel> channel, Metrics& metrics,
                          std::function<bool()> ready, Options options)
     : channel_(std::move(channel)),
       metrics_(metrics),
       ready_(std::move(ready)),
-      options_(std::move(options)) {
-  if (options_.configure_tls) {
-    http_ = std::make_unique<httplib::SSLServer>(options_.configure_tls);
-  } else {
-    http_ = std::make_unique<httplib::Server>();
-  }
-  Route();
-}
-
-HttpGateway::~HttpGateway() { Stop(); }
-
-void HttpGateway::Route() {
-  http_->new_task_queue = [threads = options_.threads] {
-    return new httplib::ThreadPool(static_cast<size_t>(threads));
-  };
-  http_->set_payload_max_length(options_.max_body_bytes);
-  // Headers and body go out as separate writes; with Nagle's algorithm the
-  // second waits for the client's delayed ACK (~40 ms a request).
-  http_->set_tcp_nodelay(true);
-  http_->set_keep_alive_max_count(1000);
-  http_->set_logger([this](const httplib::Request& req, const httplib::Response& res) {
+      options_(std::move(options)),
+      router_(std::make_unique<Router>()),
+      listener_(
+          options_.listener, [this](HttpStream& stream) { ServeConnection(stream); },
+          [this] { metrics_.CountHttp("connection", 503); }) {
+  Router& http = *router_;
+  http.set_payload_max_length(options_.max_body_bytes);
+  http.set_keep_alive_timeout(kKeepAlive.count() / 1000);
+  http.set_keep_alive_max_count(kRequestsPerConnection);
+  http.set_logger([this](const httplib::Request& req, const httplib::Response& res) {
     metrics_.CountHttp(RouteOf(req.path), res.status);
+  });
+  // Every request's head is checked before a handler runs or a body byte
+  // is read; a refused body is never read, so its connection closes.
+  const std::regex api(kApiPath);
+  http.set_pre_routing_handler([this, api](const httplib::Request& req, httplib::Response& res) {
+    const bool takes_body = req.method == "POST" && std::regex_match(req.path, api);
+    const auto refusal = Admit(
+        req, takes_body, {options_.max_body_bytes, options_.check_host, options_.allowed_hosts});
+    if (!refusal) return httplib::Server::HandlerResponse::Unhandled;
+    DrainRefusedBody(req, options_.max_body_bytes);
+    ReplyError(res, refusal->status);
+    res.status = refusal->http_status;
+    return httplib::Server::HandlerResponse::Handled;
   });
   // Errors httplib answers itself (unknown path, body too large, bad
   // request line) get the same JSON body as the API's own errors.
-  http_->set_error_handler(httplib::Server::HandlerWithResponse([this](const httplib::Request& req,
-                                                                       httplib::Response& res) {
+  http.set_error_handler(httplib::Server::HandlerWithResponse([this](const httplib::Request& req,
+                                                                     httplib::Response& res) {
     if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
     const int status = res.status;
+    // httplib's own refusals: the connection's position in the stream is
+    // not known to be at a request boundary.
+    if (status != 404) close_after_response = true;
     const pb::MethodDescriptor* method = nullptr;
     if (status == 413) {
       ReplyError(res, {grpc::StatusCode::RESOURCE_EXHAUSTED,
@@ -80,37 +151,65 @@ void HttpGateway::Route() {
     } else if (status == 404) {
       ReplyError(res, requests::ResolveHttpMethod(req.path, method));
     } else {
-      ReplyError(res, {grpc::StatusCode::INVALID_ARGUMENT,
-                       "request: not an HTTP request this server can read (HTTP " +
-                           std::to_string(status) + "); a POST needs a body or Content-Length: 0"});
+      ReplyError(res, {grpc::StatusCode::INVALID_ARGUMENT, ErrorMessageFor(status)});
     }
     res.status = status;
     return httplib::Server::HandlerResponse::Handled;
   }));
-  http_->set_exception_handler(
+  http.set_exception_handler(
       [](const httplib::Request&, httplib::Response& res, std::exception_ptr) {
+        close_after_response = true;
         ReplyError(res, {grpc::StatusCode::INTERNAL, "the gateway failed on this request"});
       });
 
-  http_->Get("/healthz", [](const httplib::Request&, httplib::Response& res) {
+  http.Get("/healthz", [](const httplib::Request&, httplib::Response& res) {
     res.set_content("{\"status\":\"ok\"}", kJson);
   });
-  http_->Get("/readyz", [this](const httplib::Request&, httplib::Response& res) {
+  http.Get("/readyz", [this](const httplib::Request&, httplib::Response& res) {
     const bool ready = ready_();
     res.status = ready ? 200 : 503;
     res.set_content(ready ? "{\"status\":\"ready\"}" : "{\"status\":\"not ready\"}", kJson);
   });
-  http_->Get("/metrics", [this](const httplib::Request&, httplib::Response& res) {
+  http.Get("/metrics", [this](const httplib::Request&, httplib::Response& res) {
     res.set_content(metrics_.Render(), "text/plain; version=0.0.4");
   });
 
   auto stub = std::make_shared<grpc::GenericStub>(channel_);
-  http_->Post(R"(/v1/[^/]+/[^/]+)", [stub, max_call = options_.max_call](
-                                        const httplib::Request& req, httplib::Response& res) {
+  http.Post(kApiPath, [stub, max_call = options_.max_call, max_body = options_.max_body_bytes](
+                          const httplib::Request& req, httplib::Response& res,
+                          const httplib::ContentReader& read_body) {
     const pb::MethodDescriptor* method = nullptr;
-    if (auto s = requests::ResolveHttpMethod(req.path, method); !s.ok()) return ReplyError(res, s);
+    if (auto s = requests::ResolveHttpMethod(req.path, method); !s.ok()) {
+      close_after_response = true;
+      return ReplyError(res, s);
+    }
+    // Read in pieces as they are decoded (Content-Encoding), so the limit
+    // holds for the decoded size and a compressed or chunked body cannot
+    // grow past it.
+    std::string body;
+    bool too_large = false;
+    const bool complete = read_body([&](const char* data, size_t size) {
+      if (size > max_body - body.size()) {
+        too_large = true;
+        return false;
+      }
+      body.append(data, size);
+      return true;
+    });
+    if (too_large || !complete) {
+      DrainRefusedBody(req, max_body);
+      ReplyError(res, too_large ? grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                                               "body: larger than the server's limit of " +
+                                                   std::to_string(max_body) +
+                                                   " bytes once decoded (--max-message-mb)")
+                                : grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                                               "body: could not be read whole: cut short, too "
+                                               "slow, or not valid in its Content-Encoding"));
+      res.status = too_large ? 413 : 400;
+      return;
+    }
     std::vector<std::string> requests;
-    if (auto s = requests::JsonToRequests(*method, req.body, requests); !s.ok())
+    if (auto s = requests::JsonToRequests(*method, body, requests); !s.ok())
       return ReplyError(res, s);
 
     ForwardedCall::Metadata metadata = {{kTransportMetadata, "http"}};
@@ -169,43 +268,46 @@ void HttpGateway::Route() {
   });
 }
 
+HttpGateway::~HttpGateway() { Stop(); }
+
 int HttpGateway::Start(std::string& error) {
-  if (!http_->is_valid()) {
-    error = "the HTTPS server could not be set up with the TLS certificate and key";
-    return 0;
-  }
-  const size_t colon = options_.listen.rfind(':');
-  if (colon == std::string::npos) {
-    error = "--http-listen: expected host:port, got '" + options_.listen + "'";
-    return 0;
-  }
-  std::string host = options_.listen.substr(0, colon);
-  if (host.size() >= 2 && host.front() == '[' && host.back() == ']')
-    host = host.substr(1, host.size() - 2);
-  int port = 0;
-  try {
-    port = std::stoi(options_.listen.substr(colon + 1));
-  } catch (const std::exception&) {
-    port = -1;
-  }
-  if (port < 0 || port > 65535) {
-    error = "--http-listen: bad port in '" + options_.listen + "'";
-    return 0;
-  }
-  const int bound =
-      port == 0 ? http_->bind_to_any_port(host) : (http_->bind_to_port(host, port) ? port : -1);
-  if (bound <= 0) {
-    error = "--http-listen: cannot listen on '" + options_.listen + "'";
-    return 0;
-  }
-  serving_ = std::thread([this] { http_->listen_after_bind(); });
-  return bound;
+  router_->SetServing(true);
+  return listener_.Start(error);
 }
 
 void HttpGateway::Stop() {
-  if (!serving_.joinable()) return;
-  http_->stop();
-  serving_.join();
+  router_->SetServing(false);
+  listener_.Stop();
+}
+
+void HttpGateway::ServeConnection(HttpStream& stream) {
+  for (size_t served = 0; served < kRequestsPerConnection; ++served) {
+    switch (stream.ReadHead(served == 0 ? kFirstRequestWait : kKeepAlive)) {
+      case HttpStream::Head::kClosed:
+        return;
+      case HttpStream::Head::kTimedOut:
+        metrics_.CountHttp("other", 408);
+        return WriteAndClose(stream, 408, "Request Timeout",
+                             {grpc::StatusCode::DEADLINE_EXCEEDED,
+                              "request: its head (request line and headers) did not arrive "
+                              "within the server's time limit"});
+      case HttpStream::Head::kTooLarge:
+        metrics_.CountHttp("other", 431);
+        return WriteAndClose(stream, 431, "Request Header Fields Too Large",
+                             {grpc::StatusCode::RESOURCE_EXHAUSTED,
+                              "request: its head (request line and headers) is larger than the "
+                              "server reads"});
+      case HttpStream::Head::kRead:
+        break;
+    }
+    close_after_response = false;
+    drain_after_response = 0;
+    bool client_closes = false;
+    const bool last = served + 1 == kRequestsPerConnection;
+    const bool written = router_->process_request(stream, last, client_closes, nullptr);
+    if (drain_after_response > 0) stream.Discard(drain_after_response);
+    if (!written || client_closes || close_after_response) return;
+  }
 }
 
 }  // namespace sightline::server

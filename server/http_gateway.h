@@ -4,22 +4,25 @@
 // it meets the same validation, limits and error model as a gRPC call and
 // is counted in the same metrics. Also serves /healthz, /readyz and
 // /metrics.
-
-#include <openssl/ssl.h>
+//
+// What a browser page or a hostile client could do to it is refused before
+// a handler runs (docs/security.md): POST bodies must be application/json
+// and no larger than the limit once decoded; a foreign Origin is refused,
+// and with `check_host` so is a Host that is neither an IP address,
+// localhost nor listed (DNS rebinding). Connections and their time limits
+// are HttpListener's.
 
 #include <chrono>
 #include <functional>
 #include <memory>
 #include <string>
-#include <thread>
+#include <vector>
 
+#include "server/http_listener.h"
 #include "server/metrics.h"
 
 namespace grpc {
 class Channel;
-}
-namespace httplib {
-class Server;
 }
 
 namespace sightline::server {
@@ -27,14 +30,18 @@ namespace sightline::server {
 class HttpGateway {
  public:
   struct Options {
-    std::string listen;       // host:port; port 0 picks a free one
-    int threads = 4;          // requests served at once
-    size_t max_body_bytes{};  // larger bodies get 413 / RESOURCE_EXHAUSTED
+    // Address, connection caps and time limits, TLS. `configure_tls` is
+    // kept for the gateway's lifetime (it may own what the context points to).
+    HttpListener::Options listener;
+    // Larger bodies, as sent or once decoded (Content-Encoding), get
+    // 413 / RESOURCE_EXHAUSTED.
+    size_t max_body_bytes{};
     // The deadline of every forwarded call: HTTP clients cannot send one.
     std::chrono::seconds max_call{300};
-    // Set: HTTPS, and called once for the server's SSL context; kept for
-    // the gateway's lifetime (it may own what the context points to).
-    std::function<bool(SSL_CTX&)> configure_tls;
+    // Refuse a Host header that is not an IP address, localhost or one of
+    // `allowed_hosts` ("*" allows any).
+    bool check_host = false;
+    std::vector<std::string> allowed_hosts;
   };
 
   // `ready` answers /readyz; `channel` reaches this process's gRPC server.
@@ -46,18 +53,22 @@ class HttpGateway {
 
   // Binds and starts serving; the bound port, or 0 (with `error` set).
   int Start(std::string& error);
-  // Stops accepting and waits for the serving thread.
+  // Stops accepting and ends every connection.
   void Stop();
 
+  // Answers the requests of one connection in turn until it should close.
+  // The listener calls it for each connection; the fuzzer with its own.
+  void ServeConnection(HttpStream& stream);
+
  private:
-  void Route();
+  class Router;
 
   std::shared_ptr<grpc::Channel> channel_;
   Metrics& metrics_;
   std::function<bool()> ready_;
   Options options_;
-  std::unique_ptr<httplib::Server> http_;
-  std::thread serving_;
+  std::unique_ptr<Router> router_;
+  HttpListener listener_;
 };
 
 }  // namespace sightline::server

@@ -1,5 +1,6 @@
 #include "server/logger.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -19,6 +20,20 @@ std::string Timestamp() {
                 utc.tm_mon + 1, utc.tm_mday, utc.tm_hour, utc.tm_min, utc.tm_sec,
                 static_cast<int>(millis));
   return buffer;
+}
+
+// A value of a text line: as it is when it is one plain word, else quoted
+// with JSON escapes, so a newline or a terminal escape in a client's string
+// cannot forge a line or repaint the operator's terminal.
+std::string TextValue(const nlohmann::json& value) {
+  if (!value.is_string())
+    return value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  const std::string& text = value.get_ref<const std::string&>();
+  const bool plain = !text.empty() && std::all_of(text.begin(), text.end(), [](char c) {
+    const auto u = static_cast<unsigned char>(c);
+    return u > 0x20 && u < 0x7f && c != '"' && c != '=' && c != '\\';
+  });
+  return plain ? text : value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 }  // namespace
@@ -42,7 +57,7 @@ void Logger::Write(std::string_view level, std::string_view event, nlohmann::jso
   } else {
     line = Timestamp() + " " + std::string(level) + " " + std::string(event);
     for (auto& [key, value] : fields.items()) {
-      line += " " + key + "=" + (value.is_string() ? value.get<std::string>() : value.dump());
+      line += " " + key + "=" + TextValue(value);
     }
   }
   std::lock_guard lock(mutex_);

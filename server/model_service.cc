@@ -58,6 +58,10 @@ grpc::Status ModelService::WatchJob(grpc::ServerContext* context,
                                     grpc::ServerWriter<v1::Job>* writer) {
   return Serve(c_, *context, [&](const Call& call) -> grpc::Status {
     if (auto s = requests::ValidateId(request->id(), "id", c_.limits); !s.ok()) return s;
+    // The job's time budget bounds a watch; it needs a place all the same.
+    grpc::Status refused;
+    const auto stream = c_.streams.Open(*context, StreamGuard::Limits::kNone, refused);
+    if (!stream) return refused;
     v1::Job last;
     bool sent = false;
     // Polls the store, so a job run by another process is watched the same way;

@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <thread>
 
@@ -11,6 +12,21 @@ namespace {
 const char* EnvOr(const char* name, const char* fallback) {
   const char* value = std::getenv(name);
   return value != nullptr && *value != '\0' ? value : fallback;
+}
+
+// CLI::Range lets NaN through (every comparison with it is false).
+CLI::Validator FiniteRange(double min, double max) {
+  return CLI::Validator(
+      [min, max](const std::string& text) -> std::string {
+        double value = 0;
+        if (!CLI::detail::lexical_cast(text, value)) return "not a number: " + text;
+        if (!std::isfinite(value) || value < min || value > max) {
+          return "Value " + text + " not in range [" + CLI::detail::to_string(min) + " - " +
+                 CLI::detail::to_string(max) + "]";
+        }
+        return "";
+      },
+      "FLOAT in [" + CLI::detail::to_string(min) + " - " + CLI::detail::to_string(max) + "]");
 }
 
 template <typename Duration>
@@ -42,6 +58,7 @@ std::optional<int> ParseServerOptions(int argc, char** argv, ServerOptions& o) {
   double refresh_s = std::chrono::duration<double>(o.model_refresh).count();
   double token_cache_s = std::chrono::duration<double>(o.token_cache).count();
   int max_call_s = static_cast<int>(o.max_call.count());
+  int stream_idle_s = static_cast<int>(o.stream_idle.count());
   std::string log_format = o.log_format == Logger::Format::kJson ? "json" : "text";
   std::string auth = o.auth == ServerOptions::Auth::kOn    ? "on"
                      : o.auth == ServerOptions::Auth::kOff ? "off"
@@ -87,9 +104,11 @@ std::optional<int> ParseServerOptions(int argc, char** argv, ServerOptions& o) {
                  "crashed server is taken over after this")
       ->check(CLI::Range(2, 3600));
   app.add_option("--worker-id", o.worker_id, "this process's name in job leases");
-  app.add_option("--shutdown-grace", grace_s, "seconds in-flight RPCs get to finish on SIGTERM");
+  app.add_option("--shutdown-grace", grace_s, "seconds in-flight RPCs get to finish on SIGTERM")
+      ->check(FiniteRange(0.0, 3600.0));
   app.add_option("--model-refresh", refresh_s,
-                 "seconds between checks for model versions written elsewhere");
+                 "seconds between checks for model versions written elsewhere")
+      ->check(FiniteRange(0.01, 3600.0));
   app.add_option("--max-message-mb", o.max_message_mb, "largest request accepted, MiB")
       ->check(CLI::Range(1, 1024));
   app.add_option("--log-format", log_format, "json | text")->check(CLI::IsMember({"json", "text"}));
@@ -111,18 +130,35 @@ std::optional<int> ParseServerOptions(int argc, char** argv, ServerOptions& o) {
   app.add_option("--token-cache", token_cache_s,
                  "seconds a verified token is trusted before the store is read again: how long "
                  "a revocation through another replica takes to bite")
-      ->check(CLI::Range(0.0, 3600.0));
+      ->check(FiniteRange(0.0, 3600.0));
   app.add_option("--rate-limit", o.rate.per_second,
                  "requests per second each token may make, on average (0: no limit; applies "
                  "with auth on)")
-      ->check(CLI::Range(0.0, 1e9));
+      ->check(FiniteRange(0.0, 1e9));
   app.add_option("--rate-burst", o.rate.burst,
                  "requests a token may make at once, above --rate-limit (default twice it)")
-      ->check(CLI::Range(1.0, 1e9));
+      ->check(FiniteRange(1.0, 1e9));
   app.add_option("--max-call-seconds", max_call_s,
                  "longest a call may run, whatever the client's deadline (WatchJob over gRPC "
                  "excepted: it lasts the job)")
       ->check(CLI::Range(1, 24 * 3600));
+  app.add_option("--max-streams", o.max_streams,
+                 "streaming calls (UploadDemonstration, WatchJob) open at once, over both ports; "
+                 "more are refused with RESOURCE_EXHAUSTED")
+      ->check(CLI::Range(1, 100'000));
+  app.add_option("--stream-idle-seconds", stream_idle_s,
+                 "an upload stream that sends no message for this long is ended")
+      ->check(CLI::Range(1, 3600));
+  app.add_option("--http-max-connections", o.http_max_connections,
+                 "HTTP connections open at once; more are answered 503 and closed")
+      ->check(CLI::Range(1, 100'000));
+  app.add_option("--http-max-connections-per-client", o.http_max_connections_per_client,
+                 "HTTP connections open at once from one client address")
+      ->check(CLI::Range(1, 100'000));
+  app.add_option("--http-allowed-hosts", o.http_allowed_hosts,
+                 "with auth off, Host names the HTTP port answers besides IP addresses and "
+                 "localhost (comma-separated; '*': any). Guards against DNS rebinding")
+      ->delimiter(',');
   for (requests::Limit* limit : o.limits.Settable()) {
     app.add_option(std::string(limit->flag), limit->value,
                    "most " + std::string(limit->help) + " accepted")
@@ -141,6 +177,7 @@ std::optional<int> ParseServerOptions(int argc, char** argv, ServerOptions& o) {
   o.model_refresh = FromSeconds<std::chrono::milliseconds>(refresh_s);
   o.token_cache = FromSeconds<std::chrono::milliseconds>(token_cache_s);
   o.max_call = std::chrono::seconds(max_call_s);
+  o.stream_idle = std::chrono::seconds(stream_idle_s);
   o.log_format = log_format == "json" ? Logger::Format::kJson : Logger::Format::kText;
   o.auth = auth == "on"    ? ServerOptions::Auth::kOn
            : auth == "off" ? ServerOptions::Auth::kOff

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "requests/validation.h"
 #include "server/logger.h"
@@ -29,7 +30,7 @@ struct ServerOptions {
   Logger::Format log_format = Logger::Format::kJson;
   // This process's name in job leases; empty: "<host>-<pid>".
   std::string worker_id;
-  int threads = DefaultThreads(2);            // serving RPCs, and HTTP requests at once
+  int threads = DefaultThreads(2);            // gRPC polling threads
   int learn_workers = 1;                      // learning jobs at once
   int selection_threads = DefaultThreads(1);  // per topology selection
   int nbv_threads = DefaultThreads(1);        // per next-best-view request
@@ -49,6 +50,17 @@ struct ServerOptions {
   std::chrono::milliseconds token_cache{1000};
   RateLimiter::Options rate{200, 400};  // per token, with auth on
   std::chrono::seconds max_call{300};   // the longest any call may run
+  // Streaming calls (UploadDemonstration, WatchJob) open at once, over
+  // both ports: each holds a thread while it lasts.
+  int max_streams = 64;
+  // An upload stream that sends nothing for this long is ended.
+  std::chrono::seconds stream_idle{30};
+  // HTTP connections open at once, in all and from one client address.
+  int http_max_connections = 256;
+  int http_max_connections_per_client = 32;
+  // With auth off, Host names the HTTP port answers besides IP addresses
+  // and localhost ("*": any).
+  std::vector<std::string> http_allowed_hosts;
   requests::Limits limits;
 
   // max(floor, the machine's cores).

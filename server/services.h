@@ -22,6 +22,7 @@
 #include "server/job_runner.h"
 #include "server/logger.h"
 #include "server/model_cache.h"
+#include "server/stream_guard.h"
 #include "sightline/v1/admin.grpc.pb.h"
 #include "sightline/v1/demonstration.grpc.pb.h"
 #include "sightline/v1/model.grpc.pb.h"
@@ -41,6 +42,7 @@ struct ServiceContext {
   requests::Limits limits;
   std::atomic<bool>& shutting_down;
   EnvironmentCache& environments;
+  StreamGuard& streams;                   // caps and watches streaming calls
   const core::SymmetryTable& symmetries;  // of the object database
   const core::NormalTable& normals;       // of the object database
   int nbv_threads = 1;                    // per next-best-view request

@@ -52,6 +52,7 @@ class ServiceSet {
              {o.worker_id, o.learn_workers, o.selection_threads, o.job_lease,
               std::chrono::milliseconds(500), symmetries}),
         environment_cache(metered_store, kCachedEnvironments),
+        streams({o.max_streams, o.stream_idle, o.max_call}),
         access(metered_store, {auth, o.token_cache, o.rate}),
         context{metered_store,
                 access,
@@ -61,6 +62,7 @@ class ServiceSet {
                 o.limits,
                 shutting_down,
                 environment_cache,
+                streams,
                 symmetries,
                 normals,
                 o.nbv_threads,
@@ -86,6 +88,7 @@ class ServiceSet {
   ModelCache cache;
   JobRunner jobs;
   EnvironmentCache environment_cache;
+  StreamGuard streams;
   AccessControl access;
   ServiceContext context;
   DemonstrationService demonstrations;
@@ -102,6 +105,10 @@ class ServiceSet {
     metrics.AddCallback("sightline_model_cache_models", "Model versions loaded for recognition.",
                         "gauge", [this] {
                           return Samples{{"", double(cache.size())}};
+                        });
+    metrics.AddCallback("sightline_streams_open", "Streaming calls open now, of --max-streams.",
+                        "gauge", [this] {
+                          return Samples{{"", double(streams.open())}};
                         });
     metrics.AddCallback("sightline_jobs_running", "Learning jobs this process runs now.", "gauge",
                         [this] {
@@ -201,6 +208,12 @@ Sightlined::StartError Sightlined::Start() {
   // would start and silently share its traffic instead of failing.
   builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
   builder.SetMaxReceiveMessageSize(o.max_message_mb * 1024 * 1024);
+  // gRPC checks that limit before it inflates a compressed message, not
+  // while: a 1 MB gzip body became 1 GB. Compressed requests are refused
+  // (UNIMPLEMENTED, before inflating); gRPC's clients do not compress
+  // unless told to.
+  builder.SetCompressionAlgorithmSupportStatus(GRPC_COMPRESS_DEFLATE, false);
+  builder.SetCompressionAlgorithmSupportStatus(GRPC_COMPRESS_GZIP, false);
   builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MAX_POLLERS, o.threads);
   std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> interceptors;
   interceptors.push_back(std::make_unique<RpcInterceptorFactory>(services_->metrics, log_));
@@ -225,10 +238,19 @@ Sightlined::StartError Sightlined::Start() {
       return !shutting_down_ &&
              services_->store->LatestModelVersions(storage::kDefaultNamespace).ok();
     };
-    http_ = std::make_unique<HttpGateway>(
-        grpc_->InProcessChannel(arguments), services_->metrics, ready,
-        HttpGateway::Options{o.http_listen, o.threads, static_cast<size_t>(o.max_message_mb) << 20,
-                             o.max_call, tls_ ? HttpsContextSetup(*tls_) : nullptr});
+    HttpGateway::Options gateway;
+    gateway.listener.listen = o.http_listen;
+    gateway.listener.max_connections = o.http_max_connections;
+    gateway.listener.max_connections_per_client = o.http_max_connections_per_client;
+    if (tls_) gateway.listener.configure_tls = HttpsContextSetup(*tls_);
+    gateway.max_body_bytes = static_cast<size_t>(o.max_message_mb) << 20;
+    gateway.max_call = o.max_call;
+    // With auth on, a page that reaches the port by DNS rebinding has no
+    // token to send; with it off, the Host header is what tells.
+    gateway.check_host = !auth_;
+    gateway.allowed_hosts = o.http_allowed_hosts;
+    http_ = std::make_unique<HttpGateway>(grpc_->InProcessChannel(arguments), services_->metrics,
+                                          ready, std::move(gateway));
     std::string error;
     http_port_ = http_->Start(error);
     if (http_port_ == 0) {

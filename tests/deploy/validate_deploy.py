@@ -197,7 +197,8 @@ def check_dockerfile():
         # tools (sqlite3, a PostgreSQL server for tests, ...) stay out.
         tools = {"build-essential", "cmake", "ninja-build", "pkg-config",
                  "protobuf-compiler", "protobuf-compiler-grpc"}
-        test_only = {"libgtest-dev", "libgmock-dev", "libbenchmark-dev", "libclang-rt-14-dev"}
+        test_only = {"libgtest-dev", "libgmock-dev", "libbenchmark-dev", "libclang-rt-14-dev",
+                     "zlib1g-dev"}
         wanted = [p for p in re.sub(r"#.*", "", m.group(1)).split()
                   if (p.endswith("-dev") or p in tools) and p not in test_only]
         builder_words = set(builder_runs.split())

@@ -15,7 +15,7 @@ seconds=$2
 here=$(cd "$(dirname "$0")" && pwd)
 
 # Largest input per target: a few times its largest seed. Default 4096.
-declare -A max_len=([fuzz_demonstration_json]=8192 [fuzz_asr_recording]=16384)
+declare -A max_len=([fuzz_demonstration_json]=8192 [fuzz_asr_recording]=16384 [fuzz_http_gateway]=16384)
 
 mapfile -t binaries < <(find "$build/tests/fuzz" -maxdepth 1 -type f -name 'fuzz_*' ! -name '*_corpus' -perm -u+x | sort)
 if ((${#binaries[@]} == 0)); then

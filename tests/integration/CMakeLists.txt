@@ -32,6 +32,8 @@ target_link_libraries(integration_grpc_std_proto PUBLIC protobuf::libprotobuf gR
 # The server fixture (server_process.cc, integration_fixture.cc), compiled
 # once for every binary that starts sightlined: these tests, the soak and
 # the simulator's end-to-end tests.
+find_package(ZLIB REQUIRED)  # the hostile-client tests make gzip bodies
+
 add_library(integration_fixture STATIC server_process.cc integration_fixture.cc)
 target_include_directories(integration_fixture PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(integration_fixture
@@ -50,6 +52,7 @@ add_executable(integration_tests
   upload_interruption_test.cc
   bad_input_test.cc
   fleet_test.cc
+  hostile_client_test.cc
   http_api_test.cc
   model_lifecycle_test.cc
   topology_selection_test.cc
@@ -58,8 +61,8 @@ add_executable(integration_tests
   tls_test.cc)
 target_link_libraries(integration_tests PRIVATE
   integration_fixture integration_grpc_std_proto sightline_requests sightline_forwarded_call
-  sightline_auth PkgConfig::HTTPLIB sightline_test_support Eigen3::Eigen GTest::gtest_main
-  sightline_warnings)
+  sightline_auth PkgConfig::HTTPLIB ZLIB::ZLIB sightline_test_support Eigen3::Eigen
+  GTest::gtest_main sightline_warnings)
 add_dependencies(integration_tests sightline)  # the CLI they run
 # Each test starts its own server processes; run them one at a time so they
 # do not fight over the cores (and over timing) with each other.

@@ -570,7 +570,7 @@ TEST_F(HttpApi, ErrorsHaveTheGrpcCodeAndAJsonBody) {
   expect_error(client.Post("/v1/RecognitionService/Recognize", huge, "application/json"), 413,
                "RESOURCE_EXHAUSTED", "body: larger than the server's limit of 1048576 bytes");
   // A POST without a body or Content-Length, as `curl -X POST` without -d
-  // sends it: httplib refuses to read it; the answer says what to send.
+  // sends it: refused before any body is read; the answer says what to send.
   if (std::system("command -v curl >/dev/null 2>&1") == 0) {
     const std::string out = (dir_.path() / "bodiless.out").string();
     const std::string curl = "curl -s -w ' %{http_code}' --max-time 60 -X POST http://127.0.0.1:" +
@@ -578,11 +578,11 @@ TEST_F(HttpApi, ErrorsHaveTheGrpcCodeAndAJsonBody) {
                              "/v1/ModelService/ListModels > " + out;
     ASSERT_EQ(std::system(curl.c_str()), 0);
     const std::string printed = ReadFileText(out);
-    EXPECT_NE(printed.find("\"status\":\"INVALID_ARGUMENT\",\"message\":\"request: not an HTTP "
-                           "request this server can read (HTTP 400); a POST needs a body"),
+    EXPECT_NE(printed.find("\"status\":\"INVALID_ARGUMENT\",\"message\":\"body: a POST needs a "
+                           "body"),
               std::string::npos)
         << printed;
-    EXPECT_TRUE(printed.ends_with(" 400")) << printed;
+    EXPECT_TRUE(printed.ends_with(" 411")) << printed;
   }
   // The server is fine after all of that.
   auto listed = client.Post("/v1/ModelService/ListModels", "", "application/json");

@@ -4,8 +4,12 @@
 // of --http-listen. Certificates are made for each test with the openssl
 // command.
 
+#include <arpa/inet.h>
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <csignal>
 #include <filesystem>
@@ -246,6 +250,34 @@ TEST_F(Tls, HttpsPortHasTheSameCertificateClientCheckAndReload) {
                         std::chrono::milliseconds(100)));
   EXPECT_EQ(HttpsHealth(port, ca1_, &client1_), 0);
   EXPECT_TRUE(Check(server->address(), Trusting(ca2_, &client1_)).ok());
+}
+
+// Idle TCP connections that never start their TLS handshake hold only
+// themselves: HTTPS health checks answer within a second meanwhile
+// (hostile clients, item 3).
+TEST_F(Tls, IdleSocketsOnTheHttpsPortStallNobody) {
+  std::vector<std::string> args = TlsArgs();
+  args.insert(args.end(), {"--http-listen", "127.0.0.1:0", "--threads", "2"});
+  auto server = StartServer(args);
+  const int port = server->http_port();
+  ASSERT_GT(port, 0) << server->LogText();
+  std::vector<int> idle;
+  for (int i = 0; i < 4; ++i) {
+    const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    sockaddr_in address{};
+    address.sin_family = AF_INET;
+    address.sin_port = htons(static_cast<uint16_t>(port));
+    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+    idle.push_back(fd);
+  }
+  for (int i = 0; i < 5; ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    EXPECT_EQ(HttpsHealth(port, ca1_, nullptr), 200);
+    EXPECT_LT(Seconds(std::chrono::steady_clock::now() - start).count(), 1.0)
+        << "an HTTPS health check waited behind idle sockets";
+  }
+  for (const int fd : idle) ::close(fd);
 }
 
 TEST_F(Tls, SighupWithABrokenKeyKeepsTheOldCertificate) {
