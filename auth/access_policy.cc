@@ -50,6 +50,10 @@ std::optional<v1::Role> RequiredRole(std::string_view method) {
   return std::nullopt;
 }
 
+bool ManagesTokens(std::string_view method) {
+  return method.starts_with("/sightline.v1.AdminService/");
+}
+
 bool Allows(v1::Role held, v1::Role required) { return held >= required; }
 
 std::string_view RoleName(v1::Role role) {

@@ -10,6 +10,15 @@
 
 namespace sightline::auth {
 
+// The namespace of a token that administers the tokens of every namespace
+// and reads or changes no data. Only the store makes one (`sightline admin
+// token create --all-namespaces --store`), so no namespace's admin can.
+inline constexpr std::string_view kAllNamespaces = "*";
+
+// Whether `method` is one of AdminService's, the only ones a token of
+// kAllNamespaces may call.
+bool ManagesTokens(std::string_view method);
+
 // The least role that may call `method`, named as gRPC names it
 // ("/sightline.v1.ModelService/Learn"); nullopt for a method the table does
 // not know (every sightline.v1 method is in it: a test walks them all).

@@ -8,6 +8,7 @@ target_link_libraries(sightline_channel PUBLIC gRPC::grpc++ CLI11::CLI11 PRIVATE
 # clients_tests can test it without a server.
 add_library(sightline_cli STATIC
   sightline/admin_commands.cc
+  sightline/demonstration_listing.cc
   sightline/run.cc
   sightline/session.cc
   sightline/token_commands.cc

@@ -10,4 +10,4 @@ add_library(sightline_requests
 target_include_directories(sightline_requests PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sightline_requests
   PUBLIC sightline_proto gRPC::grpc++
-  PRIVATE nlohmann_json::nlohmann_json sightline_warnings)
+  PRIVATE sightline_auth nlohmann_json::nlohmann_json sightline_warnings)

@@ -5,6 +5,9 @@
 
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "requests/status_code_name.h"
 
@@ -22,8 +25,87 @@ std::unique_ptr<pb::Message> NewMessage(const pb::Descriptor& type) {
   return std::unique_ptr<pb::Message>(prototype->New());
 }
 
+// Finds an array directly inside an array. No field of the API takes a list
+// of lists, and protobuf's JSON parser reads `"objects": [[]]` as no
+// objects at all instead of refusing it. A SAX pass: no document is built.
+class NestedArrayFinder : public nlohmann::json_sax<nlohmann::json> {
+ public:
+  // The JSON path of the first inner array ("objects[0]"), if there is one.
+  std::optional<std::string> found;
+
+  bool start_array(std::size_t) override {
+    if (!open_.empty() && open_.back().is_array) {
+      found = Path() + "[" + std::to_string(open_.back().items) + "]";
+      return false;
+    }
+    Item();
+    open_.push_back({true, pending_key_, 0});
+    return true;
+  }
+  bool start_object(std::size_t) override {
+    Item();
+    open_.push_back({false, pending_key_, 0});
+    return true;
+  }
+  bool end_array() override { return Close(); }
+  bool end_object() override { return Close(); }
+  bool key(string_t& name) override {
+    pending_key_ = name;
+    return true;
+  }
+  bool null() override { return Item(); }
+  bool boolean(bool) override { return Item(); }
+  bool number_integer(number_integer_t) override { return Item(); }
+  bool number_unsigned(number_unsigned_t) override { return Item(); }
+  bool number_float(number_float_t, const string_t&) override { return Item(); }
+  bool string(string_t&) override { return Item(); }
+  bool binary(binary_t&) override { return Item(); }
+  // Malformed JSON is protobuf's to report, in its own words.
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
+    return false;
+  }
+
+ private:
+  struct Open {
+    bool is_array;
+    std::string name;  // the key it is the value of ("" inside an array)
+    int items;         // values so far, for an array
+  };
+  bool Item() {
+    if (!open_.empty() && open_.back().is_array) {
+      ++open_.back().items;
+      pending_key_.clear();
+    }
+    return true;
+  }
+  bool Close() {
+    if (!open_.empty()) open_.pop_back();
+    return true;
+  }
+  std::string Path() const {
+    std::string path;
+    for (std::size_t i = 1; i < open_.size(); ++i) {
+      if (open_[i - 1].is_array) {
+        path += "[" + std::to_string(open_[i - 1].items - 1) + "]";
+      } else {
+        path += (path.empty() ? "" : ".") + open_[i].name;
+      }
+    }
+    return path;
+  }
+  std::vector<Open> open_;
+  std::string pending_key_;
+};
+
 grpc::Status ParseOne(const pb::Descriptor& type, std::string_view json, const std::string& field,
                       std::string& serialized) {
+  NestedArrayFinder nested;
+  nlohmann::json::sax_parse(json, &nested, nlohmann::json::input_format_t::json, false);
+  if (nested.found.has_value()) {
+    return {grpc::StatusCode::INVALID_ARGUMENT,
+            field + (nested.found->starts_with("[") ? "" : ".") + *nested.found +
+                ": a list inside a list; no field takes one"};
+  }
   std::unique_ptr<pb::Message> message = NewMessage(type);
   pb::util::JsonParseOptions options;
   options.ignore_unknown_fields = false;

@@ -4,6 +4,8 @@
 #include <map>
 #include <utility>
 
+#include "auth/access_policy.h"
+
 namespace sightline::requests {
 namespace {
 
@@ -141,7 +143,13 @@ grpc::Status ValidateCreateToken(const v1::CreateTokenRequest& request, const Li
   if (request.role() == v1::ROLE_UNSPECIFIED || !v1::Role_IsValid(request.role())) {
     return Invalid("role", "must be ROLE_ROBOT, ROLE_TRAINER or ROLE_ADMIN");
   }
-  if (auto s = ValidateName(request.namespace_(), "namespace", limits); !s.ok()) return s;
+  if (request.namespace_() == auth::kAllNamespaces) {
+    if (request.role() != v1::ROLE_ADMIN) {
+      return Invalid("namespace", "\"*\" (all namespaces) is for admin tokens only");
+    }
+  } else if (auto s = ValidateName(request.namespace_(), "namespace", limits); !s.ok()) {
+    return s;
+  }
   if (static_cast<int>(request.description().size()) > limits.max_string_length) {
     return Invalid("description",
                    "longer than " + std::to_string(limits.max_string_length) + " characters");

@@ -16,7 +16,7 @@ add_library(sightline_http_gateway
 target_include_directories(sightline_http_gateway PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sightline_http_gateway
   PUBLIC sightline_requests sightline_forwarded_call gRPC::grpc++ PkgConfig::HTTPLIB OpenSSL::SSL
-  PRIVATE Threads::Threads sightline_warnings)
+  PRIVATE nlohmann_json::nlohmann_json Threads::Threads sightline_warnings)
 
 # sightlined: gRPC services around core/ and storage/.
 add_library(sightline_server

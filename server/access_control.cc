@@ -57,7 +57,7 @@ grpc::Status AccessControl::Check(const grpc::ServerContext& context, Caller& ca
     return {grpc::StatusCode::INTERNAL, "no access rule for " + std::string(method)};
   }
   if (!options_.enabled) {
-    caller = Caller{"", v1::ROLE_ADMIN, std::string(kOpenNamespace)};
+    caller = Caller{"", v1::ROLE_ADMIN, std::string(kOpenNamespace), true};
     return grpc::Status::OK;
   }
   const std::optional<std::string_view> secret = BearerSecret(context);
@@ -86,7 +86,14 @@ grpc::Status AccessControl::Check(const grpc::ServerContext& context, Caller& ca
             std::string(method) + " needs role " + std::string(auth::RoleName(*required)) +
                 "; token " + token.id() + " has role " + std::string(auth::RoleName(token.role()))};
   }
-  caller = Caller{token.id(), token.role(), token.namespace_()};
+  const bool all_namespaces = token.namespace_() == auth::kAllNamespaces;
+  if (all_namespaces && !auth::ManagesTokens(method)) {
+    return {grpc::StatusCode::PERMISSION_DENIED,
+            std::string(method) + ": token " + token.id() +
+                " manages the tokens of all namespaces and works in none; call it with a token "
+                "of the namespace"};
+  }
+  caller = Caller{token.id(), token.role(), token.namespace_(), all_namespaces};
   return grpc::Status::OK;
 }
 

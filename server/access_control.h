@@ -30,6 +30,13 @@ struct Caller {
   std::string token_id;  // empty when auth is off
   v1::Role role = v1::ROLE_UNSPECIFIED;
   std::string space;  // the namespace ("namespace" is a keyword)
+  // Whose tokens it may manage: its namespace's, or every namespace's (a
+  // token of auth::kAllNamespaces, and every caller when auth is off).
+  bool all_namespaces = false;
+
+  bool Administers(std::string_view token_space) const {
+    return all_namespaces || token_space == space;
+  }
 };
 
 class AccessControl {
@@ -49,10 +56,12 @@ class AccessControl {
   // Fills `caller` and returns OK if the call may go on. UNAUTHENTICATED if
   // it has no token, a malformed, unknown or revoked one, or the wrong key;
   // PERMISSION_DENIED if the token's role may not call the call's method
-  // (as RpcInterceptor tagged it; auth/access_policy.h has the roles);
+  // (as RpcInterceptor tagged it; auth/access_policy.h has the roles), or if
+  // a token of all namespaces calls anything but AdminService;
   // RESOURCE_EXHAUSTED if the token is over its request rate; UNAVAILABLE if
   // the store cannot be asked; INTERNAL for a method without an access rule.
-  // With auth off every call is an admin's in kOpenNamespace.
+  // With auth off every call is an admin's in kOpenNamespace, managing the
+  // tokens of every namespace.
   grpc::Status Check(const grpc::ServerContext& context, Caller& caller);
 
   // Forgets a token revoked through this server, so its next use is refused.

@@ -1,10 +1,13 @@
 // AdminService: access tokens. The secret leaves the server once, in the
-// CreateToken answer; logs name tokens by id only.
+// CreateToken answer; logs name tokens by id only. An admin manages the
+// tokens of its own namespace; another namespace's tokens are absent to it,
+// as its other records are.
 
 #include "auth/access_policy.h"
 #include "auth/token_secret.h"
 #include "requests/grpc_status.h"
 #include "server/services.h"
+#include "storage/token_rules.h"
 
 namespace sightline::server {
 
@@ -13,6 +16,16 @@ grpc::Status AdminService::CreateToken(grpc::ServerContext* context,
                                        v1::CreateTokenResponse* response) {
   return Serve(c_, *context, [&](const Call& call) -> grpc::Status {
     if (auto s = requests::ValidateCreateToken(*request, c_.limits); !s.ok()) return s;
+    if (request->namespace_() == auth::kAllNamespaces) {
+      return {grpc::StatusCode::PERMISSION_DENIED,
+              "namespace: a token of all namespaces is made on the store only (sightline admin "
+              "token create --all-namespaces --store URL)"};
+    }
+    if (!call.caller.Administers(request->namespace_())) {
+      return {grpc::StatusCode::PERMISSION_DENIED,
+              "namespace: token " + call.caller.token_id + " manages the tokens of namespace " +
+                  call.caller.space + " only, not of " + request->namespace_()};
+    }
     const std::optional<auth::IssuedSecret> issued = auth::IssueSecret();
     if (!issued.has_value()) {
       return {grpc::StatusCode::INTERNAL, "no randomness for a new token"};
@@ -33,9 +46,10 @@ grpc::Status AdminService::CreateToken(grpc::ServerContext* context,
 grpc::Status AdminService::ListTokens(grpc::ServerContext* context,
                                       const v1::ListTokensRequest* request,
                                       v1::ListTokensResponse* response) {
-  return Serve(c_, *context, [&](const Call&) -> grpc::Status {
+  return Serve(c_, *context, [&](const Call& call) -> grpc::Status {
     if (request->page_size() < 0) return requests::Invalid("page_size", "must not be negative");
-    auto page = c_.store.ListTokens({request->page_size(), request->page_token()});
+    auto page = c_.store.ListTokens(call.caller.all_namespaces ? "" : call.caller.space,
+                                    {request->page_size(), request->page_token()});
     if (!page.ok()) return requests::ToGrpc(page.status());
     for (auto& token : page->items) *response->add_tokens() = std::move(token);
     response->set_next_page_token(page->next_page_token);
@@ -48,6 +62,11 @@ grpc::Status AdminService::RevokeToken(grpc::ServerContext* context,
                                        v1::RevokeTokenResponse* response) {
   return Serve(c_, *context, [&](const Call& call) -> grpc::Status {
     if (auto s = requests::ValidateId(request->id(), "id", c_.limits); !s.ok()) return s;
+    auto stored = c_.store.GetToken(request->id());
+    if (!stored.ok()) return requests::ToGrpc(stored.status());
+    if (!call.caller.Administers(stored->token().namespace_())) {
+      return requests::ToGrpc(storage::TokenNotFound(request->id()));
+    }
     auto revoked = c_.store.RevokeToken(request->id());
     if (!revoked.ok()) return requests::ToGrpc(revoked.status());
     c_.access.Forget(request->id());

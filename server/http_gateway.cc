@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <nlohmann/json.hpp>
 
 #include "requests/http_transcoder.h"
 #include "server/forwarded_call.h"
@@ -99,7 +100,7 @@ class HttpGateway::Router : public httplib::Server {
 };
 
 HttpGateway::HttpGateway(std::shared_ptr<grpc::Channel> channel, Metrics& metrics,
-                         std::function<bool()> ready, Options options)
+                         std::function<Readiness()> ready, Options options)
     : channel_(std::move(channel)),
       metrics_(metrics),
       ready_(std::move(ready)),
@@ -166,9 +167,12 @@ HttpGateway::HttpGateway(std::shared_ptr<grpc::Channel> channel, Metrics& metric
     res.set_content("{\"status\":\"ok\"}", kJson);
   });
   http.Get("/readyz", [this](const httplib::Request&, httplib::Response& res) {
-    const bool ready = ready_();
-    res.status = ready ? 200 : 503;
-    res.set_content(ready ? "{\"status\":\"ready\"}" : "{\"status\":\"not ready\"}", kJson);
+    const Readiness readiness = ready_();
+    res.status = readiness.ready ? 200 : 503;
+    nlohmann::ordered_json body = {{"status", readiness.ready ? "ready" : "not ready"}};
+    if (!readiness.problems.empty()) body["problems"] = readiness.problems;
+    res.set_content(body.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace),
+                    kJson);
   });
   http.Get("/metrics", [this](const httplib::Request&, httplib::Response& res) {
     res.set_content(metrics_.Render(), "text/plain; version=0.0.4");

@@ -29,6 +29,13 @@ namespace sightline::server {
 
 class HttpGateway {
  public:
+  // What /readyz answers: 200 when ready, 503 when not, and the problems
+  // that do not stop the server from serving (damaged models).
+  struct Readiness {
+    bool ready = false;
+    std::vector<std::string> problems;
+  };
+
   struct Options {
     // Address, connection caps and time limits, TLS. `configure_tls` is
     // kept for the gateway's lifetime (it may own what the context points to).
@@ -45,8 +52,8 @@ class HttpGateway {
   };
 
   // `ready` answers /readyz; `channel` reaches this process's gRPC server.
-  HttpGateway(std::shared_ptr<grpc::Channel> channel, Metrics& metrics, std::function<bool()> ready,
-              Options options);
+  HttpGateway(std::shared_ptr<grpc::Channel> channel, Metrics& metrics,
+              std::function<Readiness()> ready, Options options);
   ~HttpGateway();
   HttpGateway(const HttpGateway&) = delete;
   HttpGateway& operator=(const HttpGateway&) = delete;
@@ -65,7 +72,7 @@ class HttpGateway {
 
   std::shared_ptr<grpc::Channel> channel_;
   Metrics& metrics_;
-  std::function<bool()> ready_;
+  std::function<Readiness()> ready_;
   Options options_;
   std::unique_ptr<Router> router_;
   HttpListener listener_;

@@ -10,6 +10,7 @@
 #include "convert/proto_conversion.h"
 #include "convert/request_conversion.h"
 #include "core/learner.h"
+#include "storage/model_rules.h"
 
 namespace sightline::server {
 namespace {
@@ -198,6 +199,13 @@ void JobRunner::Run(v1::Job job) {
   convert::ToProto(learned.model(), model);
   convert::ToProto(learned.summary, *model.mutable_summary());
   model.set_job_id(job.id());
+  // What recognition could not read safely is not written (issue 18: huge
+  // inputs once made every relation NaN).
+  if (const storage::Status content = storage::CheckModelContent(model); !content.ok()) {
+    return Fail(
+        job, grpc::StatusCode::INTERNAL,
+        "learning produced a model that cannot be stored, nothing written: " + content.message());
+  }
   job.set_state(v1::JOB_STATE_SUCCEEDED);
   job.mutable_progress()->set_stage("done");
   job.mutable_progress()->set_fraction(1.0);

@@ -168,8 +168,9 @@ StatusOr<v1::Token> MeteredModelStore::PutToken(const v1::StoredToken& token) {
 StatusOr<v1::StoredToken> MeteredModelStore::GetToken(std::string_view id) {
   return Timed("GetToken", [&] { return store_.GetToken(id); });
 }
-StatusOr<Page<v1::Token>> MeteredModelStore::ListTokens(const PageRequest& page) {
-  return Timed("ListTokens", [&] { return store_.ListTokens(page); });
+StatusOr<Page<v1::Token>> MeteredModelStore::ListTokens(std::string_view space,
+                                                        const PageRequest& page) {
+  return Timed("ListTokens", [&] { return store_.ListTokens(space, page); });
 }
 StatusOr<v1::Token> MeteredModelStore::RevokeToken(std::string_view id) {
   return Timed("RevokeToken", [&] { return store_.RevokeToken(id); });

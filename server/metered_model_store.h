@@ -65,7 +65,8 @@ class MeteredModelStore final : public storage::ModelStore {
       std::chrono::system_clock::time_point delete_before) override;
   storage::StatusOr<v1::Token> PutToken(const v1::StoredToken& token) override;
   storage::StatusOr<v1::StoredToken> GetToken(std::string_view id) override;
-  storage::StatusOr<storage::Page<v1::Token>> ListTokens(const storage::PageRequest& page) override;
+  storage::StatusOr<storage::Page<v1::Token>> ListTokens(std::string_view space,
+                                                         const storage::PageRequest& page) override;
   storage::StatusOr<v1::Token> RevokeToken(std::string_view id) override;
 
   storage::Status CheckIntegrity() override;

@@ -21,11 +21,13 @@ storage::StatusOr<std::map<std::string, int64_t>> ModelCache::Latest(const std::
   if (generation != generation_ || writes_running_ > 0) return *latest;
   latest_[space] = Newest{*latest, std::chrono::steady_clock::now()};
   // Versions no longer in the store (deleted) leave the cache too.
-  std::erase_if(entries_, [&](const auto& entry) {
+  const auto gone = [&](const auto& entry) {
     if (entry.first.space != space) return false;
     auto it = latest->find(entry.first.name);
     return it == latest->end() || entry.first.version > it->second;
-  });
+  };
+  std::erase_if(entries_, gone);
+  std::erase_if(damaged_, gone);
   return *latest;
 }
 
@@ -45,6 +47,15 @@ storage::StatusOr<std::shared_ptr<const ModelCache::Entry>> ModelCache::Get(
     if (auto it = entries_.find({space, name, version}); it != entries_.end()) return it->second;
   }
   auto model = store_.GetModel(space, name, version, /*full=*/true);
+  if (model.status().code() == storage::Code::kDataLoss) {
+    std::lock_guard lock(mutex_);
+    if (damaged_.emplace(Key{space, name, version}, model.status().message()).second) {
+      log_.Error("model.damaged", {{"namespace", space},
+                                   {"model", name},
+                                   {"version", version},
+                                   {"error", model.status().message()}});
+    }
+  }
   if (!model.ok()) return model.status();
   // Compiling happens outside the lock; two threads may race to compile the
   // same model, and the first to finish wins.
@@ -70,6 +81,7 @@ ModelCache::WriteGuard::~WriteGuard() {
   --cache_.writes_running_;
   ++cache_.generation_;
   cache_.latest_.clear();
+  cache_.damaged_.clear();
   cache_.entries_
       .clear();  // writes are rare; recompiling is cheap next to serving a deleted version
 }
@@ -78,6 +90,16 @@ void ModelCache::Changed() {
   std::lock_guard lock(mutex_);
   ++generation_;
   latest_.clear();
+}
+
+std::vector<std::string> ModelCache::Damaged() const {
+  std::lock_guard lock(mutex_);
+  std::vector<std::string> damaged;
+  for (const auto& [key, why] : damaged_) {
+    damaged.push_back(key.space + "/" + key.name + " version " + std::to_string(key.version) +
+                      ": " + why);
+  }
+  return damaged;
 }
 
 size_t ModelCache::size() const {

@@ -2,7 +2,9 @@
 // Scene models compiled for recognition, kept in memory, per namespace. The
 // newest versions of a namespace's models are looked up in the store at most
 // once per refresh interval (and at once after this process wrote one), so a
-// model learned by another process is used within that interval.
+// model learned by another process is used within that interval. A version
+// whose stored record is damaged is remembered (and logged once) so that
+// /readyz and /metrics can name it while recognition skips it.
 
 #include <chrono>
 #include <cstdint>
@@ -10,8 +12,10 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "core/scene_recognizer.h"
+#include "server/logger.h"
 #include "sightline/v1/model.pb.h"
 #include "storage/model_store.h"
 
@@ -24,11 +28,11 @@ class ModelCache {
     core::SceneRecognizer recognizer;
   };
 
-  ModelCache(storage::ModelStore& store, std::chrono::milliseconds refresh)
-      : store_(store), refresh_(refresh) {}
+  ModelCache(storage::ModelStore& store, std::chrono::milliseconds refresh, Logger& log)
+      : store_(store), refresh_(refresh), log_(log) {}
 
   // The given version of `name` in namespace `space`, or the newest for
-  // version 0. NOT_FOUND if absent.
+  // version 0. NOT_FOUND if absent, DATA_LOSS if its record is damaged.
   storage::StatusOr<std::shared_ptr<const Entry>> Get(const std::string& space,
                                                       const std::string& name, int64_t version);
 
@@ -56,6 +60,9 @@ class ModelCache {
   void Changed();
 
   size_t size() const;
+  // The damaged versions met since the newest versions were last read, as
+  // "<namespace>/<name> version <n>: <why>".
+  std::vector<std::string> Damaged() const;
 
  private:
   storage::ModelStore& store_;
@@ -71,7 +78,9 @@ class ModelCache {
     std::map<std::string, int64_t> versions;
     std::chrono::steady_clock::time_point read_at;
   };
+  Logger& log_;
   std::map<Key, std::shared_ptr<const Entry>> entries_;
+  std::map<Key, std::string> damaged_;    // why each is unreadable
   std::map<std::string, Newest> latest_;  // by namespace; cleared to invalidate
   // Bumped when a write starts and when it ends; a read caches its answer
   // only if no write started or ended while it ran and none is running.

@@ -2,6 +2,7 @@
 
 #include "requests/grpc_status.h"
 #include "server/services.h"
+#include "storage/model_rules.h"
 
 namespace sightline::server {
 namespace {
@@ -180,43 +181,7 @@ grpc::Status ModelService::ImportModel(grpc::ServerContext* context,
   return Serve(c_, *context, [&](const Call& call) -> grpc::Status {
     const v1::SceneModel& model = request->model();
     if (auto s = requests::ValidateName(model.name(), "model.name", c_.limits); !s.ok()) return s;
-    if (model.isms_size() == 0)
-      return {grpc::StatusCode::INVALID_ARGUMENT, "model.isms: must not be empty"};
-    // Indices must stay inside the model, or recognition would read out of bounds.
-    const int objects = model.objects_size();
-    for (int i = 0; i < model.isms_size(); ++i) {
-      const auto& ism = model.isms(i);
-      const std::string path = "model.isms[" + std::to_string(i) + "]";
-      if (ism.reference_object() < 0 || ism.reference_object() >= objects) {
-        return {grpc::StatusCode::INVALID_ARGUMENT, path + ".reference_object: out of range"};
-      }
-      if (ism.anchor_object() < -1 || ism.anchor_object() >= objects) {
-        return {grpc::StatusCode::INVALID_ARGUMENT, path + ".anchor_object: out of range"};
-      }
-      if (ism.parent() >= i || (i > 0 && ism.parent() < 0) || (i == 0 && ism.parent() != -1)) {
-        return {grpc::StatusCode::INVALID_ARGUMENT,
-                path + ".parent: must name an earlier ISM (-1 for the root)"};
-      }
-      for (int m = 0; m < ism.members_size(); ++m) {
-        const auto& member = ism.members(m);
-        const std::string mpath = path + ".members[" + std::to_string(m) + "]";
-        const bool sub = member.node_case() == v1::IsmMember::kSubIsm;
-        if (sub && (member.sub_ism() <= i || member.sub_ism() >= model.isms_size())) {
-          return {grpc::StatusCode::INVALID_ARGUMENT, mpath + ".sub_ism: must name a later ISM"};
-        }
-        if (!sub && (member.object() < 0 || member.object() >= objects)) {
-          return {grpc::StatusCode::INVALID_ARGUMENT, mpath + ".object: out of range"};
-        }
-        if (member.relations_size() % 7 != 0) {
-          return {grpc::StatusCode::INVALID_ARGUMENT,
-                  mpath + ".relations: must hold 7 numbers per pose"};
-        }
-        for (double v : member.relations()) {
-          if (!std::isfinite(v))
-            return {grpc::StatusCode::INVALID_ARGUMENT, mpath + ".relations: must be finite"};
-        }
-      }
-    }
+    if (auto s = storage::CheckModelContent(model); !s.ok()) return requests::ToGrpc(s);
     v1::SceneModel copy = model;
     copy.clear_version();
     auto stored = [&] {

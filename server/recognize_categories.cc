@@ -12,7 +12,10 @@ grpc::Status RecognizeCategories(const CallBudget& budget, ModelCache& cache,
                                  const std::vector<core::ObjectObservation>& objects,
                                  std::vector<RecognizedInstance>& out) {
   std::vector<std::string> categories = query.categories;
-  if (categories.empty()) {
+  // Over all models, a damaged one is skipped (the cache logs it once); a
+  // category asked for by name answers DATA_LOSS.
+  const bool all_models = categories.empty();
+  if (all_models) {
     auto latest = cache.Latest(query.space);
     if (!latest.ok()) return requests::ToGrpc(latest.status());
     for (const auto& [name, version] : *latest) categories.push_back(name);
@@ -23,6 +26,7 @@ grpc::Status RecognizeCategories(const CallBudget& budget, ModelCache& cache,
     const auto pinned = query.versions.find(name);
     const int64_t version = pinned == query.versions.end() ? 0 : pinned->second;
     auto entry = cache.Get(query.space, name, version);
+    if (all_models && entry.status().code() == storage::Code::kDataLoss) continue;
     if (!entry.ok()) {
       if (entry.status().code() == storage::Code::kNotFound) {
         return {grpc::StatusCode::NOT_FOUND,

@@ -47,7 +47,7 @@ class ServiceSet {
              std::atomic<bool>& shutting_down)
       : store(std::move(opened)),
         metered_store(*store, metrics),
-        cache(metered_store, o.model_refresh),
+        cache(metered_store, o.model_refresh, log),
         jobs(metered_store, cache, log,
              {o.worker_id, o.learn_workers, o.selection_threads, o.job_lease,
               std::chrono::milliseconds(500), symmetries}),
@@ -105,6 +105,11 @@ class ServiceSet {
     metrics.AddCallback("sightline_model_cache_models", "Model versions loaded for recognition.",
                         "gauge", [this] {
                           return Samples{{"", double(cache.size())}};
+                        });
+    metrics.AddCallback("sightline_models_damaged",
+                        "Model versions whose stored record is damaged; recognition skips them.",
+                        "gauge", [this] {
+                          return Samples{{"", double(cache.Damaged().size())}};
                         });
     metrics.AddCallback("sightline_streams_open", "Streaming calls open now, of --max-streams.",
                         "gauge", [this] {
@@ -233,10 +238,12 @@ Sightlined::StartError Sightlined::Start() {
     grpc::ChannelArguments arguments;
     arguments.SetMaxReceiveMessageSize(-1);
     arguments.SetMaxSendMessageSize(-1);
-    // Ready: not shutting down and the store answers.
+    // Ready: not shutting down and the store answers. Damaged models are
+    // named but do not make it unready: every other model still answers.
     auto ready = [this] {
-      return !shutting_down_ &&
-             services_->store->LatestModelVersions(storage::kDefaultNamespace).ok();
+      return HttpGateway::Readiness{
+          !shutting_down_ && services_->store->LatestModelVersions(storage::kDefaultNamespace).ok(),
+          services_->cache.Damaged()};
     };
     HttpGateway::Options gateway;
     gateway.listener.listen = o.http_listen;

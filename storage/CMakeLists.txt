@@ -1,6 +1,7 @@
 # ModelStore and its backends. SQL stays inside storage/sqlite/ and storage/postgres/.
 add_library(sightline_storage
   job_rules.cc
+  model_rules.cc
   open_model_store.cc
   page_token.cc
   postgres/connection.cc

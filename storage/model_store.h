@@ -109,8 +109,9 @@ class ModelStore {
                                             int64_t version, bool full) = 0;
 
   // BASIC views ordered by name; the newest version of every model when
-  // `name` is empty, else every version of that model, newest first.
-  // DATA_LOSS if a listed model fails its checksum.
+  // `name` is empty, else every version of that model, newest first. A
+  // version whose record fails its checksum is listed with only its name,
+  // version and creation time, and `damage` set.
   virtual StatusOr<Page<v1::SceneModel>> ListModels(std::string_view space, std::string_view name,
                                                     const PageRequest& page) = 0;
 
@@ -244,8 +245,9 @@ class ModelStore {
   // if no token has this id, DATA_LOSS if its row is unreadable.
   virtual StatusOr<v1::StoredToken> GetToken(std::string_view id) = 0;
 
-  // Tokens (without salt and hash), oldest first, revoked ones included.
-  virtual StatusOr<Page<v1::Token>> ListTokens(const PageRequest& page) = 0;
+  // Tokens (without salt and hash) of namespace `space`, or of every
+  // namespace if `space` is empty; oldest first, revoked ones included.
+  virtual StatusOr<Page<v1::Token>> ListTokens(std::string_view space, const PageRequest& page) = 0;
 
   // Marks the token revoked at now and returns it; a revoked token is
   // returned unchanged. NOT_FOUND if no token has this id.

@@ -259,6 +259,20 @@ StatusOr<std::string> PrepareModel(v1::SceneModel& model, std::string_view space
   return bytes;
 }
 
+v1::SceneModel ListedModel(std::string_view space, std::string_view name, int64_t version,
+                           int64_t created_at_us, std::string_view sha256,
+                           const std::string& bytes) {
+  auto model = VerifyModel(space, name, version, created_at_us, sha256, bytes, false);
+  if (model.ok()) return *std::move(model);
+  v1::SceneModel damaged;
+  damaged.set_name(std::string(name));
+  damaged.set_version(version);
+  *damaged.mutable_created_at() = MicrosToTimestamp(created_at_us);
+  damaged.set_namespace_(std::string(space));
+  damaged.set_damage(std::string(model.status().message()));
+  return damaged;
+}
+
 StatusOr<v1::SceneModel> VerifyModel(std::string_view space, std::string_view name, int64_t version,
                                      int64_t created_at_us, std::string_view sha256,
                                      const std::string& bytes, bool full) {

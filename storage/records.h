@@ -149,6 +149,13 @@ StatusOr<v1::SceneModel> VerifyModel(std::string_view space, std::string_view na
                                      int64_t created_at_us, std::string_view sha256,
                                      const std::string& bytes, bool full);
 
+// The BASIC view of a stored row for a listing: VerifyModel's, or, when the
+// row is damaged (DATA_LOSS), its name, version and creation time with
+// `damage` saying why, so that one bad row does not hide every other model.
+v1::SceneModel ListedModel(std::string_view space, std::string_view name, int64_t version,
+                           int64_t created_at_us, std::string_view sha256,
+                           const std::string& bytes);
+
 // NOT_FOUND for `name` version `version`, or for the name at version 0.
 Status ModelNotFound(std::string_view name, int64_t version);
 

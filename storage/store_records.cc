@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "storage/model_rules.h"
 #include "storage/model_store.h"
 #include "storage/records.h"
 #include "storage/status_macros.h"
@@ -56,6 +57,8 @@ Status CheckImportRecord(const v1::StoreRecord& record, int64_t index) {
       SIGHTLINE_ASSIGN_OR_RETURN(const std::string sha256, Sha256Hex(bytes));
       if (sha256 != model.sha256())
         return Bad(index, what, Code::kDataLoss, "content does not match its sha256");
+      if (Status content = CheckModelContent(model); !content.ok())
+        return Bad(index, what, content.code(), content.message());
       return Status::Ok();
     }
     case v1::StoreRecord::kModelCounter:

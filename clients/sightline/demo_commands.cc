@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "clients/sightline/commands.h"
+#include "clients/sightline/demonstration_listing.h"
 #include "clients/sightline/print.h"
 #include "sightline/v1/demonstration.grpc.pb.h"
 
@@ -17,24 +18,10 @@ struct DemoOptions {
 };
 
 void ListDemonstrations(Session& session, const DemoOptions& options) {
-  auto stub = v1::DemonstrationService::NewStub(session.Channel());
   v1::ListDemonstrationsResponse all;
-  v1::ListDemonstrationsRequest request;
-  request.set_category(options.category);
-  request.set_page_size(1000);
-  do {
-    grpc::ClientContext context;
-    session.SetDeadline(context);
-    v1::ListDemonstrationsResponse page;
-    if (const auto status = stub->ListDemonstrations(&context, request, &page); !status.ok()) {
-      throw RpcError(status);
-    }
-    for (auto& demonstration : *page.mutable_demonstrations()) {
-      *all.add_demonstrations() = std::move(demonstration);
-    }
-    request.set_page_token(page.next_page_token());
-  } while (!request.page_token().empty());
-
+  for (auto& demonstration : ListAllDemonstrations(session, options.category)) {
+    *all.add_demonstrations() = std::move(demonstration);
+  }
   if (session.options.json) {
     std::cout << ToJson(all);
   } else {

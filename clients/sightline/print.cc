@@ -360,12 +360,21 @@ std::string FormatLearnSummary(const v1::LearnSummary& s) {
 std::string FormatModelTable(const std::vector<v1::SceneModel>& models) {
   if (models.empty()) return "no models\n";
   Rows rows = {{"NAME", "VERSION", "OBJECTS", "ISMS", "STRATEGY", "CREATED"}};
+  std::string damaged;
   for (const auto& m : models) {
+    if (!m.damage().empty()) {
+      rows.push_back(
+          {m.name(), std::to_string(m.version()), "-", "-", "DAMAGED", Time(m.created_at())});
+      damaged += m.name() + " version " + std::to_string(m.version()) + ": " + m.damage() + "\n";
+      continue;
+    }
     rows.push_back({m.name(), std::to_string(m.version()), std::to_string(m.objects_size()),
                     std::to_string(m.isms_size()), StrategyText(m.summary().strategy()),
                     Time(m.created_at())});
   }
-  return Table(rows);
+  if (damaged.empty()) return Table(rows);
+  return Table(rows) + "\nDAMAGED (recognition skips them; sightline admin check tells more):\n" +
+         damaged;
 }
 
 std::string FormatModel(const v1::SceneModel& model) {

@@ -26,6 +26,7 @@ struct TokenOptions {
   std::string store;  // --store, else SIGHTLINE_STORE; empty: through the server
   std::string role;
   std::string space;
+  bool all_namespaces = false;  // --all-namespaces: space becomes auth::kAllNamespaces
   std::string description;
   std::string id;
 };
@@ -61,10 +62,21 @@ std::string Describe(const v1::Token& token) {
 void Create(Session& session, const TokenOptions& options) {
   v1::CreateTokenRequest request;
   request.set_role(kRoles.at(options.role));
-  request.set_namespace_(options.space);
+  request.set_namespace_(options.all_namespaces ? std::string(auth::kAllNamespaces)
+                                                : options.space);
   request.set_description(options.description);
   v1::CreateTokenResponse response;
-  if (const std::string url = StoreUrl(options); !url.empty()) {
+  const std::string url = StoreUrl(options);
+  if (!options.all_namespaces && options.space.empty()) {
+    throw CommandError(kExitUsage, "INVALID_ARGUMENT",
+                       "--namespace: required (or --all-namespaces)");
+  }
+  if (options.all_namespaces && (options.role != "admin" || url.empty())) {
+    throw CommandError(kExitUsage, "INVALID_ARGUMENT",
+                       "--all-namespaces: makes an admin token on the store only (--role admin "
+                       "--store URL)");
+  }
+  if (!url.empty()) {
     if (auto s = requests::ValidateCreateToken(request, requests::Limits{}); !s.ok()) {
       throw CommandError(kExitUsage, "INVALID_ARGUMENT", "--" + s.error_message());
     }
@@ -101,7 +113,7 @@ void List(Session& session, const TokenOptions& options) {
   do {
     v1::ListTokensResponse page;
     if (store) {
-      auto listed = OrThrow(store->ListTokens({1000, page_token}));
+      auto listed = OrThrow(store->ListTokens("", {1000, page_token}));
       for (auto& token : listed.items) *page.add_tokens() = std::move(token);
       page.set_next_page_token(listed.next_page_token);
     } else {
@@ -166,7 +178,12 @@ void AddTokenCommands(CLI::App& admin, Session& session) {
   create->add_option("--role", options->role, "robot | trainer | admin")
       ->required()
       ->check(CLI::IsMember({"robot", "trainer", "admin"}));
-  create->add_option("--namespace", options->space, "the namespace the token works in")->required();
+  auto* space =
+      create->add_option("--namespace", options->space, "the namespace the token works in");
+  auto* all = create->add_flag("--all-namespaces", options->all_namespaces,
+                               "an admin token that manages the tokens of every namespace and "
+                               "reads no data (on the store only)");
+  space->excludes(all);
   create->add_option("--description", options->description, "who or what holds it");
   AddToken(*token, session, "list", "List tokens (never their secrets)", options, List);
   AddToken(*token, session, "revoke", "Revoke a token; it is refused from then on", options, Revoke)

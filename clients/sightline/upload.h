@@ -2,6 +2,7 @@
 // The upload path shared by `upload` and `import-asr`: preparing the
 // demonstrations of a file and streaming each to UploadDemonstration.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,20 @@ void AddObjectTypesFromDatabase(const std::vector<v1::ObjectType>& database,
 // for an override with several scenes.
 void AssignIdempotencyKeys(const std::string& key_override,
                            std::vector<formats::DemonstrationUpload>* scenes);
+
+// What uploading a file does with each of its scenes, decided from the
+// namespace's stored demonstrations before anything is sent, so that an
+// upload stores all of a file or nothing of it.
+struct UploadPlan {
+  // Per scene: the stored demonstration that holds its idempotency key with
+  // the same category, object types and snapshots (the source may differ:
+  // the same demonstrations in another file), or nullopt to upload it.
+  std::vector<std::optional<v1::Demonstration>> stored;
+  // One line for each scene whose key is stored with other content.
+  std::vector<std::string> conflicts;
+};
+UploadPlan PlanUpload(const std::vector<formats::DemonstrationUpload>& scenes,
+                      const std::vector<v1::Demonstration>& stored);
 
 // The messages of one UploadDemonstration stream: the header, then batches of
 // at most kSnapshotsPerBatch snapshots.

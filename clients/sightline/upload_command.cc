@@ -8,15 +8,19 @@
 #include <cstdint>
 #include <functional>
 #include <iostream>
+#include <map>
 #include <memory>
+#include <optional>
 #include <set>
 
 #include "clients/sightline/commands.h"
+#include "clients/sightline/demonstration_listing.h"
 #include "clients/sightline/print.h"
 #include "clients/sightline/session.h"
 #include "clients/sightline/upload.h"
 #include "formats/asr_recording.h"
 #include "sightline/v1/demonstration.grpc.pb.h"
+#include "storage/records.h"
 
 namespace sightline::cli {
 namespace {
@@ -84,6 +88,27 @@ std::vector<formats::DemonstrationUpload> WithFileErrors(
   }
 }
 
+// Deletes the demonstrations an upload that failed part-way had stored, so
+// that it stores nothing; says what it did, to follow the error.
+std::string RemoveUploaded(Session& session, const std::vector<std::string>& ids) {
+  if (ids.empty()) return "; nothing uploaded";
+  auto stub = v1::DemonstrationService::NewStub(session.Channel());
+  std::string kept;
+  for (auto id = ids.rbegin(); id != ids.rend(); ++id) {
+    grpc::ClientContext context;
+    session.SetDeadline(context);
+    v1::DeleteDemonstrationRequest request;
+    request.set_id(*id);
+    v1::DeleteDemonstrationResponse response;
+    if (const auto status = stub->DeleteDemonstration(&context, request, &response); !status.ok()) {
+      kept += (kept.empty() ? "" : ", ") + *id + " (" + status.error_message() + ")";
+    }
+  }
+  if (!kept.empty()) return "; could not remove what this upload stored: " + kept;
+  return "; nothing uploaded (removed the " + std::to_string(ids.size()) +
+         " demonstrations this upload had stored)";
+}
+
 struct UploadOptions {
   std::string file;
   std::string object_db;
@@ -105,14 +130,35 @@ void UploadAll(Session& session, const UploadOptions& options,
   }
   AssignIdempotencyKeys(options.idempotency_key, &scenes);
 
-  std::vector<v1::Demonstration> uploaded;
-  for (const auto& scene : scenes) {
-    uploaded.push_back(UploadDemonstration(session, scene));
-    if (!session.options.json) std::cout << FormatDemonstrationLine(uploaded.back()) << std::flush;
+  const UploadPlan plan = PlanUpload(scenes, ListAllDemonstrations(session, ""));
+  if (!plan.conflicts.empty()) {
+    std::string lines;
+    for (const std::string& conflict : plan.conflicts) lines += "\n  " + conflict;
+    throw CommandError(kExitRejected, "ALREADY_EXISTS",
+                       options.file + ": nothing uploaded:" + lines);
+  }
+  std::vector<v1::Demonstration> results;
+  std::vector<std::string> created;
+  for (std::size_t i = 0; i < scenes.size(); ++i) {
+    if (plan.stored[i].has_value()) {
+      results.push_back(*plan.stored[i]);
+      if (!session.options.json) {
+        std::cout << "already stored as " << FormatDemonstrationLine(results.back()) << std::flush;
+      }
+      continue;
+    }
+    try {
+      results.push_back(UploadDemonstration(session, scenes[i]));
+    } catch (const CommandError& e) {
+      throw CommandError(e.exit_code(), e.code(),
+                         std::string(e.what()) + RemoveUploaded(session, created));
+    }
+    created.push_back(results.back().id());
+    if (!session.options.json) std::cout << FormatDemonstrationLine(results.back()) << std::flush;
   }
   if (session.options.json) {
     std::vector<const google::protobuf::Message*> messages;
-    for (const auto& demonstration : uploaded) messages.push_back(&demonstration);
+    for (const auto& demonstration : results) messages.push_back(&demonstration);
     std::cout << ToJsonList("demonstrations", messages);
   }
 }
@@ -166,6 +212,45 @@ void AssignIdempotencyKeys(const std::string& key_override,
       scene.header.set_idempotency_key(DefaultIdempotencyKey(scene));
     }
   }
+}
+
+UploadPlan PlanUpload(const std::vector<formats::DemonstrationUpload>& scenes,
+                      const std::vector<v1::Demonstration>& stored) {
+  std::map<std::string, const v1::Demonstration*> by_key;
+  for (const v1::Demonstration& demonstration : stored) {
+    if (!demonstration.idempotency_key().empty()) {
+      by_key.emplace(demonstration.idempotency_key(), &demonstration);
+    }
+  }
+  UploadPlan plan;
+  for (const formats::DemonstrationUpload& scene : scenes) {
+    std::optional<v1::Demonstration>& same = plan.stored.emplace_back();
+    const auto found = by_key.find(scene.header.idempotency_key());
+    if (found == by_key.end()) continue;
+    // Compared as the server compares a retry, with the same checksum.
+    v1::Demonstration upload;
+    upload.set_category(scene.header.category());
+    upload.set_source(found->second->source());
+    *upload.mutable_object_types() = scene.header.object_types();
+    for (const v1::Snapshot& snapshot : scene.snapshots) *upload.add_snapshots() = snapshot;
+    auto blobs = storage::DemonstrationBlobsOf(upload);
+    auto sha256 = blobs.ok() ? storage::Sha256Hex(blobs->snapshots) : blobs.status();
+    if (!sha256.ok()) throw CommandError(kExitServerError, "INTERNAL", sha256.status().message());
+    upload.set_sha256(*sha256);
+    const auto conflicts = storage::IdempotencyConflicts(*found->second, upload);
+    if (conflicts.ok() && conflicts->empty()) {
+      same = *found->second;
+      continue;
+    }
+    std::string fields;
+    for (const std::string& field : conflicts.ok() ? *conflicts : std::vector<std::string>{}) {
+      fields += (fields.empty() ? "" : ", ") + field;
+    }
+    plan.conflicts.push_back("category " + scene.header.category() + ": idempotency_key '" +
+                             scene.header.idempotency_key() + "' names " + found->second->id() +
+                             ", which differs in " + (fields.empty() ? "content" : fields));
+  }
+  return plan;
 }
 
 std::vector<v1::UploadDemonstrationRequest> UploadMessages(

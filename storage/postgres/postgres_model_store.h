@@ -75,7 +75,7 @@ class PostgresModelStore final : public ModelStore {
 
   StatusOr<v1::Token> PutToken(const v1::StoredToken& token) override;
   StatusOr<v1::StoredToken> GetToken(std::string_view id) override;
-  StatusOr<Page<v1::Token>> ListTokens(const PageRequest& page) override;
+  StatusOr<Page<v1::Token>> ListTokens(std::string_view space, const PageRequest& page) override;
   StatusOr<v1::Token> RevokeToken(std::string_view id) override;
 
   Status ExportRecords(const std::function<Status(const v1::StoreRecord&)>& sink) override;

@@ -30,8 +30,9 @@ StatusOr<v1::SceneModel> ReadModel(const Result& rows, int row, bool full) {
                      rows.Text(row, 3), rows.Bytes(row, 4), full);
 }
 
-StatusOr<v1::SceneModel> ReadBasicModel(const Result& rows, int row) {
-  return ReadModel(rows, row, false);
+StatusOr<v1::SceneModel> ReadListedModel(const Result& rows, int row) {
+  return ListedModel(rows.Text(row, 5), rows.Text(row, 0), rows.Int(row, 1), rows.Int(row, 2),
+                     rows.Text(row, 3), rows.Bytes(row, 4));
 }
 
 Status Notify(Connection& db, std::string_view name) {
@@ -110,7 +111,7 @@ StatusOr<Page<v1::SceneModel>> PostgresModelStore::ListModels(std::string_view s
                      " FROM models WHERE namespace = $1 AND name > $2"
                      " ORDER BY name, version DESC LIMIT $3"),
                  Params().Text(space).Text(after.value_or("")).Int(int64_t{size} + 1)));
-    return ReadPage<v1::SceneModel>(rows, size, ReadBasicModel, [](const Result& r, int row) {
+    return ReadPage<v1::SceneModel>(rows, size, ReadListedModel, [](const Result& r, int row) {
       return EncodePageToken(kNamesListing, r.Text(row, 0));
     });
   }
@@ -126,7 +127,7 @@ StatusOr<Page<v1::SceneModel>> PostgresModelStore::ListModels(std::string_view s
                                           .Text(name)
                                           .Int(before.value_or(std::numeric_limits<int64_t>::max()))
                                           .Int(int64_t{size} + 1)));
-  return ReadPage<v1::SceneModel>(rows, size, ReadBasicModel, [](const Result& r, int row) {
+  return ReadPage<v1::SceneModel>(rows, size, ReadListedModel, [](const Result& r, int row) {
     return EncodePageToken(kVersionsListing, r.Int(row, 1));
   });
 }

@@ -51,15 +51,17 @@ StatusOr<v1::StoredToken> PostgresModelStore::GetToken(std::string_view id) {
   return ReadToken(rows, 0);
 }
 
-StatusOr<Page<v1::Token>> PostgresModelStore::ListTokens(const PageRequest& page) {
+StatusOr<Page<v1::Token>> PostgresModelStore::ListTokens(std::string_view space,
+                                                         const PageRequest& page) {
   SIGHTLINE_ASSIGN_OR_RETURN(const std::optional<int64_t> after,
                              DecodeIntPageToken(kListing, page.page_token));
   const int size = EffectivePageSize(page);
   SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
   SIGHTLINE_ASSIGN_OR_RETURN(
       const Result rows,
-      db->Exec("SELECT id, body, seq FROM tokens WHERE seq > $1 ORDER BY seq LIMIT $2",
-               Params().Int(after.value_or(0)).Int(int64_t{size} + 1)));
+      db->Exec("SELECT id, body, seq FROM tokens WHERE seq > $1 AND ($3 = '' OR namespace = $3) "
+               "ORDER BY seq LIMIT $2",
+               Params().Int(after.value_or(0)).Int(int64_t{size} + 1).Text(space)));
   return ReadPage<v1::Token>(
       rows, size,
       [](const Result& r, int row) -> StatusOr<v1::Token> {

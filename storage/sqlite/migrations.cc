@@ -212,6 +212,18 @@ std::span<const Migration> Migrations() { return kMigrations; }
 Status Migrate(Connection& db) {
   Transaction txn(db);
   SIGHTLINE_RETURN_IF_ERROR(txn.Begin());
+  // Another program's database is left alone rather than given our tables.
+  {
+    Statement tables = db.Prepare(
+        "SELECT group_concat(name, ', '), SUM(name = 'schema_version') FROM sqlite_master "
+        "WHERE type = 'table' AND name NOT LIKE 'sqlite_%'");
+    SIGHTLINE_ASSIGN_OR_RETURN(const bool row, tables.Step());
+    if (row && !tables.Text(0).empty() && tables.Int(1) == 0) {
+      return Status(Code::kFailedPrecondition, "sqlite: not a Sightline store: it has tables (" +
+                                                   tables.Text(0).substr(0, 200) +
+                                                   ") but no schema_version");
+    }
+  }
   SIGHTLINE_RETURN_IF_ERROR(db.Exec(R"sql(
 CREATE TABLE IF NOT EXISTS schema_version (
   version       INTEGER PRIMARY KEY,

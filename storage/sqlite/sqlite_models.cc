@@ -27,7 +27,9 @@ StatusOr<v1::SceneModel> ReadModel(const Statement& row, bool full) {
                      full);
 }
 
-StatusOr<v1::SceneModel> ReadBasicModel(const Statement& row) { return ReadModel(row, false); }
+StatusOr<v1::SceneModel> ReadListedModel(const Statement& row) {
+  return ListedModel(row.Text(5), row.Text(0), row.Int(1), row.Int(2), row.Text(3), row.Blob(4));
+}
 
 }  // namespace
 
@@ -97,7 +99,7 @@ StatusOr<Page<v1::SceneModel>> SqliteModelStore::ListModels(std::string_view spa
         " ON m.namespace = ?3 AND m.name = newest.name AND m.version = newest.version"
         " ORDER BY m.name");
     query.Bind(1, after.value_or("")).Bind(2, int64_t{size} + 1).Bind(3, space);
-    return ReadPage<v1::SceneModel>(query, size, ReadBasicModel, [](const Statement& row) {
+    return ReadPage<v1::SceneModel>(query, size, ReadListedModel, [](const Statement& row) {
       return EncodePageToken(kNamesListing, row.Text(0));
     });
   }
@@ -112,7 +114,7 @@ StatusOr<Page<v1::SceneModel>> SqliteModelStore::ListModels(std::string_view spa
       .Bind(1, name)
       .Bind(2, before.value_or(std::numeric_limits<int64_t>::max()))
       .Bind(3, int64_t{size} + 1);
-  return ReadPage<v1::SceneModel>(query, size, ReadBasicModel, [](const Statement& row) {
+  return ReadPage<v1::SceneModel>(query, size, ReadListedModel, [](const Statement& row) {
     return EncodePageToken(kVersionsListing, row.Int(1));
   });
 }

@@ -52,14 +52,16 @@ StatusOr<v1::StoredToken> SqliteModelStore::GetToken(std::string_view id) {
   return ReadToken(query);
 }
 
-StatusOr<Page<v1::Token>> SqliteModelStore::ListTokens(const PageRequest& page) {
+StatusOr<Page<v1::Token>> SqliteModelStore::ListTokens(std::string_view space,
+                                                       const PageRequest& page) {
   SIGHTLINE_ASSIGN_OR_RETURN(const std::optional<int64_t> after,
                              DecodeIntPageToken(kListing, page.page_token));
   const int size = EffectivePageSize(page);
   std::lock_guard lock(mu_);
-  Statement query =
-      db_->Prepare("SELECT id, body, seq FROM tokens WHERE seq > ?1 ORDER BY seq LIMIT ?2");
-  query.Bind(1, after.value_or(0)).Bind(2, int64_t{size} + 1);
+  Statement query = db_->Prepare(
+      "SELECT id, body, seq FROM tokens WHERE seq > ?1 AND (?3 = '' OR namespace = ?3) "
+      "ORDER BY seq LIMIT ?2");
+  query.Bind(1, after.value_or(0)).Bind(2, int64_t{size} + 1).Bind(3, space);
   return ReadPage<v1::Token>(
       query, size,
       [](const Statement& row) -> StatusOr<v1::Token> {

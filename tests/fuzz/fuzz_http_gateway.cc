@@ -44,7 +44,11 @@ struct Backend {
     options.check_host = true;
     options.allowed_hosts = {"sightline.lab"};
     gateway = std::make_unique<HttpGateway>(
-        server->InProcessChannel(grpc::ChannelArguments()), metrics, [] { return true; }, options);
+        server->InProcessChannel(grpc::ChannelArguments()), metrics,
+        [] {
+          return HttpGateway::Readiness{true, {}};
+        },
+        options);
   }
   sightline::v1::RecognitionService::Service unimplemented;
   std::unique_ptr<grpc::Server> server;

@@ -61,7 +61,7 @@ add_executable(integration_tests
   tls_test.cc)
 target_link_libraries(integration_tests PRIVATE
   integration_fixture integration_grpc_std_proto sightline_requests sightline_forwarded_call
-  sightline_auth PkgConfig::HTTPLIB ZLIB::ZLIB sightline_test_support Eigen3::Eigen
+  sightline_auth PkgConfig::HTTPLIB ZLIB::ZLIB SQLite::SQLite3 sightline_test_support Eigen3::Eigen
   GTest::gtest_main sightline_warnings)
 add_dependencies(integration_tests sightline)  # the CLI they run
 # Each test starts its own server processes; run them one at a time so they

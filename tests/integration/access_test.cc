@@ -10,6 +10,7 @@
 #include <httplib.h>  // after Eigen-using headers: resolv.h defines _res
 
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -67,10 +68,21 @@ class Access : public ServerTest {
     return Trimmed(made.out);
   }
 
-  // The same through the server, with the admin token.
-  std::string CreateThroughServer(const std::string& role, const std::string& space) {
-    const CliResult made =
-        Cli({"--token", admin_, "admin", "token", "create", "--role", role, "--namespace", space});
+  // An admin token of every namespace, made on the store as the only place
+  // that makes one.
+  std::string CreateForAllNamespaces() {
+    const CliResult made = RawCli(
+        {"admin", "token", "create", "--role", "admin", "--all-namespaces", "--store", StoreUrl()});
+    EXPECT_EQ(made.code(), 0) << made.err;
+    return Trimmed(made.out);
+  }
+
+  // The same through the server, with an admin token (by default the
+  // fixture's, of namespace default).
+  std::string CreateThroughServer(const std::string& role, const std::string& space,
+                                  const std::string& by = "") {
+    const CliResult made = Cli({"--token", by.empty() ? admin_ : by, "admin", "token", "create",
+                                "--role", role, "--namespace", space});
     EXPECT_EQ(made.code(), 0) << made.err;
     return Trimmed(made.out);
   }
@@ -197,10 +209,11 @@ TEST_F(Access, ARobotRecognizesButCannotUploadLearnOrDelete) {
 // environments and sessions are absent for another team's tokens (NOT_FOUND,
 // the same as for what never existed), over the CLI, gRPC and HTTP.
 TEST_F(Access, NamespaceACannotListReadOrRecognizeWithNamespaceBsRecords) {
-  const std::string trainer_b = CreateThroughServer("trainer", "team-b");
-  const std::string robot_b = CreateThroughServer("robot", "team-b");
-  const std::string trainer_a = CreateThroughServer("trainer", "team-a");
-  const std::string robot_a = CreateThroughServer("robot", "team-a");
+  const std::string fleet = CreateForAllNamespaces();
+  const std::string trainer_b = CreateThroughServer("trainer", "team-b", fleet);
+  const std::string robot_b = CreateThroughServer("robot", "team-b", fleet);
+  const std::string trainer_a = CreateThroughServer("trainer", "team-a", fleet);
+  const std::string robot_a = CreateThroughServer("robot", "team-a", fleet);
   const std::string example = (kExamplesDir / "breakfast.json").string();
   ASSERT_EQ(Cli({"--token", trainer_b, "upload", example}).code(), 0);
   const CliResult learned =
@@ -362,7 +375,7 @@ TEST_F(Access, ATokenOverItsRateIsResourceExhaustedNamingTheLimitOverGrpcAndHttp
 }
 
 TEST_F(Access, TokensAreListedWithoutSecretsAndTheCliTakesOneFromTheEnvironment) {
-  const std::string robot = CreateThroughServer("robot", "lab");
+  const std::string robot = CreateThroughServer("robot", "default");
   const CliResult listed = Cli({"--token", admin_, "--json", "admin", "token", "list"});
   ASSERT_EQ(listed.code(), 0) << listed.err;
   EXPECT_EQ(listed.out.find(robot.substr(20)), std::string::npos) << "a key was listed";
@@ -370,7 +383,7 @@ TEST_F(Access, TokensAreListedWithoutSecretsAndTheCliTakesOneFromTheEnvironment)
   ASSERT_EQ(tokens.size(), 2u);
   EXPECT_EQ(tokens[1]["id"], IdOf(robot));
   EXPECT_EQ(tokens[1]["role"], "ROLE_ROBOT");
-  EXPECT_EQ(tokens[1]["namespace"], "lab");
+  EXPECT_EQ(tokens[1]["namespace"], "default");
   // What the store holds of a token is its hash, not its key.
   const CliResult dump =
       RunProgram({"/usr/bin/sqlite3", db_path().string(), ".dump tokens"}, dir());
@@ -385,6 +398,87 @@ TEST_F(Access, TokensAreListedWithoutSecretsAndTheCliTakesOneFromTheEnvironment)
                                          "--server", server().address(), "models"},
                                         dir());
   EXPECT_EQ(from_env.code(), 0) << from_env.err;
+}
+
+// Issue 18, item 12: an admin of one namespace made tokens in any other, and
+// so reached its data. Now another namespace's tokens are absent to it, and
+// the tokens of every namespace are managed by a token made on the store,
+// which reads no data itself.
+TEST_F(Access, AnAdminManagesOnlyItsNamespacesTokensAndAnAllNamespacesAdminNoData) {
+  const std::string fleet = CreateForAllNamespaces();
+  const std::string lab_admin = CreateThroughServer("admin", "lab", fleet);
+  const std::string lab_robot = CreateThroughServer("robot", "lab", lab_admin);
+  ASSERT_FALSE(lab_robot.empty());
+
+  const auto denied = [](const CliResult& result, const std::string& named) {
+    EXPECT_EQ(result.code(), 7) << result.err;
+    EXPECT_NE(result.err.find("PERMISSION_DENIED"), std::string::npos) << result.err;
+    EXPECT_NE(result.err.find(named), std::string::npos) << result.err;
+  };
+  denied(
+      Cli({"--token", admin_, "admin", "token", "create", "--role", "admin", "--namespace", "lab"}),
+      "namespace default only, not of lab");
+  denied(Cli({"--token", lab_admin, "admin", "token", "create", "--role", "robot", "--namespace",
+              "default"}),
+         "namespace lab only, not of default");
+  for (const std::string& by : {lab_admin, fleet}) {
+    denied(Cli({"--token", by, "admin", "token", "create", "--role", "admin", "--namespace", "*"}),
+           "--all-namespaces --store");
+  }
+
+  const auto listed = [&](const std::string& by) {
+    const CliResult list = Cli({"--token", by, "--json", "admin", "token", "list"});
+    EXPECT_EQ(list.code(), 0) << list.err;
+    std::set<std::string> ids;
+    const nlohmann::json document = nlohmann::json::parse(list.out);
+    for (const auto& token : document["tokens"]) {
+      ids.insert(token["id"].get<std::string>());
+    }
+    return ids;
+  };
+  EXPECT_EQ(listed(admin_), (std::set<std::string>{IdOf(admin_)}));
+  EXPECT_EQ(listed(lab_admin), (std::set<std::string>{IdOf(lab_admin), IdOf(lab_robot)}));
+  EXPECT_EQ(listed(fleet),
+            (std::set<std::string>{IdOf(admin_), IdOf(fleet), IdOf(lab_admin), IdOf(lab_robot)}));
+
+  // Revoking another namespace's token is NOT_FOUND, worded as for an id
+  // that never existed, and the token keeps working.
+  const CliResult foreign = Cli({"--token", admin_, "admin", "token", "revoke", IdOf(lab_robot)});
+  const CliResult unknown =
+      Cli({"--token", admin_, "admin", "token", "revoke", "0123456789abcdef"});
+  EXPECT_EQ(foreign.code(), 3) << foreign.err;
+  EXPECT_EQ(unknown.code(), 3) << unknown.err;
+  std::string unknown_wording = unknown.err;
+  unknown_wording.replace(unknown_wording.find("0123456789abcdef"), 16, IdOf(lab_robot));
+  EXPECT_EQ(foreign.err, unknown_wording);
+  EXPECT_TRUE(Recognize(lab_robot).ok());
+  ASSERT_EQ(Cli({"--token", lab_admin, "admin", "token", "revoke", IdOf(lab_robot)}).code(), 0);
+  EXPECT_EQ(Recognize(lab_robot).error_code(), grpc::StatusCode::UNAUTHENTICATED);
+
+  // The all-namespaces token calls AdminService and nothing else.
+  for (const pb::MethodDescriptor* method : AllMethods()) {
+    const grpc::Status status = Call(*method, fleet);
+    SCOPED_TRACE(method->full_name() + ": " + StatusText(status));
+    if (method->service()->name() == "AdminService") {
+      EXPECT_NE(status.error_code(), grpc::StatusCode::PERMISSION_DENIED);
+    } else {
+      EXPECT_EQ(status.error_code(), grpc::StatusCode::PERMISSION_DENIED);
+      EXPECT_NE(status.error_message().find("all namespaces"), std::string::npos);
+    }
+  }
+
+  // It is made on the store only, and only as an admin.
+  const CliResult through_server =
+      Cli({"--token", fleet, "admin", "token", "create", "--role", "admin", "--all-namespaces"});
+  EXPECT_EQ(through_server.code(), 2) << through_server.err;
+  EXPECT_NE(through_server.err.find("--all-namespaces"), std::string::npos) << through_server.err;
+  const CliResult robot_of_all = RawCli(
+      {"admin", "token", "create", "--role", "robot", "--all-namespaces", "--store", StoreUrl()});
+  EXPECT_EQ(robot_of_all.code(), 2) << robot_of_all.err;
+  const CliResult neither =
+      RawCli({"admin", "token", "create", "--role", "robot", "--store", StoreUrl()});
+  EXPECT_EQ(neither.code(), 2) << neither.err;
+  EXPECT_NE(neither.err.find("--namespace"), std::string::npos) << neither.err;
 }
 
 TEST_F(Access, AuthIsOnByDefaultOffLoopbackAndOffByDefaultOnIt) {

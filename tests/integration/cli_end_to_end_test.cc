@@ -13,6 +13,7 @@
 #include <optional>
 #include <set>
 
+#include "tests/formats/asr_recording_writer.h"
 #include "tests/integration/integration_fixture.h"
 #include "tests/support/build_paths.h"
 
@@ -587,12 +588,77 @@ TEST_F(CliEndToEnd, SameIdempotencyKeyWithOtherContentIsAlreadyExistsAndExitsFou
   ASSERT_EQ(stored.code(), 0) << stored.err;
   const CliResult again = Cli({"upload", first, "--idempotency-key", "recording-7"});
   EXPECT_EQ(again.code(), 0) << again.err;
-  EXPECT_EQ(again.out, stored.out);  // the stored demonstration, not a new one
+  EXPECT_EQ(again.out, "already stored as " + stored.out);  // the stored one, not a new one
 
   const CliResult conflict = Cli({"upload", second, "--idempotency-key", "recording-7"});
   EXPECT_EQ(conflict.code(), 4) << conflict.err;
   EXPECT_TRUE(conflict.err.starts_with("sightline: upload: ALREADY_EXISTS: ")) << conflict.err;
   EXPECT_EQ(ListDemonstrations("keyed").size(), 1u);
+}
+
+// Issue 18, item 13: a second recording that repeats a category of the
+// first (the same demonstrations in another file) imported its new
+// categories and then failed with ALREADY_EXISTS. Now what is stored already
+// is reported as such, and an import that fails stores nothing.
+TEST_F(CliEndToEnd, ImportAsrReportsWhatIsStoredAlreadyAndStoresAllOfARecordingOrNothing) {
+  using formats::test_util::AsrSchema;
+  using formats::test_util::TestDatabase;
+  const auto write_recording = [&](const std::string& name,
+                                   const std::vector<std::string>& categories) {
+    const std::filesystem::path path = dir() / name;
+    TestDatabase db(path);
+    db.CreateTables(AsrSchema::kV2);
+    for (const std::string& category : categories) {
+      // Each category's poses depend on its name only, so the same
+      // category in two recordings is the same demonstration.
+      const double x = static_cast<double>(std::hash<std::string>{}(category) % 100) / 100;
+      const long long pattern = db.AddPattern(category);
+      for (int i = 0; i < 3; ++i) {
+        const long long set = db.AddSet(pattern);
+        v1::ObjectObservation cup = Object("Cup", "1", x + 0.01 * i, 0, 0.7);
+        v1::ObjectObservation plate =
+            Object(category == "bad" ? std::string(300, 'P') : std::string("Plate"), "1", x + 0.2,
+                   0.1 * i, 0.7);
+        db.AddObservation(AsrSchema::kV2, set, cup);
+        db.AddObservation(AsrSchema::kV2, set, plate);
+      }
+    }
+    return path.string();
+  };
+  const std::string first = write_recording("first.sqlite", {"gedeck", "cupboard"});
+  const std::string second = write_recording("second.sqlite", {"shelf", "tray", "gedeck"});
+
+  const CliResult imported = Cli({"import-asr", first});
+  ASSERT_EQ(imported.code(), 0) << imported.err;
+  const std::vector<v1::Demonstration> gedeck = ListDemonstrations("gedeck");
+  ASSERT_EQ(gedeck.size(), 1u);
+
+  const CliResult repeated = Cli({"import-asr", second});
+  ASSERT_EQ(repeated.code(), 0) << repeated.err;
+  EXPECT_NE(repeated.out.find("already stored as " + gedeck[0].id() + "  gedeck  3 snapshots"),
+            std::string::npos)
+      << repeated.out;
+  EXPECT_EQ(ListDemonstrations("shelf").size(), 1u);
+  EXPECT_EQ(ListDemonstrations("tray").size(), 1u);
+  EXPECT_EQ(ListDemonstrations("gedeck").size(), 1u);
+  EXPECT_EQ(ListDemonstrations("").size(), 4u);
+  // As JSON, the stored one is listed in the file's order.
+  const json again = CliJson({"import-asr", second});
+  ASSERT_EQ(again["demonstrations"].size(), 3u);
+  EXPECT_EQ(again["demonstrations"][2]["id"], gedeck[0].id());
+
+  // The server refuses the third category (a type longer than 256
+  // characters): the two stored before it are removed again.
+  const std::string bad = write_recording("bad.sqlite", {"stool", "bench", "bad"});
+  const CliResult refused = Cli({"import-asr", bad});
+  EXPECT_EQ(refused.code(), 4) << refused.err;
+  EXPECT_NE(refused.err.find("INVALID_ARGUMENT"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find(".type"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("nothing uploaded (removed the 2 demonstrations"), std::string::npos)
+      << refused.err;
+  EXPECT_TRUE(ListDemonstrations("stool").empty());
+  EXPECT_TRUE(ListDemonstrations("bench").empty());
+  EXPECT_EQ(ListDemonstrations("").size(), 4u);
 }
 
 TEST_F(CliEndToEnd, DeleteModelAndDeleteDemoTakeEffectForTheNextCommandAtOnce) {

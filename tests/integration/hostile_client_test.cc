@@ -534,3 +534,89 @@ TEST_F(HostileClient, OversizedHeadsAndUrisAreNamedForWhatTheyAre) {
 
 }  // namespace
 }  // namespace sightline::integration
+
+namespace sightline::integration {
+namespace {
+
+// Item 6: one flipped byte in one model's row. Every other model keeps
+// answering; the damaged one is named in listings, /readyz, /metrics, the
+// log and `sightline admin check`, and refused when asked for by name.
+class DamagedModel : public ServerTest {};
+
+TEST_F(DamagedModel, IsReportedAndSkippedWhileEveryOtherModelAnswers) {
+  const auto kept = SyntheticScene("kept", 20, 4);
+  UploadOrDie(kept);
+  UploadOrDie(SyntheticScene("broken", 20, 4));
+  ASSERT_EQ(LearnAndWait("kept", v1::TOPOLOGY_STRATEGY_STAR).state(), v1::JOB_STATE_SUCCEEDED);
+  ASSERT_EQ(LearnAndWait("broken", v1::TOPOLOGY_STRATEGY_STAR).state(), v1::JOB_STATE_SUCCEEDED);
+  Disconnect();
+  StopServer();
+  // Byte 20 of the record, changed to another value.
+  const CliResult flipped = RunProgram(
+      {"/usr/bin/env", "sqlite3", db_path().string(),
+       "UPDATE models SET bytes = substr(bytes, 1, 19) || CASE WHEN substr(bytes, 20, 1) = X'41' "
+       "THEN X'42' ELSE X'41' END || substr(bytes, 21) WHERE name = 'broken'"},
+      dir());
+  ASSERT_EQ(flipped.code(), 0) << flipped.err;
+  StartServer({"--http-listen", "127.0.0.1:0"});
+
+  v1::RecognizeRequest request;
+  for (const auto& object : kept.snapshots.front().objects()) *request.add_objects() = object;
+  v1::RecognizeResponse recognized;
+  ASSERT_TRUE(Recognize(request, &recognized).ok());
+  ASSERT_FALSE(recognized.instances().empty());
+  EXPECT_EQ(recognized.instances(0).category(), "kept");
+  {
+    grpc::ClientContext context;
+    SetDeadline(context);
+    v1::PredictPosesRequest predict;
+    *predict.mutable_objects() = request.objects();
+    v1::PredictPosesResponse predicted;
+    EXPECT_TRUE(recognition().PredictPoses(&context, predict, &predicted).ok());
+  }
+  request.add_categories("broken");
+  EXPECT_RPC_ERROR(Recognize(request, &recognized), grpc::StatusCode::DATA_LOSS, "model 'broken'");
+
+  grpc::ClientContext context;
+  SetDeadline(context);
+  v1::ListModelsResponse listed;
+  ASSERT_TRUE(models().ListModels(&context, v1::ListModelsRequest(), &listed).ok());
+  ASSERT_EQ(listed.models_size(), 2);
+  EXPECT_EQ(listed.models(0).name(), "broken");
+  EXPECT_NE(listed.models(0).damage().find("checksum"), std::string::npos)
+      << listed.models(0).damage();
+  EXPECT_TRUE(listed.models(1).damage().empty());
+
+  const CliResult cli = Cli({"models"});
+  EXPECT_EQ(cli.code(), 0) << cli.err;
+  EXPECT_NE(cli.out.find("DAMAGED"), std::string::npos) << cli.out;
+  EXPECT_NE(cli.out.find("kept"), std::string::npos) << cli.out;
+
+  httplib::Client web("127.0.0.1", server().http_port());
+  const auto ready = web.Get("/readyz");
+  ASSERT_TRUE(ready);
+  EXPECT_EQ(ready->status, 200);
+  EXPECT_NE(ready->body.find("broken version 1"), std::string::npos) << ready->body;
+  const auto metrics = web.Get("/metrics");
+  ASSERT_TRUE(metrics);
+  EXPECT_NE(metrics->body.find("sightline_models_damaged 1"), std::string::npos);
+  EXPECT_TRUE(server().WaitForLog({"\"model.damaged\"", "broken"}, Seconds(5)));
+
+  const CliResult check = RawCli({"admin", "check", "--store", "sqlite://" + db_path().string()});
+  EXPECT_NE(check.code(), 0) << check.out;
+  EXPECT_NE((check.out + check.err).find("broken"), std::string::npos) << check.out << check.err;
+}
+
+// Item 11: `admin check` called an empty database file consistent (and the
+// server started on it as a new store; tests/server/sightlined_test.cc).
+TEST_F(DamagedModel, AnEmptyDatabaseFileFailsAdminCheck) {
+  const std::filesystem::path empty = dir() / "empty.db";
+  std::ofstream(empty).flush();
+  const CliResult check = RawCli({"admin", "check", "--store", "sqlite://" + empty.string()});
+  EXPECT_NE(check.code(), 0) << check.out;
+  EXPECT_NE(check.err.find("is an empty file (0 bytes)"), std::string::npos) << check.err;
+  EXPECT_EQ(std::filesystem::file_size(empty), 0u);
+}
+
+}  // namespace
+}  // namespace sightline::integration

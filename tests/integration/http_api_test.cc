@@ -557,6 +557,20 @@ TEST_F(HttpApi, ErrorsHaveTheGrpcCodeAndAJsonBody) {
                            R"("orientation":{"w":1}}}]})",
                            "application/json"),
                400, "INVALID_ARGUMENT", "objects[0].pose");
+  // A list inside a list (issue 18, item 11: `{"objects":[[]]}` answered
+  // 200, as a query of no objects), in a request and in a stream element.
+  expect_error(
+      client.Post("/v1/RecognitionService/Recognize", R"({"objects":[[]]})", "application/json"),
+      400, "INVALID_ARGUMENT", "body.objects[0]: a list inside a list");
+  expect_error(
+      client.Post("/v1/RecognitionService/Recognize",
+                  R"({"objects":[{"type":"Cup","id":"1"},[{"type":"Cup"}]]})", "application/json"),
+      400, "INVALID_ARGUMENT", "body.objects[1]: a list inside a list");
+  expect_error(
+      client.Post("/v1/DemonstrationService/UploadDemonstration",
+                  R"([{"header":{"category":"c"}},{"batch":{"snapshots":[{"objects":[[]]}]}}])",
+                  "application/json"),
+      400, "INVALID_ARGUMENT", "body[1].batch.snapshots[0].objects[0]: a list inside");
   // Unknown paths and methods; GET of an RPC.
   expect_error(client.Post("/v1/ModelService/Teach", "{}", "application/json"), 404, "NOT_FOUND",
                "path: no method at '/v1/ModelService/Teach'");

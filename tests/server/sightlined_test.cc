@@ -132,6 +132,15 @@ TEST_F(SightlinedTest, EachStartFailureHasItsExitCodeAndNamesTheCause) {
     EXPECT_NE(LogText().find("startup.store_unavailable"), std::string::npos) << LogText();
   }
   {
+    ServerOptions options = Options();
+    const std::filesystem::path empty = dir() / "empty.db";
+    std::ofstream(empty).flush();  // a store that lost its content
+    options.store_url = "sqlite://" + empty.string();
+    Sightlined server(options, log());
+    EXPECT_EQ(server.Start(), Sightlined::StartError::kStoreUnavailable);
+    EXPECT_NE(LogText().find("is an empty file (0 bytes)"), std::string::npos) << LogText();
+  }
+  {
     Sightlined first(Options(), log());
     ASSERT_EQ(first.Start(), Sightlined::StartError::kNone) << LogText();
     ServerOptions options = Options();

@@ -7,6 +7,7 @@ add_executable(storage_tests
   export_contract_test.cc
   job_contract_test.cc
   model_contract_test.cc
+  model_rules_test.cc
   page_token_test.cc
   persistence_contract_test.cc
   raw_postgres.cc

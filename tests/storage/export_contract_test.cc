@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <optional>
 #include <vector>
 
@@ -324,6 +325,18 @@ TEST_P(Export, CheckStoreFindsDamagedSnapshotsAndMapsAsDataLossNamingTheRecord) 
   status = CheckStore(*store_, [](const v1::StoreRecord&) {});
   EXPECT_TRUE(HasCode(status, Code::kDataLoss));
   EXPECT_THAT(status.message(), HasSubstr("lab"));
+}
+
+// Issue 18, item 7: a model whose relations were NaN passed `admin check`,
+// though ImportModel refused it. The check applies the same rule.
+TEST_P(Export, CheckStoreAppliesTheModelRulesOfImportModel) {
+  v1::SceneModel model = Model("nan_model", 3);
+  model.mutable_isms(1)->mutable_members(0)->set_relations(4, std::nan(""));
+  ASSERT_TRUE(IsOk(store_->PutModel(kDefaultNamespace, model)));
+  const Status status = CheckStore(*store_, [](const v1::StoreRecord&) {});
+  EXPECT_TRUE(HasCode(status, Code::kDataLoss));
+  EXPECT_THAT(status.message(), HasSubstr("nan_model"));
+  EXPECT_THAT(status.message(), HasSubstr("model.isms[1].members[0].relations: must be finite"));
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, Export, ::testing::ValuesIn(AllBackends()), BackendName);

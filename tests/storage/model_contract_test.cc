@@ -312,7 +312,23 @@ TEST_P(Models, CorruptedBytesAreDataLossNamingModelAndVersion) {
     EXPECT_THAT(got.status().message(), HasSubstr("version 2"));
   }
   EXPECT_TRUE(HasCode(store_->GetModel(kDefaultNamespace, "breakfast", 0, true), Code::kDataLoss));
-  EXPECT_TRUE(HasCode(store_->ListModels(kDefaultNamespace, "breakfast", {}), Code::kDataLoss));
+  // Listings name the damaged version instead of failing, so one bad row
+  // does not hide the others.
+  for (const std::string name : {"breakfast", ""}) {
+    StatusOr<Page<v1::SceneModel>> listed = store_->ListModels(kDefaultNamespace, name, {});
+    ASSERT_TRUE(IsOk(listed));
+    ASSERT_FALSE(listed->items.empty());
+    const v1::SceneModel& newest = listed->items.front();
+    EXPECT_EQ(newest.name(), "breakfast");
+    EXPECT_EQ(newest.version(), 2);
+    EXPECT_THAT(newest.damage(), HasSubstr("version 2"));
+    EXPECT_TRUE(newest.objects().empty());
+    EXPECT_TRUE(newest.has_created_at());
+  }
+  StatusOr<Page<v1::SceneModel>> versions = store_->ListModels(kDefaultNamespace, "breakfast", {});
+  ASSERT_TRUE(IsOk(versions));
+  ASSERT_EQ(versions->items.size(), 2u);
+  EXPECT_TRUE(versions->items[1].damage().empty());
   // Other versions are untouched, and the damaged one can still be deleted.
   EXPECT_TRUE(IsOk(store_->GetModel(kDefaultNamespace, "breakfast", 1, true)));
   EXPECT_TRUE(IsOk(store_->DeleteModel(kDefaultNamespace, "breakfast", 2)));

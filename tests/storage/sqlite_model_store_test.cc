@@ -74,6 +74,27 @@ TEST_F(SqliteStore, FileThatIsNoDatabaseIsRefused) {
   EXPECT_TRUE(HasCode(OpenModelStore(Url()), Code::kDataLoss));
 }
 
+// Issue 18, item 11: an empty file opened as a new store, hiding that the
+// store had lost its content.
+TEST_F(SqliteStore, AnEmptyFileIsRefusedAndLeftEmpty) {
+  std::ofstream(Path()).flush();
+  StatusOr<std::unique_ptr<ModelStore>> store = OpenModelStore(Url());
+  EXPECT_TRUE(HasCode(store, Code::kFailedPrecondition));
+  EXPECT_THAT(store.status().message(), HasSubstr(Path() + " is an empty file (0 bytes)"));
+  EXPECT_EQ(std::filesystem::file_size(Path()), 0u);
+}
+
+TEST_F(SqliteStore, AnotherProgramsDatabaseIsRefusedAndGetsNoTables) {
+  std::ofstream(Path()).flush();
+  RawSqlite(Path()).Exec("CREATE TABLE inventory (item TEXT)");
+  StatusOr<std::unique_ptr<ModelStore>> store = OpenModelStore(Url());
+  EXPECT_TRUE(HasCode(store, Code::kFailedPrecondition));
+  EXPECT_THAT(store.status().message(), HasSubstr("not a Sightline store"));
+  EXPECT_THAT(store.status().message(), HasSubstr("inventory"));
+  EXPECT_EQ(RawSqlite(Path()).QueryText("SELECT group_concat(name) FROM sqlite_master"),
+            "inventory");
+}
+
 TEST_F(SqliteStore, UrlWithoutPathIsInvalid) {
   EXPECT_TRUE(HasCode(OpenModelStore("sqlite://"), Code::kInvalidArgument));
 }

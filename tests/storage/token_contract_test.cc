@@ -98,7 +98,8 @@ TEST_P(Tokens, ListIsOldestFirstInPagesWithoutSecretsAndKeepsRevokedOnes) {
   std::string page_token;
   int pages = 0;
   do {
-    StatusOr<Page<v1::Token>> page = store_->ListTokens({.page_size = 3, .page_token = page_token});
+    StatusOr<Page<v1::Token>> page =
+        store_->ListTokens("", {.page_size = 3, .page_token = page_token});
     ASSERT_TRUE(IsOk(page));
     for (const v1::Token& token : page->items) {
       ids.push_back(token.id());
@@ -110,8 +111,32 @@ TEST_P(Tokens, ListIsOldestFirstInPagesWithoutSecretsAndKeepsRevokedOnes) {
   EXPECT_EQ(pages, 3);
   EXPECT_EQ(ids, (std::vector<std::string>{"token-1", "token-2", "token-3", "token-4", "token-5",
                                            "token-6", "token-7"}));
-  EXPECT_TRUE(
-      HasCode(store_->ListTokens({.page_size = 3, .page_token = "zz"}), Code::kInvalidArgument));
+  EXPECT_TRUE(HasCode(store_->ListTokens("", {.page_size = 3, .page_token = "zz"}),
+                      Code::kInvalidArgument));
+}
+
+TEST_P(Tokens, ListOfOneNamespaceLeavesOutEveryOtherInEveryPage) {
+  for (int seed = 1; seed <= 9; ++seed) {
+    v1::StoredToken token = Token(seed);
+    token.mutable_token()->set_namespace_(seed % 3 == 0 ? "lab" : "other");
+    ASSERT_TRUE(IsOk(store_->PutToken(token)));
+  }
+  std::vector<std::string> ids;
+  std::string page_token;
+  do {
+    StatusOr<Page<v1::Token>> page =
+        store_->ListTokens("lab", {.page_size = 2, .page_token = page_token});
+    ASSERT_TRUE(IsOk(page));
+    for (const v1::Token& token : page->items) {
+      EXPECT_EQ(token.namespace_(), "lab") << token.id();
+      ids.push_back(token.id());
+    }
+    page_token = page->next_page_token;
+  } while (!page_token.empty());
+  EXPECT_EQ(ids, (std::vector<std::string>{"token-3", "token-6", "token-9"}));
+  StatusOr<Page<v1::Token>> none = store_->ListTokens("nobody", {});
+  ASSERT_TRUE(IsOk(none));
+  EXPECT_TRUE(none->items.empty());
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, Tokens, ::testing::ValuesIn(AllBackends()), BackendName);
