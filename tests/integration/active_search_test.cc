@@ -603,6 +603,26 @@ TEST_F(ActiveSearch, CliPutsAMapPredictsAndPlansAView) {
   EXPECT_EQ(Cli({"nbv", poses.string(), "--env", "hall", "--robot", "0,0,0"}).code(), 3);
 }
 
+// Issue 18, item 9: the CLI kept gRPC's 4 MB receive limit, so a prediction
+// of the documented largest budget failed with RESOURCE_EXHAUSTED.
+TEST_F(ActiveSearch, TheCliTakesAPredictionOfTheLargestBudget) {
+  const std::filesystem::path poses = dir() / "poses.json";
+  const CliResult predict =
+      Cli({"predict", ExampleQueryPath("breakfast_partial"), "--category", "breakfast_setting",
+           "--budget", "100000", "--out", poses.string()});
+  ASSERT_EQ(predict.code(), 0) << predict.err;
+  // Each pose is over 60 bytes as protobuf (seven doubles alone are 56): the
+  // answer was above 4 MB.
+  std::ifstream in(poses);
+  const nlohmann::json document = nlohmann::json::parse(in, nullptr, false);
+  ASSERT_TRUE(document.is_object()) << "not JSON";
+  std::size_t count = 0;
+  for (const auto& [key, value] : document.items()) {
+    if (value.is_array()) count += value.size();
+  }
+  EXPECT_GT(count * 60, std::size_t{4} << 20) << count << " poses";
+}
+
 // Nothing found yet: without the flag the session cannot guide; with it, the
 // first view looks at poses where the breakfast objects were demonstrated.
 TEST_F(ActiveSearch, WithDemonstratedPlacesTheFirstViewLooksWhereTheSceneWasDemonstrated) {

@@ -73,6 +73,74 @@ TEST_F(BadInput, InfinitePositionIsInvalidArgumentNamingThePosition) {
                    "objects[4].pose.position: ");
 }
 
+// Issue 18, items 7 and 11: finite but huge numbers made NaN models, and
+// header fields had no bound. Each is refused naming the field, and nothing
+// is stored.
+TEST_F(BadInput, HugeCoordinatesAndUnboundedHeaderFieldsAreRefusedNamingTheField) {
+  EXPECT_RPC_ERROR(Recognize([] {
+                     v1::RecognizeRequest request = CompleteQuery();
+                     request.mutable_objects(1)->mutable_pose()->mutable_position()->set_x(1e308);
+                     return request;
+                   }()),
+                   grpc::StatusCode::INVALID_ARGUMENT, "objects[1].pose.position: ");
+  EXPECT_RPC_ERROR(
+      Recognize([] {
+        v1::RecognizeRequest request = CompleteQuery();
+        request.mutable_objects(0)->mutable_pose()->mutable_position()->set_y(-10000.5);
+        return request;
+      }()),
+      grpc::StatusCode::INVALID_ARGUMENT, "objects[0].pose.position: ");
+  // 1e4 m is the bound, and still served.
+  v1::RecognizeRequest far = CompleteQuery();
+  for (auto& object : *far.mutable_objects()) {
+    object.mutable_pose()->mutable_position()->set_x(object.pose().position().x() + 9990);
+  }
+  EXPECT_TRUE(Recognize(far).ok());
+
+  const formats::DemonstrationUpload scene = SyntheticScene("bounded", 3, 2);
+  const auto refused =
+      [&](const std::function<void(std::vector<v1::UploadDemonstrationRequest>&)>& change,
+          const std::string& field) {
+        std::vector<v1::UploadDemonstrationRequest> messages = UploadMessages(scene);
+        change(messages);
+        v1::Demonstration response;
+        EXPECT_RPC_ERROR(Upload(messages, &response), grpc::StatusCode::INVALID_ARGUMENT, field);
+      };
+  refused(
+      [](auto& m) {
+        m[1].mutable_batch()
+            ->mutable_snapshots(0)
+            ->mutable_objects(0)
+            ->mutable_pose()
+            ->mutable_position()
+            ->set_z(-1e308);
+      },
+      "snapshots[0].objects[0].pose.position: ");
+  refused(
+      [](auto& m) {
+        auto* type = m[0].mutable_header()->add_object_types();
+        type->set_type("Cup");
+        type->set_symmetry(v1::SYMMETRY_AXIAL);
+        type->mutable_axis()->set_y(1e308);
+      },
+      "header.object_types[0].axis");
+  refused(
+      [](auto& m) {
+        auto* type = m[0].mutable_header()->add_object_types();
+        type->set_type("Cup");
+        type->set_symmetry(static_cast<v1::Symmetry>(99));
+      },
+      "header.object_types[0].symmetry: not a Symmetry value");
+  refused(
+      [](auto& m) {
+        m[0].mutable_header()->add_object_types()->set_type(std::string(1 << 20, 'T'));
+      },
+      "header.object_types[0].type: longer than 256 characters");
+  refused([](auto& m) { m[0].mutable_header()->set_source(std::string(1 << 20, 's')); },
+          "header.source: longer than 4096 characters");
+  EXPECT_TRUE(ListDemonstrations("bounded").empty());
+}
+
 TEST_F(BadInput, ZeroOrNanQuaternionIsInvalidArgumentNamingTheOrientation) {
   v1::RecognizeRequest request = CompleteQuery();
   auto* q = request.mutable_objects(0)->mutable_pose()->mutable_orientation();

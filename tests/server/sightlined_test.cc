@@ -194,13 +194,21 @@ TEST(ServerOptions, FlagsOverrideDefaultsAndDurationsAreSeconds) {
 }
 
 TEST(ServerOptions, ABadFlagEndsWithANonZeroCode) {
-  ServerOptions options;
-  testing::internal::CaptureStderr();
-  const std::optional<int> code = Parse({"--threads", "0"}, options);
-  const std::string err = testing::internal::GetCapturedStderr();
-  ASSERT_TRUE(code.has_value());
-  EXPECT_NE(*code, 0);
-  EXPECT_NE(err.find("--threads"), std::string::npos) << err;
+  // Issue 18, item 11: NaN turned the rate limit off, and negative, zero or
+  // infinite durations were taken.
+  const std::vector<std::vector<std::string>> bad = {
+      {"--threads", "0"},         {"--rate-limit", "nan"},  {"--rate-burst", "-1"},
+      {"--shutdown-grace", "-1"}, {"--model-refresh", "0"}, {"--model-refresh", "-1"},
+      {"--model-refresh", "inf"}, {"--token-cache", "nan"}, {"--shutdown-grace", "inf"}};
+  for (const std::vector<std::string>& flag : bad) {
+    ServerOptions options;
+    testing::internal::CaptureStderr();
+    const std::optional<int> code = Parse(flag, options);
+    const std::string err = testing::internal::GetCapturedStderr();
+    ASSERT_TRUE(code.has_value()) << flag[0] << " " << flag[1] << " was taken";
+    EXPECT_NE(*code, 0);
+    EXPECT_NE(err.find(flag[0]), std::string::npos) << err;
+  }
 }
 
 }  // namespace
