@@ -68,6 +68,10 @@ if(SIGHTLINE_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+  # The Python client's stubs in the build tree and its tests (docs/python.md);
+  # after enable_testing(), which its test needs. Users install it with pip,
+  # which generates the stubs itself, so a build without tests leaves it out.
+  add_subdirectory(clients/python)
 endif()
 if(SIGHTLINE_BUILD_BENCH)
   find_package(benchmark REQUIRED)

@@ -187,7 +187,8 @@ def check_dockerfile():
     for sub in re.findall(r"add_subdirectory\(\s*([A-Za-z0-9_./-]+)", top):
         if sub in ("tests", "bench"):
             continue
-        check(sub in copied, DOCKERFILE, f"does not COPY {sub}/, which CMakeLists.txt builds")
+        check(sub.split("/")[0] in copied, DOCKERFILE,
+              f"does not COPY {sub}/, which CMakeLists.txt builds")
 
     # The builder installs every build package scripts/install-deps names.
     deps_file = os.path.join(ROOT, "scripts", "install-deps")
