@@ -15,9 +15,12 @@ struct MatchedObject {
 
 struct SceneInstance {
   std::string category;
-  std::string ism;          // the ISM's name; the category for a whole scene
-  double confidence = 0.0;  // share of the ISM's leaf slots explained, [0, 1]
-  double coverage = 0.0;    // model objects found / model objects of the ISM's subtree
+  std::string ism;  // the ISM's name; the category for a whole scene
+  // [0, 1]: the mean over the ISM's objects of the share of each object's
+  // leaf slots explained; for a correctly placed subset of the objects, the
+  // share of the objects present, whatever the topology.
+  double confidence = 0.0;
+  double coverage = 0.0;  // model objects found / model objects of the ISM's subtree
   Eigen::Isometry3d reference_pose = Eigen::Isometry3d::Identity();
   std::vector<MatchedObject> matched;  // one entry per model object found
   std::vector<int> missing;            // model objects of the subtree not found

@@ -38,7 +38,7 @@ struct Ism {
   // was not seen), so the frame turns with the scene. -1 otherwise.
   int anchor_object = -1;
   int parent = -1;     // -1 for the root
-  int leaf_count = 0;  // leaf slots in this subtree: the confidence denominator
+  int leaf_count = 0;  // leaf slots in this subtree (an object may fill several)
   std::vector<IsmMember> members;
 };
 

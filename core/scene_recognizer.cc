@@ -30,6 +30,29 @@ bool IdMatches(const std::string& model_id, const std::string& input_id) {
   return model_id.empty() || input_id.empty() || model_id == input_id;
 }
 
+// The fewest leaf slots a result must explain to reach `confidence`, the
+// mean over objects of the share of each object's slots explained: the
+// objects with the most slots are the cheapest to leave unexplained.
+double LeastSlotsFor(const std::map<int, int>& slots_of_object, double confidence) {
+  std::vector<int> slots;
+  int total = 0;
+  for (const auto& [object, count] : slots_of_object) {
+    slots.push_back(count);
+    total += count;
+  }
+  std::sort(slots.begin(), slots.end(), std::greater<>());
+  double budget = (1.0 - confidence) * static_cast<double>(slots.size()) + kWeightEpsilon;
+  int left_out = 0;
+  for (int count : slots) {
+    if (budget <= 0.0) break;
+    const int skipped = std::min(count, static_cast<int>(std::floor(budget * count)));
+    left_out += skipped;
+    budget -= static_cast<double>(skipped) / count;
+    if (skipped < count) break;
+  }
+  return std::max(0, total - left_out);
+}
+
 }  // namespace
 
 // An object recognition works with: an input object or a recognized
@@ -59,7 +82,6 @@ SceneRecognizer::SceneRecognizer(SceneModel model) : model_(std::move(model)) {
   for (int i = n_isms - 1; i >= 0; --i) {
     const Ism& ism = model_.isms[i];
     CompiledIsm& compiled = isms_[i];
-    compiled.leaf_count = std::max(1, ism.leaf_count);
     compiled.reference_symmetry = model_.objects[ism.reference_object].symmetry;
     std::set<int> subtree;
     for (size_t m = 0; m < ism.members.size(); ++m) {
@@ -70,11 +92,14 @@ SceneRecognizer::SceneRecognizer(SceneModel model) : model_(std::move(model)) {
       member.object_symmetry = model_.objects[source.object].symmetry;
       if (source.is_sub_scene()) {
         // A sub-scene's frame is fully determined, even for a symmetric reference.
-        subtree.insert(isms_[source.sub_ism].subtree_objects.begin(),
-                       isms_[source.sub_ism].subtree_objects.end());
+        const CompiledIsm& child = isms_[source.sub_ism];
+        subtree.insert(child.subtree_objects.begin(), child.subtree_objects.end());
+        for (const auto& [object, slots] : child.slots_of_object)
+          compiled.slots_of_object[object] += slots;
       } else {
         member.compare = model_.objects[source.object].symmetry;
         subtree.insert(source.object);
+        ++compiled.slots_of_object[source.object];
       }
       if (source.object == ism.reference_object && !source.is_sub_scene()) {
         compiled.self_member = static_cast<int>(m);
@@ -300,8 +325,10 @@ class SceneRecognizer::Evaluation {
       });
     }
     // Root bins that cannot reach the least confidence asked for need no look.
-    double best_so_far =
-        best_only ? std::max(0.0, min_confidence_ * ism.leaf_count - 2 * kWeightEpsilon) : 0.0;
+    double best_so_far = best_only
+                             ? std::max(0.0, LeastSlotsFor(ism.slots_of_object, min_confidence_) -
+                                                 2 * kWeightEpsilon)
+                             : 0.0;
 
     std::vector<int> produced;
     std::vector<int> assignment(n_members);
@@ -456,9 +483,37 @@ std::vector<SceneInstance> SceneRecognizer::Recognize(const std::vector<ObjectOb
   std::vector<int> roots = evaluation.Run();
   work += evaluation.work();
 
-  auto confidence = [&](int r) {
+  // Leaf slots explained per object, counted through the sub-scenes used.
+  std::function<void(int, std::map<int, int>&)> explain = [&](int r,
+                                                              std::map<int, int>& explained) {
     const IsmResult& result = evaluation.result(r);
-    return std::clamp(result.weight / isms_[result.ism].leaf_count, 0.0, 1.0);
+    const CompiledIsm& ism = isms_[result.ism];
+    for (size_t m = 0; m < ism.members.size(); ++m) {
+      if (result.assignment[m] < 0) continue;
+      const WorkItem& item = evaluation.item(result.assignment[m]);
+      if (item.result >= 0) {
+        explain(item.result, explained);
+      } else {
+        ++explained[ism.members[m].object];
+      }
+    }
+  };
+  std::map<int, double> confidence_of;
+  auto confidence = [&](int r) {
+    auto known = confidence_of.find(r);
+    if (known != confidence_of.end()) return known->second;
+    std::map<int, int> explained;
+    explain(r, explained);
+    const std::map<int, int>& slots = isms_[evaluation.result(r).ism].slots_of_object;
+    double sum = 0.0;
+    for (const auto& [object, count] : slots) {
+      auto e = explained.find(object);
+      if (e != explained.end()) sum += static_cast<double>(e->second) / count;
+    }
+    const double value =
+        std::clamp(sum / static_cast<double>(std::max<size_t>(1, slots.size())), 0.0, 1.0);
+    confidence_of.emplace(r, value);
+    return value;
   };
   std::stable_sort(roots.begin(), roots.end(),
                    [&](int a, int b) { return confidence(a) > confidence(b); });

@@ -5,6 +5,7 @@
 // hypothesis and verified by back-projecting every member, and sub-scene
 // results become objects of the parent ISM, bottom-up to the root.
 
+#include <map>
 #include <optional>
 #include <vector>
 
@@ -57,10 +58,12 @@ class SceneRecognizer {
   };
   struct CompiledIsm {
     std::vector<Member> members;
-    int leaf_count = 1;
     int self_member = 0;
     ObjectSymmetry reference_symmetry;
     std::vector<int> subtree_objects;
+    // Leaf slots of each object of the subtree: an object that appears in
+    // several ISMs of the tree fills several.
+    std::map<int, int> slots_of_object;
   };
   class Evaluation;
 

@@ -132,7 +132,7 @@ TEST_F(RealData, EveryTrainingSnapshotIsRecognizedWithTheRightObjects) {
   }
 }
 
-TEST_F(RealData, RemovingObjectsLowersConfidenceByTheSlotsTheyFill) {
+TEST_F(RealData, RemovingObjectsLowersConfidenceByTheirShareOfTheObjects) {
   SIGHTLINE_REQUIRE_REAL_DATA(dir);
   std::mt19937 rng(7);
   for (const auto& [file, category] : kAcceptanceCategories) {
@@ -166,7 +166,7 @@ TEST_F(RealData, RemovingObjectsLowersConfidenceByTheSlotsTheyFill) {
           ASSERT_FALSE(instances.empty())
               << category << " snapshot " << t << " k=" << k << " isms " << model.isms.size();
           const double expected =
-              1.0 - static_cast<double>(SlotsFilledBy(model, removed)) / model.isms[0].leaf_count;
+              1.0 - static_cast<double>(removed.size()) / static_cast<double>(model.objects.size());
           const std::set<int> missing(instances.front().missing.begin(),
                                       instances.front().missing.end());
           // A star explains every remaining slot. In a deeper tree the same
@@ -308,12 +308,14 @@ TEST_F(RealData, MovingOneObject30cmCostsAtLeastItsShare) {
           Eigen::Vector3d outward = moved[i].pose.translation() - centre;
           outward.z() = 0.0;
           moved[i].pose.translation() += 0.3 * outward.normalized();
-          int slot = 0;
-          while (model.objects[slot].type != objects[i].type ||
-                 model.objects[slot].id != objects[i].id)
-            ++slot;
-          const double share = static_cast<double>(star ? SlotsFilledBy(model, {slot}) : 1) /
-                               model.isms[0].leaf_count;
+          // A star loses the object's one slot; the complete topology at
+          // least one slot of some object, which costs the least for the
+          // object with the most slots.
+          int most_slots = 1;
+          for (int o = 0; o < static_cast<int>(model.objects.size()); ++o)
+            most_slots = std::max(most_slots, SlotsFilledBy(model, {o}));
+          const double share =
+              1.0 / (static_cast<double>(model.objects.size()) * (star ? 1.0 : most_slots));
           EXPECT_LE(BestConfidence(*recognizer, moved), before - share + 1e-9)
               << category << (star ? " star" : " complete") << " snapshot " << t << " moved "
               << objects[i].type;

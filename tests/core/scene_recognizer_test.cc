@@ -52,6 +52,47 @@ TEST(SceneRecognizer, OneOfFourObjectsMissingInAStarCostsAQuarter) {
   EXPECT_EQ(recognizer.model().objects[instances[0].missing[0]].type, "Cup");
 }
 
+// Issue 17: confidence was the share of leaf slots, which a complete or
+// chain tree spreads unevenly over the objects (the last object of a chain
+// fills the most), so dropping one object cost 3 % or 24 % depending on
+// which. Now a correctly placed subset scores the share of objects present
+// in every topology, and asking for a least confidence skips only what
+// cannot reach it.
+TEST(SceneRecognizer, ACorrectlyPlacedSubsetScoresTheShareOfObjectsPresentInEveryTopology) {
+  LearnOptions chain;
+  chain.strategy = TopologyStrategy::kExplicit;
+  chain.relations = {{{"Fork", "1"}, {"Plate", "1"}},
+                     {{"Plate", "1"}, {"Knife", "1"}},
+                     {{"Knife", "1"}, {"Cup", "1"}}};
+  LearnResult chained = Learn("setting", Jittered(kLayout, 10, 0.002), chain);
+  ASSERT_TRUE(chained.ok());
+  std::vector<SceneRecognizer> recognizers;
+  recognizers.push_back(Learned(TopologyStrategy::kStar));
+  recognizers.push_back(Learned(TopologyStrategy::kComplete));
+  recognizers.emplace_back(std::move(chained.model()));
+  for (const SceneRecognizer& recognizer : recognizers) {
+    SCOPED_TRACE(std::to_string(recognizer.model().isms.size()) + " ISMs");
+    for (unsigned subset = 1; subset < (1u << kLayout.size()); ++subset) {
+      std::vector<ObjectObservation> present;
+      for (size_t i = 0; i < kLayout.size(); ++i) {
+        if (subset >> i & 1) present.push_back(kLayout[i]);
+      }
+      const double share = static_cast<double>(present.size()) / kLayout.size();
+      EXPECT_NEAR(Best(recognizer, present), share, 1e-12) << "subset " << subset;
+      for (double least : {0.5, 0.75, 1.0}) {
+        RecognitionOptions options;
+        options.min_confidence = least;
+        const auto instances = recognizer.Recognize(present, options);
+        EXPECT_EQ(!instances.empty(), share >= least - 1e-12)
+            << "subset " << subset << " at least " << least;
+        if (!instances.empty()) {
+          EXPECT_NEAR(instances[0].confidence, share, 1e-12);
+        }
+      }
+    }
+  }
+}
+
 // ism.md §12: with b = 0.1 an object 0.86 b off its place is accepted, 0.87 b is not.
 TEST(SceneRecognizer, PositionToleranceIsHalfTheBinDiagonal) {
   const SceneRecognizer recognizer = Learned(TopologyStrategy::kStar, Jittered(kLayout, 3, 0.0));

@@ -337,10 +337,9 @@ TEST_F(CliEndToEnd, RecognizePartialQueryReportsCupAndSpoonMissingWithCoverageFo
   EXPECT_EQ(Refs(instance["missingObjects"]), (std::set<std::string>{"Cup#1", "Spoon#1"}));
   EXPECT_EQ(instance["matchedObjects"].size(), 4u);
   EXPECT_NEAR(instance["coverage"].get<double>(), 4.0 / 6.0, 1e-9);
-  // Confidence is the share of the tree's leaf slots explained, which need
-  // not be 4/6; it is clearly below a complete setting's.
-  EXPECT_GT(instance["confidence"].get<double>(), 0.3);
-  EXPECT_LT(instance["confidence"].get<double>(), 0.9);
+  // Four of six objects in their demonstrated places: confidence is their
+  // share, whatever topology the default learning chose.
+  EXPECT_NEAR(instance["confidence"].get<double>(), 4.0 / 6.0, 1e-9);
 }
 
 TEST_F(CliEndToEnd, RecognizeClutteredQueryUsesNoClutterObjectAndNotTheFarCup) {
