@@ -4,7 +4,8 @@
 //                    story1_heuristic, which answers for all of them every time;
 //   gedeck queries:  the gedeck model alone, against the peer's heuristic tree
 //                    and its hill-climbing topology.
-// For each of our topologies (star, complete) it prints one markdown table per
+// For each of our topologies (star, complete, and the default learning's
+// optimized choice, which is what users get) it prints one markdown table per
 // peer result file, by variant: mean confidence of the query's own category,
 // how often ours is at least theirs, median time per query, theirs/ours.
 // Ours runs single-threaded, median of --runs runs per query; theirs used
@@ -316,12 +317,14 @@ struct QuerySet {
 int Run(int argc, char** argv) {
   CLI::App app{"peer_comparison: our recognition vs the original's on ../shared/data/benchmarks"};
   std::string csv_path;
-  std::string topology = "both";
+  std::vector<std::string> topologies = {"star", "complete", "default"};
   int runs = 3;
   app.add_option("--csv", csv_path,
                  "write every query's answers, ours and theirs, to this CSV file");
-  app.add_option("--topology", topology, "star | complete | both")
-      ->check(CLI::IsMember({"star", "complete", "both"}));
+  app.add_option("--topology", topologies,
+                 "star, complete, default (what `sightline learn` chooses, with its default "
+                 "options); repeatable")
+      ->check(CLI::IsMember({"star", "complete", "default"}));
   app.add_option("--runs", runs, "recognition runs per query; the median counts")
       ->check(CLI::Range(1, 100));
   CLI11_PARSE(app, argc, argv);
@@ -362,8 +365,11 @@ int Run(int argc, char** argv) {
        "gedeck heuristic 0.25 s, hill-climbing selection 89.6 s"},
   };
   std::vector<core::TopologyStrategy> strategies;
-  if (topology != "complete") strategies.push_back(core::TopologyStrategy::kStar);
-  if (topology != "star") strategies.push_back(core::TopologyStrategy::kComplete);
+  for (const std::string& topology : topologies) {
+    strategies.push_back(topology == "star"       ? core::TopologyStrategy::kStar
+                         : topology == "complete" ? core::TopologyStrategy::kComplete
+                                                  : core::TopologyStrategy::kOptimized);
+  }
 
   for (const QuerySet& set : sets) {
     const std::vector<Query> queries = ReadQueries(benchmarks / set.queries_file);

@@ -262,6 +262,7 @@ void ToProto(const core::LearnSummary& summary, v1::LearnSummary& out) {
   out.set_test_valid(summary.test_valid);
   out.set_test_invalid(summary.test_invalid);
   out.set_duration_s(summary.duration_s);
+  out.set_search_s(summary.search_s);
   out.set_termination(summary.termination);
   out.set_brief_report(summary.BriefReport());
 }

@@ -50,7 +50,9 @@ std::string LearnSummary::BriefReport() const {
         << " %, false negatives " << 100.0 * std::max(0.0, false_negative_rate) << " %, "
         << mean_recognition_us << " us per recognition; " << evaluations << " topologies evaluated";
   }
-  out << "; " << duration_s << " s, " << termination;
+  out << "; " << duration_s << " s";
+  if (search_s > 0) out << " (search " << search_s << " s)";
+  out << ", " << termination;
   return out.str();
 }
 
@@ -153,6 +155,7 @@ LearnResult Learn(const std::string& category, const std::vector<Snapshot>& snap
       summary.test_invalid = selected.on_fresh_set.invalid_count;
       summary.evaluations = selected.search.evaluations;
       summary.iterations = selected.search.iterations;
+      summary.search_s = selected.search_s;
       break;
     }
   }

@@ -66,6 +66,9 @@ struct LearnSummary {
   int evaluations = 0;  // distinct topologies evaluated
   int iterations = 0;   // moves of the search
   double duration_s = 0.0;
+  // Of duration_s, the topology search's own wall time (topology selection
+  // only; 0 otherwise): with "converged", how long it took to converge.
+  double search_s = 0.0;
   // "converged", or why learning stopped: "time budget", "evaluation
   // budget", "cooled" (annealing), "cancelled".
   std::string termination;

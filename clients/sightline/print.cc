@@ -341,6 +341,7 @@ std::string FormatLearnSummary(const v1::LearnSummary& s) {
           {"evaluations", std::to_string(s.evaluations())},
           {"iterations", std::to_string(s.iterations())},
           {"duration", Fixed(s.duration_s(), 2) + " s"},
+          {"search", s.search_s() > 0 ? Fixed(s.search_s(), 2) + " s" : "-"},
           {"termination", s.termination().empty() ? "-" : s.termination()},
       });
   std::string out = Table(rows, "  ");

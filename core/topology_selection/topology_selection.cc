@@ -163,6 +163,7 @@ SelectionResult SelectTopology(const std::string& category, const Tracks& tracks
     return report("search", 0.3 + 0.6 * budget_fraction(step));
   };
   result.search = Optimize(objective, universe, start, search, on_step);
+  result.search_s = clock.Elapsed() - before_search;
   if (cancelled) return cancel();
 
   result.topology = objective.best() ? objective.best()->topology : start;

@@ -64,6 +64,7 @@ struct SelectionResult {
   TopologyEvaluation on_fresh_set;  // false positives and negatives, time
   int search_valid = 0;
   int search_invalid = 0;
+  double search_s = 0.0;    // wall time of the search stage alone
   std::string termination;  // the search's, or "cancelled"
 };
 

@@ -214,6 +214,7 @@ TEST(FormatModel, ObjectsTopologyTreeAndSummary) {
             "  evaluations      0\n"
             "  iterations       0\n"
             "  duration         0.50 s\n"
+            "  search           -\n"
             "  termination      done\n");
 }
 
@@ -246,6 +247,7 @@ TEST(FormatLearnSummary, TopologySelectionFiguresWithTheirTestSet) {
   summary.set_evaluations(57);
   summary.set_iterations(12);
   summary.set_duration_s(4.123);
+  summary.set_search_s(3.456);
   summary.set_termination("converged");
   EXPECT_EQ(FormatLearnSummary(summary),
             "  strategy         optimized\n"
@@ -262,6 +264,7 @@ TEST(FormatLearnSummary, TopologySelectionFiguresWithTheirTestSet) {
             "  evaluations      57\n"
             "  iterations       12\n"
             "  duration         4.12 s\n"
+            "  search           3.46 s\n"
             "  termination      converged\n");
 }
 
@@ -486,8 +489,9 @@ TEST(FormatNextBestViewResponse, TheViewWithEveryCostOrWhyNone) {
   response.set_active_poses(1000);
   response.set_iterations(2);
   const std::string text = FormatNextBestViewResponse(response);
-  EXPECT_TRUE(text.starts_with("drive to   x -0.831  y -0.185  yaw 108.0°  (0.31 m)\n"
-                               "point      pan 20.0°  tilt -39.6°\n"))
+  EXPECT_TRUE(
+      text.starts_with("drive to   x -0.831  y -0.185  yaw 108.0°  (0.31 m)\n"
+                       "point      pan 20.0°  tilt -39.6°\n"))
       << text;
   EXPECT_NE(text.find("search     Cup, PlateDeep\n"), std::string::npos) << text;
   EXPECT_NE(text.find("covers     666 of 1000 active predicted poses\n"), std::string::npos);

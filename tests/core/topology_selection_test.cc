@@ -265,6 +265,10 @@ TEST(LearnOptimized, SummaryReportsTheSelectionAndSameSeedSameModel) {
   EXPECT_GT(s.test_invalid, 0);
   EXPECT_EQ(s.termination, "converged");
   EXPECT_NE(s.BriefReport().find("false positives"), std::string::npos);
+  // The search is a part of the learning, after drawing the test set.
+  EXPECT_GT(s.search_s, 0.0);
+  EXPECT_LT(s.search_s, s.duration_s);
+  EXPECT_NE(s.BriefReport().find("(search "), std::string::npos) << s.BriefReport();
 
   const LearnResult second = Learn("slide", SlidingPair(), options);
   ASSERT_TRUE(second.ok());

@@ -148,9 +148,9 @@ class HttpTransport final : public Transport {
 
 bool Varies(const pb::FieldDescriptor& field) {
   const std::string& name = field.name();
-  static const std::set<std::string> kNames = {"id",         "sha256",     "brief_report",
-                                               "best_cost",  "page_token", "next_page_token",
-                                               "duration_s", "message",    "secret"};
+  static const std::set<std::string> kNames = {
+      "id",         "sha256",   "brief_report", "best_cost", "page_token", "next_page_token",
+      "duration_s", "search_s", "message",      "secret"};
   auto ends = [&](std::string_view suffix) { return name.ends_with(suffix); };
   return kNames.contains(name) || ends("_id") || ends("_ids") || ends("_us") || ends("_at") ||
          (field.message_type() != nullptr &&

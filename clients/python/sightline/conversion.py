@@ -267,7 +267,7 @@ def to_model(message: model_pb2.SceneModel) -> values.Model:
         false_negative_rate=_measured(s.false_negative_rate),
         mean_recognition_us=_measured(s.mean_recognition_us),
         evaluations=s.evaluations, iterations=s.iterations, duration_s=s.duration_s,
-        termination=s.termination)
+        termination=s.termination, search_s=s.search_s if s.search_s > 0 else None)
     return values.Model(
         name=message.name, version=message.version, created_at=_time(message.created_at),
         objects=tuple(values.ObjectRef(o.type, o.id) for o in message.objects),

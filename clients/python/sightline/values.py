@@ -103,6 +103,7 @@ class LearnSummary:
     iterations: int
     duration_s: float
     termination: str
+    search_s: Optional[float] = None  # the search's own share of duration_s; None: no search
 
 
 @dataclasses.dataclass(frozen=True)
