@@ -189,23 +189,6 @@ class SceneRecognizer::Evaluation {
     bool spin_free = false;
   };
 
-  // The largest buffers of one ISM's recognition, kept per thread from call
-  // to call: allocated afresh, glibc hands them back to the system on free
-  // and every call faults their pages in again, which cost the complete
-  // topology more than its search (bench/RESULTS.md, "Where the time goes").
-  struct Scratch {
-    std::vector<Vote> votes;
-    VotingSpace space{1.0};
-  };
-  static Scratch& ThreadScratch(double bin_size) {
-    // Beyond this a thread gives its buffers back rather than hold them.
-    constexpr size_t kMaxKeptVotes = size_t{1} << 18;  // 36 MB
-    thread_local Scratch scratch;
-    if (scratch.votes.capacity() > kMaxKeptVotes) scratch = Scratch{};
-    scratch.space.Reset(bin_size);
-    return scratch;
-  }
-
   std::vector<int> Candidates(const Member& member,
                               const std::vector<std::vector<int>>& results_of) const {
     std::vector<int> candidates;
@@ -284,10 +267,8 @@ class SceneRecognizer::Evaluation {
     std::vector<double> remaining(n_members + 1, 0.0);
     for (int m = n_members - 1; m >= 0; --m) remaining[m] = remaining[m + 1] + best_weight[m];
 
-    Scratch& scratch = ThreadScratch(bin_size_);
-    std::vector<Vote>& votes = scratch.votes;
-    CastVotes(ism, candidates, votes);
-    VotingSpace& space = scratch.space;
+    std::vector<Vote> votes = CastVotes(ism, candidates);
+    VotingSpace space(bin_size_);
     for (size_t v = 0; v < votes.size(); ++v)
       space.Add(votes[v].pose.translation(), static_cast<int>(v));
     const auto& bins = space.Bins();
@@ -417,10 +398,9 @@ class SceneRecognizer::Evaluation {
     return produced;
   }
 
-  // Fills `votes`, which it clears first.
-  void CastVotes(const CompiledIsm& ism, const std::vector<std::vector<int>>& candidates,
-                 std::vector<Vote>& votes) const {
-    votes.clear();
+  std::vector<Vote> CastVotes(const CompiledIsm& ism,
+                              const std::vector<std::vector<int>>& candidates) const {
+    std::vector<Vote> votes;
     for (int m = 0; m < static_cast<int>(ism.members.size()); ++m) {
       const Member& member = ism.members[m];
       if (!member.casts_votes) continue;
@@ -468,6 +448,7 @@ class SceneRecognizer::Evaluation {
         }
       }
     }
+    return votes;
   }
 
   const SceneRecognizer& recognizer_;

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <numbers>
-#include <thread>
 
 #include "core/learner.h"
 #include "tests/core/synthetic_scene.h"
@@ -92,37 +91,6 @@ TEST(SceneRecognizer, ACorrectlyPlacedSubsetScoresTheShareOfObjectsPresentInEver
       }
     }
   }
-}
-
-// Each thread keeps its voting buffers from call to call; a call with other
-// tolerances after a large one must answer as in a thread that never
-// recognized anything.
-TEST(SceneRecognizer, ACallAnswersAloneWhateverTheThreadRecognizedBefore) {
-  const SceneRecognizer complete = Learned(TopologyStrategy::kComplete);
-  auto query = kLayout;
-  query[3].pose.translation().x() += 0.06;  // in a 0.1 m bin's reach, not in a 0.05 m one's
-  RecognitionOptions fine;
-  fine.parameters = RecognitionParameters{.bin_size = 0.05, .max_angle_deg = 10.0};
-  std::vector<SceneInstance> alone;
-  std::thread([&] { alone = complete.Recognize(query, fine); }).join();
-  ASSERT_FALSE(alone.empty());
-  EXPECT_LT(alone[0].confidence, 1.0);
-
-  std::vector<ObjectObservation> crowd;
-  for (int copy = 0; copy < 30; ++copy) {
-    for (auto object : kLayout) {
-      object.pose.translation().y() += copy;
-      crowd.push_back(object);
-    }
-  }
-  RecognitionOptions all;
-  all.max_instances = -1;
-  EXPECT_EQ(complete.Recognize(crowd, all).size(), 30u);
-  EXPECT_DOUBLE_EQ(Best(complete, query), 1.0);  // the default 0.1 m bins
-  const auto after = complete.Recognize(query, fine);
-  ASSERT_EQ(after.size(), alone.size());
-  EXPECT_EQ(after[0].confidence, alone[0].confidence);
-  EXPECT_TRUE(after[0].reference_pose.isApprox(alone[0].reference_pose, 0.0));
 }
 
 // ism.md §12: with b = 0.1 an object 0.86 b off its place is accepted, 0.87 b is not.
