@@ -297,6 +297,12 @@ TEST_F(RealData, MovingOneObject30cmCostsAtLeastItsShare) {
     for (const SceneRecognizer* recognizer : {learned.star.get(), learned.complete.get()}) {
       const SceneModel& model = recognizer->model();
       const bool star = model.isms.size() == 1;
+      // A star loses the moved object's one slot; the complete topology at
+      // least one slot of some object, which costs the least for the object
+      // with the most slots.
+      int most_slots = 1;
+      for (int o = 0; o < static_cast<int>(model.objects.size()); ++o)
+        most_slots = std::max(most_slots, SlotsFilledBy(model, {o}));
       for (size_t t = 0; t < learned.snapshots.size(); t += Stride(31)) {
         const auto& objects = learned.snapshots[t].objects;
         Eigen::Vector3d centre = Eigen::Vector3d::Zero();
@@ -308,12 +314,6 @@ TEST_F(RealData, MovingOneObject30cmCostsAtLeastItsShare) {
           Eigen::Vector3d outward = moved[i].pose.translation() - centre;
           outward.z() = 0.0;
           moved[i].pose.translation() += 0.3 * outward.normalized();
-          // A star loses the object's one slot; the complete topology at
-          // least one slot of some object, which costs the least for the
-          // object with the most slots.
-          int most_slots = 1;
-          for (int o = 0; o < static_cast<int>(model.objects.size()); ++o)
-            most_slots = std::max(most_slots, SlotsFilledBy(model, {o}));
           const double share =
               1.0 / (static_cast<double>(model.objects.size()) * (star ? 1.0 : most_slots));
           EXPECT_LE(BestConfidence(*recognizer, moved), before - share + 1e-9)
