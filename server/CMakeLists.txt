@@ -4,9 +4,10 @@ add_library(sightline_forwarded_call forwarded_call.cc)
 target_include_directories(sightline_forwarded_call PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sightline_forwarded_call PUBLIC gRPC::grpc++ PRIVATE sightline_warnings)
 
-# The HTTP/JSON port: its sockets and time limits, what it admits, and the
-# forwarding of API calls to the gRPC server (a library of its own so that
-# its fuzz target need not build the whole server).
+# The HTTP/JSON port: its sockets and time limits, what it admits, the
+# forwarding of API calls to the gRPC server, and the web console's files
+# (console/). A library of its own so that its fuzz target need not build
+# the whole server.
 add_library(sightline_http_gateway
   http_admission.cc
   http_gateway.cc
@@ -16,7 +17,7 @@ add_library(sightline_http_gateway
 target_include_directories(sightline_http_gateway PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sightline_http_gateway
   PUBLIC sightline_requests sightline_forwarded_call gRPC::grpc++ PkgConfig::HTTPLIB OpenSSL::SSL
-  PRIVATE nlohmann_json::nlohmann_json Threads::Threads sightline_warnings)
+  PRIVATE sightline_console_assets nlohmann_json::nlohmann_json Threads::Threads sightline_warnings)
 
 # sightlined: gRPC services around core/ and storage/.
 add_library(sightline_server

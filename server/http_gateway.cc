@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "requests/http_transcoder.h"
+#include "server/console_assets.h"
 #include "server/forwarded_call.h"
 #include "server/http_admission.h"
 #include "server/rpc_interceptor.h"
@@ -20,6 +21,7 @@ namespace pb = google::protobuf;
 constexpr char kJson[] = "application/json";
 constexpr char kJsonLines[] = "application/x-ndjson";
 constexpr char kApiPath[] = R"(/v1/[^/]+/[^/]+)";
+constexpr char kConsolePath[] = R"(/|/console/.*)";
 constexpr size_t kRequestsPerConnection = 1000;
 // How long a connection may wait for its first request, and between two.
 constexpr std::chrono::milliseconds kFirstRequestWait{10'000};
@@ -57,6 +59,7 @@ void ReplyError(httplib::Response& res, const grpc::Status& status) {
 // the fixed path, else "other" (unknown paths must not grow the series).
 std::string RouteOf(const std::string& path) {
   if (path == "/healthz" || path == "/readyz" || path == "/metrics") return path;
+  if (path == "/" || path.starts_with("/console/")) return "/console";
   const pb::MethodDescriptor* method = nullptr;
   if (requests::ResolveHttpMethod(path, method).ok())
     return "/v1/" + method->service()->name() + "/" + method->name();
@@ -84,6 +87,42 @@ std::string ErrorMessageFor(int status) {
       return "request: not an HTTP request this server can read (HTTP " + std::to_string(status) +
              ")";
   }
+}
+
+// The console's page at /, its files under /console/. The page runs only
+// scripts and styles of this server (no inline code, no other site), and no
+// other site may frame it (clickjacking). Files are revalidated by ETag, so
+// a new server's console is never mixed with an old one's cached files.
+void ServeConsole(const httplib::Request& req, httplib::Response& res) {
+  const std::string_view wanted = req.path == "/" ? "/index.html" : std::string_view(req.path);
+  const auto assets = ConsoleAssets();
+  const auto asset = std::find_if(assets.begin(), assets.end(),
+                                  [&](const ConsoleAsset& a) { return a.path == wanted; });
+  if (asset == assets.end()) {
+    ReplyError(
+        res, {grpc::StatusCode::NOT_FOUND, "path: " + req.path + " is not a file of the console"});
+    res.status = 404;
+    return;
+  }
+  res.set_header("Cache-Control", "no-cache");
+  res.set_header("ETag", std::string(asset->etag));
+  res.set_header("X-Content-Type-Options", "nosniff");
+  res.set_header("Referrer-Policy", "no-referrer");
+  res.set_header("X-Frame-Options", "DENY");
+  res.set_header("Content-Security-Policy",
+                 "default-src 'self'; img-src 'self' data: blob:; object-src 'none'; "
+                 "base-uri 'none'; form-action 'none'; frame-ancestors 'none'");
+  if (req.get_header_value("If-None-Match") == asset->etag) {
+    res.status = 304;
+    return;
+  }
+  // A provider of known length: httplib compresses only bodies and chunked
+  // streams, and its brotli at quality 11 would take seconds for three.js.
+  const std::string_view body = asset->body;
+  res.set_content_provider(body.size(), std::string(asset->content_type),
+                           [body](size_t offset, size_t length, httplib::DataSink& sink) {
+                             return sink.write(body.data() + offset, length);
+                           });
 }
 
 }  // namespace
@@ -177,6 +216,7 @@ HttpGateway::HttpGateway(std::shared_ptr<grpc::Channel> channel, Metrics& metric
   http.Get("/metrics", [this](const httplib::Request&, httplib::Response& res) {
     res.set_content(metrics_.Render(), "text/plain; version=0.0.4");
   });
+  http.Get(kConsolePath, ServeConsole);
 
   auto stub = std::make_shared<grpc::GenericStub>(channel_);
   http.Post(kApiPath, [stub, max_call = options_.max_call, max_body = options_.max_body_bytes](
