@@ -78,19 +78,21 @@ function ismTree(model) {
   const isms = model.isms || [];
   const objects = model.objects || [];
   const name = (i) => (objects[i] ? objectName(objects[i]) : `object ${i}`);
-  const node = (index, depth) => {
+  const poses = (m) => h('span', { class: 'muted' }, ` · ${m.relationCount} relation poses`);
+  // `via`: the member of the parent ISM this sub-scene is.
+  const node = (index, depth, via) => {
     const ism = isms[index];
-    if (!ism || depth > 16) return h('li', {}, 'ISM ?');
+    if (!ism || depth > 16) return h('li', {}, 'ISM ?');  // a cycle: the store checks models, but be safe
     const members = (ism.members || []).map((m) => (m.subIsm !== undefined
-      ? node(m.subIsm, depth + 1)
-      : h('li', { class: 'leaf' }, name(m.object), h('span', { class: 'muted' }, `  ${m.relationCount} relation poses`))));
+      ? node(m.subIsm, depth + 1, m)
+      : h('li', { class: 'leaf' }, name(m.object), poses(m))));
     return h('li', { dataset: { ism: ism.name } },
       h('span', { class: 'tag ism' }, ism.name), ' reference ', h('b', {}, name(ism.referenceObject)),
       ism.anchorObject >= 0 ? h('span', { class: 'muted' }, ` (anchor ${name(ism.anchorObject)})`) : null,
-      h('span', { class: 'muted' }, ` · ${ism.leafCount} leaf slots`),
+      h('span', { class: 'muted' }, ` · ${ism.leafCount} leaf slots`), via ? poses(via) : null,
       h('ul', {}, members));
   };
-  return isms.length ? h('ul', { class: 'tree' }, node(0, 0)) : h('p', { class: 'muted' }, 'no ISMs');
+  return isms.length ? h('ul', { class: 'tree' }, node(0, 0, null)) : h('p', { class: 'muted' }, 'no ISMs');
 }
 
 function compareTable(a, b) {

@@ -29,11 +29,12 @@ async function mapOf(name, version) {
 
 async function sessionView(root, id) {
   const info = h('div', { id: 'session-info' });
+  const pollError = h('p', { class: 'bad', hidden: true });
   const found = h('div', { id: 'session-found' });
   const container = h('div', { id: 'search-view' });
   const legend = h('div', { class: 'legend' });
   root.append(h('div', { class: 'columns' },
-    panel(`Search session ${id}`, info, h('h3', {}, 'Found objects'), found),
+    panel(`Search session ${id}`, pollError, info, h('h3', {}, 'Found objects'), found),
     panel('3-D view', legend, container, h('p', { class: 'muted' },
       'Blue box: the robot. Orange: the newest view\'s frustum, grey: earlier ones; the dashed line is the robot\'s path. Points: the last prediction. Boxes and frames: objects found.'))));
   let session = await call('SearchService/GetSearch', { sessionId: id });
@@ -105,8 +106,11 @@ async function sessionView(root, id) {
     try {
       session = await call('SearchService/GetSearch', { sessionId: id });
       if (session.revision !== shown) { shown = session.revision; draw(); }
+      pollError.hidden = true;
     } catch (error) {
-      info.prepend(h('p', { class: 'bad' }, error.message));
+      // Kept polling: a replica restarting or a lost connection passes.
+      pollError.textContent = `${error.message} (retrying)`;
+      pollError.hidden = false;
     }
     // A session that is no longer active does not change again.
     if (!stopped && session.state === 'SEARCH_ACTIVE') timer = setTimeout(poll, POLL_MS);
