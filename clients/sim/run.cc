@@ -96,6 +96,9 @@ int Run(const Arguments& args, std::ostream& out) {
   options.max_views = args.max_views;
   options.coverage.spacing = args.coverage_spacing;
   options.coverage.tilts_deg = args.coverage_tilts;
+  options.on_session = [&out](const std::string& id) {
+    out << "session " << id << "  (web console: #/search/session/" << id << ")" << std::endl;
+  };
   const EpisodeResult result = args.strategy == "coverage"
                                    ? RunCoverage(episode, client, goal, options)
                                    : RunAsr(episode, client, goal, options);

@@ -1,6 +1,7 @@
 #pragma once
 // What the search strategies share: their limits and how an episode ended.
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,9 @@ namespace sightline::sim {
 struct StrategyOptions {
   int max_views = 200;
   CoverageOptions coverage;
+  // asr: called with the session's id once the server started it, so that
+  // someone can follow the search while it runs (docs/console.md).
+  std::function<void(const std::string& session_id)> on_session;
 };
 
 struct EpisodeResult {

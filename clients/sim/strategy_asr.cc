@@ -79,6 +79,7 @@ EpisodeResult RunAsr(Episode& episode, ServerClient& client, const SearchGoal& g
 
   v1::SearchSession session = client.StartSearch(StartRequest(episode, goal));
   result.session_id = session.id();
+  if (options.on_session) options.on_session(session.id());
   bool complete = session.complete();
   bool guided = true;
   std::string no_view_reason;
