@@ -89,6 +89,19 @@ std::string ErrorMessageFor(int status) {
   }
 }
 
+// Sends `body` as it is. httplib compresses a body or a chunked stream for
+// a client that accepts it, brotli first, at quality 11: 0.6 s for a 320 kB
+// PredictPoses answer that took 1 ms to compute, and seconds for three.js.
+// A provider of known length it sends uncompressed. `owner` keeps the
+// bytes alive until they are sent.
+void SendAsIs(httplib::Response& res, std::string_view body, const std::string& type,
+              std::shared_ptr<const std::string> owner = nullptr) {
+  res.set_content_provider(body.size(), type,
+                           [body, owner](size_t offset, size_t length, httplib::DataSink& sink) {
+                             return sink.write(body.data() + offset, length);
+                           });
+}
+
 // The console's page at /, its files under /console/. The page runs only
 // scripts and styles of this server (no inline code, no other site), and no
 // other site may frame it (clickjacking). Files are revalidated by ETag, so
@@ -116,13 +129,7 @@ void ServeConsole(const httplib::Request& req, httplib::Response& res) {
     res.status = 304;
     return;
   }
-  // A provider of known length: httplib compresses only bodies and chunked
-  // streams, and its brotli at quality 11 would take seconds for three.js.
-  const std::string_view body = asset->body;
-  res.set_content_provider(body.size(), std::string(asset->content_type),
-                           [body](size_t offset, size_t length, httplib::DataSink& sink) {
-                             return sink.write(body.data() + offset, length);
-                           });
+  SendAsIs(res, asset->body, std::string(asset->content_type));
 }
 
 }  // namespace
@@ -274,10 +281,10 @@ HttpGateway::HttpGateway(std::shared_ptr<grpc::Channel> channel, Metrics& metric
         if (method->server_streaming()) return res.set_content("", kJsonLines);
         return ReplyError(res, {grpc::StatusCode::INTERNAL, "the server sent no answer"});
       }
-      std::string json;
-      if (auto s = requests::ResponseToJson(*method, first, json); !s.ok())
+      auto json = std::make_shared<std::string>();
+      if (auto s = requests::ResponseToJson(*method, first, *json); !s.ok())
         return ReplyError(res, s);
-      return res.set_content(json, kJson);
+      return SendAsIs(res, *json, kJson, json);
     }
     // A stream of answers: one JSON object per line as they come; an error
     // after the first answer ends the stream with {"error": {...}}.
