@@ -231,16 +231,27 @@ class Test:
         print("ok  headers and cross-site refusals", flush=True)
 
     def check_load(self):
-        start = time.monotonic()
-        self.browser.navigate(self.server.url + "/")
-        self.browser.wait_for("document.body && document.body.dataset.ready === 'models'", 60, "first load")
-        seconds = time.monotonic() - start
-        timing = self.dom("(() => { const n = performance.getEntriesByType('navigation')[0];"
-                          " return [n.domContentLoadedEventEnd, n.loadEventEnd]; })()")
-        self.figures["load_s"] = seconds
-        print(f"    first load on loopback: models shown {seconds:.3f} s after navigating "
-              f"(DOMContentLoaded {timing[0]:.0f} ms, load {timing[1]:.0f} ms)", flush=True)
-        expect(seconds < 10, f"the console took {seconds:.1f} s to show its first page")
+        """How long the console takes to show its first page on loopback:
+        in a fresh browser, then again with the browser warm but its cache
+        off (what a reload costs)."""
+        for attempt in ("fresh browser", "warm browser, no cache"):
+            if attempt != "fresh browser":
+                self.browser.send("Network.setCacheDisabled", {"cacheDisabled": True})
+                self.browser.navigate("about:blank")
+                self.browser.wait_for("document.readyState === 'complete'", 30, "about:blank")
+            start = time.monotonic()
+            self.browser.navigate(self.server.url + "/")
+            self.browser.wait_for("document.body && document.body.dataset.ready === 'models'", 60, "first load")
+            seconds = time.monotonic() - start
+            timing = self.dom("(() => { const n = performance.getEntriesByType('navigation')[0];"
+                              " const slow = performance.getEntriesByType('resource').sort((a, b) => b.duration - a.duration)"
+                              ".slice(0, 3).map(r => `${r.name.replace(location.origin, '')} ${Math.round(r.duration)} ms`);"
+                              " return [n.domContentLoadedEventEnd, slow.join(', ')]; })()")
+            self.figures[attempt] = seconds
+            print(f"    {attempt}: models shown {seconds:.3f} s after navigating to / (DOMContentLoaded "
+                  f"{timing[0]:.0f} ms; slowest requests {timing[1]})", flush=True)
+            expect(seconds < 10, f"the console took {seconds:.1f} s to show its first page")
+        self.browser.send("Network.setCacheDisabled", {"cacheDisabled": False})
         self.problems_so_far("first load")
 
     def check_models(self):
