@@ -38,7 +38,7 @@ export function table(columns, rows, { onClick, selected, key } = {}) {
   const body = rows.map((row) => h('tr', {
     class: [onClick ? 'clickable' : '', selected && selected(row) ? 'selected' : ''].join(' ').trim() || null,
     dataset: key ? { key: key(row) } : undefined,
-    onclick: onClick ? () => onClick(row) : undefined,
+    onclick: onClick ? (e) => { if (!e.target.closest('a')) onClick(row); } : undefined,  // a link goes where it says
   }, columns.map(([, cell, cls]) => h('td', { class: cls }, cell(row)))));
   return h('div', { class: 'scroll' }, h('table', {}, h('thead', {}, head), h('tbody', {}, body)));
 }

@@ -24,23 +24,34 @@ async function symmetries(demo) {
   return byType;
 }
 
-export async function render(root, [id]) {
+// #/demonstrations/<id>: one demonstration; #/demonstrations/category/<name>:
+// every demonstration of the category, their snapshots one after another.
+export async function render(root, [id, category]) {
   const demos = await listAll('DemonstrationService/ListDemonstrations', {}, 'demonstrations');
+  const wholeCategory = id === 'category' && category;
+  const counts = new Map();
+  for (const d of demos) counts.set(d.category, (counts.get(d.category) || 0) + 1);
   root.append(panel('Demonstrations', demos.length ? table([
-    ['category', (d) => h('a', { href: `#/demonstrations/${encodeURIComponent(d.id)}` }, d.category)],
-    ['id', (d) => d.id],
+    ['category', (d) => h('a', { href: `#/demonstrations/category/${encodeURIComponent(d.category)}`,
+      title: `all ${counts.get(d.category)} demonstration(s) of ${d.category}` }, d.category)],
+    ['id', (d) => h('a', { href: `#/demonstrations/${encodeURIComponent(d.id)}` }, d.id)],
     ['snapshots', (d) => d.snapshotCount, 'num'],
     ['objects', (d) => d.objectCount, 'num'],
     ['source', (d) => d.source || '–'],
     ['uploaded', (d) => when(d.createdAt)],
   ], demos, {
     onClick: (d) => { location.hash = `#/demonstrations/${encodeURIComponent(d.id)}`; },
-    selected: (d) => d.id === (id || demos[0].id),
+    selected: (d) => (wholeCategory ? d.category === category : d.id === (id || demos[0].id)),
     key: (d) => d.id,
   }) : h('p', { class: 'muted' }, 'No demonstrations yet (sightline upload FILE.json).')));
   if (!demos.length) return null;
 
-  const demo = await call('DemonstrationService/GetDemonstration', { id: id || demos[0].id, includeSnapshots: true });
+  const chosen = wholeCategory ? demos.filter((d) => d.category === category) : [{ id: id || demos[0].id }];
+  if (!chosen.length) throw new Error(`category: no demonstration of '${category}'`);
+  const loaded = await Promise.all(chosen.map((d) => call('DemonstrationService/GetDemonstration',
+    { id: d.id, includeSnapshots: true })));
+  const demo = { ...loaded[0], objectTypes: loaded.flatMap((d) => d.objectTypes || []),
+    snapshots: loaded.flatMap((d) => d.snapshots || []) };
   const symmetry = await symmetries(demo);
   const snapshots = demo.snapshots || [];
   const colour = colourMap();
@@ -63,8 +74,8 @@ export async function render(root, [id]) {
     return h('span', { dataset: { object: key(object) } }, swatch(colour(key(object))), objectName(object),
       axial ? h('span', { class: 'tag axial', title: `from the ${s.source}` }, ' axial') : null);
   }));
-  root.append(panel(`${demo.category}: ${demo.id}`,
-    h('p', { class: 'muted' }, `${snapshots.length} snapshots of ${tracks.size} objects · ${demo.source || ''}`),
+  root.append(panel(wholeCategory ? `${demo.category}: ${loaded.length} demonstration(s)` : `${demo.category}: ${demo.id}`,
+    h('p', { class: 'muted', id: 'demo-summary' }, `${snapshots.length} snapshots of ${tracks.size} objects · ${demo.source || ''}`),
     h('div', { class: 'row' }, h('label', {}, 'snapshot', slider), label,
       h('label', {}, showAll, 'trajectories and every snapshot\'s frames')),
     legend, container,

@@ -303,7 +303,15 @@ class Test:
         after = self.expect_drawn("#demo-view", "demonstrations, snapshot 31")
         expect(before != after, "choosing another snapshot did not change the 3-D view")
         self.screenshot("demonstrations")
-        self.problems_so_far("demonstrations: list, symmetries, 3-D view and snapshot slider")
+        # A whole category: its demonstrations' snapshots together.
+        category = first["category"]
+        snapshots = sum(d["snapshotCount"] for d in api["demonstrations"] if d["category"] == category)
+        self.show(f"#/demonstrations/category/{category}", "demonstrations")
+        summary = self.dom("document.getElementById('demo-summary').innerText")
+        expect(summary.startswith(f"{snapshots} snapshots of {first['objectCount']} objects"),
+               f"category {category}: {summary!r}, the API has {snapshots} snapshots")
+        self.expect_drawn("#demo-view", f"all demonstrations of {category}")
+        self.problems_so_far("demonstrations: list, symmetries, 3-D view, snapshot slider, whole category")
 
     def check_recognize(self):
         self.show("#/recognize", "recognize")
