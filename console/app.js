@@ -18,7 +18,7 @@ const tokenInput = document.getElementById('token-input');
 let stopCurrent = null;
 let generation = 0;
 
-export function showError(error) {
+function showError(error) {
   status.textContent = error ? String(error.message || error) : '';
   status.className = error ? 'status error' : 'status';
 }

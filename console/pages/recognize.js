@@ -9,7 +9,7 @@ import { View3D, poseOf } from '../view3d.js';
 
 // The request's objects from any of the accepted forms; throws naming the
 // offending entry.
-export function queryObjects(text) {
+function queryObjects(text) {
   let doc;
   try { doc = JSON.parse(text); } catch (e) { throw new Error(`query: not JSON: ${e.message}`); }
   let objects = doc && doc.objects;
