@@ -11,14 +11,15 @@
 FROM debian:12 AS builder
 ARG DEBIAN_FRONTEND=noninteractive
 # scripts/install-deps without the test, benchmark and tooling packages, plus
-# libpq-dev for the PostgreSQL store. tests/deploy/validate_deploy.py checks
-# that every build package of scripts/install-deps is listed here.
+# libpq-dev for the PostgreSQL store; libjs-three is the three.js the web
+# console embeds. tests/deploy/validate_deploy.py checks that every build
+# package of scripts/install-deps is listed here.
 RUN apt-get update \
  && apt-get install -y --no-install-recommends \
       build-essential cmake ninja-build pkg-config \
       protobuf-compiler protobuf-compiler-grpc libprotobuf-dev libgrpc++-dev \
       libeigen3-dev libsqlite3-dev libssl-dev libpq-dev \
-      libcli11-dev nlohmann-json3-dev libcpp-httplib-dev \
+      libcli11-dev nlohmann-json3-dev libcpp-httplib-dev libjs-three \
  && rm -rf /var/lib/apt/lists/*
 
 WORKDIR /src
@@ -30,6 +31,7 @@ COPY formats formats
 COPY storage storage
 COPY auth auth
 COPY requests requests
+COPY console console
 COPY server server
 COPY clients clients
 COPY examples examples

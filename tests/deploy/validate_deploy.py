@@ -200,8 +200,9 @@ def check_dockerfile():
                  "protobuf-compiler", "protobuf-compiler-grpc"}
         test_only = {"libgtest-dev", "libgmock-dev", "libbenchmark-dev", "libclang-rt-14-dev",
                      "zlib1g-dev"}
+        embedded = {"libjs-three"}  # the web console's three.js, compiled into sightlined
         wanted = [p for p in re.sub(r"#.*", "", m.group(1)).split()
-                  if (p.endswith("-dev") or p in tools) and p not in test_only]
+                  if (p.endswith("-dev") or p in tools or p in embedded) and p not in test_only]
         builder_words = set(builder_runs.split())
         for p in wanted:
             check(p in builder_words, DOCKERFILE,
