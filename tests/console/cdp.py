@@ -38,13 +38,22 @@ class Chromium:
         ]
         if os.geteuid() == 0:
             args.insert(1, "--no-sandbox")  # Chromium refuses to run as root with its sandbox
-        self.process = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                                        start_new_session=True)
+        # Its messages go to a file: a pipe nobody reads would fill and stall it.
+        self.stderr_path = os.path.join(self.profile, "stderr.txt")
+        with open(self.stderr_path, "wb") as stderr:
+            self.process = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=stderr,
+                                            start_new_session=True)
         port_file = os.path.join(self.profile, "DevToolsActivePort")
         deadline = time.monotonic() + 30
         while not os.path.exists(port_file) or os.path.getsize(port_file) == 0:
             if self.process.poll() is not None or time.monotonic() > deadline:
-                raise RuntimeError("chromium did not start: " + self.process.stderr.read().decode(errors="replace")[-2000:])
+                with open(self.stderr_path, errors="replace") as f:
+                    message = "chromium did not start: " + f.read()[-2000:]
+                if self.process.poll() is None:
+                    os.killpg(self.process.pid, 9)
+                    self.process.wait()
+                shutil.rmtree(self.profile, ignore_errors=True)
+                raise RuntimeError(message)
             time.sleep(0.05)
         with open(port_file) as f:
             port = int(f.readline())
