@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <charconv>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <string_view>
 
 #include "requests/http_transcoder.h"
 #include "server/console_assets.h"
