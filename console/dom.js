@@ -59,7 +59,8 @@ export function when(timestamp) {
   return timestamp ? new Date(timestamp).toLocaleString() : '–';
 }
 export function enumName(value, prefix) {
-  return String(value || '').replace(prefix, '').toLowerCase().replace(/_/g, ' ') || '–';
+  const name = String(value || '').replace(prefix, '');
+  return !name || name === 'UNSPECIFIED' ? '–' : name.toLowerCase().replace(/_/g, ' ');
 }
 
 export function bar(fraction) {

@@ -7,9 +7,13 @@ import { enumName, fixed, h, kv, objectName, panel, percent, svg, table, when } 
 const refKey = (r) => `${r.type}#${r.id}`;
 const edgeKey = (rel) => [refKey(rel.a), refKey(rel.b)].sort().join(' — ');
 
+// The learning summary as label/value pairs; the topology search's own
+// figures say "not measured" (-1) or "–" for strategies without a search.
 function summaryRows(m) {
   const s = m.summary || {};
+  const searched = Number(s.evaluations) > 0;
   const measured = (v, f) => (Number(v) < 0 ? 'not measured' : f(v));
+  const ifSearched = (v) => (searched ? v : '–');
   return [
     ['strategy', enumName(s.strategy, 'TOPOLOGY_STRATEGY_')],
     ['optimizer', enumName(s.optimizer, 'OPTIMIZER_')],
@@ -22,10 +26,10 @@ function summaryRows(m) {
     ['false positives', measured(s.falsePositiveRate, percent)],
     ['false negatives', measured(s.falseNegativeRate, percent)],
     ['recognition', measured(s.meanRecognitionUs, (v) => `${fixed(v, 1)} µs`)],
-    ['test set', `${s.testValid} valid / ${s.testInvalid} invalid`],
-    ['topologies evaluated', s.evaluations],
-    ['search moves', s.iterations],
-    ['learning took', `${fixed(s.durationS, 3)} s (search ${fixed(s.searchS, 3)} s)`],
+    ['test set', ifSearched(`${s.testValid} valid / ${s.testInvalid} invalid`)],
+    ['topologies evaluated', ifSearched(s.evaluations)],
+    ['search moves', ifSearched(s.iterations)],
+    ['learning took', `${fixed(s.durationS, 3)} s${searched ? ` (search ${fixed(s.searchS, 3)} s)` : ''}`],
     ['termination', s.termination || '–'],
   ];
 }
