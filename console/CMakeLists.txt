@@ -4,7 +4,7 @@
 find_file(SIGHTLINE_THREE_JS three.module.js
   PATHS /usr/share/javascript/three NO_DEFAULT_PATH
   DOC "three.js as an ES module, from Debian's libjs-three")
-if(NOT SIGHTLINE_THREE_JS)
+if(NOT SIGHTLINE_THREE_JS OR NOT EXISTS "${SIGHTLINE_THREE_JS}")
   message(FATAL_ERROR "The web console needs three.js: install Debian's libjs-three "
                       "(scripts/install-deps), or set SIGHTLINE_THREE_JS to a three.module.js")
 endif()
