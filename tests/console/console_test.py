@@ -357,7 +357,16 @@ class Test:
                  " document.getElementById('recognize').click()")
         message = self.dom("document.getElementById('recognize-message').innerText")
         expect(message.startswith("objects[0].position"), f"malformed query: {message!r}")
-        self.problems_so_far("recognize: instances, confidence, missing objects, prediction cloud")
+        # A query chosen as a file (what dropping one does too) lands in the box.
+        chosen = os.path.abspath(os.path.join(self.args.examples, "queries", "breakfast_complete.json"))
+        root = self.browser.send("DOM.getDocument")["root"]["nodeId"]
+        node = self.browser.send("DOM.querySelector", {"nodeId": root, "selector": "input[type=file]"})["nodeId"]
+        self.browser.send("DOM.setFileInputFiles", {"nodeId": node, "files": [chosen]})
+        with open(chosen) as f:
+            expected = f.read()
+        self.browser.wait_for(f"document.getElementById('query').value === {json.dumps(expected)}", 30,
+                              "the chosen query file in the box")
+        self.problems_so_far("recognize: instances, confidence, missing objects, prediction cloud, a chosen file")
 
     def check_environments(self):
         self.show("#/search", "search")
