@@ -67,8 +67,9 @@ std::optional<int> ParseServerOptions(int argc, char** argv, ServerOptions& o) {
   app.add_option("--listen", o.listen,
                  "gRPC address host:port (env SIGHTLINE_LISTEN; port 0 picks a free one)");
   app.add_option("--http-listen", o.http_listen,
-                 "HTTP/JSON, /metrics, /healthz and /readyz on host:port (env "
-                 "SIGHTLINE_HTTP_LISTEN; empty: off; port 0 picks a free one); TLS as --listen");
+                 "HTTP/JSON, the web console at /, /metrics, /healthz and /readyz on host:port "
+                 "(env SIGHTLINE_HTTP_LISTEN; empty: off; port 0 picks a free one); TLS as "
+                 "--listen");
   app.add_option(
       "--store", o.store_url,
       "model store URL, e.g. sqlite:///var/lib/sightline/sightline.db (env SIGHTLINE_STORE)");
