@@ -6,6 +6,7 @@
 // bench programs do not link. A bench is not a test: without the data it says
 // so loudly and exits 0 instead of failing.
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -65,6 +66,24 @@ inline std::vector<Category> LoadCategories(const std::filesystem::path& data_di
     Category category{name, std::move(it->second.snapshots), database};
     for (const auto& [type, symmetry] : it->second.symmetries) category.symmetries[type] = symmetry;
     out.push_back(std::move(category));
+  }
+  return out;
+}
+
+// Every category of every file under demonstrations/, by file name, then
+// by category name.
+inline std::vector<Category> LoadAllCategories(const std::filesystem::path& data_dir) {
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(data_dir / "demonstrations")) {
+    if (entry.path().extension() == ".json") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  std::vector<Category> out;
+  for (const auto& file : files) {
+    std::vector<std::string> names;
+    for (const auto& [name, category] : testing::LoadCategories(file)) names.push_back(name);
+    for (auto& c : LoadCategories(data_dir, file.filename().string(), names))
+      out.push_back(std::move(c));
   }
   return out;
 }

@@ -53,7 +53,8 @@ struct Settings {
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   core::SelectionOptions selection;
   std::string history_csv;
-  std::vector<std::string> optimizers = {"hill", "annealing", "record"};
+  // "default": what `sightline learn` does (core::Learn with its defaults).
+  std::vector<std::string> optimizers = {"default", "hill", "annealing", "record"};
 };
 
 void RunCategory(const Category& category, const Settings& settings, std::ofstream* history) {
@@ -103,6 +104,19 @@ void RunCategory(const Category& category, const Settings& settings, std::ofstre
   fixed("heuristic", core::TopologyStrategy::kHeuristic);
 
   for (const std::string& name : settings.optimizers) {
+    if (name == "default") {
+      core::LearnOptions learn;
+      learn.symmetries = category.symmetries;
+      const auto start = std::chrono::steady_clock::now();
+      const core::LearnResult learned = core::Learn(category.name, category.snapshots, learn);
+      const double learning_s = Seconds(start);
+      if (!learned.ok()) throw std::runtime_error(learned.error().message);
+      const core::LearnSummary& summary = learned.summary;
+      PrintRow({"default", summary.relation_count,
+                judge.EvaluateOn(learned.model().topology, fresh), learning_s, summary.evaluations,
+                summary.termination});
+      continue;
+    }
     core::SelectionOptions run = options;
     run.optimizer.kind = name == "hill"        ? core::OptimizerKind::kHillClimbing
                          : name == "annealing" ? core::OptimizerKind::kSimulatedAnnealing
@@ -132,7 +146,8 @@ int main(int argc, char** argv) {
   using namespace sightline;
   bench::Settings settings;
   std::vector<std::string> only;
-  int synthetic_objects = 15;
+  std::vector<int> synthetic_objects = {15, 20};
+  int synthetic_snapshots = 100;
   CLI::App app{"Relation topology selection on the real data and a synthetic scene"};
   app.add_option("--seed", settings.seed, "seed of the search's test set (the fresh one: +1)");
   app.add_option("--threads", settings.threads, "evaluation threads");
@@ -151,24 +166,26 @@ int main(int argc, char** argv) {
                  "topologies per search");
   app.add_option("--fp-weight", settings.selection.weights.false_positives,
                  "cost weight of false positives");
+  app.add_option("--fn-weight", settings.selection.weights.false_negatives,
+                 "weight of the false-negative rate in the cost");
   app.add_option("--runtime-weight", settings.selection.weights.runtime,
                  "cost weight of recognition effort");
   app.add_option("--max-height", settings.selection.evaluator.max_tree_height, "tree height bound");
   app.add_option("--synthetic-objects", synthetic_objects,
-                 "objects of the synthetic scene (0: none)");
+                 "objects of each synthetic scene (repeatable; 0: none)");
+  app.add_option("--synthetic-snapshots", synthetic_snapshots,
+                 "demonstration snapshots of each synthetic scene");
   app.add_option("--history-csv", settings.history_csv, "write cost per iteration here");
   CLI11_PARSE(app, argc, argv);
 
   std::vector<bench::Category> categories;
   if (auto dir = bench::FindDataOrExplain("topology_selection_bench")) {
-    for (auto& c : bench::LoadCategories(*dir, "story_1.json", bench::Story1Categories()))
-      categories.push_back(std::move(c));
-    for (auto& c : bench::LoadCategories(*dir, "scene_complex_ab.json",
-                                         {"Scene_Complex_A", "Scene_Complex_B"}))
-      categories.push_back(std::move(c));
+    categories = bench::LoadAllCategories(*dir);
   }
-  if (synthetic_objects > 0)
-    categories.push_back(bench::SyntheticCategory(synthetic_objects, 100, settings.seed));
+  for (int objects : synthetic_objects) {
+    if (objects > 0)
+      categories.push_back(bench::SyntheticCategory(objects, synthetic_snapshots, settings.seed));
+  }
 
   std::ofstream history;
   if (!settings.history_csv.empty()) {

@@ -45,6 +45,8 @@ core::LearnOptions ToLearnOptions(const v1::LearnRequest& request, core::Symmetr
     selection.optimizer.max_evaluations = request.max_evaluations();
   if (request.false_positive_weight() > 0)
     selection.weights.false_positives = request.false_positive_weight();
+  if (request.false_negative_weight() > 0)
+    selection.weights.false_negatives = request.false_negative_weight();
   if (request.runtime_weight() > 0) selection.weights.runtime = request.runtime_weight();
   selection.evaluator.threads = threads;
   for (const auto& relation : request.relations()) {

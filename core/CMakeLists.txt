@@ -22,7 +22,9 @@ add_library(sightline_core
   search/search_step.cc
   symmetry.cc
   topology_selection/neighbourhood.cc
+  topology_selection/constructive_start.cc
   topology_selection/optimizer.cc
+  topology_selection/relation_rejections.cc
   topology_selection/test_set.cc
   topology_selection/topology_cost.cc
   topology_selection/topology_evaluator.cc

@@ -26,6 +26,55 @@ bool SamePose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
          (a.linear() - b.linear()).cwiseAbs().maxCoeff() < kPoseEpsilon;
 }
 
+// The coordinate of `t` (in a reference frame of symmetry `frame`) that
+// every turn of the frame the reference cannot show keeps: x for an
+// asymmetric frame, the distance from the axis, the distance.
+double Key(const ObjectSymmetry& frame, const Eigen::Vector3d& t) {
+  switch (frame.symmetry) {
+    case Symmetry::kAxial:
+      return (t - frame.axis.dot(t) * frame.axis).norm();
+    case Symmetry::kSpherical:
+      return t.norm();
+    case Symmetry::kNone:
+      break;
+  }
+  return t.x();
+}
+
+using detail::Turnable;
+
+Turnable Split(const ObjectSymmetry& frame, const Eigen::Vector3d& t) {
+  Turnable split;
+  Eigen::Vector3d away = t;
+  if (frame.symmetry == Symmetry::kAxial) {
+    split.height = frame.axis.dot(t);
+    away = t - split.height * frame.axis;
+  }
+  split.distance = away.norm();
+  if (split.distance > 1e-12) split.direction = away / split.distance;
+  return split;
+}
+
+double Distance2(const Turnable& a, const Turnable& b) {
+  const double dh = a.height - b.height;
+  const double dd = a.distance - b.distance;
+  return dh * dh + dd * dd;
+}
+
+// The turn the frame cannot show that takes `from` to where `to` lies.
+Eigen::Matrix3d Turn(const ObjectSymmetry& frame, const Turnable& from, const Turnable& to) {
+  if (from.direction.isZero() || to.direction.isZero()) return Eigen::Matrix3d::Identity();
+  if (frame.symmetry == Symmetry::kSpherical)
+    return Eigen::Quaterniond::FromTwoVectors(from.direction, to.direction).toRotationMatrix();
+  // Rodrigues about the axis, from the cosine and sine between the two.
+  const Eigen::Vector3d& a = frame.axis;
+  const double c = from.direction.dot(to.direction);
+  const double s = a.dot(from.direction.cross(to.direction));
+  Eigen::Matrix3d k;
+  k << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
+  return Eigen::Matrix3d::Identity() + s * k + (1.0 - c) * k * k;
+}
+
 bool IdMatches(const std::string& model_id, const std::string& input_id) {
   return model_id.empty() || input_id.empty() || model_id == input_id;
 }
@@ -91,7 +140,14 @@ SceneRecognizer::SceneRecognizer(SceneModel model) : model_(std::move(model)) {
       member.sub_ism = source.sub_ism;
       member.object_symmetry = model_.objects[source.object].symmetry;
       if (source.is_sub_scene()) {
-        // A sub-scene's frame is fully determined, even for a symmetric reference.
+        // A sub-scene whose reference is symmetric has its frame spun by
+        // where its other objects lie; comparing that spin here would check
+        // relations between those objects and this ISM's reference that the
+        // topology does not hold (and reject arrangements it should accept),
+        // so only what the reference object itself shows is compared. The
+        // spin still serves to vote: it is usually near enough to find
+        // hypotheses, which are then judged without it.
+        member.compare = member.object_symmetry;
         const CompiledIsm& child = isms_[source.sub_ism];
         subtree.insert(child.subtree_objects.begin(), child.subtree_objects.end());
         for (const auto& [object, slots] : child.slots_of_object)
@@ -105,9 +161,11 @@ SceneRecognizer::SceneRecognizer(SceneModel model) : model_(std::move(model)) {
         compiled.self_member = static_cast<int>(m);
       }
       member.casts_votes =
-          !IsSymmetric(member.compare) &&
-          !(static_cast<int>(m) == compiled.self_member && source.object == ism.reference_object &&
-            IsSymmetric(compiled.reference_symmetry));
+          source.is_sub_scene() ||
+          (!IsSymmetric(member.compare) &&
+           !(static_cast<int>(m) == compiled.self_member && source.object == ism.reference_object &&
+             IsSymmetric(compiled.reference_symmetry)));
+      member.needs_own_vote = member.casts_votes && !IsSymmetric(member.compare);
 
       // Relations closer than a twentieth of the tolerances vote once: a
       // demonstration that holds still records the same relation again and
@@ -124,13 +182,16 @@ SceneRecognizer::SceneRecognizer(SceneModel model) : model_(std::move(model)) {
           relations.push_back(r);
         }
       }
-      std::sort(relations.begin(), relations.end(), [](const auto& a, const auto& b) {
-        return a.translation().x() < b.translation().x();
+      member.frame = compiled.reference_symmetry;
+      std::sort(relations.begin(), relations.end(), [&](const auto& a, const auto& b) {
+        return Key(member.frame, a.translation()) < Key(member.frame, b.translation());
       });
       for (const Eigen::Isometry3d& r : relations) {
         member.T_ref_member.push_back(r);
         member.T_member_ref.push_back(r.inverse(Eigen::Isometry));
-        member.x.push_back(r.translation().x());
+        member.key.push_back(Key(member.frame, r.translation()));
+        if (IsSymmetric(member.frame))
+          member.turnable.push_back(Split(member.frame, r.translation()));
         member.axis_in_ref.push_back(r.linear() * member.object_symmetry.axis);
       }
       compiled.members.push_back(std::move(member));
@@ -189,6 +250,23 @@ class SceneRecognizer::Evaluation {
     bool spin_free = false;
   };
 
+  // The largest buffers of one ISM's recognition, kept per thread from call
+  // to call: allocated afresh, glibc hands them back to the system on free
+  // and every call faults their pages in again, which cost the complete
+  // topology more than its search (bench/RESULTS.md, "Where the time goes").
+  struct Scratch {
+    std::vector<Vote> votes;
+    VotingSpace space{1.0};
+  };
+  static Scratch& ThreadScratch(double bin_size) {
+    // Beyond this a thread gives its buffers back rather than hold them.
+    constexpr size_t kMaxKeptVotes = size_t{1} << 18;  // 36 MB
+    thread_local Scratch scratch;
+    if (scratch.votes.capacity() > kMaxKeptVotes) scratch = Scratch{};
+    scratch.space.Reset(bin_size);
+    return scratch;
+  }
+
   std::vector<int> Candidates(const Member& member,
                               const std::vector<std::vector<int>>& results_of) const {
     std::vector<int> candidates;
@@ -214,13 +292,15 @@ class SceneRecognizer::Evaluation {
     const Eigen::Isometry3d& pose = items_[c].pose;
     const bool spin_free = items_[c].spin_free;
     const ObjectSymmetry& compare = spin_free ? m.object_symmetry : m.compare;
-    const bool gate = m.casts_votes && !spin_free;
+    const bool gate = m.needs_own_vote && !spin_free;
     const Eigen::Matrix3d R_ref_world = hypothesis.linear().transpose();
     const Eigen::Vector3d offset = pose.translation() - hypothesis.translation();
     const Eigen::Vector3d local = R_ref_world * offset;
-    auto k = std::lower_bound(m.x.begin(), m.x.end(), local.x() - radius_) - m.x.begin();
+    // No key differs more than the distance, turned or not.
+    const double key = Key(m.frame, local);
+    auto k = std::lower_bound(m.key.begin(), m.key.end(), key - radius_) - m.key.begin();
     const auto end =
-        std::upper_bound(m.x.begin() + k, m.x.end(), local.x() + radius_) - m.x.begin();
+        std::upper_bound(m.key.begin() + k, m.key.end(), key + radius_) - m.key.begin();
     work_ += 1 + (end - k);
     if (k == end) return false;
     const Eigen::Matrix3d R_ref_observed = R_ref_world * pose.linear();
@@ -228,15 +308,31 @@ class SceneRecognizer::Evaluation {
     // The member's own vote must land near the hypothesis too; a symmetric
     // member's vote is a circle, which the position test already covers.
     const Eigen::Vector3d vote_offset = pose.linear().transpose() * offset;
+    // A symmetric reference cannot show its frame's turn about its axis
+    // (or any turn, for a sphere): each relation is compared turned to fit
+    // where the member is, so a member is judged by its relation to the
+    // reference alone, never through the turn other objects gave the frame.
+    const bool turnable = IsSymmetric(m.frame);
+    const bool reverse = !turnable && IsSymmetric(compare);
+    const Turnable seen = turnable ? Split(m.frame, local) : Turnable{};
     for (; k < end; ++k) {
       const Eigen::Isometry3d& relation = m.T_ref_member[k];
-      if ((relation.translation() - local).squaredNorm() > radius2_) continue;
+      Eigen::Matrix3d R_expected = relation.linear();
+      Eigen::Vector3d axis_expected = m.axis_in_ref[k];
+      if (turnable) {
+        if (Distance2(m.turnable[k], seen) > radius2_) continue;
+        const Eigen::Matrix3d turn = Turn(m.frame, m.turnable[k], seen);
+        R_expected = turn * R_expected;
+        axis_expected = turn * axis_expected;
+      } else if ((relation.translation() - local).squaredNorm() > radius2_) {
+        continue;
+      }
       switch (compare.symmetry) {
         case Symmetry::kNone:
-          if (!(relation.linear().cwiseProduct(R_ref_observed).sum() > min_trace_)) continue;
+          if (!(R_expected.cwiseProduct(R_ref_observed).sum() > min_trace_)) continue;
           break;
         case Symmetry::kAxial:
-          if (!(m.axis_in_ref[k].dot(axis_observed) > cos_max_angle_)) continue;
+          if (!(axis_expected.dot(axis_observed) > cos_max_angle_)) continue;
           break;
         case Symmetry::kSpherical:
           break;
@@ -244,9 +340,34 @@ class SceneRecognizer::Evaluation {
       if (gate && (vote_offset + m.T_member_ref[k].translation()).squaredNorm() >= radius2_) {
         continue;
       }
+      // A symmetric member of an asymmetric reference is also judged the
+      // other way round, as it would be if it were the reference: where the
+      // reference stands and how it is turned, seen from the member's frame
+      // turned to fit. Otherwise turning the reference about the member
+      // would cost nothing but the member's position, and which of the two
+      // a tree makes the reference would change what it accepts.
+      if (reverse) {
+        const Eigen::Isometry3d& back = m.T_member_ref[k];
+        const Turnable expected = Split(compare, back.translation());
+        const Turnable where = Split(compare, -vote_offset);
+        if (Distance2(expected, where) > radius2_) continue;
+        const Eigen::Matrix3d R_member_reference = pose.linear().transpose() * hypothesis.linear();
+        const Eigen::Matrix3d turn = Turn(compare, expected, where);
+        if (!((turn * back.linear()).cwiseProduct(R_member_reference).sum() > min_trace_)) continue;
+      }
       return true;
     }
     return false;
+  }
+
+  // The candidate for the ISM's reference object that supports the vote's
+  // hypothesis, or -1.
+  int SupportingReference(const CompiledIsm& ism, const std::vector<int>& references,
+                          const Vote& vote) const {
+    for (int c : references) {
+      if (c != vote.item && Supports(ism.members[ism.self_member], c, vote.pose)) return c;
+    }
+    return -1;
   }
 
   std::vector<int> RecognizeIsm(int ism_index, const std::vector<std::vector<int>>& results_of) {
@@ -267,41 +388,52 @@ class SceneRecognizer::Evaluation {
     std::vector<double> remaining(n_members + 1, 0.0);
     for (int m = n_members - 1; m >= 0; --m) remaining[m] = remaining[m + 1] + best_weight[m];
 
-    std::vector<Vote> votes = CastVotes(ism, candidates);
-    VotingSpace space(bin_size_);
+    Scratch& scratch = ThreadScratch(bin_size_);
+    std::vector<Vote>& votes = scratch.votes;
+    CastVotes(ism, candidates, votes);
+    VotingSpace& space = scratch.space;
     for (size_t v = 0; v < votes.size(); ++v)
       space.Add(votes[v].pose.translation(), static_cast<int>(v));
     const auto& bins = space.Bins();
 
-    // Members that can support a hypothesis in a bin: those that do not
-    // vote, and voters with a vote in the bin or a neighbour (a supporting
-    // vote lies within sqrt(3)/2 bins of the hypothesis).
+    // Members that can support a hypothesis in a bin: those that need no
+    // vote of their own near it, and the others with a vote in the bin or
+    // a neighbour (a supporting vote lies within sqrt(3)/2 bins of it).
     const bool use_masks = n_members <= 64;
     uint64_t always = 0;
     for (int m = 0; m < n_members && use_masks; ++m) {
-      if (!ism.members[m].casts_votes) always |= uint64_t{1} << m;
+      if (!ism.members[m].needs_own_vote) always |= uint64_t{1} << m;
     }
     std::vector<uint64_t> own(bins.size(), 0);
     for (size_t b = 0; b < bins.size() && use_masks; ++b) {
       for (int v : bins[b].votes) own[b] |= uint64_t{1} << votes[v].member;
     }
-    std::vector<uint64_t> reach(bins.size(), ~uint64_t{0});
-    std::vector<double> bin_bound(bins.size(), bound);
-    for (size_t b = 0; b < bins.size() && use_masks; ++b) {
+    auto reach_at = [&](const Eigen::Vector3i& index) {
+      if (!use_masks) return ~uint64_t{0};
       uint64_t mask = always;
       for (int dx = -1; dx <= 1; ++dx) {
         for (int dy = -1; dy <= 1; ++dy) {
           for (int dz = -1; dz <= 1; ++dz) {
-            const int n = space.Find(bins[b].index + Eigen::Vector3i(dx, dy, dz));
+            const int n = space.Find(index + Eigen::Vector3i(dx, dy, dz));
             if (n >= 0) mask |= own[n];
           }
         }
       }
-      reach[b] = mask;
-      bin_bound[b] = 0.0;
+      return mask;
+    };
+    auto bound_of = [&](uint64_t mask) {
+      if (!use_masks) return bound;
+      double sum = 0.0;
       for (int m = 0; m < n_members; ++m) {
-        if (mask >> m & 1) bin_bound[b] += best_weight[m];
+        if (mask >> m & 1) sum += best_weight[m];
       }
+      return sum;
+    };
+    std::vector<uint64_t> reach(bins.size());
+    std::vector<double> bin_bound(bins.size());
+    for (size_t b = 0; b < bins.size(); ++b) {
+      reach[b] = reach_at(bins[b].index);
+      bin_bound[b] = bound_of(reach[b]);
     }
     // The root needs only its best result when one instance is asked for:
     // visit the most promising bins first and stop when none can do better.
@@ -334,29 +466,57 @@ class SceneRecognizer::Evaluation {
     std::vector<int> assignment(n_members);
     for (int b : bin_order) {
       if (best_only && bin_bound[b] <= best_so_far + kWeightEpsilon) break;
-      const uint64_t mask = reach[b];
       IsmResult best;
       best.ism = ism_index;
       bool have_best = false;
+      // A hypothesis moved onto a symmetric reference may reach members this
+      // bin's neighbourhood does not.
+      const double bin_limit =
+          IsSymmetric(ism.reference_symmetry) && !candidates[ism.self_member].empty()
+              ? bound
+              : bin_bound[b];
       const Eigen::Isometry3d* previous = nullptr;
       for (int v : bins[b].votes) {
         const Vote& origin = votes[v];
         if (previous && SamePose(*previous, origin.pose)) continue;
         previous = &origin.pose;
+        // A vote the seen reference object supports is judged where that
+        // object stands, not where the vote guessed it: every member is
+        // then compared with the reference itself, as its relation says, so
+        // a tree accepts what its relations hold wherever they sit in it,
+        // and no ISM lets its members stray up to twice the tolerance
+        // around a floating guess (bench/RESULTS.md, issue 17 diagnosis).
+        Eigen::Isometry3d hypothesis = origin.pose;
+        int first = origin.member;
+        int first_item = origin.item;
+        uint64_t mask = reach[b];
+        double hypothesis_bound = bin_bound[b];
+        if (origin.member != ism.self_member) {
+          const int seen = SupportingReference(ism, candidates[ism.self_member], origin);
+          if (seen >= 0) {
+            // An asymmetric reference casts its own vote, judged there.
+            if (!IsSymmetric(ism.reference_symmetry)) continue;
+            hypothesis = SnapToObject(origin.pose, items_[seen].pose, ism.reference_symmetry);
+            first = ism.self_member;
+            first_item = seen;
+            mask = reach_at(space.BinOf(hypothesis.translation()));
+            hypothesis_bound = bound_of(mask);
+          }
+        }
         ++stamp_;
         std::fill(assignment.begin(), assignment.end(), -1);
-        assignment[origin.member] = origin.item;
-        used_[origin.item] = stamp_;
-        double weight = items_[origin.item].weight;
-        double reachable = weight + bin_bound[b] - best_weight[origin.member];
+        assignment[first] = first_item;
+        used_[first_item] = stamp_;
+        double weight = items_[first_item].weight;
+        double reachable = weight + hypothesis_bound - best_weight[first];
         for (int m = 0; m < n_members && (!have_best || reachable > best.weight + kWeightEpsilon);
              ++m) {
-          if (m == origin.member || !(mask >> m & 1)) continue;
+          if (m == first || !(mask >> m & 1)) continue;
           int chosen = -1;
           double chosen_weight = 0.0;
           for (int c : candidates[m]) {
             if (used_[c] == stamp_) continue;
-            if (Supports(ism.members[m], c, origin.pose)) {
+            if (Supports(ism.members[m], c, hypothesis)) {
               chosen = c;
               chosen_weight = items_[c].weight;
               break;
@@ -371,19 +531,26 @@ class SceneRecognizer::Evaluation {
         }
         if (weight > 0.0 && (!have_best || weight > best.weight + kWeightEpsilon)) {
           have_best = true;
-          best.pose = origin.pose;
+          best.pose = hypothesis;
           best.spin_free = origin.spin_free;
           best.weight = weight;
           best.assignment = assignment;
         }
-        if (have_best && best.weight >= bin_bound[b] - kWeightEpsilon)
-          break;  // nothing can do better
+        if (have_best && best.weight >= bin_limit - kWeightEpsilon) break;  // nothing can do better
       }
       if (have_best) best_so_far = std::max(best_so_far, best.weight);
       if (!have_best) continue;
-      if (IsSymmetric(ism.reference_symmetry) && best.assignment[ism.self_member] >= 0) {
-        best.pose = SnapToObject(best.pose, items_[best.assignment[ism.self_member]].pose,
-                                 ism.reference_symmetry);
+      // The hypothesis is one vote's guess of where the reference is; when
+      // the reference object itself was found, it is where it was seen.
+      // Passing the guess on would let each level of a tree add its
+      // tolerance to the next: deep trees (the complete topology's above
+      // all) then accepted arrangements whose objects were never
+      // demonstrated that way (ism.md §11, question 6).
+      if (best.assignment[ism.self_member] >= 0) {
+        const Eigen::Isometry3d& seen = items_[best.assignment[ism.self_member]].pose;
+        best.pose = IsSymmetric(ism.reference_symmetry)
+                        ? SnapToObject(best.pose, seen, ism.reference_symmetry)
+                        : seen;
       }
       // One result per distinct pose (ism.md §6.3 c).
       auto same = std::find_if(produced.begin(), produced.end(),
@@ -398,9 +565,10 @@ class SceneRecognizer::Evaluation {
     return produced;
   }
 
-  std::vector<Vote> CastVotes(const CompiledIsm& ism,
-                              const std::vector<std::vector<int>>& candidates) const {
-    std::vector<Vote> votes;
+  // Fills `votes`, which it clears first.
+  void CastVotes(const CompiledIsm& ism, const std::vector<std::vector<int>>& candidates,
+                 std::vector<Vote>& votes) const {
+    votes.clear();
     for (int m = 0; m < static_cast<int>(ism.members.size()); ++m) {
       const Member& member = ism.members[m];
       if (!member.casts_votes) continue;
@@ -448,7 +616,6 @@ class SceneRecognizer::Evaluation {
         }
       }
     }
-    return votes;
   }
 
   const SceneRecognizer& recognizer_;

@@ -22,6 +22,18 @@ struct RecognitionOptions {
   int max_instances = 1;        // per category; -1 for all
 };
 
+namespace detail {
+// An offset in a frame of a symmetric object as what a turn of the frame it
+// cannot show keeps (height along the axis, distance from it; for a sphere,
+// the distance) and the direction the turn moves (from the axis; for a
+// sphere, from the centre; zero on it).
+struct Turnable {
+  double height = 0.0;
+  double distance = 0.0;
+  Eigen::Vector3d direction = Eigen::Vector3d::Zero();
+};
+}  // namespace detail
+
 // A model compiled for recognition. Immutable after construction, so one
 // instance serves many threads at once.
 class SceneRecognizer {
@@ -51,9 +63,19 @@ class SceneRecognizer {
     // used when the sub-scene's own spin could not be resolved.
     ObjectSymmetry object_symmetry;
     bool casts_votes = false;
+    // Supports a hypothesis only where its own vote lands near it: false for
+    // non-voters and for members whose vote carries a spin not compared.
+    bool needs_own_vote = false;
     std::vector<Eigen::Isometry3d> T_ref_member;  // sorted by translation x
     std::vector<Eigen::Isometry3d> T_member_ref;
-    std::vector<double> x;                     // T_ref_member[k].translation().x(), ascending
+    // The symmetry of the ISM's reference: what of the frame is observed.
+    ObjectSymmetry frame;
+    // Per relation, ascending: one coordinate of its translation that a
+    // turn of the frame about what it cannot observe keeps (x for an
+    // asymmetric reference, the distance from the axis, the distance).
+    std::vector<double> key;
+    // Per relation, for a symmetric reference: what a turn keeps and moves.
+    std::vector<detail::Turnable> turnable;
     std::vector<Eigen::Vector3d> axis_in_ref;  // R_ref_member * object_symmetry.axis
   };
   struct CompiledIsm {

@@ -31,6 +31,14 @@ Eigen::Vector3i VotingSpace::BinOf(const Eigen::Vector3d& position) const {
           static_cast<int>(std::floor(scaled.z() + 0.5 + 1e-6))};
 }
 
+void VotingSpace::Reset(double bin_size) {
+  inverse_bin_size_ = 1.0 / bin_size;
+  entries_.clear();
+  sorted_votes_.clear();
+  bin_keys_.clear();
+  bins_.clear();
+}
+
 void VotingSpace::Add(const Eigen::Vector3d& position, int vote) {
   entries_.emplace_back(PackKey(BinOf(position)), vote);
 }

@@ -18,6 +18,9 @@ class VotingSpace {
   // below a boundary already count to the upper bin.
   Eigen::Vector3i BinOf(const Eigen::Vector3d& position) const;
 
+  // Empties the space for a new bin size, keeping its memory for reuse.
+  void Reset(double bin_size);
+
   void Add(const Eigen::Vector3d& position, int vote);
 
   struct Bin {

@@ -39,7 +39,8 @@ grpc::Status ValidateSelection(const v1::LearnRequest& request) {
                          request.strategy() == v1::TOPOLOGY_STRATEGY_UNSPECIFIED;
   const bool any = request.optimizer() != v1::OPTIMIZER_UNSPECIFIED || request.seed() != 0 ||
                    request.time_budget_s() != 0 || request.max_evaluations() != 0 ||
-                   request.false_positive_weight() != 0 || request.runtime_weight() != 0;
+                   request.false_positive_weight() != 0 || request.false_negative_weight() != 0 ||
+                   request.runtime_weight() != 0;
   if (any && !optimized) {
     return Invalid("strategy",
                    "optimizer, seed, time_budget_s, max_evaluations and the weights apply only to "
@@ -57,6 +58,8 @@ grpc::Status ValidateSelection(const v1::LearnRequest& request) {
   if (request.max_evaluations() < 0) return Invalid("max_evaluations", "must not be negative");
   if (!finite_non_negative(request.false_positive_weight()))
     return Invalid("false_positive_weight", "must be finite and >= 0 (0: the default)");
+  if (!finite_non_negative(request.false_negative_weight()))
+    return Invalid("false_negative_weight", "must be finite and >= 0 (0: the default)");
   if (!finite_non_negative(request.runtime_weight()))
     return Invalid("runtime_weight", "must be finite and >= 0 (0: the default)");
   return grpc::Status::OK;

@@ -11,9 +11,10 @@ namespace {
 // Process-wide settings a server in someone else's process (a test) must
 // not impose.
 void ConfigureProcess() {
-  // Recognition allocates a few MiB of scratch per call; by default glibc maps
-  // and unmaps such blocks every time, and the page faults cost more than the
-  // recognition itself (bench/RESULTS.md). Keep freed memory for reuse.
+  // Recognition keeps its vote buffers per thread; what else a large call
+  // allocates (results, messages) glibc would by default map and unmap every
+  // time, and page faults here cost more than recognizing (bench/RESULTS.md).
+  // Keep freed memory for reuse.
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
   // With that, every malloc arena keeps its peak, and glibc gives each busy

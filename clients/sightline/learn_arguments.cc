@@ -56,6 +56,10 @@ void AddLearnArguments(CLI::App& learn, LearnArguments& arguments) {
                    "weight of false positives in the cost the search minimizes")
       ->check(NonNegative());
   group
+      ->add_option("--fn-weight", arguments.fn_weight,
+                   "weight of the share of valid configurations rejected, in the same cost")
+      ->check(NonNegative());
+  group
       ->add_option("--runtime-weight", arguments.runtime_weight,
                    "weight of recognition time in the cost the search minimizes")
       ->check(NonNegative());
@@ -74,6 +78,7 @@ v1::LearnRequest MakeLearnRequest(const LearnArguments& arguments) {
   request.set_time_budget_s(arguments.time_budget_s);
   request.set_max_evaluations(arguments.max_evaluations);
   request.set_false_positive_weight(arguments.fp_weight);
+  request.set_false_negative_weight(arguments.fn_weight);
   request.set_runtime_weight(arguments.runtime_weight);
 
   // The server rejects these for other strategies too; saying so here names
@@ -84,6 +89,7 @@ v1::LearnRequest MakeLearnRequest(const LearnArguments& arguments) {
       {"--time-budget", arguments.time_budget_s != 0},
       {"--max-evaluations", arguments.max_evaluations != 0},
       {"--fp-weight", arguments.fp_weight != 0},
+      {"--fn-weight", arguments.fn_weight != 0},
       {"--runtime-weight", arguments.runtime_weight != 0},
   };
   std::string given;

@@ -22,6 +22,7 @@ struct LearnArguments {
   double time_budget_s = 0;
   std::int32_t max_evaluations = 0;
   double fp_weight = 0;
+  double fn_weight = 0;
   double runtime_weight = 0;
 };
 

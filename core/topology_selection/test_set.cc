@@ -71,8 +71,13 @@ TestSet GenerateTestSet(const Tracks& tracks, const SceneRecognizer& complete,
     return std::nullopt;
   };
 
-  while (set.draws < options.max_draws &&
-         static_cast<int>(set.invalid.size()) < options.invalid_target) {
+  // Both kinds count: the invalid ones for false positives, the valid ones
+  // for false negatives.
+  auto full = [&] {
+    return static_cast<int>(set.invalid.size()) >= options.invalid_target &&
+           static_cast<int>(set.valid.size()) >= options.valid_target;
+  };
+  while (set.draws < options.max_draws && !full()) {
     std::vector<TestConfiguration> batch;
     for (int i = 0; i < kBatch && set.draws + static_cast<int>(batch.size()) < options.max_draws;
          ++i) {
@@ -86,17 +91,18 @@ TestSet GenerateTestSet(const Tracks& tracks, const SceneRecognizer& complete,
       long long work = 0;
       valid[i] = Accepts(complete, batch[i].objects, options.confidence_threshold, work);
     });
-    for (size_t i = 0; i < batch.size(); ++i) {
-      if (static_cast<int>(set.invalid.size()) >= options.invalid_target) break;
+    for (size_t i = 0; i < batch.size() && !full(); ++i) {
       ++set.draws;
       if (!valid[i]) {
-        set.invalid.push_back(std::move(batch[i]));
+        if (static_cast<int>(set.invalid.size()) < options.invalid_target)
+          set.invalid.push_back(std::move(batch[i]));
       } else if (static_cast<int>(set.valid.size()) < options.valid_target) {
         set.valid.push_back(std::move(batch[i]));
       }
     }
     const double found =
-        static_cast<double>(set.invalid.size()) / std::max(1, options.invalid_target);
+        std::min(static_cast<double>(set.invalid.size()) / std::max(1, options.invalid_target),
+                 static_cast<double>(set.valid.size()) / std::max(1, options.valid_target));
     if (progress && !progress(std::max(found, static_cast<double>(set.draws) / options.max_draws)))
       break;
   }

@@ -16,9 +16,10 @@
 namespace sightline::core {
 
 struct TestSetOptions {
-  int invalid_target = 300;  // stop drawing once this many invalid ones are found
-  int valid_target = 50;     // valid ones kept (to count false negatives)
-  int max_draws = 2000;      // give up drawing after this many (a rigid scene has no invalid ones)
+  // Drawing stops once both are found (or at max_draws).
+  int invalid_target = 1000;  // invalid ones kept (to count false positives)
+  int valid_target = 100;     // valid ones kept (to count false negatives)
+  int max_draws = 5000;       // give up drawing after this many (a rigid scene has no invalid ones)
   double confidence_threshold = 0.99;  // complete-topology confidence that makes one valid
   uint64_t seed = 1;
 };

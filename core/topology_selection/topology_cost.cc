@@ -9,6 +9,9 @@ namespace sightline::core {
 TopologyCost::TopologyCost(const std::vector<TopologyEvaluation>& stars,
                            const TopologyEvaluation& complete, CostWeights weights)
     : weights_(weights), min_work_(complete.mean_work), max_work_(complete.mean_work) {
+  const int invalid = stars.empty() ? complete.invalid_count : stars.front().invalid_count;
+  allowed_false_positives_ = static_cast<int>(
+      std::floor(weights_.max_false_positive_rate * static_cast<double>(invalid) + 1e-9));
   for (const TopologyEvaluation& star : stars) {
     if (!star.admissible) continue;
     max_false_positives_ = std::max(max_false_positives_, star.false_positives);
@@ -28,7 +31,10 @@ int TopologyCost::FalsePositiveLimit(double bound) const {
   const double share = (bound - least_runtime) / weights_.false_positives;
   const double count = std::ceil(share * max_false_positives_ - 1e-9);
   // More than the worst star's count costs infinity anyway.
-  return static_cast<int>(std::clamp(count, 0.0, static_cast<double>(max_false_positives_ + 1)));
+  int limit =
+      static_cast<int>(std::clamp(count, 0.0, static_cast<double>(max_false_positives_ + 1)));
+  if (bound <= kBeyondRate + least_runtime) limit = std::min(limit, allowed_false_positives_ + 1);
+  return limit;
 }
 
 double TopologyCost::operator()(const TopologyEvaluation& evaluation) const {
@@ -41,7 +47,10 @@ double TopologyCost::operator()(const TopologyEvaluation& evaluation) const {
                         : 0.0;
   const double runtime =
       max_work_ > min_work_ ? (evaluation.mean_work - min_work_) / (max_work_ - min_work_) : 0.0;
-  return weights_.false_positives * fp + weights_.runtime * runtime;
+  const double fn = std::max(0.0, evaluation.FalseNegativeRate());
+  const double beyond = evaluation.false_positives > allowed_false_positives_ ? kBeyondRate : 0.0;
+  return beyond + weights_.false_positives * fp + weights_.false_negatives * fn +
+         weights_.runtime * runtime;
 }
 
 }  // namespace sightline::core

@@ -1,7 +1,8 @@
 #pragma once
 // The cost a topology search minimizes (ism.md §8.4): false positives and
 // recognition effort, each normalized between the best and worst of the
-// star and complete topologies, in a weighted sum.
+// star and complete topologies, and the false-negative rate, in a weighted
+// sum.
 
 #include <vector>
 
@@ -14,7 +15,16 @@ struct CostWeights {
   // false-positive rate on unseen configurations nearer the one the search
   // sees (measured in bench/RESULTS.md).
   double false_positives = 10.0;
+  // Not in the original, which let a search trade any share of plausible
+  // arrangements rejected for fewer false positives; per unit of the
+  // false-negative rate on the search's valid configurations.
+  double false_negatives = 10.0;
   double runtime = 1.0;
+  // A topology accepting a larger share of the search's invalid
+  // configurations costs more than any within it: the weights trade effort
+  // against false positives only below this. Half the 3 % a deployed model
+  // may have on configurations it never saw, for the sampling noise of 300.
+  double max_false_positive_rate = 0.015;
 };
 
 class TopologyCost {
@@ -25,7 +35,8 @@ class TopologyCost {
   TopologyCost(const std::vector<TopologyEvaluation>& stars, const TopologyEvaluation& complete,
                CostWeights weights);
 
-  // Below 0 for a tree that takes less effort than every star, +infinity
+  // Below 0 for a tree that takes less effort than every star, raised by
+  // kBeyondRate above max_false_positive_rate, +infinity
   // for a topology with more false positives than the worst star
   // or more effort than the complete topology, and for an inadmissible one.
   double operator()(const TopologyEvaluation& evaluation) const;
@@ -34,6 +45,8 @@ class TopologyCost {
   // `bound`, whatever its effort (INT_MAX when there is no such count).
   int FalsePositiveLimit(double bound) const;
 
+  static constexpr double kBeyondRate = 1000.0;
+
   int max_false_positives() const { return max_false_positives_; }
   double min_work() const { return min_work_; }
   double max_work() const { return max_work_; }
@@ -41,6 +54,7 @@ class TopologyCost {
  private:
   CostWeights weights_;
   int max_false_positives_ = 0;
+  int allowed_false_positives_ = 0;  // the most within max_false_positive_rate
   double min_work_ = 0.0;
   double max_work_ = 0.0;
 };

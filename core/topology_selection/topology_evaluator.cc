@@ -2,6 +2,7 @@
 
 #include <time.h>
 
+#include <algorithm>
 #include <atomic>
 
 #include "core/ism_tree_builder.h"
@@ -46,7 +47,12 @@ TopologyEvaluator::TopologyEvaluator(std::string category, const Tracks& tracks,
       symmetry_(std::move(symmetry)),
       parameters_(parameters),
       test_set_(std::move(test_set)),
-      options_(options) {}
+      options_(options) {
+  if (options_.work_sample > 0) {
+    rejections_.emplace(tracks_, symmetry_, parameters_, test_set_, options_.confidence_threshold,
+                        options_.threads);
+  }
+}
 
 SceneModel TopologyEvaluator::Build(const RelationTopology& topology) const {
   return BuildIsmTree(category_, tracks_, symmetry_, topology, parameters_);
@@ -67,24 +73,78 @@ TopologyEvaluation TopologyEvaluator::Evaluate(const RelationTopology& topology,
         return it->second;
     }
   }
-  TopologyEvaluation evaluation = Measure(topology, test_set_, /*count_false_negatives=*/false,
-                                          /*check_height=*/true, false_positive_limit);
+  TopologyEvaluation evaluation =
+      rejections_ ? Predict(topology, /*check_height=*/true, false_positive_limit)
+                  : Measure(topology, test_set_, /*check_height=*/true, false_positive_limit);
   std::lock_guard lock(mutex_);
   return memo_.insert_or_assign(topology.relations(), std::move(evaluation)).first->second;
 }
 
 TopologyEvaluation TopologyEvaluator::EvaluateOn(const RelationTopology& topology,
                                                  const TestSet& test_set) const {
-  return Measure(topology, test_set, /*count_false_negatives=*/true, /*check_height=*/false);
+  return Measure(topology, test_set, /*check_height=*/false);
 }
 
 TopologyEvaluation TopologyEvaluator::EvaluateUnbounded(const RelationTopology& topology) const {
-  return Measure(topology, test_set_, /*count_false_negatives=*/false, /*check_height=*/false);
+  return rejections_ ? Predict(topology, /*check_height=*/false)
+                     : Measure(topology, test_set_, /*check_height=*/false);
+}
+
+TopologyEvaluation TopologyEvaluator::Predict(const RelationTopology& topology, bool check_height,
+                                              int false_positive_limit) const {
+  TopologyEvaluation evaluation;
+  evaluation.topology = topology;
+  evaluation.invalid_count = static_cast<int>(test_set_.invalid.size());
+  evaluation.valid_count = static_cast<int>(test_set_.valid.size());
+  // Counting comes first: most candidates are dropped before their tree is
+  // built.
+  const int false_positives = rejections_->FalsePositives(topology);
+  if (false_positives >= false_positive_limit) {
+    evaluation.abandoned = true;
+    evaluation.false_positives = false_positive_limit;
+    return evaluation;
+  }
+  SceneModel model = Build(topology);
+  evaluation.tree_height = model.TreeHeight();
+  if (check_height && evaluation.tree_height > options_.max_tree_height) {
+    evaluation.admissible = false;
+    return evaluation;
+  }
+  evaluation.false_positives = false_positives;
+  evaluation.false_negatives = rejections_->FalseNegatives(topology);
+  // The effort on configurations spread evenly over the set, the same ones
+  // for every topology.
+  std::vector<const TestConfiguration*> sample;
+  const int total = evaluation.invalid_count + evaluation.valid_count;
+  const int stride = std::max(1, (total + options_.work_sample - 1) / options_.work_sample);
+  for (int i = 0; i < total; i += stride) {
+    sample.push_back(i < evaluation.invalid_count ? &test_set_.invalid[i]
+                                                  : &test_set_.valid[i - evaluation.invalid_count]);
+  }
+  const SceneRecognizer recognizer(std::move(model));
+  std::vector<Outcome> outcomes(sample.size());
+  ParallelFor(static_cast<int>(sample.size()), options_.threads, [&](int i) {
+    const double start = ThreadCpuMicroseconds();
+    outcomes[i].accepted =
+        Accepts(recognizer, sample[i]->objects, options_.confidence_threshold, outcomes[i].work);
+    outcomes[i].us = ThreadCpuMicroseconds() - start;
+  });
+  double work = 0.0;
+  double us = 0.0;
+  for (const Outcome& outcome : outcomes) {
+    work += static_cast<double>(outcome.work);
+    us += outcome.us;
+  }
+  if (!outcomes.empty()) {
+    evaluation.mean_work = work / static_cast<double>(outcomes.size());
+    evaluation.mean_recognition_us = us / static_cast<double>(outcomes.size());
+  }
+  return evaluation;
 }
 
 TopologyEvaluation TopologyEvaluator::Measure(const RelationTopology& topology,
-                                              const TestSet& test_set, bool count_false_negatives,
-                                              bool check_height, int false_positive_limit) const {
+                                              const TestSet& test_set, bool check_height,
+                                              int false_positive_limit) const {
   TopologyEvaluation evaluation;
   evaluation.topology = topology;
   SceneModel model = Build(topology);
@@ -97,11 +157,7 @@ TopologyEvaluation TopologyEvaluator::Measure(const RelationTopology& topology,
   std::vector<const TestConfiguration*> configurations;
   for (const auto& c : test_set.invalid) configurations.push_back(&c);
   const size_t invalid = configurations.size();
-  // Without invalid configurations the valid ones still tell the cost apart.
-  count_false_negatives = count_false_negatives || invalid == 0;
-  if (count_false_negatives) {
-    for (const auto& c : test_set.valid) configurations.push_back(&c);
-  }
+  for (const auto& c : test_set.valid) configurations.push_back(&c);
   std::vector<Outcome> outcomes(configurations.size());
   std::atomic<int> accepted_invalid{0};
   std::atomic<bool> abandoned{false};
@@ -124,10 +180,8 @@ TopologyEvaluation TopologyEvaluator::Measure(const RelationTopology& topology,
     return evaluation;
   }
   evaluation.invalid_count = static_cast<int>(invalid);
-  if (count_false_negatives) {
-    evaluation.valid_count = static_cast<int>(configurations.size() - invalid);
-    evaluation.false_negatives = 0;
-  }
+  evaluation.valid_count = static_cast<int>(configurations.size() - invalid);
+  evaluation.false_negatives = 0;
   double work = 0.0;
   double us = 0.0;
   for (size_t i = 0; i < outcomes.size(); ++i) {

@@ -1,17 +1,19 @@
 #pragma once
 // Judges a relation topology on a test set (ism.md §8.3): its ISM tree is
-// built and every invalid configuration recognized; accepting one is a false
-// positive. Results are memoized per topology, and the configurations of one
-// evaluation are recognized in parallel.
+// built and every configuration recognized; accepting an invalid one is a
+// false positive, rejecting a valid one a false negative. Results are memoized per topology, and
+// the configurations of one evaluation are recognized in parallel.
 
 #include <limits>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/relation_topology.h"
 #include "core/scene_model.h"
+#include "core/topology_selection/relation_rejections.h"
 #include "core/topology_selection/test_set.h"
 #include "core/tracks.h"
 
@@ -26,7 +28,7 @@ struct TopologyEvaluation {
   bool abandoned = false;
   int false_positives = 0;
   int invalid_count = 0;
-  int false_negatives = -1;  // -1: not counted
+  int false_negatives = -1;  // -1: not counted (abandoned, inadmissible)
   int valid_count = 0;
   // Per recognized configuration: the deterministic work measure of
   // SceneRecognizer::Recognize, and measured thread CPU time.
@@ -41,6 +43,11 @@ struct EvaluatorOptions {
   double confidence_threshold = 0.99;
   int max_tree_height = 3;  // a single star has height 1
   int threads = 1;
+  // On its own test set the evaluator counts false positives and negatives
+  // from what each relation rejects alone (relation_rejections.h) and
+  // recognizes only this many configurations, spread over the set, for the
+  // effort; 0: recognizes every configuration and counts from that.
+  int work_sample = 32;
 };
 
 class TopologyEvaluator {
@@ -58,18 +65,23 @@ class TopologyEvaluator {
   // The same whatever the tree height, not memoized: for the bounds of the
   // cost, which the complete topology sets even when its tree is too high.
   TopologyEvaluation EvaluateUnbounded(const RelationTopology& topology) const;
-  // The same over a test set of its own, false negatives included, never
-  // memoized, regardless of tree height: for reporting a final choice on
-  // configurations the search did not see.
+  // The same over a test set of its own, never memoized, regardless of
+  // tree height: for reporting a final choice on configurations the search
+  // did not see.
   TopologyEvaluation EvaluateOn(const RelationTopology& topology, const TestSet& test_set) const;
 
   SceneModel Build(const RelationTopology& topology) const;
   int evaluations() const;
   const TestSet& test_set() const { return test_set_; }
+  // What each relation rejects on the test set; null with work_sample 0.
+  const RelationRejections* rejections() const { return rejections_ ? &*rejections_ : nullptr; }
 
  private:
   TopologyEvaluation Measure(const RelationTopology& topology, const TestSet& test_set,
-                             bool count_false_negatives, bool check_height,
+                             bool check_height,
+                             int false_positive_limit = std::numeric_limits<int>::max()) const;
+  // The same on the evaluator's own set, counting from the rejections.
+  TopologyEvaluation Predict(const RelationTopology& topology, bool check_height,
                              int false_positive_limit = std::numeric_limits<int>::max()) const;
 
   std::string category_;
@@ -78,6 +90,7 @@ class TopologyEvaluator {
   RecognitionParameters parameters_;
   TestSet test_set_;
   EvaluatorOptions options_;
+  std::optional<RelationRejections> rejections_;
   mutable std::mutex mutex_;
   std::map<std::vector<Relation>, TopologyEvaluation> memo_;
 };

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "core/ism_tree_builder.h"
+#include "core/topology_selection/constructive_start.h"
 
 namespace sightline::core {
 namespace {
@@ -115,6 +116,7 @@ SelectionResult SelectTopology(const std::string& category, const Tracks& tracks
                           options.weights);
   EvaluatorObjective objective(evaluator, cost);
 
+  const RelationUniverse universe = CoOccurringPairs(tracks);
   RelationTopology start = RelationTopology::Star(n, 0);
   double start_cost = kInfinity;
   for (const TopologyEvaluation& star : stars) {
@@ -124,9 +126,30 @@ SelectionResult SelectTopology(const std::string& category, const Tracks& tracks
       start_cost = c;
     }
   }
-  const RelationUniverse universe = CoOccurringPairs(tracks);
   std::mt19937_64 rng(options.seed);
-  if (options.start == StartTopology::kGiven && options.given_start) {
+  if (options.start == StartTopology::kConstructive) {
+    // Along the sequence the cost falls with the false positives, then
+    // rises with the effort: stop once it has risen a few steps running.
+    constexpr int kRisesToStop = 3;
+    int rises = 0;
+    double previous = kInfinity;
+    std::optional<RelationRejections> own;
+    if (!evaluator.rejections()) {
+      own.emplace(tracks, symmetry, parameters, evaluator.test_set(),
+                  options.evaluator.confidence_threshold, threads);
+    }
+    const RelationRejections& rejections = own ? *own : *evaluator.rejections();
+    for (const ConstructiveStep& step : ConstructiveSequence(rejections, universe)) {
+      const double c = objective.Cost(step.topology, start_cost).value_or(kInfinity);
+      if (c < start_cost) {
+        start = step.topology;
+        start_cost = c;
+      }
+      rises = c >= previous ? rises + 1 : 0;
+      if (rises == kRisesToStop) break;
+      previous = c;
+    }
+  } else if (options.start == StartTopology::kGiven && options.given_start) {
     start = *options.given_start;
   } else if (options.start == StartTopology::kRandom) {
     // A random start the search can leave: one of finite cost.

@@ -19,14 +19,16 @@
 
 namespace sightline::core {
 
-enum class StartTopology { kBestStar, kRandom, kGiven };
+// kConstructive: the cheapest of the stars and of the constructive
+// sequence (constructive_start.h); kBestStar: the cheapest star.
+enum class StartTopology { kConstructive, kBestStar, kRandom, kGiven };
 
 // The budget a learning job gets unless told otherwise: on two cores it
 // lets a ten-object scene converge and bounds a slow one's wait.
 inline OptimizerOptions DefaultSelectionSearch() {
   OptimizerOptions search;
   search.time_budget_s = 55.0;
-  search.max_evaluations = 2000;
+  search.max_evaluations = 10000;
   return search;
 }
 
@@ -39,7 +41,7 @@ struct SelectionOptions {
   // search gets what the test set and the bounds left, minus as much again
   // for validation; those steps themselves are not cut short.
   OptimizerOptions optimizer = DefaultSelectionSearch();
-  StartTopology start = StartTopology::kBestStar;
+  StartTopology start = StartTopology::kConstructive;
   std::optional<RelationTopology> given_start;
 };
 

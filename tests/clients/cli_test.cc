@@ -75,7 +75,7 @@ TEST(Cli, LearnHelpListsTheTopologySelectionOptions) {
   EXPECT_EQ(help.exit_code, 0);
   for (const char* option :
        {"--optimizer", "--seed", "--time-budget", "--max-evaluations", "--fp-weight",
-        "--runtime-weight", "hill-climbing,annealing,record-hunt"}) {
+        "--fn-weight", "--runtime-weight", "hill-climbing,annealing,record-hunt"}) {
     EXPECT_NE(help.out.find(option), std::string::npos) << option << "\n" << help.out;
   }
 }
@@ -89,6 +89,7 @@ TEST(Cli, BadTopologySelectionValuesExitTwoNamingTheOption) {
       {{"--max-evaluations", "-1"},
        "--max-evaluations: must be an integer from 0 to 2147483647, got -1"},
       {{"--fp-weight", "-1"}, "--fp-weight: must be a number >= 0, got -1"},
+      {{"--fn-weight", "-2"}, "--fn-weight: must be a number >= 0, got -2"},
       {{"--runtime-weight", "-0.1"}, "--runtime-weight: must be a number >= 0, got -0.1"},
       {{"--seed", "-1"}, "--seed: must be an integer from 0 to 18446744073709551615, got -1"},
       {{"--topology", "star", "--optimizer", "annealing"},

@@ -36,10 +36,11 @@ std::string ErrorOf(const std::vector<std::string>& args) {
 }
 
 TEST(LearnArguments, EveryOptionReachesTheRequest) {
-  const v1::LearnRequest request =
-      Parse({"kitchen", "--topology", "optimized", "--optimizer", "annealing", "--seed", "42",
-             "--time-budget", "2.5", "--max-evaluations", "100", "--fp-weight", "3",
-             "--runtime-weight", "0.5", "--bin-size", "0.05", "--max-angle", "20"});
+  const v1::LearnRequest request = Parse(
+      {"kitchen", "--topology",    "optimized", "--optimizer",       "annealing", "--seed",
+       "42",      "--time-budget", "2.5",       "--max-evaluations", "100",       "--fp-weight",
+       "3",       "--fn-weight",   "7",         "--runtime-weight",  "0.5",       "--bin-size",
+       "0.05",    "--max-angle",   "20"});
   EXPECT_EQ(request.category(), "kitchen");
   EXPECT_EQ(request.strategy(), v1::TOPOLOGY_STRATEGY_OPTIMIZED);
   EXPECT_EQ(request.optimizer(), v1::OPTIMIZER_SIMULATED_ANNEALING);
@@ -47,6 +48,7 @@ TEST(LearnArguments, EveryOptionReachesTheRequest) {
   EXPECT_EQ(request.time_budget_s(), 2.5);
   EXPECT_EQ(request.max_evaluations(), 100);
   EXPECT_EQ(request.false_positive_weight(), 3);
+  EXPECT_EQ(request.false_negative_weight(), 7);
   EXPECT_EQ(request.runtime_weight(), 0.5);
   EXPECT_EQ(request.parameters().bin_size(), 0.05);
   EXPECT_EQ(request.parameters().max_angle_deg(), 20);
@@ -60,6 +62,7 @@ TEST(LearnArguments, UnsetOptionsLeaveTheServerDefaults) {
   EXPECT_EQ(request.time_budget_s(), 0);
   EXPECT_EQ(request.max_evaluations(), 0);
   EXPECT_EQ(request.false_positive_weight(), 0);
+  EXPECT_EQ(request.false_negative_weight(), 0);
   EXPECT_EQ(request.runtime_weight(), 0);
   EXPECT_EQ(request.relations_size(), 0);
 }

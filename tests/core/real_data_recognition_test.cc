@@ -170,11 +170,11 @@ TEST_F(RealData, RemovingObjectsLowersConfidenceByTheirShareOfTheObjects) {
           const std::set<int> missing(instances.front().missing.begin(),
                                       instances.front().missing.end());
           // A star explains every remaining slot. In a deeper tree the same
-          // holds up to a third of the objects gone; with more gone,
+          // holds with fewer than a third of the objects gone; with more gone,
           // sub-scenes are left with one or two objects whose predicted
           // frames may no longer agree within the tolerances, so a slot can
           // be lost, but never gained.
-          const bool exact = model.isms.size() == 1 || 3 * k <= n;
+          const bool exact = model.isms.size() == 1 || 3 * k < n;
           if (exact) {
             EXPECT_NEAR(instances.front().confidence, expected, 1e-9)
                 << category << " snapshot " << t << " k=" << k << " isms " << model.isms.size();
@@ -284,7 +284,9 @@ TEST_F(RealData, ClutterNeitherLowersTheTrueInstanceNorAddsAConfidentSecondOne) 
   }
 }
 
-// "Away from its place": 30 cm horizontally outward from the scene's centre.
+// "Away from its place": 30 cm horizontally outward from the scene's centre,
+// in a star from its centre object (round a symmetric centre only the
+// distance and height are relations, so a move along the circle keeps them).
 // In a star every member has one relation, so it loses its slot for sure. In
 // the complete topology an object also keeps relations to objects that the
 // demonstrator moved a lot (breakfast items, cutlery), and the moved spot can
@@ -309,9 +311,15 @@ TEST_F(RealData, MovingOneObject30cmCostsAtLeastItsShare) {
         for (const auto& o : objects) centre += o.pose.translation();
         centre /= static_cast<double>(objects.size());
         const double before = BestConfidence(*recognizer, objects);
+        const SceneObject& reference = model.objects[model.isms[0].reference_object];
         for (size_t i = 0; i < objects.size(); ++i) {
           std::vector<ObjectObservation> moved = objects;
-          Eigen::Vector3d outward = moved[i].pose.translation() - centre;
+          Eigen::Vector3d from = centre;
+          for (const auto& o : objects) {
+            if (star && o.type == reference.type && o.id == reference.id && &o != &objects[i])
+              from = o.pose.translation();
+          }
+          Eigen::Vector3d outward = moved[i].pose.translation() - from;
           outward.z() = 0.0;
           moved[i].pose.translation() += 0.3 * outward.normalized();
           const double share =

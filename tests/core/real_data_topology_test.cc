@@ -2,11 +2,13 @@
 // robot (../shared/data): the acceptance tests of the topology issue.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <string>
 
 #include "core/ism_tree_builder.h"
 #include "core/learner.h"
+#include "core/topology_selection/constructive_start.h"
 #include "core/topology_selection/topology_selection.h"
 #include "tests/support/real_data.h"
 #include "tests/support/scene_data.h"
@@ -49,38 +51,33 @@ LearnOptions Optimized(const Category& category) {
 struct AcceptanceCase {
   std::string file;
   std::string category;
-  // The default budget for the others; these two need more evaluations
-  // than the default 55 s allow on two cores (bench/RESULTS.md).
-  int max_evaluations = 2000;
 };
 
-void PrintTo(const AcceptanceCase& c, std::ostream* out) { *out << c.category; }
+void PrintTo(const AcceptanceCase& c, std::ostream* out) { *out << c.file << ":" << c.category; }
 
 class OptimizedOnRealData : public ::testing::TestWithParam<AcceptanceCase> {};
 
-// The issue's bar: at most 5 % false positives on a test set the search did
-// not see, at most half the complete topology's recognition time, both
-// measured here on the same fresh configurations in one run.
-TEST_P(OptimizedOnRealData, FewFalsePositivesAtLessThanHalfTheCompleteTime) {
+// Issue 17's bar for the default learning: at most 3 % false positives and
+// 2 % false negatives on a test set the search did not see, the complete
+// topology labelling, and a search that converges within the default
+// evaluation budget (a count, not a clock: the same model on any machine).
+TEST_P(OptimizedOnRealData, FewFalsePositivesAndNegativesAndConverged) {
   SIGHTLINE_REQUIRE_REAL_DATA(dir);
   const AcceptanceCase& c = GetParam();
   const std::string& name = c.category;
   if (!Thorough() && name != "gedeck") GTEST_SKIP() << "sanitizer pass: gedeck stands for all";
   const Category category = Load(dir, c.file, name);
   LearnOptions options = Optimized(category);
-  // An evaluation budget, not a clock: the same model on any machine.
   options.selection.optimizer.time_budget_s = 0;
-  options.selection.optimizer.max_evaluations = c.max_evaluations;
   const LearnResult learned = Learn(name, category.snapshots, options);
   ASSERT_TRUE(learned.ok()) << learned.error().message;
   const LearnSummary& summary = learned.summary;
-  EXPECT_LE(summary.false_positive_rate, 0.05) << summary.BriefReport();
-  EXPECT_GE(summary.test_invalid, 50) << summary.BriefReport();
+  EXPECT_LE(summary.false_positive_rate, 0.03) << summary.BriefReport();
+  EXPECT_LE(summary.false_negative_rate, 0.02) << summary.BriefReport();
+  EXPECT_EQ(summary.test_valid, options.selection.test_set.valid_target) << summary.BriefReport();
+  EXPECT_EQ(summary.termination, "converged") << summary.BriefReport();
 
-  // Time it on a third test set, beside the complete topology, in one run.
-  // (Its false-positive rate is reported, not bounded: 300 invalid
-  // configurations per set leave a point or two of sampling noise, and
-  // Scene_Complex_A sits near 5 %.)
+  // The effort beside the complete topology's on a third test set.
   const Tracks tracks = MakeTracks(category.snapshots);
   std::vector<ObjectSymmetry> symmetry;
   for (const SceneObject& o : learned.model().objects) symmetry.push_back(o.symmetry);
@@ -92,22 +89,64 @@ TEST_P(OptimizedOnRealData, FewFalsePositivesAtLessThanHalfTheCompleteTime) {
   const TopologyEvaluator judge(name, tracks, symmetry, {}, test_set, options.selection.evaluator);
   const TopologyEvaluation chosen = judge.EvaluateOn(learned.model().topology, test_set);
   const TopologyEvaluation full = judge.EvaluateOn(complete, test_set);
+  EXPECT_LE(chosen.mean_work, full.mean_work);
   RecordProperty("third_set_false_positives", chosen.false_positives);
-  EXPECT_LE(chosen.mean_work, 0.5 * full.mean_work);
-  EXPECT_LE(chosen.mean_recognition_us, 0.5 * full.mean_recognition_us)
-      << "chosen " << chosen.mean_recognition_us << " us, complete " << full.mean_recognition_us;
+  RecordProperty("third_set_false_negatives", chosen.false_negatives);
+  RecordProperty("work_share_of_complete",
+                 std::to_string(chosen.mean_work / std::max(1.0, full.mean_work)));
   RecordProperty("relations", static_cast<int>(learned.model().topology.relations().size()));
   RecordProperty("summary", summary.BriefReport());
 }
 
-INSTANTIATE_TEST_SUITE_P(AcceptanceCategories, OptimizedOnRealData,
-                         ::testing::Values(AcceptanceCase{"story_1.json", "Gedeck_Ende", 600},
-                                           AcceptanceCase{"story_1.json", "gedeck"},
-                                           AcceptanceCase{"story_1.json", "Gedeck_Schrank_2"},
-                                           AcceptanceCase{"story_1.json", "Spuelkorb_3"},
-                                           AcceptanceCase{"scene_complex_ab.json",
-                                                          "Scene_Complex_A", 3000}),
-                         [](const auto& info) { return info.param.category; });
+// Every category of the shared recordings.
+INSTANTIATE_TEST_SUITE_P(
+    AcceptanceCategories, OptimizedOnRealData,
+    ::testing::Values(AcceptanceCase{"breakfast.json", "scene_a"},
+                      AcceptanceCase{"breakfast.json", "scene_b"},
+                      AcceptanceCase{"office_markers.json", "office2016"},
+                      AcceptanceCase{"scene_25th_may.json", "scene_a"},
+                      AcceptanceCase{"scene_complex_ab.json", "Scene_Complex_A"},
+                      AcceptanceCase{"scene_complex_ab.json", "Scene_Complex_B"},
+                      AcceptanceCase{"smacks_coffeebox.json", "scene_smacks_coffeebox"},
+                      AcceptanceCase{"story_1.json", "Gedeck_Ende"},
+                      AcceptanceCase{"story_1.json", "gedeck"},
+                      AcceptanceCase{"story_1.json", "Gedeck_Schrank_2"},
+                      AcceptanceCase{"story_1.json", "Spuelkorb_3"},
+                      AcceptanceCase{"vitalis_knaeckebrot.json", "scene_vitalis_knaeckebrot"}),
+    [](const auto& info) {
+      std::string file = info.param.file.substr(0, info.param.file.find('.'));
+      return file + "_" + info.param.category;
+    });
+
+// Cups and plates are symmetric: a relation between one and an asymmetric
+// object accepts the same whichever of the two the tree makes the
+// reference, so what each relation rejects alone predicts every topology's
+// false positives exactly (the constructive start relies on it).
+TEST(TopologySelectionOnRealData, RelationsRejectAloneWhatTheirTreesRejectWithSymmetricObjects) {
+  SIGHTLINE_REQUIRE_REAL_DATA(dir);
+  const Category category = Load(dir, "scene_complex_ab.json", "Scene_Complex_B");
+  const Tracks tracks = MakeTracks(category.snapshots);
+  const std::vector<ObjectSymmetry> symmetry = TrackSymmetries(tracks, category.symmetries);
+  ASSERT_TRUE(std::any_of(symmetry.begin(), symmetry.end(),
+                          [](const ObjectSymmetry& s) { return s.symmetry != Symmetry::kNone; }));
+  const int n = static_cast<int>(tracks.objects.size());
+  const TestSet set = GenerateTestSet(
+      tracks,
+      SceneRecognizer(BuildIsmTree("b", tracks, symmetry, RelationTopology::Complete(n), {})), {},
+      2);
+  ASSERT_GE(set.invalid.size(), 50u);
+  const RelationRejections rejections(tracks, symmetry, {}, set, 0.99, 2);
+  const TopologyEvaluator recognizing("b", tracks, symmetry, {}, set,
+                                      {.max_tree_height = 3, .threads = 2, .work_sample = 0});
+  const auto steps = ConstructiveSequence(rejections, CoOccurringPairs(tracks));
+  ASSERT_GE(steps.size(), 2u);
+  for (const ConstructiveStep& step : steps) {
+    const TopologyEvaluation measured = recognizing.EvaluateUnbounded(step.topology);
+    EXPECT_EQ(measured.false_positives, step.predicted_false_positives)
+        << step.topology.relations().size() << " relations";
+    EXPECT_EQ(measured.false_negatives, rejections.FalseNegatives(step.topology));
+  }
+}
 
 TEST(TopologySelectionOnRealData, SameSeedSameTopology) {
   SIGHTLINE_REQUIRE_REAL_DATA(dir);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <numbers>
+#include <thread>
 
 #include "core/learner.h"
 #include "tests/core/synthetic_scene.h"
@@ -91,6 +92,112 @@ TEST(SceneRecognizer, ACorrectlyPlacedSubsetScoresTheShareOfObjectsPresentInEver
       }
     }
   }
+}
+
+// Where the reference object was seen, every member is judged against it,
+// not against a vote's guess of it: a turned reference turns the places its
+// relations give the others. Here the root's reference is turned in place;
+// 3° moves the places of objects up to 1 m away by at most 5 cm (within the
+// 8.7 cm tolerance), 20° moves those 0.5 m away by 17 cm. A hypothesis from
+// another object's vote would explain all three at 20° too, each within the
+// tolerance of the guess, which is how deep trees accepted more than their
+// relations allow.
+TEST(SceneRecognizer, MembersAreJudgedAgainstTheReferenceObjectAsSeen) {
+  const std::vector<ObjectObservation> layout = {
+      Object("Plate", {0, 0, 0}), Object("Knife", {0.5, 0, 0}), Object("Fork", {-0.5, 0, 0})};
+  for (TopologyStrategy strategy : {TopologyStrategy::kStar, TopologyStrategy::kComplete}) {
+    const SceneRecognizer recognizer = Learned(strategy, Jittered(layout, 3, 0.0));
+    const std::string center =
+        recognizer.model().objects[recognizer.model().isms[0].reference_object].type;
+    for (double degrees : {3.0, 20.0}) {
+      SCOPED_TRACE(std::to_string(recognizer.model().isms.size()) + " ISMs, turned " +
+                   std::to_string(degrees));
+      auto turned = layout;
+      Eigen::Isometry3d seen = Eigen::Isometry3d::Identity();
+      for (auto& object : turned) {
+        if (object.type != center) continue;
+        object.pose.linear() =
+            Eigen::AngleAxisd(degrees * std::numbers::pi / 180.0, Eigen::Vector3d::UnitZ())
+                .toRotationMatrix();
+        seen = object.pose;
+      }
+      const auto instances = recognizer.Recognize(turned);
+      ASSERT_FALSE(instances.empty());
+      if (degrees < 10.0) {
+        EXPECT_DOUBLE_EQ(instances[0].confidence, 1.0);
+        EXPECT_TRUE(instances[0].reference_pose.isApprox(seen, 1e-12))
+            << instances[0].reference_pose.matrix();
+      } else {
+        EXPECT_LT(instances[0].confidence, 1.0);
+      }
+    }
+  }
+}
+
+// A plate and a cup are symmetric about their vertical axes, so the frame
+// of a sub-scene around the plate takes its spin from where the cup stands.
+// The parent relates the knife to the plate only: the cup moved around the
+// plate (its own relation to the plate still a demonstrated one) must not
+// cost the knife-plate relation, as it did when the parent compared the
+// sub-scene's spin.
+TEST(SceneRecognizer, ASymmetricSubSceneIsJudgedByWhatItsReferenceShows) {
+  const std::vector<ObjectObservation> layout = {
+      Object("Plate", {0, 0, 0}), Object("Knife", {0.2, 0, 0}), Object("Fork", {-0.2, 0, 0}),
+      Object("Spoon", {0.3, 0, 0}), Object("Cup", {0.25, 0.2, 0})};
+  LearnOptions options;
+  options.strategy = TopologyStrategy::kExplicit;
+  options.symmetries["Plate"] = {Symmetry::kAxial, Eigen::Vector3d::UnitZ()};
+  options.symmetries["Cup"] = {Symmetry::kAxial, Eigen::Vector3d::UnitZ()};
+  options.relations = {{{"Knife", "1"}, {"Fork", "1"}},
+                       {{"Knife", "1"}, {"Spoon", "1"}},
+                       {{"Knife", "1"}, {"Plate", "1"}},
+                       {{"Plate", "1"}, {"Cup", "1"}}};
+  LearnResult learned = Learn("setting", Jittered(layout, 10, 0.002), options);
+  ASSERT_TRUE(learned.ok());
+  const SceneModel& model = learned.model();
+  ASSERT_EQ(model.isms.size(), 2u);
+  ASSERT_EQ(model.objects[model.isms[1].reference_object].type, "Plate");
+  const SceneRecognizer recognizer(model);
+
+  auto moved = layout;
+  moved[4].pose.translation() =
+      Eigen::AngleAxisd(40.0 * std::numbers::pi / 180.0, Eigen::Vector3d::UnitZ()) *
+      moved[4].pose.translation();
+  EXPECT_DOUBLE_EQ(Best(recognizer, moved), 1.0);
+  // The spin is not compared, but the plate's place still is.
+  moved[0].pose.translation().y() += 0.15;
+  EXPECT_LT(Best(recognizer, moved), 1.0);
+}
+
+// Each thread keeps its voting buffers from call to call; a call with other
+// tolerances after a large one must answer as in a thread that never
+// recognized anything.
+TEST(SceneRecognizer, ACallAnswersAloneWhateverTheThreadRecognizedBefore) {
+  const SceneRecognizer complete = Learned(TopologyStrategy::kComplete);
+  auto query = kLayout;
+  query[3].pose.translation().x() += 0.06;  // in a 0.1 m bin's reach, not in a 0.05 m one's
+  RecognitionOptions fine;
+  fine.parameters = RecognitionParameters{.bin_size = 0.05, .max_angle_deg = 10.0};
+  std::vector<SceneInstance> alone;
+  std::thread([&] { alone = complete.Recognize(query, fine); }).join();
+  ASSERT_FALSE(alone.empty());
+  EXPECT_LT(alone[0].confidence, 1.0);
+
+  std::vector<ObjectObservation> crowd;
+  for (int copy = 0; copy < 30; ++copy) {
+    for (auto object : kLayout) {
+      object.pose.translation().y() += copy;
+      crowd.push_back(object);
+    }
+  }
+  RecognitionOptions all;
+  all.max_instances = -1;
+  EXPECT_EQ(complete.Recognize(crowd, all).size(), 30u);
+  EXPECT_DOUBLE_EQ(Best(complete, query), 1.0);  // the default 0.1 m bins
+  const auto after = complete.Recognize(query, fine);
+  ASSERT_EQ(after.size(), alone.size());
+  EXPECT_EQ(after[0].confidence, alone[0].confidence);
+  EXPECT_TRUE(after[0].reference_pose.isApprox(alone[0].reference_pose, 0.0));
 }
 
 // ism.md §12: with b = 0.1 an object 0.86 b off its place is accepted, 0.87 b is not.

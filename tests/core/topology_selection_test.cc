@@ -13,6 +13,7 @@
 #include "core/heuristic_trainer.h"
 #include "core/ism_tree_builder.h"
 #include "core/learner.h"
+#include "core/topology_selection/constructive_start.h"
 #include "tests/core/synthetic_scene.h"
 
 namespace sightline::core {
@@ -165,17 +166,36 @@ TEST_F(Evaluation, CostIsNormalizedBetweenStarsAndComplete) {
   std::vector<TopologyEvaluation> stars;
   for (int i = 0; i < 4; ++i) stars.push_back(evaluator.Evaluate(RelationTopology::Star(4, i)));
   const auto complete = evaluator.EvaluateUnbounded(RelationTopology::Complete(4));
-  const TopologyCost cost(stars, complete, CostWeights{.false_positives = 5, .runtime = 1});
+  const TopologyCost cost(stars, complete,
+                          CostWeights{.false_positives = 5, .false_negatives = 20, .runtime = 1});
   int worst = 0;
   for (const auto& s : stars) worst = std::max(worst, s.false_positives);
   EXPECT_EQ(cost.max_false_positives(), worst);
   EXPECT_DOUBLE_EQ(cost(complete), 1.0);  // no false positives, the most effort
+  // Within 1.5 % of the invalid configurations accepted, the weighted sum;
+  // beyond, the same raised above anything within.
+  const int allowed = static_cast<int>(0.015 * stars[0].invalid_count);
   for (const auto& s : stars) {
     EXPECT_NEAR(cost(s),
-                5.0 * s.false_positives / worst +
+                (s.false_positives > allowed ? TopologyCost::kBeyondRate : 0.0) +
+                    5.0 * s.false_positives / worst + 20.0 * s.FalseNegativeRate() +
                     (s.mean_work - cost.min_work()) / (cost.max_work() - cost.min_work()),
                 1e-12);
   }
+  TopologyEvaluation at_limit = complete;
+  at_limit.false_positives = allowed;
+  TopologyEvaluation beyond = at_limit;
+  beyond.false_positives = allowed + 1;
+  EXPECT_LT(cost(at_limit), 1.0 + 5.0 * allowed / worst + 1e-12);
+  EXPECT_GT(cost(beyond), TopologyCost::kBeyondRate);
+  // A search holding a topology within the limit drops a candidate at the
+  // first false positive beyond it.
+  EXPECT_EQ(cost.FalsePositiveLimit(cost(at_limit)), allowed + 1);
+  // Rejecting valid configurations costs by the share rejected.
+  ASSERT_GT(stars[0].valid_count, 0);
+  TopologyEvaluation rejecting = stars[0];
+  rejecting.false_negatives += 2;
+  EXPECT_NEAR(cost(rejecting) - cost(stars[0]), 20.0 * 2 / stars[0].valid_count, 1e-12);
   TopologyEvaluation worse = stars[0];
   worse.false_positives = worst + 1;
   EXPECT_TRUE(std::isinf(cost(worse)));
@@ -189,6 +209,36 @@ TEST_F(Evaluation, CostIsNormalizedBetweenStarsAndComplete) {
   // Degenerate bounds (all topologies alike) give finite costs, not NaN.
   const TopologyCost flat({complete}, complete, {});
   EXPECT_EQ(flat(complete), 0.0);
+}
+
+// The constructive start predicts a topology's false positives from what
+// each relation rejects alone; that holds because every relation is checked
+// between its own two objects wherever the tree puts it.
+TEST_F(Evaluation, TheConstructiveSequencePredictsItsFalsePositives) {
+  ASSERT_NE(evaluator.rejections(), nullptr);
+  const std::vector<ConstructiveStep> steps =
+      ConstructiveSequence(*evaluator.rejections(), RelationUniverse::AllPairs(4));
+  // Recognizing every configuration counts what the rejections predict.
+  TopologyEvaluator recognizing("slide", scene.tracks, scene.symmetry, {}, evaluator.test_set(),
+                                EvaluatorOptions{.threads = 2, .work_sample = 0});
+  ASSERT_FALSE(steps.empty());
+  EXPECT_EQ(steps[0].topology.relations().size(), 3u);
+  EXPECT_TRUE(steps[0].topology.IsConnected());
+  // The tree of the most rejecting relations holds the B-C relation, which
+  // rejects what the star around A accepts.
+  EXPECT_TRUE(steps[0].topology.Contains(scene.b, scene.c));
+  EXPECT_GT(evaluator.Evaluate(RelationTopology::Star(4, scene.a)).false_positives, 0);
+  EXPECT_EQ(steps.back().predicted_false_positives, 0);
+  for (size_t i = 0; i < steps.size(); ++i) {
+    SCOPED_TRACE(i);
+    const TopologyEvaluation measured = recognizing.EvaluateUnbounded(steps[i].topology);
+    EXPECT_EQ(measured.false_positives, steps[i].predicted_false_positives);
+    EXPECT_EQ(evaluator.EvaluateUnbounded(steps[i].topology).false_negatives,
+              measured.false_negatives);
+    if (i == 0) continue;
+    EXPECT_EQ(steps[i].topology.relations().size(), steps[i - 1].topology.relations().size() + 1);
+    EXPECT_LT(steps[i].predicted_false_positives, steps[i - 1].predicted_false_positives);
+  }
 }
 
 TEST(TopologySelection, FindsTheRelationThatRejectsTheFalsePositives) {

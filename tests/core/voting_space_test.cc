@@ -33,5 +33,20 @@ TEST(VotingSpace, GroupsVotesPerBinInInsertionOrder) {
   EXPECT_GE(space.Find({5, 0, 0}), 0);
 }
 
+TEST(VotingSpace, ResetForgetsTheVotesAndTakesTheNewBinSize) {
+  VotingSpace space(1.0);
+  space.Add({0.1, 0.0, 0.0}, 7);
+  space.Add({5.0, 0.0, 0.0}, 8);
+  ASSERT_EQ(space.Bins().size(), 2u);
+  space.Reset(0.1);
+  EXPECT_EQ(space.BinOf({0.26, 0.0, 0.0}), Eigen::Vector3i(3, 0, 0));
+  space.Add({0.26, 0.0, 0.0}, 1);
+  const auto& bins = space.Bins();
+  ASSERT_EQ(bins.size(), 1u);
+  EXPECT_EQ(bins[0].index, Eigen::Vector3i(3, 0, 0));
+  EXPECT_EQ(std::vector<int>(bins[0].votes.begin(), bins[0].votes.end()), std::vector<int>{1});
+  EXPECT_EQ(space.Find({0, 0, 0}), -1);
+}
+
 }  // namespace
 }  // namespace sightline::core

@@ -203,6 +203,7 @@ TEST_F(TopologySelection, BadSelectionOptionsAreRefusedNamingTheField) {
       {[](auto& r) { r.set_time_budget_s(1e9); }, "time_budget_s: "},
       {[](auto& r) { r.set_max_evaluations(-5); }, "max_evaluations: "},
       {[](auto& r) { r.set_false_positive_weight(-2); }, "false_positive_weight: "},
+      {[](auto& r) { r.set_false_negative_weight(std::nan("")); }, "false_negative_weight: "},
       {[](auto& r) { r.set_runtime_weight(std::numeric_limits<double>::infinity()); },
        "runtime_weight: "},
       {[](auto& r) { r.set_optimizer(static_cast<v1::Optimizer>(99)); }, "optimizer: "},
