@@ -435,6 +435,19 @@ class SceneRecognizer::Evaluation {
       reach[b] = reach_at(bins[b].index);
       bin_bound[b] = bound_of(reach[b]);
     }
+    // A vote a symmetric reference supports is judged at that reference,
+    // which may reach members this bin's neighbourhood does not: a bin near
+    // a seen reference is bounded by what the reference's own place reaches.
+    if (IsSymmetric(ism.reference_symmetry)) {
+      for (int c : candidates[ism.self_member]) {
+        const Eigen::Vector3i at = space.BinOf(items_[c].pose.translation());
+        const double anchored = bound_of(reach_at(at));
+        for (size_t b = 0; b < bins.size(); ++b) {
+          if ((bins[b].index - at).cwiseAbs().maxCoeff() <= 1)
+            bin_bound[b] = std::max(bin_bound[b], anchored);
+        }
+      }
+    }
     // The root needs only its best result when one instance is asked for:
     // visit the most promising bins first and stop when none can do better.
     std::vector<int> bin_order(bins.size());
@@ -469,12 +482,6 @@ class SceneRecognizer::Evaluation {
       IsmResult best;
       best.ism = ism_index;
       bool have_best = false;
-      // A hypothesis moved onto a symmetric reference may reach members this
-      // bin's neighbourhood does not.
-      const double bin_limit =
-          IsSymmetric(ism.reference_symmetry) && !candidates[ism.self_member].empty()
-              ? bound
-              : bin_bound[b];
       const Eigen::Isometry3d* previous = nullptr;
       for (int v : bins[b].votes) {
         const Vote& origin = votes[v];
@@ -536,7 +543,8 @@ class SceneRecognizer::Evaluation {
           best.weight = weight;
           best.assignment = assignment;
         }
-        if (have_best && best.weight >= bin_limit - kWeightEpsilon) break;  // nothing can do better
+        if (have_best && best.weight >= bin_bound[b] - kWeightEpsilon)
+          break;  // nothing can do better
       }
       if (have_best) best_so_far = std::max(best_so_far, best.weight);
       if (!have_best) continue;

@@ -69,6 +69,10 @@ TEST_P(OptimizedOnRealData, FewFalsePositivesAndNegativesAndConverged) {
   const Category category = Load(dir, c.file, name);
   LearnOptions options = Optimized(category);
   options.selection.optimizer.time_budget_s = 0;
+  // One thread (the model does not depend on it): this pass runs at a low
+  // priority beside the other tests, where every evaluation would wait for
+  // its second thread to be scheduled far longer than the thread saves.
+  options.selection.evaluator.threads = 1;
   const LearnResult learned = Learn(name, category.snapshots, options);
   ASSERT_TRUE(learned.ok()) << learned.error().message;
   const LearnSummary& summary = learned.summary;
