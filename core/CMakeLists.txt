@@ -18,6 +18,7 @@ add_library(sightline_core
   scene_object.cc
   scene_recognizer.cc
   search/demonstrated_places.cc
+  search/direct_search.cc
   search/detection_fusion.cc
   search/search_step.cc
   symmetry.cc

@@ -116,6 +116,18 @@ double OccupancyMap::ObstacleDistance(const Eigen::Vector2d& p_world) const {
   return obstacle_distance_[static_cast<std::size_t>(index)];
 }
 
+Eigen::Vector2d OccupancyMap::CellCentre(int col, int row) const {
+  return origin_ +
+         Eigen::Rotation2Dd(origin_yaw_) * (Eigen::Vector2d(col + 0.5, row + 0.5) * resolution_);
+}
+
+bool OccupancyMap::Occupied(int col, int row) const {
+  const std::uint8_t cell =
+      cells_[static_cast<std::size_t>(row) * static_cast<std::size_t>(width_) +
+             static_cast<std::size_t>(col)];
+  return cell != kUnknown && cell > kMaxStandableOccupancy;
+}
+
 bool OccupancyMap::Standable(const Eigen::Vector2d& p_world, double clearance) const {
   const long long index = CellIndex(p_world);
   if (index < 0) return false;

@@ -33,6 +33,11 @@ class OccupancyMap {
   // obstacles); infinity if the map has none, -1 outside the map.
   double ObstacleDistance(const Eigen::Vector2d& p_world) const;
 
+  // Cell (col, row), 0 <= col < width, 0 <= row < height: its centre in the
+  // world, and whether it is a known cell above kMaxStandableOccupancy.
+  Eigen::Vector2d CellCentre(int col, int row) const;
+  bool Occupied(int col, int row) const;
+
   static constexpr std::uint8_t kUnknown = 255;
   static constexpr std::uint8_t kMaxStandableOccupancy = 40;
 

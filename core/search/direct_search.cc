@@ -1,0 +1,163 @@
+#include "core/search/direct_search.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <tuple>
+
+namespace sightline::core {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// The standable positions on a grid of half the spacing: where the base may
+// be, coarsely enough to test every place against all of them.
+std::vector<Eigen::Vector2d> StandableSamples(const OccupancyMap& map,
+                                              const DirectSearchOptions& options) {
+  std::vector<Eigen::Vector2d> samples;
+  const double step = options.spacing / 2;
+  const int cells = std::max(1, static_cast<int>(std::lround(step / map.resolution())));
+  for (int row = cells / 2; row < map.height(); row += cells)
+    for (int col = cells / 2; col < map.width(); col += cells) {
+      const Eigen::Vector2d p = map.CellCentre(col, row);
+      if (map.Standable(p, options.clearance)) samples.push_back(p);
+    }
+  return samples;
+}
+
+bool InReach(const Eigen::Vector2d& place, const std::vector<Eigen::Vector2d>& standable,
+             double reach) {
+  return std::any_of(standable.begin(), standable.end(), [&](const Eigen::Vector2d& s) {
+    return (s - place).squaredNorm() <= reach * reach;
+  });
+}
+
+// One hypothesis per direction at `position`, facing up towards the
+// camera's nominal height.
+void AddPlace(const Eigen::Vector3d& position, const DirectSearchOptions& options,
+              std::vector<DirectHypothesis>& out) {
+  const double elevation = std::atan2(options.view_height - position.z(), options.view_distance);
+  for (int k = 0; k < options.directions; ++k) {
+    const double azimuth = 2 * kPi * k / options.directions;
+    out.push_back({position,
+                   Eigen::Vector3d(std::cos(elevation) * std::cos(azimuth),
+                                   std::cos(elevation) * std::sin(azimuth), std::sin(elevation)),
+                   0});
+  }
+}
+
+// Points on a box's top at the spacing, at least one per axis, centred.
+std::vector<Eigen::Vector3d> TopPlaces(const SupportBox& box, const DirectSearchOptions& options) {
+  const int nx = std::max(1, static_cast<int>(std::floor(box.size.x() / options.spacing)));
+  const int ny = std::max(1, static_cast<int>(std::floor(box.size.y() / options.spacing)));
+  const Eigen::Rotation2Dd yaw(box.yaw);
+  std::vector<Eigen::Vector3d> places;
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j) {
+      const Eigen::Vector2d local((i + 0.5) * box.size.x() / nx - box.size.x() / 2,
+                                  (j + 0.5) * box.size.y() / ny - box.size.y() / 2);
+      const Eigen::Vector2d xy = box.centre.head<2>() + yaw * local;
+      places.emplace_back(xy.x(), xy.y(),
+                          box.centre.z() + box.size.z() / 2 + options.above_surface);
+    }
+  return places;
+}
+
+// Per bin of spacing × spacing map cells with an occupied cell, the
+// occupied cell nearest the bin's centre.
+std::vector<Eigen::Vector2d> OccupiedPlaces(const OccupancyMap& map,
+                                            const DirectSearchOptions& options) {
+  const int bin = std::max(1, static_cast<int>(std::lround(options.spacing / map.resolution())));
+  std::vector<Eigen::Vector2d> places;
+  for (int row0 = 0; row0 < map.height(); row0 += bin)
+    for (int col0 = 0; col0 < map.width(); col0 += bin) {
+      const double centre_col = col0 + (bin - 1) / 2.0, centre_row = row0 + (bin - 1) / 2.0;
+      double best = -1;
+      Eigen::Vector2d place;
+      for (int row = row0; row < std::min(row0 + bin, map.height()); ++row)
+        for (int col = col0; col < std::min(col0 + bin, map.width()); ++col) {
+          if (!map.Occupied(col, row)) continue;
+          const double d = std::hypot(col - centre_col, row - centre_row);
+          if (best < 0 || d < best) {
+            best = d;
+            place = map.CellCentre(col, row);
+          }
+        }
+      if (best >= 0) places.push_back(place);
+    }
+  return places;
+}
+
+}  // namespace
+
+std::vector<DirectHypothesis> DirectHypotheses(const OccupancyMap& map,
+                                               const std::vector<SupportBox>& furniture,
+                                               const DirectSearchOptions& options) {
+  const std::vector<Eigen::Vector2d> standable = StandableSamples(map, options);
+  std::vector<DirectHypothesis> hypotheses;
+  if (!furniture.empty()) {
+    for (const SupportBox& box : furniture)
+      for (const Eigen::Vector3d& place : TopPlaces(box, options))
+        if (InReach(place.head<2>(), standable, options.reach))
+          AddPlace(place, options, hypotheses);
+    return hypotheses;
+  }
+  for (const Eigen::Vector2d& xy : OccupiedPlaces(map, options)) {
+    if (!InReach(xy, standable, options.reach)) continue;
+    for (int i = 0; options.min_height + i * options.height_step <= options.max_height + 1e-9; ++i)
+      AddPlace(Eigen::Vector3d(xy.x(), xy.y(), options.min_height + i * options.height_step),
+               options, hypotheses);
+  }
+  return hypotheses;
+}
+
+int CoverHypotheses(std::vector<DirectHypothesis>& hypotheses,
+                    const Eigen::Isometry3d& T_world_camera, const CameraModel& camera,
+                    const DirectSearchOptions& options, int view) {
+  // The next-best-view rating values a hypothesis exactly when this holds
+  // (orientation utility above 0), so a view planned on one covers it.
+  const double cos_cover = std::cos(options.cover_angle_deg * kPi / 180.0);
+  const Eigen::Vector3d camera_position = T_world_camera.translation();
+  int covered = 0;
+  for (DirectHypothesis& h : hypotheses) {
+    if (h.covered()) continue;
+    const Eigen::Vector3d to_camera = camera_position - h.position;
+    const double distance = to_camera.norm();
+    if (!(distance > 0) || h.facing.dot(to_camera) <= cos_cover * distance) continue;
+    if (!camera.Sees(T_world_camera, h.position, kDirectSearchType)) continue;
+    h.covered_by = view;
+    ++covered;
+  }
+  return covered;
+}
+
+std::vector<PredictedPose> UncoveredPoses(const std::vector<DirectHypothesis>& hypotheses) {
+  std::vector<PredictedPose> poses;
+  for (const DirectHypothesis& h : hypotheses) {
+    if (h.covered()) continue;
+    Eigen::Isometry3d T_world_object = Eigen::Isometry3d::Identity();
+    T_world_object.translation() = h.position;
+    T_world_object.linear() =
+        Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(), h.facing).toRotationMatrix();
+    poses.push_back({kDirectSearchType, "", T_world_object, 1.0, -1});
+  }
+  return poses;
+}
+
+DirectSearchProgress Progress(const std::vector<DirectHypothesis>& hypotheses) {
+  DirectSearchProgress progress;
+  progress.hypotheses = static_cast<int>(hypotheses.size());
+  // Hypotheses of one place are adjacent (DirectHypotheses' order), but a
+  // caller may have filtered them: group by position.
+  std::map<std::tuple<double, double, double>, bool> seen;
+  for (const DirectHypothesis& h : hypotheses) {
+    progress.covered += h.covered() ? 1 : 0;
+    bool& place = seen[{h.position.x(), h.position.y(), h.position.z()}];
+    place = place || h.covered();
+  }
+  progress.places = static_cast<int>(seen.size());
+  for (const auto& place : seen) progress.places_seen += place.second ? 1 : 0;
+  return progress;
+}
+
+}  // namespace sightline::core

@@ -1,0 +1,100 @@
+#pragma once
+// The uninformed direct search (search.md §5.1: the search that "evenly
+// explores the environment" when nothing better is known). An object of
+// unknown type and orientation may stand wherever the environment has a
+// surface; each such place is a hypothesis per horizontal direction it may
+// be recognizable from. A view covers the hypotheses inside its frustum
+// that it sees from within the cover angle of their direction. A robot
+// plans each view on the uncovered hypotheses with the next-best-view
+// rating (their utility against the cost of getting there, so near places
+// come first) until no view is worth it: then every place it can reach has
+// been seen from every direction it can reach.
+
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "core/next_best_view/camera_model.h"
+#include "core/next_best_view/occupancy_map.h"
+#include "core/predicted_pose.h"
+
+namespace sightline::core {
+
+// The type hypotheses carry in a next-best-view problem. It is no object
+// type: a request gives its one normal, the object frame's x axis.
+inline constexpr char kDirectSearchType[] = "sightline.direct_search";
+
+struct DirectSearchOptions {
+  // Metres between places on a surface: about the width a view of the
+  // original's camera (30° wide) spans at 0.5 m, so no object falls between
+  // the views of two neighbouring places.
+  double spacing = 0.25;
+  // Over occupied map cells the surface's height is unknown: places every
+  // height_step from min_height to max_height (the heights a table, shelf
+  // or counter top has; an object below 0.3 m over an occupied cell is in
+  // a wall, docs/sim.md).
+  double min_height = 0.4;
+  double max_height = 1.65;
+  double height_step = 0.25;
+  // A furniture box's top: the object's centre this far above it.
+  double above_surface = 0.1;
+  // Horizontal directions per place; with cover_angle 35° six directions
+  // (60° apart) leave no direction farther than 65° from a covering view,
+  // about the original's recognizer's 63.4° normal limit (search.md §6).
+  int directions = 6;
+  double cover_angle_deg = 35.0;
+  // A hypothesis faces up towards a camera at view_height seen from
+  // view_distance away (the original's pan/tilt pivot and the middle of
+  // its 0.4-1.5 m detection range).
+  double view_height = 1.486;
+  double view_distance = 0.95;
+  // A place with no standable cell within this horizontal distance cannot
+  // be seen at all (the camera's far limit plus the pivot's offset).
+  double reach = 1.6;
+  double clearance = 0.55;  // of the base, as RobotModel::clearance
+};
+
+// Furniture: a box turned by yaw about z, size its full extents.
+struct SupportBox {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  double yaw = 0.0;
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();
+};
+
+struct DirectHypothesis {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d facing = Eigen::Vector3d::UnitX();  // unit, world: to be seen from
+  int covered_by = 0;  // the view (1-based) that covered it; 0: not yet
+  bool covered() const { return covered_by > 0; }
+};
+
+// Hypotheses on the tops of `furniture`; without furniture, over the map's
+// occupied cells at every height of the options. Only places with a
+// standable cell within reach; in map order, directions innermost.
+std::vector<DirectHypothesis> DirectHypotheses(const OccupancyMap& map,
+                                               const std::vector<SupportBox>& furniture,
+                                               const DirectSearchOptions& options);
+
+// Marks the uncovered hypotheses a camera at T_world_camera covers: inside
+// every lens frustum with the camera's object radius of kDirectSearchType
+// around them (CameraModel::Sees), and facing the camera within the cover
+// angle. `view` (1-based) is kept as covered_by. Returns how many.
+int CoverHypotheses(std::vector<DirectHypothesis>& hypotheses,
+                    const Eigen::Isometry3d& T_world_camera, const CameraModel& camera,
+                    const DirectSearchOptions& options, int view);
+
+// The uncovered hypotheses as poses of kDirectSearchType whose x axis is
+// their facing, for a next-best-view problem.
+std::vector<PredictedPose> UncoveredPoses(const std::vector<DirectHypothesis>& hypotheses);
+
+struct DirectSearchProgress {
+  int hypotheses = 0;
+  int covered = 0;
+  // Places (positions) seen from at least one direction, of all places.
+  int places = 0;
+  int places_seen = 0;
+  double ShareSeen() const { return places == 0 ? 1.0 : static_cast<double>(places_seen) / places; }
+};
+DirectSearchProgress Progress(const std::vector<DirectHypothesis>& hypotheses);
+
+}  // namespace sightline::core
