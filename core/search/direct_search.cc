@@ -25,19 +25,34 @@ std::vector<Eigen::Vector2d> StandableSamples(const OccupancyMap& map,
   return samples;
 }
 
-bool InReach(const Eigen::Vector2d& place, const std::vector<Eigen::Vector2d>& standable,
-             double reach) {
-  return std::any_of(standable.begin(), standable.end(), [&](const Eigen::Vector2d& s) {
-    return (s - place).squaredNorm() <= reach * reach;
-  });
+// The horizontal directions (of options.directions) from which a place can
+// be seen at all: a standable sample within reach lies within the cover
+// angle of the direction. Against a wall that is the room's side only.
+std::vector<int> OpenDirections(const Eigen::Vector2d& place,
+                                const std::vector<Eigen::Vector2d>& standable,
+                                const DirectSearchOptions& options) {
+  const double cos_cover = std::cos(options.cover_angle_deg * kPi / 180.0);
+  std::vector<int> open;
+  for (int k = 0; k < options.directions; ++k) {
+    const double azimuth = 2 * kPi * k / options.directions;
+    const Eigen::Vector2d d(std::cos(azimuth), std::sin(azimuth));
+    const bool seen =
+        std::any_of(standable.begin(), standable.end(), [&](const Eigen::Vector2d& s) {
+          const Eigen::Vector2d offset = s - place;
+          const double distance = offset.norm();
+          return distance <= options.reach && distance > 0 && d.dot(offset) >= cos_cover * distance;
+        });
+    if (seen) open.push_back(k);
+  }
+  return open;
 }
 
-// One hypothesis per direction at `position`, facing up towards the
+// One hypothesis per open direction at `position`, facing up towards the
 // camera's nominal height.
-void AddPlace(const Eigen::Vector3d& position, const DirectSearchOptions& options,
-              std::vector<DirectHypothesis>& out) {
+void AddPlace(const Eigen::Vector3d& position, const std::vector<int>& directions,
+              const DirectSearchOptions& options, std::vector<DirectHypothesis>& out) {
   const double elevation = std::atan2(options.view_height - position.z(), options.view_distance);
-  for (int k = 0; k < options.directions; ++k) {
+  for (const int k : directions) {
     const double azimuth = 2 * kPi * k / options.directions;
     out.push_back({position,
                    Eigen::Vector3d(std::cos(elevation) * std::cos(azimuth),
@@ -98,14 +113,14 @@ std::vector<DirectHypothesis> DirectHypotheses(const OccupancyMap& map,
   if (!furniture.empty()) {
     for (const SupportBox& box : furniture)
       for (const Eigen::Vector3d& place : TopPlaces(box, options))
-        if (InReach(place.head<2>(), standable, options.reach))
-          AddPlace(place, options, hypotheses);
+        AddPlace(place, OpenDirections(place.head<2>(), standable, options), options, hypotheses);
     return hypotheses;
   }
   for (const Eigen::Vector2d& xy : OccupiedPlaces(map, options)) {
-    if (!InReach(xy, standable, options.reach)) continue;
+    const std::vector<int> open = OpenDirections(xy, standable, options);
+    if (open.empty()) continue;
     for (int i = 0; options.min_height + i * options.height_step <= options.max_height + 1e-9; ++i)
-      AddPlace(Eigen::Vector3d(xy.x(), xy.y(), options.min_height + i * options.height_step),
+      AddPlace(Eigen::Vector3d(xy.x(), xy.y(), options.min_height + i * options.height_step), open,
                options, hypotheses);
   }
   return hypotheses;

@@ -32,10 +32,11 @@ struct DirectSearchOptions {
   // Over occupied map cells the surface's height is unknown: places every
   // height_step from min_height to max_height (the heights a table, shelf
   // or counter top has; an object below 0.3 m over an occupied cell is in
-  // a wall, docs/sim.md).
-  double min_height = 0.4;
-  double max_height = 1.65;
-  double height_step = 0.25;
+  // a wall, docs/sim.md). The step is about the height a view spans at
+  // its middle distance (20° at 0.95 m: 0.34 m).
+  double min_height = 0.45;
+  double max_height = 1.6;
+  double height_step = 0.35;
   // A furniture box's top: the object's centre this far above it.
   double above_surface = 0.1;
   // Horizontal directions per place; with cover_angle 35° six directions
@@ -69,8 +70,10 @@ struct DirectHypothesis {
 };
 
 // Hypotheses on the tops of `furniture`; without furniture, over the map's
-// occupied cells at every height of the options. Only places with a
-// standable cell within reach; in map order, directions innermost.
+// occupied cells at every height of the options. A place gets the
+// directions it can be seen from: those with a standable cell within reach
+// inside the cover angle (none: the place is left out). In map order,
+// directions innermost.
 std::vector<DirectHypothesis> DirectHypotheses(const OccupancyMap& map,
                                                const std::vector<SupportBox>& furniture,
                                                const DirectSearchOptions& options);

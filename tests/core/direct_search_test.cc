@@ -45,7 +45,7 @@ TEST(DirectHypotheses, WithoutFurnitureEveryOccupiedBinGetsEveryHeightAndDirecti
   const OccupancyMap map = Room(5.0, {{2.0, 2.5, 2.0, 2.5}});
   const DirectSearchOptions options;
   const auto hypotheses = DirectHypotheses(map, {}, options);
-  const int heights = 6;  // 0.4, 0.65, ..., 1.65
+  const int heights = 4;  // 0.45, 0.8, 1.15, 1.5
   EXPECT_EQ(hypotheses.size(), 4u * heights * options.directions);
   for (const DirectHypothesis& h : hypotheses) {
     EXPECT_GE(h.position.x(), 2.0);
@@ -72,14 +72,22 @@ TEST(DirectHypotheses, FurnitureTopsReplaceTheOccupiedCells) {
     EXPECT_NEAR(h.position.z(), 0.75 + options.above_surface, 1e-12);
 }
 
-TEST(DirectHypotheses, PlacesOutOfReachOfEveryStandableCellAreLeftOut) {
+TEST(DirectHypotheses, PlacesAndDirectionsNoStandableCellCanSeeAreLeftOut) {
   // The room is occupied but for a free strip along x < 1 m: the block at
-  // x >= 4 m is farther than the reach from any cell the base can stand on.
+  // x >= 4 m is farther than the reach from any cell the base can stand on,
+  // and what is left can be seen from the west only.
   const OccupancyMap map = Room(6.0, {{1.0, 6.0, 0.0, 6.0}});
   const DirectSearchOptions options;
   const auto hypotheses = DirectHypotheses(map, {}, options);
   ASSERT_FALSE(hypotheses.empty());
-  for (const DirectHypothesis& h : hypotheses) EXPECT_LT(h.position.x(), 1.0 + options.reach);
+  std::set<double> azimuths;
+  for (const DirectHypothesis& h : hypotheses) {
+    EXPECT_LT(h.position.x(), 1.0 + options.reach);
+    EXPECT_LT(h.facing.x(), 0) << "faces the occupied east";
+    azimuths.insert(std::round(std::atan2(h.facing.y(), h.facing.x()) * 180 / kPi));
+  }
+  // West (180°) and 60° either side of it, from the strip's ends.
+  EXPECT_EQ(azimuths, (std::set<double>{-120, 120, 180}));
 }
 
 // The camera of a robot whose pivot stands `distance` from `target` along
