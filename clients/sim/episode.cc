@@ -24,6 +24,7 @@ ViewRecord& Episode::TakeView(const v1::RobotState& target, const std::vector<st
     record.path = move.path.points;
     record.travel = move.path.length;
     record.seconds = move.seconds;
+    record.time = move.time;
   }
   record.robot = robot_;
   record.T_world_camera = CameraPose(world_.env.robot, robot_);
@@ -44,6 +45,7 @@ ViewRecord& Episode::TakeView(const v1::RobotState& target, const std::vector<st
   }
   travel_ += record.travel;
   seconds_ += record.seconds;
+  time_ += record.time;
   record.found_total = static_cast<int>(found_.size());
   return record;
 }

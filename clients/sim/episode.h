@@ -39,6 +39,7 @@ struct ViewRecord {
   std::vector<Eigen::Vector2d> path;  // the base's way here (empty if it did not move)
   double travel = 0;                  // metres driven for this view
   double seconds = 0;                 // simulated time of this view
+  ViewTime time;                      // ... and where it went
   Eigen::Isometry3d T_world_camera = Eigen::Isometry3d::Identity();
   std::vector<std::string> types;  // searched
   std::vector<DetectedObject> detections;
@@ -82,6 +83,7 @@ class Episode {
   bool IsFound(const std::string& type, const std::string& id) const;
   double travel() const { return travel_; }
   double seconds() const { return seconds_; }
+  const ViewTime& time() const { return time_; }
 
  private:
   const World& world_;
@@ -92,6 +94,7 @@ class Episode {
   std::vector<DetectedObject> found_;
   double travel_ = 0;
   double seconds_ = 0;
+  ViewTime time_;
 };
 
 }  // namespace sightline::sim

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cstdio>
 #include <iterator>
+#include <map>
 #include <sstream>
+#include <utility>
 
 namespace sightline::sim {
 namespace {
@@ -39,6 +41,7 @@ std::string Escape(const std::string& text) {
 const char* PhaseColour(const std::string& phase) {
   if (phase == "asr") return "#e66100";
   if (phase == "fallback") return "#7b3294";
+  if (phase == "direct") return "#1b9e77";
   if (phase == "demonstrated") return "#b8860b";
   return "#1f78b4";
 }
@@ -151,7 +154,9 @@ void DrawViews(std::ostringstream& svg, const Frame& f, const Episode& episode) 
         << "\" stroke=\"" << colour << "\" stroke-opacity=\"0.7\" stroke-width=\""
         << (saw ? "1.5" : "0.6") << "\"" << (v.reachable ? "" : " stroke-dasharray=\"2,2\"")
         << "><title>view " << v.index << " (" << v.phase << "), " << v.detections.size()
-        << " detections</title></polygon>\n";
+        << " detections"
+        << (v.planned ? ", planned on " + std::to_string(v.planned->covered_poses) + " poses" : "")
+        << "</title></polygon>\n";
     const Eigen::Vector2d label =
         apex + 0.3 * reach * Eigen::Vector2d(std::cos(heading), std::sin(heading));
     svg << "<text x=\"" << Num(f.X(label.x())) << "\" y=\"" << Num(f.Y(label.y()) + 3)
@@ -159,6 +164,38 @@ void DrawViews(std::ostringstream& svg, const Frame& f, const Episode& episode) 
         << "\" font-weight=\"bold\" stroke=\"#fff\" stroke-width=\"2\" paint-order=\"stroke\">"
         << v.index << "</text>\n";
   }
+}
+
+// One dot per place of the direct search (its heights and directions
+// together): hollow grey while nothing there was covered, filled in the
+// direct views' colour as its share covered grows.
+void DrawHypotheses(std::ostringstream& svg, const Frame& f,
+                    const std::vector<core::DirectHypothesis>& hypotheses) {
+  struct Place {
+    int total = 0;
+    int covered = 0;
+    int first_view = 0;
+  };
+  std::map<std::pair<double, double>, Place> places;
+  for (const core::DirectHypothesis& h : hypotheses) {
+    Place& place = places[{h.position.x(), h.position.y()}];
+    ++place.total;
+    if (!h.covered()) continue;
+    ++place.covered;
+    if (place.first_view == 0 || h.covered_by < place.first_view) place.first_view = h.covered_by;
+  }
+  svg << "<g stroke-width=\"0.8\">\n";
+  for (const auto& [xy, place] : places) {
+    const double share = static_cast<double>(place.covered) / place.total;
+    svg << "<circle cx=\"" << Num(f.X(xy.first)) << "\" cy=\"" << Num(f.Y(xy.second))
+        << "\" r=\"2.5\" fill=\"#1b9e77\" fill-opacity=\"" << Num(share) << "\" stroke=\""
+        << (place.covered == 0 ? "#888" : "#1b9e77") << "\"><title>direct-search place ("
+        << Num(xy.first) << ", " << Num(xy.second) << "): " << place.covered << " of "
+        << place.total << " heights × directions covered";
+    if (place.first_view > 0) svg << ", first by view " << place.first_view;
+    svg << "</title></circle>\n";
+  }
+  svg << "</g>\n";
 }
 
 void DrawObjects(std::ostringstream& svg, const Frame& f, const Episode& episode,
@@ -195,21 +232,23 @@ void DrawLegend(std::ostringstream& svg, double y, const std::string& title) {
     bool dot;
   };
   const Item items[] = {{"#1f78b4", "coverage view", false},
+                        {"#1b9e77", "direct-search view", false},
                         {"#e66100", "server's next-best view", false},
                         {"#b8860b", "server's view of a demonstrated place", false},
-                        {"#7b3294", "coverage after 'no view is worth it'", false},
+                        {"#7b3294", "direct search after 'no view is worth it'", false},
                         {"#1a9641", "object found", true},
                         {"#d7191c", "object missing", true},
                         {"#c51b7d", "predicted pose (last step)", true},
+                        {"#1b9e77", "direct-search place (filled: share covered)", true},
                         {kNearObstacle, "too close to obstacles", false}};
-  // The kinds of view on the first row, the rest below: one row overflows
-  // the narrowest picture.
-  constexpr std::size_t kViewItems = 4;
-  double x = 8;
-  for (std::size_t i = 0; i < std::size(items); ++i) {
-    const Item& item = items[i];
-    if (i == kViewItems) x = 8;
-    const double row = y + (i < kViewItems ? 0.0 : 16.0);
+  // Rows as wide as the narrowest picture (900 px); the kinds of view first.
+  double x = 8, row = y;
+  for (const Item& item : items) {
+    const double item_width = 14 + 6.2 * static_cast<double>(std::string(item.text).size()) + 14;
+    if (x + item_width > 900) {
+      x = 8;
+      row += 16;
+    }
     if (item.dot)
       svg << "<circle cx=\"" << Num(x + 5) << "\" cy=\"" << Num(row + 30) << "\" r=\"4\" fill=\""
           << item.colour << "\"/>\n";
@@ -219,7 +258,7 @@ void DrawLegend(std::ostringstream& svg, double y, const std::string& title) {
           << "\" stroke=\"#777\" stroke-width=\"0.5\"/>\n";
     svg << "<text x=\"" << Num(x + 14) << "\" y=\"" << Num(row + 34) << "\">" << item.text
         << "</text>\n";
-    x += 14 + 6.2 * static_cast<double>(std::string(item.text).size()) + 14;
+    x += item_width;
   }
   svg << "</g>\n";
 }
@@ -230,7 +269,7 @@ std::string RenderPicture(const Episode& episode, const std::vector<v1::Predicte
                           const PictureOptions& options) {
   const Frame f = MakeFrame(episode, options.pixels_per_metre);
   const double width = std::max(f.X(f.hi.x()), 900.0), height = f.Y(f.lo.y());
-  const double legend = 64;
+  const double legend = 80;
   std::ostringstream svg;
   svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << Num(width) << "\" height=\""
       << Num(height + legend) << "\" viewBox=\"0 0 " << Num(width) << " " << Num(height + legend)
@@ -238,6 +277,7 @@ std::string RenderPicture(const Episode& episode, const std::vector<v1::Predicte
   svg << "<rect width=\"100%\" height=\"100%\" fill=\"" << kUnknown << "\"/>\n";
   DrawMap(svg, f, *episode.world().env.grid);
   DrawFurniture(svg, f, episode.world().env.furniture);
+  DrawHypotheses(svg, f, options.hypotheses);
   DrawViews(svg, f, episode);
   DrawObjects(svg, f, episode, predictions);
   svg << "<rect x=\"0\" y=\"" << Num(height) << "\" width=\"" << Num(width) << "\" height=\""

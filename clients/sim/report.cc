@@ -37,6 +37,27 @@ int AllSoughtFoundView(const Episode& episode, const SearchGoal& goal) {
   return 0;
 }
 
+// Per sought category not complete, the objects its best instance misses
+// (or that none of its objects was found): what the robot knows is missing.
+nlohmann::json Missing(const SearchGoal& goal, const EpisodeResult& result) {
+  nlohmann::json missing = nlohmann::json::array();
+  for (const std::string& category : goal.categories) {
+    if (std::find(result.complete_categories.begin(), result.complete_categories.end(), category) !=
+        result.complete_categories.end())
+      continue;
+    const auto best =
+        std::find_if(result.best.begin(), result.best.end(),
+                     [&](const v1::SceneInstance& i) { return i.category() == category; });
+    nlohmann::json objects = nlohmann::json::array();
+    if (best != result.best.end())
+      for (const v1::ObjectRef& o : best->missing_objects())
+        objects.push_back(o.id().empty() ? o.type() : o.type() + " " + o.id());
+    missing.push_back(
+        {{"category", category}, {"recognized", best != result.best.end()}, {"objects", objects}});
+  }
+  return missing;
+}
+
 }  // namespace
 
 std::string ProgressLine(const ViewRecord& record, int objects_present) {
@@ -91,6 +112,16 @@ nlohmann::json SummaryJson(const Episode& episode, const SearchGoal& goal,
     best.push_back({{"category", instance.category()},
                     {"confidence", instance.confidence()},
                     {"missing", instance.missing_objects_size()}});
+  const ViewTime& time = episode.time();
+  nlohmann::json direct = nullptr;
+  if (result.direct_search) {
+    const core::DirectSearchProgress progress = core::Progress(result.hypotheses);
+    direct = {{"hypotheses", progress.hypotheses},
+              {"covered", progress.covered},
+              {"places", progress.places},
+              {"places_seen", progress.places_seen},
+              {"share_seen", progress.ShareSeen()}};
+  }
   const int sought_found = static_cast<int>(
       std::count_if(episode.found().begin(), episode.found().end(), [&](const DetectedObject& o) {
         return std::binary_search(goal.types.begin(), goal.types.end(), o.type);
@@ -104,6 +135,11 @@ nlohmann::json SummaryJson(const Episode& episode, const SearchGoal& goal,
           {"all_sought_found_view", AllSoughtFoundView(episode, goal)},
           {"travel_m", episode.travel()},
           {"simulated_s", episode.seconds()},
+          {"simulated_time",
+           {{"travel_s", time.travel},
+            {"turn_s", time.turn},
+            {"pan_tilt_s", time.pan_tilt},
+            {"detection_s", time.detection}}},
           {"server_s", info.server_seconds},
           {"objects_found", episode.found().size()},
           {"objects_present", episode.world().objects.size()},
@@ -112,6 +148,8 @@ nlohmann::json SummaryJson(const Episode& episode, const SearchGoal& goal,
           {"complete", result.complete},
           {"complete_categories", result.complete_categories},
           {"best", best},
+          {"missing", Missing(goal, result)},
+          {"direct_search", direct},
           {"stop_reason", result.stop_reason},
           {"session_id", result.session_id}};
 }
@@ -121,13 +159,18 @@ std::string SummaryText(const nlohmann::json& s) {
   out << "strategy " << s.at("strategy").get<std::string>() << ", world "
       << s.at("world").get<std::string>() << ", start " << s.at("start") << ", seed "
       << s.at("seed") << "\n";
+  // Simulated time first: what a robot owner pays (docs/sim.md, the model).
+  const auto& time = s.at("simulated_time");
+  out << "simulated time  " << Fixed(s.at("simulated_s"), 0) << " s (travel "
+      << Fixed(time.at("travel_s"), 0) << " s, turning " << Fixed(time.at("turn_s"), 0)
+      << " s, pan/tilt " << Fixed(time.at("pan_tilt_s"), 0) << " s, detection "
+      << Fixed(time.at("detection_s"), 0) << " s)\n";
   out << "views           " << s.at("views") << " (first object in view "
       << s.at("first_object_view") << "; every sought object by view "
       << (s.at("all_sought_found_view") == 0 ? std::string("-")
                                              : s.at("all_sought_found_view").dump())
       << ")\n";
   out << "travel          " << Fixed(s.at("travel_m"), 1) << " m\n";
-  out << "simulated time  " << Fixed(s.at("simulated_s"), 0) << " s\n";
   out << "server time     " << Fixed(s.at("server_s"), 1) << " s\n";
   out << "objects found   " << s.at("objects_found") << " / " << s.at("objects_present")
       << " present (" << s.at("sought_objects_found") << " / " << s.at("sought_objects_present")
@@ -141,6 +184,19 @@ std::string SummaryText(const nlohmann::json& s) {
   for (const auto& b : s.at("best"))
     out << "  " << b.at("category").get<std::string>() << " " << Fixed(b.at("confidence"), 2)
         << " (" << b.at("missing") << " missing)\n";
+  for (const auto& m : s.at("missing")) {
+    out << "  missing from " << m.at("category").get<std::string>() << ": ";
+    if (!m.at("recognized").get<bool>()) out << "none of its objects found";
+    for (std::size_t i = 0; i < m.at("objects").size(); ++i)
+      out << (i ? ", " : "") << m.at("objects")[i].get<std::string>();
+    out << "\n";
+  }
+  if (!s.at("direct_search").is_null()) {
+    const auto& d = s.at("direct_search");
+    out << "direct search   " << d.at("places_seen") << " of " << d.at("places") << " places seen ("
+        << Fixed(100 * d.at("share_seen").get<double>(), 0) << " %), " << d.at("covered") << " of "
+        << d.at("hypotheses") << " hypotheses covered\n";
+  }
   out << "stopped         " << s.at("stop_reason").get<std::string>() << "\n";
   return out.str();
 }
@@ -177,6 +233,11 @@ nlohmann::json TraceJson(const Episode& episode, const EpisodeResult& result,
                      {"reachable", v.reachable},
                      {"travel_m", v.travel},
                      {"seconds", v.seconds},
+                     {"time",
+                      {{"travel_s", v.time.travel},
+                       {"turn_s", v.time.turn},
+                       {"pan_tilt_s", v.time.pan_tilt},
+                       {"detection_s", v.time.detection}}},
                      {"camera_pose", PoseJson(v.T_world_camera)},
                      {"searched_types", v.types},
                      {"detections", detections},

@@ -143,10 +143,11 @@ Move PlanMove(const OccupancyGrid& grid, const MotionModel& motion, const v1::Ro
   move.base_rotation_deg = std::abs(Degrees(WrapAngle(Radians(to.yaw_deg() - from.yaw_deg()))));
   move.pan_tilt_deg =
       std::max(std::abs(to.pan_deg() - from.pan_deg()), std::abs(to.tilt_deg() - from.tilt_deg()));
-  move.seconds = move.path.length / motion.speed +
-                 move.base_rotation_deg / motion.base_turn_deg_per_s +
-                 move.pan_tilt_deg / motion.pan_tilt_deg_per_s +
-                 motion.recognition_s_per_type * searched_types;
+  move.time.travel = move.path.length / motion.speed;
+  move.time.turn = move.base_rotation_deg / motion.base_turn_deg_per_s;
+  move.time.pan_tilt = move.pan_tilt_deg / motion.pan_tilt_deg_per_s;
+  move.time.detection = motion.detection_settle_s + motion.recognition_s_per_type * searched_types;
+  move.seconds = move.time.Total();
   return move;
 }
 

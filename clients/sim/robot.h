@@ -29,11 +29,33 @@ std::optional<Path> PlanPath(const OccupancyGrid& grid, const Eigen::Vector2d& f
 // infinity where unreachable; the start cell may be unstandable as above.
 std::vector<double> PathDistances(const OccupancyGrid& grid, const Eigen::Vector2d& from);
 
+// The simulated robot's speeds (docs/sim.md). The detection times are the
+// original's (search.md §5.4: object_detection.py waits 2 s for the
+// recognizers, then speedFactorRecognizer = 3 s per searched type); the
+// data holds no speed of the original's base or pan/tilt unit, so those
+// are ours: a careful indoor base and a slow pan/tilt unit.
 struct MotionModel {
   double speed = 0.3;  // m/s
   double base_turn_deg_per_s = 45;
   double pan_tilt_deg_per_s = 60;     // pan and tilt move at once
+  double detection_settle_s = 2;      // search.md §5.4, per view
   double recognition_s_per_type = 3;  // search.md §5.4 (speedFactorRecognizer)
+};
+
+// Where a view's simulated seconds go.
+struct ViewTime {
+  double travel = 0;
+  double turn = 0;
+  double pan_tilt = 0;
+  double detection = 0;  // settling plus recognition of every searched type
+  double Total() const { return travel + turn + pan_tilt + detection; }
+  ViewTime& operator+=(const ViewTime& o) {
+    travel += o.travel;
+    turn += o.turn;
+    pan_tilt += o.pan_tilt;
+    detection += o.detection;
+    return *this;
+  }
 };
 
 struct Move {
@@ -41,7 +63,8 @@ struct Move {
   Path path;
   double base_rotation_deg = 0;
   double pan_tilt_deg = 0;  // max(|Δpan|, |Δtilt|)
-  double seconds = 0;       // travel, turn, pan/tilt and recognition
+  ViewTime time;
+  double seconds = 0;  // time.Total()
 };
 
 // Plans the move from `from` to `to` and the time of the view there

@@ -9,6 +9,7 @@
 #include "clients/sim/report.h"
 #include "clients/sim/strategy_asr.h"
 #include "clients/sim/strategy_coverage.h"
+#include "clients/sim/strategy_direct.h"
 #include "clients/sim/visibility.h"
 
 namespace sightline::sim {
@@ -96,9 +97,10 @@ int Run(const Arguments& args, std::ostream& out) {
   options.max_views = args.max_views;
   options.coverage.spacing = args.coverage_spacing;
   options.coverage.tilts_deg = args.coverage_tilts;
-  const EpisodeResult result = args.strategy == "coverage"
-                                   ? RunCoverage(episode, client, goal, options)
-                                   : RunAsr(episode, client, goal, options);
+  const EpisodeResult result =
+      args.strategy == "coverage" ? RunCoverage(episode, client, goal, options)
+      : args.strategy == "direct" ? RunDirect(episode, client, goal, options)
+                                  : RunAsr(episode, client, goal, options);
 
   EpisodeInfo info{args.strategy, std::filesystem::path(args.world).filename().string(), args.start,
                    args.seed, client.server_seconds()};
@@ -112,6 +114,7 @@ int Run(const Arguments& args, std::ostream& out) {
     picture.title = info.world + ", " + info.strategy + ": " +
                     std::to_string(episode.views().size()) + " views, " +
                     (result.complete ? "complete" : "not complete");
+    picture.hypotheses = result.hypotheses;
     WriteFile(args.picture, RenderPicture(episode, result.predictions, picture));
     out << "picture         " << args.picture << "\n";
   }
@@ -130,8 +133,8 @@ int RunSim(int argc, const char* const* argv, std::ostream& out, std::ostream& e
       ->required()
       ->check(CLI::ExistingFile);
   app.add_option("--env", args.env_dir, "environment directory (default: <world dir>/../env)");
-  app.add_option("--strategy", args.strategy, "asr or coverage")
-      ->check(CLI::IsMember({"asr", "coverage"}))
+  app.add_option("--strategy", args.strategy, "asr, direct or coverage")
+      ->check(CLI::IsMember({"asr", "direct", "coverage"}))
       ->capture_default_str();
   app.add_option("--seed", args.seed, "seeds the server's predictions and the perception noise")
       ->capture_default_str();

@@ -120,6 +120,13 @@ v1::RecognizeResponse ServerClient::Recognize(const v1::RecognizeRequest& reques
   return response;
 }
 
+v1::NextBestViewResponse ServerClient::NextBestView(const v1::NextBestViewRequest& request) {
+  v1::NextBestViewResponse response;
+  Timed("NextBestView",
+        [&](grpc::ClientContext& c) { return recognition_->NextBestView(&c, request, &response); });
+  return response;
+}
+
 v1::SearchSession ServerClient::StartSearch(const v1::StartSearchRequest& request) {
   v1::SearchSession session;
   Timed("StartSearch",

@@ -39,6 +39,7 @@ class ServerClient {
   std::optional<v1::Environment> GetEnvironment(const std::string& name);
   v1::Environment PutEnvironment(const v1::PutEnvironmentRequest& request);
   v1::RecognizeResponse Recognize(const v1::RecognizeRequest& request);
+  v1::NextBestViewResponse NextBestView(const v1::NextBestViewRequest& request);
   v1::SearchSession StartSearch(const v1::StartSearchRequest& request);
   v1::ReportDetectionsResponse ReportDetections(const v1::ReportDetectionsRequest& request);
   v1::NextBestViewResponse NextView(const v1::NextViewRequest& request);

@@ -8,6 +8,7 @@
 #include "clients/sim/episode.h"
 #include "clients/sim/search_goal.h"
 #include "clients/sim/server_client.h"
+#include "core/search/direct_search.h"
 
 namespace sightline::sim {
 
@@ -23,7 +24,17 @@ struct EpisodeResult {
   std::vector<v1::SceneInstance> best;         // best instance per sought category
   std::string session_id;                      // asr only
   std::vector<v1::PredictedPose> predictions;  // of the session's last NextView
+  // The direct search's hypotheses at the end, if it ran (direct, or asr's
+  // fallback): what the picture shows and the summary's share of places seen.
+  std::vector<core::DirectHypothesis> hypotheses;
+  bool direct_search = false;
 };
+
+// The robot and camera as the API describes them, the camera with each of
+// `types`' object radius (the largest corner distance of its bounding box:
+// perception needs every corner in view).
+v1::RobotModel RobotModelMessage(const Environment& env);
+v1::CameraModel CameraMessage(const Environment& env, const std::vector<std::string>& types);
 
 // Sets the record's best scene from instances (the most confident one).
 void NoteBest(ViewRecord& record, const std::vector<v1::SceneInstance>& instances);

@@ -1,47 +1,18 @@
 #include "clients/sim/strategy_asr.h"
 
-#include <algorithm>
+#include <optional>
+
+#include "clients/sim/direct_plan.h"
 
 namespace sightline::sim {
-namespace {
-
-v1::Vector3 Vector(const Eigen::Vector3d& v) {
-  v1::Vector3 out;
-  out.set_x(v.x());
-  out.set_y(v.y());
-  out.set_z(v.z());
-  return out;
-}
-
-}  // namespace
 
 v1::StartSearchRequest StartRequest(const Episode& episode, const SearchGoal& goal) {
   const Environment& env = episode.world().env;
   v1::StartSearchRequest request;
   for (const std::string& category : goal.categories) request.add_categories(category);
   request.set_environment(goal.environment);
-  v1::RobotModel& robot = *request.mutable_robot_model();
-  robot.set_pan_min_deg(env.robot.pan_min_deg);
-  robot.set_pan_max_deg(env.robot.pan_max_deg);
-  robot.set_tilt_min_deg(env.robot.tilt_min_deg);
-  robot.set_tilt_max_deg(env.robot.tilt_max_deg);
-  *robot.mutable_base_to_pan_tilt() = Vector(env.robot.base_to_pan_tilt);
-  robot.set_clearance(env.grid->clearance());
-  v1::CameraModel& camera = *request.mutable_camera();
-  camera.set_fov_x_deg(env.camera.fov_x_deg);
-  camera.set_fov_y_deg(env.camera.fov_y_deg);
-  camera.set_near(env.camera.near);
-  camera.set_far(env.camera.far);
-  for (const Eigen::Vector3d& lens : env.camera.lenses) *camera.add_lenses() = Vector(lens);
-  // Perception needs every corner in view; tell the server each type's size.
-  for (const std::string& type : goal.types) {
-    const auto model = env.types.find(type);
-    if (model == env.types.end() || model->second.corners.empty()) continue;
-    double radius = 0;
-    for (const Eigen::Vector3d& corner : model->second.corners)
-      radius = std::max(radius, corner.norm());
-    (*camera.mutable_object_radius())[type] = radius;
-  }
+  *request.mutable_robot_model() = RobotModelMessage(env);
+  *request.mutable_camera() = CameraMessage(env, goal.types);
   *request.mutable_robot() = episode.robot();
   request.set_min_confidence(goal.min_confidence);
   request.set_completion(goal.completion);
@@ -58,22 +29,35 @@ v1::StartSearchRequest StartRequest(const Episode& episode, const SearchGoal& go
 EpisodeResult RunAsr(Episode& episode, ServerClient& client, const SearchGoal& goal,
                      const StrategyOptions& options) {
   EpisodeResult result;
-  CoveragePlan plan(*episode.world().env.grid, episode.robot(), options.coverage);
+  DirectPlan direct(episode.world().env, goal);
   auto budget_left = [&] { return static_cast<int>(episode.views().size()) < options.max_views; };
+  // The direct search's next view, after covering what every view so far
+  // saw (the session's views cover its hypotheses too); found false when
+  // every place it can reach is seen.
+  auto direct_view = [&](const std::string& phase) -> std::optional<v1::NextBestViewResponse> {
+    direct.CoverViews(episode);
+    result.direct_search = true;
+    v1::NextBestViewResponse next = direct.Next(client, episode.robot());
+    if (!next.found()) return std::nullopt;
+    ViewRecord& record = episode.TakeView(next.view().robot(), goal.types, phase);
+    record.planned = PlannedBy{next.rating(), next.covered_poses()};
+    if (!record.reachable) direct.Cover(ToIsometry(next.view().camera_pose()), record.index);
+    return next;
+  };
 
   // Uninformed start until the first object of a sought scene is seen,
   // unless the server can guide from the demonstrated places right away.
   while (!goal.demonstrated_places && episode.found().empty()) {
     if (!budget_left()) {
       result.stop_reason = "view budget used up before any object was found";
+      result.hypotheses = direct.hypotheses();
       return result;
     }
-    const auto target = plan.Next(episode.robot());
-    if (!target) {
-      result.stop_reason = "nowhere left to search; no object found";
+    if (!direct_view("direct")) {
+      result.stop_reason = "every reachable place seen; no object found";
+      result.hypotheses = direct.hypotheses();
       return result;
     }
-    episode.TakeView(*target, goal.types, "coverage");
     episode.Publish();
   }
 
@@ -96,7 +80,7 @@ EpisodeResult RunAsr(Episode& episode, ServerClient& client, const SearchGoal& g
       *request.mutable_robot() = episode.robot();
       const v1::NextBestViewResponse next = client.NextView(request);
       if (!next.found()) {
-        guided = false;  // search.md §5.1: back to the direct (coverage) search
+        guided = false;  // search.md §5.1: back to the direct search
         no_view_reason = next.reason();
         continue;
       }
@@ -108,13 +92,17 @@ EpisodeResult RunAsr(Episode& episode, ServerClient& client, const SearchGoal& g
       // the session rules it out instead of proposing it again.
       *report.mutable_view() = record->reachable ? Episode::ViewMessage(*record) : next.view();
     } else {
-      const auto target = plan.Next(episode.robot());
-      if (!target) {
-        result.stop_reason = "nowhere left to search (" + no_view_reason + ")";
+      const auto next = direct_view("fallback");
+      if (!next) {
+        // search.md §5.1: the direct search ends with nowhere left to search.
+        result.stop_reason = "every reachable place seen (" + no_view_reason + ")";
         break;
       }
-      record = &episode.TakeView(*target, goal.types, "fallback");
-      *report.mutable_view() = Episode::ViewMessage(*record);
+      record = &episode.last();
+      v1::View planned = next->view();  // searched for the sought types, not the hypotheses'
+      planned.clear_object_types();
+      for (const std::string& type : goal.types) planned.add_object_types(type);
+      *report.mutable_view() = record->reachable ? Episode::ViewMessage(*record) : planned;
     }
     for (const DetectedObject& object : record->detections)
       *report.add_objects() = Episode::Observation(object);
@@ -132,6 +120,8 @@ EpisodeResult RunAsr(Episode& episode, ServerClient& client, const SearchGoal& g
   result.best = judgement.best;
   result.complete_categories = judgement.complete;
   result.predictions.assign(session.predictions().begin(), session.predictions().end());
+  direct.CoverViews(episode);
+  result.hypotheses = direct.hypotheses();
   if (!complete) client.EndSearch(result.session_id);
   return result;
 }

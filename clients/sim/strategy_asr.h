@@ -1,10 +1,12 @@
 #pragma once
 // Active scene recognition (search.md §5.1, the original's mode 3): the
-// coverage search until the first object is found, then the server's search
-// session — NextView, move, look, ReportDetections — until the sought scenes
-// are complete. When the server finds no view worth it, the coverage search
-// continues (reporting its views to the session) until something new is
-// found, and then the session guides again.
+// server's search session — NextView, move, look, ReportDetections — until
+// the sought scenes are complete (with --no-demonstrated-places, the direct
+// search first until an object is found). When the server finds no view
+// worth it, the direct search (DirectPlan) continues, reporting its views
+// to the session, until something new is found, and then the session
+// guides again; when the direct search has seen every place it can reach,
+// the episode stops.
 
 #include "clients/sim/strategy.h"
 

@@ -84,7 +84,12 @@ TEST(MoveTest, TimeAddsTravelTurnPanTiltAndRecognition) {
   EXPECT_NEAR(move.path.length, 1.5, 1e-9);
   EXPECT_NEAR(move.base_rotation_deg, 90, 1e-9);
   EXPECT_NEAR(move.pan_tilt_deg, 30, 1e-9);
-  EXPECT_NEAR(move.seconds, 1.5 / 0.3 + 90.0 / 45 + 30.0 / 60 + 2 * 3.0, 1e-9);
+  // Detection: the recognizers' 2 s to settle, then 3 s per searched type.
+  EXPECT_NEAR(move.time.travel, 1.5 / 0.3, 1e-9);
+  EXPECT_NEAR(move.time.turn, 90.0 / 45, 1e-9);
+  EXPECT_NEAR(move.time.pan_tilt, 30.0 / 60, 1e-9);
+  EXPECT_NEAR(move.time.detection, 2 + 2 * 3.0, 1e-9);
+  EXPECT_NEAR(move.seconds, 1.5 / 0.3 + 90.0 / 45 + 30.0 / 60 + 2 + 2 * 3.0, 1e-9);
 }
 
 }  // namespace
