@@ -128,6 +128,11 @@ bool OccupancyMap::Occupied(int col, int row) const {
   return cell != kUnknown && cell > kMaxStandableOccupancy;
 }
 
+bool OccupancyMap::Unknown(int col, int row) const {
+  return cells_[static_cast<std::size_t>(row) * static_cast<std::size_t>(width_) +
+                static_cast<std::size_t>(col)] == kUnknown;
+}
+
 bool OccupancyMap::Standable(const Eigen::Vector2d& p_world, double clearance) const {
   const long long index = CellIndex(p_world);
   if (index < 0) return false;

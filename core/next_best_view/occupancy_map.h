@@ -37,6 +37,7 @@ class OccupancyMap {
   // world, and whether it is a known cell above kMaxStandableOccupancy.
   Eigen::Vector2d CellCentre(int col, int row) const;
   bool Occupied(int col, int row) const;
+  bool Unknown(int col, int row) const;
 
   static constexpr std::uint8_t kUnknown = 255;
   static constexpr std::uint8_t kMaxStandableOccupancy = 40;

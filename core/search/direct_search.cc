@@ -78,8 +78,9 @@ std::vector<Eigen::Vector3d> TopPlaces(const SupportBox& box, const DirectSearch
   return places;
 }
 
-// Per bin of spacing × spacing map cells with an occupied cell, the
-// occupied cell nearest the bin's centre.
+// Per bin of spacing × spacing map cells with an occupied cell (or an
+// unknown one within unknown_depth of an occupied one), that cell nearest
+// the bin's centre, occupied ones first.
 std::vector<Eigen::Vector2d> OccupiedPlaces(const OccupancyMap& map,
                                             const DirectSearchOptions& options) {
   const int bin = std::max(1, static_cast<int>(std::lround(options.spacing / map.resolution())));
@@ -88,13 +89,19 @@ std::vector<Eigen::Vector2d> OccupiedPlaces(const OccupancyMap& map,
     for (int col0 = 0; col0 < map.width(); col0 += bin) {
       const double centre_col = col0 + (bin - 1) / 2.0, centre_row = row0 + (bin - 1) / 2.0;
       double best = -1;
+      bool best_occupied = false;
       Eigen::Vector2d place;
       for (int row = row0; row < std::min(row0 + bin, map.height()); ++row)
         for (int col = col0; col < std::min(col0 + bin, map.width()); ++col) {
-          if (!map.Occupied(col, row)) continue;
+          const bool occupied = map.Occupied(col, row);
+          if (!occupied && !(map.Unknown(col, row) && map.ObstacleDistance(map.CellCentre(
+                                                          col, row)) <= options.unknown_depth))
+            continue;
+          if (best_occupied && !occupied) continue;
           const double d = std::hypot(col - centre_col, row - centre_row);
-          if (best < 0 || d < best) {
+          if (best < 0 || d < best || (occupied && !best_occupied)) {
             best = d;
+            best_occupied = occupied;
             place = map.CellCentre(col, row);
           }
         }

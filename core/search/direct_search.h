@@ -37,6 +37,9 @@ struct DirectSearchOptions {
   double min_height = 0.45;
   double max_height = 1.6;
   double height_step = 0.35;
+  // A laser map sees a table or shelf as its front edge, with unknown cells
+  // behind it: unknown cells this close to an occupied one are surfaces too.
+  double unknown_depth = 0.75;
   // A furniture box's top: the object's centre this far above it.
   double above_surface = 0.1;
   // Horizontal directions per place; with cover_angle 35° six directions
@@ -70,7 +73,8 @@ struct DirectHypothesis {
 };
 
 // Hypotheses on the tops of `furniture`; without furniture, over the map's
-// occupied cells at every height of the options. A place gets the
+// occupied cells (and unknown ones within unknown_depth of one) at every
+// height of the options. A place gets the
 // directions it can be seen from: those with a standable cell within reach
 // inside the cover angle (none: the place is left out). In map order,
 // directions innermost.
