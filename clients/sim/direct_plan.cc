@@ -8,6 +8,8 @@
 namespace sightline::sim {
 namespace {
 
+constexpr double kDirectMinUtility = 0.001;
+
 std::vector<core::SupportBox> Furniture(const Environment& env) {
   std::vector<core::SupportBox> boxes;
   for (const Box& box : env.furniture)
@@ -64,6 +66,10 @@ v1::NextBestViewResponse DirectPlan::Next(ServerClient& client, const v1::RobotS
   normal.set_x(1);
   request.mutable_parameters()->set_normal_angle_deg(options_.cover_angle_deg);
   request.mutable_parameters()->set_invalidation_angle_deg(options_.cover_angle_deg);
+  // Any view that covers a hypothesis is worth taking: the search is done
+  // only when nothing is left that a view can cover (a hypothesis seen at
+  // the edge of the frustum or of the detection range is worth ~0.01).
+  request.mutable_parameters()->set_min_utility(kDirectMinUtility);
   for (const core::PredictedPose& pose : core::UncoveredPoses(hypotheses_)) {
     v1::PredictedPose& out = *request.add_poses();
     out.mutable_object()->set_type(pose.type);

@@ -17,6 +17,7 @@ struct EpisodeInfo {
   int start = 0;
   std::uint64_t seed = 1;
   double server_seconds = 0;
+  PerceptionOptions perception;  // the noise the episode ran with
 };
 
 // "view 3  found 5/8  best gedeck 0.88  utility 97.9  travel 1.2 m"

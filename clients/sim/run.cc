@@ -102,8 +102,12 @@ int Run(const Arguments& args, std::ostream& out) {
       : args.strategy == "direct" ? RunDirect(episode, client, goal, options)
                                   : RunAsr(episode, client, goal, options);
 
-  EpisodeInfo info{args.strategy, std::filesystem::path(args.world).filename().string(), args.start,
-                   args.seed, client.server_seconds()};
+  EpisodeInfo info{args.strategy,
+                   std::filesystem::path(args.world).filename().string(),
+                   args.start,
+                   args.seed,
+                   client.server_seconds(),
+                   perception};
   const nlohmann::json summary = SummaryJson(episode, goal, result, info);
   out << SummaryText(summary);
   if (!args.summary_json.empty()) WriteFile(args.summary_json, summary.dump(2) + "\n");
