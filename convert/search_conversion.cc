@@ -144,6 +144,15 @@ core::Completion ToCore(v1::CompletionRule rule) {
                                   : core::Completion::kAllCategories;
 }
 
+std::vector<core::SupportBox> ToCore(
+    const google::protobuf::RepeatedPtrField<v1::Furniture>& furniture) {
+  std::vector<core::SupportBox> boxes;
+  for (const v1::Furniture& f : furniture)
+    boxes.push_back({Eigen::Vector3d(f.center().x(), f.center().y(), f.center().z()), f.yaw_rad(),
+                     Eigen::Vector3d(f.size().x(), f.size().y(), f.size().z())});
+  return boxes;
+}
+
 core::SearchStepOptions StepOptions(const v1::SearchSession& session) {
   core::SearchStepOptions out;
   out.judge.min_confidence = session.min_confidence();
@@ -152,6 +161,7 @@ core::SearchStepOptions StepOptions(const v1::SearchSession& session) {
   out.seed = session.seed();
   out.step = session.views_requested();
   out.search_demonstrated_places = session.search_demonstrated_places();
+  out.direct_search = session.direct_search();
   return out;
 }
 

@@ -9,6 +9,7 @@
 
 #include "core/next_best_view/next_best_view.h"
 #include "core/predicted_pose.h"
+#include "core/search/direct_search.h"
 #include "core/search/search_step.h"
 #include "sightline/v1/recognition.pb.h"
 #include "sightline/v1/search.pb.h"
@@ -41,5 +42,7 @@ void ToProto(const core::PlannedView& view, v1::NextBestViewResponse& out);
 core::Completion ToCore(v1::CompletionRule rule);
 // A session's next step, as started (StartSearch filled in the defaults).
 core::SearchStepOptions StepOptions(const v1::SearchSession& session);
+std::vector<core::SupportBox> ToCore(
+    const google::protobuf::RepeatedPtrField<v1::Furniture>& furniture);
 
 }  // namespace sightline::convert

@@ -298,6 +298,21 @@ grpc::Status ValidateStartSearch(const v1::StartSearchRequest& request, const Li
     return OverLimit("pose_budget", request.pose_budget(), limits.max_predicted_poses,
                      "predicted poses");
   if (auto s = ValidateViews(request.searched_views(), "searched_views", limits); !s.ok()) return s;
+  if (request.furniture_size() > limits.max_objects_per_request.value)
+    return OverLimit("furniture", request.furniture_size(), limits.max_objects_per_request,
+                     "pieces of furniture");
+  for (int i = 0; i < request.furniture_size(); ++i) {
+    const v1::Furniture& f = request.furniture(i);
+    const std::string path = "furniture[" + std::to_string(i) + "]";
+    if (!Finite(f.center()) || std::abs(f.center().x()) > kMaxCoordinate ||
+        std::abs(f.center().y()) > kMaxCoordinate || std::abs(f.center().z()) > kMaxCoordinate)
+      return Invalid(path + ".center", "must be finite and within ±1e4 m");
+    if (!Finite(f.yaw_rad())) return Invalid(path + ".yaw_rad", "must be finite");
+    if (!Finite(f.size()) || !(f.size().x() > 0) || !(f.size().y() > 0) || !(f.size().z() > 0) ||
+        f.size().x() > kMaxCoordinate || f.size().y() > kMaxCoordinate ||
+        f.size().z() > kMaxCoordinate)
+      return Invalid(path + ".size", "each extent must be > 0 and at most 1e4 m");
+  }
   return ValidateObjects(request.objects(), "objects", limits.max_objects_per_request, limits);
 }
 

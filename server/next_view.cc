@@ -41,4 +41,45 @@ v1::NextBestViewResponse PlanNextView(
   return response;
 }
 
+core::DirectSearchOptions DirectOptions(const v1::RobotModel& robot_model,
+                                        const v1::CameraModel& camera) {
+  const core::RobotModel robot = convert::ToCore(robot_model);
+  const core::CameraModel core_camera = convert::ToCore(camera);
+  core::DirectSearchOptions options;
+  options.clearance = robot.clearance;
+  options.view_height = robot.base_to_pan_tilt.z();
+  options.view_distance = (core_camera.limits.near + core_camera.limits.far) / 2;
+  return options;
+}
+
+core::PlannedView PlanDirectView(const EnvironmentCache::Entry& environment,
+                                 const std::vector<core::DirectHypothesis>& hypotheses,
+                                 const std::vector<std::string>& types, const v1::RobotState& robot,
+                                 const v1::RobotModel& robot_model, const v1::CameraModel& camera,
+                                 const google::protobuf::RepeatedPtrField<v1::View>& searched_views,
+                                 const v1::NbvParameters& parameters, int threads,
+                                 core::DirectSearchProgress& progress) {
+  const core::DirectSearchOptions direct = DirectOptions(robot_model, camera);
+  core::NbvProblem problem;
+  problem.map = &environment.map;
+  problem.robot = convert::ToCore(robot_model);
+  problem.camera = convert::ToCore(camera);
+  problem.camera.object_radius[core::kDirectSearchType] =
+      core::DirectSearchRadius(problem.camera, types);
+  problem.current = convert::ToCore(robot);
+  std::vector<core::DirectHypothesis> uncovered = hypotheses;
+  for (int i = 0; i < searched_views.size(); ++i)
+    core::CoverHypotheses(uncovered, convert::ToCore(searched_views[i]).T_world_camera,
+                          problem.camera, direct, i + 1);
+  progress = core::Progress(uncovered);
+  const core::PredictionCloud cloud(core::UncoveredPoses(uncovered), core::DirectSearchNormals());
+  problem.cloud = &cloud;
+  core::NbvOptions options = core::DirectSearchNbvOptions(convert::ToCore(parameters), direct);
+  options.threads = threads;
+  core::PlannedView planned{core::NextBestView(problem, options), cloud.ActiveCount()};
+  if (!planned.nbv.found)
+    planned.nbv.reason = "every reachable place seen (" + planned.nbv.reason + ")";
+  return planned;
+}
+
 }  // namespace sightline::server

@@ -7,6 +7,7 @@
 
 #include "core/next_best_view/prediction_cloud.h"
 #include "core/predicted_pose.h"
+#include "core/search/direct_search.h"
 #include "core/search/search_step.h"
 #include "server/environment_cache.h"
 #include "sightline/v1/recognition.pb.h"
@@ -27,5 +28,22 @@ v1::NextBestViewResponse PlanNextView(
     const v1::RobotModel& robot_model, const v1::CameraModel& camera,
     const google::protobuf::RepeatedPtrField<v1::View>& searched_views,
     const v1::NbvParameters& parameters, int threads);
+
+// The direct search's options for a session's robot and camera (their base
+// clearance, pan/tilt height and mid detection distance).
+core::DirectSearchOptions DirectOptions(const v1::RobotModel& robot_model,
+                                        const v1::CameraModel& camera);
+
+// The direct search's view: `hypotheses` less those `searched_views`
+// covered, planned with `parameters` as core::DirectSearchNbvOptions, a view
+// holding the median radius of `types` around a hypothesis. `progress` is
+// what the searched views covered. Found false: nothing coverable is left.
+core::PlannedView PlanDirectView(const EnvironmentCache::Entry& environment,
+                                 const std::vector<core::DirectHypothesis>& hypotheses,
+                                 const std::vector<std::string>& types, const v1::RobotState& robot,
+                                 const v1::RobotModel& robot_model, const v1::CameraModel& camera,
+                                 const google::protobuf::RepeatedPtrField<v1::View>& searched_views,
+                                 const v1::NbvParameters& parameters, int threads,
+                                 core::DirectSearchProgress& progress);
 
 }  // namespace sightline::server

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
@@ -172,6 +173,29 @@ SearchService::Demonstrated(const std::string& space, const std::string& categor
   return demonstrated_.try_emplace(key, std::move(objects)).first->second;
 }
 
+std::shared_ptr<const std::vector<core::DirectHypothesis>> SearchService::DirectHypotheses(
+    const std::string& space, const EnvironmentCache::Entry& environment,
+    const core::DirectSearchOptions& options) {
+  const std::tuple<std::string, std::string, int64_t, double, double, double> key{
+      space,
+      environment.info.name(),
+      environment.info.version(),
+      options.clearance,
+      options.view_height,
+      options.view_distance};
+  {
+    std::lock_guard lock(direct_mutex_);
+    if (const auto it = direct_.find(key); it != direct_.end()) return it->second;
+  }
+  // Without the robot's furniture the map's occupied cells are the surfaces.
+  auto hypotheses = std::make_shared<const std::vector<core::DirectHypothesis>>(
+      core::DirectHypotheses(environment.map, {}, options));
+  std::lock_guard lock(direct_mutex_);
+  constexpr std::size_t kMaxCached = 32;  // environments × robot kinds in use
+  if (direct_.size() >= kMaxCached) direct_.clear();
+  return direct_.try_emplace(key, std::move(hypotheses)).first->second;
+}
+
 grpc::Status SearchService::Modify(const std::string& space, const std::string& id,
                                    const Change& change, v1::SearchSession& out) {
   for (int attempt = 1;; ++attempt) {
@@ -232,6 +256,8 @@ grpc::Status SearchService::StartSearch(grpc::ServerContext* context,
     SetFound(session, found);
     *session.mutable_searched_views() = request->searched_views();
     session.set_search_demonstrated_places(request->search_demonstrated_places());
+    session.set_direct_search(request->direct_search());
+    *session.mutable_furniture() = request->furniture();
     std::vector<RecognizedInstance> instances;
     if (auto s = RecognizeFound(call.budget, c_.cache, session, instances); !s.ok()) return s;
     Judge(session, instances);
@@ -314,11 +340,41 @@ grpc::Status SearchService::NextView(grpc::ServerContext* context,
         }
         return *objects;
       };
+      core::DirectSearchProgress direct_progress;
+      grpc::Status types_unavailable;  // why a sought model's types could not be read
+      auto direct = [&]() -> core::PlannedView {
+        std::vector<std::string> types;
+        for (const std::string& category : session.categories()) {
+          auto model =
+              c_.cache.Get(session.namespace_(), category, session.model_versions().at(category));
+          if (!model.ok()) {
+            types_unavailable = requests::ToGrpc(model.status());
+            return {};
+          }
+          for (const v1::ModelObject& object : (*model)->info.objects())
+            if (std::find(types.begin(), types.end(), object.type()) == types.end())
+              types.push_back(object.type());
+        }
+        const core::DirectSearchOptions options =
+            DirectOptions(session.robot_model(), session.camera());
+        // Hypotheses on the robot's furniture are its session's own; those over
+        // the map are shared by every session on the environment.
+        const auto hypotheses =
+            session.furniture().empty()
+                ? DirectHypotheses(session.namespace_(), **environment, options)
+                : std::make_shared<const std::vector<core::DirectHypothesis>>(
+                      core::DirectHypotheses((*environment)->map,
+                                             convert::ToCore(session.furniture()), options));
+        return PlanDirectView(**environment, *hypotheses, types, session.robot(),
+                              session.robot_model(), session.camera(), session.searched_views(),
+                              session.parameters(), c_.nbv_threads, direct_progress);
+      };
       const core::SearchStepResult step =
           core::SearchStep(Categories(session), ToCategoryInstances(instances),
                            convert::ToCore(session.found_objects()), convert::StepOptions(session),
-                           plan, demonstrated);
+                           plan, demonstrated, direct);
       if (!step.unavailable_category.empty()) return unavailable;
+      if (!types_unavailable.ok()) return types_unavailable;
 
       SetJudgement(session, instances, step.judgement);
       session.clear_predictions();
@@ -329,6 +385,11 @@ grpc::Status SearchService::NextView(grpc::ServerContext* context,
       response->Clear();
       convert::ToProto(step.view, *response);
       response->set_demonstrated(step.demonstrated);
+      if (step.direct) {
+        response->set_direct(true);
+        response->set_direct_places(direct_progress.places);
+        response->set_direct_places_seen(direct_progress.places_seen);
+      }
       return grpc::Status::OK;
     };
     v1::SearchSession session;

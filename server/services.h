@@ -15,6 +15,7 @@
 #include "core/next_best_view/prediction_cloud.h"
 #include "core/scene_object.h"
 #include "core/search/demonstrated_places.h"
+#include "core/search/direct_search.h"
 #include "requests/validation.h"
 #include "server/access_control.h"
 #include "server/call_budget.h"
@@ -181,8 +182,18 @@ class SearchService final : public v1::SearchService::Service {
   storage::StatusOr<std::shared_ptr<const std::vector<core::DemonstratedObject>>> Demonstrated(
       const std::string& space, const std::string& category, int64_t version);
 
+  // The direct search's hypotheses over an environment version's map for
+  // these options (keyed by what varies between robots), computed once.
+  std::shared_ptr<const std::vector<core::DirectHypothesis>> DirectHypotheses(
+      const std::string& space, const EnvironmentCache::Entry& environment,
+      const core::DirectSearchOptions& options);
+
   ServiceContext c_;
   std::atomic<int64_t> last_sweep_s_{0};
+  std::mutex direct_mutex_;
+  std::map<std::tuple<std::string, std::string, int64_t, double, double, double>,
+           std::shared_ptr<const std::vector<core::DirectHypothesis>>>
+      direct_;
   std::mutex demonstrated_mutex_;
   std::map<std::tuple<std::string, std::string, int64_t>,
            std::shared_ptr<const std::vector<core::DemonstratedObject>>>

@@ -4,11 +4,10 @@
 
 #include "clients/sim/strategy.h"
 #include "convert/occupancy_map_conversion.h"
+#include "convert/search_conversion.h"
 
 namespace sightline::sim {
 namespace {
-
-constexpr double kDirectMinUtility = 0.001;
 
 std::vector<core::SupportBox> Furniture(const Environment& env) {
   std::vector<core::SupportBox> boxes;
@@ -19,34 +18,16 @@ std::vector<core::SupportBox> Furniture(const Environment& env) {
 
 }  // namespace
 
-double DirectSearchRadius(const Environment& env, const std::vector<std::string>& types) {
-  std::vector<double> radii;
-  for (const std::string& type : types) {
-    double radius = 0;
-    if (const auto model = env.types.find(type); model != env.types.end())
-      for (const Eigen::Vector3d& corner : model->second.corners)
-        radius = std::max(radius, corner.norm());
-    radii.push_back(radius);
-  }
-  if (radii.empty()) return 0;
-  std::sort(radii.begin(), radii.end());
-  const std::size_t n = radii.size();
-  return n % 2 == 1 ? radii[n / 2] : (radii[n / 2 - 1] + radii[n / 2]) / 2;
-}
-
 DirectPlan::DirectPlan(const Environment& env, const SearchGoal& goal,
                        core::DirectSearchOptions options)
     : env_(env),
       environment_(goal.environment),
       options_(options),
-      radius_(DirectSearchRadius(env, goal.types)) {
+      camera_(convert::ToCore(CameraMessage(env, goal.types))) {
   options_.clearance = env.grid->clearance();
   options_.view_height = env.robot.base_to_pan_tilt.z();
   options_.view_distance = (env.camera.near + env.camera.far) / 2;
-  camera_.fov_x_deg = env.camera.fov_x_deg;
-  camera_.fov_y_deg = env.camera.fov_y_deg;
-  camera_.limits = {env.camera.near, env.camera.far};
-  camera_.lenses = env.camera.lenses;
+  radius_ = core::DirectSearchRadius(camera_, goal.types);
   camera_.object_radius[core::kDirectSearchType] = radius_;
   hypotheses_ = core::DirectHypotheses(convert::ToCore(env.map), Furniture(env), options_);
 }
@@ -66,10 +47,8 @@ v1::NextBestViewResponse DirectPlan::Next(ServerClient& client, const v1::RobotS
   normal.set_x(1);
   request.mutable_parameters()->set_normal_angle_deg(options_.cover_angle_deg);
   request.mutable_parameters()->set_invalidation_angle_deg(options_.cover_angle_deg);
-  // Any view that covers a hypothesis is worth taking: the search is done
-  // only when nothing is left that a view can cover (a hypothesis seen at
-  // the edge of the frustum or of the detection range is worth ~0.01).
-  request.mutable_parameters()->set_min_utility(kDirectMinUtility);
+  request.mutable_parameters()->set_min_utility(
+      core::DirectSearchNbvOptions({}, options_).min_utility);
   for (const core::PredictedPose& pose : core::UncoveredPoses(hypotheses_)) {
     v1::PredictedPose& out = *request.add_poses();
     out.mutable_object()->set_type(pose.type);

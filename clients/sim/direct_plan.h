@@ -40,15 +40,9 @@ class DirectPlan {
   std::string environment_;
   core::DirectSearchOptions options_;
   core::CameraModel camera_;  // the request's camera, as the server reads it
-  double radius_ = 0;
+  double radius_ = 0;         // of kDirectSearchType in camera_
   std::vector<core::DirectHypothesis> hypotheses_;
   int covered_views_ = 0;  // views of the episode covered so far
 };
-
-// The radius a view must hold around a hypothesis: the median of the sought
-// types' sizes (the largest corner distance of each bounding box; types
-// without one count as points). The largest would be safer but cannot fit
-// a placemat into the camera's 20° at any distance.
-double DirectSearchRadius(const Environment& env, const std::vector<std::string>& types);
 
 }  // namespace sightline::sim

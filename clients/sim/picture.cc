@@ -40,7 +40,6 @@ std::string Escape(const std::string& text) {
 
 const char* PhaseColour(const std::string& phase) {
   if (phase == "asr") return "#e66100";
-  if (phase == "fallback") return "#7b3294";
   if (phase == "direct") return "#1b9e77";
   if (phase == "demonstrated") return "#b8860b";
   return "#1f78b4";
@@ -231,16 +230,16 @@ void DrawLegend(std::ostringstream& svg, double y, const std::string& title) {
     const char* text;
     bool dot;
   };
-  const Item items[] = {{"#1f78b4", "coverage view", false},
-                        {"#1b9e77", "direct-search view", false},
-                        {"#e66100", "server's next-best view", false},
-                        {"#b8860b", "server's view of a demonstrated place", false},
-                        {"#7b3294", "direct search after 'no view is worth it'", false},
-                        {"#1a9641", "object found", true},
-                        {"#d7191c", "object missing", true},
-                        {"#c51b7d", "predicted pose (last step)", true},
-                        {"#1b9e77", "direct-search place (filled: share covered)", true},
-                        {kNearObstacle, "too close to obstacles", false}};
+  const Item items[] = {
+      {"#1f78b4", "coverage view", false},
+      {"#1b9e77", "direct-search view (also asr's, no prediction worth one)", false},
+      {"#e66100", "server's next-best view", false},
+      {"#b8860b", "server's view of a demonstrated place", false},
+      {"#1a9641", "object found", true},
+      {"#d7191c", "object missing", true},
+      {"#c51b7d", "predicted pose (last step)", true},
+      {"#1b9e77", "direct-search place (filled: share covered)", true},
+      {kNearObstacle, "too close to obstacles", false}};
   // Rows as wide as the narrowest picture (900 px); the kinds of view first.
   double x = 8, row = y;
   for (const Item& item : items) {

@@ -1,12 +1,12 @@
 #pragma once
 // Active scene recognition (search.md §5.1, the original's mode 3): the
 // server's search session — NextView, move, look, ReportDetections — until
-// the sought scenes are complete (with --no-demonstrated-places, the direct
-// search first until an object is found). When the server finds no view
-// worth it, the direct search (DirectPlan) continues, reporting its views
-// to the session, until something new is found, and then the session
-// guides again; when the direct search has seen every place it can reach,
-// the episode stops.
+// the sought scenes are complete. The session (started with direct_search)
+// plans on predictions, then on demonstrated places (unless
+// --no-demonstrated-places), and when neither gives a view, with the
+// uninformed direct search, until a new object brings predictions again;
+// when the direct search has seen every place the robot can reach, NextView
+// finds no view and the episode stops.
 
 #include "clients/sim/strategy.h"
 

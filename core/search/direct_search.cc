@@ -166,6 +166,23 @@ std::vector<PredictedPose> UncoveredPoses(const std::vector<DirectHypothesis>& h
   return poses;
 }
 
+NormalTable DirectSearchNormals() { return {{kDirectSearchType, {Eigen::Vector3d::UnitX()}}}; }
+
+NbvOptions DirectSearchNbvOptions(NbvOptions base, const DirectSearchOptions& options) {
+  base.normal_angle_deg = options.cover_angle_deg;
+  base.min_utility = 0.001;
+  return base;
+}
+
+double DirectSearchRadius(const CameraModel& camera, const std::vector<std::string>& types) {
+  std::vector<double> radii;
+  for (const std::string& type : types) radii.push_back(camera.RadiusFor(type));
+  if (radii.empty()) return 0;
+  std::sort(radii.begin(), radii.end());
+  const std::size_t n = radii.size();
+  return n % 2 == 1 ? radii[n / 2] : (radii[n / 2 - 1] + radii[n / 2]) / 2;
+}
+
 DirectSearchProgress Progress(const std::vector<DirectHypothesis>& hypotheses) {
   DirectSearchProgress progress;
   progress.hypotheses = static_cast<int>(hypotheses.size());

@@ -15,7 +15,9 @@
 #include <vector>
 
 #include "core/next_best_view/camera_model.h"
+#include "core/next_best_view/next_best_view.h"
 #include "core/next_best_view/occupancy_map.h"
+#include "core/next_best_view/prediction_cloud.h"
 #include "core/predicted_pose.h"
 
 namespace sightline::core {
@@ -93,6 +95,21 @@ int CoverHypotheses(std::vector<DirectHypothesis>& hypotheses,
 // The uncovered hypotheses as poses of kDirectSearchType whose x axis is
 // their facing, for a next-best-view problem.
 std::vector<PredictedPose> UncoveredPoses(const std::vector<DirectHypothesis>& hypotheses);
+
+// The normals of kDirectSearchType: its x axis.
+NormalTable DirectSearchNormals();
+
+// `base` for planning on hypotheses: a hypothesis is valued and ruled out
+// within the cover angle (as CoverHypotheses), and any view that covers one
+// is worth taking (min utility 0.001; one seen at the edge of the frustum or
+// of the detection range is worth about 0.01), so the search ends only when
+// nothing coverable is left.
+NbvOptions DirectSearchNbvOptions(NbvOptions base, const DirectSearchOptions& options);
+
+// The radius a view must hold around a hypothesis: the median of `types`'
+// object radii in `camera` (0 for a type without one). The largest would be
+// safer but cannot fit a placemat into the original's 20° at any distance.
+double DirectSearchRadius(const CameraModel& camera, const std::vector<std::string>& types);
 
 struct DirectSearchProgress {
   int hypotheses = 0;

@@ -30,11 +30,14 @@ Judgement JudgeCategories(const std::vector<std::string>& categories,
   return judgement;
 }
 
-SearchStepResult SearchStep(const std::vector<std::string>& categories,
-                            const std::vector<CategoryInstance>& instances,
-                            const std::vector<ObjectObservation>& found,
-                            const SearchStepOptions& options, const ViewPlanner& plan,
-                            const DemonstratedSource& demonstrated) {
+namespace {
+
+// Predictions, then demonstrated places (SearchStep without the direct search).
+SearchStepResult InformedStep(const std::vector<std::string>& categories,
+                              const std::vector<CategoryInstance>& instances,
+                              const std::vector<ObjectObservation>& found,
+                              const SearchStepOptions& options, const ViewPlanner& plan,
+                              const DemonstratedSource& demonstrated) {
   SearchStepResult result;
   result.judgement = JudgeCategories(categories, instances, options.judge);
   const std::set<std::string>& complete = result.judgement.complete;
@@ -96,6 +99,23 @@ SearchStepResult SearchStep(const std::vector<std::string>& categories,
                           "guidance (e.g. a coverage pattern) until an object of one is found"
                         : "no predictions: the recognized scenes have no missing object left";
   }
+  return result;
+}
+
+}  // namespace
+
+SearchStepResult SearchStep(const std::vector<std::string>& categories,
+                            const std::vector<CategoryInstance>& instances,
+                            const std::vector<ObjectObservation>& found,
+                            const SearchStepOptions& options, const ViewPlanner& plan,
+                            const DemonstratedSource& demonstrated, const DirectPlanner& direct) {
+  SearchStepResult result = InformedStep(categories, instances, found, options, plan, demonstrated);
+  if (result.view.nbv.found || result.judgement.done || !result.unavailable_category.empty() ||
+      !options.direct_search || !direct)
+    return result;
+  result.view = direct();
+  result.demonstrated = false;
+  result.direct = true;
   return result;
 }
 

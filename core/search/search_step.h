@@ -66,6 +66,9 @@ struct SearchStepOptions {
   std::uint64_t seed = 1;
   int step = 0;  // views requested before this one
   bool search_demonstrated_places = false;
+  // With no view on predictions or demonstrated places, plan one with the
+  // uninformed direct search (core/search/direct_search.h).
+  bool direct_search = false;
 };
 
 // A view planned on predictions, and how many of them the searched views
@@ -81,6 +84,9 @@ using ViewPlanner = std::function<PlannedView(const std::vector<PredictedPose>& 
 // had (the caller keeps why).
 using DemonstratedSource =
     std::function<std::shared_ptr<const std::vector<DemonstratedObject>>(const std::string&)>;
+// Plans the direct search's view (the caller's hypotheses, covered by its
+// searched views).
+using DirectPlanner = std::function<PlannedView()>;
 
 struct SearchStepResult {
   Judgement judgement;
@@ -92,6 +98,7 @@ struct SearchStepResult {
   // The view to take, or why there is none.
   PlannedView view;
   bool demonstrated = false;  // the view found looks at demonstrated places
+  bool direct = false;        // the direct search planned the view (or found none)
   // Set when `demonstrated` returned nullptr for this category: the step
   // stopped there and the rest of the result is not to be used.
   std::string unavailable_category;
@@ -100,10 +107,14 @@ struct SearchStepResult {
 // Judges, then plans on the predicted missing objects of incomplete categories; with no view
 // found (or nothing predicted) and search_demonstrated_places, plans on their demonstrated
 // places, kept if a view is found there or nothing was predicted. `plan` runs at most twice.
+// Still no view and direct_search: `direct`'s view, found or not (search.md §5.1: the
+// direct search resumes when no prediction is left, and ends the search when it has
+// nowhere left to look); the predictions stay those tried.
 SearchStepResult SearchStep(const std::vector<std::string>& categories,
                             const std::vector<CategoryInstance>& instances,
                             const std::vector<ObjectObservation>& found,
                             const SearchStepOptions& options, const ViewPlanner& plan,
-                            const DemonstratedSource& demonstrated);
+                            const DemonstratedSource& demonstrated,
+                            const DirectPlanner& direct = {});
 
 }  // namespace sightline::core

@@ -7,11 +7,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <set>
 #include <tuple>
 
 #include "core/next_best_view/next_best_view.h"
 #include "core/next_best_view/prediction_cloud.h"
+#include "core/search/search_step.h"
 
 namespace sightline::core {
 namespace {
@@ -223,6 +225,63 @@ TEST(DirectSearchLoop, LooksAtTheNearTableFirstAndStopsWhenEverythingReachableIs
   for (std::size_t i = 1; i < loop.bases.size(); ++i)
     crossings += (loop.bases[i].x() < 3.5) != (loop.bases[i - 1].x() < 3.5) ? 1 : 0;
   EXPECT_LE(crossings, 3);
+}
+
+}  // namespace
+}  // namespace sightline::core
+
+namespace sightline::core {
+namespace {
+
+// The session's policy (search_step.h): with nothing recognized and no
+// demonstrated places, the direct search plans the view, and only when the
+// session asked for it; its "no view" ends the search.
+TEST(SearchStepDirect, TheDirectSearchPlansWhenNothingElseGivesAView) {
+  const ViewPlanner plan = [](const std::vector<PredictedPose>&) { return PlannedView{}; };
+  const DemonstratedSource demonstrated = [](const std::string&) {
+    return std::make_shared<const std::vector<DemonstratedObject>>();
+  };
+  int direct_calls = 0;
+  const DirectPlanner direct = [&] {
+    ++direct_calls;
+    PlannedView view;
+    view.nbv.found = direct_calls == 1;
+    if (!view.nbv.found) view.nbv.reason = "every reachable place seen";
+    return view;
+  };
+  SearchStepOptions options;
+  options.search_demonstrated_places = true;
+
+  SearchStepResult step = SearchStep({"a"}, {}, {}, options, plan, demonstrated, direct);
+  EXPECT_EQ(direct_calls, 0) << "a session without direct_search never plans one";
+  EXPECT_FALSE(step.direct);
+
+  options.direct_search = true;
+  step = SearchStep({"a"}, {}, {}, options, plan, demonstrated, direct);
+  EXPECT_EQ(direct_calls, 1);
+  EXPECT_TRUE(step.direct);
+  EXPECT_TRUE(step.view.nbv.found);
+  EXPECT_FALSE(step.demonstrated);
+
+  step = SearchStep({"a"}, {}, {}, options, plan, demonstrated, direct);
+  EXPECT_TRUE(step.direct);
+  EXPECT_FALSE(step.view.nbv.found);
+  EXPECT_EQ(step.view.nbv.reason, "every reachable place seen");
+
+  // A view on predictions or places wins: the direct search is not asked.
+  const ViewPlanner finds = [](const std::vector<PredictedPose>&) {
+    PlannedView view;
+    view.nbv.found = true;
+    return view;
+  };
+  const DemonstratedSource one_place = [](const std::string&) {
+    return std::make_shared<const std::vector<DemonstratedObject>>(
+        std::vector<DemonstratedObject>{{"Cup", "1", {Eigen::Isometry3d::Identity()}}});
+  };
+  step = SearchStep({"a"}, {}, {}, options, finds, one_place, direct);
+  EXPECT_EQ(direct_calls, 2) << "asked again";
+  EXPECT_FALSE(step.direct);
+  EXPECT_TRUE(step.demonstrated);
 }
 
 }  // namespace
