@@ -130,6 +130,70 @@ TEST_F(SimEndToEnd, CoverageNeedsMoreViewsThanAsrOnTheExampleWorld) {
   EXPECT_GT(coverage.at("objects_found").get<int>(), 0);
 }
 
+// The uninformed baseline completes the example: it looks wherever the
+// furniture could hold an object until both scenes are complete.
+TEST_F(SimEndToEnd, DirectCompletesTheExampleWorld) {
+  PrepareExampleKitchen();
+  ASSERT_FALSE(HasFatalFailure());
+  const auto picture_file = dir() / "direct.svg";
+  const nlohmann::json summary =
+      RunKitchenEpisode("direct", {"--max-views", "400", "--picture", picture_file.string()});
+  ASSERT_TRUE(summary.contains("views")) << last_run_.out;
+  EXPECT_TRUE(summary.at("complete").get<bool>()) << last_run_.out;
+  EXPECT_EQ(summary.at("objects_found").get<int>(), 10) << last_run_.out;
+  EXPECT_TRUE(summary.at("session_id").get<std::string>().empty());
+  const nlohmann::json& direct = summary.at("direct_search");
+  ASSERT_FALSE(direct.is_null()) << last_run_.out;
+  EXPECT_GT(direct.at("covered").get<int>(), 0);
+  EXPECT_LT(direct.at("covered").get<int>(), direct.at("hypotheses").get<int>())
+      << "it should stop when complete, not when everything is covered";
+  EXPECT_GT(summary.at("simulated_s").get<double>(), 0);
+  EXPECT_NE(ReadFileText(picture_file).find("direct-search place"), std::string::npos);
+}
+
+// A world where the coffee corner cannot be completed (its machine is
+// absent): asr stops by itself once the direct search has seen every
+// reachable place, well within its budget, and says what is missing.
+TEST_F(SimEndToEnd, AsrStopsByItselfAndReportsWhatIsMissingWhenASceneCannotComplete) {
+  PrepareExampleKitchen();
+  ASSERT_FALSE(HasFatalFailure());
+  nlohmann::json world = ReadJson(kExampleWorld);
+  nlohmann::json kept = nlohmann::json::array();
+  for (const nlohmann::json& object : world.at("objects"))
+    if (object.at("type") != "CoffeeMachine") kept.push_back(object);
+  ASSERT_EQ(kept.size() + 1, world.at("objects").size());
+  world["objects"] = kept;
+  const auto world_file = dir() / "no_machine.json";
+  {
+    std::ofstream out(world_file);
+    out << world.dump();
+  }
+  const auto summary_file = dir() / "summary.json";
+  const CliResult run = RunProgram(
+      {SimProgram(), "--server", server().address(), "--world", world_file.string(), "--env",
+       (kExamplesDir / "env").string(), "--environment", "kitchen", "--completion", "all",
+       "--strategy", "asr", "--max-views", "400", "--summary-json", summary_file.string()},
+      dir(), Seconds(540));
+  ASSERT_EQ(run.code(), 0) << run.out << run.err;
+  const nlohmann::json summary = ReadJson(summary_file);
+  EXPECT_FALSE(summary.at("complete").get<bool>());
+  EXPECT_EQ(summary.at("complete_categories"), nlohmann::json::array({"breakfast_setting"}));
+  EXPECT_EQ(summary.at("stop_reason").get<std::string>().rfind("every reachable place seen", 0), 0u)
+      << run.out;
+  EXPECT_LT(summary.at("views").get<int>(), 400) << "stopped at the budget, not by itself";
+  bool machine_missing = false;
+  for (const nlohmann::json& m : summary.at("missing"))
+    if (m.at("category") == "coffee_corner")
+      for (const nlohmann::json& o : m.at("objects"))
+        machine_missing |= o.get<std::string>().rfind("CoffeeMachine", 0) == 0;
+  EXPECT_TRUE(machine_missing) << run.out;
+  EXPECT_NE(run.out.find("missing from coffee_corner: CoffeeMachine"), std::string::npos)
+      << run.out;
+  const nlohmann::json& direct = summary.at("direct_search");
+  ASSERT_FALSE(direct.is_null()) << run.out;
+  EXPECT_GE(direct.at("share_seen").get<double>(), 0.9) << run.out;
+}
+
 TEST_F(SimEndToEnd, AsrCompletesTheMovedPlaceSettingWithConsistentDetections) {
   SIGHTLINE_REQUIRE_REAL_DATA(data);
   PrepareStory1Lab(data);
