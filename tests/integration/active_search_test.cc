@@ -452,6 +452,20 @@ TEST_F(ActiveSearch, BadSessionRequestsNameTheField) {
   nan_object.mutable_objects(1)->mutable_pose()->mutable_orientation()->set_w(kNaN);
   EXPECT_RPC_ERROR(Start(nan_object, &session), grpc::StatusCode::INVALID_ARGUMENT,
                    "objects[1].pose.orientation: ");
+  v1::StartSearchRequest flat_furniture = StartRequest({"Cup"});
+  flat_furniture.set_direct_search(true);
+  flat_furniture.add_furniture()->mutable_size()->set_x(1);  // y, z: 0
+  EXPECT_RPC_ERROR(Start(flat_furniture, &session), grpc::StatusCode::INVALID_ARGUMENT,
+                   "furniture[0].size: ");
+  v1::StartSearchRequest nan_furniture = StartRequest({"Cup"});
+  v1::Furniture& table = *nan_furniture.add_furniture();
+  table.mutable_size()->set_x(1);
+  table.mutable_size()->set_y(1);
+  table.mutable_size()->set_z(1);
+  *nan_furniture.add_furniture() = table;
+  nan_furniture.mutable_furniture(1)->mutable_center()->set_z(kNaN);
+  EXPECT_RPC_ERROR(Start(nan_furniture, &session), grpc::StatusCode::INVALID_ARGUMENT,
+                   "furniture[1].center: ");
 
   EXPECT_RPC_ERROR(Get("search-nonexistent", &session), grpc::StatusCode::NOT_FOUND,
                    "session_id: ");
