@@ -9,6 +9,7 @@
 #include "clients/sim/report.h"
 #include "clients/sim/strategy_asr.h"
 #include "clients/sim/strategy_coverage.h"
+#include "clients/sim/strategy_direct.h"
 #include "clients/sim/visibility.h"
 
 namespace sightline::sim {
@@ -99,12 +100,17 @@ int Run(const Arguments& args, std::ostream& out) {
   options.on_session = [&out](const std::string& id) {
     out << "session " << id << "  (web console: #/search/session/" << id << ")" << std::endl;
   };
-  const EpisodeResult result = args.strategy == "coverage"
-                                   ? RunCoverage(episode, client, goal, options)
-                                   : RunAsr(episode, client, goal, options);
+  const EpisodeResult result =
+      args.strategy == "coverage" ? RunCoverage(episode, client, goal, options)
+      : args.strategy == "direct" ? RunDirect(episode, client, goal, options)
+                                  : RunAsr(episode, client, goal, options);
 
-  EpisodeInfo info{args.strategy, std::filesystem::path(args.world).filename().string(), args.start,
-                   args.seed, client.server_seconds()};
+  EpisodeInfo info{args.strategy,
+                   std::filesystem::path(args.world).filename().string(),
+                   args.start,
+                   args.seed,
+                   client.server_seconds(),
+                   perception};
   const nlohmann::json summary = SummaryJson(episode, goal, result, info);
   out << SummaryText(summary);
   if (!args.summary_json.empty()) WriteFile(args.summary_json, summary.dump(2) + "\n");
@@ -115,6 +121,7 @@ int Run(const Arguments& args, std::ostream& out) {
     picture.title = info.world + ", " + info.strategy + ": " +
                     std::to_string(episode.views().size()) + " views, " +
                     (result.complete ? "complete" : "not complete");
+    picture.hypotheses = result.hypotheses;
     WriteFile(args.picture, RenderPicture(episode, result.predictions, picture));
     out << "picture         " << args.picture << "\n";
   }
@@ -133,8 +140,8 @@ int RunSim(int argc, const char* const* argv, std::ostream& out, std::ostream& e
       ->required()
       ->check(CLI::ExistingFile);
   app.add_option("--env", args.env_dir, "environment directory (default: <world dir>/../env)");
-  app.add_option("--strategy", args.strategy, "asr or coverage")
-      ->check(CLI::IsMember({"asr", "coverage"}))
+  app.add_option("--strategy", args.strategy, "asr, direct or coverage")
+      ->check(CLI::IsMember({"asr", "direct", "coverage"}))
       ->capture_default_str();
   app.add_option("--seed", args.seed, "seeds the server's predictions and the perception noise")
       ->capture_default_str();

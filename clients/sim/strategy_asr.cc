@@ -1,53 +1,34 @@
 #include "clients/sim/strategy_asr.h"
 
-#include <algorithm>
+#include "clients/sim/direct_plan.h"
 
 namespace sightline::sim {
-namespace {
-
-v1::Vector3 Vector(const Eigen::Vector3d& v) {
-  v1::Vector3 out;
-  out.set_x(v.x());
-  out.set_y(v.y());
-  out.set_z(v.z());
-  return out;
-}
-
-}  // namespace
 
 v1::StartSearchRequest StartRequest(const Episode& episode, const SearchGoal& goal) {
   const Environment& env = episode.world().env;
   v1::StartSearchRequest request;
   for (const std::string& category : goal.categories) request.add_categories(category);
   request.set_environment(goal.environment);
-  v1::RobotModel& robot = *request.mutable_robot_model();
-  robot.set_pan_min_deg(env.robot.pan_min_deg);
-  robot.set_pan_max_deg(env.robot.pan_max_deg);
-  robot.set_tilt_min_deg(env.robot.tilt_min_deg);
-  robot.set_tilt_max_deg(env.robot.tilt_max_deg);
-  *robot.mutable_base_to_pan_tilt() = Vector(env.robot.base_to_pan_tilt);
-  robot.set_clearance(env.grid->clearance());
-  v1::CameraModel& camera = *request.mutable_camera();
-  camera.set_fov_x_deg(env.camera.fov_x_deg);
-  camera.set_fov_y_deg(env.camera.fov_y_deg);
-  camera.set_near(env.camera.near);
-  camera.set_far(env.camera.far);
-  for (const Eigen::Vector3d& lens : env.camera.lenses) *camera.add_lenses() = Vector(lens);
-  // Perception needs every corner in view; tell the server each type's size.
-  for (const std::string& type : goal.types) {
-    const auto model = env.types.find(type);
-    if (model == env.types.end() || model->second.corners.empty()) continue;
-    double radius = 0;
-    for (const Eigen::Vector3d& corner : model->second.corners)
-      radius = std::max(radius, corner.norm());
-    (*camera.mutable_object_radius())[type] = radius;
-  }
+  *request.mutable_robot_model() = RobotModelMessage(env);
+  *request.mutable_camera() = CameraMessage(env, goal.types);
   *request.mutable_robot() = episode.robot();
   request.set_min_confidence(goal.min_confidence);
   request.set_completion(goal.completion);
   request.set_seed(goal.seed);
   for (const auto& object : episode.FoundObservations()) *request.add_objects() = object;
   request.set_search_demonstrated_places(goal.demonstrated_places);
+  request.set_direct_search(true);
+  for (const Box& box : env.furniture) {
+    if (box.IsWall()) continue;  // walls are no surfaces
+    v1::Furniture& f = *request.add_furniture();
+    f.mutable_center()->set_x(box.centre.x());
+    f.mutable_center()->set_y(box.centre.y());
+    f.mutable_center()->set_z(box.centre.z());
+    f.set_yaw_rad(box.yaw);
+    f.mutable_size()->set_x(box.size.x());
+    f.mutable_size()->set_y(box.size.y());
+    f.mutable_size()->set_z(box.size.z());
+  }
   // The coverage views so far, so that the session does not send the robot
   // back to them (one the base could not reach saw nothing).
   for (const ViewRecord& record : episode.views())
@@ -58,72 +39,50 @@ v1::StartSearchRequest StartRequest(const Episode& episode, const SearchGoal& go
 EpisodeResult RunAsr(Episode& episode, ServerClient& client, const SearchGoal& goal,
                      const StrategyOptions& options) {
   EpisodeResult result;
-  CoveragePlan plan(*episode.world().env.grid, episode.robot(), options.coverage);
-  auto budget_left = [&] { return static_cast<int>(episode.views().size()) < options.max_views; };
-
-  // Uninformed start until the first object of a sought scene is seen,
-  // unless the server can guide from the demonstrated places right away.
-  while (!goal.demonstrated_places && episode.found().empty()) {
-    if (!budget_left()) {
-      result.stop_reason = "view budget used up before any object was found";
-      return result;
-    }
-    const auto target = plan.Next(episode.robot());
-    if (!target) {
-      result.stop_reason = "nowhere left to search; no object found";
-      return result;
-    }
-    episode.TakeView(*target, goal.types, "coverage");
-    episode.Publish();
-  }
-
   v1::SearchSession session = client.StartSearch(StartRequest(episode, goal));
   result.session_id = session.id();
   if (options.on_session) options.on_session(session.id());
   bool complete = session.complete();
-  bool guided = true;
-  std::string no_view_reason;
   while (!complete) {
-    if (!budget_left()) {
+    if (static_cast<int>(episode.views().size()) >= options.max_views) {
       result.stop_reason = "view budget used up";
       break;
     }
+    v1::NextViewRequest request;
+    request.set_session_id(session.id());
+    *request.mutable_robot() = episode.robot();
+    const v1::NextBestViewResponse next = client.NextView(request);
+    result.direct_search = result.direct_search || next.direct();
+    if (!next.found()) {
+      // search.md §5.1: the direct search ends the search with nowhere left
+      // to look.
+      result.stop_reason = next.reason();
+      break;
+    }
+    // The direct search's view looks for every sought type, not for its
+    // hypotheses' stand-in type.
+    v1::View planned = next.view();
+    if (next.direct()) {
+      planned.clear_object_types();
+      for (const std::string& type : goal.types) planned.add_object_types(type);
+    }
+    const auto& types = planned.object_types();
+    ViewRecord& record = episode.TakeView(planned.robot(), {types.begin(), types.end()},
+                                          next.direct()         ? "direct"
+                                          : next.demonstrated() ? "demonstrated"
+                                                                : "asr");
+    record.planned = PlannedBy{next.rating(), next.covered_poses()};
     v1::ReportDetectionsRequest report;
     report.set_session_id(session.id());
-    ViewRecord* record = nullptr;
-    if (guided) {
-      v1::NextViewRequest request;
-      request.set_session_id(session.id());
-      *request.mutable_robot() = episode.robot();
-      const v1::NextBestViewResponse next = client.NextView(request);
-      if (!next.found()) {
-        guided = false;  // search.md §5.1: back to the direct (coverage) search
-        no_view_reason = next.reason();
-        continue;
-      }
-      const auto& types = next.view().object_types();
-      record = &episode.TakeView(next.view().robot(), {types.begin(), types.end()},
-                                 next.demonstrated() ? "demonstrated" : "asr");
-      record->planned = PlannedBy{next.rating(), next.covered_poses()};
-      // A view the base cannot reach is reported as planned and empty, so
-      // the session rules it out instead of proposing it again.
-      *report.mutable_view() = record->reachable ? Episode::ViewMessage(*record) : next.view();
-    } else {
-      const auto target = plan.Next(episode.robot());
-      if (!target) {
-        result.stop_reason = "nowhere left to search (" + no_view_reason + ")";
-        break;
-      }
-      record = &episode.TakeView(*target, goal.types, "fallback");
-      *report.mutable_view() = Episode::ViewMessage(*record);
-    }
-    for (const DetectedObject& object : record->detections)
+    // A view the base cannot reach is reported as planned and empty, so the
+    // session rules it out instead of proposing it again.
+    *report.mutable_view() = record.reachable ? Episode::ViewMessage(record) : planned;
+    for (const DetectedObject& object : record.detections)
       *report.add_objects() = Episode::Observation(object);
     const v1::ReportDetectionsResponse reported = client.ReportDetections(report);
     complete = reported.complete();
-    NoteBest(*record, {reported.instances().begin(), reported.instances().end()});
+    NoteBest(record, {reported.instances().begin(), reported.instances().end()});
     episode.Publish();
-    if (!guided && reported.new_objects() > 0) guided = true;
   }
 
   session = client.GetSearch(result.session_id);
@@ -133,6 +92,14 @@ EpisodeResult RunAsr(Episode& episode, ServerClient& client, const SearchGoal& g
   result.best = judgement.best;
   result.complete_categories = judgement.complete;
   result.predictions.assign(session.predictions().begin(), session.predictions().end());
+  if (result.direct_search) {
+    // The server's hypotheses (on the furniture sent, as direct's), as its
+    // session's views covered them: for the picture and the share seen.
+    DirectPlan direct(episode.world().env, goal);
+    for (int i = 0; i < session.searched_views_size(); ++i)
+      direct.Cover(ToIsometry(session.searched_views(i).camera_pose()), i + 1);
+    result.hypotheses = direct.hypotheses();
+  }
   if (!complete) client.EndSearch(result.session_id);
   return result;
 }
