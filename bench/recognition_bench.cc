@@ -4,6 +4,8 @@
 //   RecognizeStory1/<topology>/query:<category>  all four story_1 models on one
 //       story_1 snapshot, the issue's < 1 ms target (single thread, in process)
 //   Learn/<category>/<topology>                  learning one model
+// Topologies: star, complete, and optimized (the default learning, which
+// takes a while to set up: each model is learned once before measuring).
 // Each runs 5 repetitions; the median is the figure to read.
 #include <benchmark/benchmark.h>
 
@@ -23,8 +25,10 @@
 namespace sightline::bench {
 namespace {
 
+// Optimized is what the default `sightline learn` gives.
 constexpr std::array kStrategies = {core::TopologyStrategy::kStar,
-                                    core::TopologyStrategy::kComplete};
+                                    core::TopologyStrategy::kComplete,
+                                    core::TopologyStrategy::kOptimized};
 constexpr std::array kClutterCounts = {0, 10, 50};
 constexpr int kRepetitions = 5;
 

@@ -4,8 +4,10 @@
 // every optimizer's cost per iteration (for bench/plot_cost_history.py).
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <iostream>
 #include <thread>
@@ -13,6 +15,7 @@
 #include "bench/bench_data.h"
 #include "bench/synthetic_demonstration.h"
 #include "core/ism_tree_builder.h"
+#include "core/topology_selection/pair_recognizers.h"
 #include "core/topology_selection/topology_selection.h"
 
 namespace sightline::bench {
@@ -26,6 +29,7 @@ struct Row {
   int evaluations = 0;
   std::string termination;
   std::string search_fp = "";
+  double own_us = 0.0;  // median per own snapshot
 };
 
 double Seconds(std::chrono::steady_clock::time_point since) {
@@ -40,12 +44,40 @@ std::string Percent(int count, int total) {
 }
 
 void PrintRow(const Row& row) {
-  std::printf(
-      "| %s | %d | %s | %s | %s | %.1f | %.3f | %d | %s |\n", row.topology.c_str(), row.relations,
-      row.search_fp.c_str(), Percent(row.fresh.false_positives, row.fresh.invalid_count).c_str(),
-      Percent(row.fresh.false_negatives, row.fresh.valid_count).c_str(),
-      row.fresh.mean_recognition_us, row.learning_s, row.evaluations, row.termination.c_str());
+  std::printf("| %s | %d | %s | %s | %s | %.1f | %.1f | %.3f | %d | %s |\n", row.topology.c_str(),
+              row.relations, row.search_fp.c_str(),
+              Percent(row.fresh.false_positives, row.fresh.invalid_count).c_str(),
+              Percent(row.fresh.false_negatives, row.fresh.valid_count).c_str(),
+              row.fresh.mean_recognition_us, row.own_us, row.learning_s, row.evaluations,
+              row.termination.c_str());
   std::fflush(stdout);
+}
+
+double ThreadCpuUs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e6 + static_cast<double>(t.tv_nsec) * 1e-3;
+}
+
+// Median CPU time of recognizing each of the category's own snapshots
+// with `topology` (one instance asked for, as a robot asks), after one
+// warm-up pass.
+double OwnSnapshotsMedianUs(const Category& category, const core::Tracks& tracks,
+                            const std::vector<core::ObjectSymmetry>& symmetry,
+                            const core::RelationTopology& topology) {
+  const core::SceneRecognizer recognizer(
+      core::BuildIsmTree(category.name, tracks, symmetry, topology, {}));
+  std::vector<double> times;
+  for (int pass = 0; pass < 2; ++pass) {
+    times.clear();
+    for (const core::Snapshot& snapshot : category.snapshots) {
+      const double start = ThreadCpuUs();
+      const std::vector<core::SceneInstance> instances = recognizer.Recognize(snapshot.objects);
+      times.push_back(ThreadCpuUs() - start);
+    }
+  }
+  std::nth_element(times.begin(), times.begin() + static_cast<long>(times.size() / 2), times.end());
+  return times.empty() ? 0.0 : times[times.size() / 2];
 }
 
 struct Settings {
@@ -68,12 +100,18 @@ void RunCategory(const Category& category, const Settings& settings, std::ofstre
   options.evaluator.threads = settings.threads;
 
   const auto setup = std::chrono::steady_clock::now();
-  const core::SceneRecognizer complete(core::BuildIsmTree(
-      category.name, tracks, symmetry, core::RelationTopology::Complete(n), parameters));
+  // Labelled pair by pair, as learning does: equal to the complete
+  // topology's recognition (RelationsRejectAloneWhatTheirTreesReject...).
+  const core::PairRecognizers pairs(tracks, symmetry, parameters, settings.threads);
   core::TestSetOptions fresh_options = options.test_set;
   fresh_options.seed = settings.seed + 1;
   fresh_options.confidence_threshold = options.evaluator.confidence_threshold;
-  core::TestSet fresh = core::GenerateTestSet(tracks, complete, fresh_options, settings.threads);
+  core::TestSet fresh = core::GenerateTestSet(
+      tracks,
+      [&](const std::vector<core::ObjectObservation>& objects) {
+        return pairs.AcceptsAll(objects, fresh_options.confidence_threshold);
+      },
+      fresh_options, settings.threads);
   const double fresh_s = Seconds(setup);
   core::TopologyEvaluator judge(category.name, tracks, symmetry, parameters, fresh,
                                 options.evaluator);
@@ -85,8 +123,10 @@ void RunCategory(const Category& category, const Settings& settings, std::ofstre
               static_cast<unsigned long long>(fresh_options.seed), fresh.invalid.size(),
               fresh.valid.size(), fresh.draws, fresh_s);
   std::printf(
-      "| topology | relations | FP %% seen | FP %% | FN %% | recognition µs (CPU) | learning s | "
-      "evaluations | termination |\n|---|---:|---:|---:|---:|---:|---:|---:|---|\n");
+      "| topology | relations | FP %% seen | FP %% | FN %% | recognition µs (CPU) | own snapshots "
+      "µs "
+      "(median) | learning s | evaluations | termination |\n"
+      "|---|---:|---:|---:|---:|---:|---:|---:|---:|---|\n");
 
   auto fixed = [&](const std::string& label, core::TopologyStrategy strategy) {
     core::LearnOptions learn;
@@ -97,7 +137,8 @@ void RunCategory(const Category& category, const Settings& settings, std::ofstre
     const double learning_s = Seconds(start);
     if (!learned.ok()) throw std::runtime_error(learned.error().message);
     PrintRow({label, learned.summary.relation_count,
-              judge.EvaluateOn(learned.model().topology, fresh), learning_s, 0, ""});
+              judge.EvaluateOn(learned.model().topology, fresh), learning_s, 0, "", "",
+              OwnSnapshotsMedianUs(category, tracks, symmetry, learned.model().topology)});
   };
   fixed("star", core::TopologyStrategy::kStar);
   fixed("complete", core::TopologyStrategy::kComplete);
@@ -114,7 +155,8 @@ void RunCategory(const Category& category, const Settings& settings, std::ofstre
       const core::LearnSummary& summary = learned.summary;
       PrintRow({"default", summary.relation_count,
                 judge.EvaluateOn(learned.model().topology, fresh), learning_s, summary.evaluations,
-                summary.termination});
+                summary.termination, "",
+                OwnSnapshotsMedianUs(category, tracks, symmetry, learned.model().topology)});
       continue;
     }
     core::SelectionOptions run = options;
@@ -125,10 +167,11 @@ void RunCategory(const Category& category, const Settings& settings, std::ofstre
     const core::SelectionResult selected =
         core::SelectTopology(category.name, tracks, symmetry, parameters, run);
     const double learning_s = Seconds(start);
-    PrintRow(
-        {core::ToString(run.optimizer.kind), static_cast<int>(selected.topology.relations().size()),
-         selected.on_fresh_set, learning_s, selected.search.evaluations, selected.termination,
-         Percent(selected.on_search_set.false_positives, selected.on_search_set.invalid_count)});
+    PrintRow({core::ToString(run.optimizer.kind),
+              static_cast<int>(selected.topology.relations().size()), selected.on_fresh_set,
+              learning_s, selected.search.evaluations, selected.termination,
+              Percent(selected.on_search_set.false_positives, selected.on_search_set.invalid_count),
+              OwnSnapshotsMedianUs(category, tracks, symmetry, selected.topology)});
     if (history) {
       for (const core::OptimizerStep& step : selected.search.history) {
         *history << category.name << ',' << core::ToString(run.optimizer.kind) << ','

@@ -25,6 +25,7 @@ add_library(sightline_core
   topology_selection/neighbourhood.cc
   topology_selection/constructive_start.cc
   topology_selection/optimizer.cc
+  topology_selection/pair_recognizers.cc
   topology_selection/relation_rejections.cc
   topology_selection/test_set.cc
   topology_selection/topology_cost.cc

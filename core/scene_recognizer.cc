@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <numeric>
@@ -194,6 +195,13 @@ SceneRecognizer::SceneRecognizer(SceneModel model) : model_(std::move(model)) {
           member.turnable.push_back(Split(member.frame, r.translation()));
         member.axis_in_ref.push_back(r.linear() * member.object_symmetry.axis);
       }
+      if (!relations.empty()) {
+        member.min_distance = std::numeric_limits<double>::infinity();
+        for (const Eigen::Isometry3d& r : relations) {
+          member.min_distance = std::min(member.min_distance, r.translation().norm());
+          member.max_distance = std::max(member.max_distance, r.translation().norm());
+        }
+      }
       compiled.members.push_back(std::move(member));
     }
     compiled.subtree_objects.assign(subtree.begin(), subtree.end());
@@ -290,18 +298,22 @@ class SceneRecognizer::Evaluation {
   // trace(R_expected^T R_observed) > 1 + 2 cos(max), the axis test a dot product.
   bool Supports(const Member& m, int c, const Eigen::Isometry3d& hypothesis) const {
     const Eigen::Isometry3d& pose = items_[c].pose;
+    const Eigen::Vector3d offset = pose.translation() - hypothesis.translation();
+    ++work_;
+    if (m.T_ref_member.empty()) return false;
+    const double distance = offset.norm();
+    if (distance > m.max_distance + radius_ || distance < m.min_distance - radius_) return false;
     const bool spin_free = items_[c].spin_free;
     const ObjectSymmetry& compare = spin_free ? m.object_symmetry : m.compare;
     const bool gate = m.needs_own_vote && !spin_free;
     const Eigen::Matrix3d R_ref_world = hypothesis.linear().transpose();
-    const Eigen::Vector3d offset = pose.translation() - hypothesis.translation();
     const Eigen::Vector3d local = R_ref_world * offset;
     // No key differs more than the distance, turned or not.
     const double key = Key(m.frame, local);
     auto k = std::lower_bound(m.key.begin(), m.key.end(), key - radius_) - m.key.begin();
     const auto end =
         std::upper_bound(m.key.begin() + k, m.key.end(), key + radius_) - m.key.begin();
-    work_ += 1 + (end - k);
+    work_ += end - k;
     if (k == end) return false;
     const Eigen::Matrix3d R_ref_observed = R_ref_world * pose.linear();
     const Eigen::Vector3d axis_observed = R_ref_observed * m.object_symmetry.axis;

@@ -77,6 +77,10 @@ class SceneRecognizer {
     // Per relation, for a symmetric reference: what a turn keeps and moves.
     std::vector<detail::Turnable> turnable;
     std::vector<Eigen::Vector3d> axis_in_ref;  // R_ref_member * object_symmetry.axis
+    // The range of the relations' distances between reference and member,
+    // which no turn changes: the first, cheapest test of a support.
+    double min_distance = 0.0;
+    double max_distance = 0.0;
   };
   struct CompiledIsm {
     std::vector<Member> members;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 namespace sightline::core {
 namespace {
@@ -35,7 +36,7 @@ void VotingSpace::Reset(double bin_size) {
   inverse_bin_size_ = 1.0 / bin_size;
   entries_.clear();
   sorted_votes_.clear();
-  bin_keys_.clear();
+  table_keys_.clear();
   bins_.clear();
 }
 
@@ -43,28 +44,70 @@ void VotingSpace::Add(const Eigen::Vector3d& position, int vote) {
   entries_.emplace_back(PackKey(BinOf(position)), vote);
 }
 
+size_t VotingSpace::SlotOf(int64_t key) const {
+  const size_t mask = table_keys_.size() - 1;
+  // Fibonacci hashing: the product's top bits.
+  size_t slot = static_cast<size_t>(static_cast<uint64_t>(key) * 0x9E3779B97F4A7C15ull >> shift_);
+  while (table_keys_[slot] != kEmpty && table_keys_[slot] != key) slot = (slot + 1) & mask;
+  return slot;
+}
+
 const std::vector<VotingSpace::Bin>& VotingSpace::Bins() {
-  std::sort(entries_.begin(), entries_.end());
-  sorted_votes_.clear();
-  sorted_votes_.reserve(entries_.size());
-  for (const auto& entry : entries_) sorted_votes_.push_back(entry.second);
+  size_t capacity = 16;
+  shift_ = 60;
+  while (capacity < 2 * entries_.size()) {
+    capacity *= 2;
+    --shift_;
+  }
+  table_keys_.assign(capacity, kEmpty);
+  table_bins_.resize(capacity);
+  keys_of_bins_.clear();
+  counts_.clear();
+  bin_of_entry_.resize(entries_.size());
+  for (size_t e = 0; e < entries_.size(); ++e) {
+    const size_t slot = SlotOf(entries_[e].first);
+    if (table_keys_[slot] == kEmpty) {
+      table_keys_[slot] = entries_[e].first;
+      table_bins_[slot] = static_cast<int>(keys_of_bins_.size());
+      keys_of_bins_.push_back(entries_[e].first);
+      counts_.push_back(0);
+    }
+    bin_of_entry_[e] = table_bins_[slot];
+    ++counts_[table_bins_[slot]];
+  }
+  // Bins by key, so the order never depends on hashing.
+  const size_t n_bins = keys_of_bins_.size();
+  order_.resize(n_bins);
+  std::iota(order_.begin(), order_.end(), 0);
+  std::sort(order_.begin(), order_.end(),
+            [&](int a, int b) { return keys_of_bins_[a] < keys_of_bins_[b]; });
+  rank_.resize(n_bins);
+  begin_.assign(n_bins + 1, 0);
+  for (size_t r = 0; r < n_bins; ++r) {
+    rank_[order_[r]] = static_cast<int>(r);
+    begin_[r + 1] = begin_[r] + counts_[order_[r]];
+  }
+  // Votes in insertion order within each bin.
+  sorted_votes_.resize(entries_.size());
+  next_.assign(begin_.begin(), begin_.end() - 1);
+  for (size_t e = 0; e < entries_.size(); ++e)
+    sorted_votes_[next_[rank_[bin_of_entry_[e]]]++] = entries_[e].second;
   bins_.clear();
-  bin_keys_.clear();
-  for (size_t begin = 0; begin < entries_.size();) {
-    size_t end = begin + 1;
-    while (end < entries_.size() && entries_[end].first == entries_[begin].first) ++end;
-    bin_keys_.push_back(entries_[begin].first);
-    bins_.push_back({UnpackKey(entries_[begin].first),
-                     std::span<const int>(sorted_votes_.data() + begin, end - begin)});
-    begin = end;
+  for (size_t r = 0; r < n_bins; ++r) {
+    bins_.push_back({UnpackKey(keys_of_bins_[order_[r]]),
+                     std::span<const int>(sorted_votes_.data() + begin_[r],
+                                          static_cast<size_t>(begin_[r + 1] - begin_[r]))});
+  }
+  for (size_t slot = 0; slot < capacity; ++slot) {
+    if (table_keys_[slot] != kEmpty) table_bins_[slot] = rank_[table_bins_[slot]];
   }
   return bins_;
 }
 
 int VotingSpace::Find(const Eigen::Vector3i& index) const {
-  const int64_t key = PackKey(index);
-  auto it = std::lower_bound(bin_keys_.begin(), bin_keys_.end(), key);
-  return it != bin_keys_.end() && *it == key ? static_cast<int>(it - bin_keys_.begin()) : -1;
+  if (table_keys_.empty()) return -1;
+  const size_t slot = SlotOf(PackKey(index));
+  return table_keys_[slot] == kEmpty ? -1 : table_bins_[slot];
 }
 
 }  // namespace sightline::core

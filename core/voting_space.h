@@ -36,10 +36,25 @@ class VotingSpace {
   int Find(const Eigen::Vector3i& index) const;
 
  private:
+  // Open addressing: the bins are found in time linear in the votes, and
+  // only the distinct bins are sorted (recognition bins thousands of votes
+  // per ISM, and looks up 27 neighbours of every bin).
+  size_t SlotOf(int64_t key) const;
+  static constexpr int64_t kEmpty = -1;  // packed keys are never negative
+
   double inverse_bin_size_;
   std::vector<std::pair<int64_t, int>> entries_;
   std::vector<int> sorted_votes_;
-  std::vector<int64_t> bin_keys_;
+  int shift_ = 60;                   // 64 - log2(table size)
+  std::vector<int64_t> table_keys_;  // kEmpty where free
+  std::vector<int> table_bins_;      // bin per slot: first-seen order, then position in bins_
+  std::vector<int64_t> keys_of_bins_;
+  std::vector<int> counts_;
+  std::vector<int> bin_of_entry_;
+  std::vector<int> order_;  // first-seen bins by key
+  std::vector<int> rank_;   // position in bins_ per first-seen bin
+  std::vector<int> begin_;  // first vote per bin, and the end
+  std::vector<int> next_;
   std::vector<Bin> bins_;
 };
 

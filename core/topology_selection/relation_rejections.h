@@ -12,6 +12,7 @@
 
 #include "core/relation_topology.h"
 #include "core/scene_model.h"
+#include "core/topology_selection/pair_recognizers.h"
 #include "core/topology_selection/test_set.h"
 #include "core/tracks.h"
 
@@ -22,6 +23,8 @@ class RelationRejections {
   // Pairs never seen together reject nothing.
   RelationRejections(const Tracks& tracks, const std::vector<ObjectSymmetry>& symmetry,
                      const RecognitionParameters& parameters, const TestSet& test_set,
+                     double confidence_threshold, int threads);
+  RelationRejections(const PairRecognizers& pairs, const TestSet& test_set,
                      double confidence_threshold, int threads);
 
   int FalsePositives(const RelationTopology& topology) const;  // invalid ones none rejects

@@ -40,6 +40,19 @@ bool Accepts(const SceneRecognizer& recognizer, const std::vector<ObjectObservat
 TestSet GenerateTestSet(const Tracks& tracks, const SceneRecognizer& complete,
                         const TestSetOptions& options, int threads,
                         const std::function<bool(double)>& progress) {
+  const double threshold = options.confidence_threshold;
+  return GenerateTestSet(
+      tracks,
+      [&](const std::vector<ObjectObservation>& objects) {
+        long long work = 0;
+        return Accepts(complete, objects, threshold, work);
+      },
+      options, threads, progress);
+}
+
+TestSet GenerateTestSet(const Tracks& tracks, const Labeller& is_valid,
+                        const TestSetOptions& options, int threads,
+                        const std::function<bool(double)>& progress) {
   TestSet set;
   const int n = static_cast<int>(tracks.objects.size());
   if (n == 0 || tracks.snapshot_count == 0) return set;
@@ -87,10 +100,8 @@ TestSet GenerateTestSet(const Tracks& tracks, const SceneRecognizer& complete,
     }
     if (batch.empty()) break;
     std::vector<char> valid(batch.size());
-    ParallelFor(static_cast<int>(batch.size()), threads, [&](int i) {
-      long long work = 0;
-      valid[i] = Accepts(complete, batch[i].objects, options.confidence_threshold, work);
-    });
+    ParallelFor(static_cast<int>(batch.size()), threads,
+                [&](int i) { valid[i] = is_valid(batch[i].objects); });
     for (size_t i = 0; i < batch.size() && !full(); ++i) {
       ++set.draws;
       if (!valid[i]) {

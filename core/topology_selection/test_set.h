@@ -35,10 +35,17 @@ struct TestSet {
   int draws = 0;
 };
 
-// `complete` is the complete topology's recognizer for the same tracks. The
+// Whether a drawn configuration is valid; called from several threads.
+using Labeller = std::function<bool(const std::vector<ObjectObservation>&)>;
+
+// `is_valid` says what the complete topology says of the same tracks. The
 // result depends on the options (seed included) alone, not on `threads`.
 // `progress` hears the share of invalid configurations found after every
 // batch; returning false stops drawing (the set is then incomplete).
+TestSet GenerateTestSet(const Tracks& tracks, const Labeller& is_valid,
+                        const TestSetOptions& options, int threads,
+                        const std::function<bool(double)>& progress = {});
+// Labelled by the complete topology's recognizer itself.
 TestSet GenerateTestSet(const Tracks& tracks, const SceneRecognizer& complete,
                         const TestSetOptions& options, int threads,
                         const std::function<bool(double)>& progress = {});

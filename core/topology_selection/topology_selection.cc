@@ -5,8 +5,8 @@
 #include <limits>
 #include <random>
 
-#include "core/ism_tree_builder.h"
 #include "core/topology_selection/constructive_start.h"
+#include "core/topology_selection/pair_recognizers.h"
 
 namespace sightline::core {
 namespace {
@@ -90,11 +90,16 @@ SelectionResult SelectTopology(const std::string& category, const Tracks& tracks
   };
 
   if (!report("test set", 0.0)) return cancel();
-  const SceneRecognizer complete(
-      BuildIsmTree(category, tracks, symmetry, RelationTopology::Complete(n), parameters));
+  // Labelled as the complete topology would, pair by pair: its own tree
+  // costs more with every object.
+  const PairRecognizers pairs(tracks, symmetry, parameters, threads);
+  const double threshold = options.evaluator.confidence_threshold;
+  const Labeller complete = [&](const std::vector<ObjectObservation>& objects) {
+    return pairs.AcceptsAll(objects, threshold);
+  };
   TestSetOptions search_set = options.test_set;
   search_set.seed = options.seed;
-  search_set.confidence_threshold = options.evaluator.confidence_threshold;
+  search_set.confidence_threshold = threshold;
   TopologyEvaluator evaluator(
       category, tracks, symmetry, parameters,
       GenerateTestSet(tracks, complete, search_set, threads,

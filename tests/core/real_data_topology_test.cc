@@ -9,6 +9,7 @@
 #include "core/ism_tree_builder.h"
 #include "core/learner.h"
 #include "core/topology_selection/constructive_start.h"
+#include "core/topology_selection/pair_recognizers.h"
 #include "core/topology_selection/topology_selection.h"
 #include "tests/support/real_data.h"
 #include "tests/support/scene_data.h"
@@ -94,6 +95,14 @@ TEST_P(OptimizedOnRealData, FewFalsePositivesAndNegativesAndConverged) {
   const TopologyEvaluation chosen = judge.EvaluateOn(learned.model().topology, test_set);
   const TopologyEvaluation full = judge.EvaluateOn(complete, test_set);
   EXPECT_LE(chosen.mean_work, full.mean_work);
+  // Learning labels its sets pair by pair; the complete tree labelled this one.
+  EXPECT_LE(chosen.FalsePositiveRate(), 0.03);
+  EXPECT_LE(chosen.FalseNegativeRate(), 0.02);
+  const PairRecognizers pairs(tracks, symmetry, {}, 2);
+  for (const TestConfiguration& valid : test_set.valid)
+    EXPECT_TRUE(pairs.AcceptsAll(valid.objects, 0.99)) << "a valid configuration";
+  for (const TestConfiguration& invalid : test_set.invalid)
+    EXPECT_FALSE(pairs.AcceptsAll(invalid.objects, 0.99)) << "an invalid configuration";
   RecordProperty("third_set_false_positives", chosen.false_positives);
   RecordProperty("third_set_false_negatives", chosen.false_negatives);
   RecordProperty("work_share_of_complete",

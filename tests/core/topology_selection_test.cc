@@ -14,6 +14,7 @@
 #include "core/ism_tree_builder.h"
 #include "core/learner.h"
 #include "core/topology_selection/constructive_start.h"
+#include "core/topology_selection/pair_recognizers.h"
 #include "tests/core/synthetic_scene.h"
 
 namespace sightline::core {
@@ -91,6 +92,49 @@ TEST(TestSet, IsLabelledByTheCompleteTopologyAndReproducible) {
   options.seed = 2;
   EXPECT_FALSE(
       SameConfigurations(set.invalid, GenerateTestSet(scene.tracks, complete, options, 1).invalid));
+}
+
+// Learning labels its sets pair by pair: the same sets as the complete
+// topology's recognition gives, and configurations missing an object or
+// holding two never seen together are invalid as they are for it.
+TEST(TestSet, PairsLabelAsTheCompleteTopologyDoes) {
+  const Scene scene;
+  const SceneRecognizer complete = scene.Recognizer(RelationTopology::Complete(scene.n));
+  const PairRecognizers pairs(scene.tracks, scene.symmetry, {}, 2);
+  EXPECT_EQ(pairs.pairs().size(), 6u);
+  TestSetOptions options;
+  options.invalid_target = 60;
+  options.valid_target = 20;
+  const TestSet by_tree = GenerateTestSet(scene.tracks, complete, options, 2);
+  const TestSet by_pairs = GenerateTestSet(
+      scene.tracks,
+      [&](const std::vector<ObjectObservation>& objects) {
+        return pairs.AcceptsAll(objects, 0.99);
+      },
+      options, 2);
+  ASSERT_EQ(by_tree.invalid.size(), 60u);
+  EXPECT_TRUE(SameConfigurations(by_tree.invalid, by_pairs.invalid));
+  EXPECT_TRUE(SameConfigurations(by_tree.valid, by_pairs.valid));
+  EXPECT_EQ(by_tree.draws, by_pairs.draws);
+
+  long long work = 0;
+  std::vector<ObjectObservation> missing = by_tree.valid.at(0).objects;
+  missing.pop_back();
+  EXPECT_FALSE(pairs.AcceptsAll(missing, 0.99));
+  EXPECT_FALSE(Accepts(complete, missing, 0.99, work));
+
+  // B and C never seen together: no pair vouches for them, nor does the tree.
+  std::vector<Snapshot> apart = SlidingPair();
+  for (size_t t = 0; t < apart.size(); ++t)
+    apart[t].objects.erase(apart[t].objects.begin() + (t % 2 ? 1 : 2));
+  const Tracks split = MakeTracks(apart);
+  const PairRecognizers split_pairs(split, std::vector<ObjectSymmetry>(4), {}, 1);
+  EXPECT_EQ(split_pairs.pairs().size(), 5u);
+  const std::vector<ObjectObservation> all = SlidingPair().front().objects;
+  EXPECT_FALSE(split_pairs.AcceptsAll(all, 0.99));
+  EXPECT_FALSE(Accepts(SceneRecognizer(BuildIsmTree("split", split, std::vector<ObjectSymmetry>(4),
+                                                    RelationTopology::Complete(4), {})),
+                       all, 0.99, work));
 }
 
 TEST(TestSet, StopsAtTheDrawLimitWhenNothingIsInvalid) {

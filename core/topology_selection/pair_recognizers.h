@@ -1,0 +1,46 @@
+#pragma once
+// One two-object recognizer per pair of objects seen together (issue 17).
+// A tree rejects a configuration exactly when one of its relations does
+// alone, so these judge any topology's relations one by one, and together
+// they label a configuration as the complete topology does, at the cost of
+// n(n-1)/2 two-object recognitions instead of one recognition with the
+// complete tree (which grows with every object: ~20 ms for 15 objects).
+
+#include <memory>
+#include <vector>
+
+#include "core/relation_topology.h"
+#include "core/scene_model.h"
+#include "core/scene_object.h"
+#include "core/scene_recognizer.h"
+#include "core/tracks.h"
+
+namespace sightline::core {
+
+class PairRecognizers {
+ public:
+  PairRecognizers(const Tracks& tracks, const std::vector<ObjectSymmetry>& symmetry,
+                  const RecognitionParameters& parameters, int threads);
+
+  int object_count() const { return static_cast<int>(objects_.size()); }
+  // The pairs seen together in at least one snapshot, a < b.
+  const std::vector<Relation>& pairs() const { return pairs_; }
+
+  // Whether pair p's relation, alone, rejects `objects` (missing objects
+  // reject: the pair then cannot be explained whole).
+  bool Rejects(int p, const std::vector<ObjectObservation>& objects, double threshold,
+               long long& work) const;
+
+  // What the complete topology says at a threshold near 1 (test sets use
+  // 0.99), where one missing object or rejected relation already falls
+  // short: every object present, no pair rejecting, and no two objects
+  // present that were never demonstrated together.
+  bool AcceptsAll(const std::vector<ObjectObservation>& objects, double threshold) const;
+
+ private:
+  std::vector<Tracks::Key> objects_;
+  std::vector<Relation> pairs_;
+  std::vector<std::unique_ptr<SceneRecognizer>> recognizers_;  // per pair
+};
+
+}  // namespace sightline::core
