@@ -1,5 +1,6 @@
 #include "core/scene_recognizer.h"
 
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -372,6 +373,55 @@ class SceneRecognizer::Evaluation {
     return false;
   }
 
+  // A floating guess is one vote's, up to the tolerance off where the
+  // members put the reference. Each member found moves it to its nearest
+  // vote, a few rounds of averaging, and the mean is kept if every member
+  // found still supports it: a missing reference is then predicted where
+  // its members agree it stands, not where the first vote of the bin did.
+  Eigen::Isometry3d Refined(const CompiledIsm& ism, const IsmResult& result) const {
+    constexpr int kRounds = 3;
+    const int n_members = static_cast<int>(ism.members.size());
+    Eigen::Isometry3d estimate = result.pose;
+    for (int round = 0; round < kRounds; ++round) {
+      Eigen::Vector3d position = Eigen::Vector3d::Zero();
+      Eigen::Matrix3d rotation = Eigen::Matrix3d::Zero();
+      int count = 0;
+      for (int m = 0; m < n_members; ++m) {
+        const int item = result.assignment[m];
+        const Member& member = ism.members[m];
+        if (item < 0 || !member.needs_own_vote || items_[item].spin_free) continue;
+        const Eigen::Isometry3d& pose = items_[item].pose;
+        double nearest = std::numeric_limits<double>::infinity();
+        size_t chosen = 0;
+        for (size_t k = 0; k < member.T_member_ref.size(); ++k) {
+          const Eigen::Vector3d at = pose * member.T_member_ref[k].translation();
+          const double d = (at - estimate.translation()).squaredNorm();
+          if (d < nearest) {
+            nearest = d;
+            chosen = k;
+          }
+        }
+        if (!std::isfinite(nearest)) continue;
+        const Eigen::Isometry3d vote = pose * member.T_member_ref[chosen];
+        position += vote.translation();
+        rotation += vote.linear();
+        ++count;
+      }
+      if (count < 2) return result.pose;  // one vote is its own mean
+      const Eigen::JacobiSVD<Eigen::Matrix3d> svd(rotation,
+                                                  Eigen::ComputeFullU | Eigen::ComputeFullV);
+      Eigen::Matrix3d u = svd.matrixU();
+      if ((u * svd.matrixV().transpose()).determinant() < 0) u.col(2) *= -1;
+      estimate.linear() = u * svd.matrixV().transpose();
+      estimate.translation() = position / count;
+    }
+    for (int m = 0; m < n_members; ++m) {
+      const int item = result.assignment[m];
+      if (item >= 0 && !Supports(ism.members[m], item, estimate)) return result.pose;
+    }
+    return estimate;
+  }
+
   // The candidate for the ISM's reference object that supports the vote's
   // hypothesis, or -1.
   int SupportingReference(const CompiledIsm& ism, const std::vector<int>& references,
@@ -489,30 +539,81 @@ class SceneRecognizer::Evaluation {
 
     std::vector<int> produced;
     std::vector<int> assignment(n_members);
-    for (int b : bin_order) {
-      if (best_only && bin_bound[b] <= best_so_far + kWeightEpsilon) break;
-      IsmResult best;
-      best.ism = ism_index;
-      bool have_best = false;
-      const Eigen::Isometry3d* previous = nullptr;
-      for (int v : bins[b].votes) {
-        const Vote& origin = votes[v];
-        if (previous && SamePose(*previous, origin.pose)) continue;
-        previous = &origin.pose;
-        // A vote the seen reference object supports is judged where that
-        // object stands, not where the vote guessed it: every member is
-        // then compared with the reference itself, as its relation says, so
-        // a tree accepts what its relations hold wherever they sit in it,
-        // and no ISM lets its members stray up to twice the tolerance
-        // around a floating guess (bench/RESULTS.md, issue 17 diagnosis).
-        Eigen::Isometry3d hypothesis = origin.pose;
-        int first = origin.member;
-        int first_item = origin.item;
-        uint64_t mask = reach[b];
-        double hypothesis_bound = bin_bound[b];
-        if (origin.member != ism.self_member) {
-          const int seen = SupportingReference(ism, candidates[ism.self_member], origin);
-          if (seen >= 0) {
+    // Where the reference object was seen, hypotheses stand on it first
+    // (anchored); a vote's own guess of where the reference is (floating)
+    // is tried only where it can explain more than the best anchored
+    // result. A correctly placed subset is explained in full by its seen
+    // reference, so only an object off its place or a missing reference
+    // needs floating guesses, and objects of another arrangement (another
+    // category's scene) no longer make every vote a hypothesis.
+    // Per vote: the reference candidate supporting it, -1 for none.
+    std::vector<int> support(votes.size(), -2);
+    auto supporting = [&](int v) {
+      if (support[v] == -2) {
+        support[v] = votes[v].member == ism.self_member
+                         ? votes[v].item
+                         : SupportingReference(ism, candidates[ism.self_member], votes[v]);
+      }
+      return support[v];
+    };
+    // Fills `assignment` for the hypothesis with the first (heaviest)
+    // supporting candidate of each member; stops once it cannot beat `to_beat`.
+    auto assign = [&](const Eigen::Isometry3d& hypothesis, int first, int first_item, uint64_t mask,
+                      double hypothesis_bound, double to_beat) {
+      ++stamp_;
+      std::fill(assignment.begin(), assignment.end(), -1);
+      assignment[first] = first_item;
+      used_[first_item] = stamp_;
+      double weight = items_[first_item].weight;
+      double reachable = weight + hypothesis_bound - best_weight[first];
+      for (int m = 0; m < n_members && reachable > to_beat + kWeightEpsilon; ++m) {
+        if (m == first || !(mask >> m & 1)) continue;
+        int chosen = -1;
+        double chosen_weight = 0.0;
+        for (int c : candidates[m]) {
+          if (used_[c] == stamp_) continue;
+          if (Supports(ism.members[m], c, hypothesis)) {
+            chosen = c;
+            chosen_weight = items_[c].weight;
+            break;
+          }
+        }
+        reachable -= best_weight[m] - chosen_weight;
+        if (chosen >= 0) {
+          assignment[m] = chosen;
+          used_[chosen] = stamp_;
+          weight += chosen_weight;
+        }
+      }
+      return weight;
+    };
+    double anchored_best = 0.0;
+    for (const bool floating : {false, true}) {
+      for (int b : bin_order) {
+        if (best_only && bin_bound[b] <= best_so_far + kWeightEpsilon) break;
+        if (floating && bin_bound[b] <= anchored_best + kWeightEpsilon) continue;
+        IsmResult best;
+        best.ism = ism_index;
+        bool have_best = false;
+        const Eigen::Isometry3d* previous = nullptr;
+        for (int v : bins[b].votes) {
+          const Vote& origin = votes[v];
+          const int seen = supporting(v);
+          if ((seen >= 0) == floating) continue;
+          if (previous && SamePose(*previous, origin.pose)) continue;
+          previous = &origin.pose;
+          // A vote the seen reference object supports is judged where that
+          // object stands, not where the vote guessed it: every member is
+          // then compared with the reference itself, as its relation says,
+          // so a tree accepts what its relations hold wherever they sit in
+          // it, and no ISM lets its members stray up to twice the tolerance
+          // around a floating guess (bench/RESULTS.md, issue 17 diagnosis).
+          Eigen::Isometry3d hypothesis = origin.pose;
+          int first = origin.member;
+          int first_item = origin.item;
+          uint64_t mask = reach[b];
+          double hypothesis_bound = bin_bound[b];
+          if (origin.member != ism.self_member && seen >= 0) {
             // An asymmetric reference casts its own vote, judged there.
             if (!IsSymmetric(ism.reference_symmetry)) continue;
             hypothesis = SnapToObject(origin.pose, items_[seen].pose, ism.reference_symmetry);
@@ -521,66 +622,47 @@ class SceneRecognizer::Evaluation {
             mask = reach_at(space.BinOf(hypothesis.translation()));
             hypothesis_bound = bound_of(mask);
           }
-        }
-        ++stamp_;
-        std::fill(assignment.begin(), assignment.end(), -1);
-        assignment[first] = first_item;
-        used_[first_item] = stamp_;
-        double weight = items_[first_item].weight;
-        double reachable = weight + hypothesis_bound - best_weight[first];
-        for (int m = 0; m < n_members && (!have_best || reachable > best.weight + kWeightEpsilon);
-             ++m) {
-          if (m == first || !(mask >> m & 1)) continue;
-          int chosen = -1;
-          double chosen_weight = 0.0;
-          for (int c : candidates[m]) {
-            if (used_[c] == stamp_) continue;
-            if (Supports(ism.members[m], c, hypothesis)) {
-              chosen = c;
-              chosen_weight = items_[c].weight;
-              break;
-            }
+          const double weight =
+              assign(hypothesis, first, first_item, mask, hypothesis_bound,
+                     have_best ? best.weight : -std::numeric_limits<double>::infinity());
+          if (weight > 0.0 && (!have_best || weight > best.weight + kWeightEpsilon)) {
+            have_best = true;
+            best.pose = hypothesis;
+            best.spin_free = origin.spin_free;
+            best.weight = weight;
+            best.assignment = assignment;
           }
-          reachable -= best_weight[m] - chosen_weight;
-          if (chosen >= 0) {
-            assignment[m] = chosen;
-            used_[chosen] = stamp_;
-            weight += chosen_weight;
-          }
+          if (have_best && best.weight >= bin_bound[b] - kWeightEpsilon)
+            break;  // nothing can do better
         }
-        if (weight > 0.0 && (!have_best || weight > best.weight + kWeightEpsilon)) {
-          have_best = true;
-          best.pose = hypothesis;
-          best.spin_free = origin.spin_free;
-          best.weight = weight;
-          best.assignment = assignment;
+        // A missing root reference is predicted where the found members
+        // agree it stands, not where the first vote of the bin guessed.
+        if (have_best && floating && ism_index == 0) best.pose = Refined(ism, best);
+        if (!have_best || (floating && best.weight <= anchored_best + kWeightEpsilon)) continue;
+        best_so_far = std::max(best_so_far, best.weight);
+        if (!floating) anchored_best = std::max(anchored_best, best.weight);
+        // The hypothesis is one vote's guess of where the reference is; when
+        // the reference object itself was found, it is where it was seen.
+        // Passing the guess on would let each level of a tree add its
+        // tolerance to the next: deep trees (the complete topology's above
+        // all) then accepted arrangements whose objects were never
+        // demonstrated that way (ism.md §11, question 6).
+        if (best.assignment[ism.self_member] >= 0) {
+          const Eigen::Isometry3d& seen = items_[best.assignment[ism.self_member]].pose;
+          best.pose = IsSymmetric(ism.reference_symmetry)
+                          ? SnapToObject(best.pose, seen, ism.reference_symmetry)
+                          : seen;
         }
-        if (have_best && best.weight >= bin_bound[b] - kWeightEpsilon)
-          break;  // nothing can do better
+        // One result per distinct pose (ism.md §6.3 c).
+        auto same = std::find_if(produced.begin(), produced.end(),
+                                 [&](int r) { return SamePose(results_[r].pose, best.pose); });
+        if (same != produced.end()) {
+          if (best.weight > results_[*same].weight) results_[*same] = std::move(best);
+          continue;
+        }
+        produced.push_back(static_cast<int>(results_.size()));
+        results_.push_back(std::move(best));
       }
-      if (have_best) best_so_far = std::max(best_so_far, best.weight);
-      if (!have_best) continue;
-      // The hypothesis is one vote's guess of where the reference is; when
-      // the reference object itself was found, it is where it was seen.
-      // Passing the guess on would let each level of a tree add its
-      // tolerance to the next: deep trees (the complete topology's above
-      // all) then accepted arrangements whose objects were never
-      // demonstrated that way (ism.md §11, question 6).
-      if (best.assignment[ism.self_member] >= 0) {
-        const Eigen::Isometry3d& seen = items_[best.assignment[ism.self_member]].pose;
-        best.pose = IsSymmetric(ism.reference_symmetry)
-                        ? SnapToObject(best.pose, seen, ism.reference_symmetry)
-                        : seen;
-      }
-      // One result per distinct pose (ism.md §6.3 c).
-      auto same = std::find_if(produced.begin(), produced.end(),
-                               [&](int r) { return SamePose(results_[r].pose, best.pose); });
-      if (same != produced.end()) {
-        if (best.weight > results_[*same].weight) results_[*same] = std::move(best);
-        continue;
-      }
-      produced.push_back(static_cast<int>(results_.size()));
-      results_.push_back(std::move(best));
     }
     return produced;
   }
