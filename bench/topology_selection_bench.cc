@@ -119,9 +119,11 @@ void RunCategory(const Category& category, const Settings& settings, std::ofstre
   std::printf("\n### %s (%d objects, %d snapshots, %zu possible relations)\n\n",
               category.name.c_str(), n, tracks.snapshot_count,
               core::RelationTopology::Complete(n).relations().size());
-  std::printf("Fresh test set (seed %llu): %zu invalid, %zu valid of %d draws, %.2f s.\n\n",
-              static_cast<unsigned long long>(fresh_options.seed), fresh.invalid.size(),
-              fresh.valid.size(), fresh.draws, fresh_s);
+  std::printf(
+      "Fresh test set (seed %llu): %zu invalid, %zu valid (%d of them demonstrated snapshots) of "
+      "%d draws, %.2f s.\n\n",
+      static_cast<unsigned long long>(fresh_options.seed), fresh.invalid.size(), fresh.valid.size(),
+      fresh.demonstrated, fresh.draws, fresh_s);
   std::printf(
       "| topology | relations | FP %% seen | FP %% | FN %% | recognition µs (CPU) | own snapshots "
       "µs "

@@ -1,6 +1,7 @@
 #include "core/topology_selection/test_set.h"
 
 #include <algorithm>
+#include <numeric>
 #include <random>
 
 #include "core/parallel_for.h"
@@ -11,6 +12,7 @@ namespace {
 // Labelling runs in batches so draws can be labelled in parallel while the
 // set still stops at the same draw whatever the thread count.
 constexpr int kBatch = 64;
+constexpr int kMinDrawsBeforeGivingUp = 1000;
 
 std::vector<std::vector<int>> CoOccurrenceSnapshots(const Tracks& tracks) {
   const int n = static_cast<int>(tracks.objects.size());
@@ -115,7 +117,33 @@ TestSet GenerateTestSet(const Tracks& tracks, const Labeller& is_valid,
         std::min(static_cast<double>(set.invalid.size()) / std::max(1, options.invalid_target),
                  static_cast<double>(set.valid.size()) / std::max(1, options.valid_target));
     if (progress && !progress(std::max(found, static_cast<double>(set.draws) / options.max_draws)))
+      return set;
+    // Groups that move independently rarely give a valid mixture: once the
+    // invalid ones are found, the drawing stops where the rate of valid
+    // ones so far would not reach half the target by the last draw.
+    const int valid_found = static_cast<int>(set.valid.size());
+    if (static_cast<int>(set.invalid.size()) >= options.invalid_target &&
+        valid_found < options.valid_target && set.draws >= kMinDrawsBeforeGivingUp &&
+        valid_found +
+                static_cast<double>(valid_found) / set.draws * (options.max_draws - set.draws) <
+            0.5 * options.valid_target)
       break;
+  }
+  // Then demonstrated arrangements stand in, in a seeded order: a model
+  // must accept what it was shown, and false negatives stay measurable.
+  std::vector<int> order(tracks.snapshot_count);
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), rng);
+  for (int t : order) {
+    if (static_cast<int>(set.valid.size()) >= options.valid_target) break;
+    TestConfiguration configuration;
+    for (int j = 0; j < n && tracks.poses[j][t]; ++j)
+      configuration.objects.push_back(
+          {tracks.objects[j].type, tracks.objects[j].id, *tracks.poses[j][t], 1.0});
+    if (static_cast<int>(configuration.objects.size()) == n && is_valid(configuration.objects)) {
+      set.valid.push_back(std::move(configuration));
+      ++set.demonstrated;
+    }
   }
   return set;
 }

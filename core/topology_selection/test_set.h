@@ -33,6 +33,10 @@ struct TestSet {
   std::vector<TestConfiguration> valid;
   std::vector<TestConfiguration> invalid;
   int draws = 0;
+  // Valid ones that are demonstrated snapshots: where drawing finds too few
+  // valid mixtures (groups moving independently), the demonstrations fill
+  // the valid set up to its target.
+  int demonstrated = 0;
 };
 
 // Whether a drawn configuration is valid; called from several threads.

@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "core/heuristic_trainer.h"
 #include "core/ism_tree_builder.h"
@@ -148,7 +149,39 @@ TEST(TestSet, StopsAtTheDrawLimitWhenNothingIsInvalid) {
   const TestSet set = GenerateTestSet(tracks, complete, options, 1);
   EXPECT_TRUE(set.invalid.empty());
   EXPECT_EQ(set.draws, 50);
-  EXPECT_EQ(set.valid.size(), 50u);
+  // 50 drawn, then the 5 demonstrations: fewer than the 100 asked for.
+  EXPECT_EQ(set.valid.size(), 55u);
+  EXPECT_EQ(set.demonstrated, 5);
+}
+
+// B, C and D wander independently: a drawn mixture is valid only by chance,
+// so drawing gives up early and the demonstrations fill the valid set.
+TEST(TestSet, DemonstrationsStandInWhereValidMixturesAreTooRare) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> wander(-5.0, 5.0);
+  std::vector<Snapshot> snapshots;
+  for (int t = 0; t < 200; ++t) {
+    Snapshot s;
+    s.objects = {Object("A", {0, 0, 0}),
+                 Object("B", {wander(rng), 10.0 + wander(rng), 0}, wander(rng)),
+                 Object("C", {10.0 + wander(rng), wander(rng), 0}, wander(rng)),
+                 Object("D", {-10.0 + wander(rng), wander(rng), 0}, wander(rng))};
+    snapshots.push_back(std::move(s));
+  }
+  const Tracks tracks = MakeTracks(snapshots);
+  const SceneRecognizer complete(BuildIsmTree("wander", tracks, std::vector<ObjectSymmetry>(4),
+                                              RelationTopology::Complete(4), {}));
+  TestSetOptions options;
+  options.invalid_target = 200;
+  const TestSet set = GenerateTestSet(tracks, complete, options, 2);
+  EXPECT_EQ(set.invalid.size(), 200u);
+  EXPECT_GE(set.draws, 1000);
+  EXPECT_LT(set.draws, options.max_draws);
+  ASSERT_EQ(set.valid.size(), 100u);
+  EXPECT_GE(set.demonstrated, 90);
+  long long work = 0;
+  for (const TestConfiguration& valid : set.valid)
+    EXPECT_TRUE(Accepts(complete, valid.objects, 0.99, work));
 }
 
 class Evaluation : public ::testing::Test {
