@@ -28,19 +28,43 @@ bool SamePose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
          (a.linear() - b.linear()).cwiseAbs().maxCoeff() < kPoseEpsilon;
 }
 
-// The coordinate of `t` (in a reference frame of symmetry `frame`) that
-// every turn of the frame the reference cannot show keeps: x for an
-// asymmetric frame, the distance from the axis, the distance.
-double Key(const ObjectSymmetry& frame, const Eigen::Vector3d& t) {
+// A coordinate of `t` (in a reference frame of symmetry `frame`) that
+// every turn of the frame the reference cannot show keeps: for an
+// asymmetric frame x, y or z (`axis`); for an axial one the distance from
+// the axis (0) or the height along it (1); for a sphere the distance.
+double Key(const ObjectSymmetry& frame, int axis, const Eigen::Vector3d& t) {
   switch (frame.symmetry) {
     case Symmetry::kAxial:
-      return (t - frame.axis.dot(t) * frame.axis).norm();
+      return axis == 1 ? frame.axis.dot(t) : (t - frame.axis.dot(t) * frame.axis).norm();
     case Symmetry::kSpherical:
       return t.norm();
     case Symmetry::kNone:
       break;
   }
-  return t.x();
+  return t[axis];
+}
+
+// The key along which the relations spread most, so a window of the
+// tolerance around an offset holds the fewest of them.
+int WidestKey(const ObjectSymmetry& frame, const std::vector<Eigen::Isometry3d>& relations) {
+  const int keys = frame.symmetry == Symmetry::kNone    ? 3
+                   : frame.symmetry == Symmetry::kAxial ? 2
+                                                        : 1;
+  int widest = 0;
+  double widest_spread = -1.0;
+  for (int axis = 0; axis < keys; ++axis) {
+    double low = std::numeric_limits<double>::infinity();
+    double high = -low;
+    for (const Eigen::Isometry3d& r : relations) {
+      low = std::min(low, Key(frame, axis, r.translation()));
+      high = std::max(high, Key(frame, axis, r.translation()));
+    }
+    if (high - low > widest_spread) {
+      widest = axis;
+      widest_spread = high - low;
+    }
+  }
+  return widest;
 }
 
 using detail::Turnable;
@@ -185,13 +209,15 @@ SceneRecognizer::SceneRecognizer(SceneModel model) : model_(std::move(model)) {
         }
       }
       member.frame = compiled.reference_symmetry;
+      member.key_axis = WidestKey(member.frame, relations);
       std::sort(relations.begin(), relations.end(), [&](const auto& a, const auto& b) {
-        return Key(member.frame, a.translation()) < Key(member.frame, b.translation());
+        return Key(member.frame, member.key_axis, a.translation()) <
+               Key(member.frame, member.key_axis, b.translation());
       });
       for (const Eigen::Isometry3d& r : relations) {
         member.T_ref_member.push_back(r);
         member.T_member_ref.push_back(r.inverse(Eigen::Isometry));
-        member.key.push_back(Key(member.frame, r.translation()));
+        member.key.push_back(Key(member.frame, member.key_axis, r.translation()));
         if (IsSymmetric(member.frame))
           member.turnable.push_back(Split(member.frame, r.translation()));
         member.axis_in_ref.push_back(r.linear() * member.object_symmetry.axis);
@@ -310,7 +336,7 @@ class SceneRecognizer::Evaluation {
     const Eigen::Matrix3d R_ref_world = hypothesis.linear().transpose();
     const Eigen::Vector3d local = R_ref_world * offset;
     // No key differs more than the distance, turned or not.
-    const double key = Key(m.frame, local);
+    const double key = Key(m.frame, m.key_axis, local);
     auto k = std::lower_bound(m.key.begin(), m.key.end(), key - radius_) - m.key.begin();
     const auto end =
         std::upper_bound(m.key.begin() + k, m.key.end(), key + radius_) - m.key.begin();

@@ -66,13 +66,15 @@ class SceneRecognizer {
     // Supports a hypothesis only where its own vote lands near it: false for
     // non-voters and for members whose vote carries a spin not compared.
     bool needs_own_vote = false;
-    std::vector<Eigen::Isometry3d> T_ref_member;  // sorted by translation x
+    std::vector<Eigen::Isometry3d> T_ref_member;  // sorted by key
     std::vector<Eigen::Isometry3d> T_member_ref;
     // The symmetry of the ISM's reference: what of the frame is observed.
     ObjectSymmetry frame;
     // Per relation, ascending: one coordinate of its translation that a
-    // turn of the frame about what it cannot observe keeps (x for an
-    // asymmetric reference, the distance from the axis, the distance).
+    // turn of the frame about what it cannot observe keeps (x, y or z for
+    // an asymmetric reference, the distance from the axis or the height
+    // along it, the distance), the one along which the relations spread most.
+    int key_axis = 0;
     std::vector<double> key;
     // Per relation, for a symmetric reference: what a turn keeps and moves.
     std::vector<detail::Turnable> turnable;
