@@ -341,9 +341,17 @@ class Search {
   Search(const NbvProblem& problem, const NbvOptions& options, const Context& context)
       : problem_(problem), options_(options), context_(context), grid_(context.points()) {
     const RobotModel& robot = problem.robot;
-    for (const Eigen::Vector3d& axis :
-         nbv_internal::ReachableAxes(nbv_internal::GoldenSphereAxes(options.orientations),
-                                     robot.tilt_min, robot.tilt_max)) {
+    std::vector<Eigen::Vector3d> axes = nbv_internal::ReachableAxes(
+        nbv_internal::GoldenSphereAxes(options.orientations), robot.tilt_min, robot.tilt_max);
+    // The golden sphere has few samples near the tilt limits, each at one
+    // heading; the lowest shelf (or the highest) is seen only there.
+    for (const double tilt : {robot.tilt_min, robot.tilt_max})
+      for (int k = 0; k < options.limit_tilt_headings; ++k) {
+        const double heading = 2.0 * kPi * k / options.limit_tilt_headings;
+        axes.emplace_back(std::cos(tilt) * std::cos(heading), std::cos(tilt) * std::sin(heading),
+                          std::sin(tilt));
+      }
+    for (const Eigen::Vector3d& axis : axes) {
       Orientation& o = orientations_.emplace_back();
       o.axis = axis;
       o.heading = std::atan2(axis.y(), axis.x());

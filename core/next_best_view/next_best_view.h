@@ -43,7 +43,10 @@ struct NbvOptions {
   double travel_sigma = 2.0;  // metres
   double grid_radius = 0.15;  // metres, hexagon radius of the first grid
   int orientations = 384;     // sphere samples
-  double epsilon = 0.01;      // rating change that ends refinement
+  // Orientations added at each tilt limit, at evenly spaced headings
+  // (every 5°): the sphere samples only a few headings there.
+  int limit_tilt_headings = 72;
+  double epsilon = 0.01;  // rating change that ends refinement
   int max_iterations = 20;
   double normal_angle_deg = 45.0;  // orientation utility falls to 0 here
   double min_utility = 0.1;        // a view must exceed this utility
