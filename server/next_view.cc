@@ -49,7 +49,16 @@ core::DirectSearchOptions DirectOptions(const v1::RobotModel& robot_model,
   options.clearance = robot.clearance;
   options.view_height = robot.base_to_pan_tilt.z();
   options.view_distance = (core_camera.limits.near + core_camera.limits.far) / 2;
+  options.tilt_min = robot.tilt_min;
+  options.tilt_max = robot.tilt_max;
   return options;
+}
+
+core::CameraModel DirectCamera(const v1::CameraModel& camera,
+                               const std::vector<std::string>& types) {
+  core::CameraModel core_camera = convert::ToCore(camera);
+  core_camera.object_radius[core::kDirectSearchType] = core::DirectSearchRadius(core_camera, types);
+  return core_camera;
 }
 
 core::PlannedView PlanDirectView(const EnvironmentCache::Entry& environment,
@@ -63,9 +72,7 @@ core::PlannedView PlanDirectView(const EnvironmentCache::Entry& environment,
   core::NbvProblem problem;
   problem.map = &environment.map;
   problem.robot = convert::ToCore(robot_model);
-  problem.camera = convert::ToCore(camera);
-  problem.camera.object_radius[core::kDirectSearchType] =
-      core::DirectSearchRadius(problem.camera, types);
+  problem.camera = DirectCamera(camera, types);
   problem.current = convert::ToCore(robot);
   std::vector<core::DirectHypothesis> uncovered = hypotheses;
   for (int i = 0; i < searched_views.size(); ++i)

@@ -34,9 +34,14 @@ v1::NextBestViewResponse PlanNextView(
 core::DirectSearchOptions DirectOptions(const v1::RobotModel& robot_model,
                                         const v1::CameraModel& camera);
 
+// `camera` as the direct search reads it: a view must hold
+// core::DirectSearchRadius of `types` around a hypothesis.
+core::CameraModel DirectCamera(const v1::CameraModel& camera,
+                               const std::vector<std::string>& types);
+
 // The direct search's view: `hypotheses` less those `searched_views`
-// covered, planned with `parameters` as core::DirectSearchNbvOptions, a view
-// holding the median radius of `types` around a hypothesis. `progress` is
+// covered, planned with `parameters` as core::DirectSearchNbvOptions, on
+// DirectCamera. `progress` is
 // what the searched views covered. Found false: nothing coverable is left.
 core::PlannedView PlanDirectView(const EnvironmentCache::Entry& environment,
                                  const std::vector<core::DirectHypothesis>& hypotheses,

@@ -175,21 +175,24 @@ SearchService::Demonstrated(const std::string& space, const std::string& categor
 
 std::shared_ptr<const std::vector<core::DirectHypothesis>> SearchService::DirectHypotheses(
     const std::string& space, const EnvironmentCache::Entry& environment,
-    const core::DirectSearchOptions& options) {
-  const std::tuple<std::string, std::string, int64_t, double, double, double> key{
-      space,
-      environment.info.name(),
-      environment.info.version(),
-      options.clearance,
-      options.view_height,
-      options.view_distance};
+    const core::DirectSearchOptions& options, const core::CameraModel& camera) {
+  std::vector<double> varies{options.clearance,     options.view_height,
+                             options.view_distance, options.tilt_min,
+                             options.tilt_max,      camera.fov_x_deg,
+                             camera.fov_y_deg,      camera.limits.near,
+                             camera.limits.far,     camera.RadiusFor(core::kDirectSearchType)};
+  for (const Eigen::Vector3d& lens : camera.lenses)
+    varies.insert(varies.end(), {lens.x(), lens.y(), lens.z()});
+  const std::tuple<std::string, std::string, int64_t, std::vector<double>> key{
+      space, environment.info.name(), environment.info.version(), std::move(varies)};
   {
     std::lock_guard lock(direct_mutex_);
     if (const auto it = direct_.find(key); it != direct_.end()) return it->second;
   }
   // Without the robot's furniture the map's occupied cells are the surfaces.
-  auto hypotheses = std::make_shared<const std::vector<core::DirectHypothesis>>(
-      core::DirectHypotheses(environment.map, {}, options));
+  std::vector<core::DirectHypothesis> marked = core::DirectHypotheses(environment.map, {}, options);
+  core::MarkReachable(marked, environment.map, camera, options);
+  auto hypotheses = std::make_shared<const std::vector<core::DirectHypothesis>>(std::move(marked));
   std::lock_guard lock(direct_mutex_);
   constexpr std::size_t kMaxCached = 32;  // environments × robot kinds in use
   if (direct_.size() >= kMaxCached) direct_.clear();
@@ -357,14 +360,19 @@ grpc::Status SearchService::NextView(grpc::ServerContext* context,
         }
         const core::DirectSearchOptions options =
             DirectOptions(session.robot_model(), session.camera());
+        const core::CameraModel camera = DirectCamera(session.camera(), types);
         // Hypotheses on the robot's furniture are its session's own; those over
         // the map are shared by every session on the environment.
-        const auto hypotheses =
-            session.furniture().empty()
-                ? DirectHypotheses(session.namespace_(), **environment, options)
-                : std::make_shared<const std::vector<core::DirectHypothesis>>(
-                      core::DirectHypotheses((*environment)->map,
-                                             convert::ToCore(session.furniture()), options));
+        std::shared_ptr<const std::vector<core::DirectHypothesis>> hypotheses;
+        if (session.furniture().empty()) {
+          hypotheses = DirectHypotheses(session.namespace_(), **environment, options, camera);
+        } else {
+          std::vector<core::DirectHypothesis> marked = core::DirectHypotheses(
+              (*environment)->map, convert::ToCore(session.furniture()), options);
+          core::MarkReachable(marked, (*environment)->map, camera, options);
+          hypotheses =
+              std::make_shared<const std::vector<core::DirectHypothesis>>(std::move(marked));
+        }
         return PlanDirectView(**environment, *hypotheses, types, session.robot(),
                               session.robot_model(), session.camera(), session.searched_views(),
                               session.parameters(), c_.nbv_threads, direct_progress);

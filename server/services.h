@@ -183,15 +183,16 @@ class SearchService final : public v1::SearchService::Service {
       const std::string& space, const std::string& category, int64_t version);
 
   // The direct search's hypotheses over an environment version's map for
-  // these options (keyed by what varies between robots), computed once.
+  // these options and camera (keyed by what varies between robots), marked
+  // reachable or not, computed once.
   std::shared_ptr<const std::vector<core::DirectHypothesis>> DirectHypotheses(
       const std::string& space, const EnvironmentCache::Entry& environment,
-      const core::DirectSearchOptions& options);
+      const core::DirectSearchOptions& options, const core::CameraModel& camera);
 
   ServiceContext c_;
   std::atomic<int64_t> last_sweep_s_{0};
   std::mutex direct_mutex_;
-  std::map<std::tuple<std::string, std::string, int64_t, double, double, double>,
+  std::map<std::tuple<std::string, std::string, int64_t, std::vector<double>>,
            std::shared_ptr<const std::vector<core::DirectHypothesis>>>
       direct_;
   std::mutex demonstrated_mutex_;

@@ -27,9 +27,13 @@ DirectPlan::DirectPlan(const Environment& env, const SearchGoal& goal,
   options_.clearance = env.grid->clearance();
   options_.view_height = env.robot.base_to_pan_tilt.z();
   options_.view_distance = (env.camera.near + env.camera.far) / 2;
+  options_.tilt_min = env.robot.tilt_min_deg * 3.14159265358979323846 / 180.0;
+  options_.tilt_max = env.robot.tilt_max_deg * 3.14159265358979323846 / 180.0;
   radius_ = core::DirectSearchRadius(camera_, goal.types);
   camera_.object_radius[core::kDirectSearchType] = radius_;
-  hypotheses_ = core::DirectHypotheses(convert::ToCore(env.map), Furniture(env), options_);
+  const core::OccupancyMap map = convert::ToCore(env.map);
+  hypotheses_ = core::DirectHypotheses(map, Furniture(env), options_);
+  core::MarkReachable(hypotheses_, map, camera_, options_);
 }
 
 v1::NextBestViewResponse DirectPlan::Next(ServerClient& client, const v1::RobotState& robot) const {

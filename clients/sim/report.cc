@@ -116,11 +116,9 @@ nlohmann::json SummaryJson(const Episode& episode, const SearchGoal& goal,
   nlohmann::json direct = nullptr;
   if (result.direct_search) {
     const core::DirectSearchProgress progress = core::Progress(result.hypotheses);
-    direct = {{"hypotheses", progress.hypotheses},
-              {"covered", progress.covered},
-              {"places", progress.places},
-              {"places_seen", progress.places_seen},
-              {"share_seen", progress.ShareSeen()}};
+    direct = {{"hypotheses", progress.hypotheses},   {"covered", progress.covered},
+              {"unreachable", progress.unreachable}, {"places", progress.places},
+              {"places_seen", progress.places_seen}, {"share_seen", progress.ShareSeen()}};
   }
   const int sought_found = static_cast<int>(
       std::count_if(episode.found().begin(), episode.found().end(), [&](const DetectedObject& o) {
@@ -198,9 +196,10 @@ std::string SummaryText(const nlohmann::json& s) {
   }
   if (!s.at("direct_search").is_null()) {
     const auto& d = s.at("direct_search");
-    out << "direct search   " << d.at("places_seen") << " of " << d.at("places") << " places seen ("
-        << Fixed(100 * d.at("share_seen").get<double>(), 0) << " %), " << d.at("covered") << " of "
-        << d.at("hypotheses") << " hypotheses covered\n";
+    out << "direct search   " << d.at("places_seen") << " of " << d.at("places")
+        << " reachable places seen (" << Fixed(100 * d.at("share_seen").get<double>(), 0) << " %), "
+        << d.at("covered") << " of " << d.at("hypotheses") << " reachable hypotheses covered ("
+        << d.value("unreachable", 0) << " no view can cover)\n";
   }
   out << "stopped         " << s.at("stop_reason").get<std::string>() << "\n";
   return out.str();

@@ -133,6 +133,34 @@ std::vector<DirectHypothesis> DirectHypotheses(const OccupancyMap& map,
   return hypotheses;
 }
 
+void MarkReachable(std::vector<DirectHypothesis>& hypotheses, const OccupancyMap& map,
+                   const CameraModel& camera, const DirectSearchOptions& options) {
+  const std::vector<Eigen::Vector2d> standable = StandableSamples(map, options);
+  const double cos_cover = std::cos(options.cover_angle_deg * kPi / 180.0);
+  for (DirectHypothesis& h : hypotheses) {
+    h.reachable =
+        h.covered() ||
+        std::any_of(standable.begin(), standable.end(), [&](const Eigen::Vector2d& s) {
+          if ((s - h.position.head<2>()).norm() > options.reach) return false;
+          const Eigen::Vector3d camera_position(s.x(), s.y(), options.view_height);
+          const Eigen::Vector3d to_place = h.position - camera_position;
+          const double distance = to_place.norm();
+          if (!(distance > 0) || -h.facing.dot(to_place) <= cos_cover * distance) return false;
+          // Looking at it, or as near as the tilt limits allow (the
+          // frustum may still hold it below or above the axis).
+          const double tilt =
+              std::clamp(std::asin(to_place.z() / distance), options.tilt_min, options.tilt_max);
+          Eigen::Isometry3d T_world_camera = Eigen::Isometry3d::Identity();
+          T_world_camera.translation() = camera_position;
+          T_world_camera.linear() =
+              (Eigen::AngleAxisd(std::atan2(to_place.y(), to_place.x()), Eigen::Vector3d::UnitZ()) *
+               Eigen::AngleAxisd(-tilt, Eigen::Vector3d::UnitY()))
+                  .toRotationMatrix();
+          return camera.Sees(T_world_camera, h.position, kDirectSearchType);
+        });
+  }
+}
+
 int CoverHypotheses(std::vector<DirectHypothesis>& hypotheses,
                     const Eigen::Isometry3d& T_world_camera, const CameraModel& camera,
                     const DirectSearchOptions& options, int view) {
@@ -175,25 +203,28 @@ NbvOptions DirectSearchNbvOptions(NbvOptions base, const DirectSearchOptions& op
 }
 
 double DirectSearchRadius(const CameraModel& camera, const std::vector<std::string>& types) {
-  std::vector<double> radii;
-  for (const std::string& type : types) radii.push_back(camera.RadiusFor(type));
-  if (radii.empty()) return 0;
-  std::sort(radii.begin(), radii.end());
-  const std::size_t n = radii.size();
-  return n % 2 == 1 ? radii[n / 2] : (radii[n / 2 - 1] + radii[n / 2]) / 2;
+  double largest = 0;
+  for (const std::string& type : types) largest = std::max(largest, camera.RadiusFor(type));
+  const double middle = (camera.limits.near + camera.limits.far) / 2;
+  const double narrower = std::min(camera.fov_x_deg, camera.fov_y_deg) * kPi / 360.0;
+  return std::min(largest, middle * std::sin(narrower));
 }
 
 DirectSearchProgress Progress(const std::vector<DirectHypothesis>& hypotheses) {
   DirectSearchProgress progress;
-  progress.hypotheses = static_cast<int>(hypotheses.size());
   // Hypotheses of one place are adjacent (DirectHypotheses' order), but a
   // caller may have filtered them: group by position.
   std::map<std::tuple<double, double, double>, bool> seen;
   for (const DirectHypothesis& h : hypotheses) {
+    if (!h.reachable && !h.covered()) {
+      ++progress.unreachable;
+      continue;
+    }
     progress.covered += h.covered() ? 1 : 0;
     bool& place = seen[{h.position.x(), h.position.y(), h.position.z()}];
     place = place || h.covered();
   }
+  progress.hypotheses = static_cast<int>(hypotheses.size()) - progress.unreachable;
   progress.places = static_cast<int>(seen.size());
   for (const auto& place : seen) progress.places_seen += place.second ? 1 : 0;
   return progress;

@@ -58,6 +58,10 @@ struct DirectSearchOptions {
   // be seen at all (the camera's far limit plus the pivot's offset).
   double reach = 1.6;
   double clearance = 0.55;  // of the base, as RobotModel::clearance
+  // The camera's tilt limits (radians, as RobotModel's): a place a view
+  // cannot look at within them is not reachable (MarkReachable).
+  double tilt_min = -45.0 * 3.14159265358979323846 / 180.0;
+  double tilt_max = 25.0 * 3.14159265358979323846 / 180.0;
 };
 
 // Furniture: a box turned by yaw about z, size its full extents.
@@ -71,6 +75,8 @@ struct DirectHypothesis {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   Eigen::Vector3d facing = Eigen::Vector3d::UnitX();  // unit, world: to be seen from
   int covered_by = 0;  // the view (1-based) that covered it; 0: not yet
+  // False when no view can cover it (MarkReachable); a covered one is.
+  bool reachable = true;
   bool covered() const { return covered_by > 0; }
 };
 
@@ -83,6 +89,15 @@ struct DirectHypothesis {
 std::vector<DirectHypothesis> DirectHypotheses(const OccupancyMap& map,
                                                const std::vector<SupportBox>& furniture,
                                                const DirectSearchOptions& options);
+
+// Marks as unreachable the hypotheses no camera can cover: none at the
+// view height over a standable cell within reach, looking at the
+// hypothesis (its tilt clamped to the limits), holds it (CameraModel::Sees with
+// the radius of kDirectSearchType in `camera`) within the cover angle. The
+// next-best-view's views are a subset of these, so what is left uncovered
+// when no view is worth it beyond these is what its sampling cannot frame.
+void MarkReachable(std::vector<DirectHypothesis>& hypotheses, const OccupancyMap& map,
+                   const CameraModel& camera, const DirectSearchOptions& options);
 
 // Marks the uncovered hypotheses a camera at T_world_camera covers: inside
 // every lens frustum with the camera's object radius of kDirectSearchType
@@ -106,15 +121,24 @@ NormalTable DirectSearchNormals();
 // nothing coverable is left.
 NbvOptions DirectSearchNbvOptions(NbvOptions base, const DirectSearchOptions& options);
 
-// The radius a view must hold around a hypothesis: the median of `types`'
-// object radii in `camera` (0 for a type without one). The largest would be
-// safer but cannot fit a placemat into the original's 20° at any distance.
+// The radius a view must hold around a hypothesis: the largest of `types`'
+// object radii in `camera` (0 for a type without one), so that a view that
+// covers a place frames the largest sought object there; at most the
+// largest sphere the camera holds at the middle of its range across its
+// narrower field of view (0.165 m for the original's 20° at 0.95 m), or a
+// placemat could be covered nowhere. (The median, 0 in the lab where the
+// markers have no box, let views cover the cupboard's shelf with the deep
+// plate half outside their frustum.)
 double DirectSearchRadius(const CameraModel& camera, const std::vector<std::string>& types);
 
+// Of the reachable hypotheses only (DirectHypothesis::reachable): how much
+// of the space the robot can see it has seen.
 struct DirectSearchProgress {
-  int hypotheses = 0;
+  int hypotheses = 0;  // reachable
   int covered = 0;
-  // Places (positions) seen from at least one direction, of all places.
+  int unreachable = 0;  // hypotheses left out of the counts
+  // Places (positions) seen from at least one direction, of the places with
+  // a reachable hypothesis.
   int places = 0;
   int places_seen = 0;
   double ShareSeen() const { return places == 0 ? 1.0 : static_cast<double>(places_seen) / places; }

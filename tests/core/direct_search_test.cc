@@ -162,6 +162,52 @@ TEST(DirectSearchProgress, CountsPlacesSeenFromAnyDirection) {
   EXPECT_EQ(poses[0].type, kDirectSearchType);
 }
 
+TEST(DirectSearchRadius, TheLargestSoughtObjectUpToWhatTheCameraHoldsMidRange) {
+  CameraModel camera;  // 30° × 20°, 0.4-1.5 m
+  camera.object_radius = {{"Marker", 0.0}, {"Cup", 0.05}, {"PlateDeep", 0.16}, {"Placemat", 0.27}};
+  // The lab's story_1: markers without a box and one deep plate. The
+  // median (0) let a view cover the cupboard's shelf with the plate half
+  // out of its frustum.
+  EXPECT_DOUBLE_EQ(DirectSearchRadius(camera, {"Marker", "Marker", "Marker", "PlateDeep"}), 0.16);
+  EXPECT_DOUBLE_EQ(DirectSearchRadius(camera, {"Marker", "Cup"}), 0.05);
+  EXPECT_DOUBLE_EQ(DirectSearchRadius(camera, {}), 0.0);
+  // A placemat fits the 20° nowhere: the largest sphere held at 0.95 m.
+  EXPECT_NEAR(DirectSearchRadius(camera, {"Cup", "Placemat"}), 0.95 * std::sin(10 * kPi / 180),
+              1e-12);
+}
+
+TEST(MarkReachable, APlaceNoViewCanFrameIsLeftOutOfTheShareSeen) {
+  // A free room with one 0.25 m block: hypotheses at every height.
+  const OccupancyMap map = Room(5.0, {{2.0, 2.25, 2.0, 2.25}});
+  DirectSearchOptions options;
+  auto hypotheses = DirectHypotheses(map, {}, options);
+  ASSERT_FALSE(hypotheses.empty());
+  CameraModel camera;
+  camera.object_radius[kDirectSearchType] = 0.1;
+  MarkReachable(hypotheses, map, camera, options);
+  for (const DirectHypothesis& h : hypotheses) EXPECT_TRUE(h.reachable) << h.position.z();
+  // A camera that cannot tilt below the horizon frames nothing at 0.45 m
+  // within its 1.5 m range: 10° below the axis, the place would have to be
+  // 5.9 m away.
+  options.tilt_min = 0;
+  MarkReachable(hypotheses, map, camera, options);
+  int unreachable = 0;
+  for (const DirectHypothesis& h : hypotheses) {
+    if (h.position.z() < 0.5) {
+      EXPECT_FALSE(h.reachable);
+    }
+    unreachable += h.reachable ? 0 : 1;
+  }
+  ASSERT_GT(unreachable, 0);
+  const DirectSearchProgress progress = Progress(hypotheses);
+  EXPECT_EQ(progress.unreachable, unreachable);
+  EXPECT_EQ(progress.hypotheses + progress.unreachable, static_cast<int>(hypotheses.size()));
+  // Every reachable hypothesis covered: all of the reachable space seen.
+  for (DirectHypothesis& h : hypotheses)
+    if (h.reachable) h.covered_by = 1;
+  EXPECT_DOUBLE_EQ(Progress(hypotheses).ShareSeen(), 1.0);
+}
+
 // The search loop a robot runs: plan on the uncovered hypotheses, cover
 // with the planned camera, until no view is worth it.
 struct LoopResult {

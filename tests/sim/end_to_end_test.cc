@@ -249,6 +249,30 @@ TEST_F(SimEndToEnd, CoverageNeedsMoreViewsThanAsr) {
   EXPECT_GT(coverage.at("objects_found").get<int>(), 0);
 }
 
+// Issue 19's first target on the world where the direct search used to
+// fall short: from start 1 it covered every place it could without framing
+// the cupboard's low deep plate, which --check-visibility sees from tilt
+// -45° only. Now its views hold the largest sought object around a place,
+// and the next-best-view looks at the tilt limits at every 5° of heading.
+TEST_F(SimEndToEnd, DirectSeesTheCupboardsLowPlateAndCompletes) {
+  SIGHTLINE_REQUIRE_REAL_DATA(data);
+  PrepareStory1Lab(data);
+  ASSERT_FALSE(HasFatalFailure());
+  const auto world_file = data / "worlds" / "story_1_all_in_schrank.json";
+  const auto summary_file = dir() / "direct.json", trace_file = dir() / "trace.json";
+  const CliResult run =
+      RunProgram({SimProgram(), "--server", server().address(), "--world", world_file.string(),
+                  "--strategy", "direct", "--start", "1", "--max-views", "1500", "--summary-json",
+                  summary_file.string(), "--trace-json", trace_file.string()},
+                 dir(), Seconds(840));
+  ASSERT_EQ(run.code(), 0) << run.out << run.err;
+  const nlohmann::json summary = ReadJson(summary_file);
+  EXPECT_TRUE(summary.at("complete").get<bool>()) << run.out;
+  EXPECT_EQ(summary.at("sought_objects_found"), summary.at("sought_objects_present")) << run.out;
+  EXPECT_GT(summary.at("direct_search").at("unreachable").get<int>(), 0) << run.out;
+  ExpectTraceObeysPerception(world_file, summary, trace_file);
+}
+
 // Calls of `method` the server answered OK so far.
 int AnsweredCalls(const ServerProcess& server, const std::string& method) {
   int calls = 0;
