@@ -292,6 +292,8 @@ grpc::Status ValidateStartSearch(const v1::StartSearchRequest& request, const Li
   if (auto s = ValidateConfidence(request.min_confidence(), "min_confidence"); !s.ok()) return s;
   if (!v1::CompletionRule_IsValid(request.completion()))
     return Invalid("completion", "unknown value " + std::to_string(request.completion()));
+  if (!v1::DirectSearch_IsValid(request.direct_search()))
+    return Invalid("direct_search", "unknown value " + std::to_string(request.direct_search()));
   if (auto s = ValidateNbvParameters(request.parameters(), "parameters"); !s.ok()) return s;
   if (request.pose_budget() < 0) return Invalid("pose_budget", "must not be negative");
   if (request.pose_budget() > limits.max_predicted_poses.value)

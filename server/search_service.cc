@@ -259,7 +259,7 @@ grpc::Status SearchService::StartSearch(grpc::ServerContext* context,
     SetFound(session, found);
     *session.mutable_searched_views() = request->searched_views();
     session.set_search_demonstrated_places(request->search_demonstrated_places());
-    session.set_direct_search(request->direct_search());
+    session.set_direct_search(request->direct_search() != v1::DIRECT_SEARCH_OFF);
     *session.mutable_furniture() = request->furniture();
     std::vector<RecognizedInstance> instances;
     if (auto s = RecognizeFound(call.budget, c_.cache, session, instances); !s.ok()) return s;

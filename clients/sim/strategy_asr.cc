@@ -17,7 +17,6 @@ v1::StartSearchRequest StartRequest(const Episode& episode, const SearchGoal& go
   request.set_seed(goal.seed);
   for (const auto& object : episode.FoundObservations()) *request.add_objects() = object;
   request.set_search_demonstrated_places(goal.demonstrated_places);
-  request.set_direct_search(true);
   for (const Box& box : env.furniture) {
     if (box.IsWall()) continue;  // walls are no surfaces
     v1::Furniture& f = *request.add_furniture();

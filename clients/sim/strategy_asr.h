@@ -1,7 +1,7 @@
 #pragma once
 // Active scene recognition (search.md §5.1, the original's mode 3): the
 // server's search session — NextView, move, look, ReportDetections — until
-// the sought scenes are complete. The session (started with direct_search)
+// the sought scenes are complete. The session (its direct search on, the default)
 // plans on predictions, then on demonstrated places (unless
 // --no-demonstrated-places), and when neither gives a view, with the
 // uninformed direct search, until a new object brings predictions again;

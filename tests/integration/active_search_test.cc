@@ -453,7 +453,10 @@ TEST_F(ActiveSearch, BadSessionRequestsNameTheField) {
   EXPECT_RPC_ERROR(Start(nan_object, &session), grpc::StatusCode::INVALID_ARGUMENT,
                    "objects[1].pose.orientation: ");
   v1::StartSearchRequest flat_furniture = StartRequest({"Cup"});
-  flat_furniture.set_direct_search(true);
+  v1::StartSearchRequest bad_direct = StartRequest({"Cup"});
+  bad_direct.set_direct_search(static_cast<v1::DirectSearch>(7));
+  EXPECT_RPC_ERROR(Start(bad_direct, &session), grpc::StatusCode::INVALID_ARGUMENT,
+                   "direct_search: ");
   flat_furniture.add_furniture()->mutable_size()->set_x(1);  // y, z: 0
   EXPECT_RPC_ERROR(Start(flat_furniture, &session), grpc::StatusCode::INVALID_ARGUMENT,
                    "furniture[0].size: ");
@@ -642,14 +645,26 @@ TEST_F(ActiveSearch, TheCliTakesAPredictionOfTheLargestBudget) {
 TEST_F(ActiveSearch, WithDemonstratedPlacesTheFirstViewLooksWhereTheSceneWasDemonstrated) {
   v1::StartSearchRequest request = StartRequest({});
   request.clear_objects();
+  // The direct search is on by default: a session that knows nothing plans its view.
+  v1::SearchSession uninformed;
+  ASSERT_TRUE(Start(request, &uninformed).ok());
+  EXPECT_TRUE(uninformed.direct_search());
+  v1::NextBestViewResponse direct;
+  ASSERT_TRUE(Next(uninformed.id(), &direct).ok());
+  EXPECT_TRUE(direct.direct()) << direct.reason();
+
+  request.set_direct_search(v1::DIRECT_SEARCH_OFF);
   v1::SearchSession blind;
   ASSERT_TRUE(Start(request, &blind).ok());
+  EXPECT_FALSE(blind.direct_search());
   v1::NextBestViewResponse none;
   ASSERT_TRUE(Next(blind.id(), &none).ok());
   EXPECT_FALSE(none.found());
+  EXPECT_FALSE(none.direct());
   EXPECT_NE(none.reason().find("no sought scene has been recognized"), std::string::npos)
       << none.reason();
 
+  request.clear_direct_search();
   request.set_search_demonstrated_places(true);
   v1::SearchSession informed;
   ASSERT_TRUE(Start(request, &informed).ok());
