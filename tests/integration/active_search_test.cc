@@ -549,14 +549,17 @@ TEST_F(ActiveSearch, BadSearchedViewsAtTheStartNameTheView) {
 // their predictions are the same and the searched view is the only
 // difference.
 TEST_F(ActiveSearch, SearchedViewsGivenAtTheStartAreNotProposedAgain) {
+  // Predictions only: with every prediction ruled out the direct search (on
+  // by default) would plan the second view on its own hypotheses.
+  v1::StartSearchRequest request = StartRequest({"Cup"});
+  request.set_direct_search(v1::DIRECT_SEARCH_OFF);
   v1::SearchSession plain;
-  ASSERT_TRUE(Start(StartRequest({"Cup"}), &plain).ok());
+  ASSERT_TRUE(Start(request, &plain).ok());
   v1::NextBestViewResponse first;
   ASSERT_TRUE(Next(plain.id(), &first).ok());
   ASSERT_TRUE(first.found()) << first.reason();
   ASSERT_GT(first.covered_poses(), 0);
 
-  v1::StartSearchRequest request = StartRequest({"Cup"});
   *request.add_searched_views() = first.view();
   v1::SearchSession informed;
   ASSERT_TRUE(Start(request, &informed).ok());

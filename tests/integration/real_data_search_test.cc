@@ -125,6 +125,10 @@ class RealDataSearch : public ServerTest {
     for (const std::string& category : kStory1Categories) start.add_categories(category);
     start.set_environment("lab");
     start.set_completion(v1::ANY_CATEGORY);
+    // The prediction phase alone: without the direct search (on by default,
+    // tests/sim's episodes run it), a session stops once no prediction is
+    // worth a view.
+    start.set_direct_search(v1::DIRECT_SEARCH_OFF);
     start.mutable_robot()->set_x(-1.1);
     start.mutable_robot()->set_y(-0.34);
     start.mutable_robot()->set_yaw_deg(110);
