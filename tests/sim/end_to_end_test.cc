@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -256,6 +257,11 @@ TEST_F(SimEndToEnd, CoverageNeedsMoreViewsThanAsr) {
 // and the next-best-view looks at the tilt limits at every 5° of heading.
 TEST_F(SimEndToEnd, DirectSeesTheCupboardsLowPlateAndCompletes) {
   SIGHTLINE_REQUIRE_REAL_DATA(data);
+  // About a thousand views (230 s optimized): under the sanitizers it would
+  // outlast its timeout, so scripts/test runs it in its optimized pass.
+  if (const char* stride = std::getenv("SIGHTLINE_REAL_DATA_STRIDE");
+      stride != nullptr && std::strtol(stride, nullptr, 10) > 1)
+    GTEST_SKIP() << "sanitizer pass: this episode runs in scripts/test's optimized pass";
   PrepareStory1Lab(data);
   ASSERT_FALSE(HasFatalFailure());
   const auto world_file = data / "worlds" / "story_1_all_in_schrank.json";
