@@ -308,7 +308,9 @@ def to_view(message: recognition_pb2.NextBestViewResponse) -> values.View:
         object_types=tuple(message.view.object_types), rating=message.rating.rating,
         utility=message.rating.utility, travel_distance=message.rating.travel_distance,
         covered_poses=message.covered_poses, active_poses=message.active_poses,
-        demonstrated=message.demonstrated, reason=message.reason, proto=message)
+        demonstrated=message.demonstrated, reason=message.reason, direct=message.direct,
+        direct_places=message.direct_places, direct_places_seen=message.direct_places_seen,
+        proto=message)
 
 
 def to_environment(message: search_pb2.Environment) -> values.Environment:

@@ -197,6 +197,12 @@ class View:
     active_poses: int
     demonstrated: bool
     reason: str
+    # A search session's view from its direct search (no prediction or
+    # demonstrated place was worth one), with how many of the places it
+    # can reach have been seen.
+    direct: bool = False
+    direct_places: int = 0
+    direct_places_seen: int = 0
     proto: Any = _proto_field()
 
 

@@ -36,8 +36,10 @@ def test_a_session_finds_what_it_is_told(learned: sightline.Client, examples):
 def test_leaving_the_block_ends_the_session(learned: sightline.Client):
     with learned.search(environment="kitchen", robot=sightline.RobotState(3.45, 0.45, 90)) as s:
         assert set(s.categories) == {m.name for m in learned.models()}  # default: every model
+        # Nothing found yet, so nothing predicted: the direct search plans.
         view = s.next_view()
-        assert not view.found and "without guidance" in view.reason
+        assert view.found and view.direct and not view.demonstrated
+        assert 0 < view.direct_places and view.direct_places_seen == 0
     assert s.state() == "ended"
     with pytest.raises(sightline.FailedPrecondition):
         s.next_view()
