@@ -20,6 +20,7 @@
 #include "server/metered_model_store.h"
 #include "server/metrics.h"
 #include "server/model_cache.h"
+#include "server/process_memory.h"
 #include "server/rpc_interceptor.h"
 #include "server/services.h"
 
@@ -124,6 +125,18 @@ class ServiceSet {
                           const auto counts = jobs.counts();
                           return Samples{{"outcome=\"succeeded\"", double(counts.succeeded)},
                                          {"outcome=\"failed\"", double(counts.failed)}};
+                        });
+    metrics.AddCallback("process_resident_memory_bytes", "Resident memory of this process.",
+                        "gauge", [] {
+                          return Samples{{"", ReadProcessMemory().resident_bytes}};
+                        });
+    metrics.AddCallback("sightline_heap_bytes",
+                        "Heap memory handed out and not freed (in_use), and what the heap holds "
+                        "from the system for it (reserved).",
+                        "gauge", [] {
+                          const ProcessMemory memory = ReadProcessMemory();
+                          return Samples{{"state=\"in_use\"", memory.heap_in_use_bytes},
+                                         {"state=\"reserved\"", memory.heap_reserved_bytes}};
                         });
   }
 };

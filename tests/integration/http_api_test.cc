@@ -14,6 +14,7 @@
 #include <httplib.h>
 
 #include <csignal>
+#include <cstdlib>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -523,6 +524,14 @@ TEST_F(HttpApi, HealthReadinessAndMetrics) {
   has("sightline_model_cache_models 0\n");
   has("sightline_jobs_running 0\n");
   has("sightline_jobs_finished_total{outcome=\"succeeded\"} 0\n");
+  // Under ASan its own allocator serves malloc, so glibc's heap figures are
+  // near 0 there; the resident size is real in every build.
+  has("\nsightline_heap_bytes{state=\"in_use\"} ");
+  has("\nsightline_heap_bytes{state=\"reserved\"} ");
+  const std::string resident = "\nprocess_resident_memory_bytes ";
+  const size_t at = text.find(resident);
+  ASSERT_NE(at, std::string::npos) << text;
+  EXPECT_GT(std::strtod(text.c_str() + at + resident.size(), nullptr), 1e6);
 }
 
 TEST_F(HttpApi, ErrorsHaveTheGrpcCodeAndAJsonBody) {

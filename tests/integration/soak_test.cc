@@ -1,8 +1,9 @@
 // A bounded soak: SIGHTLINE_SOAK_SECONDS (default 120) of mixed traffic from
 // two threads against one server, over gRPC and HTTP/JSON, including
 // requests the server must refuse (too many objects, malformed JSON). Every
-// call must answer as expected, and the server's resident memory at the end
-// must be within 10 % of what it was after the warm-up: no leak per call.
+// call must answer as expected, and the heap the server holds when the
+// traffic stops must be within 10 % (+ 2 MB) of what it held when the
+// warm-up stopped: no leak per call.
 
 #include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
@@ -11,7 +12,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdlib>
-#include <fstream>
 #include <mutex>
 #include <sstream>
 #include <string>
@@ -32,26 +32,21 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// VmRSS of `pid` in kB; 0 if unreadable.
-long ResidentKb(pid_t pid) {
-  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
-  std::string key;
-  while (status >> key) {
-    if (key == "VmRSS:") {
-      long kb = 0;
-      status >> kb;
-      return kb;
-    }
-    status.ignore(1 << 16, '\n');
-  }
-  return 0;
-}
-
 std::chrono::seconds SoakDuration() {
   const char* value = std::getenv("SIGHTLINE_SOAK_SECONDS");
   const int seconds = value != nullptr ? std::atoi(value) : 120;
   return std::chrono::seconds(std::max(10, seconds));
 }
+
+// Heap bytes in use differ between two quiet moments by what buffers and
+// caches happen to hold (measured: up to 0.7 MB, either way, unrelated to
+// the number of calls); more than this is kept per call.
+constexpr long kSlackBytes = 2 << 20;
+
+struct Memory {
+  long heap_in_use = 0;
+  long resident = 0;
+};
 
 class Soak : public ServerTest {
  protected:
@@ -59,7 +54,12 @@ class Soak : public ServerTest {
     ServerTest::SetUp();
     if (HasFatalFailure()) return;
     StopServer();
+    // glibc's per-thread caches hold freed blocks its heap figures count as
+    // in use (up to ~200 kB per thread, depending on the last calls);
+    // without them the server's heap in use is what it really keeps.
+    setenv("GLIBC_TUNABLES", "glibc.malloc.tcache_count=0", 1);
     StartServer({"--http-listen", "127.0.0.1:0"});
+    unsetenv("GLIBC_TUNABLES");
     UploadExamples();
     for (const std::string category : {"breakfast_setting", "coffee_corner"}) {
       const v1::Job job = LearnAndWait(category, v1::TOPOLOGY_STRATEGY_STAR);
@@ -78,6 +78,28 @@ class Soak : public ServerTest {
     }
     for (auto& object : ExampleQuery("breakfast_partial")) *predict_.add_objects() = object;
     predict_.add_categories("breakfast_setting");
+  }
+
+  // The server's own account of its memory, from /metrics; 0 where missing.
+  // A call's last work may end just after its client has the answer, so the
+  // heap is the least of a few samples.
+  Memory ServerMemory() {
+    httplib::Client web("127.0.0.1", server().http_port());
+    Memory memory;
+    for (int sample = 0; sample < 3; ++sample) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      const auto answer = web.Get("/metrics");
+      if (!answer || answer->status != 200) return {};
+      auto value = [&](const std::string& series) -> long {
+        const size_t at = answer->body.find("\n" + series + ' ');
+        if (at == std::string::npos) return 0;
+        return long(std::strtod(answer->body.c_str() + at + series.size() + 2, nullptr));
+      };
+      const long heap = value("sightline_heap_bytes{state=\"in_use\"}");
+      memory.heap_in_use = sample == 0 ? heap : std::min(memory.heap_in_use, heap);
+      memory.resident = value("process_resident_memory_bytes");
+    }
+    return memory;
   }
 
   // One call of kind `i % 7` from thread `thread`; "" if it answered as
@@ -153,58 +175,73 @@ class Soak : public ServerTest {
 TEST_F(Soak, MixedTrafficFromTwoThreadsAnswersEveryCallAndKeepsMemoryFlat) {
   const auto duration = SoakDuration();
 #if defined(__SANITIZE_ADDRESS__) || SIGHTLINE_HAS_ASAN
-  // ASan holds freed memory in quarantine, so RSS says nothing here; the
-  // traffic still runs, briefly, for the sanitizers to watch.
+  // ASan holds freed memory in quarantine and keeps its own heap, so the
+  // figures say nothing here; the traffic still runs, briefly, for the
+  // sanitizers to watch.
   const auto run_for = std::min(duration, std::chrono::seconds(20));
   const bool check_memory = false;
 #else
   const auto run_for = duration;
   const bool check_memory = true;
 #endif
-  const auto start = Clock::now();
-  const auto warm = start + run_for / 5;
-  const auto end = start + run_for;
-
   std::mutex mutex;
   std::vector<std::string> failures;
   std::atomic<long> calls{0};
-  std::atomic<int> warmed{0};
-  long warm_kb = 0;
-  auto worker = [&](int thread) {
-    httplib::Client web("127.0.0.1", server().http_port());
-    web.set_read_timeout(60);
-    bool counted_warm = false;
-    for (long i = thread; Clock::now() < end; ++i) {
-      if (const std::string failure = Call(thread, i, web); !failure.empty()) {
-        std::lock_guard lock(mutex);
-        if (failures.size() < 10) failures.push_back(failure);
-      }
-      ++calls;
-      if (!counted_warm && Clock::now() >= warm) {
-        counted_warm = true;
-        if (++warmed == 2) warm_kb = ResidentKb(server().pid());  // both past warm-up
-      }
-    }
+  // Both threads send until `until`, then stop, so that what the server
+  // holds afterwards is what it keeps between calls.
+  auto traffic_until = [&](Clock::time_point until, long first) {
+    auto worker = [&](int thread) {
+      httplib::Client web("127.0.0.1", server().http_port());
+      web.set_read_timeout(60);
+      auto call = [&](long i) {
+        if (const std::string failure = Call(thread, i, web); !failure.empty()) {
+          std::lock_guard lock(mutex);
+          if (failures.size() < 10) failures.push_back(failure);
+        }
+        ++calls;
+      };
+      for (long i = first + thread; Clock::now() < until; i += 2) call(i);
+      // Buffers the server keeps are sized to the last calls: every phase
+      // ends with the same round.
+      for (long kind = 0; kind < 7; ++kind) call(kind);
+    };
+    std::thread a(worker, 0);
+    std::thread b(worker, 1);
+    a.join();
+    b.join();
   };
-  std::thread first(worker, 0);
-  std::thread second(worker, 1);
-  first.join();
-  second.join();
-  const long end_kb = ResidentKb(server().pid());
+  const auto start = Clock::now();
+  traffic_until(start + run_for / 5, 0);
+  const long warm_calls = calls.load();
+  const Memory warm = ServerMemory();
+  traffic_until(start + run_for, warm_calls);
+  const Memory end = ServerMemory();
 
   std::ostringstream all;
   for (const std::string& failure : failures) all << "\n  " << failure;
   EXPECT_TRUE(failures.empty()) << failures.size()
                                 << " unexpected answers (first 10):" << all.str();
-  EXPECT_GT(calls.load(), 100);
+  EXPECT_GT(calls.load() - warm_calls, 100);
   RecordProperty("calls", std::to_string(calls.load()));
-  RecordProperty("rss_after_warmup_kb", std::to_string(warm_kb));
-  RecordProperty("rss_at_end_kb", std::to_string(end_kb));
-  std::cout << "soak: " << calls.load() << " calls in " << run_for.count() << " s; server RSS "
-            << warm_kb << " kB after warm-up, " << end_kb << " kB at the end\n";
+  RecordProperty("heap_in_use_after_warmup", std::to_string(warm.heap_in_use));
+  RecordProperty("heap_in_use_at_end", std::to_string(end.heap_in_use));
+  RecordProperty("rss_after_warmup", std::to_string(warm.resident));
+  RecordProperty("rss_at_end", std::to_string(end.resident));
+  std::cout << "soak: " << calls.load() << " calls in " << run_for.count() << " s (" << warm_calls
+            << " in the warm-up); server heap in use " << warm.heap_in_use / 1024
+            << " kB after warm-up, " << end.heap_in_use / 1024 << " kB at the end; resident "
+            << warm.resident / 1024 << " kB, " << end.resident / 1024 << " kB\n";
   if (check_memory) {
-    ASSERT_GT(warm_kb, 0);
-    EXPECT_LE(end_kb, warm_kb * 11 / 10) << "the server's memory grew by more than 10 %";
+    ASSERT_GT(warm.heap_in_use, 0);
+    ASSERT_GT(warm.resident, 0);
+    // A leak of 100 bytes per call adds 2 MB over 20 000 calls (a 60 s soak
+    // on a loaded machine); what buffers and caches hold stays bounded.
+    EXPECT_LE(end.heap_in_use, warm.heap_in_use * 11 / 10 + kSlackBytes)
+        << "the server's heap grew: memory is kept per call";
+    // Resident memory also holds the arenas' high-water mark, which rises
+    // when calls happen to overlap, more so on a loaded machine; it is
+    // bounded only loosely, against a runaway (threads, buffers).
+    EXPECT_LE(end.resident, warm.resident * 3 / 2) << "the server's resident memory ran away";
   }
 }
 
