@@ -28,9 +28,14 @@
 #include "bench/bench_data.h"
 #include "core/learner.h"
 #include "core/scene_recognizer.h"
+#include "tests/support/benchmark_queries.h"
 
 namespace sightline::bench {
 namespace {
+
+using Query = testing::BenchmarkQuery;
+using testing::ReadCsv;
+using testing::ReadQueries;
 
 // Confidences this close count as equal. The peer's CSV prints six
 // significant digits (8/9 as 0.888889), so a tighter tolerance would count
@@ -38,14 +43,6 @@ namespace {
 constexpr double kTie = 1e-6;
 const std::vector<std::string> kVariants = {"clean", "noise_small", "noise_large", "drop1",
                                             "drop_half"};
-
-struct Query {
-  int id = 0;
-  std::string pattern;  // the category the query was made from
-  std::string variant;
-  int base_set_id = 0;
-  std::vector<core::ObjectObservation> objects;
-};
 
 // One query's answer; the peer's comes from its CSV, ours from running.
 struct Answer {
@@ -66,62 +63,6 @@ double ThreadCpuMs() {
   timespec now{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
   return 1e3 * static_cast<double>(now.tv_sec) + 1e-6 * static_cast<double>(now.tv_nsec);
-}
-
-std::vector<std::string> SplitCsvLine(const std::string& line) {
-  std::vector<std::string> fields;
-  std::stringstream in(line);
-  std::string field;
-  while (std::getline(in, field, ',')) fields.push_back(field);
-  if (!line.empty() && line.back() == ',') fields.emplace_back();
-  return fields;
-}
-
-// Rows of a CSV file as maps from header name to field.
-std::vector<std::map<std::string, std::string>> ReadCsv(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw std::runtime_error("cannot read " + file.string());
-  std::string line;
-  std::getline(in, line);
-  const std::vector<std::string> header = SplitCsvLine(line);
-  std::vector<std::map<std::string, std::string>> rows;
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    const std::vector<std::string> fields = SplitCsvLine(line);
-    if (fields.size() != header.size()) {
-      throw std::runtime_error(file.string() + ": row " + std::to_string(rows.size() + 1) +
-                               " has " + std::to_string(fields.size()) + " fields, header " +
-                               std::to_string(header.size()));
-    }
-    auto& row = rows.emplace_back();
-    for (size_t i = 0; i < header.size(); ++i) row[header[i]] = fields[i];
-  }
-  return rows;
-}
-
-// queries_*.csv: one row per object, rows of a query consecutive.
-std::vector<Query> ReadQueries(const std::filesystem::path& file) {
-  std::vector<Query> queries;
-  for (const auto& row : ReadCsv(file)) {
-    const int id = std::stoi(row.at("query_id"));
-    if (queries.empty() || queries.back().id != id) {
-      Query& query = queries.emplace_back();
-      query.id = id;
-      query.pattern = row.at("pattern");
-      query.variant = row.at("variant");
-      query.base_set_id = std::stoi(row.at("base_set_id"));
-    }
-    core::ObjectObservation object;
-    object.type = row.at("type");
-    object.id = row.at("observedId");
-    const Eigen::Vector3d position(std::stod(row.at("px")), std::stod(row.at("py")),
-                                   std::stod(row.at("pz")));
-    const Eigen::Quaterniond orientation(std::stod(row.at("qw")), std::stod(row.at("qx")),
-                                         std::stod(row.at("qy")), std::stod(row.at("qz")));
-    object.pose = core::MakePose(position, orientation);
-    queries.back().objects.push_back(std::move(object));
-  }
-  return queries;
 }
 
 // peer_results_*.csv by query id.

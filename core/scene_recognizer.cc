@@ -239,10 +239,10 @@ SceneRecognizer::SceneRecognizer(SceneModel model) : model_(std::move(model)) {
 class SceneRecognizer::Evaluation {
  public:
   Evaluation(const SceneRecognizer& recognizer, const std::vector<ObjectObservation>& objects,
-             const RecognitionParameters& parameters, bool single_best, double min_confidence)
+             const RecognitionParameters& parameters, bool single_best, double least_root_weight)
       : recognizer_(recognizer),
         single_best_(single_best),
-        min_confidence_(min_confidence),
+        least_root_weight_(least_root_weight),
         objects_(objects),
         bin_size_(parameters.bin_size),
         radius2_(0.75 * parameters.bin_size * parameters.bin_size),
@@ -558,10 +558,7 @@ class SceneRecognizer::Evaluation {
       });
     }
     // Root bins that cannot reach the least confidence asked for need no look.
-    double best_so_far = best_only
-                             ? std::max(0.0, LeastSlotsFor(ism.slots_of_object, min_confidence_) -
-                                                 2 * kWeightEpsilon)
-                             : 0.0;
+    double best_so_far = best_only ? std::max(0.0, least_root_weight_ - 2 * kWeightEpsilon) : 0.0;
 
     std::vector<int> produced;
     std::vector<int> assignment(n_members);
@@ -748,7 +745,7 @@ class SceneRecognizer::Evaluation {
 
   const SceneRecognizer& recognizer_;
   const bool single_best_;
-  const double min_confidence_;
+  const double least_root_weight_;
   const std::vector<ObjectObservation>& objects_;
   const double bin_size_;
   const double radius2_;
@@ -763,6 +760,20 @@ class SceneRecognizer::Evaluation {
   mutable long long work_ = 0;  // counted in const helpers too
 };
 
+std::map<int, int> SceneRecognizer::JudgedSlots(int ism, const std::vector<bool>& seen) const {
+  std::map<int, int> slots;
+  for (const auto& [object, count] : isms_[ism].slots_of_object) slots[object] = 0;
+  const bool judges = seen[model_.isms[ism].reference_object];
+  for (const Member& member : isms_[ism].members) {
+    if (member.sub_ism >= 0) {
+      for (const auto& [object, count] : JudgedSlots(member.sub_ism, seen)) slots[object] += count;
+    } else if (judges) {
+      ++slots[member.object];
+    }
+  }
+  return slots;
+}
+
 std::vector<SceneInstance> SceneRecognizer::Recognize(const std::vector<ObjectObservation>& objects,
                                                       const RecognitionOptions& options) const {
   long long work = 0;
@@ -773,40 +784,76 @@ std::vector<SceneInstance> SceneRecognizer::Recognize(const std::vector<ObjectOb
                                                       const RecognitionOptions& options,
                                                       long long& work) const {
   if (isms_.empty()) return {};
+  std::vector<bool> seen(model_.objects.size(), false);
+  for (size_t o = 0; o < model_.objects.size(); ++o) {
+    seen[o] = std::any_of(objects.begin(), objects.end(), [&](const ObjectObservation& input) {
+      return input.type == model_.objects[o].type && IdMatches(model_.objects[o].id, input.id);
+    });
+  }
+  std::vector<std::optional<std::map<int, int>>> judged_of(isms_.size());
+  auto judged = [&](int ism) -> const std::map<int, int>& {
+    if (!judged_of[ism]) judged_of[ism] = JudgedSlots(ism, seen);
+    return *judged_of[ism];
+  };
+  // A result needs at least these leaf slots to reach min_confidence: an
+  // object judged by presence alone costs one.
+  std::map<int, int> root_slots = judged(0);
+  for (auto& [object, count] : root_slots) count = std::max(count, 1);
   Evaluation evaluation(*this, objects, options.parameters.value_or(model_.parameters),
-                        options.max_instances == 1, options.min_confidence);
+                        options.max_instances == 1,
+                        LeastSlotsFor(root_slots, options.min_confidence));
   std::vector<int> roots = evaluation.Run();
   work += evaluation.work();
 
-  // Leaf slots explained per object, counted through the sub-scenes used.
-  std::function<void(int, std::map<int, int>&)> explain = [&](int r,
-                                                              std::map<int, int>& explained) {
+  // Leaf slots explained per object, through the sub-scenes used: in all
+  // ISMs, and in those that judge (whose reference object was seen).
+  struct Explained {
+    std::map<int, int> anywhere;
+    std::map<int, int> judged;
+  };
+  std::function<void(int, Explained&)> explain = [&](int r, Explained& explained) {
     const IsmResult& result = evaluation.result(r);
     const CompiledIsm& ism = isms_[result.ism];
+    const bool judges = seen[model_.isms[result.ism].reference_object];
     for (size_t m = 0; m < ism.members.size(); ++m) {
       if (result.assignment[m] < 0) continue;
       const WorkItem& item = evaluation.item(result.assignment[m]);
       if (item.result >= 0) {
         explain(item.result, explained);
       } else {
-        ++explained[ism.members[m].object];
+        ++explained.anywhere[ism.members[m].object];
+        if (judges) ++explained.judged[ism.members[m].object];
       }
     }
   };
+  // The mean over the subtree's objects of each one's share of its judged
+  // slots explained. An ISM whose reference object is not among the input
+  // has its members placed around a guess of where the reference would be,
+  // up to the tolerance off; a correctly placed member may miss it, and no
+  // seen object is judged there, so its slots neither count nor cost. An
+  // object with no judged slot counts if any ISM explains it. A correctly
+  // placed subset of the objects then has exactly their share of the
+  // objects as confidence, whatever the topology; with every object
+  // present, every slot is judged.
   std::map<int, double> confidence_of;
   auto confidence = [&](int r) {
     auto known = confidence_of.find(r);
     if (known != confidence_of.end()) return known->second;
-    std::map<int, int> explained;
+    Explained explained;
     explain(r, explained);
-    const std::map<int, int>& slots = isms_[evaluation.result(r).ism].slots_of_object;
+    const int ism = evaluation.result(r).ism;
     double sum = 0.0;
-    for (const auto& [object, count] : slots) {
-      auto e = explained.find(object);
-      if (e != explained.end()) sum += static_cast<double>(e->second) / count;
+    for (const auto& [object, count] : judged(ism)) {
+      if (count > 0) {
+        auto e = explained.judged.find(object);
+        if (e != explained.judged.end()) sum += static_cast<double>(e->second) / count;
+      } else if (explained.anywhere.count(object) > 0) {
+        sum += 1.0;
+      }
     }
-    const double value =
-        std::clamp(sum / static_cast<double>(std::max<size_t>(1, slots.size())), 0.0, 1.0);
+    const double value = std::clamp(
+        sum / static_cast<double>(std::max<size_t>(1, isms_[ism].slots_of_object.size())), 0.0,
+        1.0);
     confidence_of.emplace(r, value);
     return value;
   };

@@ -11,6 +11,7 @@
 #include "core/topology_selection/constructive_start.h"
 #include "core/topology_selection/pair_recognizers.h"
 #include "core/topology_selection/topology_selection.h"
+#include "tests/support/benchmark_queries.h"
 #include "tests/support/real_data.h"
 #include "tests/support/scene_data.h"
 
@@ -103,6 +104,57 @@ TEST_P(OptimizedOnRealData, FewFalsePositivesAndNegativesAndConverged) {
     EXPECT_TRUE(pairs.AcceptsAll(valid.objects, 0.99)) << "a valid configuration";
   for (const TestConfiguration& invalid : test_set.invalid)
     EXPECT_FALSE(pairs.AcceptsAll(invalid.objects, 0.99)) << "an invalid configuration";
+  // The original's drop queries of this category (story_1's): a correctly
+  // placed subset has the share of the objects present as confidence, and
+  // exactly the dropped objects missing. Except where a symmetric object's
+  // every ISM lacks its reference: its spin cannot say where the reference
+  // would be, so nothing present places it.
+  const SceneModel& model = learned.model();
+  const SceneRecognizer recognizer(model);
+  int drop_queries = 0;
+  int unplaceable = 0;
+  for (const char* file : {"queries_story1.csv", "queries_gedeck.csv"}) {
+    if (c.file != "story_1.json") break;
+    for (const testing::BenchmarkQuery& query : testing::ReadQueries(dir / "benchmarks" / file)) {
+      if (query.pattern != name || !query.variant.starts_with("drop")) continue;
+      ++drop_queries;
+      std::vector<bool> present(model.objects.size(), false);
+      for (const ObjectObservation& o : query.objects) {
+        for (size_t m = 0; m < model.objects.size(); ++m) {
+          if (model.objects[m].type == o.type && model.objects[m].id == o.id) present[m] = true;
+        }
+      }
+      size_t placeable = 0;
+      for (size_t m = 0; m < model.objects.size(); ++m) {
+        const bool placed_by_a_reference =
+            std::any_of(model.isms.begin(), model.isms.end(), [&](const Ism& ism) {
+              return present[ism.reference_object] &&
+                     std::any_of(ism.members.begin(), ism.members.end(), [&](const IsmMember& e) {
+                       return !e.is_sub_scene() && e.object == static_cast<int>(m);
+                     });
+            });
+        if (present[m] &&
+            (model.objects[m].symmetry.symmetry == Symmetry::kNone || placed_by_a_reference))
+          ++placeable;
+      }
+      if (placeable < query.objects.size()) ++unplaceable;
+      const auto instances = recognizer.Recognize(query.objects);
+      ASSERT_FALSE(instances.empty()) << file << " query " << query.id;
+      const SceneInstance& best = instances[0];
+      EXPECT_NEAR(
+          best.confidence,
+          static_cast<double>(best.matched.size()) / static_cast<double>(model.objects.size()),
+          1e-9)
+          << file << " query " << query.id;
+      EXPECT_GE(best.matched.size(), placeable) << file << " query " << query.id;
+      EXPECT_EQ(best.matched.size() + best.missing.size(), model.objects.size());
+    }
+  }
+  if (c.file == "story_1.json") {
+    EXPECT_GT(drop_queries, 0);
+  }
+  RecordProperty("drop_queries", drop_queries);
+  RecordProperty("drop_queries_with_an_unplaceable_object", unplaceable);
   RecordProperty("third_set_false_positives", chosen.false_positives);
   RecordProperty("third_set_false_negatives", chosen.false_negatives);
   RecordProperty("work_share_of_complete",

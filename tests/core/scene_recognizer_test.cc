@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <numbers>
+#include <random>
 #include <thread>
 
 #include "core/learner.h"
@@ -92,6 +93,69 @@ TEST(SceneRecognizer, ACorrectlyPlacedSubsetScoresTheShareOfObjectsPresentInEver
       }
     }
   }
+}
+
+// The same where the demonstrations vary and the arrangements are new: an
+// ISM whose reference object is missing places its members around one
+// vote's guess of the reference, up to the tolerance off, so a correctly
+// placed member can miss it; such an ISM judges no object, and its slots
+// neither count nor cost. (On the recordings a slot was lost so on 55 % of
+// the original's gedeck drop_half queries: OptimizedOnRealData checks
+// those.)
+// kLayout with each object moved up to `jitter` and turned up to `degrees`
+// about the vertical.
+std::vector<Snapshot> Varied(int count, double jitter, double degrees, unsigned seed) {
+  std::vector<Snapshot> snapshots = Jittered(kLayout, count, jitter, seed);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> turn(-degrees, degrees);
+  for (Snapshot& snapshot : snapshots) {
+    for (ObjectObservation& o : snapshot.objects) {
+      o.pose.linear() =
+          Eigen::AngleAxisd(turn(rng) * std::numbers::pi / 180.0, Eigen::Vector3d::UnitZ())
+              .toRotationMatrix() *
+          o.pose.linear();
+    }
+  }
+  return snapshots;
+}
+
+TEST(SceneRecognizer, ASubsetOfAVaryingArrangementScoresItsShareInEveryTopology) {
+  const std::vector<Snapshot> demonstrations = Varied(20, 0.03, 12, 3);
+  std::vector<SceneRecognizer> recognizers;
+  for (auto strategy : {TopologyStrategy::kComplete, TopologyStrategy::kExplicit}) {
+    LearnOptions options;
+    options.strategy = strategy;
+    options.relations = {{{"Fork", "1"}, {"Plate", "1"}},
+                         {{"Plate", "1"}, {"Knife", "1"}},
+                         {{"Knife", "1"}, {"Cup", "1"}}};
+    LearnResult learned = Learn("setting", demonstrations, options);
+    ASSERT_TRUE(learned.ok());
+    recognizers.emplace_back(std::move(learned.model()));
+  }
+  // Arrangements the demonstrations did not hold, each accepted in full.
+  const std::vector<Snapshot> arrangements = Varied(40, 0.03, 12, 9);
+  int judged = 0;
+  for (const SceneRecognizer& recognizer : recognizers) {
+    SCOPED_TRACE(std::to_string(recognizer.model().isms.size()) + " ISMs");
+    for (size_t t = 0; t < arrangements.size(); ++t) {
+      const auto& full = arrangements[t].objects;
+      if (Best(recognizer, full) < 1.0) continue;
+      ++judged;
+      for (unsigned subset = 1; subset < (1u << full.size()); ++subset) {
+        std::vector<ObjectObservation> present;
+        for (size_t i = 0; i < full.size(); ++i) {
+          if (subset >> i & 1) present.push_back(full[i]);
+        }
+        const auto instances = recognizer.Recognize(present);
+        ASSERT_FALSE(instances.empty());
+        EXPECT_NEAR(instances[0].confidence, static_cast<double>(present.size()) / full.size(),
+                    1e-12)
+            << "arrangement " << t << " subset " << subset;
+        EXPECT_EQ(instances[0].missing.size(), full.size() - present.size());
+      }
+    }
+  }
+  EXPECT_GT(judged, 20);
 }
 
 // Where the reference object was seen, every member is judged against it,
