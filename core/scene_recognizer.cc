@@ -658,10 +658,10 @@ class SceneRecognizer::Evaluation {
           if (have_best && best.weight >= bin_bound[b] - kWeightEpsilon)
             break;  // nothing can do better
         }
+        if (!have_best || (floating && best.weight <= anchored_best + kWeightEpsilon)) continue;
         // A missing root reference is predicted where the found members
         // agree it stands, not where the first vote of the bin guessed.
-        if (have_best && floating && ism_index == 0) best.pose = Refined(ism, best);
-        if (!have_best || (floating && best.weight <= anchored_best + kWeightEpsilon)) continue;
+        if (floating && ism_index == 0) best.pose = Refined(ism, best);
         best_so_far = std::max(best_so_far, best.weight);
         if (!floating) anchored_best = std::max(anchored_best, best.weight);
         // The hypothesis is one vote's guess of where the reference is; when
