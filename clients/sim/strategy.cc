@@ -53,4 +53,16 @@ void NoteBest(ViewRecord& record, const std::vector<v1::SceneInstance>& instance
   }
 }
 
+bool JudgeView(Episode& episode, ViewRecord& record, ServerClient& client, const SearchGoal& goal,
+               Judgement& judgement, EpisodeResult& result) {
+  if (record.new_objects > 0)
+    judgement = RecognizeAndJudge(client, goal, episode.FoundObservations());
+  NoteBest(record, judgement.best);
+  episode.Publish();
+  if (!judgement.done) return false;
+  result.complete = true;
+  result.stop_reason = "sought scenes complete";
+  return true;
+}
+
 }  // namespace sightline::sim

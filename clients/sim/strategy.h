@@ -43,4 +43,11 @@ v1::CameraModel CameraMessage(const Environment& env, const std::vector<std::str
 // Sets the record's best scene from instances (the most confident one).
 void NoteBest(ViewRecord& record, const std::vector<v1::SceneInstance>& instances);
 
+// What an uninformed strategy does after each view: recognizes again if the
+// view saw something new (`judgement` keeps the last answer), notes the best
+// scene, publishes the picture. True when the sought scenes are complete;
+// `result` then says so.
+bool JudgeView(Episode& episode, ViewRecord& record, ServerClient& client, const SearchGoal& goal,
+               Judgement& judgement, EpisodeResult& result);
+
 }  // namespace sightline::sim

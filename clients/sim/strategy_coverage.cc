@@ -1,7 +1,5 @@
 #include "clients/sim/strategy_coverage.h"
 
-#include <algorithm>
-
 namespace sightline::sim {
 
 EpisodeResult RunCoverage(Episode& episode, ServerClient& client, const SearchGoal& goal,
@@ -20,16 +18,7 @@ EpisodeResult RunCoverage(Episode& episode, ServerClient& client, const SearchGo
       break;
     }
     ViewRecord& record = episode.TakeView(*target, goal.types, "coverage");
-    // Recognition only changes when something new was seen.
-    if (record.new_objects > 0)
-      judgement = RecognizeAndJudge(client, goal, episode.FoundObservations());
-    NoteBest(record, judgement.best);
-    episode.Publish();
-    if (judgement.done) {
-      result.complete = true;
-      result.stop_reason = "sought scenes complete";
-      break;
-    }
+    if (JudgeView(episode, record, client, goal, judgement, result)) break;
   }
   result.best = judgement.best;
   result.complete_categories = judgement.complete;

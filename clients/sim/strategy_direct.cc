@@ -26,15 +26,7 @@ EpisodeResult RunDirect(Episode& episode, ServerClient& client, const SearchGoal
     // proposed again.
     plan.Cover(record.reachable ? record.T_world_camera : ToIsometry(next.view().camera_pose()),
                record.index);
-    if (record.new_objects > 0)
-      judgement = RecognizeAndJudge(client, goal, episode.FoundObservations());
-    NoteBest(record, judgement.best);
-    episode.Publish();
-    if (judgement.done) {
-      result.complete = true;
-      result.stop_reason = "sought scenes complete";
-      break;
-    }
+    if (JudgeView(episode, record, client, goal, judgement, result)) break;
   }
   result.best = judgement.best;
   result.complete_categories = judgement.complete;
