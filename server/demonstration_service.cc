@@ -45,7 +45,12 @@ grpc::Status DemonstrationService::UploadDemonstration(
     int message = 1;
     while (reader->Read(&part)) {
       stream->Touch();
-      if (auto s = call.budget.Check(); !s.ok()) return s;
+      if (auto s = call.budget.Check(); !s.ok()) {
+        // The guard marks a stream it ends before cancelling it: a cancel
+        // seen here may be the guard's, not the client's.
+        if (auto ended = ended_by_server()) return *ended;
+        return s;
+      }
       const std::string where = "message " + std::to_string(message++);
       if (!part.has_batch()) {
         return {grpc::StatusCode::INVALID_ARGUMENT, "header: " + where + " repeats the header"};
