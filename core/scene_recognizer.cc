@@ -611,6 +611,7 @@ class SceneRecognizer::Evaluation {
       return weight;
     };
     double anchored_best = 0.0;
+    std::vector<int> snapped;  // reference objects hypotheses of a bin were snapped to
     for (const bool floating : {false, true}) {
       for (int b : bin_order) {
         if (best_only && bin_bound[b] <= best_so_far + kWeightEpsilon) break;
@@ -619,6 +620,7 @@ class SceneRecognizer::Evaluation {
         best.ism = ism_index;
         bool have_best = false;
         const Eigen::Isometry3d* previous = nullptr;
+        snapped.clear();
         for (int v : bins[b].votes) {
           const Vote& origin = votes[v];
           const int seen = supporting(v);
@@ -639,6 +641,11 @@ class SceneRecognizer::Evaluation {
           if (origin.member != ism.self_member && seen >= 0) {
             // An asymmetric reference casts its own vote, judged there.
             if (!IsSymmetric(ism.reference_symmetry)) continue;
+            // Members are judged turned to fit about what the reference
+            // cannot show, so every vote snapped to the same reference
+            // object gives the same assignment: the first stands for all.
+            if (std::find(snapped.begin(), snapped.end(), seen) != snapped.end()) continue;
+            snapped.push_back(seen);
             hypothesis = SnapToObject(origin.pose, items_[seen].pose, ism.reference_symmetry);
             first = ism.self_member;
             first_item = seen;
