@@ -1,10 +1,12 @@
 #include "core/topology_selection/topology_selection.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <random>
 
+#include "core/heuristic_trainer.h"
 #include "core/topology_selection/constructive_start.h"
 #include "core/topology_selection/pair_recognizers.h"
 
@@ -133,6 +135,23 @@ SelectionResult SelectTopology(const std::string& category, const Tracks& tracks
   }
   std::mt19937_64 rng(options.seed);
   if (options.start == StartTopology::kConstructive) {
+    // The heuristic trainer's spanning tree costs one clustering pass and
+    // one evaluation; where groups of objects move together it is already
+    // near the optimum (synthetic scenes: no false positive with n - 1
+    // relations), which the search would otherwise climb to for minutes.
+    const RelationTopology heuristic = HeuristicTopology(tracks);
+    const bool in_universe = std::all_of(
+        heuristic.relations().begin(), heuristic.relations().end(), [&](const Relation& r) {
+          return std::find(universe.relations.begin(), universe.relations.end(), r) !=
+                 universe.relations.end();
+        });
+    if (in_universe && heuristic.IsConnected()) {
+      if (const double c = objective.Cost(heuristic, start_cost).value_or(kInfinity);
+          c < start_cost) {
+        start = heuristic;
+        start_cost = c;
+      }
+    }
     // Along the sequence the cost falls with the false positives, then
     // rises with the effort: stop once it has risen a few steps running.
     constexpr int kRisesToStop = 3;
