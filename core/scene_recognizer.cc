@@ -767,18 +767,23 @@ class SceneRecognizer::Evaluation {
   mutable long long work_ = 0;  // counted in const helpers too
 };
 
-std::map<int, int> SceneRecognizer::JudgedSlots(int ism, const std::vector<bool>& seen) const {
-  std::map<int, int> slots;
-  for (const auto& [object, count] : isms_[ism].slots_of_object) slots[object] = 0;
-  const bool judges = seen[model_.isms[ism].reference_object];
-  for (const Member& member : isms_[ism].members) {
-    if (member.sub_ism >= 0) {
-      for (const auto& [object, count] : JudgedSlots(member.sub_ism, seen)) slots[object] += count;
-    } else if (judges) {
-      ++slots[member.object];
+std::vector<std::map<int, int>> SceneRecognizer::JudgedSlots(const std::vector<bool>& seen) const {
+  std::vector<std::map<int, int>> judged(isms_.size());
+  // Children come after their parents: walking backwards, a child's counts
+  // are ready when its parent needs them.
+  for (int i = static_cast<int>(isms_.size()) - 1; i >= 0; --i) {
+    std::map<int, int>& slots = judged[i];
+    for (const auto& [object, count] : isms_[i].slots_of_object) slots[object] = 0;
+    const bool judges = seen[model_.isms[i].reference_object];
+    for (const Member& member : isms_[i].members) {
+      if (member.sub_ism >= 0) {
+        for (const auto& [object, count] : judged[member.sub_ism]) slots[object] += count;
+      } else if (judges) {
+        ++slots[member.object];
+      }
     }
   }
-  return slots;
+  return judged;
 }
 
 std::vector<SceneInstance> SceneRecognizer::Recognize(const std::vector<ObjectObservation>& objects,
@@ -797,14 +802,10 @@ std::vector<SceneInstance> SceneRecognizer::Recognize(const std::vector<ObjectOb
       return input.type == model_.objects[o].type && IdMatches(model_.objects[o].id, input.id);
     });
   }
-  std::vector<std::optional<std::map<int, int>>> judged_of(isms_.size());
-  auto judged = [&](int ism) -> const std::map<int, int>& {
-    if (!judged_of[ism]) judged_of[ism] = JudgedSlots(ism, seen);
-    return *judged_of[ism];
-  };
+  const std::vector<std::map<int, int>> judged = JudgedSlots(seen);
   // A result needs at least these leaf slots to reach min_confidence: an
   // object judged by presence alone costs one.
-  std::map<int, int> root_slots = judged(0);
+  std::map<int, int> root_slots = judged[0];
   for (auto& [object, count] : root_slots) count = std::max(count, 1);
   Evaluation evaluation(*this, objects, options.parameters.value_or(model_.parameters),
                         options.max_instances == 1,
@@ -850,7 +851,7 @@ std::vector<SceneInstance> SceneRecognizer::Recognize(const std::vector<ObjectOb
     explain(r, explained);
     const int ism = evaluation.result(r).ism;
     double sum = 0.0;
-    for (const auto& [object, count] : judged(ism)) {
+    for (const auto& [object, count] : judged[ism]) {
       if (count > 0) {
         auto e = explained.judged.find(object);
         if (e != explained.judged.end()) sum += static_cast<double>(e->second) / count;

@@ -95,10 +95,10 @@ class SceneRecognizer {
   };
   class Evaluation;
 
-  // Per object of ISM `ism`'s subtree, its leaf slots in ISMs whose
-  // reference object the input holds (`seen`, per model object); 0 for
-  // an object with none.
-  std::map<int, int> JudgedSlots(int ism, const std::vector<bool>& seen) const;
+  // Per ISM, per object of its subtree: the object's leaf slots in ISMs
+  // whose reference object the input holds (`seen`, per model object); 0
+  // for an object with none.
+  std::vector<std::map<int, int>> JudgedSlots(const std::vector<bool>& seen) const;
 
   SceneModel model_;
   std::vector<CompiledIsm> isms_;
