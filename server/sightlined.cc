@@ -128,16 +128,16 @@ class ServiceSet {
                         });
     metrics.AddCallback("process_resident_memory_bytes", "Resident memory of this process.",
                         "gauge", [] {
-                          return Samples{{"", ReadProcessMemory().resident_bytes}};
+                          return Samples{{"", ResidentBytes()}};
                         });
-    metrics.AddCallback("sightline_heap_bytes",
-                        "Heap memory handed out and not freed (in_use), and what the heap holds "
-                        "from the system for it (reserved).",
-                        "gauge", [] {
-                          const ProcessMemory memory = ReadProcessMemory();
-                          return Samples{{"state=\"in_use\"", memory.heap_in_use_bytes},
-                                         {"state=\"reserved\"", memory.heap_reserved_bytes}};
-                        });
+    metrics.AddCallback(
+        "sightline_heap_bytes",
+        "Heap memory handed out and not freed (in_use), and what the heap holds "
+        "from the system for it (reserved).",
+        "gauge", [] {
+          const HeapBytes heap = ReadHeapBytes();
+          return Samples{{"state=\"in_use\"", heap.in_use}, {"state=\"reserved\"", heap.reserved}};
+        });
   }
 };
 

@@ -39,7 +39,7 @@ std::chrono::seconds SoakDuration() {
 }
 
 // Heap bytes in use differ between two quiet moments by what buffers and
-// caches happen to hold (measured: up to 0.7 MB, either way, unrelated to
+// caches happen to hold (measured: up to 1.5 MB, either way, unrelated to
 // the number of calls); more than this is kept per call.
 constexpr long kSlackBytes = 2 << 20;
 
