@@ -22,6 +22,16 @@ constexpr int kDefaultPoseBudget = core::SearchStepOptions{}.pose_budget;
 constexpr int kMaxAttempts = 8;  // writes lost to concurrent calls
 constexpr int64_t kSweepEveryS = 60;
 
+// The direct search's hypotheses over `furniture` (the map's occupied cells
+// when none), those no view can cover marked so.
+std::shared_ptr<const std::vector<core::DirectHypothesis>> MarkedHypotheses(
+    const core::OccupancyMap& map, const std::vector<core::SupportBox>& furniture,
+    const core::DirectSearchOptions& options, const core::CameraModel& camera) {
+  std::vector<core::DirectHypothesis> hypotheses = core::DirectHypotheses(map, furniture, options);
+  core::MarkReachable(hypotheses, map, camera, options);
+  return std::make_shared<const std::vector<core::DirectHypothesis>>(std::move(hypotheses));
+}
+
 int64_t NowSeconds() {
   return std::chrono::duration_cast<std::chrono::seconds>(
              std::chrono::system_clock::now().time_since_epoch())
@@ -190,9 +200,7 @@ std::shared_ptr<const std::vector<core::DirectHypothesis>> SearchService::Direct
     if (const auto it = direct_.find(key); it != direct_.end()) return it->second;
   }
   // Without the robot's furniture the map's occupied cells are the surfaces.
-  std::vector<core::DirectHypothesis> marked = core::DirectHypotheses(environment.map, {}, options);
-  core::MarkReachable(marked, environment.map, camera, options);
-  auto hypotheses = std::make_shared<const std::vector<core::DirectHypothesis>>(std::move(marked));
+  auto hypotheses = MarkedHypotheses(environment.map, {}, options, camera);
   std::lock_guard lock(direct_mutex_);
   constexpr std::size_t kMaxCached = 32;  // environments × robot kinds in use
   if (direct_.size() >= kMaxCached) direct_.clear();
@@ -363,16 +371,11 @@ grpc::Status SearchService::NextView(grpc::ServerContext* context,
         const core::CameraModel camera = DirectCamera(session.camera(), types);
         // Hypotheses on the robot's furniture are its session's own; those over
         // the map are shared by every session on the environment.
-        std::shared_ptr<const std::vector<core::DirectHypothesis>> hypotheses;
-        if (session.furniture().empty()) {
-          hypotheses = DirectHypotheses(session.namespace_(), **environment, options, camera);
-        } else {
-          std::vector<core::DirectHypothesis> marked = core::DirectHypotheses(
-              (*environment)->map, convert::ToCore(session.furniture()), options);
-          core::MarkReachable(marked, (*environment)->map, camera, options);
-          hypotheses =
-              std::make_shared<const std::vector<core::DirectHypothesis>>(std::move(marked));
-        }
+        const auto hypotheses =
+            session.furniture().empty()
+                ? DirectHypotheses(session.namespace_(), **environment, options, camera)
+                : MarkedHypotheses((*environment)->map, convert::ToCore(session.furniture()),
+                                   options, camera);
         return PlanDirectView(**environment, *hypotheses, types, session.robot(),
                               session.robot_model(), session.camera(), session.searched_views(),
                               session.parameters(), c_.nbv_threads, direct_progress);
