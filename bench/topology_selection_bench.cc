@@ -150,6 +150,8 @@ void RunCategory(const Category& category, const Settings& settings, std::ofstre
     if (name == "default") {
       core::LearnOptions learn;
       learn.symmetries = category.symmetries;
+      // What the server gives a learning job: --selection-threads, one per core.
+      learn.selection.evaluator.threads = settings.threads;
       const auto start = std::chrono::steady_clock::now();
       const core::LearnResult learned = core::Learn(category.name, category.snapshots, learn);
       const double learning_s = Seconds(start);

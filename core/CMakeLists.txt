@@ -12,6 +12,7 @@ add_library(sightline_core
   next_best_view/robot_model.cc
   next_best_view/sphere_samples.cc
   next_best_view/view_rater.cc
+  parallel_for.cc
   pose_prediction/pose_predictor.cc
   relation_topology.cc
   scene_model.cc

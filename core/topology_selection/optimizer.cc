@@ -1,5 +1,6 @@
 #include "core/topology_selection/optimizer.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -52,6 +53,8 @@ class Search {
     }
     Record();
   }
+
+  double MinGain() { return std::isinf(current_cost_) ? 0.0 : objective_.MinGain(current_); }
 
   std::vector<RelationTopology> Neighbours() {
     return SampleNeighbours(Successors(current_, universe_), options_.max_neighbours, rng_);
@@ -113,31 +116,38 @@ class Search {
   std::string termination_;
 };
 
-// Moves to the best sampled neighbour while it is strictly better; when
-// the sample holds none, to the best of all neighbours.
+// Moves to the best sampled neighbour while it is better by the
+// objective's least gain; when the sample holds none, to the first of all
+// neighbours, in random order, that is: most of a large neighbourhood's
+// evaluations go into the pass that shows there is no way on.
 OptimizationResult HillClimb(Search& search) {
   while (true) {
-    bool moved = false;
-    for (bool exhaustive : {false, true}) {
-      std::optional<RelationTopology> best;
-      double best_cost = kInfinity;
-      for (RelationTopology& neighbour :
-           exhaustive ? search.AllNeighbours() : search.Neighbours()) {
-        const std::optional<double> cost =
-            search.Cost(neighbour, std::min(best_cost, search.current_cost()));
-        if (search.stopped()) return search.Finish("");
-        if (cost && (!best || *cost < best_cost)) {
-          best = std::move(neighbour);
-          best_cost = *cost;
-        }
-      }
-      if (best && best_cost < search.current_cost()) {
-        search.Move(std::move(*best), best_cost);
-        moved = true;
-        break;
+    const double good_enough = search.current_cost() - search.MinGain();
+    std::optional<RelationTopology> best;
+    double best_cost = kInfinity;
+    for (RelationTopology& neighbour : search.Neighbours()) {
+      const std::optional<double> cost = search.Cost(neighbour, std::min(best_cost, good_enough));
+      if (search.stopped()) return search.Finish("");
+      if (cost && *cost < best_cost) {
+        best = std::move(neighbour);
+        best_cost = *cost;
       }
     }
-    if (!moved) return search.Finish("converged");
+    if (!best || best_cost >= good_enough) {
+      std::vector<RelationTopology> all = search.AllNeighbours();
+      std::shuffle(all.begin(), all.end(), search.rng());
+      for (RelationTopology& neighbour : all) {
+        const std::optional<double> cost = search.Cost(neighbour, good_enough);
+        if (search.stopped()) return search.Finish("");
+        if (cost && *cost < good_enough) {
+          best = std::move(neighbour);
+          best_cost = *cost;
+          break;
+        }
+      }
+    }
+    if (!best || best_cost >= good_enough) return search.Finish("converged");
+    search.Move(std::move(*best), best_cost);
   }
 }
 

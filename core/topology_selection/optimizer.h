@@ -27,6 +27,9 @@ class TopologyObjective {
                                      double bound = std::numeric_limits<double>::infinity()) = 0;
   // Distinct topologies evaluated so far.
   virtual int Evaluations() const = 0;
+  // How much less than `current` (evaluated already) a neighbour must cost
+  // for hill climbing to move there: differences the cost cannot resolve.
+  virtual double MinGain(const RelationTopology& /*current*/) { return 0.0; }
 };
 
 enum class OptimizerKind { kHillClimbing, kRecordHunt, kSimulatedAnnealing };

@@ -26,8 +26,7 @@ int TopologyCost::FalsePositiveLimit(double bound) const {
   if (!std::isfinite(bound) || max_false_positives_ == 0 || weights_.false_positives <= 0)
     return kNone;
   // The least the effort term can be: no work at all.
-  const double least_runtime =
-      max_work_ > min_work_ ? weights_.runtime * (0.0 - min_work_) / (max_work_ - min_work_) : 0.0;
+  const double least_runtime = EffortWorth(-min_work_);
   const double share = (bound - least_runtime) / weights_.false_positives;
   const double count = std::ceil(share * max_false_positives_ - 1e-9);
   // More than the worst star's count costs infinity anyway.
@@ -35,6 +34,10 @@ int TopologyCost::FalsePositiveLimit(double bound) const {
       static_cast<int>(std::clamp(count, 0.0, static_cast<double>(max_false_positives_ + 1)));
   if (bound <= kBeyondRate + least_runtime) limit = std::min(limit, allowed_false_positives_ + 1);
   return limit;
+}
+
+double TopologyCost::EffortWorth(double work) const {
+  return max_work_ > min_work_ ? weights_.runtime * work / (max_work_ - min_work_) : 0.0;
 }
 
 double TopologyCost::operator()(const TopologyEvaluation& evaluation) const {
@@ -45,12 +48,10 @@ double TopologyCost::operator()(const TopologyEvaluation& evaluation) const {
   const double fp = max_false_positives_ > 0
                         ? static_cast<double>(evaluation.false_positives) / max_false_positives_
                         : 0.0;
-  const double runtime =
-      max_work_ > min_work_ ? (evaluation.mean_work - min_work_) / (max_work_ - min_work_) : 0.0;
   const double fn = std::max(0.0, evaluation.FalseNegativeRate());
   const double beyond = evaluation.false_positives > allowed_false_positives_ ? kBeyondRate : 0.0;
   return beyond + weights_.false_positives * fp + weights_.false_negatives * fn +
-         weights_.runtime * runtime;
+         EffortWorth(evaluation.mean_work - min_work_);
 }
 
 }  // namespace sightline::core

@@ -25,6 +25,11 @@ struct CostWeights {
   // against false positives only below this. Half the 3 % a deployed model
   // may have on configurations it never saw, for the sampling noise of 300.
   double max_false_positive_rate = 0.015;
+  // Hill climbing moves only for a saving worth this share of the current
+  // topology's effort: the 32-configuration effort sample does not resolve
+  // less, and chasing such savings kept a 20-object search evaluating
+  // thousands of neighbours for under 1 % each (bench/RESULTS.md).
+  double min_effort_gain = 0.01;
 };
 
 class TopologyCost {
@@ -41,6 +46,9 @@ class TopologyCost {
   // or more effort than the complete topology, and for an inadmissible one.
   double operator()(const TopologyEvaluation& evaluation) const;
 
+  // What `work` more or less effort per configuration changes the cost by.
+  double EffortWorth(double work) const;
+
   // The fewest false positives that alone make a topology cost at least
   // `bound`, whatever its effort (INT_MAX when there is no such count).
   int FalsePositiveLimit(double bound) const;
@@ -50,6 +58,7 @@ class TopologyCost {
   int max_false_positives() const { return max_false_positives_; }
   double min_work() const { return min_work_; }
   double max_work() const { return max_work_; }
+  double min_effort_gain() const { return weights_.min_effort_gain; }
 
  private:
   CostWeights weights_;

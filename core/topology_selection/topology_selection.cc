@@ -36,6 +36,9 @@ class EvaluatorObjective : public TopologyObjective {
     return cost;
   }
   int Evaluations() const override { return evaluator_.evaluations(); }
+  double MinGain(const RelationTopology& current) override {
+    return cost_.EffortWorth(cost_.min_effort_gain() * evaluator_.Evaluate(current).mean_work);
+  }
 
   const std::optional<TopologyEvaluation>& best() const { return best_; }
   double best_cost() const { return best_cost_; }

@@ -4,6 +4,7 @@ add_executable(core_tests
   demonstrated_places_test.cc
   direct_search_test.cc
   next_best_view_test.cc
+  parallel_for_test.cc
   relation_topology_test.cc
   ism_tree_builder_test.cc
   pose_prediction_test.cc

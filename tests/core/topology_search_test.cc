@@ -138,21 +138,29 @@ TEST(TopologySpace, RandomTopologiesAreConnectedAndSeeded) {
 }
 
 // Cost = relations differing from a hidden target: the target is the only
-// optimum (cost 0). Topologies with `forbidden` are inadmissible.
+// optimum (cost 0). Topologies with `forbidden` are inadmissible. With a
+// wiggle, each relation adds up to that much again, so exchanging one
+// relation for another can save a little without coming nearer.
 class DistanceToTarget : public TopologyObjective {
  public:
-  explicit DistanceToTarget(RelationTopology target, std::optional<Relation> forbidden = {})
-      : target_(std::move(target)), forbidden_(forbidden) {}
+  explicit DistanceToTarget(RelationTopology target, std::optional<Relation> forbidden = {},
+                            double wiggle = 0.0, double min_gain = 0.0)
+      : target_(std::move(target)), forbidden_(forbidden), wiggle_(wiggle), min_gain_(min_gain) {}
   std::optional<double> Cost(const RelationTopology& t, double) override {
     seen_.insert(t.relations());
     if (forbidden_ && t.Contains(forbidden_->a, forbidden_->b)) return std::nullopt;
-    return Distance(t, target_);
+    double wiggle = 0.0;
+    for (const Relation& r : t.relations()) wiggle += wiggle_ * ((r.a * 7 + r.b * 3) % 5) / 4.0;
+    return Distance(t, target_) + wiggle;
   }
   int Evaluations() const override { return static_cast<int>(seen_.size()); }
+  double MinGain(const RelationTopology&) override { return min_gain_; }
 
  private:
   RelationTopology target_;
   std::optional<Relation> forbidden_;
+  double wiggle_ = 0.0;
+  double min_gain_ = 0.0;
   std::set<std::vector<Relation>> seen_;
 };
 
@@ -172,6 +180,31 @@ TEST(TopologySearch, HillClimbingReachesTheKnownOptimum) {
   for (size_t i = 1; i < result.history.size(); ++i) {
     EXPECT_LT(result.history[i].current_cost, result.history[i - 1].current_cost);
   }
+}
+
+TEST(TopologySearch, HillClimbingMovesOnlyForTheObjectivesLeastGain) {
+  auto climb = [](double min_gain) {
+    DistanceToTarget objective(kTarget, {}, /*wiggle=*/0.05, min_gain);
+    OptimizerOptions options;
+    options.kind = OptimizerKind::kHillClimbing;
+    options.max_neighbours = 8;
+    return Optimize(objective, RelationUniverse::AllPairs(6), RelationTopology::Star(6, 0),
+                    options);
+  };
+  auto least_gain = [](const OptimizationResult& result) {
+    double least = std::numeric_limits<double>::infinity();
+    for (size_t i = 1; i < result.history.size(); ++i)
+      least = std::min(least, result.history[i - 1].current_cost - result.history[i].current_cost);
+    return least;
+  };
+  // Without a least gain the climb also takes savings of the wiggle alone.
+  const OptimizationResult eager = climb(0.0);
+  EXPECT_LT(least_gain(eager), 0.5);
+  const OptimizationResult patient = climb(0.5);
+  EXPECT_GE(least_gain(patient), 0.5);
+  EXPECT_EQ(patient.termination, "converged");
+  EXPECT_EQ(patient.best, kTarget);  // every step nearer gains a whole relation
+  EXPECT_LT(patient.history.size(), eager.history.size());
 }
 
 TEST(TopologySearch, SimulatedAnnealingReachesTheKnownOptimum) {
