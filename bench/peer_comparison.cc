@@ -353,7 +353,23 @@ int Run(int argc, char** argv) {
           for (const Answer& answer : ours) times.push_back(answer.model_ms[m]);
           std::printf(" %s %s;", models[m].category.c_str(), Ms(Median(times)).c_str());
         }
+        // Where the time goes: a model is asked about every scene's queries.
+        std::printf("\n\n| model \\ queries of |");
+        for (const Model& query_model : models) std::printf(" %s |", query_model.category.c_str());
+        std::printf("\n|---|");
+        for (size_t m = 0; m < models.size(); ++m) std::printf("---:|");
         std::printf("\n");
+        for (size_t m = 0; m < models.size(); ++m) {
+          std::printf("| %s |", models[m].category.c_str());
+          for (const Model& query_model : models) {
+            std::vector<double> times;
+            for (size_t q = 0; q < queries.size(); ++q) {
+              if (queries[q].pattern == query_model.category) times.push_back(ours[q].model_ms[m]);
+            }
+            std::printf(" %s |", Ms(Median(times)).c_str());
+          }
+          std::printf("\n");
+        }
       }
       for (const std::string& peer : set.peers) {
         std::vector<Row> rows;
