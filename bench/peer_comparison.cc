@@ -20,6 +20,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -268,6 +269,16 @@ int Run(int argc, char** argv) {
       ->check(CLI::IsMember({"star", "complete", "default"}));
   app.add_option("--runs", runs, "recognition runs per query; the median counts")
       ->check(CLI::Range(1, 100));
+  // Learning minimizes a count of the recognizer's steps, so a change to the
+  // recognizer also changes the default trees; comparing two builds on the
+  // same trees needs them fixed.
+  std::string save_trees;
+  std::string load_trees;
+  app.add_option("--save-default-trees", save_trees,
+                 "write the default-learned relations of every model to this file");
+  app.add_option("--default-trees", load_trees,
+                 "learn `default` models with the relations of this file (from "
+                 "--save-default-trees) instead of searching");
   CLI11_PARSE(app, argc, argv);
 
   const auto data_dir = FindDataOrExplain("peer_comparison");
@@ -290,6 +301,26 @@ int Run(int argc, char** argv) {
       "median over the queries of each query's median of runs (ours: %d runs, one thread, every "
       "model of the set, thread CPU time and wall time; theirs: 3 runs, two cores, wall time).\n",
       kTie, runs);
+
+  std::ofstream trees_out;
+  std::set<std::string> saved_trees;  // gedeck is learned for both query sets
+  if (!save_trees.empty()) {
+    trees_out.open(save_trees);
+    if (!trees_out) throw std::runtime_error("cannot write " + save_trees);
+  }
+  std::map<std::string, std::vector<std::pair<core::ObjectKey, core::ObjectKey>>> fixed_trees;
+  if (!load_trees.empty()) {
+    std::ifstream in(load_trees);
+    if (!in) throw std::runtime_error("cannot read " + load_trees);
+    std::string category;
+    core::ObjectKey a;
+    core::ObjectKey b;
+    while (std::getline(in, category, '\t') && std::getline(in, a.type, '\t') &&
+           std::getline(in, a.id, '\t') && std::getline(in, b.type, '\t') &&
+           std::getline(in, b.id)) {
+      fixed_trees[category].push_back({a, b});
+    }
+  }
 
   const std::vector<QuerySet> sets = {
       {"story_1",
@@ -330,9 +361,28 @@ int Run(int argc, char** argv) {
     for (core::TopologyStrategy strategy : strategies) {
       std::vector<Model> models;
       const auto learn_start = std::chrono::steady_clock::now();
+      const bool optimized = strategy == core::TopologyStrategy::kOptimized;
       for (const Category& category : categories) {
-        models.push_back({category.name, std::make_unique<core::SceneRecognizer>(
-                                             std::move(LearnOrThrow(category, strategy).model()))});
+        core::LearnOptions options = LearnOptionsFor(category, strategy);
+        if (optimized && !load_trees.empty()) {
+          options.strategy = core::TopologyStrategy::kExplicit;
+          options.relations = fixed_trees.at(category.name);
+        }
+        core::LearnResult learned = core::Learn(category.name, category.snapshots, options);
+        if (!learned.ok()) {
+          throw std::runtime_error("learning " + category.name + " failed: " +
+                                   learned.error().field + ": " + learned.error().message);
+        }
+        if (optimized && trees_out.is_open() && saved_trees.insert(category.name).second) {
+          const core::SceneModel& model = learned.model();
+          for (const core::Relation& r : model.topology.relations()) {
+            trees_out << category.name << '\t' << model.objects[r.a].type << '\t'
+                      << model.objects[r.a].id << '\t' << model.objects[r.b].type << '\t'
+                      << model.objects[r.b].id << '\n';
+          }
+        }
+        models.push_back(
+            {category.name, std::make_unique<core::SceneRecognizer>(std::move(learned.model()))});
       }
       const double learn_s =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - learn_start).count();
