@@ -536,6 +536,11 @@ class SceneRecognizer::Evaluation {
         }
       }
     }
+    // A floating hypothesis is a vote no seen reference object supports, so
+    // the reference never joins it: its bin is bounded without it.
+    const uint64_t not_self = use_masks ? ~(uint64_t{1} << ism.self_member) : ~uint64_t{0};
+    std::vector<double> floating_bound(bins.size());
+    for (size_t b = 0; b < bins.size(); ++b) floating_bound[b] = bound_of(reach[b] & not_self);
     // The root needs only its best result when one instance is asked for:
     // visit the most promising bins first and stop when none can do better.
     std::vector<int> bin_order(bins.size());
@@ -615,7 +620,10 @@ class SceneRecognizer::Evaluation {
     for (const bool floating : {false, true}) {
       for (int b : bin_order) {
         if (best_only && bin_bound[b] <= best_so_far + kWeightEpsilon) break;
-        if (floating && bin_bound[b] <= anchored_best + kWeightEpsilon) continue;
+        const double pass_bound = floating ? floating_bound[b] : bin_bound[b];
+        if (floating &&
+            pass_bound <= std::max(anchored_best, best_only ? best_so_far : 0.0) + kWeightEpsilon)
+          continue;
         IsmResult best;
         best.ism = ism_index;
         bool have_best = false;
@@ -636,8 +644,8 @@ class SceneRecognizer::Evaluation {
           Eigen::Isometry3d hypothesis = origin.pose;
           int first = origin.member;
           int first_item = origin.item;
-          uint64_t mask = reach[b];
-          double hypothesis_bound = bin_bound[b];
+          uint64_t mask = floating ? reach[b] & not_self : reach[b];
+          double hypothesis_bound = pass_bound;
           if (origin.member != ism.self_member && seen >= 0) {
             // An asymmetric reference casts its own vote, judged there.
             if (!IsSymmetric(ism.reference_symmetry)) continue;
@@ -652,17 +660,22 @@ class SceneRecognizer::Evaluation {
             mask = reach_at(space.BinOf(hypothesis.translation()));
             hypothesis_bound = bound_of(mask);
           }
+          // At the root of a best-only search a hypothesis must explain more
+          // slots than the best result of the bins before, as whole bins
+          // must: so the answer is the one explaining the most slots.
+          const double to_beat =
+              std::max(have_best ? best.weight : -std::numeric_limits<double>::infinity(),
+                       best_only ? best_so_far : -std::numeric_limits<double>::infinity());
           const double weight =
-              assign(hypothesis, first, first_item, mask, hypothesis_bound,
-                     have_best ? best.weight : -std::numeric_limits<double>::infinity());
-          if (weight > 0.0 && (!have_best || weight > best.weight + kWeightEpsilon)) {
+              assign(hypothesis, first, first_item, mask, hypothesis_bound, to_beat);
+          if (weight > 0.0 && (std::isinf(to_beat) || weight > to_beat + kWeightEpsilon)) {
             have_best = true;
             best.pose = hypothesis;
             best.spin_free = origin.spin_free;
             best.weight = weight;
             best.assignment = assignment;
           }
-          if (have_best && best.weight >= bin_bound[b] - kWeightEpsilon)
+          if (have_best && best.weight >= pass_bound - kWeightEpsilon)
             break;  // nothing can do better
         }
         if (!have_best || (floating && best.weight <= anchored_best + kWeightEpsilon)) continue;
