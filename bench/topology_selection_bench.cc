@@ -152,6 +152,7 @@ void RunCategory(const Category& category, const Settings& settings, std::ofstre
       learn.symmetries = category.symmetries;
       // What the server gives a learning job: --selection-threads, one per core.
       learn.selection.evaluator.threads = settings.threads;
+      learn.selection.evaluator.scattered_sample = settings.selection.evaluator.scattered_sample;
       const auto start = std::chrono::steady_clock::now();
       const core::LearnResult learned = core::Learn(category.name, category.snapshots, learn);
       const double learning_s = Seconds(start);
@@ -218,6 +219,8 @@ int main(int argc, char** argv) {
   app.add_option("--runtime-weight", settings.selection.weights.runtime,
                  "cost weight of recognition effort");
   app.add_option("--max-height", settings.selection.evaluator.max_tree_height, "tree height bound");
+  app.add_option("--scattered", settings.selection.evaluator.scattered_sample,
+                 "scattered arrangements added to the effort sample (default learning too)");
   app.add_option("--synthetic-objects", synthetic_objects,
                  "objects of each synthetic scene (repeatable; 0: none)");
   app.add_option("--synthetic-snapshots", synthetic_snapshots,

@@ -1,6 +1,8 @@
 #include "core/topology_selection/test_set.h"
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <numeric>
 #include <random>
 
@@ -146,6 +148,32 @@ TestSet GenerateTestSet(const Tracks& tracks, const Labeller& is_valid,
     }
   }
   return set;
+}
+
+std::vector<TestConfiguration> ScatteredConfigurations(const TestSet& set, int count,
+                                                       uint64_t seed) {
+  std::vector<TestConfiguration> out;
+  if (set.valid.empty()) return out;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> distance(0.3, 1.0);
+  std::uniform_real_distribution<double> angle(-std::numbers::pi, std::numbers::pi);
+  for (int i = 0; i < count; ++i) {
+    TestConfiguration configuration = set.valid[i % set.valid.size()];
+    std::vector<ObjectObservation>& objects = configuration.objects;
+    std::vector<int> order(objects.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::shuffle(order.begin(), order.end(), rng);
+    const size_t moved = std::max<size_t>(1, objects.size() / 2);
+    for (size_t k = 0; k < moved && k < order.size(); ++k) {
+      Eigen::Isometry3d& pose = objects[order[k]].pose;
+      const double heading = angle(rng);
+      pose.translation() +=
+          distance(rng) * Eigen::Vector3d(std::cos(heading), std::sin(heading), 0);
+      pose.linear() = Eigen::AngleAxisd(angle(rng), Eigen::Vector3d::UnitZ()) * pose.linear();
+    }
+    out.push_back(std::move(configuration));
+  }
+  return out;
 }
 
 }  // namespace sightline::core

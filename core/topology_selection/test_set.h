@@ -54,6 +54,15 @@ TestSet GenerateTestSet(const Tracks& tracks, const SceneRecognizer& complete,
                         const TestSetOptions& options, int threads,
                         const std::function<bool(double)>& progress = {});
 
+// `count` arrangements of the scene's own objects that are not the scene:
+// each a valid configuration of `set` (in turn) with a seeded half of its
+// objects moved 0.3–1 m in a random horizontal direction and turned about
+// the vertical. A deployed model is asked about every scene it shares
+// object types with, and what such arrangements cost it is not what its
+// own near-valid test configurations cost. Empty without valid ones.
+std::vector<TestConfiguration> ScatteredConfigurations(const TestSet& set, int count,
+                                                       uint64_t seed);
+
 // Whether `recognizer` finds an instance of at least `threshold` confidence.
 bool Accepts(const SceneRecognizer& recognizer, const std::vector<ObjectObservation>& objects,
              double threshold, long long& work);

@@ -26,7 +26,7 @@ struct CostWeights {
   // may have on configurations it never saw, for the sampling noise of 300.
   double max_false_positive_rate = 0.015;
   // Hill climbing moves only for a saving worth this share of the current
-  // topology's effort: the 32-configuration effort sample does not resolve
+  // topology's effort: the 48-configuration effort sample does not resolve
   // less, and chasing such savings kept a 20-object search evaluating
   // thousands of neighbours for under 1 % each (bench/RESULTS.md).
   double min_effort_gain = 0.01;

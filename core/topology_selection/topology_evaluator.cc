@@ -51,6 +51,7 @@ TopologyEvaluator::TopologyEvaluator(std::string category, const Tracks& tracks,
   if (options_.work_sample > 0) {
     rejections_.emplace(tracks_, symmetry_, parameters_, test_set_, options_.confidence_threshold,
                         options_.threads);
+    scattered_ = ScatteredConfigurations(test_set_, options_.scattered_sample, /*seed=*/1);
   }
 }
 
@@ -121,6 +122,7 @@ TopologyEvaluation TopologyEvaluator::Predict(const RelationTopology& topology, 
     sample.push_back(i < evaluation.invalid_count ? &test_set_.invalid[i]
                                                   : &test_set_.valid[i - evaluation.invalid_count]);
   }
+  for (const TestConfiguration& configuration : scattered_) sample.push_back(&configuration);
   const SceneRecognizer recognizer(std::move(model));
   std::vector<Outcome> outcomes(sample.size());
   ParallelFor(static_cast<int>(sample.size()), options_.threads, [&](int i) {

@@ -48,6 +48,10 @@ struct EvaluatorOptions {
   // recognizes only this many configurations, spread over the set, for the
   // effort; 0: recognizes every configuration and counts from that.
   int work_sample = 32;
+  // Added to that sample: arrangements of the scene's objects that are not
+  // the scene (ScatteredConfigurations), for what the model costs on other
+  // scenes' queries. Only with work_sample > 0.
+  int scattered_sample = 16;
 };
 
 class TopologyEvaluator {
@@ -91,6 +95,7 @@ class TopologyEvaluator {
   TestSet test_set_;
   EvaluatorOptions options_;
   std::optional<RelationRejections> rejections_;
+  std::vector<TestConfiguration> scattered_;
   mutable std::mutex mutex_;
   std::map<std::vector<Relation>, TopologyEvaluation> memo_;
 };

@@ -154,6 +154,38 @@ TEST(TestSet, StopsAtTheDrawLimitWhenNothingIsInvalid) {
   EXPECT_EQ(set.demonstrated, 5);
 }
 
+TEST(TestSet, ScatteredArrangementsMoveHalfTheObjectsAwayHorizontally) {
+  Scene scene;
+  const SceneRecognizer complete = scene.Recognizer(RelationTopology::Complete(scene.n));
+  const TestSet set = GenerateTestSet(scene.tracks, complete, TestSetOptions{}, 1);
+  ASSERT_FALSE(set.valid.empty());
+  const std::vector<TestConfiguration> scattered = ScatteredConfigurations(set, 10, 7);
+  ASSERT_EQ(scattered.size(), 10u);
+  for (size_t i = 0; i < scattered.size(); ++i) {
+    const TestConfiguration& source = set.valid[i % set.valid.size()];
+    int moved = 0;
+    for (size_t j = 0; j < source.objects.size(); ++j) {
+      const Eigen::Vector3d shift =
+          scattered[i].objects[j].pose.translation() - source.objects[j].pose.translation();
+      if (shift.norm() < 1e-12) continue;
+      ++moved;
+      EXPECT_NEAR(shift.z(), 0.0, 1e-12);
+      EXPECT_GE(shift.norm(), 0.3);
+      EXPECT_LE(shift.norm(), 1.0);
+      // Turned about the vertical only: the up axis stays where it was.
+      EXPECT_TRUE((scattered[i].objects[j].pose.linear() * Eigen::Vector3d::UnitZ())
+                      .isApprox(source.objects[j].pose.linear() * Eigen::Vector3d::UnitZ(), 1e-9));
+    }
+    EXPECT_EQ(moved, 2) << "half of the four objects";
+    // Not the scene any more: the complete topology rejects it.
+    EXPECT_TRUE(complete.Recognize(scattered[i].objects).empty() ||
+                complete.Recognize(scattered[i].objects)[0].confidence < 0.99);
+  }
+  EXPECT_TRUE(SameConfigurations(scattered, ScatteredConfigurations(set, 10, 7)));
+  EXPECT_FALSE(SameConfigurations(scattered, ScatteredConfigurations(set, 10, 8)));
+  EXPECT_TRUE(ScatteredConfigurations(TestSet{}, 10, 7).empty());
+}
+
 // B, C and D wander independently: a drawn mixture is valid only by chance,
 // so drawing gives up early and the demonstrations fill the valid set.
 TEST(TestSet, DemonstrationsStandInWhereValidMixturesAreTooRare) {
@@ -217,6 +249,24 @@ TEST_F(Evaluation, CountsFalsePositivesAndMemoizes) {
   EXPECT_EQ(evaluator.evaluations(), 2);
   EXPECT_EQ(again.false_positives, star.false_positives);
   EXPECT_EQ(again.mean_work, star.mean_work);
+}
+
+TEST_F(Evaluation, TheEffortAlsoCountsScatteredArrangements) {
+  const TestSet set =
+      GenerateTestSet(scene.tracks, scene.Recognizer(RelationTopology::Complete(4)),
+                      TestSetOptions{.invalid_target = 40, .valid_target = 10}, 1);
+  auto effort = [&](int scattered) {
+    TopologyEvaluator judge("slide", scene.tracks, scene.symmetry, {}, set,
+                            EvaluatorOptions{.threads = 1, .scattered_sample = scattered});
+    return judge.Evaluate(RelationTopology::Complete(4));
+  };
+  const TopologyEvaluation without = effort(0);
+  const TopologyEvaluation with = effort(16);
+  EXPECT_EQ(with.mean_work, evaluator.Evaluate(RelationTopology::Complete(4)).mean_work);
+  EXPECT_NE(with.mean_work, without.mean_work);
+  // Counting is unchanged: scattered arrangements only enter the effort.
+  EXPECT_EQ(with.false_positives, without.false_positives);
+  EXPECT_EQ(with.false_negatives, without.false_negatives);
 }
 
 TEST_F(Evaluation, FreshSetsCountFalseNegativesToo) {
