@@ -117,9 +117,10 @@ class Search {
 };
 
 // Moves to the best sampled neighbour while it is better by the
-// objective's least gain; when the sample holds none, to the first of all
-// neighbours, in random order, that is: most of a large neighbourhood's
-// evaluations go into the pass that shows there is no way on.
+// objective's least gain. When the sample holds none, it goes through the
+// whole neighbourhood in random order and moves to the first that is:
+// evaluating all of them for the best would cost every step what only the
+// last pass, the one showing there is none, must cost.
 OptimizationResult HillClimb(Search& search) {
   while (true) {
     const double good_enough = search.current_cost() - search.MinGain();
