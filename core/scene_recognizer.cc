@@ -631,6 +631,21 @@ class SceneRecognizer::Evaluation {
         snapped.clear();
         for (int v : bins[b].votes) {
           const Vote& origin = votes[v];
+          // Whether the seen reference supports a vote costs a comparison;
+          // ask only where the answer matters. An asymmetric reference
+          // stands on the seen one through its own votes alone, and a
+          // floating hypothesis whose bound cannot beat what it must (the
+          // bin's best, the best anchored result, at a best-only root the
+          // best so far) is no use either way.
+          if (!floating && origin.member != ism.self_member &&
+              !IsSymmetric(ism.reference_symmetry))
+            continue;
+          if (floating &&
+              items_[origin.item].weight + pass_bound - best_weight[origin.member] <=
+                  std::max({have_best ? best.weight : 0.0, anchored_best,
+                            best_only ? best_so_far : 0.0}) +
+                      kWeightEpsilon)
+            continue;
           const int seen = supporting(v);
           if ((seen >= 0) == floating) continue;
           if (previous && SamePose(*previous, origin.pose)) continue;
