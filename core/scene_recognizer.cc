@@ -545,6 +545,7 @@ class SceneRecognizer::Evaluation {
     // visit the most promising bins first and stop when none can do better.
     std::vector<int> bin_order(bins.size());
     std::iota(bin_order.begin(), bin_order.end(), 0);
+    std::vector<int> floating_order = bin_order;
     const bool best_only = ism_index == 0 && single_best_;
     if (best_only) {
       // Among equally promising bins, those holding votes of more members
@@ -556,11 +557,17 @@ class SceneRecognizer::Evaluation {
           if ((own[b] | always) >> m & 1) own_weight[b] += best_weight[m];
         }
       }
-      std::stable_sort(bin_order.begin(), bin_order.end(), [&](int a, int b) {
-        if (bin_bound[a] != bin_bound[b]) return bin_bound[a] > bin_bound[b];
-        if (own_weight[a] != own_weight[b]) return own_weight[a] > own_weight[b];
-        return bins[a].votes.size() > bins[b].votes.size();
-      });
+      auto order_by = [&](const std::vector<double>& bound, std::vector<int>& order) {
+        std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+          if (bound[a] != bound[b]) return bound[a] > bound[b];
+          if (own_weight[a] != own_weight[b]) return own_weight[a] > own_weight[b];
+          return bins[a].votes.size() > bins[b].votes.size();
+        });
+      };
+      // Floating guesses are bounded without the reference: in their own
+      // order the best of them is found early and the rest are cut off.
+      order_by(bin_bound, bin_order);
+      order_by(floating_bound, floating_order);
     }
     // Root bins that cannot reach the least confidence asked for need no look.
     double best_so_far = best_only ? std::max(0.0, least_root_weight_ - 2 * kWeightEpsilon) : 0.0;
@@ -618,9 +625,9 @@ class SceneRecognizer::Evaluation {
     double anchored_best = 0.0;
     std::vector<int> snapped;  // reference objects hypotheses of a bin were snapped to
     for (const bool floating : {false, true}) {
-      for (int b : bin_order) {
-        if (best_only && bin_bound[b] <= best_so_far + kWeightEpsilon) break;
+      for (int b : floating ? floating_order : bin_order) {
         const double pass_bound = floating ? floating_bound[b] : bin_bound[b];
+        if (best_only && pass_bound <= best_so_far + kWeightEpsilon) break;
         if (floating &&
             pass_bound <= std::max(anchored_best, best_only ? best_so_far : 0.0) + kWeightEpsilon)
           continue;
@@ -637,14 +644,12 @@ class SceneRecognizer::Evaluation {
           // floating hypothesis whose bound cannot beat what it must (the
           // bin's best, the best anchored result, at a best-only root the
           // best so far) is no use either way.
-          if (!floating && origin.member != ism.self_member &&
-              !IsSymmetric(ism.reference_symmetry))
+          if (!floating && origin.member != ism.self_member && !IsSymmetric(ism.reference_symmetry))
             continue;
-          if (floating &&
-              items_[origin.item].weight + pass_bound - best_weight[origin.member] <=
-                  std::max({have_best ? best.weight : 0.0, anchored_best,
-                            best_only ? best_so_far : 0.0}) +
-                      kWeightEpsilon)
+          if (floating && items_[origin.item].weight + pass_bound - best_weight[origin.member] <=
+                              std::max({have_best ? best.weight : 0.0, anchored_best,
+                                        best_only ? best_so_far : 0.0}) +
+                                  kWeightEpsilon)
             continue;
           const int seen = supporting(v);
           if ((seen >= 0) == floating) continue;
