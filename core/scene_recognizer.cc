@@ -628,9 +628,7 @@ class SceneRecognizer::Evaluation {
       for (int b : floating ? floating_order : bin_order) {
         const double pass_bound = floating ? floating_bound[b] : bin_bound[b];
         if (best_only && pass_bound <= best_so_far + kWeightEpsilon) break;
-        if (floating &&
-            pass_bound <= std::max(anchored_best, best_only ? best_so_far : 0.0) + kWeightEpsilon)
-          continue;
+        if (floating && pass_bound <= anchored_best + kWeightEpsilon) continue;
         IsmResult best;
         best.ism = ism_index;
         bool have_best = false;
@@ -638,18 +636,21 @@ class SceneRecognizer::Evaluation {
         snapped.clear();
         for (int v : bins[b].votes) {
           const Vote& origin = votes[v];
+          // What a hypothesis must beat: the bin's best and, at the root of
+          // a best-only search, the best of the bins before, as whole bins
+          // must: so the answer is the one explaining the most slots.
+          constexpr double kNone = -std::numeric_limits<double>::infinity();
+          const double to_beat =
+              std::max(have_best ? best.weight : kNone, best_only ? best_so_far : kNone);
           // Whether the seen reference supports a vote costs a comparison;
           // ask only where the answer matters. An asymmetric reference
           // stands on the seen one through its own votes alone, and a
-          // floating hypothesis whose bound cannot beat what it must (the
-          // bin's best, the best anchored result, at a best-only root the
-          // best so far) is no use either way.
+          // floating hypothesis whose bound cannot beat what it must, and
+          // the best anchored result, is no use either way.
           if (!floating && origin.member != ism.self_member && !IsSymmetric(ism.reference_symmetry))
             continue;
           if (floating && items_[origin.item].weight + pass_bound - best_weight[origin.member] <=
-                              std::max({have_best ? best.weight : 0.0, anchored_best,
-                                        best_only ? best_so_far : 0.0}) +
-                                  kWeightEpsilon)
+                              std::max(to_beat, anchored_best) + kWeightEpsilon)
             continue;
           const int seen = supporting(v);
           if ((seen >= 0) == floating) continue;
@@ -680,12 +681,6 @@ class SceneRecognizer::Evaluation {
             mask = reach_at(space.BinOf(hypothesis.translation()));
             hypothesis_bound = bound_of(mask);
           }
-          // At the root of a best-only search a hypothesis must explain more
-          // slots than the best result of the bins before, as whole bins
-          // must: so the answer is the one explaining the most slots.
-          const double to_beat =
-              std::max(have_best ? best.weight : -std::numeric_limits<double>::infinity(),
-                       best_only ? best_so_far : -std::numeric_limits<double>::infinity());
           const double weight =
               assign(hypothesis, first, first_item, mask, hypothesis_bound, to_beat);
           if (weight > 0.0 && (std::isinf(to_beat) || weight > to_beat + kWeightEpsilon)) {
