@@ -87,18 +87,43 @@ double Distance2(const Turnable& a, const Turnable& b) {
   return dh * dh + dd * dd;
 }
 
-// The turn the frame cannot show that takes `from` to where `to` lies.
-Eigen::Matrix3d Turn(const ObjectSymmetry& frame, const Turnable& from, const Turnable& to) {
-  if (from.direction.isZero() || to.direction.isZero()) return Eigen::Matrix3d::Identity();
-  if (frame.symmetry == Symmetry::kSpherical)
-    return Eigen::Quaterniond::FromTwoVectors(from.direction, to.direction).toRotationMatrix();
-  // Rodrigues about the axis, from the cosine and sine between the two.
-  const Eigen::Vector3d& a = frame.axis;
-  const double c = from.direction.dot(to.direction);
-  const double s = a.dot(from.direction.cross(to.direction));
-  Eigen::Matrix3d k;
-  k << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
-  return Eigen::Matrix3d::Identity() + s * k + (1.0 - c) * k * k;
+// The turn the frame cannot show that takes `from` to where `to` lies, as
+// Rodrigues' formula holds it (unit axis, cosine, sine): the support test
+// applies it to a vector or compares a turned rotation without forming its
+// matrix, which cost more than the rest of the test.
+struct FrameTurn {
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  double cos = 1.0;
+  double sin = 0.0;
+
+  Eigen::Vector3d operator*(const Eigen::Vector3d& v) const {
+    return cos * v + sin * axis.cross(v) + (1.0 - cos) * axis.dot(v) * axis;
+  }
+  // trace((turn * rotation)^T observed), summed column by column.
+  double Agreement(const Eigen::Matrix3d& rotation, const Eigen::Matrix3d& observed) const {
+    Eigen::Vector3d crossed = Eigen::Vector3d::Zero();
+    for (int j = 0; j < 3; ++j) crossed += rotation.col(j).cross(observed.col(j));
+    return cos * rotation.cwiseProduct(observed).sum() + sin * axis.dot(crossed) +
+           (1.0 - cos) * (rotation.transpose() * axis).dot(observed.transpose() * axis);
+  }
+};
+
+FrameTurn Turn(const ObjectSymmetry& frame, const Turnable& from, const Turnable& to) {
+  FrameTurn turn;
+  if (from.direction.isZero() || to.direction.isZero()) return turn;
+  turn.cos = from.direction.dot(to.direction);
+  const Eigen::Vector3d cross = from.direction.cross(to.direction);
+  if (frame.symmetry == Symmetry::kAxial) {
+    turn.axis = frame.axis;
+    turn.sin = frame.axis.dot(cross);
+    return turn;
+  }
+  // A sphere turns about the normal of the two directions (about any axis
+  // across them when they are opposite).
+  turn.sin = cross.norm();
+  turn.axis = turn.sin > 1e-12 ? Eigen::Vector3d(cross / turn.sin)
+                               : Eigen::Vector3d(from.direction.unitOrthogonal());
+  return turn;
 }
 
 bool IdMatches(const std::string& model_id, const std::string& input_id) {
@@ -356,23 +381,25 @@ class SceneRecognizer::Evaluation {
     const Turnable seen = turnable ? Split(m.frame, local) : Turnable{};
     for (; k < end; ++k) {
       const Eigen::Isometry3d& relation = m.T_ref_member[k];
-      Eigen::Matrix3d R_expected = relation.linear();
-      Eigen::Vector3d axis_expected = m.axis_in_ref[k];
+      FrameTurn turn;
       if (turnable) {
         if (Distance2(m.turnable[k], seen) > radius2_) continue;
-        const Eigen::Matrix3d turn = Turn(m.frame, m.turnable[k], seen);
-        R_expected = turn * R_expected;
-        axis_expected = turn * axis_expected;
+        turn = Turn(m.frame, m.turnable[k], seen);
       } else if ((relation.translation() - local).squaredNorm() > radius2_) {
         continue;
       }
       switch (compare.symmetry) {
-        case Symmetry::kNone:
-          if (!(R_expected.cwiseProduct(R_ref_observed).sum() > min_trace_)) continue;
+        case Symmetry::kNone: {
+          const double agreement = turnable ? turn.Agreement(relation.linear(), R_ref_observed)
+                                            : relation.linear().cwiseProduct(R_ref_observed).sum();
+          if (!(agreement > min_trace_)) continue;
           break;
-        case Symmetry::kAxial:
-          if (!(axis_expected.dot(axis_observed) > cos_max_angle_)) continue;
+        }
+        case Symmetry::kAxial: {
+          const Eigen::Vector3d& axis = m.axis_in_ref[k];
+          if (!((turnable ? turn * axis : axis).dot(axis_observed) > cos_max_angle_)) continue;
           break;
+        }
         case Symmetry::kSpherical:
           break;
       }
@@ -391,8 +418,9 @@ class SceneRecognizer::Evaluation {
         const Turnable where = Split(compare, -vote_offset);
         if (Distance2(expected, where) > radius2_) continue;
         const Eigen::Matrix3d R_member_reference = pose.linear().transpose() * hypothesis.linear();
-        const Eigen::Matrix3d turn = Turn(compare, expected, where);
-        if (!((turn * back.linear()).cwiseProduct(R_member_reference).sum() > min_trace_)) continue;
+        if (!(Turn(compare, expected, where).Agreement(back.linear(), R_member_reference) >
+              min_trace_))
+          continue;
       }
       return true;
     }
