@@ -246,6 +246,8 @@ SceneRecognizer::SceneRecognizer(SceneModel model) : model_(std::move(model)) {
         if (IsSymmetric(member.frame))
           member.turnable.push_back(Split(member.frame, r.translation()));
         member.axis_in_ref.push_back(r.linear() * member.object_symmetry.axis);
+        if (member.frame.symmetry == Symmetry::kAxial)
+          member.frame_axis_in_member.push_back(r.linear().transpose() * member.frame.axis);
       }
       if (!relations.empty()) {
         member.min_distance = std::numeric_limits<double>::infinity();
@@ -379,15 +381,28 @@ class SceneRecognizer::Evaluation {
     const bool turnable = IsSymmetric(m.frame);
     const bool reverse = !turnable && IsSymmetric(compare);
     const Turnable seen = turnable ? Split(m.frame, local) : Turnable{};
+    // A turn about the frame's axis keeps that axis, so the axis seen from
+    // the member must already be within the tolerance of the relation's:
+    // a test of three products before the turn is worked out.
+    const bool keeps_axis =
+        m.frame.symmetry == Symmetry::kAxial && compare.symmetry == Symmetry::kNone;
+    const Eigen::Vector3d frame_axis_observed =
+        keeps_axis ? Eigen::Vector3d(R_ref_observed.transpose() * m.frame.axis)
+                   : Eigen::Vector3d::Zero();
     for (; k < end; ++k) {
       const Eigen::Isometry3d& relation = m.T_ref_member[k];
-      FrameTurn turn;
-      if (turnable) {
-        if (Distance2(m.turnable[k], seen) > radius2_) continue;
-        turn = Turn(m.frame, m.turnable[k], seen);
-      } else if ((relation.translation() - local).squaredNorm() > radius2_) {
+      if (turnable ? Distance2(m.turnable[k], seen) > radius2_
+                   : (relation.translation() - local).squaredNorm() > radius2_) {
         continue;
       }
+      if (gate && (vote_offset + m.T_member_ref[k].translation()).squaredNorm() >= radius2_) {
+        continue;
+      }
+      if (keeps_axis &&
+          m.frame_axis_in_member[k].dot(frame_axis_observed) <= cos_max_angle_ - kWeightEpsilon) {
+        continue;
+      }
+      const FrameTurn turn = turnable ? Turn(m.frame, m.turnable[k], seen) : FrameTurn{};
       switch (compare.symmetry) {
         case Symmetry::kNone: {
           const double agreement = turnable ? turn.Agreement(relation.linear(), R_ref_observed)
@@ -402,9 +417,6 @@ class SceneRecognizer::Evaluation {
         }
         case Symmetry::kSpherical:
           break;
-      }
-      if (gate && (vote_offset + m.T_member_ref[k].translation()).squaredNorm() >= radius2_) {
-        continue;
       }
       // A symmetric member of an asymmetric reference is also judged the
       // other way round, as it would be if it were the reference: where the

@@ -78,7 +78,8 @@ class SceneRecognizer {
     std::vector<double> key;
     // Per relation, for a symmetric reference: what a turn keeps and moves.
     std::vector<detail::Turnable> turnable;
-    std::vector<Eigen::Vector3d> axis_in_ref;  // R_ref_member * object_symmetry.axis
+    std::vector<Eigen::Vector3d> axis_in_ref;           // R_ref_member * object_symmetry.axis
+    std::vector<Eigen::Vector3d> frame_axis_in_member;  // R_ref_member^T * frame.axis, axial frames
     // The range of the relations' distances between reference and member,
     // which no turn changes: the first, cheapest test of a support.
     double min_distance = 0.0;

@@ -233,6 +233,46 @@ TEST(SceneRecognizer, ASymmetricSubSceneIsJudgedByWhatItsReferenceShows) {
   EXPECT_LT(Best(recognizer, moved), 1.0);
 }
 
+// The plate cannot show its turn about its vertical axis, so a knife may
+// stand anywhere around it, turned with it: each relation is compared turned
+// to fit where the knife is, and the knife's own orientation must still
+// match that turned relation, in spin and in tilt.
+TEST(SceneRecognizer, AMemberOfASymmetricReferenceIsComparedTurnedToWhereItStands) {
+  const std::vector<ObjectObservation> layout = {
+      Object("Plate", {0, 0, 0}), Object("Knife", {0.05, 0, 0}), Object("Fork", {0, 0.3, 0})};
+  LearnOptions options;
+  options.strategy = TopologyStrategy::kExplicit;
+  options.symmetries["Plate"] = {Symmetry::kAxial, Eigen::Vector3d::UnitZ()};
+  options.relations = {{{"Plate", "1"}, {"Knife", "1"}}, {{"Plate", "1"}, {"Fork", "1"}}};
+  LearnResult learned = Learn("setting", Jittered(layout, 10, 0.002), options);
+  ASSERT_TRUE(learned.ok());
+  ASSERT_EQ(learned.model().objects[learned.model().isms[0].reference_object].type, "Plate");
+  const SceneRecognizer recognizer(learned.model());
+  auto turn = [](double degrees, const Eigen::Vector3d& axis) {
+    return Eigen::AngleAxisd(degrees * std::numbers::pi / 180.0, axis).toRotationMatrix();
+  };
+  // The knife carried `around` degrees about the plate, then turned by
+  // `spin` about the vertical and tilted by `tilt` about its own x axis.
+  auto placed = [&](double around, double spin, double tilt) {
+    auto moved = layout;
+    const Eigen::Matrix3d carried = turn(around, Eigen::Vector3d::UnitZ());
+    moved[1].pose.translation() = carried * layout[1].pose.translation();
+    moved[1].pose.linear() = turn(spin, Eigen::Vector3d::UnitZ()) * carried *
+                             layout[1].pose.linear() * turn(tilt, Eigen::Vector3d::UnitX());
+    return moved;
+  };
+  for (double around : {40.0, 135.0, -100.0}) {
+    SCOPED_TRACE(around);
+    EXPECT_DOUBLE_EQ(Best(recognizer, placed(around, 0, 0)), 1.0);
+    EXPECT_DOUBLE_EQ(Best(recognizer, placed(around, 20, 0)), 1.0);
+    EXPECT_DOUBLE_EQ(Best(recognizer, placed(around, 0, -20)), 1.0);
+    EXPECT_LT(Best(recognizer, placed(around, 40, 0)), 1.0);
+    EXPECT_LT(Best(recognizer, placed(around, -40, 0)), 1.0);
+    EXPECT_LT(Best(recognizer, placed(around, 0, 40)), 1.0);
+    EXPECT_LT(Best(recognizer, placed(around, -around, 0)), 1.0);  // moved, not turned
+  }
+}
+
 // Each thread keeps its voting buffers from call to call; a call with other
 // tolerances after a large one must answer as in a thread that never
 // recognized anything.
