@@ -557,12 +557,13 @@ class SceneRecognizer::Evaluation {
       }
       return sum;
     };
-    std::vector<uint64_t> reach(bins.size());
-    std::vector<double> bin_bound(bins.size());
-    for (size_t b = 0; b < bins.size(); ++b) {
-      reach[b] = reach_at(bins[b].index);
-      bin_bound[b] = bound_of(reach[b]);
+    std::vector<uint64_t> reach(bins.size(), ~uint64_t{0});
+    if (use_masks) {
+      reach = space.OrOverNeighbours(own);
+      for (uint64_t& mask : reach) mask |= always;
     }
+    std::vector<double> bin_bound(bins.size());
+    for (size_t b = 0; b < bins.size(); ++b) bin_bound[b] = bound_of(reach[b]);
     // A vote a symmetric reference supports is judged at that reference,
     // which may reach members this bin's neighbourhood does not: a bin near
     // a seen reference is bounded by what the reference's own place reaches.

@@ -8,6 +8,7 @@ namespace sightline::core {
 namespace {
 
 // 21 bits per axis: +-10^6 bins, i.e. +-100 km at 0.1 m bins.
+constexpr int kAxisBits = 21;
 int64_t PackKey(const Eigen::Vector3i& bin) {
   constexpr int64_t kOffset = 1 << 20;
   constexpr int64_t kMask = (int64_t{1} << 21) - 1;
@@ -93,7 +94,9 @@ const std::vector<VotingSpace::Bin>& VotingSpace::Bins() {
   for (size_t e = 0; e < entries_.size(); ++e)
     sorted_votes_[next_[rank_[bin_of_entry_[e]]]++] = entries_[e].second;
   bins_.clear();
+  sorted_keys_.clear();
   for (size_t r = 0; r < n_bins; ++r) {
+    sorted_keys_.push_back(keys_of_bins_[order_[r]]);
     bins_.push_back({UnpackKey(keys_of_bins_[order_[r]]),
                      std::span<const int>(sorted_votes_.data() + begin_[r],
                                           static_cast<size_t>(begin_[r + 1] - begin_[r]))});
@@ -108,6 +111,49 @@ int VotingSpace::Find(const Eigen::Vector3i& index) const {
   if (table_keys_.empty()) return -1;
   const size_t slot = SlotOf(PackKey(index));
   return table_keys_[slot] == kEmpty ? -1 : table_bins_[slot];
+}
+
+std::vector<uint64_t> VotingSpace::OrOverNeighbours(std::span<const uint64_t> masks) const {
+  const size_t n = sorted_keys_.size();
+  std::vector<uint64_t> gathered(n, 0);
+  // A neighbour's key is the bin's plus a fixed offset only where no axis
+  // field wraps; bins at the edge of the packed range take the lookups.
+  constexpr int64_t kFieldMax = (int64_t{1} << kAxisBits) - 1;
+  const bool inside = std::all_of(sorted_keys_.begin(), sorted_keys_.end(), [](int64_t key) {
+    for (int axis = 0; axis < 3; ++axis) {
+      const int64_t field = (key >> (kAxisBits * axis)) & kFieldMax;
+      if (field == 0 || field == kFieldMax) return false;
+    }
+    return true;
+  });
+  if (!inside) {
+    for (size_t b = 0; b < n; ++b) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dz = -1; dz <= 1; ++dz) {
+            const int found = Find(bins_[b].index + Eigen::Vector3i(dx, dy, dz));
+            if (found >= 0) gathered[b] |= masks[found];
+          }
+        }
+      }
+    }
+    return gathered;
+  }
+  // For each shift in x and y, the three neighbours along z have
+  // consecutive keys; the shifted keys grow with the bins', so one pointer
+  // per shift walks the sorted keys once.
+  for (int dx = -1; dx <= 1; ++dx) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      const int64_t shift = (int64_t{dx} << (2 * kAxisBits)) + (int64_t{dy} << kAxisBits);
+      size_t p = 0;
+      for (size_t b = 0; b < n; ++b) {
+        const int64_t low = sorted_keys_[b] + shift - 1;
+        while (p < n && sorted_keys_[p] < low) ++p;
+        for (size_t q = p; q < n && sorted_keys_[q] <= low + 2; ++q) gathered[b] |= masks[q];
+      }
+    }
+  }
+  return gathered;
 }
 
 }  // namespace sightline::core

@@ -35,6 +35,11 @@ class VotingSpace {
   // Position of the bin with this index in Bins(), or -1 if it is empty.
   int Find(const Eigen::Vector3i& index) const;
 
+  // Per bin of Bins(), the bitwise or of `masks` (one per bin, in the same
+  // order) over the bin and its 26 neighbours: what Find on each neighbour
+  // would gather, in one sweep over the sorted bins instead of 27 lookups each.
+  std::vector<uint64_t> OrOverNeighbours(std::span<const uint64_t> masks) const;
+
  private:
   // Open addressing: the bins are found in time linear in the votes, and
   // only the distinct bins are sorted (recognition bins thousands of votes
@@ -49,6 +54,7 @@ class VotingSpace {
   std::vector<int64_t> table_keys_;  // kEmpty where free
   std::vector<int> table_bins_;      // bin per slot: first-seen order, then position in bins_
   std::vector<int64_t> keys_of_bins_;
+  std::vector<int64_t> sorted_keys_;  // the key of each bin of bins_
   std::vector<int> counts_;
   std::vector<int> bin_of_entry_;
   std::vector<int> order_;  // first-seen bins by key

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 namespace sightline::core {
 namespace {
 
@@ -46,6 +48,43 @@ TEST(VotingSpace, ResetForgetsTheVotesAndTakesTheNewBinSize) {
   EXPECT_EQ(bins[0].index, Eigen::Vector3i(3, 0, 0));
   EXPECT_EQ(std::vector<int>(bins[0].votes.begin(), bins[0].votes.end()), std::vector<int>{1});
   EXPECT_EQ(space.Find({0, 0, 0}), -1);
+}
+
+// The sweep over sorted keys must gather what 27 lookups per bin gather,
+// also where bins lie at the edge of the packed key range (there it takes
+// the lookups, as a neighbour's key is no longer the bin's plus an offset).
+TEST(VotingSpace, OrOverNeighboursGathersWhatTheLookupsFind) {
+  for (double far : {0.0, 1048575.0, -1048576.0}) {
+    SCOPED_TRACE(far);
+    VotingSpace space(1.0);
+    std::mt19937 random(7);
+    std::uniform_real_distribution<double> near(-3.0, 3.0);
+    for (int v = 0; v < 300; ++v)
+      space.Add({far + near(random), near(random), -far + near(random)}, v);
+    const auto& bins = space.Bins();
+    std::vector<uint64_t> masks;
+    for (size_t b = 0; b < bins.size(); ++b)
+      masks.push_back(uint64_t{1} << (b % 64) | uint64_t{1} << (b * 7 % 64));
+    const std::vector<uint64_t> gathered = space.OrOverNeighbours(masks);
+    ASSERT_EQ(gathered.size(), bins.size());
+    int with_neighbours = 0;
+    for (size_t b = 0; b < bins.size(); ++b) {
+      uint64_t expected = 0;
+      int found = 0;
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dz = -1; dz <= 1; ++dz) {
+            const int n = space.Find(bins[b].index + Eigen::Vector3i(dx, dy, dz));
+            if (n >= 0) {
+              expected |= masks[n];
+              ++found;
+            }
+          }
+      EXPECT_EQ(gathered[b], expected) << bins[b].index.transpose();
+      with_neighbours += found > 1;
+    }
+    EXPECT_GT(with_neighbours, 0);
+  }
 }
 
 }  // namespace
