@@ -7,21 +7,20 @@
 namespace sightline::core {
 namespace {
 
-// 21 bits per axis: +-10^6 bins, i.e. +-100 km at 0.1 m bins.
+// 21 bits per axis (z lowest): +-10^6 bins, i.e. +-100 km at 0.1 m bins.
 constexpr int kAxisBits = 21;
+constexpr int64_t kOffset = int64_t{1} << (kAxisBits - 1);
+constexpr int64_t kFieldMax = (int64_t{1} << kAxisBits) - 1;
+
 int64_t PackKey(const Eigen::Vector3i& bin) {
-  constexpr int64_t kOffset = 1 << 20;
-  constexpr int64_t kMask = (int64_t{1} << 21) - 1;
-  return (((bin.x() + kOffset) & kMask) << 42) | (((bin.y() + kOffset) & kMask) << 21) |
-         ((bin.z() + kOffset) & kMask);
+  return (((bin.x() + kOffset) & kFieldMax) << (2 * kAxisBits)) |
+         (((bin.y() + kOffset) & kFieldMax) << kAxisBits) | ((bin.z() + kOffset) & kFieldMax);
 }
 
 Eigen::Vector3i UnpackKey(int64_t key) {
-  constexpr int64_t kOffset = 1 << 20;
-  constexpr int64_t kMask = (int64_t{1} << 21) - 1;
-  return {static_cast<int>(((key >> 42) & kMask) - kOffset),
-          static_cast<int>(((key >> 21) & kMask) - kOffset),
-          static_cast<int>((key & kMask) - kOffset)};
+  return {static_cast<int>(((key >> (2 * kAxisBits)) & kFieldMax) - kOffset),
+          static_cast<int>(((key >> kAxisBits) & kFieldMax) - kOffset),
+          static_cast<int>((key & kFieldMax) - kOffset)};
 }
 
 }  // namespace
@@ -118,7 +117,6 @@ std::vector<uint64_t> VotingSpace::OrOverNeighbours(std::span<const uint64_t> ma
   std::vector<uint64_t> gathered(n, 0);
   // A neighbour's key is the bin's plus a fixed offset only where no axis
   // field wraps; bins at the edge of the packed range take the lookups.
-  constexpr int64_t kFieldMax = (int64_t{1} << kAxisBits) - 1;
   const bool inside = std::all_of(sorted_keys_.begin(), sorted_keys_.end(), [](int64_t key) {
     for (int axis = 0; axis < 3; ++axis) {
       const int64_t field = (key >> (kAxisBits * axis)) & kFieldMax;
