@@ -141,9 +141,7 @@ Status Connection::ErrorOf(const PGresult* result, std::string_view sql) const {
 StatusOr<Result> Connection::Exec(std::string_view sql, const Params& params) {
   auto [it, inserted] = prepared_.try_emplace(std::string(sql), "");
   if (inserted) {
-    // Appended, not "s" + to_string(): gcc 12 at -O3 warns (-Wrestrict) on that temporary.
-    std::string name = "s";
-    name += std::to_string(prepared_.size());
+    const std::string name = "s" + std::to_string(prepared_.size());
     Result prepared(PQprepare(conn_, name.c_str(), it->first.c_str(), 0, nullptr));
     if (PQresultStatus(prepared.raw()) != PGRES_COMMAND_OK) {
       Status error = ErrorOf(prepared.raw(), sql);
