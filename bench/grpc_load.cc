@@ -6,7 +6,11 @@
 // trip; at the end it prints p50/p99 latency and requests/s.
 // --floor sends one object of a type no model has instead: the same RPC
 // path with next to no recognition work, so the difference to a normal run
-// is what recognition costs inside the server. --http sends the same request
+// is what recognition costs inside the server. --queries sends the story_1
+// queries the original was timed on (../shared/data/benchmarks/
+// queries_story1.csv) in turn instead of one snapshot, and also prints the
+// median over the queries of each query's median round trip, the figure
+// bench/peer_comparison reports in process. --http sends the same request
 // as JSON to the servers' HTTP/JSON port (POST /v1/RecognitionService/
 // Recognize, HTTPS with --ca-file or --tls) and parses the JSON answer, as a
 // web client would.
@@ -26,8 +30,10 @@
 
 #include "bench/bench_data.h"
 #include "clients/channel_credentials.h"
+#include "convert/proto_conversion.h"
 #include "formats/demonstration_file.h"
 #include "sightline/v1/recognition.grpc.pb.h"
+#include "tests/support/benchmark_queries.h"
 
 // Last: its <resolv.h> defines _res, which breaks Eigen's headers above.
 #include <httplib.h>
@@ -39,6 +45,7 @@ using Clock = std::chrono::steady_clock;
 
 struct ThreadResult {
   std::vector<double> latencies_ms;
+  std::vector<std::vector<double>> latencies_ms_per_query;  // --queries
   int errors = 0;
   std::string first_error;
 };
@@ -71,6 +78,7 @@ int Run(int argc, char** argv) {
   int warmup = 20;
   std::string category = "Gedeck_Ende";
   bool floor_only = false;
+  bool queries_mode = false;
   bool http = false;
   app.add_option("--server", servers,
                  "HOST:PORT of a running sightlined; several (comma-separated: replicas) "
@@ -86,7 +94,11 @@ int Run(int argc, char** argv) {
   app.add_option("--warmup", warmup, "unmeasured requests per thread first")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--category", category, "story_1 category whose middle snapshot is sent");
-  app.add_flag("--floor", floor_only, "send one object of a type no model has (RPC overhead only)");
+  auto* floor_flag = app.add_flag("--floor", floor_only,
+                                  "send one object of a type no model has (RPC overhead only)");
+  app.add_flag("--queries", queries_mode,
+               "send the original's 285 story_1 benchmark queries in turn")
+      ->excludes(floor_flag);
   app.add_flag("--http", http,
                "--server names HTTP/JSON ports (sightlined --http-listen): POST JSON instead of "
                "gRPC");
@@ -117,6 +129,16 @@ int Run(int argc, char** argv) {
     request.mutable_objects()->DeleteSubrange(1, request.objects_size() - 1);
     request.mutable_objects(0)->set_type("grpc_load_floor");
   }
+  std::vector<v1::RecognizeRequest> query_requests;
+  if (queries_mode) {
+    for (const auto& query :
+         testing::ReadQueries(*data_dir / "benchmarks" / "queries_story1.csv")) {
+      v1::RecognizeRequest& query_request = query_requests.emplace_back();
+      for (const auto& object : query.objects)
+        *query_request.add_objects() = convert::ToProto(object);
+    }
+  }
+  std::atomic<size_t> next_query{0};
 
   std::vector<ThreadResult> results(threads);
   std::atomic<long> remaining{requests};
@@ -143,6 +165,7 @@ int Run(int argc, char** argv) {
       google::protobuf::util::MessageToJsonString(request, &body);
     }
     ThreadResult& result = results[index];
+    result.latencies_ms_per_query.resize(query_requests.size());
     // One Recognize over HTTP/JSON: the same answer, parsed from JSON.
     auto post = [&](v1::RecognizeResponse& response) -> grpc::Status {
       auto answer = web->Post("/v1/RecognitionService/Recognize", body, "application/json");
@@ -155,14 +178,15 @@ int Run(int argc, char** argv) {
         return {grpc::StatusCode::INTERNAL, "the answer is not a RecognizeResponse"};
       return grpc::Status::OK;
     };
-    auto call = [&]() -> bool {
+    auto call = [&](const v1::RecognizeRequest& sent) -> bool {
       grpc::ClientContext context;
       context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
       v1::RecognizeResponse response;
       const grpc::Status status =
-          http ? post(response) : stub->Recognize(&context, request, &response);
-      // A scene snapshot must be recognized; the floor object cannot be.
-      if (status.ok() && (floor_only || response.instances_size() > 0)) return true;
+          http ? post(response) : stub->Recognize(&context, sent, &response);
+      // A scene snapshot must be recognized; the floor object cannot be, and
+      // a benchmark query need not be.
+      if (status.ok() && (floor_only || queries_mode || response.instances_size() > 0)) return true;
       ++result.errors;
       if (result.first_error.empty()) {
         result.first_error = status.ok() ? "no instances in the response"
@@ -171,17 +195,26 @@ int Run(int argc, char** argv) {
       }
       return false;
     };
-    for (int i = 0; i < warmup; ++i) call();
+    // In --queries mode each call takes the next query of all threads'.
+    auto next = [&]() -> size_t {
+      return query_requests.empty() ? 0 : next_query.fetch_add(1) % query_requests.size();
+    };
+    auto sent = [&](size_t q) -> const v1::RecognizeRequest& {
+      return query_requests.empty() ? request : query_requests[q];
+    };
+    for (int i = 0; i < warmup; ++i) call(sent(next()));
     // Measurement starts when every thread has its connection warm.
     warmed_up.fetch_add(1);
     // Sleeping, not spinning: a spinning client would take a core from the server.
     while (!ready_to_measure.load()) std::this_thread::sleep_for(std::chrono::microseconds(100));
     while (true) {
       if (requests > 0 ? remaining.fetch_sub(1) <= 0 : Clock::now() >= deadline) break;
+      const size_t q = next();
       const auto start = Clock::now();
-      if (call()) {
-        result.latencies_ms.push_back(
-            std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+      if (call(sent(q))) {
+        const double ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+        result.latencies_ms.push_back(ms);
+        if (!query_requests.empty()) result.latencies_ms_per_query[q].push_back(ms);
       }
     }
   };
@@ -207,16 +240,35 @@ int Run(int argc, char** argv) {
     }
   }
   std::sort(all.begin(), all.end());
+  // Per query, the median of its round trips; then the median of those.
+  std::vector<double> query_medians;
+  for (size_t q = 0; q < query_requests.size(); ++q) {
+    std::vector<double> times;
+    for (const ThreadResult& result : results) {
+      times.insert(times.end(), result.latencies_ms_per_query[q].begin(),
+                   result.latencies_ms_per_query[q].end());
+    }
+    if (times.empty()) continue;
+    std::sort(times.begin(), times.end());
+    query_medians.push_back(Percentile(times, 50));
+  }
+  std::sort(query_medians.begin(), query_medians.end());
   std::string server;
   for (const std::string& address : servers) server += (server.empty() ? "" : ",") + address;
   std::printf(
-      "grpc_load: server %s transport %s mode %s threads %d objects %d requests %zu errors %d "
-      "seconds %.2f rps %.1f p50_ms %.3f p99_ms %.3f max_ms %.3f\n",
+      "grpc_load: server %s transport %s mode %s threads %d objects %s requests %zu errors %d "
+      "seconds %.2f rps %.1f p50_ms %.3f p99_ms %.3f max_ms %.3f",
       server.c_str(),
       http ? (security.uses_tls() ? "https" : "http") : (security.uses_tls() ? "grpcs" : "grpc"),
-      floor_only ? "floor" : "snapshot", threads, request.objects_size(), all.size(), errors,
-      elapsed_s, static_cast<double>(all.size()) / elapsed_s, Percentile(all, 50),
+      floor_only ? "floor" : (queries_mode ? "queries" : "snapshot"), threads,
+      queries_mode ? "per-query" : std::to_string(request.objects_size()).c_str(), all.size(),
+      errors, elapsed_s, static_cast<double>(all.size()) / elapsed_s, Percentile(all, 50),
       Percentile(all, 99), all.empty() ? std::nan("") : all.back());
+  if (queries_mode) {
+    std::printf(" queries %zu queries_measured %zu query_median_ms %.3f", query_requests.size(),
+                query_medians.size(), Percentile(query_medians, 50));
+  }
+  std::printf("\n");
   return errors == 0 && !all.empty() ? 0 : 1;
 }
 

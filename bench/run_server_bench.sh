@@ -3,18 +3,21 @@
 # memory with all story_1 models loaded (bench/RESULTS.md).
 #
 #   bench/run_server_bench.sh [--build-dir DIR] [--seconds N] [--threads N]
-#                             [--server-threads N] [SIGHTLINED]
+#                             [--server-threads N] [--topologies "star complete default"]
+#                             [SIGHTLINED]
 #
 # Builds nothing. Starts SIGHTLINED (default DIR/server/sightlined; DIR
 # defaults to /tmp/build-bench) on 127.0.0.1 with a free port and a fresh
 # SQLite store in a temp dir, uploads story_1 with the `sightline` CLI, and
-# for each topology (star, then complete) learns the four story_1
-# categories, runs grpc_load with --threads client threads for --seconds
-# (a story_1 snapshot against every model, then the --floor request that
-# measures the RPC path alone) and reads the server's VmHWM/VmRSS from
-# /proc. --server-threads is passed to sightlined as --threads (default: the
-# server's own). Stops the server with SIGTERM at the end, on error or on
-# Ctrl-C. Every step is bounded by a timeout.
+# for each topology (star, complete, then default: `sightline learn` without
+# --topology, what users get) learns the four story_1 categories, runs
+# grpc_load with --threads client threads for --seconds each (a story_1
+# snapshot against every model, the --floor request that measures the RPC
+# path alone, and the original's 285 story_1 benchmark queries in turn) and
+# reads the server's VmHWM/VmRSS from /proc. --server-threads is passed to
+# sightlined as --threads (default: the server's own). Stops the server
+# with SIGTERM at the end, on error or on Ctrl-C. Every step is bounded by
+# a timeout.
 set -euo pipefail
 
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -22,6 +25,7 @@ build_dir=/tmp/build-bench
 seconds=10
 threads=2
 server_threads=""
+topologies="star complete default"
 sightlined=""
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -29,7 +33,8 @@ while [[ $# -gt 0 ]]; do
     --seconds) seconds="$2"; shift 2 ;;
     --threads) threads="$2"; shift 2 ;;
     --server-threads) server_threads="$2"; shift 2 ;;
-    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
+    --topologies) topologies="$2"; shift 2 ;;
+    -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
     -*) echo "run_server_bench: unknown flag $1" >&2; exit 2 ;;
     *) sightlined="$1"; shift ;;
   esac
@@ -92,11 +97,16 @@ cli() { timeout 300 "$sightline" --server "$address" "$@"; }
 cli upload "$data/demonstrations/story_1.json" --object-db "$data/env/object_database.json" | sed 's/^/upload      /'
 
 categories=(Gedeck_Ende gedeck Gedeck_Schrank_2 Spuelkorb_3)
-for topology in star complete; do
+for topology in $topologies; do
+  case "$topology" in
+    star|complete) learn_flags=(--topology "$topology") ;;
+    default) learn_flags=() ;;
+    *) echo "run_server_bench: unknown topology $topology (star, complete, default)" >&2; exit 2 ;;
+  esac
   for category in "${categories[@]}"; do
     # The progress bar goes to stderr; keep it out of the report unless learning fails.
     start="$(date +%s.%N)"
-    if ! cli learn "$category" --topology "$topology" >"$work/learn.out" 2>"$work/learn.err"; then
+    if ! cli learn "$category" "${learn_flags[@]}" >"$work/learn.out" 2>"$work/learn.err"; then
       cat "$work/learn.out" "$work/learn.err" >&2
       exit 1
     fi
@@ -108,9 +118,9 @@ for topology in star complete; do
   # grpc_load's warm-up requests use every model once before measuring. Its
   # errors are findings, not a reason to stop: report them and go on. The
   # --floor run is the same RPC path without recognition work.
-  for mode in snapshot floor; do
+  for mode in snapshot floor queries; do
     flags=(--server "$address" --threads "$threads" --seconds "$seconds")
-    [[ $mode == snapshot ]] || flags+=(--floor)
+    [[ $mode == snapshot ]] || flags+=("--$mode")
     load_rc=0
     timeout $((seconds + 120)) "$grpc_load" "${flags[@]}" >"$work/load.out" 2>"$work/load.err" || load_rc=$?
     sed "s/^grpc_load:/load        $topology:/" "$work/load.out" "$work/load.err"
