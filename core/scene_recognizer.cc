@@ -537,17 +537,7 @@ class SceneRecognizer::Evaluation {
       for (int v : bins[b].votes) own[b] |= uint64_t{1} << votes[v].member;
     }
     auto reach_at = [&](const Eigen::Vector3i& index) {
-      if (!use_masks) return ~uint64_t{0};
-      uint64_t mask = always;
-      for (int dx = -1; dx <= 1; ++dx) {
-        for (int dy = -1; dy <= 1; ++dy) {
-          for (int dz = -1; dz <= 1; ++dz) {
-            const int n = space.Find(index + Eigen::Vector3i(dx, dy, dz));
-            if (n >= 0) mask |= own[n];
-          }
-        }
-      }
-      return mask;
+      return use_masks ? always | space.OrAround(index, own) : ~uint64_t{0};
     };
     auto bound_of = [&](uint64_t mask) {
       if (!use_masks) return bound;

@@ -112,6 +112,20 @@ int VotingSpace::Find(const Eigen::Vector3i& index) const {
   return table_keys_[slot] == kEmpty ? -1 : table_bins_[slot];
 }
 
+uint64_t VotingSpace::OrAround(const Eigen::Vector3i& index,
+                               std::span<const uint64_t> masks) const {
+  uint64_t gathered = 0;
+  for (int dx = -1; dx <= 1; ++dx) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dz = -1; dz <= 1; ++dz) {
+        const int found = Find(index + Eigen::Vector3i(dx, dy, dz));
+        if (found >= 0) gathered |= masks[found];
+      }
+    }
+  }
+  return gathered;
+}
+
 std::vector<uint64_t> VotingSpace::OrOverNeighbours(std::span<const uint64_t> masks) const {
   const size_t n = sorted_keys_.size();
   std::vector<uint64_t> gathered(n, 0);
@@ -125,16 +139,7 @@ std::vector<uint64_t> VotingSpace::OrOverNeighbours(std::span<const uint64_t> ma
     return true;
   });
   if (!inside) {
-    for (size_t b = 0; b < n; ++b) {
-      for (int dx = -1; dx <= 1; ++dx) {
-        for (int dy = -1; dy <= 1; ++dy) {
-          for (int dz = -1; dz <= 1; ++dz) {
-            const int found = Find(bins_[b].index + Eigen::Vector3i(dx, dy, dz));
-            if (found >= 0) gathered[b] |= masks[found];
-          }
-        }
-      }
-    }
+    for (size_t b = 0; b < n; ++b) gathered[b] = OrAround(bins_[b].index, masks);
     return gathered;
   }
   // For each shift in x and y, the three neighbours along z have

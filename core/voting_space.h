@@ -35,9 +35,11 @@ class VotingSpace {
   // Position of the bin with this index in Bins(), or -1 if it is empty.
   int Find(const Eigen::Vector3i& index) const;
 
-  // Per bin of Bins(), the bitwise or of `masks` (one per bin, in the same
-  // order) over the bin and its 26 neighbours: what Find on each neighbour
-  // would gather, in one sweep over the sorted bins instead of 27 lookups each.
+  // The bitwise or of `masks` (one per bin of Bins(), in the same order)
+  // over the bins at `index` and its 26 neighbours that hold votes.
+  uint64_t OrAround(const Eigen::Vector3i& index, std::span<const uint64_t> masks) const;
+  // The same for every bin of Bins(), in one sweep over the sorted bins
+  // instead of 27 lookups each.
   std::vector<uint64_t> OrOverNeighbours(std::span<const uint64_t> masks) const;
 
  private:

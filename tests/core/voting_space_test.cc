@@ -81,9 +81,16 @@ TEST(VotingSpace, OrOverNeighboursGathersWhatTheLookupsFind) {
             }
           }
       EXPECT_EQ(gathered[b], expected) << bins[b].index.transpose();
+      EXPECT_EQ(space.OrAround(bins[b].index, masks), expected);
       with_neighbours += found > 1;
     }
     EXPECT_GT(with_neighbours, 0);
+    // Around a place without votes, only its neighbours count.
+    const Eigen::Vector3i beside = bins.front().index - Eigen::Vector3i(1, 0, 0);
+    if (space.Find(beside) < 0) {
+      EXPECT_NE(space.OrAround(beside, masks) & masks.front(), 0u);
+    }
+    EXPECT_EQ(space.OrAround(bins.front().index + Eigen::Vector3i(0, 50, 0), masks), 0u);
   }
 }
 
