@@ -18,6 +18,12 @@ option(SIGHTLINE_FUZZ "Also build the libFuzzer targets of tests/fuzz (clang onl
 # Project warnings apply to our own targets only, never to generated code.
 add_library(sightline_warnings INTERFACE)
 target_compile_options(sightline_warnings INTERFACE -Wall -Wextra -Wpedantic)
+# gcc 12 (Debian 12's) warns falsely (-Wrestrict) on "literal" +
+# std::string&& when it inlines at -O3, as in every Release build of ours:
+# a known false positive of that version, not a finding.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(sightline_warnings INTERFACE -Wno-restrict)
+endif()
 if(SIGHTLINE_WERROR)
   target_compile_options(sightline_warnings INTERFACE -Werror)
 endif()
