@@ -96,12 +96,13 @@ int Run(int argc, char** argv) {
   app.add_option("--category", category, "story_1 category whose middle snapshot is sent");
   auto* floor_flag = app.add_flag("--floor", floor_only,
                                   "send one object of a type no model has (RPC overhead only)");
-  app.add_flag("--queries", queries_mode,
-               "send the original's 285 story_1 benchmark queries in turn")
-      ->excludes(floor_flag);
+  auto* queries_flag = app.add_flag("--queries", queries_mode,
+                                    "send the original's 285 story_1 benchmark queries in turn")
+                           ->excludes(floor_flag);
   app.add_flag("--http", http,
                "--server names HTTP/JSON ports (sightlined --http-listen): POST JSON instead of "
-               "gRPC");
+               "gRPC (not with --queries)")
+      ->excludes(queries_flag);
   clients::ChannelSecurity security;
   clients::AddChannelSecurityOptions(app, security);
   CLI11_PARSE(app, argc, argv);
@@ -195,7 +196,7 @@ int Run(int argc, char** argv) {
       }
       return false;
     };
-    // In --queries mode each call takes the next query of all threads'.
+    // With --queries the threads take the queries in turn from one counter.
     auto next = [&]() -> size_t {
       return query_requests.empty() ? 0 : next_query.fetch_add(1) % query_requests.size();
     };
