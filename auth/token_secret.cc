@@ -70,13 +70,14 @@ std::optional<IssuedSecret> IssueSecret() {
   return issued;
 }
 
-v1::StoredToken StoredTokenOf(const IssuedSecret& issued, v1::Role role, std::string_view space,
-                              std::string_view description) {
+v1::StoredToken StoredTokenOf(const IssuedSecret& issued, const v1::CreateTokenRequest& request) {
   v1::StoredToken token;
   token.mutable_token()->set_id(issued.id);
-  token.mutable_token()->set_role(role);
-  token.mutable_token()->set_namespace_(std::string(space));
-  token.mutable_token()->set_description(std::string(description));
+  token.mutable_token()->set_role(request.role());
+  token.mutable_token()->set_namespace_(request.namespace_());
+  token.mutable_token()->set_description(request.description());
+  if (request.has_detector_noise())
+    *token.mutable_token()->mutable_detector_noise() = request.detector_noise();
   token.set_salt(issued.salt);
   token.set_key_sha256(issued.key_sha256);
   return token;

@@ -9,6 +9,7 @@
 #include <string>
 #include <string_view>
 
+#include "sightline/v1/admin.pb.h"
 #include "sightline/v1/store_export.pb.h"
 
 namespace sightline::auth {
@@ -23,9 +24,8 @@ struct IssuedSecret {
 // A new secret; nullopt only if OpenSSL has no randomness to give.
 std::optional<IssuedSecret> IssueSecret();
 
-// What the store keeps of `issued`, for a token of `role` in `space`.
-v1::StoredToken StoredTokenOf(const IssuedSecret& issued, v1::Role role, std::string_view space,
-                              std::string_view description);
+// What the store keeps of `issued`, for the token `request` asks for.
+v1::StoredToken StoredTokenOf(const IssuedSecret& issued, const v1::CreateTokenRequest& request);
 
 struct PresentedSecret {
   std::string id;

@@ -1,5 +1,7 @@
 #include "convert/proto_conversion.h"
 
+#include "convert/request_conversion.h"
+
 namespace sightline::convert {
 
 Eigen::Vector3d ToCore(const v1::Vector3& v) { return {v.x(), v.y(), v.z()}; }
@@ -116,16 +118,17 @@ void MergeSymmetries(const google::protobuf::RepeatedPtrField<v1::ObjectType>& t
 }
 
 core::RecognitionParameters ToCore(const v1::RecognitionParameters& parameters) {
-  core::RecognitionParameters out;
-  if (parameters.bin_size() > 0.0) out.bin_size = parameters.bin_size();
-  if (parameters.max_angle_deg() > 0.0) out.max_angle_deg = parameters.max_angle_deg();
-  return out;
+  // A model stored with fixed tolerances (every model learned before derived
+  // ones) keeps them.
+  return WithOverrides(core::RecognitionParameters{}, parameters);
 }
 
 v1::RecognitionParameters ToProto(const core::RecognitionParameters& parameters) {
   v1::RecognitionParameters out;
   out.set_bin_size(parameters.bin_size);
   out.set_max_angle_deg(parameters.max_angle_deg);
+  out.mutable_detector_noise()->set_position_m(parameters.detector_noise.position_m);
+  out.mutable_detector_noise()->set_angle_deg(parameters.detector_noise.angle_deg);
   return out;
 }
 

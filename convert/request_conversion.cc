@@ -66,6 +66,9 @@ core::RecognitionParameters WithOverrides(core::RecognitionParameters parameters
                                           const v1::RecognitionParameters& overrides) {
   if (overrides.bin_size() > 0) parameters.bin_size = overrides.bin_size();
   if (overrides.max_angle_deg() > 0) parameters.max_angle_deg = overrides.max_angle_deg();
+  const v1::DetectorNoise& noise = overrides.detector_noise();
+  if (noise.has_position_m()) parameters.detector_noise.position_m = noise.position_m();
+  if (noise.has_angle_deg()) parameters.detector_noise.angle_deg = noise.angle_deg();
   return parameters;
 }
 

@@ -17,8 +17,9 @@ namespace sightline::convert {
 core::LearnOptions ToLearnOptions(const v1::LearnRequest& request, core::SymmetryTable symmetries,
                                   int threads);
 
-// A model's recognition tolerances with a request's overrides: fields <= 0
-// keep the model's.
+// A model's recognition tolerances with a request's overrides: a bin size or
+// angle <= 0 and an unset detector-noise field keep the model's (0 noise is a
+// declaration: an exact detector).
 core::RecognitionParameters WithOverrides(core::RecognitionParameters parameters,
                                           const v1::RecognitionParameters& overrides);
 

@@ -117,7 +117,7 @@ grpc::Status ValidatePredictPoses(const v1::PredictPosesRequest& request, const 
   if (auto s = ValidateConfidence(request.min_confidence(), "min_confidence"); !s.ok()) return s;
   if (request.max_instances_per_category() < -1)
     return Invalid("max_instances_per_category", "must be -1 (all), 0 (default 3) or positive");
-  return grpc::Status::OK;
+  return ValidateParameters(request.parameters(), "parameters");
 }
 
 grpc::Status ValidateCamera(const v1::CameraModel& camera, const std::string& field) {
@@ -295,6 +295,9 @@ grpc::Status ValidateStartSearch(const v1::StartSearchRequest& request, const Li
   if (!v1::DirectSearch_IsValid(request.direct_search()))
     return Invalid("direct_search", "unknown value " + std::to_string(request.direct_search()));
   if (auto s = ValidateNbvParameters(request.parameters(), "parameters"); !s.ok()) return s;
+  if (auto s = ValidateParameters(request.recognition_parameters(), "recognition_parameters");
+      !s.ok())
+    return s;
   if (request.pose_budget() < 0) return Invalid("pose_budget", "must not be negative");
   if (request.pose_budget() > limits.max_predicted_poses.value)
     return OverLimit("pose_budget", request.pose_budget(), limits.max_predicted_poses,

@@ -157,7 +157,7 @@ grpc::Status ValidateCreateToken(const v1::CreateTokenRequest& request, const Li
     return Invalid("description",
                    "longer than " + std::to_string(limits.max_string_length) + " characters");
   }
-  return grpc::Status::OK;
+  return ValidateDetectorNoise(request.detector_noise(), "detector_noise");
 }
 
 grpc::Status ValidateHeader(const v1::DemonstrationHeader& header, const Limits& limits) {
@@ -189,17 +189,34 @@ grpc::Status ValidateHeader(const v1::DemonstrationHeader& header, const Limits&
   return grpc::Status::OK;
 }
 
+grpc::Status ValidateDetectorNoise(const v1::DetectorNoise& noise, const std::string& field) {
+  // Beyond a metre or a right angle a detector does not localize; the bounds
+  // also keep the derived tolerances finite.
+  constexpr double kMaxPositionM = 1.0;
+  constexpr double kMaxAngleDeg = 90.0;
+  const auto within = [](double v, double max) { return Finite(v) && v >= 0.0 && v <= max; };
+  if (noise.has_position_m() && !within(noise.position_m(), kMaxPositionM)) {
+    return Invalid(field + ".position_m", "must be in [0, 1] metres");
+  }
+  if (noise.has_angle_deg() && !within(noise.angle_deg(), kMaxAngleDeg)) {
+    return Invalid(field + ".angle_deg", "must be in [0, 90] degrees");
+  }
+  return grpc::Status::OK;
+}
+
 grpc::Status ValidateParameters(const v1::RecognitionParameters& parameters,
                                 const std::string& field) {
   if (!Finite(parameters.bin_size()) || parameters.bin_size() < 0.0 ||
       parameters.bin_size() > 10.0) {
-    return Invalid(field + ".bin_size", "must be in (0, 10] metres (0 for the default)");
+    return Invalid(field + ".bin_size",
+                   "must be in (0, 10] metres (0: derived from the detector noise)");
   }
   if (!Finite(parameters.max_angle_deg()) || parameters.max_angle_deg() < 0.0 ||
       parameters.max_angle_deg() > 180.0) {
-    return Invalid(field + ".max_angle_deg", "must be in (0, 180] degrees (0 for the default)");
+    return Invalid(field + ".max_angle_deg",
+                   "must be in (0, 180] degrees (0: derived from the detector noise)");
   }
-  return grpc::Status::OK;
+  return ValidateDetectorNoise(parameters.detector_noise(), field + ".detector_noise");
 }
 
 grpc::Status ValidateLearn(const v1::LearnRequest& request, const Limits& limits) {

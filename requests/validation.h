@@ -74,6 +74,8 @@ grpc::Status ValidateObjects(
     const std::string& field, const Limit& max_objects, const Limits& limits);
 grpc::Status ValidateName(const std::string& name, const std::string& field, const Limits& limits);
 grpc::Status ValidateHeader(const v1::DemonstrationHeader& header, const Limits& limits);
+// Each declared field finite, position_m in [0, 1] metres, angle_deg in [0, 90] degrees.
+grpc::Status ValidateDetectorNoise(const v1::DetectorNoise& noise, const std::string& field);
 grpc::Status ValidateParameters(const v1::RecognitionParameters& parameters,
                                 const std::string& field);
 grpc::Status ValidateLearn(const v1::LearnRequest& request, const Limits& limits);
@@ -83,7 +85,8 @@ grpc::Status ValidateId(const std::string& id, const std::string& field, const L
 // valid name, and its page size is not negative.
 grpc::Status ValidateListing(const std::string& filter, const std::string& field, int page_size,
                              const Limits& limits);
-// A known role, a valid namespace name, a description within the string limit.
+// A known role, a valid namespace name, a description within the string
+// limit, a valid detector noise.
 grpc::Status ValidateCreateToken(const v1::CreateTokenRequest& request, const Limits& limits);
 
 }  // namespace sightline::requests

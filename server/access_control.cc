@@ -57,7 +57,7 @@ grpc::Status AccessControl::Check(const grpc::ServerContext& context, Caller& ca
     return {grpc::StatusCode::INTERNAL, "no access rule for " + std::string(method)};
   }
   if (!options_.enabled) {
-    caller = Caller{"", v1::ROLE_ADMIN, std::string(kOpenNamespace), true};
+    caller = Caller{"", v1::ROLE_ADMIN, std::string(kOpenNamespace), true, {}};
     return grpc::Status::OK;
   }
   const std::optional<std::string_view> secret = BearerSecret(context);
@@ -93,7 +93,8 @@ grpc::Status AccessControl::Check(const grpc::ServerContext& context, Caller& ca
                 " manages the tokens of all namespaces and works in none; call it with a token "
                 "of the namespace"};
   }
-  caller = Caller{token.id(), token.role(), token.namespace_(), all_namespaces};
+  caller =
+      Caller{token.id(), token.role(), token.namespace_(), all_namespaces, token.detector_noise()};
   return grpc::Status::OK;
 }
 

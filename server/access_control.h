@@ -33,6 +33,8 @@ struct Caller {
   // Whose tokens it may manage: its namespace's, or every namespace's (a
   // token of auth::kAllNamespaces, and every caller when auth is off).
   bool all_namespaces = false;
+  // The detector noise the token declares (none when auth is off).
+  v1::DetectorNoise detector_noise;
 
   bool Administers(std::string_view token_space) const {
     return all_namespaces || token_space == space;

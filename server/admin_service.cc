@@ -30,8 +30,7 @@ grpc::Status AdminService::CreateToken(grpc::ServerContext* context,
     if (!issued.has_value()) {
       return {grpc::StatusCode::INTERNAL, "no randomness for a new token"};
     }
-    auto stored = c_.store.PutToken(auth::StoredTokenOf(
-        *issued, request->role(), request->namespace_(), request->description()));
+    auto stored = c_.store.PutToken(auth::StoredTokenOf(*issued, *request));
     if (!stored.ok()) return requests::ToGrpc(stored.status());
     c_.log.Info("token.created", {{"token", stored->id()},
                                   {"role", auth::RoleName(stored->role())},

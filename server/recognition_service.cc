@@ -37,7 +37,7 @@ grpc::Status RecognitionService::Recognize(grpc::ServerContext* context,
     query.options.min_confidence = request->min_confidence();
     query.options.max_instances =
         request->max_instances_per_category() == 0 ? 1 : request->max_instances_per_category();
-    if (request->has_parameters()) query.overrides = request->parameters();
+    query.overrides = CallOverrides(call.caller, request->parameters());
     std::vector<RecognizedInstance> instances;
     if (auto s = RecognizeCategories(call.budget, c_.cache, query,
                                      convert::ToCore(request->objects()), instances);
@@ -62,6 +62,7 @@ grpc::Status RecognitionService::PredictPoses(grpc::ServerContext* context,
     query.options.max_instances = request->max_instances_per_category() == 0
                                       ? core::kPredictingInstances
                                       : request->max_instances_per_category();
+    query.overrides = CallOverrides(call.caller, request->parameters());
     const std::vector<core::ObjectObservation> objects = convert::ToCore(request->objects());
     std::vector<RecognizedInstance> instances;
     if (auto s = RecognizeCategories(call.budget, c_.cache, query, objects, instances); !s.ok())

@@ -7,6 +7,16 @@
 
 namespace sightline::server {
 
+v1::RecognitionParameters CallOverrides(const Caller& caller,
+                                        const v1::RecognitionParameters& request) {
+  v1::RecognitionParameters overrides;
+  *overrides.mutable_detector_noise() = caller.detector_noise;
+  // Merging copies exactly what the request declares: a bin size or angle
+  // that is not 0, a noise field that is present.
+  overrides.MergeFrom(request);
+  return overrides;
+}
+
 grpc::Status RecognizeCategories(const CallBudget& budget, ModelCache& cache,
                                  const RecognizeQuery& query,
                                  const std::vector<core::ObjectObservation>& objects,
@@ -36,8 +46,7 @@ grpc::Status RecognizeCategories(const CallBudget& budget, ModelCache& cache,
     }
     const core::SceneRecognizer& recognizer = (*entry)->recognizer;
     core::RecognitionOptions options = query.options;
-    if (query.overrides.has_value())
-      options.parameters = convert::WithOverrides(recognizer.model().parameters, *query.overrides);
+    options.parameters = convert::WithOverrides(recognizer.model().parameters, query.overrides);
     for (core::SceneInstance& instance : recognizer.Recognize(objects, options))
       out.push_back({*entry, std::move(instance)});
   }

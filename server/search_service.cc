@@ -67,6 +67,7 @@ grpc::Status RecognizeFound(const CallBudget& budget, ModelCache& cache,
   query.categories.assign(session.categories().begin(), session.categories().end());
   query.versions.insert(session.model_versions().begin(), session.model_versions().end());
   query.options.max_instances = core::kPredictingInstances;
+  query.overrides = session.recognition_parameters();
   return RecognizeCategories(budget, cache, query, convert::ToCore(session.found_objects()), out);
 }
 
@@ -269,6 +270,8 @@ grpc::Status SearchService::StartSearch(grpc::ServerContext* context,
     session.set_search_demonstrated_places(request->search_demonstrated_places());
     session.set_direct_search(request->direct_search() != v1::DIRECT_SEARCH_OFF);
     *session.mutable_furniture() = request->furniture();
+    *session.mutable_recognition_parameters() =
+        CallOverrides(call.caller, request->recognition_parameters());
     std::vector<RecognizedInstance> instances;
     if (auto s = RecognizeFound(call.budget, c_.cache, session, instances); !s.ok()) return s;
     Judge(session, instances);

@@ -70,14 +70,30 @@ TEST(TokenSecret, AnythingButTheIssuedFormIsRefused) {
 
 TEST(TokenSecret, StoredTokenKeepsTheHashAndNeverTheSecret) {
   const IssuedSecret issued = *IssueSecret();
-  const v1::StoredToken stored = StoredTokenOf(issued, v1::ROLE_TRAINER, "lab", "arm 2");
+  v1::CreateTokenRequest request;
+  request.set_role(v1::ROLE_TRAINER);
+  request.set_namespace_("lab");
+  request.set_description("arm 2");
+  const v1::StoredToken stored = StoredTokenOf(issued, request);
   EXPECT_EQ(stored.token().id(), issued.id);
   EXPECT_EQ(stored.token().role(), v1::ROLE_TRAINER);
   EXPECT_EQ(stored.token().namespace_(), "lab");
   EXPECT_EQ(stored.token().description(), "arm 2");
+  EXPECT_FALSE(stored.token().has_detector_noise());
   EXPECT_EQ(stored.salt(), issued.salt);
   EXPECT_EQ(stored.key_sha256(), issued.key_sha256);
   EXPECT_EQ(stored.SerializeAsString().find(ParseSecret(issued.secret)->key), std::string::npos);
+}
+
+TEST(TokenSecret, StoredTokenKeepsTheDeclaredDetectorNoise) {
+  v1::CreateTokenRequest request;
+  request.set_role(v1::ROLE_ROBOT);
+  request.set_namespace_("lab");
+  request.mutable_detector_noise()->set_angle_deg(0);  // exact in angle; position undeclared
+  const v1::StoredToken stored = StoredTokenOf(*IssueSecret(), request);
+  EXPECT_TRUE(stored.token().detector_noise().has_angle_deg());
+  EXPECT_EQ(stored.token().detector_noise().angle_deg(), 0);
+  EXPECT_FALSE(stored.token().detector_noise().has_position_m());
 }
 
 }  // namespace

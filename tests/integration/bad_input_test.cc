@@ -12,6 +12,7 @@
 #include <limits>
 #include <random>
 
+#include "sightline/v1/search.grpc.pb.h"
 #include "tests/integration/integration_fixture.h"
 
 namespace sightline::integration {
@@ -191,6 +192,61 @@ TEST_F(BadInput, DetectorConfidenceOutsideZeroToOneIsInvalidArgument) {
   request = CompleteQuery();
   request.mutable_parameters()->set_bin_size(-1);
   EXPECT_RPC_ERROR(Recognize(request), grpc::StatusCode::INVALID_ARGUMENT, "parameters.bin_size: ");
+}
+
+TEST_F(BadInput, DetectorNoiseNotFiniteNegativeOrTooLargeIsInvalidArgumentNamingTheField) {
+  struct Case {
+    void (*declare)(v1::DetectorNoise&);
+    const char* field;
+  };
+  const Case cases[] = {
+      {[](v1::DetectorNoise& n) { n.set_position_m(kNaN); }, "detector_noise.position_m: "},
+      {[](v1::DetectorNoise& n) { n.set_position_m(-0.01); }, "detector_noise.position_m: "},
+      {[](v1::DetectorNoise& n) { n.set_position_m(1.5); }, "detector_noise.position_m: "},
+      {[](v1::DetectorNoise& n) { n.set_angle_deg(kInf); }, "detector_noise.angle_deg: "},
+      {[](v1::DetectorNoise& n) { n.set_angle_deg(-1); }, "detector_noise.angle_deg: "},
+      {[](v1::DetectorNoise& n) { n.set_angle_deg(91); }, "detector_noise.angle_deg: "},
+  };
+  const auto search = v1::SearchService::NewStub(channel());
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.field);
+    v1::RecognizeRequest recognize = CompleteQuery();
+    c.declare(*recognize.mutable_parameters()->mutable_detector_noise());
+    EXPECT_RPC_ERROR(Recognize(recognize), grpc::StatusCode::INVALID_ARGUMENT,
+                     std::string("parameters.") + c.field);
+
+    v1::LearnRequest learn;
+    learn.set_category("breakfast_setting");
+    c.declare(*learn.mutable_parameters()->mutable_detector_noise());
+    v1::Job job;
+    EXPECT_RPC_ERROR(Learn(learn, &job), grpc::StatusCode::INVALID_ARGUMENT,
+                     std::string("parameters.") + c.field);
+
+    grpc::ClientContext context;
+    SetDeadline(context);
+    v1::PredictPosesRequest predict;
+    *predict.mutable_objects() = CompleteQuery().objects();
+    c.declare(*predict.mutable_parameters()->mutable_detector_noise());
+    v1::PredictPosesResponse predicted;
+    EXPECT_RPC_ERROR(recognition().PredictPoses(&context, predict, &predicted),
+                     grpc::StatusCode::INVALID_ARGUMENT, std::string("parameters.") + c.field);
+
+    grpc::ClientContext search_context;
+    SetDeadline(search_context);
+    v1::StartSearchRequest start;
+    start.add_categories("breakfast_setting");
+    start.set_environment("lab");
+    c.declare(*start.mutable_recognition_parameters()->mutable_detector_noise());
+    v1::SearchSession session;
+    EXPECT_RPC_ERROR(search->StartSearch(&search_context, start, &session),
+                     grpc::StatusCode::INVALID_ARGUMENT,
+                     std::string("recognition_parameters.") + c.field);
+  }
+  // The edges are valid: 0 is an exact detector.
+  v1::RecognizeRequest edges = CompleteQuery();
+  edges.mutable_parameters()->mutable_detector_noise()->set_position_m(0);
+  edges.mutable_parameters()->mutable_detector_noise()->set_angle_deg(90);
+  EXPECT_TRUE(Recognize(edges).ok());
 }
 
 TEST_F(BadInput, AMillionObjectsInOneRecognizeIsResourceExhausted) {
