@@ -1,6 +1,8 @@
 #include "storage/postgres/connection.h"
 
+#include <charconv>
 #include <cstring>
+#include <iterator>
 
 #include "storage/status_macros.h"
 
@@ -44,6 +46,17 @@ Params& Params::Text(std::string_view value) {
 Params& Params::Int(int64_t value) {
   // As text: the server parses it into whatever integer type the column has.
   values_.emplace_back(std::to_string(value));
+  null_.push_back(false);
+  lengths_.push_back(0);
+  formats_.push_back(0);
+  return *this;
+}
+
+Params& Params::Double(double value) {
+  // The shortest text that reads back as the same double.
+  char text[32];
+  const auto end = std::to_chars(std::begin(text), std::end(text), value).ptr;
+  values_.emplace_back(text, end);
   null_.push_back(false);
   lengths_.push_back(0);
   formats_.push_back(0);

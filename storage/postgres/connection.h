@@ -16,12 +16,13 @@
 
 namespace sightline::storage::postgres {
 
-// Statement parameters, in $1, $2, ... order. Integers go as text (the
+// Statement parameters, in $1, $2, ... order. Numbers go as text (the
 // server casts them to the column's type); text and bytes as their bytes.
 class Params {
  public:
   Params& Text(std::string_view value);
   Params& Int(int64_t value);
+  Params& Double(double value);  // finite
   Params& Bytes(std::string_view value);
   Params& Null();
 

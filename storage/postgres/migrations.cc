@@ -146,6 +146,11 @@ CREATE INDEX jobs_by_category ON jobs (namespace, category, seq);
 CREATE INDEX demonstrations_by_namespace ON demonstrations (namespace, seq);
 CREATE INDEX jobs_by_namespace ON jobs (namespace, seq);
 )sql"},
+    // SQLite's migration 6.
+    {4, "token detector noise", R"sql(
+ALTER TABLE tokens ADD COLUMN position_noise_m DOUBLE PRECISION;  -- metres
+ALTER TABLE tokens ADD COLUMN angle_noise_deg DOUBLE PRECISION;   -- degrees
+)sql"},
 };
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include "storage/job_rules.h"
 #include "storage/postgres/demonstration_rows.h"
 #include "storage/postgres/postgres_model_store.h"
+#include "storage/postgres/token_rows.h"
 #include "storage/records.h"
 #include "storage/search_rules.h"
 #include "storage/status_macros.h"
@@ -217,27 +218,8 @@ Status InsertRecord(Connection& db, const v1::StoreRecord& record) {
                   .Bytes(body))
           .status();
     }
-    case v1::StoreRecord::kToken: {
-      const v1::StoredToken& token = record.token();
-      SIGHTLINE_ASSIGN_OR_RETURN(const std::string body, DeterministicBytes(token));
-      Params params;
-      params.Text(token.token().id())
-          .Text(token.token().namespace_())
-          .Int(int64_t{token.token().role()})
-          .Int(TimestampToMicros(token.token().created_at()));
-      if (token.token().revoked()) {
-        params.Int(TimestampToMicros(token.token().revoked_at()));
-      } else {
-        params.Null();
-      }
-      params.Bytes(body);
-      return db
-          .Exec(
-              "INSERT INTO tokens (id, namespace, role, created_at_us, revoked_at_us, body)"
-              " VALUES ($1, $2, $3, $4, $5, $6)",
-              params)
-          .status();
-    }
+    case v1::StoreRecord::kToken:
+      return InsertTokenRow(db, record.token());
     case v1::StoreRecord::kHeader:
     case v1::StoreRecord::kTrailer:
     case v1::StoreRecord::RECORD_NOT_SET:

@@ -9,6 +9,7 @@
 #include "storage/page_token.h"
 #include "storage/postgres/postgres_model_store.h"
 #include "storage/postgres/read_page.h"
+#include "storage/postgres/token_rows.h"
 #include "storage/records.h"
 #include "storage/status_macros.h"
 #include "storage/token_rules.h"
@@ -25,21 +26,43 @@ StatusOr<v1::StoredToken> ReadToken(const Result& rows, int row) {
 
 }  // namespace
 
+Status InsertTokenRow(Connection& db, const v1::StoredToken& token) {
+  SIGHTLINE_ASSIGN_OR_RETURN(const std::string body, DeterministicBytes(token));
+  Params params;
+  params.Text(token.token().id())
+      .Text(token.token().namespace_())
+      .Int(int64_t{token.token().role()})
+      .Int(TimestampToMicros(token.token().created_at()));
+  if (token.token().revoked()) {
+    params.Int(TimestampToMicros(token.token().revoked_at()));
+  } else {
+    params.Null();
+  }
+  const v1::DetectorNoise& noise = token.token().detector_noise();
+  if (noise.has_position_m()) {
+    params.Double(noise.position_m());
+  } else {
+    params.Null();
+  }
+  if (noise.has_angle_deg()) {
+    params.Double(noise.angle_deg());
+  } else {
+    params.Null();
+  }
+  params.Bytes(body);
+  // One statement: a transaction of its own.
+  return db
+      .Exec(
+          "INSERT INTO tokens (id, namespace, role, created_at_us, revoked_at_us,"
+          " position_noise_m, angle_noise_deg, body) VALUES ($1, $2, $3, $4, $5, $6, $7, $8)",
+          params)
+      .status();
+}
+
 StatusOr<v1::Token> PostgresModelStore::PutToken(const v1::StoredToken& token) {
   SIGHTLINE_ASSIGN_OR_RETURN(const v1::StoredToken stored, NewToken(token, NowMicros()));
-  SIGHTLINE_ASSIGN_OR_RETURN(const std::string body, DeterministicBytes(stored));
   SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
-  // One statement: a transaction of its own. A taken id is ALREADY_EXISTS.
-  SIGHTLINE_RETURN_IF_ERROR(
-      db->Exec("INSERT INTO tokens (id, namespace, role, created_at_us, revoked_at_us, body)"
-               " VALUES ($1, $2, $3, $4, NULL, $5)",
-               Params()
-                   .Text(stored.token().id())
-                   .Text(stored.token().namespace_())
-                   .Int(int64_t{stored.token().role()})
-                   .Int(TimestampToMicros(stored.token().created_at()))
-                   .Bytes(body))
-          .status());
+  SIGHTLINE_RETURN_IF_ERROR(InsertTokenRow(*db, stored));
   return ListedToken(stored);
 }
 

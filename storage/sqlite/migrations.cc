@@ -197,6 +197,12 @@ CREATE INDEX jobs_by_namespace ON jobs (namespace, seq);
 
 ALTER TABLE search_sessions ADD COLUMN namespace TEXT NOT NULL DEFAULT 'default';
 )sql"},
+    // The detector noise a robot's token declares (v1.Token.detector_noise),
+    // for an operator's SELECT; NULL where the token declares none.
+    {6, "token detector noise", R"sql(
+ALTER TABLE tokens ADD COLUMN position_noise_m REAL;  -- metres
+ALTER TABLE tokens ADD COLUMN angle_noise_deg REAL;   -- degrees
+)sql"},
 };
 
 StatusOr<int64_t> CurrentVersion(Connection& db) {

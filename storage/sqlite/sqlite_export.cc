@@ -16,6 +16,7 @@
 #include "storage/sqlite/connection.h"
 #include "storage/sqlite/demonstration_rows.h"
 #include "storage/sqlite/sqlite_model_store.h"
+#include "storage/sqlite/token_rows.h"
 #include "storage/status_macros.h"
 #include "storage/store_records.h"
 #include "storage/token_rules.h"
@@ -253,24 +254,6 @@ Status InsertSearch(Connection& db, const v1::SearchSession& session) {
   return insert.Run();
 }
 
-Status InsertToken(Connection& db, const v1::StoredToken& token) {
-  SIGHTLINE_ASSIGN_OR_RETURN(const std::string body, DeterministicBytes(token));
-  Statement insert = db.Prepare(
-      "INSERT INTO tokens (id, namespace, role, created_at_us, revoked_at_us, body)"
-      " VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
-  insert.Bind(1, token.token().id())
-      .Bind(2, token.token().namespace_())
-      .Bind(3, int64_t{token.token().role()})
-      .Bind(4, TimestampToMicros(token.token().created_at()));
-  if (token.token().revoked()) {
-    insert.Bind(5, TimestampToMicros(token.token().revoked_at()));
-  } else {
-    insert.BindNull(5);
-  }
-  insert.BindBlob(6, body);
-  return insert.Run();
-}
-
 // Writes one record that passed CheckImportRecord.
 Status InsertRecord(Connection& db, const v1::StoreRecord& record) {
   switch (record.record_case()) {
@@ -292,7 +275,7 @@ Status InsertRecord(Connection& db, const v1::StoreRecord& record) {
     case v1::StoreRecord::kSearch:
       return InsertSearch(db, record.search());
     case v1::StoreRecord::kToken:
-      return InsertToken(db, record.token());
+      return InsertTokenRow(db, record.token());
     case v1::StoreRecord::kHeader:
     case v1::StoreRecord::kTrailer:
     case v1::StoreRecord::RECORD_NOT_SET:

@@ -11,6 +11,7 @@
 #include "storage/sqlite/connection.h"
 #include "storage/sqlite/read_page.h"
 #include "storage/sqlite/sqlite_model_store.h"
+#include "storage/sqlite/token_rows.h"
 #include "storage/status_macros.h"
 #include "storage/token_rules.h"
 
@@ -26,20 +27,40 @@ StatusOr<v1::StoredToken> ReadToken(const Statement& row) {
 
 }  // namespace
 
+Status InsertTokenRow(Connection& db, const v1::StoredToken& token) {
+  SIGHTLINE_ASSIGN_OR_RETURN(const std::string body, DeterministicBytes(token));
+  Statement insert = db.Prepare(
+      "INSERT INTO tokens (id, namespace, role, created_at_us, revoked_at_us, position_noise_m,"
+      " angle_noise_deg, body) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
+  insert.Bind(1, token.token().id())
+      .Bind(2, token.token().namespace_())
+      .Bind(3, int64_t{token.token().role()})
+      .Bind(4, TimestampToMicros(token.token().created_at()));
+  if (token.token().revoked()) {
+    insert.Bind(5, TimestampToMicros(token.token().revoked_at()));
+  } else {
+    insert.BindNull(5);
+  }
+  const v1::DetectorNoise& noise = token.token().detector_noise();
+  if (noise.has_position_m()) {
+    insert.BindDouble(6, noise.position_m());
+  } else {
+    insert.BindNull(6);
+  }
+  if (noise.has_angle_deg()) {
+    insert.BindDouble(7, noise.angle_deg());
+  } else {
+    insert.BindNull(7);
+  }
+  insert.BindBlob(8, body);
+  // One statement: a transaction of its own.
+  return insert.Run();
+}
+
 StatusOr<v1::Token> SqliteModelStore::PutToken(const v1::StoredToken& token) {
   SIGHTLINE_ASSIGN_OR_RETURN(const v1::StoredToken stored, NewToken(token, NowMicros()));
-  SIGHTLINE_ASSIGN_OR_RETURN(const std::string body, DeterministicBytes(stored));
   std::lock_guard lock(mu_);
-  Statement insert = db_->Prepare(
-      "INSERT INTO tokens (id, namespace, role, created_at_us, revoked_at_us, body)"
-      " VALUES (?1, ?2, ?3, ?4, NULL, ?5)");
-  insert.Bind(1, stored.token().id())
-      .Bind(2, stored.token().namespace_())
-      .Bind(3, int64_t{stored.token().role()})
-      .Bind(4, TimestampToMicros(stored.token().created_at()))
-      .BindBlob(5, body);
-  // One statement: a transaction of its own. A taken id is ALREADY_EXISTS.
-  SIGHTLINE_RETURN_IF_ERROR(insert.Run());
+  SIGHTLINE_RETURN_IF_ERROR(InsertTokenRow(*db_, stored));
   return ListedToken(stored);
 }
 

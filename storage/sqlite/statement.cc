@@ -24,6 +24,11 @@ Statement& Statement::Bind(int index, int64_t value) {
   return *this;
 }
 
+Statement& Statement::BindDouble(int index, double value) {
+  if (status_.ok()) CheckBind(sqlite3_bind_double(stmt_, index, value), index);
+  return *this;
+}
+
 Statement& Statement::Bind(int index, std::string_view text) {
   if (status_.ok()) {
     CheckBind(

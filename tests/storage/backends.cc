@@ -44,6 +44,10 @@ Backend Sqlite() {
                 .FlipByte("environments", "map",
                           "name = " + Quoted(name) + " AND version = " + std::to_string(version));
           },
+      .query_text =
+          [](const std::string& url, const std::string& sql) {
+            return RawSqlite(SqlitePath(url)).QueryText(sql);
+          },
   };
 }
 
@@ -70,6 +74,8 @@ Backend Postgres() {
             RawPostgres(url).FlipByte("environments", "map", "name = $1 AND version = $2",
                                       {std::string(name), std::to_string(version)});
           },
+      .query_text = [](const std::string& url,
+                       const std::string& sql) { return RawPostgres(url).QueryText(sql); },
   };
 }
 

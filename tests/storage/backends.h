@@ -29,6 +29,9 @@ struct Backend {
   std::function<void(const std::string& url, std::string_view demonstration_id)> corrupt_snapshots;
   std::function<void(const std::string& url, std::string_view name, int64_t version)>
       corrupt_environment;
+  // The first column of the first row of `sql` as text ("" without rows or
+  // for NULL), read behind the store's back: what an operator's SELECT sees.
+  std::function<std::string(const std::string& url, const std::string& sql)> query_text;
 };
 
 std::vector<Backend> AllBackends();

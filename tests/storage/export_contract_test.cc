@@ -47,7 +47,9 @@ class Export : public StoreTest {
     ASSERT_TRUE(IsOk(store_->UpdateSearch(kDefaultNamespace, *search)));
     search_id_ = search->id();
     ASSERT_TRUE(IsOk(store_->PutToken(Token(1, v1::ROLE_ADMIN))));
-    ASSERT_TRUE(IsOk(store_->PutToken(Token(2))));
+    v1::StoredToken robot = Token(2);
+    robot.mutable_token()->mutable_detector_noise()->set_position_m(0.005);
+    ASSERT_TRUE(IsOk(store_->PutToken(robot)));
     ASSERT_TRUE(IsOk(store_->RevokeToken("token-2")));
   }
 

@@ -36,6 +36,43 @@ TEST_P(Tokens, PutSetsCreatedAtAndGetReturnsSaltAndHash) {
   EXPECT_EQ(got->key_sha256(), given.key_sha256());
 }
 
+TEST_P(Tokens, ADeclaredDetectorNoiseIsKeptFieldByFieldAndInItsColumns) {
+  v1::StoredToken robot = Token(1);
+  robot.mutable_token()->mutable_detector_noise()->set_position_m(0.005);
+  robot.mutable_token()->mutable_detector_noise()->set_angle_deg(2.5);
+  v1::StoredToken exact_angle = Token(2);
+  exact_angle.mutable_token()->mutable_detector_noise()->set_angle_deg(0);  // 0 is declared
+  ASSERT_TRUE(IsOk(store_->PutToken(robot)));
+  ASSERT_TRUE(IsOk(store_->PutToken(exact_angle)));
+  ASSERT_TRUE(IsOk(store_->PutToken(Token(3))));
+
+  StatusOr<v1::StoredToken> got = store_->GetToken("token-1");
+  ASSERT_TRUE(IsOk(got));
+  EXPECT_TRUE(ProtoEqual(got->token().detector_noise(), robot.token().detector_noise()));
+  got = store_->GetToken("token-2");
+  ASSERT_TRUE(IsOk(got));
+  EXPECT_TRUE(got->token().detector_noise().has_angle_deg());
+  EXPECT_FALSE(got->token().detector_noise().has_position_m());
+  got = store_->GetToken("token-3");
+  ASSERT_TRUE(IsOk(got));
+  EXPECT_FALSE(got->token().has_detector_noise());
+
+  // Listing and revoking keep it.
+  StatusOr<Page<v1::Token>> page = store_->ListTokens("", {});
+  ASSERT_TRUE(IsOk(page));
+  ASSERT_EQ(page->items.size(), 3u);
+  EXPECT_TRUE(ProtoEqual(page->items[0].detector_noise(), robot.token().detector_noise()));
+  StatusOr<v1::Token> revoked = store_->RevokeToken("token-1");
+  ASSERT_TRUE(IsOk(revoked));
+  EXPECT_TRUE(ProtoEqual(revoked->detector_noise(), robot.token().detector_noise()));
+
+  const auto column = [&](const std::string& sql) { return GetParam().query_text(url_, sql); };
+  EXPECT_EQ(column("SELECT position_noise_m FROM tokens WHERE id = 'token-1'"), "0.005");
+  EXPECT_EQ(column("SELECT angle_noise_deg FROM tokens WHERE id = 'token-1'"), "2.5");
+  EXPECT_EQ(column("SELECT COUNT(*) FROM tokens WHERE position_noise_m IS NULL"), "2");
+  EXPECT_EQ(column("SELECT COUNT(*) FROM tokens WHERE angle_noise_deg IS NULL"), "1");
+}
+
 TEST_P(Tokens, ATakenIdIsAlreadyExistsAndTheFirstTokenStays) {
   ASSERT_TRUE(IsOk(store_->PutToken(Token(1))));
   v1::StoredToken other = Token(2, v1::ROLE_ADMIN);
