@@ -14,6 +14,7 @@ add_library(sightline_cli STATIC
   sightline/token_commands.cc
   sightline/topology_arg.cc
   sightline/learn_arguments.cc
+  sightline/noise_arguments.cc
   sightline/dot.cc
   sightline/print.cc
   sightline/progress.cc

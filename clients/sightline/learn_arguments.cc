@@ -30,11 +30,15 @@ void AddLearnArguments(CLI::App& learn, LearnArguments& arguments) {
   learn.add_option("--topology", arguments.topology,
                    "star | complete | heuristic | optimized | PAIRS, a comma-separated list "
                    "TYPE[#ID]:TYPE[#ID],... (default: the server's, optimized)");
-  learn.add_option("--bin-size", arguments.bin_size, "recognition bin size, metres (default 0.1)")
+  AddNoiseArguments(learn, arguments.noise, "the server's; stored with the model");
+  learn
+      .add_option("--bin-size", arguments.bin_size,
+                  "fixed recognition bin size, metres (default: derived from the detector noise)")
       ->check(Positive());
   learn
       .add_option("--max-angle", arguments.max_angle_deg,
-                  "recognition angle tolerance, degrees (default 30)")
+                  "fixed recognition angle tolerance, degrees (default: derived from the "
+                  "detector noise)")
       ->check(Positive());
 
   auto* group = learn.add_option_group(
@@ -71,6 +75,8 @@ v1::LearnRequest MakeLearnRequest(const LearnArguments& arguments) {
   if (!arguments.topology.empty()) ApplyTopologyArgument(arguments.topology, &request);
   request.mutable_parameters()->set_bin_size(arguments.bin_size);
   request.mutable_parameters()->set_max_angle_deg(arguments.max_angle_deg);
+  if (auto noise = DeclaredNoise(arguments.noise))
+    *request.mutable_parameters()->mutable_detector_noise() = *noise;
   for (const auto& [name, optimizer] : kOptimizers) {
     if (arguments.optimizer == name) request.set_optimizer(optimizer);
   }

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 
+#include "clients/sightline/noise_arguments.h"
 #include "sightline/v1/model.pb.h"
 
 namespace sightline::cli {
@@ -17,6 +18,7 @@ struct LearnArguments {
   std::string topology;  // see ApplyTopologyArgument
   double bin_size = 0;
   double max_angle_deg = 0;
+  NoiseArguments noise;
   std::string optimizer;  // hill-climbing | annealing | record-hunt
   std::uint64_t seed = 0;
   double time_budget_s = 0;

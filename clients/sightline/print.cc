@@ -378,13 +378,19 @@ std::string FormatModelTable(const std::vector<v1::SceneModel>& models) {
          damaged;
 }
 
+std::string FormatDetectorNoise(const v1::DetectorNoise& noise) {
+  std::string text;
+  if (noise.has_position_m()) text = Fixed(noise.position_m(), 3) + " m";
+  if (noise.has_angle_deg()) text += (text.empty() ? "" : ", ") + Fixed(noise.angle_deg(), 1) + "°";
+  return text;
+}
+
 std::string FormatModel(const v1::SceneModel& model) {
   std::string demonstrations;
   for (const auto& id : model.demonstration_ids())
     demonstrations += (demonstrations.empty() ? "" : ", ") + id;
-  const double bin_size = model.parameters().bin_size() == 0 ? 0.1 : model.parameters().bin_size();
-  const double max_angle =
-      model.parameters().max_angle_deg() == 0 ? 30 : model.parameters().max_angle_deg();
+  const v1::RecognitionParameters& parameters = model.parameters();
+  const std::string noise = FormatDetectorNoise(parameters.detector_noise());
   Rows rows = {
       {"model", model.name()},
       {"version", std::to_string(model.version())},
@@ -392,9 +398,13 @@ std::string FormatModel(const v1::SceneModel& model) {
       {"sha256", model.sha256()},
       {"job", model.job_id().empty() ? "-" : model.job_id()},
       {"demonstrations", demonstrations.empty() ? "-" : demonstrations},
-      {"bin size", Fixed(bin_size, 3) + " m"},
-      {"max angle", Fixed(max_angle, 1) + "°"},
+      {"detector noise", noise.empty() ? "-" : noise},
   };
+  // Fixed tolerances, where the model has them, instead of the derived ones.
+  if (parameters.bin_size() > 0)
+    rows.push_back({"bin size", Fixed(parameters.bin_size(), 3) + " m"});
+  if (parameters.max_angle_deg() > 0)
+    rows.push_back({"max angle", Fixed(parameters.max_angle_deg(), 1) + "°"});
   std::string out = Table(rows);
 
   const ModelPrinter printer(model);

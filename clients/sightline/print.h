@@ -34,6 +34,9 @@ std::string FormatProgress(const v1::JobProgress& progress);
 int ProgressPercent(const v1::JobProgress& progress);
 std::string FormatLearnSummary(const v1::LearnSummary& summary);
 
+// The declared fields, "0.020 m, 4.0°", without '\n'; "" when none is.
+std::string FormatDetectorNoise(const v1::DetectorNoise& noise);
+
 // A table: name, version, objects, ISMs, strategy, created.
 std::string FormatModelTable(const std::vector<v1::SceneModel>& models);
 // Metadata, objects with symmetry, topology pairs (in `--topology` PAIRS

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "clients/sightline/commands.h"
+#include "clients/sightline/noise_arguments.h"
 #include "clients/sightline/print.h"
 #include "clients/sightline/recognize_input.h"
 #include "formats/demonstration_file.h"
@@ -18,6 +19,7 @@ struct RecognizeOptions {
   std::vector<std::string> categories;
   double min_confidence = 0;
   int max_instances = 0;  // 0: the server's default
+  NoiseArguments noise;
 };
 
 void Recognize(Session& session, const RecognizeOptions& options) {
@@ -28,6 +30,8 @@ void Recognize(Session& session, const RecognizeOptions& options) {
   for (const auto& category : options.categories) request.add_categories(category);
   request.set_min_confidence(options.min_confidence);
   request.set_max_instances_per_category(options.max_instances);
+  if (auto noise = DeclaredNoise(options.noise))
+    *request.mutable_parameters()->mutable_detector_noise() = *noise;
 
   auto stub = v1::RecognitionService::NewStub(session.Channel());
   grpc::ClientContext context;
@@ -78,6 +82,7 @@ void AddRecognizeCommand(CLI::App& app, Session& session) {
       ->add_option("--max-instances", options->max_instances,
                    "instances per category (default 1; -1: all)")
       ->check(CLI::Range(-1, 1000000));
+  AddNoiseArguments(*command, options->noise, "the token's, else each model's");
   command->callback([&session, options] {
     session.command = "recognize";
     session.action = [&session, options] { Recognize(session, *options); };

@@ -40,7 +40,8 @@ TEST(LearnArguments, EveryOptionReachesTheRequest) {
       {"kitchen", "--topology",    "optimized", "--optimizer",       "annealing", "--seed",
        "42",      "--time-budget", "2.5",       "--max-evaluations", "100",       "--fp-weight",
        "3",       "--fn-weight",   "7",         "--runtime-weight",  "0.5",       "--bin-size",
-       "0.05",    "--max-angle",   "20"});
+       "0.05",    "--max-angle",   "20",        "--position-noise",  "0.01",      "--angle-noise",
+       "2"});
   EXPECT_EQ(request.category(), "kitchen");
   EXPECT_EQ(request.strategy(), v1::TOPOLOGY_STRATEGY_OPTIMIZED);
   EXPECT_EQ(request.optimizer(), v1::OPTIMIZER_SIMULATED_ANNEALING);
@@ -52,6 +53,20 @@ TEST(LearnArguments, EveryOptionReachesTheRequest) {
   EXPECT_EQ(request.runtime_weight(), 0.5);
   EXPECT_EQ(request.parameters().bin_size(), 0.05);
   EXPECT_EQ(request.parameters().max_angle_deg(), 20);
+  EXPECT_EQ(request.parameters().detector_noise().position_m(), 0.01);
+  EXPECT_EQ(request.parameters().detector_noise().angle_deg(), 2);
+}
+
+TEST(LearnArguments, ANoiseFieldIsSentOnlyWhenGivenAndZeroIsAValue) {
+  EXPECT_FALSE(Parse({"c"}).parameters().has_detector_noise());
+  const v1::DetectorNoise exact = Parse({"c", "--angle-noise", "0"}).parameters().detector_noise();
+  EXPECT_TRUE(exact.has_angle_deg());
+  EXPECT_EQ(exact.angle_deg(), 0);
+  EXPECT_FALSE(exact.has_position_m());
+  EXPECT_EQ(ErrorOf({"c", "--position-noise", "-0.01"}),
+            "--position-noise: must be a number >= 0, got -0.01");
+  EXPECT_EQ(ErrorOf({"c", "--angle-noise", "nan"}),
+            "--angle-noise: must be a number >= 0, got nan");
 }
 
 TEST(LearnArguments, UnsetOptionsLeaveTheServerDefaults) {
@@ -65,6 +80,8 @@ TEST(LearnArguments, UnsetOptionsLeaveTheServerDefaults) {
   EXPECT_EQ(request.false_negative_weight(), 0);
   EXPECT_EQ(request.runtime_weight(), 0);
   EXPECT_EQ(request.relations_size(), 0);
+  EXPECT_EQ(request.parameters().bin_size(), 0);
+  EXPECT_EQ(request.parameters().max_angle_deg(), 0);
 }
 
 TEST(LearnArguments, OptimizerSpellings) {

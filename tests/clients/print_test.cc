@@ -117,6 +117,8 @@ v1::SceneModel BreakfastModel() {
   model.set_version(2);
   model.set_job_id("job-00000000000000ab");
   model.add_demonstration_ids("demo-0000000000000001");
+  model.mutable_parameters()->mutable_detector_noise()->set_position_m(0.02);
+  model.mutable_parameters()->mutable_detector_noise()->set_angle_deg(4);
   const char* types[] = {"Plate", "Cup", "Knife", "Fork"};
   for (const char* type : types) {
     auto* object = model.add_objects();
@@ -185,8 +187,7 @@ TEST(FormatModel, ObjectsTopologyTreeAndSummary) {
             "sha256          \n"
             "job             job-00000000000000ab\n"
             "demonstrations  demo-0000000000000001\n"
-            "bin size        0.100 m\n"
-            "max angle       30.0°\n"
+            "detector noise  0.020 m, 4.0°\n"
             "objects (4):\n"
             "  [0]  Plate#1  axial about (0, 1, 0)\n"
             "  [1]  Cup#1    axial about (0, 1, 0)\n"
@@ -216,6 +217,28 @@ TEST(FormatModel, ObjectsTopologyTreeAndSummary) {
             "  duration         0.50 s\n"
             "  search           -\n"
             "  termination      done\n");
+}
+
+TEST(FormatModel, FixedTolerancesAreShownBesideTheNoise) {
+  v1::SceneModel model = BreakfastModel();
+  model.mutable_parameters()->set_bin_size(0.1);
+  model.mutable_parameters()->set_max_angle_deg(30);
+  EXPECT_NE(FormatModel(model).find("detector noise  0.020 m, 4.0°\n"
+                                    "bin size        0.100 m\n"
+                                    "max angle       30.0°\n"),
+            std::string::npos);
+  // A model learned before detector noise was declared has none.
+  model.mutable_parameters()->clear_detector_noise();
+  EXPECT_NE(FormatModel(model).find("detector noise  -\n"), std::string::npos);
+}
+
+TEST(FormatDetectorNoise, OnlyTheDeclaredFields) {
+  v1::DetectorNoise noise;
+  EXPECT_EQ(FormatDetectorNoise(noise), "");
+  noise.set_angle_deg(0);
+  EXPECT_EQ(FormatDetectorNoise(noise), "0.0°");
+  noise.set_position_m(0.005);
+  EXPECT_EQ(FormatDetectorNoise(noise), "0.005 m, 0.0°");
 }
 
 TEST(FormatModel, MalformedTreesAreShownNotFollowed) {

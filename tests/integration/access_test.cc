@@ -326,6 +326,52 @@ TEST_F(Access, NamespaceACannotListReadOrRecognizeWithNamespaceBsRecords) {
   EXPECT_EQ(seen_by_b.instances_size(), 1);
 }
 
+TEST_F(Access, ARobotTokensDetectorNoiseAppliesBeneathTheRequestsOwn) {
+  const CliResult made =
+      Cli({"--token", admin_, "admin", "token", "create", "--role", "robot", "--namespace",
+           "default", "--position-noise", "0.03", "--angle-noise", "6"});
+  ASSERT_EQ(made.code(), 0) << made.err;
+  const std::string robot = Trimmed(made.out);
+  const CliResult listed = Cli({"--token", admin_, "admin", "token", "list"});
+  ASSERT_EQ(listed.code(), 0) << listed.err;
+  EXPECT_NE(listed.out.find(IdOf(robot) + "  robot  default  noise 0.030 m, 6.0°"),
+            std::string::npos)
+      << listed.out;
+
+  const std::string trainer = CreateThroughServer("trainer", "default");
+  ASSERT_EQ(Cli({"--token", trainer, "upload", (kExamplesDir / "breakfast.json").string()}).code(),
+            0);
+  ASSERT_EQ(Cli({"--token", trainer, "learn", "breakfast_setting", "--topology", "star"}).code(),
+            0);
+  ASSERT_EQ(Cli({"--token", trainer, "put-env", (kExamplesDir / "env" / "lab_map.json").string(),
+                 "--name", "lab"})
+                .code(),
+            0);
+  // A search session keeps the tolerances it started with: the request's
+  // declared angle over the token's noise; the position is the token's.
+  const auto search = v1::SearchService::NewStub(channel());
+  grpc::ClientContext context;
+  SetDeadline(context);
+  context.AddMetadata("authorization", "Bearer " + robot);
+  v1::StartSearchRequest request;
+  request.add_categories("breakfast_setting");
+  request.set_environment("lab");
+  request.mutable_recognition_parameters()->mutable_detector_noise()->set_angle_deg(0);
+  v1::SearchSession session;
+  const grpc::Status started = search->StartSearch(&context, request, &session);
+  ASSERT_TRUE(started.ok()) << StatusText(started);
+  const v1::DetectorNoise& noise = session.recognition_parameters().detector_noise();
+  EXPECT_EQ(noise.position_m(), 0.03);
+  EXPECT_TRUE(noise.has_angle_deg());
+  EXPECT_EQ(noise.angle_deg(), 0);
+
+  // Out of range on the token is refused, naming the field.
+  const CliResult bad = Cli({"--token", admin_, "admin", "token", "create", "--role", "robot",
+                             "--namespace", "default", "--angle-noise", "120"});
+  EXPECT_EQ(bad.code(), 4) << bad.err;  // request rejected
+  EXPECT_NE(bad.err.find("detector_noise.angle_deg"), std::string::npos) << bad.err;
+}
+
 TEST_F(Access, ARevokedTokenIsRefusedFromTheNextCall) {
   const std::string robot = CreateThroughServer("robot", "default");
   ASSERT_TRUE(Recognize(robot).ok());
