@@ -158,15 +158,20 @@ class Client:
               time_budget: Optional[float] = None, wait: bool = True,
               on_progress: Optional[Callable[[Job], None]] = None, *,
               seed: Optional[int] = None, max_evaluations: Optional[int] = None,
-              bin_size: Optional[float] = None,
-              max_angle: Optional[float] = None) -> Union[Model, Job]:
+              bin_size: Optional[float] = None, max_angle: Optional[float] = None,
+              position_noise: Optional[float] = None,
+              angle_noise: Optional[float] = None) -> Union[Model, Job]:
         """Learns a new model version from every demonstration of the category.
 
         topology: None (the server's default, "optimized"), "star",
         "complete", "heuristic", "optimized", or explicit pairs as the CLI
         writes them ("Cup#1:Plate#1,Plate#1:Knife#1") or a list of pairs.
         optimizer ("hill-climbing", "annealing", "record-hunt"), time_budget
-        (s), seed and max_evaluations: topology selection only. wait: follow
+        (s), seed and max_evaluations: topology selection only.
+        position_noise (m) and angle_noise (degrees): the detector noise the
+        model is stored with; bin_size (m) and max_angle (degrees): fixed
+        tolerances instead of those derived from it. None: the server's.
+        wait: follow
         the job (WatchJob), calling on_progress(job) with every change, and
         return the model; else return the started job at once. A job that
         fails raises JobFailed."""
@@ -186,9 +191,9 @@ class Client:
         request.time_budget_s = time_budget or 0.0
         request.seed = seed or 0
         request.max_evaluations = max_evaluations or 0
-        if bin_size or max_angle:
-            request.parameters.bin_size = bin_size or 0.0
-            request.parameters.max_angle_deg = max_angle or 0.0
+        request.parameters.bin_size = bin_size or 0.0
+        request.parameters.max_angle_deg = max_angle or 0.0
+        _set_noise(request.parameters, position_noise, angle_noise)
         job = conversion.to_job(self._c.call(self._c.models.Learn, request))
         return self.wait(job, on_progress) if wait else job
 
@@ -235,26 +240,33 @@ class Client:
 
     def recognize(self, objects: Objects, categories: Optional[Sequence[str]] = None,
                   min_confidence: float = 0.0, max_instances: int = 1,
-                  model_versions: Optional[Mapping[str, int]] = None) -> list[SceneInstance]:
+                  model_versions: Optional[Mapping[str, int]] = None, *,
+                  position_noise: Optional[float] = None,
+                  angle_noise: Optional[float] = None) -> list[SceneInstance]:
         """The scene instances among the objects (a query or demonstration
         file, {"objects": [...]}, or a list of Observations or object shapes),
         best first. categories: default every model; max_instances per
-        category, -1 for all."""
+        category, -1 for all. position_noise (m), angle_noise (degrees): the
+        detector's noise for this call; None: the token's, else the model's."""
         request = recognition_pb2.RecognizeRequest(
             objects=_objects(objects), categories=categories or (),
             model_versions=model_versions or {}, min_confidence=min_confidence,
             max_instances_per_category=max_instances)
+        _set_noise(request.parameters, position_noise, angle_noise)
         response = self._c.call(self._c.recognition.Recognize, request)
         return [conversion.to_instance(i) for i in response.instances]
 
     def predict_poses(self, objects: Objects, categories: Optional[Sequence[str]] = None,
                       pose_budget: int = 1000, seed: int = 1, min_confidence: float = 0.0,
-                      max_instances: int = 3) -> Prediction:
+                      max_instances: int = 3, *, position_noise: Optional[float] = None,
+                      angle_noise: Optional[float] = None) -> Prediction:
         """Where the missing objects of the recognized scenes should be:
-        pose_budget poses in all, reproducible for a seed."""
+        pose_budget poses in all, reproducible for a seed. position_noise,
+        angle_noise: as recognize()."""
         request = recognition_pb2.PredictPosesRequest(
             objects=_objects(objects), categories=categories or (), pose_budget=pose_budget,
             seed=seed, min_confidence=min_confidence, max_instances_per_category=max_instances)
+        _set_noise(request.parameters, position_noise, angle_noise)
         return conversion.to_prediction(self._c.call(self._c.recognition.PredictPoses, request))
 
     def next_best_view(self, prediction_or_poses: Any, environment: str, robot: Any, *,
@@ -300,13 +312,16 @@ class Client:
                completion: str = "all", camera: Any = None, robot_model: Any = None,
                parameters: Any = None, pose_budget: int = 1000, seed: int = 1,
                objects: Objects = (), searched_views: Iterable[View] = (),
-               search_demonstrated_places: bool = False) -> Search:
+               search_demonstrated_places: bool = False,
+               position_noise: Optional[float] = None,
+               angle_noise: Optional[float] = None) -> Search:
         """Starts a search session for the categories (default: every model)
         on a stored environment, the robot starting at `robot`. A category is
         complete when its best instance has every object at min_confidence;
         completion "all" or "any" of them. search_demonstrated_places: with
         nothing to predict from, look where the missing objects were
-        demonstrated (demonstrations recorded in the map's frame)."""
+        demonstrated (demonstrations recorded in the map's frame).
+        position_noise, angle_noise: as recognize(), for the whole session."""
         if completion not in _COMPLETION:
             raise InputError(f"completion: expected \"all\" or \"any\", got \"{completion}\"")
         request = search_pb2.StartSearchRequest(
@@ -318,6 +333,7 @@ class Client:
         if robot is not None:
             request.robot.CopyFrom(conversion.robot_state(robot))
         _set_models(request, camera, robot_model, parameters)
+        _set_noise(request.recognition_parameters, position_noise, angle_noise)
         return Search(self._c, self._c.call(self._c.search.StartSearch, request))
 
 
@@ -399,6 +415,16 @@ def _set_topology(request: model_pb2.LearnRequest, topology: Any) -> None:
             raise InputError(f"topology: pair {i} \"{pair}\" is not A:B")
         request.relations.add(a=conversion.object_ref(ends[0], f"topology[{i}]"),
                               b=conversion.object_ref(ends[1], f"topology[{i}]"))
+
+
+def _set_noise(parameters: model_pb2.RecognitionParameters, position_noise: Optional[float],
+               angle_noise: Optional[float]) -> None:
+    # A field left unset takes the next source's value (the token's, the
+    # model's, the server's); 0 is a value: an exact detector.
+    if position_noise is not None:
+        parameters.detector_noise.position_m = position_noise
+    if angle_noise is not None:
+        parameters.detector_noise.angle_deg = angle_noise
 
 
 def _set_models(request: Any, camera: Any, robot_model: Any, parameters: Any) -> None:

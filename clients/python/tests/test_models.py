@@ -28,6 +28,14 @@ def test_learn_follows_the_job_and_returns_the_model(uploaded: sightline.Client)
     assert model.proto.name == "coffee_corner"
 
 
+def test_a_declared_detector_noise_is_stored_with_the_model(uploaded: sightline.Client):
+    model = uploaded.learn("coffee_corner", topology="star", angle_noise=0.0)
+    noise = model.proto.parameters.detector_noise
+    assert noise.HasField("angle_deg") and noise.angle_deg == 0.0  # 0 is a value
+    assert noise.HasField("position_m")  # the server's default, stored with the model
+    assert model.proto.parameters.bin_size == 0  # derived tolerances
+
+
 def test_optimized_learning_reports_measured_rates(uploaded: sightline.Client):
     model = uploaded.learn("coffee_corner", optimizer="annealing", time_budget=5, seed=3,
                            max_evaluations=20)

@@ -27,6 +27,15 @@ def test_recognize_a_query_file(learned: sightline.Client, examples):
         instance.confidence = 1.0  # type: ignore[misc]
 
 
+def test_recognize_sends_only_the_declared_noise(learned: sightline.Client, examples):
+    query = examples / "queries/breakfast_partial.json"
+    assert isinstance(learned.recognize(query, position_noise=0.0, angle_noise=4.0), list)
+    with pytest.raises(sightline.InvalidArgument, match="parameters.detector_noise.angle_deg"):
+        learned.recognize(query, angle_noise=120.0)
+    with pytest.raises(sightline.InvalidArgument, match="parameters.detector_noise.position_m"):
+        learned.predict_poses(query, position_noise=-1.0)
+
+
 def dataclasses_frozen() -> type[Exception]:
     import dataclasses
     return dataclasses.FrozenInstanceError
