@@ -23,6 +23,7 @@ add_library(sightline_core
   search/detection_fusion.cc
   search/search_step.cc
   symmetry.cc
+  tolerance.cc
   topology_selection/neighbourhood.cc
   topology_selection/constructive_start.cc
   topology_selection/optimizer.cc

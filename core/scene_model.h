@@ -42,10 +42,27 @@ struct Ism {
   std::vector<IsmMember> members;
 };
 
-// Geometric tolerances of recognition (ism.md §10).
+// How far a detector's pose estimates are off: the standard deviation of
+// each position coordinate and of the angle of the rotation error (about any
+// axis). The default is a typical model-based or marker detector at a
+// searching robot's distances.
+struct DetectorNoise {
+  double position_m = 0.02;
+  double angle_deg = 4.0;
+};
+
+// Geometric tolerances of recognition (docs/api.md, "Tolerances"). Unless
+// fixed here, they are derived per comparison from the detector's noise, the
+// distance between the two objects compared (an error in the reference's
+// orientation moves a far member more) and the spread of the demonstrated
+// relations.
 struct RecognitionParameters {
-  double bin_size = 0.1;        // metres: accumulator bin; acceptance radius is sqrt(3)/2 of it
-  double max_angle_deg = 30.0;  // orientation tolerance
+  DetectorNoise detector_noise;
+  // Fixed tolerances instead (the original's rule, and what models learned
+  // before derived tolerances keep): an acceptance radius of sqrt(3)/2 of
+  // bin_size in metres and max_angle_deg; 0 for derived.
+  double bin_size = 0.0;
+  double max_angle_deg = 0.0;
 };
 
 struct SceneModel {

@@ -10,8 +10,10 @@
 #include <numbers>
 #include <numeric>
 #include <set>
+#include <tuple>
 
 #include "core/symmetry.h"
+#include "core/tolerance.h"
 #include "core/voting_space.h"
 
 namespace sightline::core {
@@ -19,7 +21,8 @@ namespace {
 
 constexpr double kPoseEpsilon = 1e-5;  // pose equality (ism.md §10)
 constexpr double kWeightEpsilon = 1e-9;
-constexpr double kMergeShare = 0.05;
+// The least voting bin (metres): finer bins only cost hashing.
+constexpr double kLeastBin = 0.01;
 
 bool IsSymmetric(const ObjectSymmetry& s) { return s.symmetry != Symmetry::kNone; }
 
@@ -126,13 +129,50 @@ FrameTurn Turn(const ObjectSymmetry& frame, const Turnable& from, const Turnable
   return turn;
 }
 
+// The median over `relations` (sorted by `key`, which no two relations
+// differ in by more than their distance) of the distance to the nearest
+// other one, and of the angle between their orientations. `distance2` is
+// the squared distance of two relations by index.
+template <typename Distance2Of>
+std::pair<double, double> NearestSpread(const std::vector<Eigen::Isometry3d>& relations,
+                                        const std::vector<double>& key,
+                                        const Distance2Of& distance2) {
+  const int n = static_cast<int>(relations.size());
+  if (n < 2) return {0.0, 0.0};
+  std::vector<double> distances(n), angles(n);
+  for (int i = 0; i < n; ++i) {
+    double best = std::numeric_limits<double>::infinity();
+    int nearest = i;
+    for (int step : {-1, 1}) {
+      for (int j = i + step; j >= 0 && j < n; j += step) {
+        const double gap = key[j] - key[i];
+        if (gap * gap >= best) break;
+        const double d2 = distance2(i, j);
+        if (d2 < best) {
+          best = d2;
+          nearest = j;
+        }
+      }
+    }
+    distances[i] = std::sqrt(best);
+    const double trace = (relations[i].linear().transpose() * relations[nearest].linear()).trace();
+    angles[i] = std::acos(std::clamp(0.5 * (trace - 1.0), -1.0, 1.0));
+  }
+  auto median = [](std::vector<double>& v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  return {median(distances), median(angles)};
+}
+
 bool IdMatches(const std::string& model_id, const std::string& input_id) {
   return model_id.empty() || input_id.empty() || model_id == input_id;
 }
 
-// The fewest leaf slots a result must explain to reach `confidence`, the
-// mean over objects of the share of each object's slots explained: the
-// objects with the most slots are the cheapest to leave unexplained.
+// The least credited leaf slots a result must explain to reach
+// `confidence`, the mean over objects of the share of each object's slots
+// explained (credits may be fractions): the objects with the most slots are
+// the cheapest to leave unexplained.
 double LeastSlotsFor(const std::map<int, int>& slots_of_object, double confidence) {
   std::vector<int> slots;
   int total = 0;
@@ -141,17 +181,42 @@ double LeastSlotsFor(const std::map<int, int>& slots_of_object, double confidenc
     total += count;
   }
   std::sort(slots.begin(), slots.end(), std::greater<>());
-  double budget = (1.0 - confidence) * static_cast<double>(slots.size()) + kWeightEpsilon;
-  int left_out = 0;
+  double budget = (1.0 - confidence) * static_cast<double>(slots.size());
+  double left_out = 0.0;
   for (int count : slots) {
     if (budget <= 0.0) break;
-    const int skipped = std::min(count, static_cast<int>(std::floor(budget * count)));
-    left_out += skipped;
-    budget -= static_cast<double>(skipped) / count;
-    if (skipped < count) break;
+    const double share = std::min(1.0, budget);
+    left_out += share * count;
+    budget -= share;
   }
-  return std::max(0, total - left_out);
+  return std::max(0.0, total - left_out);
 }
+
+}  // namespace
+
+namespace {
+
+// A relation of a member of an axial frame that fits where the member
+// is, turned about the axis by `angle`: the member's distance from the
+// axis, the position band there, and its credit.
+struct TurnFit {
+  double angle = 0.0;
+  double radius = 0.0;
+  ToleranceBand band;
+  double credit = 0.0;
+};
+// What a support test reports besides the credit.
+struct SupportQuery {
+  // Every fitting relation, instead of stopping at the first with full credit.
+  std::vector<TurnFit>* turns = nullptr;
+  // The fitting relation nearest in position (index), likewise.
+  int* nearest = nullptr;
+  // The relation the credit is that of.
+  TurnFit* accepted = nullptr;
+  // The orientation error of the hypothesis's frame as a share of one
+  // observed object's.
+  double frame_share = 1.0;
+};
 
 }  // namespace
 
@@ -171,8 +236,9 @@ struct IsmResult {
   int ism = 0;
   bool spin_free = false;
   Eigen::Isometry3d pose;
-  double weight = 0.0;          // leaf slots explained
+  double weight = 0.0;          // leaf slots explained, each by its credit
   std::vector<int> assignment;  // work item per member, -1 if none
+  std::vector<double> credit;   // per member: how well its relation fits, (0, 1]
 };
 
 SceneRecognizer::SceneRecognizer(SceneModel model) : model_(std::move(model)) {
@@ -218,12 +284,12 @@ SceneRecognizer::SceneRecognizer(SceneModel model) : model_(std::move(model)) {
              IsSymmetric(compiled.reference_symmetry)));
       member.needs_own_vote = member.casts_votes && !IsSymmetric(member.compare);
 
-      // Relations closer than a twentieth of the tolerances vote once: a
+      // Relations much closer than the tolerances vote once: a
       // demonstration that holds still records the same relation again and
       // again, and every copy would cost a vote and a comparison.
-      const double merge_distance = kMergeShare * model_.parameters.bin_size;
-      const double merge_rotation =
-          std::sin(kMergeShare * model_.parameters.max_angle_deg * std::numbers::pi / 180.0);
+      const Tolerances tolerances(model_.parameters);
+      const double merge_distance = tolerances.MergeDistance();
+      const double merge_rotation = std::sin(tolerances.MergeAngle());
       std::vector<Eigen::Isometry3d> relations;
       for (const Eigen::Isometry3d& r : source.relations) {
         if (std::none_of(relations.begin(), relations.end(), [&](const Eigen::Isometry3d& q) {
@@ -256,6 +322,13 @@ SceneRecognizer::SceneRecognizer(SceneModel model) : model_(std::move(model)) {
           member.max_distance = std::max(member.max_distance, r.translation().norm());
         }
       }
+      std::tie(member.spread, member.spread_angle) =
+          NearestSpread(member.T_ref_member, member.key, [&](int i, int j) {
+            return IsSymmetric(member.frame) ? Distance2(member.turnable[i], member.turnable[j])
+                                             : (member.T_ref_member[i].translation() -
+                                                member.T_ref_member[j].translation())
+                                                   .squaredNorm();
+          });
       compiled.members.push_back(std::move(member));
     }
     compiled.subtree_objects.assign(subtree.begin(), subtree.end());
@@ -271,11 +344,8 @@ class SceneRecognizer::Evaluation {
         single_best_(single_best),
         least_root_weight_(least_root_weight),
         objects_(objects),
-        bin_size_(parameters.bin_size),
-        radius2_(0.75 * parameters.bin_size * parameters.bin_size),
-        radius_(std::sqrt(radius2_)),
-        cos_max_angle_(std::cos(parameters.max_angle_deg * std::numbers::pi / 180.0)),
-        min_trace_(1.0 + 2.0 * cos_max_angle_) {
+        tolerances_(parameters),
+        fixed_bin_(parameters.bin_size) {
     for (size_t i = 0; i < objects.size(); ++i) {
       items_.push_back({objects[i].pose, 1.0, static_cast<int>(i), -1});
     }
@@ -345,18 +415,47 @@ class SceneRecognizer::Evaluation {
     return candidates;
   }
 
-  // Whether item `c` is where member `m` would be if the ISM's reference
-  // frame were `hypothesis` (ism.md §5.2). Everything is compared in the
-  // reference frame, so each stored relation costs a few multiplications:
-  // the orientation test angle(R_expected, R_observed) < max uses
-  // trace(R_expected^T R_observed) > 1 + 2 cos(max), the axis test a dot product.
-  bool Supports(const Member& m, int c, const Eigen::Isometry3d& hypothesis) const {
+  // How well item `c` is where member `m` would be if the ISM's reference
+  // frame were `hypothesis` (ism.md §5.2): the credit of the best fitting
+  // demonstrated relation (core/tolerance.h), 0 where none fits. Everything
+  // is compared in the reference frame, so each stored relation costs a few
+  // multiplications: an orientation's angle to the expected one through
+  // trace(R_expected^T R_observed) = 1 + 2 cos(angle), an axis's through a
+  // dot product; square roots and angles are worked out only between the
+  // edges.
+  double Supports(const Member& m, int c, const Eigen::Isometry3d& hypothesis,
+                  const SupportQuery& query = {}) const {
+    std::vector<TurnFit>* const turns = query.turns;
+    int* const best_relation = query.nearest;
+    const double frame_share = query.frame_share;
     const Eigen::Isometry3d& pose = items_[c].pose;
     const Eigen::Vector3d offset = pose.translation() - hypothesis.translation();
     ++work_;
-    if (m.T_ref_member.empty()) return false;
+    if (m.T_ref_member.empty()) return 0.0;
     const double distance = offset.norm();
-    if (distance > m.max_distance + radius_ || distance < m.min_distance - radius_) return false;
+    // The reference's orientation error moves the member by its true
+    // distance, which no demonstration put beyond max_distance: an object
+    // moved away does not widen its own tolerance.
+    ToleranceBand position =
+        tolerances_.Position(std::min(distance, m.max_distance), m.spread, frame_share);
+    // The voting bins bound what members reach (RecognizeIsm): no edge beyond them.
+    position.outer = std::min(position.outer, bin_size_);
+    position.inner = std::min(position.inner, position.outer);
+    const double radius = position.outer;
+    if (distance > m.max_distance + radius || distance < m.min_distance - radius) return 0.0;
+    const double outer2 = radius * radius;
+    const double inner2 = position.inner * position.inner;
+    const ToleranceBand angle = tolerances_.Angle(m.spread_angle);
+    const double cos_outer = std::cos(angle.outer);
+    const double cos_inner = std::cos(angle.inner);
+    // The credit of a squared distance, of a cosine and of a trace.
+    auto by_distance2 = [&](double d2) {
+      return d2 <= inner2 ? 1.0 : position.Credit(std::sqrt(d2));
+    };
+    auto by_cosine = [&](double cosine) {
+      return cosine >= cos_inner ? 1.0 : angle.Credit(std::acos(std::clamp(cosine, -1.0, 1.0)));
+    };
+    auto by_trace = [&](double trace) { return by_cosine(0.5 * (trace - 1.0)); };
     const bool spin_free = items_[c].spin_free;
     const ObjectSymmetry& compare = spin_free ? m.object_symmetry : m.compare;
     const bool gate = m.needs_own_vote && !spin_free;
@@ -364,11 +463,10 @@ class SceneRecognizer::Evaluation {
     const Eigen::Vector3d local = R_ref_world * offset;
     // No key differs more than the distance, turned or not.
     const double key = Key(m.frame, m.key_axis, local);
-    auto k = std::lower_bound(m.key.begin(), m.key.end(), key - radius_) - m.key.begin();
-    const auto end =
-        std::upper_bound(m.key.begin() + k, m.key.end(), key + radius_) - m.key.begin();
+    auto k = std::lower_bound(m.key.begin(), m.key.end(), key - radius) - m.key.begin();
+    const auto end = std::upper_bound(m.key.begin() + k, m.key.end(), key + radius) - m.key.begin();
     work_ += end - k;
-    if (k == end) return false;
+    if (k == end) return 0.0;
     const Eigen::Matrix3d R_ref_observed = R_ref_world * pose.linear();
     const Eigen::Vector3d axis_observed = R_ref_observed * m.object_symmetry.axis;
     // The member's own vote must land near the hypothesis too; a symmetric
@@ -389,30 +487,44 @@ class SceneRecognizer::Evaluation {
     const Eigen::Vector3d frame_axis_observed =
         keeps_axis ? Eigen::Vector3d(R_ref_observed.transpose() * m.frame.axis)
                    : Eigen::Vector3d::Zero();
-    for (; k < end; ++k) {
+    // The credit of relation k within `limits` (0 where it fails them or
+    // cannot beat `to_beat`), and the turn it was compared with.
+    struct Limits {
+      double distance2;
+      double cosine;
+    };
+    FrameTurn turn;
+    auto fit_of = [&](long k, const Limits& limits, double to_beat) {
       const Eigen::Isometry3d& relation = m.T_ref_member[k];
-      if (turnable ? Distance2(m.turnable[k], seen) > radius2_
-                   : (relation.translation() - local).squaredNorm() > radius2_) {
-        continue;
-      }
-      if (gate && (vote_offset + m.T_member_ref[k].translation()).squaredNorm() >= radius2_) {
-        continue;
-      }
+      const double d2 = turnable ? Distance2(m.turnable[k], seen)
+                                 : (relation.translation() - local).squaredNorm();
+      if (d2 > limits.distance2) return 0.0;
+      const double vote2 =
+          gate ? (vote_offset + m.T_member_ref[k].translation()).squaredNorm() : 0.0;
+      if (vote2 > limits.distance2) return 0.0;
       if (keeps_axis &&
-          m.frame_axis_in_member[k].dot(frame_axis_observed) <= cos_max_angle_ - kWeightEpsilon) {
-        continue;
+          m.frame_axis_in_member[k].dot(frame_axis_observed) <= limits.cosine - kWeightEpsilon) {
+        return 0.0;
       }
-      const FrameTurn turn = turnable ? Turn(m.frame, m.turnable[k], seen) : FrameTurn{};
+      const double min_trace = 1.0 + 2.0 * limits.cosine;
+      double credit = std::min(by_distance2(d2), by_distance2(vote2));
+      // Only the best credit is asked for: a relation that cannot beat it
+      // needs no orientation test.
+      if (credit <= to_beat) return 0.0;
+      turn = turnable ? Turn(m.frame, m.turnable[k], seen) : FrameTurn{};
       switch (compare.symmetry) {
         case Symmetry::kNone: {
           const double agreement = turnable ? turn.Agreement(relation.linear(), R_ref_observed)
                                             : relation.linear().cwiseProduct(R_ref_observed).sum();
-          if (!(agreement > min_trace_)) continue;
+          if (!(agreement > min_trace)) return 0.0;
+          credit = std::min(credit, by_trace(agreement));
           break;
         }
         case Symmetry::kAxial: {
           const Eigen::Vector3d& axis = m.axis_in_ref[k];
-          if (!((turnable ? turn * axis : axis).dot(axis_observed) > cos_max_angle_)) continue;
+          const double cosine = (turnable ? turn * axis : axis).dot(axis_observed);
+          if (!(cosine > limits.cosine)) return 0.0;
+          credit = std::min(credit, by_cosine(cosine));
           break;
         }
         case Symmetry::kSpherical:
@@ -428,15 +540,218 @@ class SceneRecognizer::Evaluation {
         const Eigen::Isometry3d& back = m.T_member_ref[k];
         const Turnable expected = Split(compare, back.translation());
         const Turnable where = Split(compare, -vote_offset);
-        if (Distance2(expected, where) > radius2_) continue;
+        const double back2 = Distance2(expected, where);
+        if (back2 > limits.distance2) return 0.0;
         const Eigen::Matrix3d R_member_reference = pose.linear().transpose() * hypothesis.linear();
-        if (!(Turn(compare, expected, where).Agreement(back.linear(), R_member_reference) >
-              min_trace_))
-          continue;
+        const double agreement =
+            Turn(compare, expected, where).Agreement(back.linear(), R_member_reference);
+        if (!(agreement > min_trace)) return 0.0;
+        credit = std::min({credit, by_distance2(back2), by_trace(agreement)});
       }
-      return true;
+      return credit;
+    };
+    auto turn_fit = [&](double credit) {
+      return TurnFit{std::atan2(turn.sin, turn.cos), seen.distance, position, credit};
+    };
+    const bool collecting = turns != nullptr || best_relation != nullptr;
+    const Limits outer{outer2, cos_outer};
+    double best = 0.0;
+    double nearest2 = std::numeric_limits<double>::infinity();
+    for (; k < end; ++k) {
+      const double credit = fit_of(k, outer, collecting ? 0.0 : best);
+      if (credit <= 0.0) continue;
+      if (!collecting && credit >= 1.0) {
+        if (query.accepted != nullptr) *query.accepted = turn_fit(1.0);
+        return 1.0;
+      }
+      if (turns != nullptr) turns->push_back(turn_fit(credit));
+      if (best_relation != nullptr) {
+        const double d2 = turnable ? Distance2(m.turnable[k], seen)
+                                   : (m.T_ref_member[k].translation() - local).squaredNorm();
+        if (d2 < nearest2) {
+          nearest2 = d2;
+          *best_relation = static_cast<int>(k);
+        }
+      }
+      if (credit > best && query.accepted != nullptr) *query.accepted = turn_fit(credit);
+      best = std::max(best, credit);
     }
-    return false;
+    return best;
+  }
+
+  // The hypothesis turned about its origin to fit the members assigned
+  // (each at its best fitting relation; Kabsch's least squares), and the
+  // share of one object's orientation error left in that fit; nothing
+  // where too few members show the frame, or where no member is far enough
+  // for the orientation error to matter beside the position errors.
+  std::optional<std::pair<Eigen::Isometry3d, double>> Refitted(
+      const CompiledIsm& ism, const Eigen::Isometry3d& hypothesis,
+      const std::vector<int>& assignment) const {
+    // Each round pairs every member with its nearest relation in the frame
+    // fitted so far (as ICP does), so relations of other demonstrations
+    // that fit only roughly give way to the one that fits best.
+    constexpr int kRounds = 2;
+    Eigen::Isometry3d frame = hypothesis;
+    int shown = 0;
+    for (int round = 0; round < kRounds; ++round) {
+      Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+      double farthest = 0.0;
+      shown = 0;
+      const Eigen::Matrix3d R_ref_world = frame.linear().transpose();
+      for (size_t m = 0; m < ism.members.size(); ++m) {
+        if (assignment[m] < 0 || static_cast<int>(m) == ism.self_member) continue;
+        const Member& member = ism.members[m];
+        int k = -1;
+        Supports(member, assignment[m], frame, {.nearest = &k});
+        if (k < 0) continue;
+        const Eigen::Vector3d expected = member.T_ref_member[k].translation();
+        const Eigen::Vector3d observed =
+            R_ref_world * (items_[assignment[m]].pose.translation() - frame.translation());
+        covariance += observed * expected.transpose();
+        farthest = std::max(farthest, expected.norm());
+        ++shown;
+      }
+      if (shown < 2 || !tolerances_.OrientationMatters(farthest)) return std::nullopt;
+      const Eigen::JacobiSVD<Eigen::Matrix3d> svd(covariance,
+                                                  Eigen::ComputeFullU | Eigen::ComputeFullV);
+      Eigen::Matrix3d v = svd.matrixV();
+      if ((svd.matrixU() * v.transpose()).determinant() < 0) v.col(2) *= -1;
+      frame.linear() = frame.linear() * (svd.matrixU() * v.transpose());
+    }
+    return std::make_pair(frame, 1.0 / std::sqrt(static_cast<double>(shown)));
+  }
+
+  // A reference symmetric about an axis has one spin, however each member
+  // alone would turn it to fit: the members are assigned again, each the
+  // candidate fitting best at the one turn that explains the most, and a
+  // member that fits at no such turn is dropped. Without this, an object
+  // moved around the reference at its demonstrated distance fits wherever
+  // it is. `first` (the hypothesis's own) stays; `accepted` holds the
+  // relation each member was assigned by. Returns the weight, and in
+  // `turn` the turn (radians about the axis) taking the demonstrated
+  // relations to where the members are.
+  double AgreeOnTurn(const CompiledIsm& ism, const Eigen::Isometry3d& hypothesis, int first,
+                     const std::vector<std::vector<int>>& candidates, double frame_share,
+                     const std::vector<TurnFit>& accepted, std::vector<int>& assignment,
+                     std::vector<double>& credit, double& turn,
+                     const std::function<double(int, int, double)>& contribution) {
+    const int n_members = static_cast<int>(ism.members.size());
+    // Near the axis a member shows no turn; elsewhere, moved along the
+    // chord to another turn, it fits less.
+    auto shows_turn = [](const TurnFit& t) { return 2.0 * t.radius > t.band.inner; };
+    auto credit_at = [](const TurnFit& t, double cos_turn, double sin_turn) {
+      const double chord2 =
+          2.0 * t.radius * t.radius *
+          std::max(0.0, 1.0 - (std::cos(t.angle) * cos_turn + std::sin(t.angle) * sin_turn));
+      if (chord2 <= t.band.inner * t.band.inner) return t.credit;
+      return std::min(t.credit, t.band.Credit(std::sqrt(chord2)));
+    };
+    // Where the relations the members were assigned by already agree on a
+    // turn, that turn keeps every credit: nothing to search.
+    for (int m = 0; m < n_members; ++m) {
+      if (assignment[m] < 0 || m == first || !shows_turn(accepted[m])) continue;
+      const double c = std::cos(accepted[m].angle), s = std::sin(accepted[m].angle);
+      bool agree = true;
+      for (int o = 0; o < n_members && agree; ++o) {
+        if (assignment[o] < 0 || o == first) continue;
+        agree = credit_at(accepted[o], c, s) >= accepted[o].credit;
+      }
+      if (agree) {
+        turn = accepted[m].angle;
+        return WeightOf(ism, assignment, credit, contribution);
+      }
+    }
+    // Per member, every relation of every candidate that fits, turned.
+    struct Option {
+      int item;
+      TurnFit fit;
+      double cos, sin;
+    };
+    std::vector<std::vector<Option>> options(n_members);
+    std::vector<double> angles;
+    std::vector<bool> turning(n_members, false);
+    for (int m = 0; m < n_members; ++m) {
+      if (assignment[m] < 0 || m == first) continue;
+      turning[m] = true;
+      for (int c : candidates[m]) {
+        if (c == assignment[first]) continue;
+        std::vector<TurnFit> turns;
+        Supports(ism.members[m], c, hypothesis, {.turns = &turns, .frame_share = frame_share});
+        for (const TurnFit& t : turns) {
+          options[m].push_back({c, t, std::cos(t.angle), std::sin(t.angle)});
+          if (shows_turn(t)) angles.push_back(t.angle);
+        }
+      }
+    }
+    // The assignment at a turn, members in order, each its best unused item.
+    std::vector<int> trial(n_members);
+    std::vector<double> trial_credit(n_members);
+    auto assign_at = [&](double at) {
+      const double cos_turn = std::cos(at), sin_turn = std::sin(at);
+      ++stamp_;
+      used_[assignment[first]] = stamp_;
+      double weight = items_[assignment[first]].weight;
+      for (int m = 0; m < n_members; ++m) {
+        trial[m] = turning[m] ? -1 : assignment[m];
+        trial_credit[m] = turning[m] ? 0.0 : credit[m];
+        if (!turning[m]) {
+          if (m != first && trial[m] >= 0) {
+            used_[trial[m]] = stamp_;
+            weight += contribution(m, trial[m], credit[m]);
+          }
+          continue;
+        }
+        double added = 0.0;
+        for (const Option& o : options[m]) {
+          if (used_[o.item] == stamp_) continue;
+          const double f = shows_turn(o.fit) ? credit_at(o.fit, cos_turn, sin_turn) : o.fit.credit;
+          if (f <= trial_credit[m] && o.item == trial[m]) continue;
+          const double gain = f > 0.0 ? contribution(m, o.item, f) : 0.0;
+          if (gain > added) {
+            added = gain;
+            trial[m] = o.item;
+            trial_credit[m] = f;
+          }
+        }
+        if (trial[m] >= 0) {
+          used_[trial[m]] = stamp_;
+          weight += added;
+        }
+      }
+      return weight;
+    };
+    // Turns closer than this give the same assignment.
+    constexpr double kSameTurn = 1e-3;
+    std::sort(angles.begin(), angles.end());
+    double best_weight = -1.0;
+    double best_turn = 0.0;
+    for (size_t i = 0; i < angles.size(); ++i) {
+      if (i > 0 && angles[i] - angles[i - 1] < kSameTurn) continue;
+      const double weight = assign_at(angles[i]);
+      if (weight > best_weight + kWeightEpsilon) {
+        best_weight = weight;
+        best_turn = angles[i];
+      }
+    }
+    const double weight = assign_at(best_turn);
+    assignment = trial;
+    credit = trial_credit;
+    turn = best_turn;
+    return weight;
+  }
+
+  // The weight of an assignment with these credits.
+  double WeightOf(const CompiledIsm& ism, const std::vector<int>& assignment,
+                  const std::vector<double>& credit,
+                  const std::function<double(int, int, double)>& contribution) const {
+    double weight = 0.0;
+    for (size_t m = 0; m < ism.members.size(); ++m) {
+      if (assignment[m] < 0) continue;
+      weight += static_cast<int>(m) == ism.self_member && credit[m] >= 1.0
+                    ? items_[assignment[m]].weight
+                    : contribution(static_cast<int>(m), assignment[m], credit[m]);
+    }
+    return weight;
   }
 
   // A floating guess is one vote's, up to the tolerance off where the
@@ -483,9 +798,25 @@ class SceneRecognizer::Evaluation {
     }
     for (int m = 0; m < n_members; ++m) {
       const int item = result.assignment[m];
-      if (item >= 0 && !Supports(ism.members[m], item, estimate)) return result.pose;
+      if (item >= 0 && Supports(ism.members[m], item, estimate) < result.credit[m])
+        return result.pose;
     }
     return estimate;
+  }
+
+  // The voting bin of an ISM: at least the outer edge of every comparison
+  // of its members, so a supporting vote lies in a bin next to the
+  // hypothesis's (which bounds what a bin can reach); the fixed bin where
+  // one is asked for.
+  double BinSize(const CompiledIsm& ism) const {
+    double bin = std::max(fixed_bin_, kLeastBin);
+    for (const Member& m : ism.members) {
+      // Edges grow with the distance; a support lies within max_distance
+      // plus the edge there.
+      const double reach = m.max_distance + tolerances_.Position(m.max_distance, m.spread).outer;
+      bin = std::max(bin, tolerances_.Position(reach, m.spread).outer);
+    }
+    return bin;
   }
 
   // The candidate for the ISM's reference object that supports the vote's
@@ -493,7 +824,7 @@ class SceneRecognizer::Evaluation {
   int SupportingReference(const CompiledIsm& ism, const std::vector<int>& references,
                           const Vote& vote) const {
     for (int c : references) {
-      if (c != vote.item && Supports(ism.members[ism.self_member], c, vote.pose)) return c;
+      if (c != vote.item && Supports(ism.members[ism.self_member], c, vote.pose) > 0.0) return c;
     }
     return -1;
   }
@@ -516,6 +847,7 @@ class SceneRecognizer::Evaluation {
     std::vector<double> remaining(n_members + 1, 0.0);
     for (int m = n_members - 1; m >= 0; --m) remaining[m] = remaining[m + 1] + best_weight[m];
 
+    bin_size_ = BinSize(ism);
     Scratch& scratch = ThreadScratch(bin_size_);
     std::vector<Vote>& votes = scratch.votes;
     CastVotes(ism, candidates, votes);
@@ -605,6 +937,8 @@ class SceneRecognizer::Evaluation {
 
     std::vector<int> produced;
     std::vector<int> assignment(n_members);
+    std::vector<double> credit(n_members);
+    std::vector<TurnFit> accepted(n_members);
     // Where the reference object was seen, hypotheses stand on it first
     // (anchored); a vote's own guess of where the reference is (floating)
     // is tried only where it can explain more than the best anchored
@@ -624,11 +958,28 @@ class SceneRecognizer::Evaluation {
     };
     // Fills `assignment` for the hypothesis with the first (heaviest)
     // supporting candidate of each member; stops once it cannot beat `to_beat`.
-    auto assign = [&](const Eigen::Isometry3d& hypothesis, int first, int first_item, uint64_t mask,
-                      double hypothesis_bound, double to_beat) {
+    // What item c adds to a hypothesis that member m supports with
+    // `credit`: a leaf its credit; a sub-scene its slots, the credit
+    // charged to the slot of the object standing for it (its reference).
+    auto contribution = [&](int m, int c, double credit) {
+      const WorkItem& item = items_[c];
+      if (ism.members[m].sub_ism < 0 || item.result < 0) return item.weight * credit;
+      const IsmResult& sub = results_[item.result];
+      const bool reference_found = sub.assignment[recognizer_.isms_[sub.ism].self_member] >= 0;
+      return std::max(0.0, item.weight - (reference_found ? 1.0 - credit : 0.0));
+    };
+    // Fills `assignment` and `credit` for the hypothesis with the best
+    // supporting candidate of each member (candidates are heaviest first, so
+    // the first with full credit is the best); stops once it cannot beat
+    // `to_beat`.
+    auto assign_members = [&](const Eigen::Isometry3d& hypothesis, int first, int first_item,
+                              uint64_t mask, double hypothesis_bound, double to_beat,
+                              double frame_share) {
       ++stamp_;
       std::fill(assignment.begin(), assignment.end(), -1);
+      std::fill(credit.begin(), credit.end(), 0.0);
       assignment[first] = first_item;
+      credit[first] = 1.0;
       used_[first_item] = stamp_;
       double weight = items_[first_item].weight;
       double reachable = weight + hypothesis_bound - best_weight[first];
@@ -638,11 +989,18 @@ class SceneRecognizer::Evaluation {
         double chosen_weight = 0.0;
         for (int c : candidates[m]) {
           if (used_[c] == stamp_) continue;
-          if (Supports(ism.members[m], c, hypothesis)) {
+          TurnFit by;
+          const double fit = Supports(ism.members[m], c, hypothesis,
+                                      {.accepted = &by, .frame_share = frame_share});
+          if (fit <= 0.0) continue;
+          const double added = contribution(m, c, fit);
+          if (chosen < 0 || added > chosen_weight) {
             chosen = c;
-            chosen_weight = items_[c].weight;
-            break;
+            chosen_weight = added;
+            credit[m] = fit;
+            accepted[m] = by;
           }
+          if (fit >= 1.0) break;
         }
         reachable -= best_weight[m] - chosen_weight;
         if (chosen >= 0) {
@@ -650,6 +1008,40 @@ class SceneRecognizer::Evaluation {
           used_[chosen] = stamp_;
           weight += chosen_weight;
         }
+      }
+      return weight;
+    };
+    // Fills `assignment` and `credit` for the hypothesis with the best
+    // supporting candidate of each member (candidates are heaviest first, so
+    // the first with full credit is the best); stops once it cannot beat
+    // `to_beat`.
+    auto assign = [&](const Eigen::Isometry3d& hypothesis, int first, int first_item, uint64_t mask,
+                      double hypothesis_bound, double to_beat) {
+      double weight =
+          assign_members(hypothesis, first, first_item, mask, hypothesis_bound, to_beat, 1.0);
+      if (weight <= to_beat + kWeightEpsilon) return weight;
+      const bool axial = ism.reference_symmetry.symmetry == Symmetry::kAxial;
+      double turn = 0.0;
+      if (axial) {
+        weight = AgreeOnTurn(ism, hypothesis, first, candidates, 1.0, accepted, assignment, credit,
+                             turn, contribution);
+      }
+      // Standing on a seen reference, far members carry the error of its
+      // orientation times their distance; the members found show the
+      // frame's orientation better, so they are judged again in the frame
+      // fitted to them, with the orientation error of that fit.
+      if (first != ism.self_member || weight <= to_beat + kWeightEpsilon ||
+          ism.reference_symmetry.symmetry == Symmetry::kSpherical)
+        return weight;
+      Eigen::Isometry3d turned = hypothesis;
+      if (axial) turned.rotate(Eigen::AngleAxisd(turn, ism.reference_symmetry.axis));
+      const auto refit = Refitted(ism, turned, assignment);
+      if (!refit) return weight;
+      const auto& [frame, share] = *refit;
+      weight = assign_members(frame, first, first_item, mask, hypothesis_bound, to_beat, share);
+      if (axial && weight > to_beat + kWeightEpsilon) {
+        weight = AgreeOnTurn(ism, frame, first, candidates, share, accepted, assignment, credit,
+                             turn, contribution);
       }
       return weight;
     };
@@ -720,6 +1112,7 @@ class SceneRecognizer::Evaluation {
             best.spin_free = origin.spin_free;
             best.weight = weight;
             best.assignment = assignment;
+            best.credit = credit;
           }
           if (have_best && best.weight >= pass_bound - kWeightEpsilon)
             break;  // nothing can do better
@@ -813,11 +1206,9 @@ class SceneRecognizer::Evaluation {
   const bool single_best_;
   const double least_root_weight_;
   const std::vector<ObjectObservation>& objects_;
-  const double bin_size_;
-  const double radius2_;
-  const double radius_;
-  const double cos_max_angle_;
-  const double min_trace_;
+  const Tolerances tolerances_;
+  const double fixed_bin_;  // metres; 0 when derived
+  double bin_size_ = 0.0;   // of the ISM being recognized: no outer edge exceeds it
   std::vector<WorkItem> items_;
   std::vector<IsmResult> results_;
   std::map<int, int> item_of_result_;
@@ -872,13 +1263,16 @@ std::vector<SceneInstance> SceneRecognizer::Recognize(const std::vector<ObjectOb
   std::vector<int> roots = evaluation.Run();
   work += evaluation.work();
 
-  // Leaf slots explained per object, through the sub-scenes used: in all
-  // ISMs, and in those that judge (whose reference object was seen).
+  // Leaf slots explained per object, each by its credit, through the
+  // sub-scenes used: in all ISMs (the best credit), and in those that judge
+  // (whose reference object was seen). A sub-scene's credit in its parent
+  // is charged to the slot of its reference, as in the search.
   struct Explained {
-    std::map<int, int> anywhere;
-    std::map<int, int> judged;
+    std::map<int, double> anywhere;
+    std::map<int, double> judged;
   };
-  std::function<void(int, Explained&)> explain = [&](int r, Explained& explained) {
+  std::function<void(int, double, Explained&)> explain = [&](int r, double reference_credit,
+                                                             Explained& explained) {
     const IsmResult& result = evaluation.result(r);
     const CompiledIsm& ism = isms_[result.ism];
     const bool judges = seen[model_.isms[result.ism].reference_object];
@@ -886,10 +1280,13 @@ std::vector<SceneInstance> SceneRecognizer::Recognize(const std::vector<ObjectOb
       if (result.assignment[m] < 0) continue;
       const WorkItem& item = evaluation.item(result.assignment[m]);
       if (item.result >= 0) {
-        explain(item.result, explained);
+        explain(item.result, result.credit[m], explained);
       } else {
-        ++explained.anywhere[ism.members[m].object];
-        if (judges) ++explained.judged[ism.members[m].object];
+        const int object = ism.members[m].object;
+        const double credit =
+            result.credit[m] * (static_cast<int>(m) == ism.self_member ? reference_credit : 1.0);
+        explained.anywhere[object] = std::max(explained.anywhere[object], credit);
+        if (judges) explained.judged[object] += credit;
       }
     }
   };
@@ -907,15 +1304,15 @@ std::vector<SceneInstance> SceneRecognizer::Recognize(const std::vector<ObjectOb
     auto known = confidence_of.find(r);
     if (known != confidence_of.end()) return known->second;
     Explained explained;
-    explain(r, explained);
+    explain(r, 1.0, explained);
     const int ism = evaluation.result(r).ism;
     double sum = 0.0;
     for (const auto& [object, count] : judged[ism]) {
       if (count > 0) {
         auto e = explained.judged.find(object);
-        if (e != explained.judged.end()) sum += static_cast<double>(e->second) / count;
-      } else if (explained.anywhere.count(object) > 0) {
-        sum += 1.0;
+        if (e != explained.judged.end()) sum += e->second / count;
+      } else if (auto a = explained.anywhere.find(object); a != explained.anywhere.end()) {
+        sum += a->second;
       }
     }
     const double value = std::clamp(

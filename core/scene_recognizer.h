@@ -84,6 +84,12 @@ class SceneRecognizer {
     // which no turn changes: the first, cheapest test of a support.
     double min_distance = 0.0;
     double max_distance = 0.0;
+    // How far a demonstrated relation is from its nearest other one, the
+    // median over the relations: in position (metres) and orientation
+    // (radians). A new variation of the scene falls about this far from
+    // the demonstrated ones, so it widens the tolerance.
+    double spread = 0.0;
+    double spread_angle = 0.0;
   };
   struct CompiledIsm {
     std::vector<Member> members;

@@ -6,12 +6,14 @@
 #include <cstdlib>
 #include <map>
 #include <memory>
+#include <numbers>
 #include <numeric>
 #include <random>
 #include <set>
 
 #include "core/learner.h"
 #include "core/scene_recognizer.h"
+#include "tests/support/perturbation.h"
 #include "tests/support/real_data.h"
 #include "tests/support/scene_data.h"
 
@@ -284,15 +286,16 @@ TEST_F(RealData, ClutterNeitherLowersTheTrueInstanceNorAddsAConfidentSecondOne) 
   }
 }
 
-// "Away from its place": 30 cm horizontally outward from the scene's centre,
-// in a star from its centre object (round a symmetric centre only the
-// distance and height are relations, so a move along the circle keeps them).
-// In a star every member has one relation, so it loses its slot for sure. In
-// the complete topology an object also keeps relations to objects that the
-// demonstrator moved a lot (breakfast items, cutlery), and the moved spot can
-// lie within one of those demonstrated variations; there it must still lose
-// at least one slot.
-TEST_F(RealData, MovingOneObject30cmCostsAtLeastItsShare) {
+// "Away from its place": 30 and 60 cm horizontally outward from the
+// scene's centre, in a star from its centre object (round a symmetric centre
+// only the distance and height are relations, so a move along the circle
+// keeps them). In a star every member has one relation, so it loses its
+// slot's credit: at least half at 30 cm (beyond the inner edge of the
+// tolerance), all of it at 60 cm. In the complete topology an object also
+// keeps relations to objects that the demonstrator moved a lot (breakfast
+// items, cutlery), and the moved spot can lie within one of those
+// demonstrated variations; there it must still lose as much of one slot.
+TEST_F(RealData, MovingOneObjectAwayCostsItsShare) {
   SIGHTLINE_REQUIRE_REAL_DATA(dir);
   for (const auto& [file, category] : kAcceptanceCategories) {
     const Learned& learned = Get(dir, file, category);
@@ -321,12 +324,17 @@ TEST_F(RealData, MovingOneObject30cmCostsAtLeastItsShare) {
           }
           Eigen::Vector3d outward = moved[i].pose.translation() - from;
           outward.z() = 0.0;
-          moved[i].pose.translation() += 0.3 * outward.normalized();
           const double share =
               1.0 / (static_cast<double>(model.objects.size()) * (star ? 1.0 : most_slots));
-          EXPECT_LE(BestConfidence(*recognizer, moved), before - share + 1e-9)
-              << category << (star ? " star" : " complete") << " snapshot " << t << " moved "
-              << objects[i].type;
+          // 30 cm is beyond the inner edge of every member's tolerance here
+          // (at most half its credit left), 60 cm beyond the outer edge.
+          for (const auto& [distance, cost] : {std::pair{0.3, 0.5}, std::pair{0.6, 1.0}}) {
+            moved[i].pose.translation() =
+                objects[i].pose.translation() + distance * outward.normalized();
+            EXPECT_LE(BestConfidence(*recognizer, moved), before - cost * share + 1e-9)
+                << category << (star ? " star" : " complete") << " snapshot " << t << " moved "
+                << objects[i].type << " " << distance << " m";
+          }
         }
       }
     }
@@ -375,6 +383,162 @@ TEST_F(RealData, StarAcceptsAMixedConfigurationThatTheCompleteTopologyRejects) {
     }
   }
   EXPECT_GE(found, 1) << "no star false positive that the complete topology rejects";
+}
+
+}  // namespace
+}  // namespace sightline::core
+
+namespace sightline::core {
+namespace {
+
+// Every shared category, learned three ways (star, complete, and the default
+// learning), each once.
+class EveryCategory : public ::testing::Test {
+ protected:
+  struct Models {
+    std::string name;
+    std::vector<Snapshot> complete_snapshots;  // those holding every object
+    std::vector<std::string> unrelated_types;  // object types the category lacks
+    std::vector<std::pair<std::string, std::unique_ptr<SceneRecognizer>>> recognizers;
+  };
+
+  // Under the sanitizers (SIGHTLINE_REAL_DATA_STRIDE > 1) the default
+  // learning, which takes the longest, is left to the optimized pass.
+  static const std::vector<Models>& All(const std::filesystem::path& dir) {
+    static std::vector<Models> all = [&] {
+      std::vector<Models> out;
+      const SymmetryTable database = LoadObjectDatabase(dir / "env" / "object_database.json");
+      std::vector<std::filesystem::path> files;
+      for (const auto& e : std::filesystem::directory_iterator(dir / "demonstrations"))
+        if (e.path().extension() == ".json") files.push_back(e.path());
+      std::sort(files.begin(), files.end());
+      std::vector<std::pair<std::string, TopologyStrategy>> strategies = {
+          {"star", TopologyStrategy::kStar}, {"complete", TopologyStrategy::kComplete}};
+      if (Stride(1) == 1) strategies.push_back({"default", TopologyStrategy::kOptimized});
+      for (const auto& file : files) {
+        for (auto& [name, data] : LoadCategories(file)) {
+          Models models;
+          models.name = name;
+          std::set<std::pair<std::string, std::string>> objects;
+          std::set<std::string> types;
+          for (const auto& s : data.snapshots)
+            for (const auto& o : s.objects) {
+              objects.insert({o.type, o.id});
+              types.insert(o.type);
+            }
+          for (const auto& s : data.snapshots)
+            if (s.objects.size() == objects.size()) models.complete_snapshots.push_back(s);
+          for (const auto& [type, symmetry] : database)
+            if (types.count(type) == 0) models.unrelated_types.push_back(type);
+          LearnOptions options;
+          options.symmetries = database;
+          for (const auto& [type, symmetry] : data.symmetries) options.symmetries[type] = symmetry;
+          for (const auto& [label, strategy] : strategies) {
+            options.strategy = strategy;
+            LearnResult learned = Learn(name, data.snapshots, options);
+            EXPECT_TRUE(learned.ok()) << name << " " << label;
+            if (!learned.ok()) continue;
+            models.recognizers.emplace_back(
+                label, std::make_unique<SceneRecognizer>(std::move(learned.model())));
+          }
+          out.push_back(std::move(models));
+        }
+      }
+      return out;
+    }();
+    return all;
+  }
+
+  static double Best(const SceneRecognizer& recognizer,
+                     const std::vector<ObjectObservation>& objects,
+                     const RecognitionOptions& options = {}) {
+    const auto instances = recognizer.Recognize(objects, options);
+    return instances.empty() ? 0.0 : instances.front().confidence;
+  }
+};
+
+// Invariance as a property: any own snapshot, turned about the vertical by a
+// random angle, moved anywhere and among unrelated clutter, is the scene in
+// full, in every topology.
+TEST_F(EveryCategory, OwnSnapshotsAnywhereAmongClutterScoreOne) {
+  SIGHTLINE_REQUIRE_REAL_DATA(dir);
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<double> yaw(-std::numbers::pi, std::numbers::pi);
+  std::uniform_real_distribution<double> shift(-50.0, 50.0);
+  for (const auto& models : All(dir)) {
+    const auto& own = models.complete_snapshots;
+    ASSERT_FALSE(own.empty()) << models.name;
+    for (size_t t = 0; t < own.size(); t += Stride(std::max<size_t>(1, own.size() / 12))) {
+      const auto query = testing::WithClutter(
+          testing::RigidlyMoved(own[t].objects, yaw(rng),
+                                Eigen::Vector3d(shift(rng), shift(rng), shift(rng) / 50.0)),
+          models.unrelated_types, 10, rng);
+      for (const auto& [label, recognizer] : models.recognizers) {
+        EXPECT_DOUBLE_EQ(Best(*recognizer, query), 1.0)
+            << models.name << " " << label << " snapshot " << t;
+      }
+    }
+  }
+}
+
+// A typical detector (the noise declared by default, 2 cm and 4 degrees, and
+// below it) costs an own snapshot little, and one object moved 30-60 cm off
+// its place is rarely taken into the scene. Star models: the fastest to
+// learn, and the ones whose every member hangs on one relation.
+TEST_F(EveryCategory, DetectorNoiseCostsLittleWhileADisplacedObjectStaysOut) {
+  SIGHTLINE_REQUIRE_REAL_DATA(dir);
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> distance(0.30, 0.60);
+  double noisy = 0.0, clean = 0.0;
+  int queries = 0, displaced = 0, matched = 0;
+  for (const auto& models : All(dir)) {
+    const SceneRecognizer& star = *models.recognizers.front().second;
+    const auto& own = models.complete_snapshots;
+    for (size_t t = 0; t < own.size(); t += Stride(std::max<size_t>(1, own.size() / 12))) {
+      noisy += Best(star, testing::WithDetectorNoise(own[t].objects, 0.01, 2.0, rng));
+      clean += Best(star, own[t].objects);
+      ++queries;
+      auto query = own[t].objects;
+      const size_t victim = t % query.size();
+      query[victim].pose = testing::Displaced(query[victim].pose, distance(rng), rng);
+      const auto instances = star.Recognize(query);
+      ++displaced;
+      if (!instances.empty()) {
+        for (const MatchedObject& m : instances.front().matched)
+          matched += m.input_index == static_cast<int>(victim);
+      }
+    }
+  }
+  ASSERT_GT(queries, 0);
+  EXPECT_DOUBLE_EQ(clean / queries, 1.0);
+  EXPECT_GE(noisy / queries, 0.98);
+  EXPECT_LE(static_cast<double>(matched) / displaced, 0.05) << matched << " of " << displaced;
+}
+
+// Declaring a larger noise widens the tolerance: a snapshot under 3 cm and
+// 6 degrees of noise scores more when the query says so than under the
+// default declaration.
+TEST_F(EveryCategory, ADeclaredNoiseIsTolerated) {
+  SIGHTLINE_REQUIRE_REAL_DATA(dir);
+  std::mt19937 rng(37);
+  RecognitionOptions declared;
+  double with = 0.0, without = 0.0;
+  int queries = 0;
+  for (const auto& models : All(dir)) {
+    const SceneRecognizer& star = *models.recognizers.front().second;
+    declared.parameters = star.model().parameters;
+    declared.parameters->detector_noise = {0.03, 6.0};
+    const auto& own = models.complete_snapshots;
+    for (size_t t = 0; t < own.size(); t += Stride(std::max<size_t>(1, own.size() / 12))) {
+      const auto query = testing::WithDetectorNoise(own[t].objects, 0.03, 6.0, rng);
+      with += Best(star, query, declared);
+      without += Best(star, query);
+      ++queries;
+    }
+  }
+  ASSERT_GT(queries, 0);
+  EXPECT_GT(with / queries, without / queries + 0.02);
+  EXPECT_GE(with / queries, 0.95);
 }
 
 }  // namespace

@@ -2,11 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <numbers>
 #include <random>
 #include <thread>
 
 #include "core/learner.h"
+#include "core/tolerance.h"
 #include "tests/core/synthetic_scene.h"
 
 namespace sightline::core {
@@ -26,6 +28,20 @@ SceneRecognizer Learned(TopologyStrategy strategy,
   LearnResult r = Learn("setting", snapshots, options);
   EXPECT_TRUE(r.ok());
   return SceneRecognizer(std::move(r.model()));
+}
+
+// The original's fixed tolerances: bin size (metres) and angle (degrees).
+RecognitionParameters Fixed(double bin_size, double max_angle_deg) {
+  RecognitionParameters parameters;
+  parameters.bin_size = bin_size;
+  parameters.max_angle_deg = max_angle_deg;
+  return parameters;
+}
+
+RecognitionParameters Declaring(double position_m, double angle_deg) {
+  RecognitionParameters parameters;
+  parameters.detector_noise = {position_m, angle_deg};
+  return parameters;
 }
 
 double Best(const SceneRecognizer& recognizer, const std::vector<ObjectObservation>& objects) {
@@ -244,6 +260,8 @@ TEST(SceneRecognizer, AMemberOfASymmetricReferenceIsComparedTurnedToWhereItStand
   options.strategy = TopologyStrategy::kExplicit;
   options.symmetries["Plate"] = {Symmetry::kAxial, Eigen::Vector3d::UnitZ()};
   options.relations = {{{"Plate", "1"}, {"Knife", "1"}}, {{"Plate", "1"}, {"Fork", "1"}}};
+  // The original's fixed 30 degrees, which the turns below are chosen around.
+  options.parameters = Fixed(0.1, 30.0);
   LearnResult learned = Learn("setting", Jittered(layout, 10, 0.002), options);
   ASSERT_TRUE(learned.ok());
   ASSERT_EQ(learned.model().objects[learned.model().isms[0].reference_object].type, "Plate");
@@ -251,11 +269,13 @@ TEST(SceneRecognizer, AMemberOfASymmetricReferenceIsComparedTurnedToWhereItStand
   auto turn = [](double degrees, const Eigen::Vector3d& axis) {
     return Eigen::AngleAxisd(degrees * std::numbers::pi / 180.0, axis).toRotationMatrix();
   };
-  // The knife carried `around` degrees about the plate, then turned by
-  // `spin` about the vertical and tilted by `tilt` about its own x axis.
+  // Knife and fork carried `around` degrees about the plate (which the
+  // plate cannot show), then the knife turned by `spin` about the vertical
+  // and tilted by `tilt` about its own x axis.
   auto placed = [&](double around, double spin, double tilt) {
     auto moved = layout;
     const Eigen::Matrix3d carried = turn(around, Eigen::Vector3d::UnitZ());
+    moved[2].pose = Eigen::Isometry3d(carried) * layout[2].pose;
     moved[1].pose.translation() = carried * layout[1].pose.translation();
     moved[1].pose.linear() = turn(spin, Eigen::Vector3d::UnitZ()) * carried *
                              layout[1].pose.linear() * turn(tilt, Eigen::Vector3d::UnitX());
@@ -271,6 +291,13 @@ TEST(SceneRecognizer, AMemberOfASymmetricReferenceIsComparedTurnedToWhereItStand
     EXPECT_LT(Best(recognizer, placed(around, 0, 40)), 1.0);
     EXPECT_LT(Best(recognizer, placed(around, -around, 0)), 1.0);  // moved, not turned
   }
+  // The plate has one spin: the knife alone carried about it, away from
+  // where the fork puts it, no longer fits.
+  for (double around : {135.0, 180.0}) {
+    auto moved = layout;
+    moved[1].pose = Eigen::Isometry3d(turn(around, Eigen::Vector3d::UnitZ())) * layout[1].pose;
+    EXPECT_LT(Best(recognizer, moved), 1.0) << around;
+  }
 }
 
 // Each thread keeps its voting buffers from call to call; a call with other
@@ -281,7 +308,7 @@ TEST(SceneRecognizer, ACallAnswersAloneWhateverTheThreadRecognizedBefore) {
   auto query = kLayout;
   query[3].pose.translation().x() += 0.06;  // in a 0.1 m bin's reach, not in a 0.05 m one's
   RecognitionOptions fine;
-  fine.parameters = RecognitionParameters{.bin_size = 0.05, .max_angle_deg = 10.0};
+  fine.parameters = Fixed(0.05, 10.0);
   std::vector<SceneInstance> alone;
   std::thread([&] { alone = complete.Recognize(query, fine); }).join();
   ASSERT_FALSE(alone.empty());
@@ -304,9 +331,15 @@ TEST(SceneRecognizer, ACallAnswersAloneWhateverTheThreadRecognizedBefore) {
   EXPECT_TRUE(after[0].reference_pose.isApprox(alone[0].reference_pose, 0.0));
 }
 
-// ism.md §12: with b = 0.1 an object 0.86 b off its place is accepted, 0.87 b is not.
-TEST(SceneRecognizer, PositionToleranceIsHalfTheBinDiagonal) {
-  const SceneRecognizer recognizer = Learned(TopologyStrategy::kStar, Jittered(kLayout, 3, 0.0));
+// ism.md §12: with a fixed b = 0.1 an object 0.86 b off its place earns
+// full credit and 0.87 b less; half as far again beyond, none.
+TEST(SceneRecognizer, FixedPositionToleranceIsHalfTheBinDiagonalWithAGradedEdge) {
+  LearnOptions options;
+  options.strategy = TopologyStrategy::kStar;
+  options.parameters = Fixed(0.1, 30.0);
+  LearnResult learned = Learn("setting", Jittered(kLayout, 3, 0.0), options);
+  ASSERT_TRUE(learned.ok());
+  const SceneRecognizer recognizer(learned.model());
   const int center = recognizer.model().isms[0].reference_object;
   for (size_t i = 0; i < kLayout.size(); ++i) {
     if (kLayout[i].type == recognizer.model().objects[center].type) continue;
@@ -314,27 +347,77 @@ TEST(SceneRecognizer, PositionToleranceIsHalfTheBinDiagonal) {
     shifted[i].pose.translation().z() += 0.086;
     EXPECT_DOUBLE_EQ(Best(recognizer, shifted), 1.0) << kLayout[i].type;
     shifted[i].pose.translation().z() += 0.001;
+    EXPECT_GT(Best(recognizer, shifted), 0.75) << kLayout[i].type;
+    EXPECT_LT(Best(recognizer, shifted), 1.0) << kLayout[i].type;
+    shifted[i].pose.translation().z() += 0.05;
     EXPECT_DOUBLE_EQ(Best(recognizer, shifted), 0.75) << kLayout[i].type;
   }
 }
 
+// Derived tolerances: a member off its place by less than the inner edge of
+// the rule (core/tolerance.h) at its distance earns full credit, between
+// the edges the credit falls linearly, beyond the outer edge the slot is
+// empty. One demonstration shows no spread.
+TEST(SceneRecognizer, DerivedPositionToleranceFollowsTheDeclaredNoise) {
+  const SceneRecognizer recognizer = Learned(TopologyStrategy::kStar, Jittered(kLayout, 3, 0.0));
+  const int center = recognizer.model().isms[0].reference_object;
+  const Eigen::Vector3d origin = kLayout[static_cast<size_t>(center)].pose.translation();
+  for (const double position_m : {0.005, 0.02}) {
+    RecognitionOptions options;
+    options.parameters = Declaring(position_m, 2.0);
+    const Tolerances tolerances(*options.parameters);
+    for (size_t i = 0; i < kLayout.size(); ++i) {
+      if (static_cast<int>(i) == center) continue;
+      SCOPED_TRACE(kLayout[i].type + " at " + std::to_string(position_m));
+      auto at = [&](double shift) {
+        auto shifted = kLayout;
+        shifted[i].pose.translation().z() += shift;
+        const auto instances = recognizer.Recognize(shifted, options);
+        return instances.empty() ? 0.0 : instances.front().confidence;
+      };
+      // Shifted, the member is farther than it ever was demonstrated: the
+      // band is that of its demonstrated distance.
+      const ToleranceBand band =
+          tolerances.Position((kLayout[i].pose.translation() - origin).norm(), 0.0);
+      EXPECT_DOUBLE_EQ(at(0.99 * band.inner), 1.0);
+      const double middle = 0.5 * (band.inner + band.outer);
+      EXPECT_NEAR(at(middle), 0.75 + 0.25 * band.Credit(middle), 1e-6);
+      EXPECT_GT(at(middle), 0.75);
+      EXPECT_LT(at(middle), 1.0);
+      EXPECT_DOUBLE_EQ(at(1.01 * band.outer), 0.75);
+    }
+  }
+}
+
 // The member sits 1 cm from the reference, so turning it in place barely
-// moves its own vote and the orientation test alone decides.
-TEST(SceneRecognizer, OrientationToleranceIsThirtyDegrees) {
+// moves its own vote and the orientation test alone decides: with a fixed
+// 30 degrees, 29 earns full credit, 31 less, 46 (beyond half as far again)
+// none.
+TEST(SceneRecognizer, FixedOrientationToleranceHasAGradedEdge) {
   const std::vector<ObjectObservation> pair = {Object("Plate", {0, 0, 0}),
                                                Object("Napkin", {0.01, 0, 0})};
-  const SceneRecognizer recognizer = Learned(TopologyStrategy::kStar, Jittered(pair, 3, 0.0));
+  LearnOptions learn;
+  learn.strategy = TopologyStrategy::kStar;
+  learn.parameters = Fixed(0.1, 30.0);
+  LearnResult learned = Learn("setting", Jittered(pair, 3, 0.0), learn);
+  ASSERT_TRUE(learned.ok());
+  const SceneRecognizer recognizer(learned.model());
   const std::string center =
       recognizer.model().objects[recognizer.model().isms[0].reference_object].type;
   const size_t member = center == "Plate" ? 1 : 0;
-  for (auto [degrees, expected] : {std::pair{29.0, 1.0}, std::pair{31.0, 0.5}}) {
+  auto turned_by = [&](double degrees) {
     auto turned = pair;
     turned[member].pose.linear() =
         turned[member].pose.linear() *
         Eigen::AngleAxisd(degrees * std::numbers::pi / 180.0, Eigen::Vector3d::UnitX())
             .toRotationMatrix();
-    EXPECT_DOUBLE_EQ(Best(recognizer, turned), expected) << degrees;
-  }
+    return Best(recognizer, turned);
+  };
+  EXPECT_DOUBLE_EQ(turned_by(29.0), 1.0);
+  EXPECT_GT(turned_by(31.0), 0.5);
+  EXPECT_LT(turned_by(31.0), 1.0);
+  EXPECT_GT(turned_by(31.0), turned_by(40.0));
+  EXPECT_DOUBLE_EQ(turned_by(46.0), 0.5);
 }
 
 TEST(SceneRecognizer, ClutterAndForeignTypesAreIgnored) {

@@ -1,0 +1,81 @@
+#include "core/tolerance.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace sightline::core {
+namespace {
+
+// The edges as multiples of the root-mean-square error the noise makes: a
+// relation of a correctly placed object is within the inner edge in about
+// 99 % of cases (the error is nearly a 3-D Gaussian), within the outer
+// edge practically always.
+constexpr double kInner = 2.0;
+constexpr double kOuter = 3.0;
+// Demonstrated relations within this share of the inner edge are merged.
+constexpr double kMergeShare = 0.05;
+// No tolerance below these, so an exact detector over one demonstration
+// still accepts what rounding moves.
+constexpr double kLeastDistance = 1e-4;  // metres
+constexpr double kLeastAngle = 1e-3;     // radians
+
+ToleranceBand Band(double spread, double error) {
+  // Demonstrations that show a few distinct arrangements have their
+  // nearest other relation in another arrangement: the spread counts for
+  // at most the error the noise makes.
+  spread = std::min(spread, error);
+  const double inner = std::sqrt(spread * spread + kInner * kInner * error * error);
+  const double outer = std::sqrt(spread * spread + kOuter * kOuter * error * error);
+  return {inner, outer};
+}
+
+}  // namespace
+
+Tolerances::Tolerances(const RecognitionParameters& parameters)
+    : position_sigma_(parameters.detector_noise.position_m),
+      angle_sigma_(parameters.detector_noise.angle_deg * std::numbers::pi / 180.0),
+      fixed_radius_(0.5 * std::sqrt(3.0) * parameters.bin_size),
+      fixed_angle_(parameters.max_angle_deg * std::numbers::pi / 180.0) {}
+
+ToleranceBand Tolerances::Position(double distance, double spread, double frame_share) const {
+  if (fixed_radius_ > 0.0) return {fixed_radius_, fixed_radius_ * kOuter / kInner};
+  // Expected squared error of the relation's translation: each of the two
+  // positions' three coordinates, plus the reference turned by the angle
+  // error about a random axis, which moves a point at `distance` by
+  // distance * angle * sin(angle to the axis), 2/3 in the mean square.
+  const double turned = distance * angle_sigma_ * frame_share;
+  const double error =
+      std::sqrt(6.0 * position_sigma_ * position_sigma_ + 2.0 / 3.0 * turned * turned);
+  ToleranceBand band = Band(spread, error);
+  band.inner = std::max(band.inner, kLeastDistance);
+  band.outer = std::max(band.outer, 2.0 * kLeastDistance);
+  return band;
+}
+
+ToleranceBand Tolerances::Angle(double spread) const {
+  ToleranceBand band;
+  if (fixed_angle_ > 0.0) {
+    band = {fixed_angle_, fixed_angle_ * kOuter / kInner};
+  } else {
+    // Two orientations' errors compose: sqrt(2) of one.
+    band = Band(spread, std::sqrt(2.0) * angle_sigma_);
+    band.inner = std::max(band.inner, kLeastAngle);
+    band.outer = std::max(band.outer, 2.0 * kLeastAngle);
+  }
+  band.inner = std::min(band.inner, std::numbers::pi);
+  band.outer = std::min(band.outer, std::numbers::pi);
+  return band;
+}
+
+bool Tolerances::OrientationMatters(double distance) const {
+  const double turned = distance * angle_sigma_;
+  return fixed_radius_ == 0.0 &&
+         2.0 / 3.0 * turned * turned > 6.0 * position_sigma_ * position_sigma_;
+}
+
+double Tolerances::MergeDistance() const { return kMergeShare * Position(0.0, 0.0).inner; }
+
+double Tolerances::MergeAngle() const { return kMergeShare * Angle(0.0).inner; }
+
+}  // namespace sightline::core
