@@ -27,3 +27,6 @@ target_link_libraries(prediction_accuracy PRIVATE sightline_bench_data CLI11::CL
 
 add_executable(prediction_bench prediction_bench.cc)
 target_link_libraries(prediction_bench PRIVATE sightline_bench_data benchmark::benchmark sightline_warnings)
+
+add_executable(robustness_bench robustness_bench.cc)
+target_link_libraries(robustness_bench PRIVATE sightline_bench_data CLI11::CLI11 sightline_warnings)

@@ -21,6 +21,7 @@
 #include "core/learner.h"
 #include "core/scene_recognizer.h"
 #include "formats/demonstration_file.h"
+#include "tests/support/perturbation.h"
 
 namespace sightline::bench {
 namespace {
@@ -40,36 +41,6 @@ struct LearnedCategory {
 
 const std::vector<core::ObjectObservation>& MiddleSnapshot(const Category& category) {
   return category.snapshots[category.snapshots.size() / 2].objects;
-}
-
-// `count` objects of `types`, spread over a 3 m x 3 m x 1 m box around the
-// scene at uniformly random orientations, shuffled in among the scene's own
-// objects: detectors report objects in no particular order. Seeded, so every
-// run measures the same input.
-std::vector<core::ObjectObservation> WithClutter(std::vector<core::ObjectObservation> objects,
-                                                 const std::vector<std::string>& types, int count,
-                                                 unsigned seed) {
-  std::mt19937 rng(seed);
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  for (const auto& o : objects) centre += o.pose.translation();
-  centre /= static_cast<double>(objects.size());
-  std::uniform_real_distribution<double> horizontal(-1.5, 1.5);
-  std::uniform_real_distribution<double> vertical(-0.5, 0.5);
-  std::normal_distribution<double> gaussian;
-  for (int i = 0; i < count; ++i) {
-    core::ObjectObservation clutter;
-    clutter.type = types[static_cast<size_t>(i) % types.size()];
-    clutter.id = "clutter" + std::to_string(i);
-    const Eigen::Vector3d position =
-        centre + Eigen::Vector3d(horizontal(rng), horizontal(rng), vertical(rng));
-    // Normalized 4-D Gaussian: a uniformly distributed rotation.
-    const Eigen::Quaterniond orientation(gaussian(rng), gaussian(rng), gaussian(rng),
-                                         gaussian(rng));
-    clutter.pose = core::MakePose(position, orientation);
-    objects.push_back(std::move(clutter));
-  }
-  std::shuffle(objects.begin(), objects.end(), rng);
-  return objects;
 }
 
 // Object database types that are none of the category's.
@@ -171,8 +142,9 @@ int Run(int argc, char** argv) {
   for (const auto& learned : categories) {
     const std::vector<std::string> unrelated = UnrelatedTypes(database_types, learned->data);
     for (int clutter : kClutterCounts) {
-      const auto& query = keep(WithClutter(MiddleSnapshot(learned->data), unrelated, clutter,
-                                           /*seed=*/1000u + static_cast<unsigned>(clutter)));
+      std::mt19937 rng(1000u + static_cast<unsigned>(clutter));
+      const auto& query =
+          keep(testing::WithClutter(MiddleSnapshot(learned->data), unrelated, clutter, rng));
       for (size_t s = 0; s < kStrategies.size(); ++s) {
         Register("Recognize/" + learned->data.name + "/" + core::ToString(kStrategies[s]) +
                      "/clutter:" + std::to_string(clutter),
