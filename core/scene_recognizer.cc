@@ -339,12 +339,14 @@ SceneRecognizer::SceneRecognizer(SceneModel model) : model_(std::move(model)) {
 class SceneRecognizer::Evaluation {
  public:
   Evaluation(const SceneRecognizer& recognizer, const std::vector<ObjectObservation>& objects,
-             const RecognitionParameters& parameters, bool single_best, double least_root_weight)
+             const RecognitionParameters& parameters, bool graded, bool single_best,
+             double least_root_weight)
       : recognizer_(recognizer),
         single_best_(single_best),
         least_root_weight_(least_root_weight),
         objects_(objects),
-        tolerances_(parameters),
+        tolerances_(parameters, graded),
+        graded_(graded),
         fixed_bin_(parameters.bin_size) {
     for (size_t i = 0; i < objects.size(); ++i) {
       items_.push_back({objects[i].pose, 1.0, static_cast<int>(i), -1});
@@ -1020,8 +1022,19 @@ class SceneRecognizer::Evaluation {
       double weight =
           assign_members(hypothesis, first, first_item, mask, hypothesis_bound, to_beat, 1.0);
       if (weight <= to_beat + kWeightEpsilon) return weight;
+      // Around a vote's guess of where a missing reference is, members are
+      // up to the tolerance off however well placed: in or out.
+      if (first != ism.self_member) {
+        for (int m = 0; m < n_members; ++m) {
+          if (assignment[m] >= 0) credit[m] = 1.0;
+        }
+        return WeightOf(ism, assignment, credit, contribution);
+      }
       const bool axial = ism.reference_symmetry.symmetry == Symmetry::kAxial;
       double turn = 0.0;
+      // Judged in or out (learning), each relation stands alone, so a
+      // sparser topology accepts all a denser one does.
+      if (!graded_) return weight;
       if (axial) {
         weight = AgreeOnTurn(ism, hypothesis, first, candidates, 1.0, accepted, assignment, credit,
                              turn, contribution);
@@ -1207,6 +1220,7 @@ class SceneRecognizer::Evaluation {
   const double least_root_weight_;
   const std::vector<ObjectObservation>& objects_;
   const Tolerances tolerances_;
+  const bool graded_;
   const double fixed_bin_;  // metres; 0 when derived
   double bin_size_ = 0.0;   // of the ISM being recognized: no outer edge exceeds it
   std::vector<WorkItem> items_;
@@ -1258,7 +1272,7 @@ std::vector<SceneInstance> SceneRecognizer::Recognize(const std::vector<ObjectOb
   std::map<int, int> root_slots = judged[0];
   for (auto& [object, count] : root_slots) count = std::max(count, 1);
   Evaluation evaluation(*this, objects, options.parameters.value_or(model_.parameters),
-                        options.max_instances == 1,
+                        options.graded, options.max_instances == 1,
                         LeastSlotsFor(root_slots, options.min_confidence));
   std::vector<int> roots = evaluation.Run();
   work += evaluation.work();

@@ -15,6 +15,12 @@ constexpr double kInner = 2.0;
 constexpr double kOuter = 3.0;
 // Demonstrated relations within this share of the inner edge are merged.
 constexpr double kMergeShare = 0.05;
+// In or out, with nothing fixed, the original's tolerances: learning judges
+// noise-free mixtures of demonstrated relations, where what counts as
+// another arrangement is a matter of the scene, not of a detector, and a
+// relation must be judged the same from either of its objects.
+constexpr double kJudgedBinSize = 0.1;  // metres
+constexpr double kJudgedAngle = 30.0;   // degrees
 // No tolerance below these, so an exact detector over one demonstration
 // still accepts what rounding moves.
 constexpr double kLeastDistance = 1e-4;  // metres
@@ -32,14 +38,19 @@ ToleranceBand Band(double spread, double error) {
 
 }  // namespace
 
-Tolerances::Tolerances(const RecognitionParameters& parameters)
+Tolerances::Tolerances(const RecognitionParameters& parameters, bool graded)
     : position_sigma_(parameters.detector_noise.position_m),
       angle_sigma_(parameters.detector_noise.angle_deg * std::numbers::pi / 180.0),
-      fixed_radius_(0.5 * std::sqrt(3.0) * parameters.bin_size),
-      fixed_angle_(parameters.max_angle_deg * std::numbers::pi / 180.0) {}
+      fixed_radius_(0.5 * std::sqrt(3.0) *
+                    (parameters.bin_size > 0.0 || graded ? parameters.bin_size : kJudgedBinSize)),
+      fixed_angle_(
+          (parameters.max_angle_deg > 0.0 || graded ? parameters.max_angle_deg : kJudgedAngle) *
+          std::numbers::pi / 180.0),
+      graded_(graded) {}
 
 ToleranceBand Tolerances::Position(double distance, double spread, double frame_share) const {
-  if (fixed_radius_ > 0.0) return {fixed_radius_, fixed_radius_ * kOuter / kInner};
+  if (fixed_radius_ > 0.0)
+    return {fixed_radius_, graded_ ? fixed_radius_ * kOuter / kInner : fixed_radius_};
   // Expected squared error of the relation's translation: each of the two
   // positions' three coordinates, plus the reference turned by the angle
   // error about a random axis, which moves a point at `distance` by
@@ -49,7 +60,7 @@ ToleranceBand Tolerances::Position(double distance, double spread, double frame_
       std::sqrt(6.0 * position_sigma_ * position_sigma_ + 2.0 / 3.0 * turned * turned);
   ToleranceBand band = Band(spread, error);
   band.inner = std::max(band.inner, kLeastDistance);
-  band.outer = std::max(band.outer, 2.0 * kLeastDistance);
+  band.outer = graded_ ? std::max(band.outer, 2.0 * kLeastDistance) : band.inner;
   return band;
 }
 
@@ -64,7 +75,7 @@ ToleranceBand Tolerances::Angle(double spread) const {
     band.outer = std::max(band.outer, 2.0 * kLeastAngle);
   }
   band.inner = std::min(band.inner, std::numbers::pi);
-  band.outer = std::min(band.outer, std::numbers::pi);
+  band.outer = graded_ ? std::min(band.outer, std::numbers::pi) : band.inner;
   return band;
 }
 

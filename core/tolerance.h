@@ -30,7 +30,9 @@ struct ToleranceBand {
 
 class Tolerances {
  public:
-  explicit Tolerances(const RecognitionParameters& parameters);
+  // Not `graded`: the outer edges are the inner ones, and unless fixed by
+  // `parameters` the tolerances are the original's (the judge of learning).
+  explicit Tolerances(const RecognitionParameters& parameters, bool graded = true);
 
   // Metres, for two objects `distance` metres apart whose demonstrated
   // relations spread by `spread` metres, the reference's orientation known
@@ -50,6 +52,7 @@ class Tolerances {
   double angle_sigma_ = 0.0;     // radians
   double fixed_radius_ = 0.0;    // metres, 0 when derived
   double fixed_angle_ = 0.0;     // radians, 0 when derived
+  bool graded_ = true;
 };
 
 }  // namespace sightline::core

@@ -37,6 +37,7 @@ bool Accepts(const SceneRecognizer& recognizer, const std::vector<ObjectObservat
   RecognitionOptions options;
   options.max_instances = 1;
   options.min_confidence = threshold;  // lets recognition skip what cannot reach it
+  options.graded = false;              // an arrangement is in or out
   const auto instances = recognizer.Recognize(objects, options, work);
   return !instances.empty() && instances.front().confidence >= threshold;
 }

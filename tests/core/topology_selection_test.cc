@@ -66,14 +66,17 @@ TEST(TestSet, IsLabelledByTheCompleteTopologyAndReproducible) {
   const TestSet set = GenerateTestSet(scene.tracks, complete, options, 1);
   ASSERT_EQ(set.invalid.size(), 30u);
   ASSERT_EQ(set.valid.size(), 10u);
+  // Labelled by learning's judge (in or out, RecognitionOptions::graded).
   long long work = 0;
+  RecognitionOptions judge;
+  judge.graded = false;
   for (const auto& c : set.invalid) {
-    const auto found = complete.Recognize(c.objects);
+    const auto found = complete.Recognize(c.objects, judge);
     EXPECT_TRUE(found.empty() || found[0].confidence < 0.99);
     EXPECT_FALSE(Accepts(complete, c.objects, 0.99, work));
   }
   for (const auto& c : set.valid) {
-    EXPECT_GE(complete.Recognize(c.objects).at(0).confidence, 0.99);
+    EXPECT_GE(complete.Recognize(c.objects, judge).at(0).confidence, 0.99);
     EXPECT_TRUE(Accepts(complete, c.objects, 0.99, work));
   }
   EXPECT_GT(work, 0);
@@ -252,9 +255,8 @@ TEST_F(Evaluation, CountsFalsePositivesAndMemoizes) {
 }
 
 TEST_F(Evaluation, TheEffortAlsoCountsScatteredArrangements) {
-  const TestSet set =
-      GenerateTestSet(scene.tracks, scene.Recognizer(RelationTopology::Complete(4)),
-                      TestSetOptions{.invalid_target = 40, .valid_target = 10}, 1);
+  const TestSet set = GenerateTestSet(scene.tracks, scene.Recognizer(RelationTopology::Complete(4)),
+                                      TestSetOptions{.invalid_target = 40, .valid_target = 10}, 1);
   auto effort = [&](int scattered) {
     TopologyEvaluator judge("slide", scene.tracks, scene.symmetry, {}, set,
                             EvaluatorOptions{.threads = 1, .scattered_sample = scattered});
