@@ -44,6 +44,16 @@ RecognitionParameters Declaring(double position_m, double angle_deg) {
   return parameters;
 }
 
+SceneRecognizer LearnedStar(const std::vector<Snapshot>& snapshots,
+                            const RecognitionParameters& parameters) {
+  LearnOptions options;
+  options.strategy = TopologyStrategy::kStar;
+  options.parameters = parameters;
+  LearnResult r = Learn("setting", snapshots, options);
+  EXPECT_TRUE(r.ok());
+  return SceneRecognizer(std::move(r.model()));
+}
+
 double Best(const SceneRecognizer& recognizer, const std::vector<ObjectObservation>& objects) {
   const auto instances = recognizer.Recognize(objects);
   return instances.empty() ? 0.0 : instances.front().confidence;
@@ -334,12 +344,7 @@ TEST(SceneRecognizer, ACallAnswersAloneWhateverTheThreadRecognizedBefore) {
 // ism.md §12: with a fixed b = 0.1 an object 0.86 b off its place earns
 // full credit and 0.87 b less; half as far again beyond, none.
 TEST(SceneRecognizer, FixedPositionToleranceIsHalfTheBinDiagonalWithAGradedEdge) {
-  LearnOptions options;
-  options.strategy = TopologyStrategy::kStar;
-  options.parameters = Fixed(0.1, 30.0);
-  LearnResult learned = Learn("setting", Jittered(kLayout, 3, 0.0), options);
-  ASSERT_TRUE(learned.ok());
-  const SceneRecognizer recognizer(learned.model());
+  const SceneRecognizer recognizer = LearnedStar(Jittered(kLayout, 3, 0.0), Fixed(0.1, 30.0));
   const int center = recognizer.model().isms[0].reference_object;
   for (size_t i = 0; i < kLayout.size(); ++i) {
     if (kLayout[i].type == recognizer.model().objects[center].type) continue;
@@ -396,12 +401,7 @@ TEST(SceneRecognizer, DerivedPositionToleranceFollowsTheDeclaredNoise) {
 TEST(SceneRecognizer, FixedOrientationToleranceHasAGradedEdge) {
   const std::vector<ObjectObservation> pair = {Object("Plate", {0, 0, 0}),
                                                Object("Napkin", {0.01, 0, 0})};
-  LearnOptions learn;
-  learn.strategy = TopologyStrategy::kStar;
-  learn.parameters = Fixed(0.1, 30.0);
-  LearnResult learned = Learn("setting", Jittered(pair, 3, 0.0), learn);
-  ASSERT_TRUE(learned.ok());
-  const SceneRecognizer recognizer(learned.model());
+  const SceneRecognizer recognizer = LearnedStar(Jittered(pair, 3, 0.0), Fixed(0.1, 30.0));
   const std::string center =
       recognizer.model().objects[recognizer.model().isms[0].reference_object].type;
   const size_t member = center == "Plate" ? 1 : 0;
