@@ -812,12 +812,9 @@ class SceneRecognizer::Evaluation {
   // one is asked for.
   double BinSize(const CompiledIsm& ism) const {
     double bin = std::max(fixed_bin_, kLeastBin);
-    for (const Member& m : ism.members) {
-      // Edges grow with the distance; a support lies within max_distance
-      // plus the edge there.
-      const double reach = m.max_distance + tolerances_.Position(m.max_distance, m.spread).outer;
-      bin = std::max(bin, tolerances_.Position(reach, m.spread).outer);
-    }
+    // Edges grow with the distance up to the farthest demonstrated one.
+    for (const Member& m : ism.members)
+      bin = std::max(bin, tolerances_.Position(m.max_distance, m.spread).outer);
     return bin;
   }
 
