@@ -201,6 +201,8 @@ namespace {
 // axis, the position band there, and its credit.
 struct TurnFit {
   double angle = 0.0;
+  double cos = 1.0;  // of the angle
+  double sin = 0.0;
   double radius = 0.0;
   ToleranceBand band;
   double credit = 0.0;
@@ -553,7 +555,8 @@ class SceneRecognizer::Evaluation {
       return credit;
     };
     auto turn_fit = [&](double credit) {
-      return TurnFit{std::atan2(turn.sin, turn.cos), seen.distance, position, credit};
+      return TurnFit{
+          std::atan2(turn.sin, turn.cos), turn.cos, turn.sin, seen.distance, position, credit};
     };
     const bool collecting = turns != nullptr || best_relation != nullptr;
     const Limits outer{outer2, cos_outer};
@@ -643,8 +646,7 @@ class SceneRecognizer::Evaluation {
     auto shows_turn = [](const TurnFit& t) { return 2.0 * t.radius > t.band.inner; };
     auto credit_at = [](const TurnFit& t, double cos_turn, double sin_turn) {
       const double chord2 =
-          2.0 * t.radius * t.radius *
-          std::max(0.0, 1.0 - (std::cos(t.angle) * cos_turn + std::sin(t.angle) * sin_turn));
+          2.0 * t.radius * t.radius * std::max(0.0, 1.0 - (t.cos * cos_turn + t.sin * sin_turn));
       if (chord2 <= t.band.inner * t.band.inner) return t.credit;
       return std::min(t.credit, t.band.Credit(std::sqrt(chord2)));
     };
@@ -652,11 +654,10 @@ class SceneRecognizer::Evaluation {
     // turn, that turn keeps every credit: nothing to search.
     for (int m = 0; m < n_members; ++m) {
       if (assignment[m] < 0 || m == first || !shows_turn(accepted[m])) continue;
-      const double c = std::cos(accepted[m].angle), s = std::sin(accepted[m].angle);
       bool agree = true;
       for (int o = 0; o < n_members && agree; ++o) {
         if (assignment[o] < 0 || o == first) continue;
-        agree = credit_at(accepted[o], c, s) >= accepted[o].credit;
+        agree = credit_at(accepted[o], accepted[m].cos, accepted[m].sin) >= accepted[o].credit;
       }
       if (agree) {
         turn = accepted[m].angle;
@@ -667,7 +668,6 @@ class SceneRecognizer::Evaluation {
     struct Option {
       int item;
       TurnFit fit;
-      double cos, sin;
     };
     std::vector<std::vector<Option>> options(n_members);
     std::vector<double> angles;
@@ -680,7 +680,7 @@ class SceneRecognizer::Evaluation {
         std::vector<TurnFit> turns;
         Supports(ism.members[m], c, hypothesis, {.turns = &turns, .frame_share = frame_share});
         for (const TurnFit& t : turns) {
-          options[m].push_back({c, t, std::cos(t.angle), std::sin(t.angle)});
+          options[m].push_back({c, t});
           if (shows_turn(t)) angles.push_back(t.angle);
         }
       }
@@ -707,7 +707,6 @@ class SceneRecognizer::Evaluation {
         for (const Option& o : options[m]) {
           if (used_[o.item] == stamp_) continue;
           const double f = shows_turn(o.fit) ? credit_at(o.fit, cos_turn, sin_turn) : o.fit.credit;
-          if (f <= trial_credit[m] && o.item == trial[m]) continue;
           const double gain = f > 0.0 ? contribution(m, o.item, f) : 0.0;
           if (gain > added) {
             added = gain;
