@@ -288,8 +288,10 @@ SceneRecognizer::SceneRecognizer(SceneModel model) : model_(std::move(model)) {
 
       // Relations much closer than the tolerances vote once: a
       // demonstration that holds still records the same relation again and
-      // again, and every copy would cost a vote and a comparison.
-      const Tolerances tolerances(model_.parameters);
+      // again, and every copy would cost a vote and a comparison. The
+      // closeness is that of learning's judge, whose in-or-out verdicts
+      // must not depend on which copy was kept.
+      const Tolerances tolerances(model_.parameters, /*graded=*/false);
       const double merge_distance = tolerances.MergeDistance();
       const double merge_rotation = std::sin(tolerances.MergeAngle());
       std::vector<Eigen::Isometry3d> relations;
