@@ -58,9 +58,8 @@ struct DetectorNoise {
 // relations.
 struct RecognitionParameters {
   DetectorNoise detector_noise;
-  // Fixed tolerances instead (the original's rule, and what models learned
-  // before derived tolerances keep): an acceptance radius of sqrt(3)/2 of
-  // bin_size in metres and max_angle_deg; 0 for derived.
+  // Fixed tolerances instead of derived ones: an acceptance radius of
+  // sqrt(3)/2 of bin_size in metres and max_angle_deg; 0 for derived.
   double bin_size = 0.0;
   double max_angle_deg = 0.0;
 };

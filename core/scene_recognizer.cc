@@ -246,6 +246,11 @@ struct IsmResult {
 SceneRecognizer::SceneRecognizer(SceneModel model) : model_(std::move(model)) {
   const int n_isms = static_cast<int>(model_.isms.size());
   isms_.resize(n_isms);
+  // The closeness at which relations merge is that of learning's judge,
+  // whose in-or-out verdicts must not depend on which copy was kept.
+  const Tolerances judge(model_.parameters, /*graded=*/false);
+  const double merge_distance = judge.MergeDistance();
+  const double merge_rotation = std::sin(judge.MergeAngle());
   // Children come after their parents, so walking backwards collects subtrees.
   for (int i = n_isms - 1; i >= 0; --i) {
     const Ism& ism = model_.isms[i];
@@ -288,12 +293,7 @@ SceneRecognizer::SceneRecognizer(SceneModel model) : model_(std::move(model)) {
 
       // Relations much closer than the tolerances vote once: a
       // demonstration that holds still records the same relation again and
-      // again, and every copy would cost a vote and a comparison. The
-      // closeness is that of learning's judge, whose in-or-out verdicts
-      // must not depend on which copy was kept.
-      const Tolerances tolerances(model_.parameters, /*graded=*/false);
-      const double merge_distance = tolerances.MergeDistance();
-      const double merge_rotation = std::sin(tolerances.MergeAngle());
+      // again, and every copy would cost a vote and a comparison.
       std::vector<Eigen::Isometry3d> relations;
       for (const Eigen::Isometry3d& r : source.relations) {
         if (std::none_of(relations.begin(), relations.end(), [&](const Eigen::Isometry3d& q) {
@@ -493,26 +493,22 @@ class SceneRecognizer::Evaluation {
     const Eigen::Vector3d frame_axis_observed =
         keeps_axis ? Eigen::Vector3d(R_ref_observed.transpose() * m.frame.axis)
                    : Eigen::Vector3d::Zero();
-    // The credit of relation k within `limits` (0 where it fails them or
+    // The credit of relation k (0 where it is beyond the outer edges or
     // cannot beat `to_beat`), and the turn it was compared with.
-    struct Limits {
-      double distance2;
-      double cosine;
-    };
+    const double min_trace = 1.0 + 2.0 * cos_outer;
     FrameTurn turn;
-    auto fit_of = [&](long k, const Limits& limits, double to_beat) {
+    auto fit_of = [&](long k, double to_beat) {
       const Eigen::Isometry3d& relation = m.T_ref_member[k];
       const double d2 = turnable ? Distance2(m.turnable[k], seen)
                                  : (relation.translation() - local).squaredNorm();
-      if (d2 > limits.distance2) return 0.0;
+      if (d2 > outer2) return 0.0;
       const double vote2 =
           gate ? (vote_offset + m.T_member_ref[k].translation()).squaredNorm() : 0.0;
-      if (vote2 > limits.distance2) return 0.0;
+      if (vote2 > outer2) return 0.0;
       if (keeps_axis &&
-          m.frame_axis_in_member[k].dot(frame_axis_observed) <= limits.cosine - kWeightEpsilon) {
+          m.frame_axis_in_member[k].dot(frame_axis_observed) <= cos_outer - kWeightEpsilon) {
         return 0.0;
       }
-      const double min_trace = 1.0 + 2.0 * limits.cosine;
       double credit = std::min(by_distance2(d2), by_distance2(vote2));
       // Only the best credit is asked for: a relation that cannot beat it
       // needs no orientation test.
@@ -529,7 +525,7 @@ class SceneRecognizer::Evaluation {
         case Symmetry::kAxial: {
           const Eigen::Vector3d& axis = m.axis_in_ref[k];
           const double cosine = (turnable ? turn * axis : axis).dot(axis_observed);
-          if (!(cosine > limits.cosine)) return 0.0;
+          if (!(cosine > cos_outer)) return 0.0;
           credit = std::min(credit, by_cosine(cosine));
           break;
         }
@@ -547,7 +543,7 @@ class SceneRecognizer::Evaluation {
         const Turnable expected = Split(compare, back.translation());
         const Turnable where = Split(compare, -vote_offset);
         const double back2 = Distance2(expected, where);
-        if (back2 > limits.distance2) return 0.0;
+        if (back2 > outer2) return 0.0;
         const Eigen::Matrix3d R_member_reference = pose.linear().transpose() * hypothesis.linear();
         const double agreement =
             Turn(compare, expected, where).Agreement(back.linear(), R_member_reference);
@@ -561,11 +557,10 @@ class SceneRecognizer::Evaluation {
           std::atan2(turn.sin, turn.cos), turn.cos, turn.sin, seen.distance, position, credit};
     };
     const bool collecting = turns != nullptr || best_relation != nullptr;
-    const Limits outer{outer2, cos_outer};
     double best = 0.0;
     double nearest2 = std::numeric_limits<double>::infinity();
     for (; k < end; ++k) {
-      const double credit = fit_of(k, outer, collecting ? 0.0 : best);
+      const double credit = fit_of(k, collecting ? 0.0 : best);
       if (credit <= 0.0) continue;
       if (!collecting && credit >= 1.0) {
         if (query.accepted != nullptr) *query.accepted = turn_fit(1.0);

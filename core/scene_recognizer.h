@@ -21,7 +21,7 @@ struct RecognitionOptions {
   double min_confidence = 0.0;  // instances below are dropped
   int max_instances = 1;        // per category; -1 for all
   // False: full credit within the inner edges of the tolerances, none
-  // beyond, the original's tolerances unless the parameters fix others
+  // beyond, learning's fixed tolerances unless the parameters fix others
   // (core/tolerance.h), and each relation judged alone (no shared spin of a
   // symmetric reference, no frame fitted to the members), so an
   // arrangement is in or out and a sparser topology accepts all a denser

@@ -15,7 +15,7 @@ constexpr double kInner = 2.0;
 constexpr double kOuter = 3.0;
 // Demonstrated relations within this share of the inner edge are merged.
 constexpr double kMergeShare = 0.05;
-// In or out, with nothing fixed, the original's tolerances: learning judges
+// In or out, with nothing fixed, these fixed tolerances: learning judges
 // noise-free mixtures of demonstrated relations, where what counts as
 // another arrangement is a matter of the scene, not of a detector, and a
 // relation must be judged the same from either of its objects.

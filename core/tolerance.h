@@ -31,7 +31,7 @@ struct ToleranceBand {
 class Tolerances {
  public:
   // Not `graded`: the outer edges are the inner ones, and unless fixed by
-  // `parameters` the tolerances are the original's (the judge of learning).
+  // `parameters` the tolerances are learning's fixed judge (tolerance.cc).
   explicit Tolerances(const RecognitionParameters& parameters, bool graded = true);
 
   // Metres, for two objects `distance` metres apart whose demonstrated
