@@ -111,6 +111,27 @@ struct FrameTurn {
   }
 };
 
+// trace((turn * R)^T observed) for turns about one axis, with what
+// depends only on the observed rotation worked out once: per relation two
+// sums of nine products and one dot product remain.
+struct AxialAgreement {
+  Eigen::Matrix3d observed;
+  Eigen::Matrix3d crossed;        // column j: observed.col(j) x axis
+  Eigen::Vector3d axis_observed;  // observed^T * axis
+
+  AxialAgreement(const Eigen::Vector3d& axis, const Eigen::Matrix3d& observed)
+      : observed(observed), axis_observed(observed.transpose() * axis) {
+    for (int j = 0; j < 3; ++j) crossed.col(j) = observed.col(j).cross(axis);
+  }
+  // `axis_in_rotation`: rotation^T * axis.
+  double operator()(const FrameTurn& turn, const Eigen::Matrix3d& rotation,
+                    const Eigen::Vector3d& axis_in_rotation) const {
+    return turn.cos * rotation.cwiseProduct(observed).sum() +
+           turn.sin * rotation.cwiseProduct(crossed).sum() +
+           (1.0 - turn.cos) * axis_in_rotation.dot(axis_observed);
+  }
+};
+
 FrameTurn Turn(const ObjectSymmetry& frame, const Turnable& from, const Turnable& to) {
   FrameTurn turn;
   if (from.direction.isZero() || to.direction.isZero()) return turn;
@@ -333,6 +354,7 @@ SceneRecognizer::SceneRecognizer(SceneModel model) : model_(std::move(model)) {
                                                 member.T_ref_member[j].translation())
                                                    .squaredNorm();
           });
+      member.index = n_members_++;
       compiled.members.push_back(std::move(member));
     }
     compiled.subtree_objects.assign(subtree.begin(), subtree.end());
@@ -356,6 +378,13 @@ class SceneRecognizer::Evaluation {
       items_.push_back({objects[i].pose, 1.0, static_cast<int>(i), -1});
     }
     used_.assign(items_.size(), 0);
+    angle_edges_.resize(recognizer.n_members_);
+    for (const CompiledIsm& ism : recognizer.isms_) {
+      for (const Member& m : ism.members) {
+        const ToleranceBand band = tolerances_.Angle(m.spread_angle);
+        angle_edges_[m.index] = {band, std::cos(band.inner), std::cos(band.outer)};
+      }
+    }
   }
 
   // Recognizes every ISM bottom-up; returns the root's results.
@@ -439,6 +468,9 @@ class SceneRecognizer::Evaluation {
     ++work_;
     if (m.T_ref_member.empty()) return 0.0;
     const double distance = offset.norm();
+    // No outer edge exceeds the bin: most candidates fail here, before
+    // their edges are worked out.
+    if (distance > m.max_distance + bin_size_ || distance < m.min_distance - bin_size_) return 0.0;
     // The reference's orientation error moves the member by its true
     // distance, which no demonstration put beyond max_distance: an object
     // moved away does not widen its own tolerance.
@@ -451,9 +483,7 @@ class SceneRecognizer::Evaluation {
     if (distance > m.max_distance + radius || distance < m.min_distance - radius) return 0.0;
     const double outer2 = radius * radius;
     const double inner2 = position.inner * position.inner;
-    const ToleranceBand angle = tolerances_.Angle(m.spread_angle);
-    const double cos_outer = std::cos(angle.outer);
-    const double cos_inner = std::cos(angle.inner);
+    const auto& [angle, cos_inner, cos_outer] = angle_edges_[m.index];
     // The credit of a squared distance, of a cosine and of a trace.
     auto by_distance2 = [&](double d2) {
       return d2 <= inner2 ? 1.0 : position.Credit(std::sqrt(d2));
@@ -490,9 +520,9 @@ class SceneRecognizer::Evaluation {
     // a test of three products before the turn is worked out.
     const bool keeps_axis =
         m.frame.symmetry == Symmetry::kAxial && compare.symmetry == Symmetry::kNone;
-    const Eigen::Vector3d frame_axis_observed =
-        keeps_axis ? Eigen::Vector3d(R_ref_observed.transpose() * m.frame.axis)
-                   : Eigen::Vector3d::Zero();
+    const std::optional<AxialAgreement> about_axis =
+        keeps_axis ? std::optional<AxialAgreement>(std::in_place, m.frame.axis, R_ref_observed)
+                   : std::nullopt;
     // The credit of relation k (0 where it is beyond the outer edges or
     // cannot beat `to_beat`), and the turn it was compared with.
     const double min_trace = 1.0 + 2.0 * cos_outer;
@@ -506,7 +536,7 @@ class SceneRecognizer::Evaluation {
           gate ? (vote_offset + m.T_member_ref[k].translation()).squaredNorm() : 0.0;
       if (vote2 > outer2) return 0.0;
       if (keeps_axis &&
-          m.frame_axis_in_member[k].dot(frame_axis_observed) <= cos_outer - kWeightEpsilon) {
+          m.frame_axis_in_member[k].dot(about_axis->axis_observed) <= cos_outer - kWeightEpsilon) {
         return 0.0;
       }
       double credit = std::min(by_distance2(d2), by_distance2(vote2));
@@ -516,8 +546,10 @@ class SceneRecognizer::Evaluation {
       turn = turnable ? Turn(m.frame, m.turnable[k], seen) : FrameTurn{};
       switch (compare.symmetry) {
         case Symmetry::kNone: {
-          const double agreement = turnable ? turn.Agreement(relation.linear(), R_ref_observed)
-                                            : relation.linear().cwiseProduct(R_ref_observed).sum();
+          const double agreement =
+              about_axis ? (*about_axis)(turn, relation.linear(), m.frame_axis_in_member[k])
+              : turnable ? turn.Agreement(relation.linear(), R_ref_observed)
+                         : relation.linear().cwiseProduct(R_ref_observed).sum();
           if (!(agreement > min_trace)) return 0.0;
           credit = std::min(credit, by_trace(agreement));
           break;
@@ -1213,6 +1245,13 @@ class SceneRecognizer::Evaluation {
   const double least_root_weight_;
   const std::vector<ObjectObservation>& objects_;
   const Tolerances tolerances_;
+  // Per member (Member::index): its orientation band and the band's cosines.
+  struct AngleEdges {
+    ToleranceBand band;
+    double cos_inner = 1.0;
+    double cos_outer = 1.0;
+  };
+  std::vector<AngleEdges> angle_edges_;
   const bool graded_;
   const double fixed_bin_;  // metres; 0 when derived
   double bin_size_ = 0.0;   // of the ISM being recognized: no outer edge exceeds it

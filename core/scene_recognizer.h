@@ -97,6 +97,9 @@ class SceneRecognizer {
     // the demonstrated ones, so it widens the tolerance.
     double spread = 0.0;
     double spread_angle = 0.0;
+    // Where the member is among all members of the model, for tables a
+    // recognition works out once per member.
+    int index = 0;
   };
   struct CompiledIsm {
     std::vector<Member> members;
@@ -116,6 +119,7 @@ class SceneRecognizer {
 
   SceneModel model_;
   std::vector<CompiledIsm> isms_;
+  int n_members_ = 0;  // over all ISMs
 };
 
 }  // namespace sightline::core
