@@ -3,6 +3,9 @@
 //       snapshot plus k objects of types the model does not contain
 //   RecognizeStory1/<topology>/query:<category>  all four story_1 models on one
 //       story_1 snapshot, the issue's < 1 ms target (single thread, in process)
+//   RecognizeCrowd/<category>/optimized/{tables,heap}:<n>  n objects without
+//       ids, story_1 categories: copies of the middle snapshot on a grid, or
+//       the snapshot among its own types strewn densely; 2 cm / 4 degrees of noise
 //   Learn/<category>/<topology>                  learning one model
 // Topologies: star, complete, and optimized (the default learning, which
 // takes a while to set up: each model is learned once before measuring).
@@ -32,6 +35,10 @@ constexpr std::array kStrategies = {core::TopologyStrategy::kStar,
                                     core::TopologyStrategy::kOptimized};
 constexpr std::array kClutterCounts = {0, 10, 50};
 constexpr int kRepetitions = 5;
+// Crowds of id-less copies of a snapshot: total objects, and metres between
+// the copies (the shared scenes are at most about a metre across).
+constexpr std::array kCrowdObjects = {100, 1000, 10000};
+constexpr double kCrowdSpacing = 3.0;
 
 struct LearnedCategory {
   Category data;
@@ -167,6 +174,35 @@ int Run(int argc, char** argv) {
                    "/query:" + categories[c]->data.name,
                benchmark::kMicrosecond,
                [story1, &query](benchmark::State& state) { RecognizeAll(state, story1, query); });
+    }
+  }
+
+  // Class-only detectors: near-linear in the objects is the target, so the
+  // time per object should stay flat. "tables": a room of many laid tables;
+  // "heap": the category's types strewn over one 3 m x 3 m x 1 m box, ever
+  // denser.
+  for (size_t c = 0; c < Story1Categories().size(); ++c) {
+    const auto& snapshot = MiddleSnapshot(categories[c]->data);
+    std::vector<std::string> own;
+    for (const core::ObjectObservation& o : snapshot) own.push_back(o.type);
+    for (int objects : kCrowdObjects) {
+      std::mt19937 rng(2000u + static_cast<unsigned>(objects));
+      const int copies = std::max(1, objects / static_cast<int>(snapshot.size()));
+      auto heap =
+          testing::WithClutter(snapshot, own, objects - static_cast<int>(snapshot.size()), rng);
+      for (core::ObjectObservation& o : heap) o.id.clear();
+      for (const auto& [kind, query] :
+           {std::pair{"tables",
+                      &keep(testing::WithDetectorNoise(
+                          testing::Crowd(snapshot, copies, kCrowdSpacing, rng), 0.02, 4.0, rng))},
+            std::pair{"heap",
+                      &keep(testing::WithDetectorNoise(std::move(heap), 0.02, 4.0, rng))}}) {
+        Register("RecognizeCrowd/" + categories[c]->data.name + "/optimized/" + kind + ":" +
+                     std::to_string(query->size()),
+                 benchmark::kMillisecond,
+                 [recognizer = categories[c]->recognizers.back().get(),
+                  query](benchmark::State& state) { Recognize(state, recognizer, *query); });
+      }
     }
   }
 

@@ -14,6 +14,8 @@ add_library(sightline_core
   next_best_view/view_rater.cc
   parallel_for.cc
   pose_prediction/pose_predictor.cc
+  point_grid.cc
+  present_objects.cc
   relation_topology.cc
   scene_model.cc
   scene_object.cc

@@ -12,6 +12,7 @@
 #include <set>
 #include <tuple>
 
+#include "core/point_grid.h"
 #include "core/symmetry.h"
 #include "core/tolerance.h"
 #include "core/voting_space.h"
@@ -410,10 +411,15 @@ class SceneRecognizer::Evaluation {
   const WorkItem& item(int i) const { return items_[i]; }
 
  private:
+  // Where a vote puts the reference, and how to work out its whole pose
+  // (PoseOf): thousands of objects cast millions of votes, and few of them
+  // become hypotheses.
   struct Vote {
-    Eigen::Isometry3d pose;
+    Eigen::Vector3d position;
     int member;
     int item;
+    // Into the member's T_member_ref; -1 - k for the k-th of `Scratch::posed`.
+    int relation;
     bool spin_free = false;
   };
 
@@ -423,16 +429,63 @@ class SceneRecognizer::Evaluation {
   // topology more than its search (bench/RESULTS.md, "Where the time goes").
   struct Scratch {
     std::vector<Vote> votes;
+    std::vector<Eigen::Isometry3d> posed;  // votes not of a relation
     VotingSpace space{1.0};
   };
+  Eigen::Isometry3d PoseOf(const CompiledIsm& ism, const Scratch& scratch, const Vote& vote) const {
+    return vote.relation >= 0
+               ? items_[vote.item].pose * ism.members[vote.member].T_member_ref[vote.relation]
+               : scratch.posed[-1 - vote.relation];
+  }
   static Scratch& ThreadScratch(double bin_size) {
     // Beyond this a thread gives its buffers back rather than hold them.
-    constexpr size_t kMaxKeptVotes = size_t{1} << 18;  // 36 MB
+    constexpr size_t kMaxKeptVotes = size_t{1} << 20;  // 40 MB
+    constexpr size_t kMaxKeptPoses = size_t{1} << 16;  // 8 MB
     thread_local Scratch scratch;
-    if (scratch.votes.capacity() > kMaxKeptVotes) scratch = Scratch{};
+    if (scratch.votes.capacity() > kMaxKeptVotes || scratch.posed.capacity() > kMaxKeptPoses)
+      scratch = Scratch{};
     scratch.space.Reset(bin_size);
     return scratch;
   }
+
+  // The candidates of each member of an ISM within the member's reach of a
+  // place: beyond its farthest relation and the bin no candidate supports
+  // a hypothesis (Supports), so a hypothesis need not look at them, and
+  // among thousands of objects of one type (no ids) it looks at the few
+  // near it. In the candidates' order.
+  class Nearby {
+   public:
+    Nearby(const CompiledIsm& ism, const std::vector<std::vector<int>>& candidates,
+           const std::vector<WorkItem>& items, double bin_size)
+        : candidates_(candidates), found_(candidates.size()), near_(candidates.size()) {
+      // Fewer candidates are cheaper to test than to look up.
+      constexpr size_t kGridFrom = 32;
+      for (size_t m = 0; m < candidates.size(); ++m) {
+        reach_.push_back(ism.members[m].max_distance + bin_size);
+        if (candidates[m].size() < kGridFrom) {
+          grids_.emplace_back();
+          continue;
+        }
+        std::vector<Eigen::Vector3d> at;
+        for (int c : candidates[m]) at.push_back(items[c].pose.translation());
+        grids_.emplace_back(std::in_place, at, reach_[m]);
+      }
+    }
+    const std::vector<int>& Of(int m, const Eigen::Vector3d& at) {
+      if (!grids_[m]) return candidates_[m];
+      grids_[m]->Within(at, reach_[m], found_[m]);
+      near_[m].clear();
+      for (int k : found_[m]) near_[m].push_back(candidates_[m][k]);
+      return near_[m];
+    }
+    const std::vector<int>& All(int m) const { return candidates_[m]; }
+
+   private:
+    const std::vector<std::vector<int>>& candidates_;
+    std::vector<double> reach_;
+    std::vector<std::optional<PointGrid>> grids_;
+    std::vector<std::vector<int>> found_, near_;
+  };
 
   std::vector<int> Candidates(const Member& member,
                               const std::vector<std::vector<int>>& results_of) const {
@@ -665,9 +718,8 @@ class SceneRecognizer::Evaluation {
   // `turn` the turn (radians about the axis) taking the demonstrated
   // relations to where the members are.
   double AgreeOnTurn(const CompiledIsm& ism, const Eigen::Isometry3d& hypothesis, int first,
-                     const std::vector<std::vector<int>>& candidates, double frame_share,
-                     const std::vector<TurnFit>& accepted, std::vector<int>& assignment,
-                     std::vector<double>& credit, double& turn,
+                     Nearby& candidates, double frame_share, const std::vector<TurnFit>& accepted,
+                     std::vector<int>& assignment, std::vector<double>& credit, double& turn,
                      const std::function<double(int, int, double)>& contribution) {
     const int n_members = static_cast<int>(ism.members.size());
     // Near the axis a member shows no turn; elsewhere, moved along the
@@ -704,7 +756,7 @@ class SceneRecognizer::Evaluation {
     for (int m = 0; m < n_members; ++m) {
       if (assignment[m] < 0 || m == first) continue;
       turning[m] = true;
-      for (int c : candidates[m]) {
+      for (int c : candidates.Of(m, hypothesis.translation())) {
         if (c == assignment[first]) continue;
         std::vector<TurnFit> turns;
         Supports(ism.members[m], c, hypothesis, {.turns = &turns, .frame_share = frame_share});
@@ -849,9 +901,9 @@ class SceneRecognizer::Evaluation {
   // The candidate for the ISM's reference object that supports the vote's
   // hypothesis, or -1.
   int SupportingReference(const CompiledIsm& ism, const std::vector<int>& references,
-                          const Vote& vote) const {
+                          const Vote& vote, const Eigen::Isometry3d& pose) const {
     for (int c : references) {
-      if (c != vote.item && Supports(ism.members[ism.self_member], c, vote.pose) > 0.0) return c;
+      if (c != vote.item && Supports(ism.members[ism.self_member], c, pose) > 0.0) return c;
     }
     return -1;
   }
@@ -875,12 +927,12 @@ class SceneRecognizer::Evaluation {
     for (int m = n_members - 1; m >= 0; --m) remaining[m] = remaining[m + 1] + best_weight[m];
 
     bin_size_ = BinSize(ism);
+    Nearby nearby(ism, candidates, items_, bin_size_);
     Scratch& scratch = ThreadScratch(bin_size_);
     std::vector<Vote>& votes = scratch.votes;
-    CastVotes(ism, candidates, votes);
+    CastVotes(ism, nearby, scratch);
     VotingSpace& space = scratch.space;
-    for (size_t v = 0; v < votes.size(); ++v)
-      space.Add(votes[v].pose.translation(), static_cast<int>(v));
+    for (size_t v = 0; v < votes.size(); ++v) space.Add(votes[v].position, static_cast<int>(v));
     const auto& bins = space.Bins();
 
     // Members that can support a hypothesis in a bin: those that need no
@@ -920,9 +972,13 @@ class SceneRecognizer::Evaluation {
       for (int c : candidates[ism.self_member]) {
         const Eigen::Vector3i at = space.BinOf(items_[c].pose.translation());
         const double anchored = bound_of(reach_at(at));
-        for (size_t b = 0; b < bins.size(); ++b) {
-          if ((bins[b].index - at).cwiseAbs().maxCoeff() <= 1)
-            bin_bound[b] = std::max(bin_bound[b], anchored);
+        for (int dx = -1; dx <= 1; ++dx) {
+          for (int dy = -1; dy <= 1; ++dy) {
+            for (int dz = -1; dz <= 1; ++dz) {
+              const int b = space.Find(at + Eigen::Vector3i(dx, dy, dz));
+              if (b >= 0) bin_bound[b] = std::max(bin_bound[b], anchored);
+            }
+          }
         }
       }
     }
@@ -979,7 +1035,8 @@ class SceneRecognizer::Evaluation {
       if (support[v] == -2) {
         support[v] = votes[v].member == ism.self_member
                          ? votes[v].item
-                         : SupportingReference(ism, candidates[ism.self_member], votes[v]);
+                         : SupportingReference(ism, nearby.Of(ism.self_member, votes[v].position),
+                                               votes[v], PoseOf(ism, scratch, votes[v]));
       }
       return support[v];
     };
@@ -1014,7 +1071,7 @@ class SceneRecognizer::Evaluation {
         if (m == first || !(mask >> m & 1)) continue;
         int chosen = -1;
         double chosen_weight = 0.0;
-        for (int c : candidates[m]) {
+        for (int c : nearby.Of(m, hypothesis.translation())) {
           if (used_[c] == stamp_) continue;
           TurnFit by;
           const double fit = Supports(ism.members[m], c, hypothesis,
@@ -1061,7 +1118,7 @@ class SceneRecognizer::Evaluation {
       // sparser topology accepts all a denser one does.
       if (!graded_) return weight;
       if (axial) {
-        weight = AgreeOnTurn(ism, hypothesis, first, candidates, 1.0, accepted, assignment, credit,
+        weight = AgreeOnTurn(ism, hypothesis, first, nearby, 1.0, accepted, assignment, credit,
                              turn, contribution);
       }
       // Standing on a seen reference, far members carry the error of its
@@ -1078,8 +1135,8 @@ class SceneRecognizer::Evaluation {
       const auto& [frame, share] = *refit;
       weight = assign_members(frame, first, first_item, mask, hypothesis_bound, to_beat, share);
       if (axial && weight > to_beat + kWeightEpsilon) {
-        weight = AgreeOnTurn(ism, frame, first, candidates, share, accepted, assignment, credit,
-                             turn, contribution);
+        weight = AgreeOnTurn(ism, frame, first, nearby, share, accepted, assignment, credit, turn,
+                             contribution);
       }
       return weight;
     };
@@ -1093,7 +1150,8 @@ class SceneRecognizer::Evaluation {
         IsmResult best;
         best.ism = ism_index;
         bool have_best = false;
-        const Eigen::Isometry3d* previous = nullptr;
+        Eigen::Isometry3d previous;
+        bool have_previous = false;
         snapped.clear();
         for (int v : bins[b].votes) {
           const Vote& origin = votes[v];
@@ -1115,15 +1173,17 @@ class SceneRecognizer::Evaluation {
             continue;
           const int seen = supporting(v);
           if ((seen >= 0) == floating) continue;
-          if (previous && SamePose(*previous, origin.pose)) continue;
-          previous = &origin.pose;
+          const Eigen::Isometry3d origin_pose = PoseOf(ism, scratch, origin);
+          if (have_previous && SamePose(previous, origin_pose)) continue;
+          previous = origin_pose;
+          have_previous = true;
           // A vote the seen reference object supports is judged where that
           // object stands, not where the vote guessed it: every member is
           // then compared with the reference itself, as its relation says,
           // so a tree accepts what its relations hold wherever they sit in
           // it, and no ISM lets its members stray up to twice the tolerance
           // around a floating guess (bench/RESULTS.md, issue 17 diagnosis).
-          Eigen::Isometry3d hypothesis = origin.pose;
+          Eigen::Isometry3d hypothesis = origin_pose;
           int first = origin.member;
           int first_item = origin.item;
           uint64_t mask = floating ? reach[b] & not_self : reach[b];
@@ -1136,7 +1196,7 @@ class SceneRecognizer::Evaluation {
             // object gives the same assignment: the first stands for all.
             if (std::find(snapped.begin(), snapped.end(), seen) != snapped.end()) continue;
             snapped.push_back(seen);
-            hypothesis = SnapToObject(origin.pose, items_[seen].pose, ism.reference_symmetry);
+            hypothesis = SnapToObject(origin_pose, items_[seen].pose, ism.reference_symmetry);
             first = ism.self_member;
             first_item = seen;
             mask = reach_at(space.BinOf(hypothesis.translation()));
@@ -1188,16 +1248,23 @@ class SceneRecognizer::Evaluation {
   }
 
   // Fills `votes`, which it clears first.
-  void CastVotes(const CompiledIsm& ism, const std::vector<std::vector<int>>& candidates,
-                 std::vector<Vote>& votes) const {
+  void CastVotes(const CompiledIsm& ism, Nearby& candidates, Scratch& scratch) const {
+    std::vector<Vote>& votes = scratch.votes;
     votes.clear();
+    scratch.posed.clear();
+    auto posed = [&](const Eigen::Isometry3d& pose, int c) {
+      scratch.posed.push_back(pose);
+      votes.push_back(
+          {pose.translation(), ism.self_member, c, -static_cast<int>(scratch.posed.size())});
+    };
     for (int m = 0; m < static_cast<int>(ism.members.size()); ++m) {
       const Member& member = ism.members[m];
       if (!member.casts_votes) continue;
-      for (int c : candidates[m]) {
+      for (int c : candidates.All(m)) {
         if (items_[c].spin_free) continue;
-        for (const Eigen::Isometry3d& T_member_ref : member.T_member_ref) {
-          votes.push_back({items_[c].pose * T_member_ref, m, c});
+        for (size_t k = 0; k < member.T_member_ref.size(); ++k) {
+          votes.push_back(
+              {items_[c].pose * member.T_member_ref[k].translation(), m, c, static_cast<int>(k)});
         }
       }
     }
@@ -1210,20 +1277,28 @@ class SceneRecognizer::Evaluation {
       const Eigen::Vector3d axis =
           spherical ? Eigen::Vector3d::UnitZ() : ism.reference_symmetry.axis;
       const Eigen::Vector3d toward = spherical ? Eigen::Vector3d::UnitX() : axis.unitOrthogonal();
-      for (int c : candidates[ism.self_member]) {
+      bool members_seen = false;
+      for (int m = 0; m < static_cast<int>(ism.members.size()); ++m)
+        members_seen |= m != ism.self_member && !candidates.All(m).empty();
+      for (int c : candidates.All(ism.self_member)) {
+        const size_t before = votes.size();
+        // Only a member within its reach of the reference can fix a spin
+        // it supports.
         for (int m = 0; m < static_cast<int>(ism.members.size()); ++m) {
           if (m == ism.self_member) continue;
-          for (int p : candidates[m]) {
+          for (int p : candidates.Of(m, items_[c].pose.translation())) {
             const auto frame =
                 AnchoredFrame(items_[c].pose, ism.reference_symmetry, items_[p].pose.translation());
             if (!frame) continue;
             for (const Eigen::Isometry3d& relation : ism.members[m].T_ref_member) {
               const Eigen::Vector3d& t = relation.translation();
               const double azimuth = std::atan2(axis.dot(toward.cross(t)), toward.dot(t));
-              votes.push_back({*frame * Eigen::AngleAxisd(-azimuth, axis), ism.self_member, c});
+              posed(*frame * Eigen::AngleAxisd(-azimuth, axis), c);
             }
           }
         }
+        // With none near, the reference still stands for itself.
+        if (votes.size() == before && members_seen) posed(items_[c].pose, c);
       }
     }
     // Only symmetric objects without their reference are here: they vote
@@ -1231,9 +1306,10 @@ class SceneRecognizer::Evaluation {
     // object still counts for its slot.
     if (votes.empty()) {
       for (int m = 0; m < static_cast<int>(ism.members.size()); ++m) {
-        for (int c : candidates[m]) {
-          for (const Eigen::Isometry3d& T_member_ref : ism.members[m].T_member_ref) {
-            votes.push_back({items_[c].pose * T_member_ref, m, c, /*spin_free=*/true});
+        for (int c : candidates.All(m)) {
+          for (size_t k = 0; k < ism.members[m].T_member_ref.size(); ++k) {
+            votes.push_back({items_[c].pose * ism.members[m].T_member_ref[k].translation(), m, c,
+                             static_cast<int>(k), /*spin_free=*/true});
           }
         }
       }
@@ -1282,6 +1358,17 @@ std::vector<std::map<int, int>> SceneRecognizer::JudgedSlots(const std::vector<b
   return judged;
 }
 
+double SceneRecognizer::ConfidenceBound(const PresentObjects& present) const {
+  // The objects a confidence is the mean over: the root's subtree.
+  if (isms_.empty() || isms_[0].slots_of_object.empty()) return 0.0;
+  int present_objects = 0;
+  for (const auto& [object, slots] : isms_[0].slots_of_object) {
+    present_objects += present.Has(model_.objects[object].type, model_.objects[object].id);
+  }
+  return static_cast<double>(present_objects) /
+         static_cast<double>(isms_[0].slots_of_object.size());
+}
+
 std::vector<SceneInstance> SceneRecognizer::Recognize(const std::vector<ObjectObservation>& objects,
                                                       const RecognitionOptions& options) const {
   long long work = 0;
@@ -1292,12 +1379,11 @@ std::vector<SceneInstance> SceneRecognizer::Recognize(const std::vector<ObjectOb
                                                       const RecognitionOptions& options,
                                                       long long& work) const {
   if (isms_.empty()) return {};
+  const PresentObjects present(objects);
+  if (!MayAnswer(present, options.min_confidence)) return {};
   std::vector<bool> seen(model_.objects.size(), false);
-  for (size_t o = 0; o < model_.objects.size(); ++o) {
-    seen[o] = std::any_of(objects.begin(), objects.end(), [&](const ObjectObservation& input) {
-      return input.type == model_.objects[o].type && IdMatches(model_.objects[o].id, input.id);
-    });
-  }
+  for (size_t o = 0; o < model_.objects.size(); ++o)
+    seen[o] = present.Has(model_.objects[o].type, model_.objects[o].id);
   const std::vector<std::map<int, int>> judged = JudgedSlots(seen);
   // A result needs at least these leaf slots to reach min_confidence: an
   // object judged by presence alone costs one.

@@ -9,6 +9,7 @@
 #include <optional>
 #include <vector>
 
+#include "core/present_objects.h"
 #include "core/scene_instance.h"
 #include "core/scene_model.h"
 #include "core/scene_object.h"
@@ -60,6 +61,18 @@ class SceneRecognizer {
   // gives the same figure on every run.
   std::vector<SceneInstance> Recognize(const std::vector<ObjectObservation>& objects,
                                        const RecognitionOptions& options, long long& work) const;
+
+  // The most confidence an instance can have among objects like `present`:
+  // the share of the model's objects some input object can be. Confidence
+  // is a mean over the objects of each one's share of its slots explained,
+  // and only an input object of its type (and id) explains a slot, so a
+  // model below a query's least confidence can be passed over unrecognized.
+  double ConfidenceBound(const PresentObjects& present) const;
+  // Whether an instance of at least `min_confidence` may be among them.
+  bool MayAnswer(const PresentObjects& present, double min_confidence) const {
+    const double bound = ConfidenceBound(present);
+    return bound > 0.0 && bound >= min_confidence;
+  }
 
  private:
   struct Member {

@@ -30,6 +30,7 @@ grpc::Status RecognizeCategories(const CallBudget& budget, ModelCache& cache,
     if (!latest.ok()) return requests::ToGrpc(latest.status());
     for (const auto& [name, version] : *latest) categories.push_back(name);
   }
+  const core::PresentObjects present(objects);
   for (size_t i = 0; i < categories.size(); ++i) {
     if (auto s = budget.Check(); !s.ok()) return s;
     const std::string& name = categories[i];
@@ -45,6 +46,8 @@ grpc::Status RecognizeCategories(const CallBudget& budget, ModelCache& cache,
       return requests::ToGrpc(entry.status());
     }
     const core::SceneRecognizer& recognizer = (*entry)->recognizer;
+    // Of a store of many sites' models, most hold no object of the query.
+    if (!recognizer.MayAnswer(present, query.options.min_confidence)) continue;
     core::RecognitionOptions options = query.options;
     options.parameters = convert::WithOverrides(recognizer.model().parameters, query.overrides);
     for (core::SceneInstance& instance : recognizer.Recognize(objects, options))

@@ -9,6 +9,8 @@ add_executable(core_tests
   ism_tree_builder_test.cc
   pose_prediction_test.cc
   symmetry_test.cc
+  point_grid_test.cc
+  present_objects_test.cc
   voting_space_test.cc
   scene_recognizer_test.cc
   search_step_test.cc

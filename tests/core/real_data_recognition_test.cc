@@ -481,6 +481,86 @@ TEST_F(EveryCategory, OwnSnapshotsAnywhereAmongClutterScoreOne) {
   }
 }
 
+// A detector that reports types without ids leaves the recognizer to find
+// which object is which: an own snapshot, clean or noisy, scores as it does
+// with ids, and among many id-less copies of it on a floor the best
+// instance is one whole copy, its objects all from the same place.
+TEST_F(EveryCategory, WithoutIdsTheBestAnswerIsTheOneWithIdsEvenAmongManyCopies) {
+  SIGHTLINE_REQUIRE_REAL_DATA(dir);
+  std::mt19937 rng(30);
+  auto without_ids = [](std::vector<ObjectObservation> objects) {
+    for (ObjectObservation& o : objects) o.id.clear();
+    return objects;
+  };
+  for (const auto& models : All(dir)) {
+    const auto& own = models.complete_snapshots;
+    const auto& middle = own[own.size() / 2].objects;
+    const auto noisy = testing::WithDetectorNoise(middle, 0.01, 2.0, rng);
+    // Copies stand apart by the scene's extent and three metres more.
+    double extent = 0.0;
+    for (const auto& a : middle)
+      for (const auto& b : middle)
+        extent = std::max(extent, (a.pose.translation() - b.pose.translation()).norm());
+    constexpr int kCopies = 40;  // more than the recognizer compares one by one
+    const auto crowd = testing::Crowd(middle, kCopies, extent + 3.0, rng);
+    for (const auto& [label, recognizer] : models.recognizers) {
+      EXPECT_DOUBLE_EQ(Best(*recognizer, without_ids(middle)), Best(*recognizer, middle))
+          << models.name << " " << label;
+      EXPECT_NEAR(Best(*recognizer, without_ids(noisy)), Best(*recognizer, noisy), 1e-9)
+          << models.name << " " << label << ", noisy";
+      const auto instances = recognizer->Recognize(crowd);
+      ASSERT_FALSE(instances.empty()) << models.name << " " << label;
+      EXPECT_DOUBLE_EQ(instances.front().confidence, 1.0) << models.name << " " << label;
+      EXPECT_EQ(instances.front().matched.size(), middle.size()) << models.name << " " << label;
+      for (const MatchedObject& a : instances.front().matched) {
+        for (const MatchedObject& b : instances.front().matched) {
+          EXPECT_LE(
+              (crowd[a.input_index].pose.translation() - crowd[b.input_index].pose.translation())
+                  .norm(),
+              extent + 1e-6)
+              << models.name << " " << label << ": objects of two copies in one instance";
+        }
+      }
+    }
+  }
+}
+
+// The bound a server uses to pass over models before recognizing never
+// passes over one that would answer: on random subsets of own snapshots
+// (ids kept or not, noisy, among clutter) no instance scores above it.
+TEST_F(EveryCategory, NoInstanceScoresAboveTheConfidenceBound) {
+  SIGHTLINE_REQUIRE_REAL_DATA(dir);
+  std::mt19937 rng(32);
+  std::bernoulli_distribution keep(0.5);
+  int instances_seen = 0, tight = 0;
+  for (const auto& models : All(dir)) {
+    const auto& own = models.complete_snapshots;
+    for (size_t t = 0; t < own.size(); t += Stride(std::max<size_t>(1, own.size() / 6))) {
+      std::vector<ObjectObservation> subset;
+      for (ObjectObservation o : testing::WithDetectorNoise(own[t].objects, 0.01, 2.0, rng)) {
+        if (!keep(rng)) continue;
+        if (keep(rng)) o.id.clear();
+        subset.push_back(std::move(o));
+      }
+      const auto query = testing::WithClutter(subset, models.unrelated_types, 5, rng);
+      for (const auto& [label, recognizer] : models.recognizers) {
+        const double bound = recognizer->ConfidenceBound(PresentObjects(query));
+        EXPECT_EQ(bound == 0.0, subset.empty()) << models.name << " " << label;
+        RecognitionOptions all;
+        all.max_instances = -1;
+        for (const SceneInstance& instance : recognizer->Recognize(query, all)) {
+          ++instances_seen;
+          tight += instance.confidence == bound;
+          EXPECT_LE(instance.confidence, bound) << models.name << " " << label << " snapshot " << t;
+        }
+      }
+    }
+  }
+  EXPECT_GT(instances_seen, 100);
+  // Correctly placed subsets score their share of the objects: the bound.
+  EXPECT_GT(tight, instances_seen / 4);
+}
+
 // A typical detector (the noise declared by default, 2 cm and 4 degrees, and
 // below it) costs an own snapshot little, and one object moved 30-60 cm off
 // its place is rarely taken into the scene. Star models: the fastest to

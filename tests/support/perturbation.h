@@ -5,6 +5,7 @@
 // generator, so every run measures the same input.
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -92,6 +93,32 @@ inline Eigen::Isometry3d Turned(Eigen::Isometry3d pose, double angle, const Eige
   pose.linear() =
       (Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix() * pose.linear()).eval();
   return pose;
+}
+
+// What a detector that reports only types sees in a room of many copies
+// of one arrangement (a canteen of laid tables): `copies` copies of
+// `objects`, each turned about the vertical at random and standing on a
+// square grid `spacing` metres apart, without instance ids, shuffled.
+inline std::vector<core::ObjectObservation> Crowd(
+    const std::vector<core::ObjectObservation>& objects, int copies, double spacing,
+    std::mt19937& rng) {
+  std::uniform_real_distribution<double> heading(-std::numbers::pi, std::numbers::pi);
+  const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(copies))));
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const core::ObjectObservation& o : objects) centre += o.pose.translation();
+  centre /= std::max<double>(1.0, static_cast<double>(objects.size()));
+  const std::vector<core::ObjectObservation> centred =
+      RigidlyMoved(objects, 0.0, -Eigen::Vector3d(centre.x(), centre.y(), 0.0));
+  std::vector<core::ObjectObservation> crowd;
+  for (int c = 0; c < copies; ++c) {
+    const Eigen::Vector3d at(spacing * (c % side), spacing * (c / side), 0.0);
+    for (core::ObjectObservation& o : RigidlyMoved(centred, heading(rng), at)) {
+      o.id.clear();
+      crowd.push_back(std::move(o));
+    }
+  }
+  std::shuffle(crowd.begin(), crowd.end(), rng);
+  return crowd;
 }
 
 }  // namespace sightline::testing
