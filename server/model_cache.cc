@@ -70,6 +70,21 @@ storage::StatusOr<std::shared_ptr<const ModelCache::Entry>> ModelCache::Get(
   return it->second;
 }
 
+storage::StatusOr<size_t> ModelCache::Preload(const std::string& space) {
+  auto latest = Latest(space);
+  if (!latest.ok()) return latest.status();
+  size_t loaded = 0;
+  for (const auto& [name, version] : *latest) {
+    auto entry = Get(space, name, version);
+    if (entry.ok()) {
+      ++loaded;
+    } else if (entry.status().code() != storage::Code::kDataLoss) {
+      return entry.status();
+    }
+  }
+  return loaded;
+}
+
 ModelCache::WriteGuard::WriteGuard(ModelCache& cache) : cache_(cache) {
   std::lock_guard lock(cache_.mutex_);
   ++cache_.writes_running_;

@@ -39,6 +39,11 @@ class ModelCache {
   // The newest version of every model of namespace `space`.
   storage::StatusOr<std::map<std::string, int64_t>> Latest(const std::string& space);
 
+  // Loads the newest version of every model of `space` (damaged ones are
+  // remembered, as by Get), so the first call is as fast as later ones;
+  // returns how many are loaded.
+  storage::StatusOr<size_t> Preload(const std::string& space);
+
   // Held around a local write to the store, from before it until after it
   // committed: no store read that overlaps the write is cached (it may
   // predate the commit, and later callers would see the version go back),

@@ -251,12 +251,16 @@ Sightlined::StartError Sightlined::Start() {
     grpc::ChannelArguments arguments;
     arguments.SetMaxReceiveMessageSize(-1);
     arguments.SetMaxSendMessageSize(-1);
-    // Ready: not shutting down and the store answers. Damaged models are
-    // named but do not make it unready: every other model still answers.
+    // Ready: the newest models are loaded, not shutting down and the store
+    // answers. Damaged models are named but do not make it unready: every
+    // other model still answers.
     auto ready = [this] {
-      return HttpGateway::Readiness{
-          !shutting_down_ && services_->store->LatestModelVersions(storage::kDefaultNamespace).ok(),
+      HttpGateway::Readiness readiness{
+          models_loaded_ && !shutting_down_ &&
+              services_->store->LatestModelVersions(storage::kDefaultNamespace).ok(),
           services_->cache.Damaged()};
+      if (!models_loaded_) readiness.problems.push_back("loading the newest models");
+      return readiness;
     };
     HttpGateway::Options gateway;
     gateway.listener.listen = o.http_listen;
@@ -278,6 +282,21 @@ Sightlined::StartError Sightlined::Start() {
       return StartError::kListenFailed;
     }
   }
+  // Listening already (/healthz answers, /readyz says not ready), so a
+  // slow load is seen as such rather than as a dead process.
+  const auto loading = std::chrono::steady_clock::now();
+  auto loaded = services_->cache.Preload(std::string(storage::kDefaultNamespace));
+  if (loaded.ok()) {
+    log_.Info("startup.models_loaded",
+              {{"namespace", storage::kDefaultNamespace},
+               {"models", static_cast<int64_t>(*loaded)},
+               {"ms", std::chrono::duration_cast<std::chrono::milliseconds>(
+                          std::chrono::steady_clock::now() - loading)
+                          .count()}});
+  } else {
+    log_.Warn("startup.models_not_loaded", {{"error", loaded.status().message()}});
+  }
+  models_loaded_ = true;
   serving_ = true;
   services_->jobs.Start();
   grpc_->GetHealthCheckService()->SetServingStatus(true);

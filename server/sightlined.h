@@ -76,6 +76,7 @@ class Sightlined {
   std::unique_ptr<grpc::Server> grpc_;
   std::unique_ptr<HttpGateway> http_;
   std::atomic<bool> shutting_down_{false};
+  std::atomic<bool> models_loaded_{false};
   bool serving_ = false;
   std::thread model_watch_;
   int port_ = 0;

@@ -97,6 +97,11 @@ TEST_F(PersistenceAndShutdown, ModelSurvivesARestartOnTheSameSqliteFileWithTheSa
   EXPECT_LT(took.count(), kShutdownGrace.count() + 3.0);
   StartServer();
   ASSERT_NE(server().pid(), old_pid);
+  // Loaded before the server said it serves: the first call is as fast as
+  // any later one.
+  const auto loaded = server().LogLines("startup.models_loaded");
+  ASSERT_EQ(loaded.size(), 1u);
+  EXPECT_NE(loaded.front().find("\"models\":1"), std::string::npos) << loaded.front();
 
   // The model, byte for byte.
   v1::SceneModel model_after;
