@@ -13,14 +13,18 @@ ObjectObservation Object(std::string type, std::string id) {
 }
 
 TEST(PresentObjects, AModelObjectIsPresentWhereAnInputCouldBeIt) {
-  const PresentObjects present({Object("Cup", "a"), Object("Plate", "")});
+  const std::vector<ObjectObservation> objects = {Object("Cup", "a"), Object("Plate", ""),
+                                                  Object("Cup", "c")};
+  const PresentObjects present(objects);
   EXPECT_TRUE(present.Has("Cup", "a"));
   EXPECT_TRUE(present.Has("Cup", ""));     // the model object takes any id
   EXPECT_FALSE(present.Has("Cup", "b"));   // another instance of the type
   EXPECT_TRUE(present.Has("Plate", "x"));  // the input object has no id
   EXPECT_TRUE(present.Has("Plate", ""));
   EXPECT_FALSE(present.Has("Fork", ""));
-  EXPECT_FALSE(PresentObjects({}).Has("Cup", ""));
+  EXPECT_TRUE(present.Has("Cup", "c"));
+  const std::vector<ObjectObservation> none;
+  EXPECT_FALSE(PresentObjects(none).Has("Cup", ""));
 }
 
 }  // namespace
