@@ -536,7 +536,10 @@ class SceneRecognizer::Evaluation {
     if (distance > m.max_distance + radius || distance < m.min_distance - radius) return 0.0;
     const double outer2 = radius * radius;
     const double inner2 = position.inner * position.inner;
-    const auto& [angle, cos_inner, cos_outer] = angle_edges_[m.index];
+    const AngleEdges& edges = angle_edges_[m.index];
+    const ToleranceBand& angle = edges.band;
+    const double cos_inner = edges.cos_inner;
+    const double cos_outer = edges.cos_outer;
     // The credit of a squared distance, of a cosine and of a trace.
     auto by_distance2 = [&](double d2) {
       return d2 <= inner2 ? 1.0 : position.Credit(std::sqrt(d2));
