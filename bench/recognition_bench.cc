@@ -200,8 +200,8 @@ int Run(int argc, char** argv) {
         Register("RecognizeCrowd/" + categories[c]->data.name + "/optimized/" + kind + ":" +
                      std::to_string(query->size()),
                  benchmark::kMillisecond,
-                 [recognizer = categories[c]->recognizers.back().get(),
-                  query](benchmark::State& state) { Recognize(state, recognizer, *query); });
+                 [recognizer = categories[c]->recognizers.back().get(), objects = query](
+                     benchmark::State& state) { Recognize(state, recognizer, *objects); });
       }
     }
   }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace sightline::core {
 namespace {
@@ -12,11 +13,11 @@ constexpr double kLargestCell = 1e12;
 
 }  // namespace
 
-PointGrid::PointGrid(const std::vector<Eigen::Vector3d>& points, double cell)
-    : inverse_cell_(1.0 / cell), points_(points) {
-  sorted_.reserve(points.size());
-  for (size_t i = 0; i < points.size(); ++i)
-    sorted_.emplace_back(CellOf(points[i]), static_cast<int>(i));
+PointGrid::PointGrid(std::vector<Eigen::Vector3d> points, double cell)
+    : inverse_cell_(1.0 / cell), points_(std::move(points)) {
+  sorted_.reserve(points_.size());
+  for (size_t i = 0; i < points_.size(); ++i)
+    sorted_.emplace_back(CellOf(points_[i]), static_cast<int>(i));
   std::sort(sorted_.begin(), sorted_.end());
 }
 

@@ -15,7 +15,7 @@ namespace sightline::core {
 class PointGrid {
  public:
   // `cell` in the points' unit; a query radius near it visits 27 cells.
-  PointGrid(const std::vector<Eigen::Vector3d>& points, double cell);
+  PointGrid(std::vector<Eigen::Vector3d> points, double cell);
 
   // Indices of the points within `radius` of `centre`, ascending, into `out`.
   void Within(const Eigen::Vector3d& centre, double radius, std::vector<int>& out) const;

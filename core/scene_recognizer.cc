@@ -468,7 +468,7 @@ class SceneRecognizer::Evaluation {
         }
         std::vector<Eigen::Vector3d> at;
         for (int c : candidates[m]) at.push_back(items[c].pose.translation());
-        grids_.emplace_back(std::in_place, at, reach_[m]);
+        grids_.emplace_back(std::in_place, std::move(at), reach_[m]);
       }
     }
     const std::vector<int>& Of(int m, const Eigen::Vector3d& at) {
@@ -1250,7 +1250,8 @@ class SceneRecognizer::Evaluation {
     return produced;
   }
 
-  // Fills `votes`, which it clears first.
+  // Fills the scratch's votes, and the poses of those not cast through a
+  // relation, clearing both first.
   void CastVotes(const CompiledIsm& ism, Nearby& candidates, Scratch& scratch) const {
     std::vector<Vote>& votes = scratch.votes;
     votes.clear();

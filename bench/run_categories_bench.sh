@@ -1,0 +1,111 @@
+#!/usr/bin/env bash
+# Many categories in one store (bench/RESULTS.md, issue 30): unfiltered
+# Recognize of a story_1 snapshot when the store also holds N models of
+# other sites, none of whose object types the query contains, against the
+# same with only story_1's four models; and the first call after a restart.
+#
+#   bench/run_categories_bench.sh [--build-dir DIR] [--models N] [--seconds N]
+#
+# Builds nothing (DIR defaults to build/rel and must hold sightlined,
+# sightline, bench/grpc_load and the Python client's stubs). Learns story_1's
+# four categories (default learning), then imports N renamed copies of
+# Gedeck_Ende whose object types are renamed too ("site<i>_<type>"), restarts
+# the server on the same store and times one call, then runs grpc_load
+# (one client thread). Server times are the rpc log's "ms" of Recognize.
+set -euo pipefail
+
+repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build_dir="$repo/build/rel"
+models=1000
+seconds=10
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --build-dir) build_dir="$2"; shift 2 ;;
+    --models) models="$2"; shift 2 ;;
+    --seconds) seconds="$2"; shift 2 ;;
+    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
+    *) echo "run_categories_bench: unknown argument $1" >&2; exit 2 ;;
+  esac
+done
+sightlined="$build_dir/server/sightlined"
+sightline="$build_dir/clients/sightline"
+grpc_load="$build_dir/bench/grpc_load"
+python_lib="$build_dir/clients/python/lib"
+for binary in "$sightlined" "$sightline" "$grpc_load"; do
+  [[ -x "$binary" ]] || { echo "run_categories_bench: $binary not found; build first" >&2; exit 2; }
+done
+
+data="${SIGHTLINE_DATA_DIR:-$repo/../shared/data}"
+if [[ ! -f "$data/demonstrations/story_1.json" ]]; then
+  echo "*** run_categories_bench: real data not found at $data; nothing was measured (set SIGHTLINE_DATA_DIR) ***" >&2
+  exit 0
+fi
+export SIGHTLINE_DATA_DIR="$data"
+
+work="$(mktemp -d /tmp/sightline-categories-bench.XXXXXX)"
+server_pid=""
+stop_server() {
+  [[ -n "$server_pid" ]] || return 0
+  kill -TERM "$server_pid" 2>/dev/null || true
+  for _ in $(seq 150); do kill -0 "$server_pid" 2>/dev/null || break; sleep 0.1; done
+  kill -KILL "$server_pid" 2>/dev/null || true
+  wait "$server_pid" 2>/dev/null || true
+  server_pid=""
+}
+cleanup() { stop_server; rm -rf "$work"; }
+trap cleanup EXIT
+trap 'exit 130' INT TERM
+
+# Starts sightlined on store $1, logging to $2; sets address.
+start_server() {
+  "$sightlined" --listen 127.0.0.1:0 --store "sqlite://$1" 2>"$2" &
+  server_pid=$!
+  local port=""
+  for _ in $(seq 600); do
+    port="$(grep -m1 '"event":"startup.serving"' "$2" | grep -o '"port":[0-9]*' | cut -d: -f2 || true)"
+    [[ -n "$port" ]] && break
+    kill -0 "$server_pid" 2>/dev/null || { echo "run_categories_bench: sightlined exited:" >&2; cat "$2" >&2; exit 1; }
+    sleep 0.1
+  done
+  [[ -n "$port" ]] || { echo "run_categories_bench: no startup.serving within 60 s" >&2; exit 1; }
+  address="127.0.0.1:$port"
+}
+cli() { timeout 600 "$sightline" --server "$address" "$@"; }
+# p50 and p99 of the Recognize calls' server ms in log $1.
+server_ms() {
+  grep '"event":"rpc"' "$1" | grep 'Recognize"' | grep -o '"ms":[0-9.]*' | cut -d: -f2 | sort -g |
+    awk '{v[NR]=$1} END {if (NR) printf "p50 %.2f ms, p99 %.2f ms over %d calls", v[int(NR*0.5)+1], v[int(NR*0.99)+1], NR}'
+}
+
+start_server "$work/store.db" "$work/learn.log"
+cli upload "$data/demonstrations/story_1.json" --object-db "$data/env/object_database.json" >/dev/null
+for category in Gedeck_Ende gedeck Gedeck_Schrank_2 Spuelkorb_3; do
+  cli learn "$category" >/dev/null 2>"$work/learn.err" || { cat "$work/learn.err" >&2; exit 1; }
+done
+cp "$work/store.db" "$work/four.db"
+
+PYTHONPATH="$python_lib" python3 - "$address" "$models" <<'EOF'
+import sys, grpc
+from sightline.v1 import model_pb2, model_pb2_grpc
+address, count = sys.argv[1], int(sys.argv[2])
+stub = model_pb2_grpc.ModelServiceStub(grpc.insecure_channel(address))
+source = stub.ExportModel(model_pb2.ExportModelRequest(name="Gedeck_Ende"), timeout=60)
+for i in range(count):
+    copy = model_pb2.SceneModel()
+    copy.CopyFrom(source)
+    copy.name = f"site{i}_Gedeck_Ende"
+    for o in copy.objects:
+        o.type = f"site{i}_{o.type}"
+    stub.ImportModel(model_pb2.ImportModelRequest(model=copy), timeout=60)
+EOF
+stop_server
+
+for store in four store; do
+  start_server "$work/$store.db" "$work/$store.log"
+  loaded="$(grep -m1 '"event":"startup.models_loaded"' "$work/$store.log" | grep -o '"models":[0-9]*,"ms":[0-9]*' || true)"
+  "$grpc_load" --server "$address" --threads 1 --warmup 0 --requests 1 >/dev/null
+  first="$(grep '"event":"rpc"' "$work/$store.log" | grep -m1 'Recognize"' | grep -o '"ms":[0-9.]*' | cut -d: -f2)"
+  timeout $((seconds + 120)) "$grpc_load" --server "$address" --threads 1 --seconds "$seconds" >"$work/load.out"
+  echo "$store store ($loaded): first Recognize $first ms; $(grep -o 'p50_ms [0-9.]* p99_ms [0-9.]*' "$work/load.out") round trip; server $(server_ms "$work/$store.log")"
+  stop_server
+done
