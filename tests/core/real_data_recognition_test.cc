@@ -532,7 +532,7 @@ TEST_F(EveryCategory, NoInstanceScoresAboveTheConfidenceBound) {
   SIGHTLINE_REQUIRE_REAL_DATA(dir);
   std::mt19937 rng(32);
   std::bernoulli_distribution keep(0.5);
-  int instances_seen = 0, tight = 0;
+  int queried = 0, instances_seen = 0, tight = 0;
   for (const auto& models : All(dir)) {
     const auto& own = models.complete_snapshots;
     for (size_t t = 0; t < own.size(); t += Stride(std::max<size_t>(1, own.size() / 6))) {
@@ -546,6 +546,7 @@ TEST_F(EveryCategory, NoInstanceScoresAboveTheConfidenceBound) {
       for (const auto& [label, recognizer] : models.recognizers) {
         const double bound = recognizer->ConfidenceBound(PresentObjects(query));
         EXPECT_EQ(bound == 0.0, subset.empty()) << models.name << " " << label;
+        queried += !subset.empty();
         RecognitionOptions all;
         all.max_instances = -1;
         for (const SceneInstance& instance : recognizer->Recognize(query, all)) {
@@ -556,7 +557,8 @@ TEST_F(EveryCategory, NoInstanceScoresAboveTheConfidenceBound) {
       }
     }
   }
-  EXPECT_GT(instances_seen, 100);
+  // Most queries with an object of the scene find an instance of it.
+  EXPECT_GT(instances_seen, queried / 2);
   // Correctly placed subsets score their share of the objects: the bound.
   EXPECT_GT(tight, instances_seen / 4);
 }
