@@ -7,7 +7,8 @@
 #   bench/run_categories_bench.sh [--build-dir DIR] [--models N] [--seconds N]
 #
 # Builds nothing (DIR defaults to build/rel and must hold sightlined,
-# sightline, bench/grpc_load and the Python client's stubs). Learns story_1's
+# sightline, bench/grpc_load and the Python client's stubs, run by Debian's
+# /usr/bin/python3 with python3-grpcio). Learns story_1's
 # four categories (default learning), then imports N renamed copies of
 # Gedeck_Ende whose object types are renamed too ("site<i>_<type>"), restarts
 # the server on the same store and times one call, then runs grpc_load
@@ -82,9 +83,11 @@ cli upload "$data/demonstrations/story_1.json" --object-db "$data/env/object_dat
 for category in Gedeck_Ende gedeck Gedeck_Schrank_2 Spuelkorb_3; do
   cli learn "$category" >/dev/null 2>"$work/learn.err" || { cat "$work/learn.err" >&2; exit 1; }
 done
+stop_server  # SQLite keeps the last writes in its WAL until the server closes it
 cp "$work/store.db" "$work/four.db"
+start_server "$work/store.db" "$work/import.log"
 
-PYTHONPATH="$python_lib" python3 - "$address" "$models" <<'EOF'
+PYTHONPATH="$python_lib" /usr/bin/python3 - "$address" "$models" <<'EOF'
 import sys, grpc
 from sightline.v1 import model_pb2, model_pb2_grpc
 address, count = sys.argv[1], int(sys.argv[2])

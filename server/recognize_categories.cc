@@ -1,6 +1,7 @@
 #include "server/recognize_categories.h"
 
 #include <algorithm>
+#include <utility>
 
 #include "convert/request_conversion.h"
 #include "requests/grpc_status.h"
@@ -21,23 +22,32 @@ grpc::Status RecognizeCategories(const CallBudget& budget, ModelCache& cache,
                                  const RecognizeQuery& query,
                                  const std::vector<core::ObjectObservation>& objects,
                                  std::vector<RecognizedInstance>& out) {
-  std::vector<std::string> categories = query.categories;
+  // (name, version); version 0 for the newest.
+  std::vector<std::pair<std::string, int64_t>> categories;
+  for (const std::string& name : query.categories) categories.emplace_back(name, 0);
   // Over all models, a damaged one is skipped (the cache logs it once); a
   // category asked for by name answers DATA_LOSS.
   const bool all_models = categories.empty();
   if (all_models) {
+    // The newest versions, read once: asking the cache per model would
+    // copy the whole list for each of a thousand models.
     auto latest = cache.Latest(query.space);
     if (!latest.ok()) return requests::ToGrpc(latest.status());
-    for (const auto& [name, version] : *latest) categories.push_back(name);
+    categories.assign(latest->begin(), latest->end());
   }
   const core::PresentObjects present(objects);
   for (size_t i = 0; i < categories.size(); ++i) {
     if (auto s = budget.Check(); !s.ok()) return s;
-    const std::string& name = categories[i];
+    const auto& [name, newest] = categories[i];
     const auto pinned = query.versions.find(name);
-    const int64_t version = pinned == query.versions.end() ? 0 : pinned->second;
+    const int64_t version = pinned == query.versions.end() ? newest : pinned->second;
     auto entry = cache.Get(query.space, name, version);
     if (all_models && entry.status().code() == storage::Code::kDataLoss) continue;
+    // Over all models, a newest version deleted since the list was read is
+    // gone, not an error.
+    if (all_models && pinned == query.versions.end() &&
+        entry.status().code() == storage::Code::kNotFound)
+      continue;
     if (!entry.ok()) {
       if (entry.status().code() == storage::Code::kNotFound) {
         return {grpc::StatusCode::NOT_FOUND,
