@@ -36,7 +36,7 @@ constexpr std::array kStrategies = {core::TopologyStrategy::kStar,
 constexpr std::array kClutterCounts = {0, 10, 50};
 constexpr int kRepetitions = 5;
 // Crowds of id-less copies of a snapshot: total objects, and metres between
-// the copies (the shared scenes are at most about a metre across).
+// the copies (story_1's scenes are about a metre across).
 constexpr std::array kCrowdObjects = {100, 1000, 10000};
 constexpr double kCrowdSpacing = 3.0;
 

@@ -37,7 +37,6 @@ grpc::Status RecognizeCategories(const CallBudget& budget, ModelCache& cache,
   }
   const core::PresentObjects present(objects);
   for (size_t i = 0; i < categories.size(); ++i) {
-    if (auto s = budget.Check(); !s.ok()) return s;
     const auto& [name, newest] = categories[i];
     const auto pinned = query.versions.find(name);
     const int64_t version = pinned == query.versions.end() ? newest : pinned->second;
@@ -56,8 +55,11 @@ grpc::Status RecognizeCategories(const CallBudget& budget, ModelCache& cache,
       return requests::ToGrpc(entry.status());
     }
     const core::SceneRecognizer& recognizer = (*entry)->recognizer;
-    // Of a store of many sites' models, most hold no object of the query.
+    // Of a store of many sites' models, most hold no object of the query;
+    // passing one over costs less than asking whether the call is cancelled
+    // (a lock in gRPC), so only a model recognized checks the budget.
     if (!recognizer.MayAnswer(present, query.options.min_confidence)) continue;
+    if (auto s = budget.Check(); !s.ok()) return s;
     core::RecognitionOptions options = query.options;
     options.parameters = convert::WithOverrides(recognizer.model().parameters, query.overrides);
     for (core::SceneInstance& instance : recognizer.Recognize(objects, options))
