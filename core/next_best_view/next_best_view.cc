@@ -7,7 +7,9 @@
 #include <map>
 #include <memory>
 #include <sstream>
+#include <string>
 #include <thread>
+#include <unordered_map>
 #include <utility>
 
 #include "core/next_best_view/hex_grid.h"
@@ -33,13 +35,27 @@ struct TypeInfo {
   double seconds;
 };
 
-// An active prediction, flattened for the hot loop.
+// An active prediction, flattened for the hot loop. Predictions that are
+// the same pose (one demonstrated relation drawn many times) are one point
+// counted `weight` times: each adds the same utility to every view.
 struct ActivePoint {
   Eigen::Vector3d p;
   int type;
   const std::vector<Eigen::Vector3d>* normals;
   bool omnidirectional;
+  double weight;
 };
+
+// The bytes that make two active predictions the same point to every view:
+// type, position and the normals still active.
+std::string PointKey(int type, const PredictionCloud::Point& point) {
+  std::string key(reinterpret_cast<const char*>(&type), sizeof type);
+  const Eigen::Vector3d p = point.pose.T_world_object.translation();
+  key.append(reinterpret_cast<const char*>(p.data()), 3 * sizeof(double));
+  for (const Eigen::Vector3d& n : point.normals)
+    key.append(reinterpret_cast<const char*>(n.data()), 3 * sizeof(double));
+  return key;
+}
 
 struct Orientation {
   Eigen::Vector3d axis;
@@ -244,10 +260,17 @@ class Context {
                         camera.RecognitionSeconds(name)});
       total_seconds_ += types_.back().seconds;
     }
+    std::unordered_map<std::string, std::size_t> seen;
     for (const PredictionCloud::Point& point : problem.cloud->points()) {
       if (!point.active) continue;
-      points_.push_back({point.pose.T_world_object.translation(), type_index.at(point.pose.type),
-                         &point.normals, point.omnidirectional});
+      const int type = type_index.at(point.pose.type);
+      const auto [it, added] = seen.try_emplace(PointKey(type, point), points_.size());
+      if (!added) {
+        points_[it->second].weight += 1.0;
+        continue;
+      }
+      points_.push_back({point.pose.T_world_object.translation(), type, &point.normals,
+                         point.omnidirectional, 1.0});
     }
     side_threshold_ = nbv_internal::SideThreshold(camera);
     cos_side_ = std::cos(side_threshold_);
@@ -288,7 +311,7 @@ class Context {
                                                   side_threshold_, cos_side_);
       if (positional <= 0.0) continue;
       utility[static_cast<std::size_t>(point.type)] +=
-          OrientationUtilityOf(point, direction, normal_threshold_) * positional;
+          point.weight * OrientationUtilityOf(point, direction, normal_threshold_) * positional;
     }
     return utility;
   }
@@ -425,7 +448,8 @@ class Search {
                                                       type, side_threshold, cos_side);
           if (positional <= 0.0) continue;
           if (orientation_utility < 0.0) {
-            orientation_utility = OrientationUtilityOf(point, direction, normal_threshold);
+            orientation_utility =
+                point.weight * OrientationUtilityOf(point, direction, normal_threshold);
           }
           if (orientation_utility <= 0.0) break;
           utility[static_cast<std::size_t>(k) * type_count +
@@ -448,7 +472,7 @@ class Search {
                                                       type, side_threshold, cos_side);
           if (positional <= 0.0) continue;
           utility[k * type_count + static_cast<std::size_t>(point.type)] +=
-              OrientationUtilityOf(point, direction, normal_threshold) * positional;
+              point.weight * OrientationUtilityOf(point, direction, normal_threshold) * positional;
         }
       }
     }
