@@ -35,6 +35,7 @@ add_library(sightline_server
   model_service.cc
   next_view.cc
   pem.cc
+  planning_pool.cc
   process_memory.cc
   rate_limiter.cc
   recognize_categories.cc

@@ -112,10 +112,12 @@ grpc::Status RecognitionService::NextBestView(grpc::ServerContext* context,
     std::vector<core::PredictedPose> poses;
     poses.reserve(request->poses_size());
     for (const v1::PredictedPose& pose : request->poses()) poses.push_back(convert::ToCore(pose));
-    *response = PlanNextView(**environment, poses, normals, request->robot(),
-                             request->robot_model(), request->camera(), request->searched_views(),
-                             request->parameters(), c_.nbv_threads);
-    return grpc::Status::OK;
+    return c_.planning.Run(call.budget, [&](int threads) {
+      *response = PlanNextView(**environment, poses, normals, request->robot(),
+                               request->robot_model(), request->camera(), request->searched_views(),
+                               request->parameters(), threads);
+      return grpc::Status::OK;
+    });
   });
 }
 

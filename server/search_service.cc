@@ -326,6 +326,7 @@ grpc::Status SearchService::NextView(grpc::ServerContext* context,
     if (request->has_robot()) {
       if (auto s = requests::ValidateRobotState(request->robot(), "robot"); !s.ok()) return s;
     }
+    int threads = 1;  // the planning pool's share for this call
     auto change = [&](v1::SearchSession& session) -> grpc::Status {
       if (session.state() != v1::SEARCH_ACTIVE) return NotActive(session);
       if (request->has_robot()) *session.mutable_robot() = request->robot();
@@ -340,8 +341,7 @@ grpc::Status SearchService::NextView(grpc::ServerContext* context,
       }
       auto plan = [&](const std::vector<core::PredictedPose>& on) {
         return PlanView(**environment, on, c_.normals, session.robot(), session.robot_model(),
-                        session.camera(), session.searched_views(), session.parameters(),
-                        c_.nbv_threads);
+                        session.camera(), session.searched_views(), session.parameters(), threads);
       };
       grpc::Status unavailable;  // why the demonstrated objects of a category could not be read
       auto demonstrated = [&](const std::string& category)
@@ -381,12 +381,22 @@ grpc::Status SearchService::NextView(grpc::ServerContext* context,
                                    options, camera);
         return PlanDirectView(**environment, *hypotheses, types, session.robot(),
                               session.robot_model(), session.camera(), session.searched_views(),
-                              session.parameters(), c_.nbv_threads, direct_progress);
+                              session.parameters(), threads, direct_progress);
       };
-      const core::SearchStepResult step =
-          core::SearchStep(Categories(session), ToCategoryInstances(instances),
-                           convert::ToCore(session.found_objects()), convert::StepOptions(session),
-                           plan, demonstrated, direct);
+      // Only the planning runs on the planning pool: the store's write lock
+      // is not held by a thread of low priority.
+      core::SearchStepResult step;
+      if (auto s = c_.planning.Run(call.budget,
+                                   [&](int planning_threads) {
+                                     threads = planning_threads;
+                                     step = core::SearchStep(
+                                         Categories(session), ToCategoryInstances(instances),
+                                         convert::ToCore(session.found_objects()),
+                                         convert::StepOptions(session), plan, demonstrated, direct);
+                                     return grpc::Status::OK;
+                                   });
+          !s.ok())
+        return s;
       if (!step.unavailable_category.empty()) return unavailable;
       if (!types_unavailable.ok()) return types_unavailable;
 

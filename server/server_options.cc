@@ -94,6 +94,14 @@ std::optional<int> ParseServerOptions(int argc, char** argv, ServerOptions& o) {
                  "threads one next-best-view request rates candidate views with; default: all "
                  "cores")
       ->check(CLI::Range(1, 256));
+  app.add_option("--plan-threads", o.plan_threads,
+                 "next-best-view calls (NextView, NextBestView) planned at once, at a lower CPU "
+                 "priority than other calls; default: all cores")
+      ->check(CLI::Range(1, 256));
+  app.add_option("--plan-queue", o.plan_queue,
+                 "next-best-view calls that may wait for a planning thread; more are refused "
+                 "with RESOURCE_EXHAUSTED")
+      ->check(CLI::Range(0, 100'000));
   app.add_option("--session-timeout", session_timeout_s,
                  "seconds a search session may stay idle before it expires")
       ->check(CLI::Range(1, 30 * 24 * 3600));

@@ -34,6 +34,10 @@ struct ServerOptions {
   int learn_workers = 1;                      // learning jobs at once
   int selection_threads = DefaultThreads(1);  // per topology selection
   int nbv_threads = DefaultThreads(1);        // per next-best-view request
+  // Next-best-view calls (NextView, NextBestView) planned at once, and how
+  // many more may wait for a planning thread before calls are refused.
+  int plan_threads = DefaultThreads(1);
+  int plan_queue = 256;
   // A search session idle this long expires; one unchanged for the
   // retention is deleted.
   std::chrono::seconds session_timeout{1800};

@@ -23,6 +23,7 @@
 #include "server/job_runner.h"
 #include "server/logger.h"
 #include "server/model_cache.h"
+#include "server/planning_pool.h"
 #include "server/stream_guard.h"
 #include "sightline/v1/admin.grpc.pb.h"
 #include "sightline/v1/demonstration.grpc.pb.h"
@@ -46,7 +47,7 @@ struct ServiceContext {
   StreamGuard& streams;                   // caps and watches streaming calls
   const core::SymmetryTable& symmetries;  // of the object database
   const core::NormalTable& normals;       // of the object database
-  int nbv_threads = 1;                    // per next-best-view request
+  PlanningPool& planning;                 // where next-best-view calls run
   // A search session untouched this long expires; one untouched for the
   // retention is deleted.
   std::chrono::seconds session_timeout{1800};

@@ -55,6 +55,7 @@ class ServiceSet {
         environment_cache(metered_store, kCachedEnvironments),
         streams({o.max_streams, o.stream_idle, o.max_call}),
         access(metered_store, {auth, o.token_cache, o.rate}),
+        planning({o.plan_threads, o.plan_queue, o.nbv_threads}),
         context{metered_store,
                 access,
                 cache,
@@ -66,7 +67,7 @@ class ServiceSet {
                 streams,
                 symmetries,
                 normals,
-                o.nbv_threads,
+                planning,
                 o.session_timeout,
                 o.session_retention,
                 o.max_call},
@@ -91,6 +92,7 @@ class ServiceSet {
   EnvironmentCache environment_cache;
   StreamGuard streams;
   AccessControl access;
+  PlanningPool planning;
   ServiceContext context;
   DemonstrationService demonstrations;
   ModelService models;
@@ -115,6 +117,18 @@ class ServiceSet {
     metrics.AddCallback("sightline_streams_open", "Streaming calls open now, of --max-streams.",
                         "gauge", [this] {
                           return Samples{{"", double(streams.open())}};
+                        });
+    metrics.AddCallback("sightline_planning_calls",
+                        "Next-best-view calls planning now (running, of --plan-threads) and "
+                        "waiting for a planning thread (queued, of --plan-queue).",
+                        "gauge", [this] {
+                          return Samples{{"state=\"running\"", double(planning.running())},
+                                         {"state=\"queued\"", double(planning.queued())}};
+                        });
+    metrics.AddCallback("sightline_planning_refused_total",
+                        "Next-best-view calls refused because --plan-queue calls waited.",
+                        "counter", [this] {
+                          return Samples{{"", double(planning.refused())}};
                         });
     metrics.AddCallback("sightline_jobs_running", "Learning jobs this process runs now.", "gauge",
                         [this] {

@@ -12,12 +12,14 @@ data:
   # Seconds in-flight calls get on SIGTERM; keep below the Deployment's
   # terminationGracePeriodSeconds (45) with room for a learning job to stop.
   SIGHTLINE_SHUTDOWN_GRACE: "20"
-  # RPC polling threads and the parallelism of one topology selection / one
-  # next-best-view request. Match the CPU limit: inside a container the
-  # defaults count the node's cores, not the pod's.
+  # RPC polling threads, the parallelism of one topology selection / one
+  # next-best-view request, and next-best-view requests planned at once.
+  # Match the CPU limit: inside a container the defaults count the node's
+  # cores, not the pod's.
   SIGHTLINE_THREADS: "2"
   SIGHTLINE_SELECTION_THREADS: "2"
   SIGHTLINE_NBV_THREADS: "2"
+  SIGHTLINE_PLAN_THREADS: "2"
   SIGHTLINE_LEARN_WORKERS: "1"
   # Seconds a claimed learning job stays claimed without progress; a dead
   # replica's job is taken over by another after this.

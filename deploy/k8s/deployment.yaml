@@ -63,6 +63,7 @@ spec:
             - --threads=$(SIGHTLINE_THREADS)
             - --selection-threads=$(SIGHTLINE_SELECTION_THREADS)
             - --nbv-threads=$(SIGHTLINE_NBV_THREADS)
+            - --plan-threads=$(SIGHTLINE_PLAN_THREADS)
             - --learn-workers=$(SIGHTLINE_LEARN_WORKERS)
             - --job-lease=$(SIGHTLINE_JOB_LEASE)
             - --model-refresh=$(SIGHTLINE_MODEL_REFRESH)
