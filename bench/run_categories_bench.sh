@@ -43,49 +43,22 @@ if [[ ! -f "$data/demonstrations/story_1.json" ]]; then
 fi
 export SIGHTLINE_DATA_DIR="$data"
 
+bench_name=run_categories_bench
+source "$repo/bench/lib.sh"
 work="$(mktemp -d /tmp/sightline-categories-bench.XXXXXX)"
-server_pid=""
-stop_server() {
-  [[ -n "$server_pid" ]] || return 0
-  kill -TERM "$server_pid" 2>/dev/null || true
-  for _ in $(seq 150); do kill -0 "$server_pid" 2>/dev/null || break; sleep 0.1; done
-  kill -KILL "$server_pid" 2>/dev/null || true
-  wait "$server_pid" 2>/dev/null || true
-  server_pid=""
-}
-cleanup() { stop_server; rm -rf "$work"; }
+cleanup() { bench_stop_server; rm -rf "$work"; }
 trap cleanup EXIT
 trap 'exit 130' INT TERM
-
-# Starts sightlined on store $1, logging to $2; sets address.
-start_server() {
-  "$sightlined" --listen 127.0.0.1:0 --store "sqlite://$1" 2>"$2" &
-  server_pid=$!
-  local port=""
-  for _ in $(seq 600); do
-    port="$(grep -m1 '"event":"startup.serving"' "$2" | grep -o '"port":[0-9]*' | cut -d: -f2 || true)"
-    [[ -n "$port" ]] && break
-    kill -0 "$server_pid" 2>/dev/null || { echo "run_categories_bench: sightlined exited:" >&2; cat "$2" >&2; exit 1; }
-    sleep 0.1
-  done
-  [[ -n "$port" ]] || { echo "run_categories_bench: no startup.serving within 60 s" >&2; exit 1; }
-  address="127.0.0.1:$port"
-}
 cli() { timeout 600 "$sightline" --server "$address" "$@"; }
-# p50 and p99 of the Recognize calls' server ms in log $1.
-server_ms() {
-  grep '"event":"rpc"' "$1" | grep 'Recognize"' | grep -o '"ms":[0-9.]*' | cut -d: -f2 | sort -g |
-    awk '{v[NR]=$1} END {if (NR) printf "p50 %.2f ms, p99 %.2f ms over %d calls", v[int(NR*0.5)+1], v[int(NR*0.99)+1], NR}'
-}
 
-start_server "$work/store.db" "$work/learn.log"
+bench_start_server "$work/store.db" "$work/learn.log"
 cli upload "$data/demonstrations/story_1.json" --object-db "$data/env/object_database.json" >/dev/null
 for category in Gedeck_Ende gedeck Gedeck_Schrank_2 Spuelkorb_3; do
   cli learn "$category" >/dev/null 2>"$work/learn.err" || { cat "$work/learn.err" >&2; exit 1; }
 done
-stop_server  # SQLite keeps the last writes in its WAL until the server closes it
+bench_stop_server  # SQLite keeps the last writes in its WAL until the server closes it
 cp "$work/store.db" "$work/four.db"
-start_server "$work/store.db" "$work/import.log"
+bench_start_server "$work/store.db" "$work/import.log"
 
 PYTHONPATH="$python_lib" /usr/bin/python3 - "$address" "$models" <<'EOF'
 import sys, grpc
@@ -101,14 +74,14 @@ for i in range(count):
         o.type = f"site{i}_{o.type}"
     stub.ImportModel(model_pb2.ImportModelRequest(model=copy), timeout=60)
 EOF
-stop_server
+bench_stop_server
 
 for store in four store; do
-  start_server "$work/$store.db" "$work/$store.log"
+  bench_start_server "$work/$store.db" "$work/$store.log"
   loaded="$(grep -m1 '"event":"startup.models_loaded"' "$work/$store.log" | grep -o '"models":[0-9]*,"ms":[0-9]*' || true)"
   "$grpc_load" --server "$address" --threads 1 --warmup 0 --requests 1 >/dev/null
   first="$(grep '"event":"rpc"' "$work/$store.log" | grep -m1 'Recognize"' | grep -o '"ms":[0-9.]*' | cut -d: -f2)"
   timeout $((seconds + 120)) "$grpc_load" --server "$address" --threads 1 --seconds "$seconds" >"$work/load.out"
-  echo "$store store ($loaded): first Recognize $first ms; $(grep -o 'p50_ms [0-9.]* p99_ms [0-9.]*' "$work/load.out") round trip; server $(server_ms "$work/$store.log")"
-  stop_server
+  echo "$store store ($loaded): first Recognize $first ms; $(grep -o 'p50_ms [0-9.]* p99_ms [0-9.]*' "$work/load.out") round trip; server $(bench_server_ms "$work/$store.log" Recognize)"
+  bench_stop_server
 done
