@@ -38,6 +38,9 @@ struct Limits {
   Limit max_searched_views{10000, "--max-views", "views searched so far, sent with one request"};
   Limit max_map_side{10000, "--max-map-side", "cells along either side of an occupancy map"};
   Limit max_map_cells{25000000, "--max-map-cells", "cells of an occupancy map (width * height)"};
+  Limit max_active_sessions{1000, "--max-sessions",
+                            "active search sessions of one namespace (StartSearch beyond is "
+                            "refused until one ends or expires)"};
   int max_name_length = 128;
   int max_string_length = 256;
   int max_source_length = 4096;  // a demonstration's source: a file path, a note
@@ -51,7 +54,8 @@ struct Limits {
             &max_predicted_poses,
             &max_searched_views,
             &max_map_side,
-            &max_map_cells};
+            &max_map_cells,
+            &max_active_sessions};
   }
 };
 

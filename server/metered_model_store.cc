@@ -157,6 +157,10 @@ StatusOr<v1::SearchSession> MeteredModelStore::UpdateSearch(std::string_view spa
                                                             const v1::SearchSession& session) {
   return Timed("UpdateSearch", [&] { return store_.UpdateSearch(space, session); });
 }
+StatusOr<int64_t> MeteredModelStore::CountActiveSearches(std::string_view space) {
+  return Timed("CountActiveSearches", [&] { return store_.CountActiveSearches(space); });
+}
+
 StatusOr<int> MeteredModelStore::ExpireSearches(
     std::chrono::system_clock::time_point idle_before,
     std::chrono::system_clock::time_point delete_before) {

@@ -60,6 +60,7 @@ class MeteredModelStore final : public storage::ModelStore {
                                                  std::string_view id) override;
   storage::StatusOr<v1::SearchSession> UpdateSearch(std::string_view space,
                                                     const v1::SearchSession& session) override;
+  storage::StatusOr<int64_t> CountActiveSearches(std::string_view space) override;
   storage::StatusOr<int> ExpireSearches(
       std::chrono::system_clock::time_point idle_before,
       std::chrono::system_clock::time_point delete_before) override;

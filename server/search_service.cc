@@ -229,6 +229,17 @@ grpc::Status SearchService::StartSearch(grpc::ServerContext* context,
                                         v1::SearchSession* response) {
   return Serve(c_, *context, [&](const Call& call) -> grpc::Status {
     if (auto s = requests::ValidateStartSearch(*request, c_.limits); !s.ok()) return s;
+    // A soft cap: replicas starting sessions at the same moment may pass it
+    // by one each.
+    auto active = c_.store.CountActiveSearches(call.caller.space);
+    if (!active.ok()) return requests::ToGrpc(active.status());
+    if (const requests::Limit& cap = c_.limits.max_active_sessions; *active >= cap.value) {
+      return {grpc::StatusCode::RESOURCE_EXHAUSTED,
+              "session: namespace " + call.caller.space + " has " + std::to_string(*active) +
+                  " active search sessions, the limit (" + std::string(cap.flag) +
+                  "); end finished ones (EndSearch) or let idle ones expire (--session-timeout " +
+                  std::to_string(c_.session_timeout.count()) + " s)"};
+    }
     v1::SearchSession session;
     session.set_namespace_(call.caller.space);  // what RecognizeFound reads; the store sets it too
     for (int i = 0; i < request->categories_size(); ++i) {

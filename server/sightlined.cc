@@ -130,6 +130,13 @@ class ServiceSet {
                         "counter", [this] {
                           return Samples{{"", double(planning.refused())}};
                         });
+    metrics.AddCallback("sightline_search_sessions_active",
+                        "Search sessions active in the store, of every namespace (the same "
+                        "figure on every replica of a fleet).",
+                        "gauge", [this] {
+                          auto active = metered_store.CountActiveSearches("");
+                          return active.ok() ? Samples{{"", double(*active)}} : Samples{};
+                        });
     metrics.AddCallback("sightline_jobs_running", "Learning jobs this process runs now.", "gauge",
                         [this] {
                           return Samples{{"", double(jobs.counts().running)}};

@@ -225,6 +225,11 @@ class ModelStore {
   virtual StatusOr<v1::SearchSession> UpdateSearch(std::string_view space,
                                                    const v1::SearchSession& session) = 0;
 
+  // How many sessions of `space` are ACTIVE; with an empty `space`, of every
+  // namespace. Sessions idle past their timeout count until ExpireSearches
+  // marks them.
+  virtual StatusOr<int64_t> CountActiveSearches(std::string_view space) = 0;
+
   // Marks every ACTIVE session last updated before `idle_before` EXPIRED and
   // deletes sessions of any state last updated before `delete_before`.
   // Expiring increments the revision (a write based on the active session is

@@ -151,6 +151,10 @@ CREATE INDEX jobs_by_namespace ON jobs (namespace, seq);
 ALTER TABLE tokens ADD COLUMN position_noise_m DOUBLE PRECISION;  -- metres
 ALTER TABLE tokens ADD COLUMN angle_noise_deg DOUBLE PRECISION;   -- degrees
 )sql"},
+    // StartSearch counts a namespace's active sessions (--max-sessions).
+    {5, "active search sessions index", R"sql(
+CREATE INDEX search_sessions_by_state ON search_sessions (state, namespace);
+)sql"},
 };
 
 }  // namespace

@@ -70,6 +70,7 @@ class PostgresModelStore final : public ModelStore {
   StatusOr<v1::SearchSession> GetSearch(std::string_view space, std::string_view id) override;
   StatusOr<v1::SearchSession> UpdateSearch(std::string_view space,
                                            const v1::SearchSession& session) override;
+  StatusOr<int64_t> CountActiveSearches(std::string_view space) override;
   StatusOr<int> ExpireSearches(std::chrono::system_clock::time_point idle_before,
                                std::chrono::system_clock::time_point delete_before) override;
 

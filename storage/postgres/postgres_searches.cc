@@ -108,6 +108,18 @@ StatusOr<v1::SearchSession> PostgresModelStore::UpdateSearch(std::string_view sp
   return stored;
 }
 
+StatusOr<int64_t> PostgresModelStore::CountActiveSearches(std::string_view space) {
+  SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
+  SIGHTLINE_ASSIGN_OR_RETURN(
+      const Result rows,
+      space.empty()
+          ? db->Exec("SELECT COUNT(*) FROM search_sessions WHERE state = $1",
+                     Params().Int(int64_t{v1::SEARCH_ACTIVE}))
+          : db->Exec("SELECT COUNT(*) FROM search_sessions WHERE state = $1 AND namespace = $2",
+                     Params().Int(int64_t{v1::SEARCH_ACTIVE}).Text(space)));
+  return rows.Int(0, 0);
+}
+
 StatusOr<int> PostgresModelStore::ExpireSearches(
     std::chrono::system_clock::time_point idle_before,
     std::chrono::system_clock::time_point delete_before) {

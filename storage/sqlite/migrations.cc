@@ -203,6 +203,10 @@ ALTER TABLE search_sessions ADD COLUMN namespace TEXT NOT NULL DEFAULT 'default'
 ALTER TABLE tokens ADD COLUMN position_noise_m REAL;  -- metres
 ALTER TABLE tokens ADD COLUMN angle_noise_deg REAL;   -- degrees
 )sql"},
+    // StartSearch counts a namespace's active sessions (--max-sessions).
+    {7, "active search sessions index", R"sql(
+CREATE INDEX search_sessions_by_state ON search_sessions (state, namespace);
+)sql"},
 };
 
 StatusOr<int64_t> CurrentVersion(Connection& db) {

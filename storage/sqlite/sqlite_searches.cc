@@ -101,6 +101,17 @@ StatusOr<v1::SearchSession> SqliteModelStore::UpdateSearch(std::string_view spac
   return stored;
 }
 
+StatusOr<int64_t> SqliteModelStore::CountActiveSearches(std::string_view space) {
+  std::lock_guard lock(mu_);
+  Statement query = db_->Prepare(
+      space.empty() ? "SELECT COUNT(*) FROM search_sessions WHERE state = ?1"
+                    : "SELECT COUNT(*) FROM search_sessions WHERE state = ?1 AND namespace = ?2");
+  query.Bind(1, int64_t{v1::SEARCH_ACTIVE});
+  if (!space.empty()) query.Bind(2, space);
+  SIGHTLINE_ASSIGN_OR_RETURN(const bool found, query.Step());
+  return found ? query.Int(0) : 0;
+}
+
 StatusOr<int> SqliteModelStore::ExpireSearches(
     std::chrono::system_clock::time_point idle_before,
     std::chrono::system_clock::time_point delete_before) {

@@ -12,6 +12,9 @@
 #include "sightline/v1/search.grpc.pb.h"
 #include "tests/integration/integration_fixture.h"
 
+// Last: its <resolv.h> defines _res, which breaks Eigen's headers above.
+#include <httplib.h>
+
 namespace sightline::integration {
 namespace {
 
@@ -727,6 +730,31 @@ TEST_F(ActiveSearch, AnIdleSessionExpires) {
   v1::SearchSession expired;
   ASSERT_TRUE(Get(session.id(), &expired).ok());
   EXPECT_EQ(expired.state(), v1::SEARCH_EXPIRED);
+}
+
+// A robot fleet (or a client in a loop) cannot fill the store with active
+// sessions: beyond --max-sessions StartSearch is refused naming the flag,
+// an ended session frees its place, and /metrics counts the active ones.
+TEST_F(ActiveSearch, TheActiveSessionsOfANamespaceAreCappedAndCounted) {
+  StopServer();
+  StartServer({"--max-sessions", "2", "--http-listen", "127.0.0.1:0"});
+  Connect();
+  v1::SearchSession a, b, refused;
+  ASSERT_TRUE(Start(StartRequest({"Cup"}), &a).ok());
+  ASSERT_TRUE(Start(StartRequest({"Cup"}), &b).ok());
+  EXPECT_RPC_ERROR(Start(StartRequest({"Cup"}), &refused), grpc::StatusCode::RESOURCE_EXHAUSTED,
+                   "session: namespace default has 2 active search sessions, the limit "
+                   "(--max-sessions)");
+  httplib::Client web("127.0.0.1", server().http_port());
+  const auto metrics = web.Get("/metrics");
+  ASSERT_TRUE(metrics);
+  EXPECT_NE(metrics->body.find("\nsightline_search_sessions_active 2\n"), std::string::npos)
+      << metrics->body;
+
+  v1::SearchSession ended;
+  ASSERT_TRUE(End(a.id(), &ended).ok());
+  v1::SearchSession c;
+  EXPECT_TRUE(Start(StartRequest({"Cup"}), &c).ok());
 }
 
 }  // namespace

@@ -206,6 +206,31 @@ TEST_P(Searches, ConcurrentReadModifyWritesThroughTwoHandlesLoseNoUpdate) {
   EXPECT_EQ(final_state.revision(), 1 + kTotal);
 }
 
+TEST_P(Searches, CountActiveCountsOnlyActiveSessionsPerNamespaceAndInAll) {
+  auto count = [&](std::string_view space) {
+    StatusOr<int64_t> n = store_->CountActiveSearches(space);
+    EXPECT_TRUE(IsOk(n));
+    return n.ok() ? *n : -1;
+  };
+  EXPECT_EQ(count(kDefaultNamespace), 0);
+  EXPECT_EQ(count(""), 0);
+  Create(Search(1));
+  const v1::SearchSession ending = Create(Search(2));
+  CreateIn(v1::SEARCH_COMPLETE, 3);
+  CreateIn(v1::SEARCH_EXPIRED, 4);
+  ASSERT_TRUE(IsOk(store_->CreateSearch("lab-b", Search(5))));
+  EXPECT_EQ(count(kDefaultNamespace), 2);
+  EXPECT_EQ(count("lab-b"), 1);
+  EXPECT_EQ(count("lab-c"), 0);
+  EXPECT_EQ(count(""), 3);
+
+  v1::SearchSession ended = ending;
+  ended.set_state(v1::SEARCH_ENDED);
+  Update(ended);
+  EXPECT_EQ(count(kDefaultNamespace), 1);
+  EXPECT_EQ(count(""), 2);
+}
+
 TEST_P(Searches, ExpireMarksIdleActiveSessionsExpiredAndNothingElse) {
   const v1::SearchSession idle = Create(Search(1));
   const v1::SearchSession complete = CreateIn(v1::SEARCH_COMPLETE, 2);
