@@ -23,9 +23,7 @@ double CameraModel::RadiusFor(const std::string& type) const {
 
 bool CameraModel::Sees(const Eigen::Isometry3d& T_world_camera, const Eigen::Vector3d& p_world,
                        const std::string& type) const {
-  const nbv_internal::Frustum frustum(*this, LimitsFor(type), RadiusFor(type));
-  return frustum.Contains(T_world_camera.linear().transpose() *
-                          (p_world - T_world_camera.translation()));
+  return nbv_internal::Frustum::Of(*this, type).Sees(T_world_camera, p_world);
 }
 
 }  // namespace sightline::core

@@ -630,13 +630,15 @@ NbvResult NextBestView(const NbvProblem& problem, const NbvOptions& options) {
   result.rating = pick->rating;
   for (int t : pick->types)
     result.types.push_back(context.types()[static_cast<std::size_t>(t)].name);
+  std::map<std::string, Frustum> frusta;
+  for (const std::string& type : result.types)
+    frusta.emplace(type, Frustum::Of(problem.camera, type));
   for (const PredictionCloud::Point& point : problem.cloud->points()) {
     if (!point.active) continue;
-    if (!std::binary_search(result.types.begin(), result.types.end(), point.pose.type)) continue;
-    if (problem.camera.Sees(result.T_world_camera, point.pose.T_world_object.translation(),
-                            point.pose.type)) {
+    const auto frustum = frusta.find(point.pose.type);
+    if (frustum == frusta.end()) continue;
+    if (frustum->second.Sees(result.T_world_camera, point.pose.T_world_object.translation()))
       ++result.covered_poses;
-    }
   }
   return result;
 }

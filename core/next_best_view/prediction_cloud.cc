@@ -36,11 +36,16 @@ int PredictionCloud::Invalidate(const SearchedView& view, const CameraModel& cam
   const Eigen::Vector3d camera_position = view.T_world_camera.translation();
   const double threshold = angle_deg * kPi / 180.0;
   const double cos_threshold = std::cos(threshold);
+  std::map<std::string, nbv_internal::Frustum> frusta;
+  for (const std::string& type : searched)
+    frusta.emplace(type, nbv_internal::Frustum::Of(camera, type));
   int deactivated = 0;
   for (Point& point : points_) {
-    if (!point.active || searched.count(point.pose.type) == 0) continue;
+    if (!point.active) continue;
+    const auto frustum = frusta.find(point.pose.type);
+    if (frustum == frusta.end()) continue;
     const Eigen::Vector3d p = point.pose.T_world_object.translation();
-    if (!camera.Sees(view.T_world_camera, p, point.pose.type)) continue;
+    if (!frustum->second.Sees(view.T_world_camera, p)) continue;
     if (point.omnidirectional) {
       point.active = false;
       ++deactivated;

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "core/next_best_view/camera_model.h"
@@ -46,6 +47,16 @@ class Frustum {
  public:
   // radius: the sphere around a point that must be inside (0: the point).
   Frustum(const CameraModel& camera, const DetectionLimits& limits, double radius);
+
+  // `type`'s frustum in `camera`: its detection limits and object radius.
+  static Frustum Of(const CameraModel& camera, const std::string& type) {
+    return Frustum(camera, camera.LimitsFor(type), camera.RadiusFor(type));
+  }
+
+  // CameraModel::Sees, for many points: build once, test each.
+  bool Sees(const Eigen::Isometry3d& T_world_camera, const Eigen::Vector3d& p_world) const {
+    return Contains(T_world_camera.linear().transpose() * (p_world - T_world_camera.translation()));
+  }
 
   // p_camera = R^T (p_world - camera position).
   bool Contains(const Eigen::Vector3d& p_camera) const {

@@ -5,6 +5,8 @@
 #include <map>
 #include <tuple>
 
+#include "core/next_best_view/view_rater.h"
+
 namespace sightline::core {
 namespace {
 
@@ -136,6 +138,7 @@ std::vector<DirectHypothesis> DirectHypotheses(const OccupancyMap& map,
 void MarkReachable(std::vector<DirectHypothesis>& hypotheses, const OccupancyMap& map,
                    const CameraModel& camera, const DirectSearchOptions& options) {
   const std::vector<Eigen::Vector2d> standable = StandableSamples(map, options);
+  const nbv_internal::Frustum frustum = nbv_internal::Frustum::Of(camera, kDirectSearchType);
   const double cos_cover = std::cos(options.cover_angle_deg * kPi / 180.0);
   for (DirectHypothesis& h : hypotheses) {
     h.reachable =
@@ -156,7 +159,7 @@ void MarkReachable(std::vector<DirectHypothesis>& hypotheses, const OccupancyMap
               (Eigen::AngleAxisd(std::atan2(to_place.y(), to_place.x()), Eigen::Vector3d::UnitZ()) *
                Eigen::AngleAxisd(-tilt, Eigen::Vector3d::UnitY()))
                   .toRotationMatrix();
-          return camera.Sees(T_world_camera, h.position, kDirectSearchType);
+          return frustum.Sees(T_world_camera, h.position);
         });
   }
 }
@@ -168,13 +171,14 @@ int CoverHypotheses(std::vector<DirectHypothesis>& hypotheses,
   // (orientation utility above 0), so a view planned on one covers it.
   const double cos_cover = std::cos(options.cover_angle_deg * kPi / 180.0);
   const Eigen::Vector3d camera_position = T_world_camera.translation();
+  const nbv_internal::Frustum frustum = nbv_internal::Frustum::Of(camera, kDirectSearchType);
   int covered = 0;
   for (DirectHypothesis& h : hypotheses) {
     if (h.covered()) continue;
     const Eigen::Vector3d to_camera = camera_position - h.position;
     const double distance = to_camera.norm();
     if (!(distance > 0) || h.facing.dot(to_camera) <= cos_cover * distance) continue;
-    if (!camera.Sees(T_world_camera, h.position, kDirectSearchType)) continue;
+    if (!frustum.Sees(T_world_camera, h.position)) continue;
     h.covered_by = view;
     ++covered;
   }
