@@ -213,7 +213,7 @@ void JobRunner::Run(v1::Job job) {
   *job.mutable_summary() = model.summary();
   *job.mutable_finished_at() = TimeUtil::GetCurrentTime();
   auto stored = [&] {
-    const ModelCache::WriteGuard writing = cache_.Writing();
+    const ModelCache::WriteGuard writing = cache_.Writing(job.namespace_(), model.name());
     return store_.CompleteJob(options_.worker_id, job, model);
   }();
   if (!stored.ok()) {

@@ -85,7 +85,8 @@ storage::StatusOr<size_t> ModelCache::Preload(const std::string& space) {
   return loaded;
 }
 
-ModelCache::WriteGuard::WriteGuard(ModelCache& cache) : cache_(cache) {
+ModelCache::WriteGuard::WriteGuard(ModelCache& cache, std::string space, std::string name)
+    : cache_(cache), space_(std::move(space)), name_(std::move(name)) {
   std::lock_guard lock(cache_.mutex_);
   ++cache_.writes_running_;
   ++cache_.generation_;
@@ -96,9 +97,11 @@ ModelCache::WriteGuard::~WriteGuard() {
   --cache_.writes_running_;
   ++cache_.generation_;
   cache_.latest_.clear();
-  cache_.damaged_.clear();
-  cache_.entries_
-      .clear();  // writes are rare; recompiling is cheap next to serving a deleted version
+  const auto written = [&](const auto& entry) {
+    return entry.first.space == space_ && entry.first.name == name_;
+  };
+  std::erase_if(cache_.entries_, written);
+  std::erase_if(cache_.damaged_, written);
 }
 
 void ModelCache::Changed() {

@@ -12,6 +12,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/scene_recognizer.h"
@@ -44,21 +45,27 @@ class ModelCache {
   // returns how many are loaded.
   storage::StatusOr<size_t> Preload(const std::string& space);
 
-  // Held around a local write to the store, from before it until after it
-  // committed: no store read that overlaps the write is cached (it may
-  // predate the commit, and later callers would see the version go back),
-  // and everything cached is forgotten when the guard ends.
+  // Held around a local write of model `name` in `space` to the store, from
+  // before it until after it committed: no store read that overlaps the
+  // write is cached (it may predate the commit, and later callers would see
+  // the version go back); when the guard ends the newest versions are read
+  // again and that model's compiled versions are forgotten (a deleted one
+  // must not answer). Other models stay compiled: versions never change.
   class WriteGuard {
    public:
-    explicit WriteGuard(ModelCache& cache);
+    WriteGuard(ModelCache& cache, std::string space, std::string name);
     ~WriteGuard();
     WriteGuard(const WriteGuard&) = delete;
     WriteGuard& operator=(const WriteGuard&) = delete;
 
    private:
     ModelCache& cache_;
+    std::string space_;
+    std::string name_;
   };
-  WriteGuard Writing() { return WriteGuard(*this); }
+  WriteGuard Writing(std::string space, std::string name) {
+    return WriteGuard(*this, std::move(space), std::move(name));
+  }
 
   // Another process wrote or deleted a model version (the store said so):
   // the next lookup asks the store for the newest versions again.

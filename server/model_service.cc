@@ -153,7 +153,7 @@ grpc::Status ModelService::DeleteModel(grpc::ServerContext* context,
     if (request->version() < 0)
       return {grpc::StatusCode::INVALID_ARGUMENT, "version: must not be negative"};
     auto deleted = [&] {
-      const ModelCache::WriteGuard writing = c_.cache.Writing();
+      const ModelCache::WriteGuard writing = c_.cache.Writing(call.caller.space, request->name());
       return c_.store.DeleteModel(call.caller.space, request->name(), request->version());
     }();
     if (!deleted.ok()) return requests::ToGrpc(deleted.status());
@@ -185,7 +185,7 @@ grpc::Status ModelService::ImportModel(grpc::ServerContext* context,
     v1::SceneModel copy = model;
     copy.clear_version();
     auto stored = [&] {
-      const ModelCache::WriteGuard writing = c_.cache.Writing();
+      const ModelCache::WriteGuard writing = c_.cache.Writing(call.caller.space, copy.name());
       return c_.store.PutModel(call.caller.space, copy);
     }();
     if (!stored.ok()) return requests::ToGrpc(stored.status());

@@ -522,6 +522,10 @@ TEST_F(HttpApi, HealthReadinessAndMetrics) {
   has("sightline_http_requests_total{route=\"/healthz\",status=\"200\"} 1\n");
   has(counted_404);
   has("sightline_model_cache_models 0\n");
+  has("sightline_planning_calls{state=\"running\"} 0\n");
+  has("sightline_planning_calls{state=\"queued\"} 0\n");
+  has("sightline_planning_refused_total 0\n");
+  has("sightline_search_sessions_active 0\n");
   has("sightline_jobs_running 0\n");
   has("sightline_jobs_finished_total{outcome=\"succeeded\"} 0\n");
   // Under ASan its own allocator serves malloc, so glibc's heap figures are

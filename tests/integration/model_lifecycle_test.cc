@@ -11,6 +11,9 @@
 
 #include "tests/integration/integration_fixture.h"
 
+// Last: its <resolv.h> defines _res, which breaks Eigen's headers above.
+#include <httplib.h>
+
 namespace sightline::integration {
 namespace {
 
@@ -86,6 +89,34 @@ TEST_F(ModelLifecycle, ExportedModelImportedAsTheNextVersionRecognizesTheSame) {
   EXPECT_TRUE(differencer.Compare(v2_response, v1_response));
   // Unpinned, the newest (imported) version answers.
   EXPECT_EQ(RecognizeComplete().instances(0).model_version(), 2);
+}
+
+// A fleet's store holds many sites' models; writing one must not make every
+// robot wait while all the others are compiled again.
+TEST_F(ModelLifecycle, AWriteForgetsOnlyTheCompiledVersionsOfTheModelWritten) {
+  StopServer();
+  StartServer({"--http-listen", "127.0.0.1:0"});
+  httplib::Client web("127.0.0.1", server().http_port());
+  auto compiled = [&] {
+    const auto metrics = web.Get("/metrics");
+    if (!metrics) return -1;
+    const std::string line = "\nsightline_model_cache_models ";
+    const size_t at = metrics->body.find(line);
+    return at == std::string::npos ? -1 : std::atoi(metrics->body.c_str() + at + line.size());
+  };
+  ASSERT_EQ(RecognizeComplete().instances_size(), 1);
+  EXPECT_EQ(compiled(), 1);
+
+  v1::SceneModel copy = Export();
+  copy.set_name("breakfast_copy");
+  v1::SceneModel stored;
+  ASSERT_TRUE(Import(copy, &stored).ok());
+  EXPECT_EQ(compiled(), 1) << "breakfast_setting stays compiled";
+
+  ASSERT_TRUE(Import(Export(), &stored).ok());  // breakfast_setting version 2
+  EXPECT_EQ(compiled(), 0);
+  EXPECT_EQ(RecognizeComplete().instances(0).model_version(), 2);
+  EXPECT_EQ(compiled(), 1);
 }
 
 TEST_F(ModelLifecycle, ImportedModelWithIndicesOutsideItIsInvalidArgumentNamingTheField) {
