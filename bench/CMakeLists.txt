@@ -30,3 +30,7 @@ target_link_libraries(prediction_bench PRIVATE sightline_bench_data benchmark::b
 
 add_executable(robustness_bench robustness_bench.cc)
 target_link_libraries(robustness_bench PRIVATE sightline_bench_data CLI11::CLI11 sightline_warnings)
+
+add_executable(http_json_bench http_json_bench.cc)
+target_link_libraries(http_json_bench PRIVATE
+  sightline_bench_data sightline_requests benchmark::benchmark sightline_warnings)

@@ -13,7 +13,8 @@
 // bench/peer_comparison reports in process. --http sends the same request
 // as JSON to the servers' HTTP/JSON port (POST /v1/RecognitionService/
 // Recognize, HTTPS with --ca-file or --tls) and parses the JSON answer, as a
-// web client would.
+// web client would. --objects N sends a crowd of N objects instead
+// (bench/crowd_request.h): the gateway's cost on a large body.
 #include <google/protobuf/util/json_util.h>
 #include <grpcpp/grpcpp.h>
 
@@ -29,6 +30,7 @@
 #include <vector>
 
 #include "bench/bench_data.h"
+#include "bench/crowd_request.h"
 #include "clients/channel_credentials.h"
 #include "convert/proto_conversion.h"
 #include "formats/demonstration_file.h"
@@ -78,6 +80,7 @@ int Run(int argc, char** argv) {
   int warmup = 20;
   std::string category = "Gedeck_Ende";
   bool floor_only = false;
+  int crowd = 0;
   bool queries_mode = false;
   bool http = false;
   app.add_option("--server", servers,
@@ -103,6 +106,12 @@ int Run(int argc, char** argv) {
                "--server names HTTP/JSON ports (sightlined --http-listen): POST JSON instead of "
                "gRPC (not with --queries)")
       ->excludes(queries_flag);
+  app.add_option("--objects", crowd,
+                 "send a crowd of this many objects copied from story_1's snapshots, with "
+                 "noise, half without ids")
+      ->check(CLI::PositiveNumber)
+      ->excludes(floor_flag)
+      ->excludes(queries_flag);
   clients::ChannelSecurity security;
   clients::AddChannelSecurityOptions(app, security);
   CLI11_PARSE(app, argc, argv);
@@ -126,6 +135,7 @@ int Run(int argc, char** argv) {
   if (!data_dir) return 0;
   v1::RecognizeRequest request =
       MakeRequest(*data_dir / "demonstrations" / "story_1.json", category);
+  if (crowd > 0) request = MakeCrowdRequest(*data_dir / "demonstrations" / "story_1.json", crowd);
   if (floor_only) {
     request.mutable_objects()->DeleteSubrange(1, request.objects_size() - 1);
     request.mutable_objects(0)->set_type("grpc_load_floor");
@@ -261,10 +271,10 @@ int Run(int argc, char** argv) {
       "seconds %.2f rps %.1f p50_ms %.3f p99_ms %.3f max_ms %.3f",
       server.c_str(),
       http ? (security.uses_tls() ? "https" : "http") : (security.uses_tls() ? "grpcs" : "grpc"),
-      floor_only ? "floor" : (queries_mode ? "queries" : "snapshot"), threads,
-      queries_mode ? "per-query" : std::to_string(request.objects_size()).c_str(), all.size(),
-      errors, elapsed_s, static_cast<double>(all.size()) / elapsed_s, Percentile(all, 50),
-      Percentile(all, 99), all.empty() ? std::nan("") : all.back());
+      floor_only ? "floor" : (queries_mode ? "queries" : (crowd > 0 ? "crowd" : "snapshot")),
+      threads, queries_mode ? "per-query" : std::to_string(request.objects_size()).c_str(),
+      all.size(), errors, elapsed_s, static_cast<double>(all.size()) / elapsed_s,
+      Percentile(all, 50), Percentile(all, 99), all.empty() ? std::nan("") : all.back());
   if (queries_mode) {
     std::printf(" queries %zu queries_measured %zu query_median_ms %.3f", query_requests.size(),
                 query_medians.size(), Percentile(query_medians, 50));
