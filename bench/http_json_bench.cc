@@ -7,7 +7,8 @@
 //                             serializing: the reference for the above
 //   JsonToRequestsOverLimit   a body of 10 001 objects, refused (--max-objects)
 //   ResponseToJson/<n>        a serialized RecognizeResponse of n instances of
-//                             8 members to JSON, as the gateway answers
+//                             8 members to JSON, as the gateway answers (4:
+//                             story_1's answer to a snapshot or the crowd, 5 kB)
 // Each runs 5 repetitions; the median is the figure to read.
 #include <benchmark/benchmark.h>
 #include <google/protobuf/util/json_util.h>
@@ -79,12 +80,13 @@ int Run(int argc, char** argv) {
   if (!data_dir) return 0;
   const auto story = *data_dir / "demonstrations" / "story_1.json";
 
+  const auto counted = requests::CountedFields(requests::Limits());
   for (int objects : {8, 5000}) {
     const auto body = std::make_shared<std::string>(Json(MakeCrowdRequest(story, objects)));
-    Register("JsonToRequests/" + std::to_string(objects), [body](benchmark::State& state) {
+    Register("JsonToRequests/" + std::to_string(objects), [body, counted](benchmark::State& state) {
       std::vector<std::string> requests;
       for (auto _ : state) {
-        if (!requests::JsonToRequests(Recognize(), *body, requests).ok()) std::abort();
+        if (!requests::JsonToRequests(Recognize(), *body, counted, requests).ok()) std::abort();
         benchmark::DoNotOptimize(requests);
       }
       state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * body->size()));
@@ -101,13 +103,13 @@ int Run(int argc, char** argv) {
   }
   const auto over = std::make_shared<std::string>(
       Json(MakeCrowdRequest(story, requests::Limits().max_objects_per_request.value + 1)));
-  Register("JsonToRequestsOverLimit", [over](benchmark::State& state) {
+  Register("JsonToRequestsOverLimit", [over, counted](benchmark::State& state) {
     std::vector<std::string> requests;
     for (auto _ : state) {
-      benchmark::DoNotOptimize(requests::JsonToRequests(Recognize(), *over, requests));
+      benchmark::DoNotOptimize(requests::JsonToRequests(Recognize(), *over, counted, requests));
     }
   });
-  for (int instances : {1, 100}) {
+  for (int instances : {4, 100}) {
     const auto answer =
         std::make_shared<std::string>(Answer(MakeCrowdRequest(story, 5000), instances));
     Register("ResponseToJson/" + std::to_string(instances), [answer](benchmark::State& state) {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "requests/json_reader.h"
 #include "requests/status_code_name.h"
 
 namespace sightline::requests {
@@ -97,8 +98,9 @@ class NestedArrayFinder : public nlohmann::json_sax<nlohmann::json> {
   std::string pending_key_;
 };
 
-grpc::Status ParseOne(const pb::Descriptor& type, std::string_view json, const std::string& field,
-                      std::string& serialized) {
+// protobuf's own JSON parser, for what ReadJson leaves to it.
+grpc::Status ParseWithProtobuf(const pb::Descriptor& type, std::string_view json,
+                               const std::string& field, std::string& serialized) {
   NestedArrayFinder nested;
   nlohmann::json::sax_parse(json, &nested, nlohmann::json::input_format_t::json, false);
   if (nested.found.has_value()) {
@@ -109,9 +111,8 @@ grpc::Status ParseOne(const pb::Descriptor& type, std::string_view json, const s
   std::unique_ptr<pb::Message> message = NewMessage(type);
   pb::util::JsonParseOptions options;
   options.ignore_unknown_fields = false;
-  const auto parsed = pb::util::JsonStringToMessage(
-      json.empty() ? pb::StringPiece("{}") : pb::StringPiece(json.data(), json.size()),
-      message.get(), options);
+  const auto parsed = pb::util::JsonStringToMessage(pb::StringPiece(json.data(), json.size()),
+                                                    message.get(), options);
   if (!parsed.ok()) {
     return {grpc::StatusCode::INVALID_ARGUMENT,
             field + ": not a " + type.name() + " in JSON: " + std::string(parsed.message())};
@@ -120,6 +121,33 @@ grpc::Status ParseOne(const pb::Descriptor& type, std::string_view json, const s
     return {grpc::StatusCode::INVALID_ARGUMENT, field + ": cannot be encoded"};
   }
   return grpc::Status::OK;
+}
+
+grpc::Status ParseOne(const pb::Descriptor& type, std::string_view json,
+                      std::span<const CountedField> counted, const std::string& field,
+                      std::string& serialized) {
+  if (json.empty()) json = "{}";
+  std::vector<ElementLimit> limits;
+  for (const CountedField& c : counted)
+    if (c.field->containing_type() == &type) limits.push_back({c.field, c.limit.value});
+  std::unique_ptr<pb::Message> message = NewMessage(type);
+  const pb::FieldDescriptor* over_limit = nullptr;
+  switch (ReadJson(json, limits, *message, over_limit)) {
+    case JsonRead::kRead:
+      if (!message->SerializeToString(&serialized)) {
+        return {grpc::StatusCode::INVALID_ARGUMENT, field + ": cannot be encoded"};
+      }
+      return grpc::Status::OK;
+    case JsonRead::kOverLimit:
+      for (const CountedField& c : counted) {
+        if (c.field == over_limit)
+          return OverLimitUncounted(c.field->name(), c.limit, std::string(c.what));
+      }
+      break;
+    case JsonRead::kNotHandled:
+      break;
+  }
+  return ParseWithProtobuf(type, json, field, serialized);
 }
 
 }  // namespace
@@ -155,14 +183,15 @@ std::string GrpcMethodName(const pb::MethodDescriptor& method) {
 }
 
 grpc::Status JsonToRequests(const pb::MethodDescriptor& method, std::string_view body,
+                            std::span<const CountedField> counted,
                             std::vector<std::string>& requests) {
   requests.clear();
   if (!method.client_streaming()) {
     requests.emplace_back();
-    return ParseOne(*method.input_type(), body, "body", requests.back());
+    return ParseOne(*method.input_type(), body, counted, "body", requests.back());
   }
-  // A stream of requests: split the array with a JSON parser, then let
-  // protobuf's mapping read each element.
+  // A stream of requests: split the array with a JSON parser, then read
+  // each element as one request.
   const nlohmann::json array = nlohmann::json::parse(body, nullptr, false);
   if (array.is_discarded() || !array.is_array()) {
     return {grpc::StatusCode::INVALID_ARGUMENT, "body: " + method.name() +
@@ -176,8 +205,8 @@ grpc::Status JsonToRequests(const pb::MethodDescriptor& method, std::string_view
               "body[" + std::to_string(i) + "]: not a JSON object"};
     }
     requests.emplace_back();
-    if (auto s = ParseOne(*method.input_type(), array[i].dump(), "body[" + std::to_string(i) + "]",
-                          requests.back());
+    if (auto s = ParseOne(*method.input_type(), array[i].dump(), counted,
+                          "body[" + std::to_string(i) + "]", requests.back());
         !s.ok()) {
       return s;
     }

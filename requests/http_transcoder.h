@@ -7,9 +7,12 @@
 #include <google/protobuf/descriptor.h>
 #include <grpcpp/support/status.h>
 
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "requests/validation.h"
 
 namespace sightline::requests {
 
@@ -23,8 +26,11 @@ std::string GrpcMethodName(const google::protobuf::MethodDescriptor& method);
 
 // The serialized request messages of one call: the body is one JSON object
 // (empty means {}), or for a client-streaming method a JSON array of them.
-// INVALID_ARGUMENT naming "body" or "body[i]" and what is wrong.
+// INVALID_ARGUMENT naming "body" or "body[i]" and what is wrong; a field of
+// `counted` with too many elements, RESOURCE_EXHAUSTED as validation says it
+// (OverLimitUncounted), refused at the first element too many.
 grpc::Status JsonToRequests(const google::protobuf::MethodDescriptor& method, std::string_view body,
+                            std::span<const CountedField> counted,
                             std::vector<std::string>& requests);
 
 // One serialized response message as JSON (every field, default or not).

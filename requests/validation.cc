@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "auth/access_policy.h"
+#include "sightline/v1/search.pb.h"
 
 namespace sightline::requests {
 namespace {
@@ -72,6 +73,36 @@ grpc::Status OverLimit(const std::string& field, long long count, const Limit& l
   return {grpc::StatusCode::RESOURCE_EXHAUSTED,
           field + ": " + std::to_string(count) + " " + what + " exceed the limit of " +
               std::to_string(limit.value) + " (" + std::string(limit.flag) + ")"};
+}
+
+grpc::Status OverLimitUncounted(const std::string& field, const Limit& limit,
+                                const std::string& what) {
+  return {grpc::StatusCode::RESOURCE_EXHAUSTED,
+          field + ": more than " + std::to_string(limit.value) + " " + what +
+              " exceed the limit of " + std::to_string(limit.value) + " (" +
+              std::string(limit.flag) + ")"};
+}
+
+std::vector<CountedField> CountedFields(const Limits& limits) {
+  // Each a size check of Validate<Request> (here and in search_validation.cc)
+  // under the field's own name, done whatever else the request holds.
+  const auto field = [](const google::protobuf::Descriptor* request, const char* name) {
+    return request->FindFieldByName(name);
+  };
+  const Limit& objects = limits.max_objects_per_request;
+  return {
+      {field(v1::RecognizeRequest::descriptor(), "objects"), objects, "objects"},
+      {field(v1::PredictPosesRequest::descriptor(), "objects"), objects, "objects"},
+      {field(v1::NextBestViewRequest::descriptor(), "poses"), limits.max_predicted_poses,
+       "predicted poses"},
+      {field(v1::NextBestViewRequest::descriptor(), "searched_views"), limits.max_searched_views,
+       "views"},
+      {field(v1::StartSearchRequest::descriptor(), "searched_views"), limits.max_searched_views,
+       "views"},
+      {field(v1::StartSearchRequest::descriptor(), "furniture"), objects, "pieces of furniture"},
+      {field(v1::StartSearchRequest::descriptor(), "objects"), objects, "objects"},
+      {field(v1::ReportDetectionsRequest::descriptor(), "objects"), objects, "objects"},
+  };
 }
 
 grpc::Status Invalid(const std::string& field, const std::string& message) {

@@ -58,8 +58,23 @@ struct Limits {
 // RESOURCE_EXHAUSTED "field: <count> <what> exceed the limit of <value> (<flag>)".
 grpc::Status OverLimit(const std::string& field, long long count, const Limit& limit,
                        const std::string& what);
+// RESOURCE_EXHAUSTED "field: more than <value> <what> exceed the limit of
+// <value> (<flag>)": refused before all of them were counted.
+grpc::Status OverLimitUncounted(const std::string& field, const Limit& limit,
+                                const std::string& what);
 // INVALID_ARGUMENT "field: message".
 grpc::Status Invalid(const std::string& field, const std::string& message);
+// A repeated field of a request message that validation refuses above
+// `limit` elements whatever else the request holds, as the refusal names it
+// (`field`'s name) and its elements (`what`). The gateway counts these while
+// it reads a JSON body, and refuses one at the first element too many.
+struct CountedField {
+  const google::protobuf::FieldDescriptor* field;
+  Limit limit;
+  std::string_view what;
+};
+std::vector<CountedField> CountedFields(const Limits& limits);
+
 // Coordinates are metres in a robot's world; larger ones are input errors,
 // and squares of them overflow (learning made NaN relations of 1e308).
 inline constexpr double kMaxCoordinate = 1e4;

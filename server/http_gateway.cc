@@ -228,9 +228,10 @@ HttpGateway::HttpGateway(std::shared_ptr<grpc::Channel> channel, Metrics& metric
   http.Get(kConsolePath, ServeConsole);
 
   auto stub = std::make_shared<grpc::GenericStub>(channel_);
-  http.Post(kApiPath, [stub, max_call = options_.max_call, max_body = options_.max_body_bytes](
-                          const httplib::Request& req, httplib::Response& res,
-                          const httplib::ContentReader& read_body) {
+  http.Post(kApiPath, [stub, max_call = options_.max_call, max_body = options_.max_body_bytes,
+                       counted = options_.counted_fields](const httplib::Request& req,
+                                                          httplib::Response& res,
+                                                          const httplib::ContentReader& read_body) {
     const pb::MethodDescriptor* method = nullptr;
     if (auto s = requests::ResolveHttpMethod(req.path, method); !s.ok()) {
       close_after_response = true;
@@ -262,7 +263,7 @@ HttpGateway::HttpGateway(std::shared_ptr<grpc::Channel> channel, Metrics& metric
       return;
     }
     std::vector<std::string> requests;
-    if (auto s = requests::JsonToRequests(*method, body, requests); !s.ok())
+    if (auto s = requests::JsonToRequests(*method, body, counted, requests); !s.ok())
       return ReplyError(res, s);
 
     ForwardedCall::Metadata metadata = {{kTransportMetadata, "http"}};

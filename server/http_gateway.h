@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "requests/validation.h"
 #include "server/http_listener.h"
 #include "server/metrics.h"
 
@@ -43,6 +44,10 @@ class HttpGateway {
     // Larger bodies, as sent or once decoded (Content-Encoding), get
     // 413 / RESOURCE_EXHAUSTED.
     size_t max_body_bytes{};
+    // The server's element limits (requests::CountedFields): a body over one
+    // is refused as soon as the element too many is read, before the rest is
+    // decoded, with the refusal the server's validation would give.
+    std::vector<requests::CountedField> counted_fields;
     // The deadline of every forwarded call: HTTP clients cannot send one.
     std::chrono::seconds max_call{300};
     // Refuse a Host header that is not an IP address, localhost or one of

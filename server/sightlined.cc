@@ -268,6 +268,7 @@ Sightlined::StartError Sightlined::Start() {
     gateway.listener.max_connections_per_client = o.http_max_connections_per_client;
     if (tls_) gateway.listener.configure_tls = HttpsContextSetup(*tls_);
     gateway.max_body_bytes = static_cast<size_t>(o.max_message_mb) << 20;
+    gateway.counted_fields = requests::CountedFields(o.limits);
     gateway.max_call = o.max_call;
     // With auth on, a page that reaches the port by DNS rebinding has no
     // token to send; with it off, the Host header is what tells.

@@ -30,8 +30,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (resolved.ok() != (method != nullptr)) std::abort();
   if (method == nullptr) return 0;
 
+  static const auto counted = sightline::requests::CountedFields(sightline::requests::Limits());
   std::vector<std::string> requests;
-  const grpc::Status parsed = sightline::requests::JsonToRequests(*method, body, requests);
+  const grpc::Status parsed = sightline::requests::JsonToRequests(*method, body, counted, requests);
   if (!nlohmann::json::accept(sightline::requests::ErrorJson(parsed))) std::abort();
   if (parsed.ok() && !method->client_streaming() && requests.size() != 1) std::abort();
 

@@ -592,6 +592,18 @@ TEST_F(HttpApi, ErrorsHaveTheGrpcCodeAndAJsonBody) {
   const std::string huge = R"({"categories":[")" + std::string(2 << 20, 'a') + R"("]})";
   expect_error(client.Post("/v1/RecognitionService/Recognize", huge, "application/json"), 413,
                "RESOURCE_EXHAUSTED", "body: larger than the server's limit of 1048576 bytes");
+  // Over --max-objects: refused at the element too many, as validation
+  // words it; what follows it is never decoded, malformed or not.
+  std::string crowd = R"({"objects":[)";
+  for (int i = 0; i <= 10000; ++i) crowd += R"({"type":"Cup"},)";
+  const std::string refusal =
+      "objects: more than 10000 objects exceed the limit of 10000 "
+      "(--max-objects)";
+  expect_error(client.Post("/v1/RecognitionService/Recognize", crowd + "{]", "application/json"),
+               429, "RESOURCE_EXHAUSTED", refusal);
+  crowd.back() = ']';
+  expect_error(client.Post("/v1/RecognitionService/Recognize", crowd + "}", "application/json"),
+               429, "RESOURCE_EXHAUSTED", refusal);
   // A POST without a body or Content-Length, as `curl -X POST` without -d
   // sends it: refused before any body is read; the answer says what to send.
   if (std::system("command -v curl >/dev/null 2>&1") == 0) {
