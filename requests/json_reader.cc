@@ -225,7 +225,8 @@ class Reader : public nlohmann::json_sax<nlohmann::json> {
   }
 
   bool start_array(std::size_t) override {
-    if (frames_.size() >= kMaxDepth || frames_.empty() || frames_.back().kind != Frame::kMessage) return false;
+    if (frames_.size() >= kMaxDepth || frames_.empty() || frames_.back().kind != Frame::kMessage)
+      return false;
     Frame& frame = frames_.back();
     const pb::FieldDescriptor* field = frame.pending;
     if (field == nullptr || !field->is_repeated() || field->is_map()) return false;
@@ -338,8 +339,8 @@ class Reader : public nlohmann::json_sax<nlohmann::json> {
     pb::Message* message;  // the message filled, or that owns the field
     const TypeInfo* info;  // the type of `message`
     Kind kind;
-    const pb::FieldDescriptor* field;              // kRepeated, kMap: the field
-    const pb::FieldDescriptor* pending = nullptr;  // kMessage: the last key's field
+    const pb::FieldDescriptor* field;                   // kRepeated, kMap: the field
+    const pb::FieldDescriptor* pending = nullptr;       // kMessage: the last key's field
     std::array<std::uint64_t, kMaxFields / 64> seen{};  // kMessage: fields given
     std::uint32_t oneofs = 0;                           // kMessage: oneofs given
     long long count = 0;                                // kRepeated: elements so far
