@@ -2,6 +2,19 @@
 
 namespace sightline::server {
 
+namespace {
+
+bool Append(grpc::ByteBuffer& buffer, std::string& bytes) {
+  std::vector<grpc::Slice> slices;
+  if (!buffer.Dump(&slices).ok()) return false;
+  bytes.clear();
+  for (const grpc::Slice& s : slices)
+    bytes.append(reinterpret_cast<const char*>(s.begin()), s.size());
+  return true;
+}
+
+}  // namespace
+
 ForwardedCall::ForwardedCall(grpc::GenericStub& stub, const std::string& method,
                              const Metadata& metadata,
                              std::chrono::system_clock::time_point deadline) {
@@ -41,13 +54,7 @@ void ForwardedCall::WritesDone() {
 bool ForwardedCall::Read(std::string& bytes) {
   grpc::ByteBuffer buffer;
   call_->Read(&buffer, this);
-  if (!Next()) return false;
-  std::vector<grpc::Slice> slices;
-  if (!buffer.Dump(&slices).ok()) return false;
-  bytes.clear();
-  for (const grpc::Slice& s : slices)
-    bytes.append(reinterpret_cast<const char*>(s.begin()), s.size());
-  return true;
+  return Next() && Append(buffer, bytes);
 }
 
 grpc::Status ForwardedCall::Finish() {
@@ -62,6 +69,36 @@ bool ForwardedCall::Next() {
   void* tag = nullptr;
   bool ok = false;
   return queue_.Next(&tag, &ok) && ok;
+}
+
+grpc::Status ForwardUnary(grpc::GenericStub& stub, const std::string& method,
+                          const ForwardedCall::Metadata& metadata,
+                          std::chrono::system_clock::time_point deadline,
+                          const std::string& request, std::string& response) {
+  grpc::ClientContext context;
+  for (const auto& [key, value] : metadata) context.AddMetadata(key, value);
+  context.set_deadline(deadline);
+  grpc::CompletionQueue queue;
+  grpc::Slice slice(request);
+  const grpc::ByteBuffer sent(&slice, 1);
+  grpc::ByteBuffer answer;
+  grpc::Status status;
+  {
+    auto call = stub.PrepareUnaryCall(&context, method, sent, &queue);
+    call->StartCall();
+    call->Finish(&answer, &status, &answer);
+    void* tag = nullptr;
+    bool ok = false;
+    queue.Next(&tag, &ok);
+  }
+  queue.Shutdown();
+  void* tag = nullptr;
+  bool ok = false;
+  while (queue.Next(&tag, &ok)) {
+  }
+  if (status.ok() && !Append(answer, response))
+    return {grpc::StatusCode::INTERNAL, "the server's answer could not be read"};
+  return status;
 }
 
 }  // namespace sightline::server

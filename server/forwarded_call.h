@@ -1,7 +1,8 @@
 #pragma once
 // One call of any gRPC method by name with serialized messages, through the
 // generic stub. Every step waits for its completion, so a call needs no
-// thread of its own. Used by the HTTP gateway to reach the gRPC server.
+// thread of its own. Used by the HTTP gateway to reach the gRPC server:
+// ForwardedCall for streams, ForwardUnary for the rest.
 
 #include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/grpcpp.h>
@@ -46,5 +47,12 @@ class ForwardedCall {
   bool open_ = false;
   bool finished_ = false;
 };
+
+// One unary call of `method`: `request` sent, the answer (`response`) and the
+// status awaited in a single completion, not the five steps of a stream.
+grpc::Status ForwardUnary(grpc::GenericStub& stub, const std::string& method,
+                          const ForwardedCall::Metadata& metadata,
+                          std::chrono::system_clock::time_point deadline,
+                          const std::string& request, std::string& response);
 
 }  // namespace sightline::server

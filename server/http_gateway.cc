@@ -269,8 +269,20 @@ HttpGateway::HttpGateway(std::shared_ptr<grpc::Channel> channel, Metrics& metric
     ForwardedCall::Metadata metadata = {{kTransportMetadata, "http"}};
     if (req.has_header("Authorization"))
       metadata.emplace_back("authorization", req.get_header_value("Authorization"));
+    const auto deadline = std::chrono::system_clock::now() + max_call;
+    if (!method->client_streaming() && !method->server_streaming()) {
+      std::string answer;
+      if (auto s = ForwardUnary(*stub, requests::GrpcMethodName(*method), metadata, deadline,
+                                requests.front(), answer);
+          !s.ok())
+        return ReplyError(res, s);
+      auto json = std::make_shared<std::string>();
+      if (auto s = requests::ResponseToJson(*method, answer, *json); !s.ok())
+        return ReplyError(res, s);
+      return SendAsIs(res, *json, kJson, json);
+    }
     auto call = std::make_shared<ForwardedCall>(*stub, requests::GrpcMethodName(*method), metadata,
-                                                std::chrono::system_clock::now() + max_call);
+                                                deadline);
     for (const std::string& request : requests) {
       if (!call->Write(request)) break;
     }
