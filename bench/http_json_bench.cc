@@ -9,6 +9,7 @@
 //   ResponseToJson/<n>        a serialized RecognizeResponse of n instances of
 //                             8 members to JSON, as the gateway answers (4:
 //                             story_1's answer to a snapshot or the crowd, 5 kB)
+//   MessageToJsonString/<n>   protobuf's own printer on the same answer
 // Each runs 5 repetitions; the median is the figure to read.
 #include <benchmark/benchmark.h>
 #include <google/protobuf/util/json_util.h>
@@ -116,6 +117,17 @@ int Run(int argc, char** argv) {
       std::string json;
       for (auto _ : state) {
         if (!requests::ResponseToJson(Recognize(), *answer, json).ok()) std::abort();
+        benchmark::DoNotOptimize(json);
+      }
+    });
+    Register("MessageToJsonString/" + std::to_string(instances), [answer](benchmark::State& state) {
+      pb::util::JsonPrintOptions options;
+      options.always_print_primitive_fields = true;
+      for (auto _ : state) {
+        v1::RecognizeResponse response;
+        if (!response.ParseFromString(*answer)) std::abort();
+        std::string json;
+        if (!pb::util::MessageToJsonString(response, &json, options).ok()) std::abort();
         benchmark::DoNotOptimize(json);
       }
     });

@@ -5,6 +5,7 @@ add_library(sightline_requests
   grpc_status.cc
   http_transcoder.cc
   json_reader.cc
+  json_writer.cc
   search_validation.cc
   status_code_name.cc
   validation.cc)

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "requests/json_reader.h"
+#include "requests/json_writer.h"
 #include "requests/status_code_name.h"
 
 namespace sightline::requests {
@@ -220,6 +221,7 @@ grpc::Status ResponseToJson(const pb::MethodDescriptor& method, std::string_view
   if (!message->ParseFromArray(response.data(), static_cast<int>(response.size()))) {
     return {grpc::StatusCode::INTERNAL, "the server's answer could not be decoded"};
   }
+  if (WriteJson(*message, json)) return grpc::Status::OK;
   pb::util::JsonPrintOptions options;
   options.always_print_primitive_fields = true;
   json.clear();

@@ -22,9 +22,12 @@
 #include "formats/demonstration_file.h"
 #include "requests/http_transcoder.h"
 #include "requests/validation.h"
+#include "sightline/v1/admin.pb.h"
 #include "sightline/v1/demonstration.pb.h"
+#include "sightline/v1/model.pb.h"
 #include "sightline/v1/recognition.pb.h"
 #include "sightline/v1/search.pb.h"
+#include "tests/requests/random_message.h"
 #include "tests/support/build_paths.h"
 #include "tests/support/real_data.h"
 #include "tests/support/scene_data.h"
@@ -49,27 +52,6 @@ std::string Bytes(const pb::Message& message) {
   message.SerializeToCodedStream(&coded);
   coded.Trim();
   return bytes;
-}
-
-// The request types of every method of the API, and the types they reach.
-std::vector<const pb::Descriptor*> RequestTypes() {
-  std::vector<const pb::Descriptor*> types;
-  std::set<const pb::Descriptor*> seen;
-  const pb::FileDescriptor* files[] = {
-      v1::RecognizeRequest::descriptor()->file(), v1::StartSearchRequest::descriptor()->file(),
-      v1::UploadDemonstrationRequest::descriptor()->file(),
-      pb::DescriptorPool::generated_pool()->FindFileByName("sightline/v1/model.proto"),
-      pb::DescriptorPool::generated_pool()->FindFileByName("sightline/v1/admin.proto")};
-  for (const pb::FileDescriptor* file : files) {
-    if (file == nullptr) continue;
-    for (int s = 0; s < file->service_count(); ++s) {
-      for (int m = 0; m < file->service(s)->method_count(); ++m) {
-        const pb::Descriptor* type = file->service(s)->method(m)->input_type();
-        if (seen.insert(type).second) types.push_back(type);
-      }
-    }
-  }
-  return types;
 }
 
 // What the reader makes of `json`, and what protobuf does.
@@ -97,158 +79,6 @@ Outcome Both(const pb::Descriptor& type, const std::string& json,
   return outcome;
 }
 
-// Fills `message` with random values by reflection, `depth` levels of
-// messages deep; values near every edge the JSON mapping has.
-class RandomFill {
- public:
-  explicit RandomFill(unsigned seed) : random_(seed) {}
-
-  void Fill(pb::Message& message, int depth) {
-    const pb::Descriptor& type = *message.GetDescriptor();
-    const pb::Reflection& r = *message.GetReflection();
-    if (type.full_name() == "google.protobuf.Timestamp") {
-      r.SetInt64(&message, type.FindFieldByName("seconds"), Uniform(0, 2000000000));
-      r.SetInt32(&message, type.FindFieldByName("nanos"), Uniform(0, 999999999));
-      return;
-    }
-    for (int i = 0; i < type.field_count(); ++i) {
-      const pb::FieldDescriptor& field = *type.field(i);
-      if (!Chance(0.6)) continue;
-      if (field.real_containing_oneof() != nullptr && Chance(0.5)) continue;
-      if (field.is_repeated()) {
-        const int n = Uniform(0, 3);
-        for (int k = 0; k < n; ++k) {
-          if (field.cpp_type() == Cpp::CPPTYPE_MESSAGE) {
-            if (depth <= 0) break;
-            pb::Message* element = r.AddMessage(&message, &field);
-            if (field.is_map()) {
-              const pb::Descriptor& entry = *field.message_type();
-              element->GetReflection()->SetString(element, entry.map_key(), String());
-              SetSingular(*element, *entry.map_value(), depth - 1);
-            } else {
-              Fill(*element, depth - 1);
-            }
-          } else {
-            AddScalar(message, field);
-          }
-        }
-      } else {
-        SetSingular(message, field, depth);
-      }
-    }
-  }
-
-  bool Chance(double p) { return std::uniform_real_distribution<double>(0, 1)(random_) < p; }
-  int Uniform(int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(random_); }
-  template <typename T>
-  const T& Pick(const std::vector<T>& values) {
-    return values[static_cast<size_t>(Uniform(0, static_cast<int>(values.size()) - 1))];
-  }
-
-  std::string String() {
-    static const std::vector<std::string> kStrings = {
-        "",         "Cup",   "Gedeck_Ende", "a b", "\"quoted\"", "back\\slash", "tab\tnew\nline",
-        "\x01\x1f", "Grüße", "日本",        "😀",   "id.7",       "0",           "-1",
-        "NaN",      "null"};
-    std::string s = Pick(kStrings);
-    if (Chance(0.3)) s += std::to_string(Uniform(0, 1000000));
-    return s;
-  }
-
-  double Double() {
-    static const std::vector<double> kDoubles = {0.0,
-                                                 -0.0,
-                                                 1.0,
-                                                 -1.5,
-                                                 0.1,
-                                                 1e-300,
-                                                 4.9e-324,
-                                                 1.7976931348623157e308,
-                                                 -2.5e17,
-                                                 9007199254740993.0,
-                                                 std::numeric_limits<double>::quiet_NaN(),
-                                                 std::numeric_limits<double>::infinity(),
-                                                 -std::numeric_limits<double>::infinity(),
-                                                 3.0,
-                                                 123456789.0};
-    if (Chance(0.5)) return std::normal_distribution<double>(0, Chance(0.5) ? 1 : 1e6)(random_);
-    return Pick(kDoubles);
-  }
-
-  long long Int64() {
-    static const std::vector<long long> kInts = {0,
-                                                 1,
-                                                 -1,
-                                                 2147483647,
-                                                 -2147483648LL,
-                                                 9007199254740993LL,
-                                                 std::numeric_limits<long long>::max(),
-                                                 std::numeric_limits<long long>::min()};
-    if (Chance(0.5)) return Uniform(-1000, 1000);
-    return Pick(kInts);
-  }
-
- private:
-  void SetSingular(pb::Message& message, const pb::FieldDescriptor& field, int depth) {
-    const pb::Reflection& r = *message.GetReflection();
-    switch (field.cpp_type()) {
-      case Cpp::CPPTYPE_MESSAGE:
-        if (depth > 0) Fill(*r.MutableMessage(&message, &field), depth - 1);
-        return;
-      case Cpp::CPPTYPE_INT32:
-        return r.SetInt32(&message, &field, static_cast<std::int32_t>(Int64()));
-      case Cpp::CPPTYPE_INT64:
-        return r.SetInt64(&message, &field, Int64());
-      case Cpp::CPPTYPE_UINT32:
-        return r.SetUInt32(&message, &field, static_cast<std::uint32_t>(Int64()));
-      case Cpp::CPPTYPE_UINT64:
-        return r.SetUInt64(&message, &field, static_cast<std::uint64_t>(Int64()));
-      case Cpp::CPPTYPE_DOUBLE:
-        return r.SetDouble(&message, &field, Double());
-      case Cpp::CPPTYPE_FLOAT:
-        return r.SetFloat(&message, &field, static_cast<float>(Uniform(-100, 100)) / 8);
-      case Cpp::CPPTYPE_BOOL:
-        return r.SetBool(&message, &field, Chance(0.5));
-      case Cpp::CPPTYPE_ENUM:
-        return r.SetEnumValue(
-            &message, &field,
-            field.enum_type()->value(Uniform(0, field.enum_type()->value_count() - 1))->number());
-      case Cpp::CPPTYPE_STRING:
-        return r.SetString(&message, &field, String());
-    }
-  }
-
-  void AddScalar(pb::Message& message, const pb::FieldDescriptor& field) {
-    const pb::Reflection& r = *message.GetReflection();
-    switch (field.cpp_type()) {
-      case Cpp::CPPTYPE_INT32:
-        return r.AddInt32(&message, &field, static_cast<std::int32_t>(Int64()));
-      case Cpp::CPPTYPE_INT64:
-        return r.AddInt64(&message, &field, Int64());
-      case Cpp::CPPTYPE_UINT32:
-        return r.AddUInt32(&message, &field, static_cast<std::uint32_t>(Int64()));
-      case Cpp::CPPTYPE_UINT64:
-        return r.AddUInt64(&message, &field, static_cast<std::uint64_t>(Int64()));
-      case Cpp::CPPTYPE_DOUBLE:
-        return r.AddDouble(&message, &field, Double());
-      case Cpp::CPPTYPE_FLOAT:
-        return r.AddFloat(&message, &field, static_cast<float>(Uniform(-100, 100)) / 8);
-      case Cpp::CPPTYPE_BOOL:
-        return r.AddBool(&message, &field, Chance(0.5));
-      case Cpp::CPPTYPE_ENUM:
-        return r.AddEnumValue(
-            &message, &field,
-            field.enum_type()->value(Uniform(0, field.enum_type()->value_count() - 1))->number());
-      case Cpp::CPPTYPE_STRING:
-        return r.AddString(&message, &field, String());
-      case Cpp::CPPTYPE_MESSAGE:
-        return;
-    }
-  }
-
-  std::mt19937 random_;
-};
-
 std::string ToJson(const pb::Message& message, RandomFill& random) {
   pb::util::JsonPrintOptions options;
   options.preserve_proto_field_names = random.Chance(0.3);
@@ -271,10 +101,14 @@ void ExpectAgrees(const pb::Descriptor& type, const std::string& json, int& read
 }
 
 TEST(JsonReader, ReadsRandomRequestsOfEveryTypeAsProtobufDoes) {
+  const auto types = MethodTypes(true);
+  for (const pb::Descriptor* linked :
+       {v1::LearnRequest::descriptor(), v1::CreateTokenRequest::descriptor()})
+    ASSERT_NE(std::find(types.begin(), types.end(), linked), types.end()) << linked->full_name();
   RandomFill random(30);
   int read = 0;
   int total = 0;
-  for (const pb::Descriptor* type : RequestTypes()) {
+  for (const pb::Descriptor* type : MethodTypes(true)) {
     int read_of_type = 0;
     for (int i = 0; i < 60; ++i) {
       auto message = New(*type);
@@ -353,7 +187,8 @@ std::string Mangle(std::string json, RandomFill& random) {
         else if (c == ',' && nesting == 0)
           break;
       }
-      return json.substr(0, colon + 1) + random.Pick(kValues) + json.substr(std::min(end, json.size()));
+      return json.substr(0, colon + 1) + random.Pick(kValues) +
+             json.substr(std::min(end, json.size()));
     }
     case 2: {  // a key given twice
       const size_t quote = json.find("\":", at);
@@ -386,7 +221,7 @@ TEST(JsonReader, MangledBodiesAreReadOnlyWhereProtobufReadsThemAlike) {
   RandomFill random(31);
   int read = 0;
   int total = 0;
-  for (const pb::Descriptor* type : RequestTypes()) {
+  for (const pb::Descriptor* type : MethodTypes(true)) {
     for (int i = 0; i < 150; ++i) {
       auto message = New(*type);
       random.Fill(*message, 3);
