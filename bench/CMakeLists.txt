@@ -13,7 +13,8 @@ target_link_libraries(peer_comparison PRIVATE sightline_bench_data CLI11::CLI11 
 
 add_executable(grpc_load grpc_load.cc)
 target_link_libraries(grpc_load PRIVATE
-  sightline_bench_data sightline_channel sightline_proto gRPC::grpc++ PkgConfig::HTTPLIB CLI11::CLI11
+  sightline_bench_data sightline_channel sightline_proto sightline_requests gRPC::grpc++
+  PkgConfig::HTTPLIB CLI11::CLI11
   Threads::Threads sightline_warnings)
 
 add_executable(topology_selection_bench topology_selection_bench.cc)

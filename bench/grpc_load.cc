@@ -13,8 +13,9 @@
 // bench/peer_comparison reports in process. --http sends the same request
 // as JSON to the servers' HTTP/JSON port (POST /v1/RecognitionService/
 // Recognize, HTTPS with --ca-file or --tls) and parses the JSON answer, as a
-// web client would. --objects N sends a crowd of N objects instead
-// (bench/crowd_request.h): the gateway's cost on a large body.
+// web client would (with nlohmann, requests/json_reader.h). --objects N
+// sends a crowd of N objects instead (bench/crowd_request.h): the gateway's
+// cost on a large body.
 #include <google/protobuf/util/json_util.h>
 #include <grpcpp/grpcpp.h>
 
@@ -34,6 +35,7 @@
 #include "clients/channel_credentials.h"
 #include "convert/proto_conversion.h"
 #include "formats/demonstration_file.h"
+#include "requests/json_reader.h"
 #include "sightline/v1/recognition.grpc.pb.h"
 #include "tests/support/benchmark_queries.h"
 
@@ -185,8 +187,15 @@ int Run(int argc, char** argv) {
         return {grpc::StatusCode::UNKNOWN,
                 "HTTP " + std::to_string(answer->status) + ": " + answer->body};
       }
-      if (!google::protobuf::util::JsonStringToMessage(answer->body, &response).ok())
-        return {grpc::StatusCode::INTERNAL, "the answer is not a RecognizeResponse"};
+      // Read as the gateway reads bodies (nlohmann, about 100 MB/s, as fast
+      // as a web client's JSON parser), not with protobuf's own parser, which
+      // would put a slower client's cost into the gateway's figures.
+      const google::protobuf::FieldDescriptor* over = nullptr;
+      if (requests::ReadJson(answer->body, {}, response, over) != requests::JsonRead::kRead) {
+        response.Clear();
+        if (!google::protobuf::util::JsonStringToMessage(answer->body, &response).ok())
+          return {grpc::StatusCode::INTERNAL, "the answer is not a RecognizeResponse"};
+      }
       return grpc::Status::OK;
     };
     auto call = [&](const v1::RecognizeRequest& sent) -> bool {
