@@ -91,6 +91,12 @@ class RandomFill {
         "",         "Cup",   "Gedeck_Ende", "a b", "\"quoted\"", "back\\slash", "tab\tnew\nline",
         "\x01\x1f", "Grüße", "日本",        "😀",   "id.7",       "0",           "-1",
         "NaN",      "null"};
+    if (Chance(0.05)) {  // every printable ASCII character the writer writes itself
+      std::string printable;
+      for (char c = 0x20; c < 0x7f; ++c)
+        if (c != '<' && c != '>' && c != '&' && c != '\'') printable += c;
+      return printable;
+    }
     std::string s = Pick(kStrings);
     if (Chance(0.3)) s += std::to_string(Uniform(0, 1000000));
     return s;
