@@ -117,8 +117,8 @@ TypeInfos& Infos() {
   return *infos;
 }
 
-// A decimal integer as protobuf reads it from a JSON string: an optional
-// minus and digits without leading zeros.
+// The quoted integers read here: an optional minus and digits without
+// leading zeros. Protobuf reads more spellings; those are left to it.
 template <typename Int>
 bool ParseQuotedInteger(const std::string& text, Int& value) {
   const char* begin = text.data();
@@ -137,7 +137,8 @@ bool InRange(long long value) {
              static_cast<unsigned long long>(std::numeric_limits<Int>::max());
 }
 
-// Doubles protobuf converts exactly from JSON integers.
+// JSON integers up to this magnitude are doubles exactly; larger ones for a
+// double field are left to protobuf.
 constexpr double kExactInteger = 9007199254740992.0;  // 2^53
 
 class Reader : public nlohmann::json_sax<nlohmann::json> {
