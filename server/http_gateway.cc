@@ -228,9 +228,10 @@ HttpGateway::HttpGateway(std::shared_ptr<grpc::Channel> channel, Metrics& metric
   http.Get(kConsolePath, ServeConsole);
 
   auto stub = std::make_shared<grpc::GenericStub>(channel_);
-  http.Post(kApiPath, [stub, max_call = options_.max_call, max_body = options_.max_body_bytes](
-                          const httplib::Request& req, httplib::Response& res,
-                          const httplib::ContentReader& read_body) {
+  http.Post(kApiPath, [stub, max_call = options_.max_call, max_body = options_.max_body_bytes,
+                       counted = options_.counted_fields](const httplib::Request& req,
+                                                          httplib::Response& res,
+                                                          const httplib::ContentReader& read_body) {
     const pb::MethodDescriptor* method = nullptr;
     if (auto s = requests::ResolveHttpMethod(req.path, method); !s.ok()) {
       close_after_response = true;
@@ -262,14 +263,26 @@ HttpGateway::HttpGateway(std::shared_ptr<grpc::Channel> channel, Metrics& metric
       return;
     }
     std::vector<std::string> requests;
-    if (auto s = requests::JsonToRequests(*method, body, requests); !s.ok())
+    if (auto s = requests::JsonToRequests(*method, body, counted, requests); !s.ok())
       return ReplyError(res, s);
 
     ForwardedCall::Metadata metadata = {{kTransportMetadata, "http"}};
     if (req.has_header("Authorization"))
       metadata.emplace_back("authorization", req.get_header_value("Authorization"));
+    const auto deadline = std::chrono::system_clock::now() + max_call;
+    if (!method->client_streaming() && !method->server_streaming()) {
+      std::string answer;
+      if (auto s = ForwardUnary(*stub, requests::GrpcMethodName(*method), metadata, deadline,
+                                requests.front(), answer);
+          !s.ok())
+        return ReplyError(res, s);
+      auto json = std::make_shared<std::string>();
+      if (auto s = requests::ResponseToJson(*method, answer, *json); !s.ok())
+        return ReplyError(res, s);
+      return SendAsIs(res, *json, kJson, json);
+    }
     auto call = std::make_shared<ForwardedCall>(*stub, requests::GrpcMethodName(*method), metadata,
-                                                std::chrono::system_clock::now() + max_call);
+                                                deadline);
     for (const std::string& request : requests) {
       if (!call->Write(request)) break;
     }
