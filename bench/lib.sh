@@ -15,7 +15,8 @@ bench_stop_server() {
 }
 
 # bench_start_server STORE_FILE LOG [FLAGS...]: a server on a SQLite store,
-# its JSON log in LOG; sets server_pid and address once it serves.
+# its JSON log in LOG; sets server_pid, address and grpc_port once it
+# serves, and http_port with --http-listen.
 bench_start_server() {
   local store="$1" log="$2"
   shift 2
@@ -30,6 +31,8 @@ bench_start_server() {
   done
   [[ -n "$port" ]] || { echo "$bench_name: no startup.serving within 60 s" >&2; exit 1; }
   address="127.0.0.1:$port"
+  grpc_port="$port"
+  http_port="$(grep -m1 '"event":"startup.serving"' "$log" | grep -o '"http_port":[0-9]*' | cut -d: -f2 || true)"
 }
 
 # bench_server_ms LOG METHOD [FROM_LINE]: p50 and p99 of METHOD's server

@@ -44,30 +44,14 @@ if [[ ! -f "$data/demonstrations/story_1.json" ]]; then
 fi
 export SIGHTLINE_DATA_DIR="$data"
 
+bench_name=run_gateway_bench
+source "$repo/bench/lib.sh"
 work="$(mktemp -d /tmp/sightline-gateway.XXXXXX)"
-pid=""
-cleanup() {
-  if [[ -n "$pid" ]]; then
-    kill -TERM "$pid" 2>/dev/null || true
-    timeout 15 tail --pid="$pid" -f /dev/null || kill -KILL "$pid" 2>/dev/null || true
-  fi
-  rm -rf "$work"
-}
+cleanup() { bench_stop_server; rm -rf "$work"; }
 trap cleanup EXIT
 trap 'exit 130' INT TERM
 
-"$sightlined" --listen 127.0.0.1:0 --http-listen 127.0.0.1:0 --store "sqlite://$work/store.db" \
-  2>"$work/server.log" &
-pid=$!
-line=""
-for _ in $(seq 200); do
-  line="$(grep -m1 '"event":"startup.serving"' "$work/server.log" || true)"
-  [[ -n "$line" ]] && break
-  sleep 0.1
-done
-[[ -n "$line" ]] || { echo "run_gateway_bench: the server did not start:" >&2; cat "$work/server.log" >&2; exit 1; }
-grpc_port="$(grep -o '"port":[0-9]*' <<<"$line" | cut -d: -f2)"
-http_port="$(grep -o '"http_port":[0-9]*' <<<"$line" | cut -d: -f2)"
+bench_start_server "$work/store.db" "$work/server.log" --http-listen 127.0.0.1:0
 cli() { timeout 300 "$sightline" --server "127.0.0.1:$grpc_port" "$@"; }
 cli upload "$data/demonstrations/story_1.json" --object-db "$data/env/object_database.json" >/dev/null
 for category in Gedeck_Ende gedeck Gedeck_Schrank_2 Spuelkorb_3; do
