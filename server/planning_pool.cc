@@ -50,7 +50,8 @@ grpc::Status PlanningPool::Run(const CallBudget& budget,
   const int idle = static_cast<int>(threads_.size()) - running_;
   if (static_cast<int>(queue_.size()) >= idle + options_.max_queued) {
     ++refused_;
-    return {grpc::StatusCode::RESOURCE_EXHAUSTED,
+    // UNAVAILABLE: a passing overload, to be retried after a pause.
+    return {grpc::StatusCode::UNAVAILABLE,
             "the server is planning views for " + std::to_string(running_) + " calls and " +
                 std::to_string(queue_.size()) +
                 " more wait (--plan-threads, --plan-queue); retry shortly"};

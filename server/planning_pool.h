@@ -36,7 +36,7 @@ class PlanningPool {
   // Runs work(threads) on a planning thread and returns its status; threads
   // is what the work may use itself: nbv_threads when no other call waits
   // or plans, else 1 (the pool's threads already use the cores). Refused
-  // with RESOURCE_EXHAUSTED naming --plan-queue when max_queued calls wait
+  // with UNAVAILABLE naming --plan-queue when max_queued calls wait
   // already; a call whose budget ends while it waits returns the budget's
   // status without running. Work that has started runs to its end.
   grpc::Status Run(const CallBudget& budget, const std::function<grpc::Status(int)>& work);

@@ -67,7 +67,7 @@ TEST(PlanningPool, CallsWaitInArrivalOrderAndThoseBeyondTheQueueAreRefused) {
     refused_ran = true;
     return grpc::Status::OK;
   });
-  EXPECT_EQ(refused.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_EQ(refused.error_code(), grpc::StatusCode::UNAVAILABLE);
   EXPECT_NE(refused.error_message().find("--plan-queue"), std::string::npos)
       << refused.error_message();
   EXPECT_FALSE(refused_ran);
