@@ -1,6 +1,6 @@
-// The HTTP/JSON gateway's own work on a Recognize, in process (issue 30,
-// "HTTP/JSON"): what the gateway adds to a gRPC call besides the loopback
-// hop (bench/run_front_door_bench.sh --objects measures the whole trip).
+// The HTTP/JSON gateway's own work on a Recognize, in process (bench/RESULTS.md,
+// "HTTP/JSON gateway"): what the gateway adds to a gRPC call besides the
+// loopback hop (bench/run_gateway_bench.sh measures the whole trip).
 //   JsonToRequests/<n>        the body of n objects (bench/crowd_request.h;
 //                             8: one story_1 snapshot) to the serialized request
 //   JsonStringToMessage/<n>   protobuf's own JSON parser on the same body, and

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Many categories in one store (bench/RESULTS.md, issue 30): unfiltered
+# Many categories in one store (bench/RESULTS.md, "Many categories"): unfiltered
 # Recognize of a story_1 snapshot when the store also holds N models of
 # other sites, none of whose object types the query contains, against the
 # same with only story_1's four models; and the first call after a restart.

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# HTTP/JSON gateway benchmark (issue 30, "HTTP/JSON"; bench/RESULTS.md,
-# "HTTP/JSON gateway"): the same Recognize over gRPC and over the gateway.
+# HTTP/JSON gateway benchmark (bench/RESULTS.md, "HTTP/JSON gateway"): the
+# same Recognize over gRPC and over the gateway.
 #
 #   bench/run_gateway_bench.sh [--build-dir DIR] [--sightlined BINARY] [--seconds N] [--rounds N]
 #
@@ -27,7 +27,7 @@ while [[ $# -gt 0 ]]; do
     --sightlined) sightlined="$2"; shift 2 ;;
     --seconds) seconds="$2"; shift 2 ;;
     --rounds) rounds="$2"; shift 2 ;;
-    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
     *) echo "run_gateway_bench: unknown argument $1" >&2; exit 2 ;;
   esac
 done

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# One replica serving a fleet (issue 30; bench/RESULTS.md, the sections each
-# row names): runs the benchmark of each row in turn and prints its figures
+# One replica serving a fleet (bench/RESULTS.md, the sections each row
+# names): runs the benchmark of each row in turn and prints its figures
 # under the row's name.
 #
 #   bench/run_load_bench.sh [--build-dir DIR] [--rows "sessions crowds categories http"]
@@ -10,7 +10,7 @@
 #   crowds      recognition_bench RecognizeCrowd: 100-10 000 objects without ids
 #   categories  run_categories_bench.sh: unfiltered Recognize over 1 000 models
 #   http        run_gateway_bench.sh: the HTTP/JSON gateway against gRPC
-# The issue's fifth row, learning from 5 000 snapshots, has no benchmark yet.
+# Learning from 5 000 snapshots has no benchmark yet.
 # Each row takes minutes (sessions learns story_1 with default learning).
 set -euo pipefail
 
@@ -21,7 +21,7 @@ while [[ $# -gt 0 ]]; do
   case "$1" in
     --build-dir) build_dir="$2"; shift 2 ;;
     --rows) rows="$2"; shift 2 ;;
-    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
     *) echo "run_load_bench: unknown argument $1" >&2; exit 2 ;;
   esac
 done

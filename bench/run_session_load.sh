@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Search sessions under load (bench/RESULTS.md, issue 30): how long a robot
-# waits for NextView and ReportDetections when one, ten or fifty simulated
-# robots search the story_1 lab on one replica at once.
+# Search sessions under load (bench/RESULTS.md, "Search sessions under
+# load"): how long a robot waits for NextView and ReportDetections when
+# one, ten or fifty simulated robots search the story_1 lab on one replica
+# at once.
 #
 #   bench/run_session_load.sh [--build-dir DIR] [--topology T] [--views N] [--robots "1 10 50"]
 #                             [--store FILE] [--sightlined BINARY] [--server-flags "..."]
