@@ -75,10 +75,10 @@ fi
 work="$(mktemp -d /tmp/sightline-sim-bench.XXXXXX)"
 out="${out:-$work/episodes}"
 mkdir -p "$out"
-server_pid=""
+bench_name=run_sim_bench
+source "$repo/bench/lib.sh"
 stop_server() {
-  if [[ -n "$server_pid" ]]; then kill -TERM "$server_pid" 2>/dev/null || true; wait "$server_pid" 2>/dev/null || true; fi
-  server_pid=""
+  bench_stop_server
   rm -rf "$work/store.db"*
 }
 trap stop_server EXIT
@@ -87,19 +87,7 @@ trap 'exit 130' INT TERM
 # start_server OBJECT_DB: a fresh server; sets $address.
 start_server() {
   stop_server
-  : >"$work/server.log"
-  "$sightlined" --listen 127.0.0.1:0 --store "sqlite://$work/store.db" --log-format json \
-    --object-db "$1" 2>"$work/server.log" &
-  server_pid=$!
-  local port=""
-  for _ in $(seq 200); do
-    port="$(grep -m1 '"event":"startup.serving"' "$work/server.log" | grep -o '"port":[0-9]*' | cut -d: -f2 || true)"
-    [[ -n "$port" ]] && break
-    kill -0 "$server_pid" 2>/dev/null || { echo "run_sim_bench: sightlined exited:" >&2; cat "$work/server.log" >&2; exit 1; }
-    sleep 0.1
-  done
-  [[ -n "$port" ]] || { echo "run_sim_bench: no startup.serving line within 20 s" >&2; exit 1; }
-  address="127.0.0.1:$port"
+  bench_start_server "$work/store.db" "$work/server.log" --object-db "$1"
 }
 cli() { timeout 1800 "$sightline" --server "$address" "$@"; }
 learn() {
