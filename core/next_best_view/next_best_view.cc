@@ -255,8 +255,7 @@ class Context {
     std::map<std::string, int> type_index;
     for (const std::string& name : problem.cloud->ActiveTypes()) {
       type_index[name] = static_cast<int>(types_.size());
-      const DetectionLimits& limits = camera.LimitsFor(name);
-      types_.push_back({name, limits, Frustum(camera, limits, camera.RadiusFor(name)),
+      types_.push_back({name, camera.LimitsFor(name), Frustum::Of(camera, name),
                         camera.RecognitionSeconds(name)});
       total_seconds_ += types_.back().seconds;
     }
@@ -628,16 +627,17 @@ NbvResult NextBestView(const NbvProblem& problem, const NbvOptions& options) {
   result.robot = pick->state;
   result.T_world_camera = robot.CameraPose(pick->state);
   result.rating = pick->rating;
-  for (int t : pick->types)
-    result.types.push_back(context.types()[static_cast<std::size_t>(t)].name);
-  std::map<std::string, Frustum> frusta;
-  for (const std::string& type : result.types)
-    frusta.emplace(type, Frustum::Of(problem.camera, type));
+  std::map<std::string, const Frustum*> frusta;  // of the searched types
+  for (int t : pick->types) {
+    const TypeInfo& type = context.types()[static_cast<std::size_t>(t)];
+    result.types.push_back(type.name);
+    frusta.emplace(type.name, &type.frustum);
+  }
   for (const PredictionCloud::Point& point : problem.cloud->points()) {
     if (!point.active) continue;
     const auto frustum = frusta.find(point.pose.type);
     if (frustum == frusta.end()) continue;
-    if (frustum->second.Sees(result.T_world_camera, point.pose.T_world_object.translation()))
+    if (frustum->second->Sees(result.T_world_camera, point.pose.T_world_object.translation()))
       ++result.covered_poses;
   }
   return result;

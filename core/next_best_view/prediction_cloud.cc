@@ -32,12 +32,11 @@ PredictionCloud::PredictionCloud(std::vector<PredictedPose> poses, const NormalT
 
 int PredictionCloud::Invalidate(const SearchedView& view, const CameraModel& camera,
                                 double angle_deg) {
-  const std::set<std::string> searched(view.types.begin(), view.types.end());
   const Eigen::Vector3d camera_position = view.T_world_camera.translation();
   const double threshold = angle_deg * kPi / 180.0;
   const double cos_threshold = std::cos(threshold);
-  std::map<std::string, nbv_internal::Frustum> frusta;
-  for (const std::string& type : searched)
+  std::map<std::string, nbv_internal::Frustum> frusta;  // of the searched types
+  for (const std::string& type : view.types)
     frusta.emplace(type, nbv_internal::Frustum::Of(camera, type));
   int deactivated = 0;
   for (Point& point : points_) {
