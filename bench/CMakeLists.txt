@@ -35,3 +35,6 @@ target_link_libraries(robustness_bench PRIVATE sightline_bench_data CLI11::CLI11
 add_executable(http_json_bench http_json_bench.cc)
 target_link_libraries(http_json_bench PRIVATE
   sightline_bench_data sightline_requests benchmark::benchmark sightline_warnings)
+
+add_executable(learning_scale_bench learning_scale_bench.cc)
+target_link_libraries(learning_scale_bench PRIVATE sightline_bench_data CLI11::CLI11 sightline_warnings)

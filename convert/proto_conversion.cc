@@ -266,6 +266,7 @@ void ToProto(const core::LearnSummary& summary, v1::LearnSummary& out) {
   out.set_test_invalid(summary.test_invalid);
   out.set_duration_s(summary.duration_s);
   out.set_search_s(summary.search_s);
+  out.set_selection_snapshot_count(summary.selection_snapshot_count);
   out.set_termination(summary.termination);
   out.set_brief_report(summary.BriefReport());
 }

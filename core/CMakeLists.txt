@@ -17,6 +17,7 @@ add_library(sightline_core
   point_grid.cc
   present_objects.cc
   relation_topology.cc
+  relation_merge.cc
   scene_model.cc
   scene_object.cc
   scene_recognizer.cc

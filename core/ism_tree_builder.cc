@@ -131,7 +131,6 @@ class TreeNester {
   std::vector<bool> consumed_;
 };
 
-bool IsSymmetric(const ObjectSymmetry& s) { return s.symmetry != Symmetry::kNone; }
 
 // Anchor candidates of a symmetric reference, most useful first: objects
 // with full orientation, then those seen together with the reference most

@@ -44,6 +44,8 @@ std::string LearnSummary::BriefReport() const {
   out << ": " << relation_count << " relations over " << object_count << " objects, " << ism_count
       << " ISMs (height " << tree_height << "), " << stored_relation_poses
       << " relation poses from " << snapshot_count << " snapshots";
+  if (selection_snapshot_count > 0 && selection_snapshot_count < snapshot_count)
+    out << " (the topology selected on " << selection_snapshot_count << " of them)";
   if (false_positive_rate >= 0) {
     out << "; on " << test_invalid << " invalid / " << test_valid
         << " valid test configurations: false positives " << 100.0 * false_positive_rate
@@ -139,8 +141,10 @@ LearnResult Learn(const std::string& category, const std::vector<Snapshot>& snap
       topology = HeuristicTopology(tracks, options.heuristic);
       break;
     case TopologyStrategy::kOptimized: {
+      const Tracks judged = Thinned(tracks, options.selection.max_snapshots);
+      summary.selection_snapshot_count = judged.snapshot_count;
       const SelectionResult selected = SelectTopology(
-          category, tracks, symmetry, options.parameters, options.selection, options.observer);
+          category, judged, symmetry, options.parameters, options.selection, options.observer);
       if (selected.termination == "cancelled") {
         summary.termination = "cancelled";
         return {LearnError{"", "learning was cancelled"}, std::move(summary)};

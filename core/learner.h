@@ -58,6 +58,7 @@ struct LearnSummary {
   // Topology selection only (kOptimized): measured on a fresh test set the
   // search did not see; -1 when not measured.
   std::optional<OptimizerKind> optimizer;
+  int selection_snapshot_count = 0;  // of snapshot_count, judged by the selection
   double false_positive_rate = -1.0;
   double false_negative_rate = -1.0;
   double mean_recognition_us = -1.0;

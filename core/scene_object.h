@@ -21,6 +21,8 @@ struct ObjectSymmetry {
   Eigen::Vector3d axis = Eigen::Vector3d::UnitY();  // object frame, unit length
 };
 
+inline bool IsSymmetric(const ObjectSymmetry& s) { return s.symmetry != Symmetry::kNone; }
+
 // Symmetry per object type; types not listed have none.
 using SymmetryTable = std::map<std::string, ObjectSymmetry>;
 

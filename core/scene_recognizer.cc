@@ -13,6 +13,7 @@
 #include <tuple>
 
 #include "core/point_grid.h"
+#include "core/relation_merge.h"
 #include "core/symmetry.h"
 #include "core/tolerance.h"
 #include "core/voting_space.h"
@@ -24,8 +25,6 @@ constexpr double kPoseEpsilon = 1e-5;  // pose equality (ism.md §10)
 constexpr double kWeightEpsilon = 1e-9;
 // The least voting bin (metres): finer bins only cost hashing.
 constexpr double kLeastBin = 0.01;
-
-bool IsSymmetric(const ObjectSymmetry& s) { return s.symmetry != Symmetry::kNone; }
 
 bool SamePose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   return (a.translation() - b.translation()).cwiseAbs().maxCoeff() < kPoseEpsilon &&
@@ -265,14 +264,9 @@ struct IsmResult {
   std::vector<double> credit;   // per member: how well its relation fits, (0, 1]
 };
 
-SceneRecognizer::SceneRecognizer(SceneModel model) : model_(std::move(model)) {
+SceneRecognizer::SceneRecognizer(SceneModel model, bool judging) : model_(std::move(model)) {
   const int n_isms = static_cast<int>(model_.isms.size());
   isms_.resize(n_isms);
-  // The closeness at which relations merge is that of learning's judge,
-  // whose in-or-out verdicts must not depend on which copy was kept.
-  const Tolerances judge(model_.parameters, /*graded=*/false);
-  const double merge_distance = judge.MergeDistance();
-  const double merge_rotation = std::sin(judge.MergeAngle());
   // Children come after their parents, so walking backwards collects subtrees.
   for (int i = n_isms - 1; i >= 0; --i) {
     const Ism& ism = model_.isms[i];
@@ -313,18 +307,9 @@ SceneRecognizer::SceneRecognizer(SceneModel model) : model_(std::move(model)) {
              IsSymmetric(compiled.reference_symmetry)));
       member.needs_own_vote = member.casts_votes && !IsSymmetric(member.compare);
 
-      // Relations much closer than the tolerances vote once: a
-      // demonstration that holds still records the same relation again and
-      // again, and every copy would cost a vote and a comparison.
-      std::vector<Eigen::Isometry3d> relations;
-      for (const Eigen::Isometry3d& r : source.relations) {
-        if (std::none_of(relations.begin(), relations.end(), [&](const Eigen::Isometry3d& q) {
-              return (q.translation() - r.translation()).cwiseAbs().maxCoeff() < merge_distance &&
-                     (q.linear() - r.linear()).cwiseAbs().maxCoeff() < merge_rotation;
-            })) {
-          relations.push_back(r);
-        }
-      }
+      std::vector<Eigen::Isometry3d> relations = MergeRelations(
+          source.relations,
+          RelationMergeRadius(model_.parameters, judging, source.relations.size()), member.compare);
       member.frame = compiled.reference_symmetry;
       member.key_axis = WidestKey(member.frame, relations);
       std::sort(relations.begin(), relations.end(), [&](const auto& a, const auto& b) {

@@ -46,7 +46,9 @@ struct Turnable {
 // instance serves many threads at once.
 class SceneRecognizer {
  public:
-  explicit SceneRecognizer(SceneModel model);
+  // Judging: compiled for learning's judge (RecognitionOptions::graded
+  // false), whose demonstrated relations merge far less (tolerance.h).
+  explicit SceneRecognizer(SceneModel model, bool judging = false);
 
   const SceneModel& model() const { return model_; }
 

@@ -13,8 +13,12 @@ namespace {
 // edge practically always.
 constexpr double kInner = 2.0;
 constexpr double kOuter = 3.0;
-// Demonstrated relations within this share of the inner edge are merged.
+// Demonstrated relations within these shares of the inner edges are merged
+// (RelationMergeRadius): of the judge's, and of graded recognition's for a
+// member with more than kRecordedRelations.
 constexpr double kMergeShare = 0.05;
+constexpr double kRecordedMergeShare = 0.5;
+constexpr size_t kRecordedRelations = 500;
 // In or out, with nothing fixed, these fixed tolerances: learning judges
 // noise-free mixtures of demonstrated relations, where what counts as
 // another arrangement is a matter of the scene, not of a detector, and a
@@ -85,8 +89,13 @@ bool Tolerances::OrientationMatters(double distance) const {
          2.0 / 3.0 * turned * turned > 6.0 * position_sigma_ * position_sigma_;
 }
 
-double Tolerances::MergeDistance() const { return kMergeShare * Position(0.0, 0.0).inner; }
-
-double Tolerances::MergeAngle() const { return kMergeShare * Angle(0.0).inner; }
+RelationMerge RelationMergeRadius(const RecognitionParameters& parameters, bool judging,
+                                  size_t count) {
+  const bool recording = !judging && count > kRecordedRelations;
+  const Tolerances tolerances(parameters, /*graded=*/recording);
+  const double share = recording ? kRecordedMergeShare : kMergeShare;
+  return {share * tolerances.Position(0.0, 0.0).inner, share * tolerances.Angle(0.0).inner,
+          recording};
+}
 
 }  // namespace sightline::core

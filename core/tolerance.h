@@ -12,6 +12,7 @@
 // earns full credit, beyond the outer edge none, and linearly less in between, so an object a
 // little off lowers a confidence a little instead of leaving its slot empty.
 
+#include "core/relation_merge.h"
 #include "core/scene_model.h"
 
 namespace sightline::core {
@@ -43,9 +44,6 @@ class Tolerances {
   bool OrientationMatters(double distance) const;
   // Radians, for relations whose orientations spread by `spread` radians.
   ToleranceBand Angle(double spread) const;
-  // Demonstrated relations closer than these are one for recognition.
-  double MergeDistance() const;
-  double MergeAngle() const;
 
  private:
   double position_sigma_ = 0.0;  // metres
@@ -54,5 +52,16 @@ class Tolerances {
   double fixed_angle_ = 0.0;     // radians, 0 when derived
   bool graded_ = true;
 };
+
+// How a member's `count` demonstrated relations merge (relation_merge.h):
+// copies within a small share of the inner edges, at no distance and no
+// spread, of learning's judge are dropped, whose in-or-out verdicts must
+// not depend on which copy was kept. Served, a member with more relations
+// than a demonstration of distinct arrangements gives (a continuous
+// recording) merges its clouds of copies into means within half the inner
+// edges of graded recognition with `parameters` instead, so a merged
+// relation still gives the ones it stands for full credit.
+RelationMerge RelationMergeRadius(const RecognitionParameters& parameters, bool judging,
+                                  size_t count);
 
 }  // namespace sightline::core

@@ -41,6 +41,37 @@ Tracks MakeTracks(const std::vector<Snapshot>& snapshots) {
   return tracks;
 }
 
+Tracks Thinned(const Tracks& tracks, int max_snapshots) {
+  const int total = tracks.snapshot_count;
+  if (max_snapshots <= 0 || total <= max_snapshots) return tracks;
+  std::vector<bool> kept(total, false);
+  for (int k = 0; k < max_snapshots; ++k)
+    kept[static_cast<long long>(k) * total / max_snapshots] = true;
+  const int n = static_cast<int>(tracks.objects.size());
+  auto together = [&](int a, int b, int t) { return tracks.poses[a][t] && tracks.poses[b][t]; };
+  for (int a = 0; a < n; ++a) {
+    for (int b = a + 1; b < n; ++b) {
+      int first = -1;
+      bool shown = false;
+      for (int t = 0; t < total && !shown; ++t) {
+        if (!together(a, b, t)) continue;
+        if (first < 0) first = t;
+        shown = kept[t];
+      }
+      if (!shown && first >= 0) kept[first] = true;
+    }
+  }
+  Tracks thinned;
+  thinned.objects = tracks.objects;
+  thinned.poses.resize(n);
+  for (int t = 0; t < total; ++t) {
+    if (!kept[t]) continue;
+    ++thinned.snapshot_count;
+    for (int i = 0; i < n; ++i) thinned.poses[i].push_back(tracks.poses[i][t]);
+  }
+  return thinned;
+}
+
 int ChooseReferenceObject(const Tracks& tracks) {
   int best = 0;
   int best_seen = -1;

@@ -31,6 +31,12 @@ struct Tracks {
 // first (the server rejects such input before it gets here).
 Tracks MakeTracks(const std::vector<Snapshot>& snapshots);
 
+// At most `max_snapshots` of the snapshots, evenly spaced, plus for every
+// pair of objects seen together only in snapshots left out the first that
+// shows them together: the same objects, in the same order, with the same
+// pairs seen together. All of them when there are no more.
+Tracks Thinned(const Tracks& tracks, int max_snapshots);
+
 // The object seen in the most snapshots; on a tie the one that moved least
 // (sum of distances between consecutive sightings), then the first.
 int ChooseReferenceObject(const Tracks& tracks);

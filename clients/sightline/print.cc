@@ -327,7 +327,12 @@ std::string FormatLearnSummary(const v1::LearnSummary& s) {
   rows.insert(
       rows.end(),
       {
-          {"snapshots", std::to_string(s.snapshot_count())},
+          {"snapshots",
+           std::to_string(s.snapshot_count()) +
+               (s.selection_snapshot_count() > 0 &&
+                        s.selection_snapshot_count() < s.snapshot_count()
+                    ? " (topology selected on " + std::to_string(s.selection_snapshot_count()) + ")"
+                    : "")},
           {"objects", std::to_string(s.object_count())},
           {"relations", std::to_string(s.relation_count())},
           {"ISMs", std::to_string(s.ism_count())},

@@ -38,7 +38,8 @@ PairRecognizers::PairRecognizers(const Tracks& tracks, const std::vector<ObjectS
     const auto [a, b] = pairs_[p];
     recognizers_[p] = std::make_unique<SceneRecognizer>(
         BuildIsmTree("pair", PairTracks(tracks, a, b), {symmetry[a], symmetry[b]},
-                     RelationTopology::Complete(2), parameters));
+                     RelationTopology::Complete(2), parameters),
+        /*judging=*/true);
   });
 }
 

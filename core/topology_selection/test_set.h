@@ -49,7 +49,8 @@ using Labeller = std::function<bool(const std::vector<ObjectObservation>&)>;
 TestSet GenerateTestSet(const Tracks& tracks, const Labeller& is_valid,
                         const TestSetOptions& options, int threads,
                         const std::function<bool(double)>& progress = {});
-// Labelled by the complete topology's recognizer itself.
+// Labelled by the complete topology's recognizer itself, compiled for
+// judging (SceneRecognizer).
 TestSet GenerateTestSet(const Tracks& tracks, const SceneRecognizer& complete,
                         const TestSetOptions& options, int threads,
                         const std::function<bool(double)>& progress = {});

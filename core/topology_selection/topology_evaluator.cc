@@ -123,7 +123,7 @@ TopologyEvaluation TopologyEvaluator::Predict(const RelationTopology& topology, 
                                                   : &test_set_.valid[i - evaluation.invalid_count]);
   }
   for (const TestConfiguration& configuration : scattered_) sample.push_back(&configuration);
-  const SceneRecognizer recognizer(std::move(model));
+  const SceneRecognizer recognizer(std::move(model), /*judging=*/true);
   std::vector<Outcome> outcomes(sample.size());
   ParallelFor(static_cast<int>(sample.size()), options_.threads, [&](int i) {
     const double start = ThreadCpuMicroseconds();
@@ -155,7 +155,7 @@ TopologyEvaluation TopologyEvaluator::Measure(const RelationTopology& topology,
     evaluation.admissible = false;
     return evaluation;
   }
-  const SceneRecognizer recognizer(std::move(model));
+  const SceneRecognizer recognizer(std::move(model), /*judging=*/true);
   std::vector<const TestConfiguration*> configurations;
   for (const auto& c : test_set.invalid) configurations.push_back(&c);
   const size_t invalid = configurations.size();

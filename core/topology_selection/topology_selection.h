@@ -43,6 +43,11 @@ struct SelectionOptions {
   OptimizerOptions optimizer = DefaultSelectionSearch();
   StartTopology start = StartTopology::kConstructive;
   std::optional<RelationTopology> given_start;
+  // Learn selects on at most this many snapshots (Thinned, core/tracks.h)
+  // and builds the model from all: a continuous recording repeats each
+  // arrangement for many frames, and the selection's cost and memory grow
+  // with every frame it judges. <= 0: all.
+  int max_snapshots = 500;
 };
 
 struct SelectionProgress {

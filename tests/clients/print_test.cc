@@ -256,7 +256,8 @@ TEST(FormatLearnSummary, TopologySelectionFiguresWithTheirTestSet) {
   v1::LearnSummary summary;
   summary.set_strategy(v1::TOPOLOGY_STRATEGY_OPTIMIZED);
   summary.set_optimizer(v1::OPTIMIZER_SIMULATED_ANNEALING);
-  summary.set_snapshot_count(60);
+  summary.set_snapshot_count(600);
+  summary.set_selection_snapshot_count(500);
   summary.set_object_count(6);
   summary.set_relation_count(7);
   summary.set_ism_count(3);
@@ -275,7 +276,7 @@ TEST(FormatLearnSummary, TopologySelectionFiguresWithTheirTestSet) {
   EXPECT_EQ(FormatLearnSummary(summary),
             "  strategy         optimized\n"
             "  optimizer        annealing\n"
-            "  snapshots        60\n"
+            "  snapshots        600 (topology selected on 500)\n"
             "  objects          6\n"
             "  relations        7\n"
             "  ISMs             3\n"

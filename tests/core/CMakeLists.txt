@@ -5,6 +5,7 @@ add_executable(core_tests
   direct_search_test.cc
   next_best_view_test.cc
   parallel_for_test.cc
+  relation_merge_test.cc
   relation_topology_test.cc
   ism_tree_builder_test.cc
   pose_prediction_test.cc
@@ -15,6 +16,7 @@ add_executable(core_tests
   scene_recognizer_test.cc
   search_step_test.cc
   topology_search_test.cc
+  tracks_test.cc
   topology_selection_test.cc)
 target_link_libraries(core_tests PRIVATE sightline_core GTest::gtest GTest::gtest_main sightline_warnings)
 target_include_directories(core_tests PRIVATE ${PROJECT_SOURCE_DIR})

@@ -91,7 +91,8 @@ TEST_P(OptimizedOnRealData, FewFalsePositivesAndNegativesAndConverged) {
   TestSetOptions third = options.selection.test_set;
   third.seed = options.selection.seed + 2;
   const TestSet test_set = GenerateTestSet(
-      tracks, SceneRecognizer(BuildIsmTree(name, tracks, symmetry, complete, {})), third, 2);
+      tracks, SceneRecognizer(BuildIsmTree(name, tracks, symmetry, complete, {}), /*judging=*/true),
+      third, 2);
   const TopologyEvaluator judge(name, tracks, symmetry, {}, test_set, options.selection.evaluator);
   const TopologyEvaluation chosen = judge.EvaluateOn(learned.model().topology, test_set);
   const TopologyEvaluation full = judge.EvaluateOn(complete, test_set);

@@ -10,6 +10,7 @@
 #include "core/learner.h"
 #include "core/tolerance.h"
 #include "tests/core/synthetic_scene.h"
+#include "tests/support/perturbation.h"
 
 namespace sightline::core {
 namespace {
@@ -476,6 +477,43 @@ TEST(SceneRecognizer, RigidMotionKeepsConfidence) {
     for (auto& o : moved) o.pose = motion * o.pose;
     EXPECT_NEAR(Best(recognizer, moved), Best(recognizer, objects), 1e-12);
   }
+}
+
+// A recording that holds each of three arrangements for a third of its
+// frames, every frame under a marker detector's noise (1 cm, 2 degrees).
+std::vector<Snapshot> Recording(const std::vector<std::vector<ObjectObservation>>& arrangements,
+                                int frames) {
+  std::mt19937 rng(3);
+  std::vector<Snapshot> snapshots;
+  for (int f = 0; f < frames; ++f) {
+    snapshots.push_back({sightline::testing::WithDetectorNoise(
+        arrangements[f * arrangements.size() / frames], 0.01, 2.0, rng)});
+  }
+  return snapshots;
+}
+
+TEST(SceneRecognizer, ALongRecordingOfFewArrangementsCostsWhatAShortOneDoes) {
+  std::vector<std::vector<ObjectObservation>> arrangements = {kLayout, kLayout, kLayout};
+  arrangements[1][3].pose.translation() += Eigen::Vector3d(0.15, 0.0, 0.0);  // the cup moved
+  arrangements[2][1].pose.translation() += Eigen::Vector3d(0.0, 0.1, 0.0);   // the knife moved
+  long long work_short = 0, work_long = 0;
+  for (const auto& [frames, work] : {std::pair{300, &work_short}, std::pair{3000, &work_long}}) {
+    for (TopologyStrategy strategy : {TopologyStrategy::kStar, TopologyStrategy::kComplete}) {
+      const SceneRecognizer recognizer = Learned(strategy, Recording(arrangements, frames));
+      std::mt19937 rng(5);
+      for (const auto& arrangement : arrangements) {
+        const auto instances = recognizer.Recognize(arrangement, {}, *work);
+        ASSERT_FALSE(instances.empty());
+        EXPECT_DOUBLE_EQ(instances.front().confidence, 1.0) << frames << " frames";
+        const auto noisy = sightline::testing::WithDetectorNoise(arrangement, 0.01, 2.0, rng);
+        EXPECT_GT(Best(recognizer, noisy), 0.95) << frames << " frames";
+      }
+    }
+  }
+  // Ten times the frames of the same arrangements: their copies merge
+  // (unmerged, the work would be ten times as much).
+  EXPECT_LT(static_cast<double>(work_long), 2.0 * static_cast<double>(work_short))
+      << work_short << " steps from 300 frames, " << work_long << " from 3000";
 }
 
 }  // namespace

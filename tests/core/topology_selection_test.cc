@@ -454,6 +454,28 @@ TEST(LearnOptimized, SummaryReportsTheSelectionAndSameSeedSameModel) {
   EXPECT_EQ(second.model().topology, first.model().topology);
 }
 
+TEST(LearnOptimized, SelectsOnAtMostMaxSnapshotsAndBuildsFromAll) {
+  LearnOptions options;
+  options.selection.test_set.invalid_target = 30;
+  options.selection.max_snapshots = 7;
+  const LearnResult thinned = Learn("slide", SlidingPair(70), options);
+  ASSERT_TRUE(thinned.ok()) << thinned.error().message;
+  EXPECT_EQ(thinned.summary.snapshot_count, 70);
+  EXPECT_EQ(thinned.summary.selection_snapshot_count, 7);
+  EXPECT_NE(thinned.summary.BriefReport().find("selected on 7 of them"), std::string::npos)
+      << thinned.summary.BriefReport();
+  // Every snapshot's relation is in the model: one per snapshot and member.
+  const Tracks all = MakeTracks(SlidingPair(70));
+  const SceneModel reference = BuildIsmTree("slide", all, std::vector<ObjectSymmetry>(4),
+                                            thinned.model().topology, {});
+  EXPECT_EQ(thinned.summary.stored_relation_poses, reference.StoredRelationCount());
+
+  options.selection.max_snapshots = 0;
+  const LearnResult whole = Learn("slide", SlidingPair(70), options);
+  ASSERT_TRUE(whole.ok());
+  EXPECT_EQ(whole.summary.selection_snapshot_count, 70);
+}
+
 TEST(LearnOptimized, CancellationFailsTheLearning) {
   LearnOptions options;
   options.strategy = TopologyStrategy::kOptimized;
