@@ -131,7 +131,6 @@ class TreeNester {
   std::vector<bool> consumed_;
 };
 
-
 // Anchor candidates of a symmetric reference, most useful first: objects
 // with full orientation, then those seen together with the reference most
 // often, then those farthest from its axis (their direction is most stable).

@@ -466,8 +466,8 @@ TEST(LearnOptimized, SelectsOnAtMostMaxSnapshotsAndBuildsFromAll) {
       << thinned.summary.BriefReport();
   // Every snapshot's relation is in the model: one per snapshot and member.
   const Tracks all = MakeTracks(SlidingPair(70));
-  const SceneModel reference = BuildIsmTree("slide", all, std::vector<ObjectSymmetry>(4),
-                                            thinned.model().topology, {});
+  const SceneModel reference =
+      BuildIsmTree("slide", all, std::vector<ObjectSymmetry>(4), thinned.model().topology, {});
   EXPECT_EQ(thinned.summary.stored_relation_poses, reference.StoredRelationCount());
 
   options.selection.max_snapshots = 0;
