@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
@@ -105,6 +106,29 @@ inline core::LearnResult LearnOrThrow(const Category& category, core::TopologySt
                              ") failed: " + result.error().field + ": " + result.error().message);
   }
   return result;
+}
+
+inline double ThreadCpuUs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e6 + static_cast<double>(t.tv_nsec) * 1e-3;
+}
+
+// Median CPU time of recognizing each of the category's own snapshots (one
+// instance asked for, as a robot asks), after one warm-up pass.
+inline double OwnSnapshotsMedianUs(const Category& category,
+                                   const core::SceneRecognizer& recognizer) {
+  std::vector<double> times;
+  for (int pass = 0; pass < 2; ++pass) {
+    times.clear();
+    for (const core::Snapshot& snapshot : category.snapshots) {
+      const double start = ThreadCpuUs();
+      const std::vector<core::SceneInstance> instances = recognizer.Recognize(snapshot.objects);
+      times.push_back(ThreadCpuUs() - start);
+    }
+  }
+  std::nth_element(times.begin(), times.begin() + static_cast<long>(times.size() / 2), times.end());
+  return times.empty() ? 0.0 : times[times.size() / 2];
 }
 
 inline const std::vector<std::string>& Story1Categories() {

@@ -17,7 +17,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <ctime>
 #include <random>
 #include <string>
 #include <thread>
@@ -63,27 +62,6 @@ std::vector<core::Snapshot> Recording(const Category& category, int frames, cons
   return out;
 }
 
-double ThreadCpuUs() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) * 1e6 + static_cast<double>(t.tv_nsec) * 1e-3;
-}
-
-double OwnSnapshotsMedianUs(const Category& category, const core::SceneModel& model) {
-  const core::SceneRecognizer recognizer(model);
-  std::vector<double> times;
-  for (int pass = 0; pass < 3; ++pass) {
-    times.clear();
-    for (const core::Snapshot& snapshot : category.snapshots) {
-      const double start = ThreadCpuUs();
-      const auto instances = recognizer.Recognize(snapshot.objects);
-      times.push_back(ThreadCpuUs() - start);
-    }
-  }
-  std::nth_element(times.begin(), times.begin() + static_cast<long>(times.size() / 2), times.end());
-  return times[times.size() / 2];
-}
-
 Outcome LearnRecording(const Category& category, int frames, const Settings& s) {
   const std::vector<core::Snapshot> recording = Recording(category, frames, s);
   core::LearnOptions options;
@@ -102,7 +80,7 @@ Outcome LearnRecording(const Category& category, int frames, const Settings& s) 
   outcome.false_negative_rate = learned.summary.false_negative_rate;
   outcome.stored_relation_poses = learned.summary.stored_relation_poses;
   outcome.relations = learned.summary.relation_count;
-  outcome.recognition_us = OwnSnapshotsMedianUs(category, learned.model());
+  outcome.recognition_us = OwnSnapshotsMedianUs(category, core::SceneRecognizer(learned.model()));
   return outcome;
 }
 
@@ -132,11 +110,14 @@ void Row(const Category& category, int frames, const Settings& s, double* baseli
     return;
   }
   if (*baseline_us <= 0) *baseline_us = outcome.recognition_us;
-  std::printf("| %s | %d | %.1f | %s | %.1f | %.1f | %d | %lld | %.1f (%.2f×) | %.0f |\n",
+  char false_positives[16] = "–";  // no invalid configuration drawn
+  if (outcome.false_positive_rate >= 0)
+    std::snprintf(false_positives, sizeof false_positives, "%.1f",
+                  100.0 * outcome.false_positive_rate);
+  std::printf("| %s | %d | %.1f | %s | %s | %.1f | %d | %lld | %.1f (%.2f×) | %.0f |\n",
               category.name.c_str(), frames, outcome.learning_s, outcome.termination,
-              100.0 * outcome.false_positive_rate,
-              100.0 * std::max(0.0, outcome.false_negative_rate), outcome.relations,
-              outcome.stored_relation_poses, outcome.recognition_us,
+              false_positives, 100.0 * std::max(0.0, outcome.false_negative_rate),
+              outcome.relations, outcome.stored_relation_poses, outcome.recognition_us,
               outcome.recognition_us / *baseline_us, usage.ru_maxrss / 1024.0);
 }
 

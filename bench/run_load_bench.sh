@@ -3,20 +3,20 @@
 # names): runs the benchmark of each row in turn and prints its figures
 # under the row's name.
 #
-#   bench/run_load_bench.sh [--build-dir DIR] [--rows "sessions crowds categories http"]
+#   bench/run_load_bench.sh [--build-dir DIR] [--rows "sessions crowds categories learning http"]
 #
 # Builds nothing (DIR defaults to build/rel). Rows:
 #   sessions    run_session_load.sh: 1, 10 and 50 simulated robots searching
 #   crowds      recognition_bench RecognizeCrowd: 100-10 000 objects without ids
 #   categories  run_categories_bench.sh: unfiltered Recognize over 1 000 models
+#   learning    learning_scale_bench: recordings of 500 and 5 000 snapshots
 #   http        run_gateway_bench.sh: the HTTP/JSON gateway against gRPC
-# Learning from 5 000 snapshots has no benchmark yet.
 # Each row takes minutes (sessions learns story_1 with default learning).
 set -euo pipefail
 
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="$repo/build/rel"
-rows="sessions crowds categories http"
+rows="sessions crowds categories learning http"
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --build-dir) build_dir="$2"; shift 2 ;;
@@ -33,6 +33,7 @@ for row in $rows; do
       "$build_dir/bench/recognition_bench" --benchmark_filter='RecognizeCrowd/' \
         --benchmark_report_aggregates_only=true 2>&1 | grep -E '_median|^\|' ;;
     categories) "$repo/bench/run_categories_bench.sh" --build-dir "$build_dir" ;;
+    learning) "$build_dir/bench/learning_scale_bench" --snapshots 500 --snapshots 5000 ;;
     http) "$repo/bench/run_gateway_bench.sh" --build-dir "$build_dir" ;;
     *) echo "run_load_bench: unknown row $row" >&2; exit 2 ;;
   esac

@@ -53,31 +53,12 @@ void PrintRow(const Row& row) {
   std::fflush(stdout);
 }
 
-double ThreadCpuUs() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) * 1e6 + static_cast<double>(t.tv_nsec) * 1e-3;
-}
-
-// Median CPU time of recognizing each of the category's own snapshots
-// with `topology` (one instance asked for, as a robot asks), after one
-// warm-up pass.
+// With `topology`, learned with the default parameters.
 double OwnSnapshotsMedianUs(const Category& category, const core::Tracks& tracks,
                             const std::vector<core::ObjectSymmetry>& symmetry,
                             const core::RelationTopology& topology) {
-  const core::SceneRecognizer recognizer(
-      core::BuildIsmTree(category.name, tracks, symmetry, topology, {}));
-  std::vector<double> times;
-  for (int pass = 0; pass < 2; ++pass) {
-    times.clear();
-    for (const core::Snapshot& snapshot : category.snapshots) {
-      const double start = ThreadCpuUs();
-      const std::vector<core::SceneInstance> instances = recognizer.Recognize(snapshot.objects);
-      times.push_back(ThreadCpuUs() - start);
-    }
-  }
-  std::nth_element(times.begin(), times.begin() + static_cast<long>(times.size() / 2), times.end());
-  return times.empty() ? 0.0 : times[times.size() / 2];
+  return bench::OwnSnapshotsMedianUs(category, core::SceneRecognizer(core::BuildIsmTree(
+                                                   category.name, tracks, symmetry, topology, {})));
 }
 
 struct Settings {
