@@ -100,7 +100,7 @@ std::optional<int> ParseServerOptions(int argc, char** argv, ServerOptions& o) {
       ->check(CLI::Range(1, 256));
   app.add_option("--plan-queue", o.plan_queue,
                  "next-best-view calls that may wait for a planning thread; more are refused "
-                 "with RESOURCE_EXHAUSTED")
+                 "with UNAVAILABLE")
       ->check(CLI::Range(0, 100'000));
   app.add_option("--session-timeout", session_timeout_s,
                  "seconds a search session may stay idle before it expires")
