@@ -38,3 +38,7 @@ target_link_libraries(http_json_bench PRIVATE
 
 add_executable(learning_scale_bench learning_scale_bench.cc)
 target_link_libraries(learning_scale_bench PRIVATE sightline_bench_data CLI11::CLI11 sightline_warnings)
+
+add_executable(learning_bounds_bench learning_bounds_bench.cc)
+target_link_libraries(learning_bounds_bench PRIVATE
+  sightline_core sightline_server CLI11::CLI11 sightline_warnings)

@@ -2,8 +2,10 @@
 # to evaluate topologies and rate views in parallel.
 add_library(sightline_core
   heuristic_trainer.cc
+  interruption.cc
   ism_tree_builder.cc
   learner.cc
+  learning_bounds.cc
   next_best_view/camera_model.cc
   next_best_view/hex_grid.cc
   next_best_view/next_best_view.cc

@@ -78,20 +78,30 @@ int JoinedReference(const Tracks& tracks, int a, int b) {
 
 }  // namespace
 
-RelationTopology HeuristicTopology(const Tracks& tracks, const HeuristicOptions& options) {
+RelationTopology HeuristicTopology(const Tracks& tracks, const HeuristicOptions& options,
+                                   const Interruption& interruption) {
   const int n = static_cast<int>(tracks.objects.size());
   // Each cluster of the agglomeration, seen from outside as its reference object.
   std::vector<int> groups(n);
   std::iota(groups.begin(), groups.end(), 0);
   std::vector<Relation> relations;
-  while (groups.size() > 2) {
+  // A cluster is rated as its reference, one of the objects: each ordered
+  // pair is rated once, whatever the number of rounds.
+  std::vector<std::optional<std::optional<Match>>> rated(static_cast<size_t>(n) * n);
+  auto rate = [&](int first, int second) -> const std::optional<Match>& {
+    auto& rating = rated[static_cast<size_t>(first) * n + second];
+    if (!rating) rating = Rate(tracks, first, second, options);
+    return *rating;
+  };
+  while (groups.size() > 2 && !interruption.Interrupted()) {
     std::optional<Match> best;
     for (int first : groups) {
+      if (interruption.Interrupted()) break;
       // Per first object its nearest admissible partner, as the original does.
       std::optional<Match> nearest;
       for (int second : groups) {
         if (first == second) continue;
-        auto match = Rate(tracks, first, second, options);
+        const std::optional<Match>& match = rate(first, second);
         if (match && (!nearest || match->distance < nearest->distance)) nearest = match;
       }
       if (nearest &&

@@ -6,6 +6,7 @@
 // relations it models are those of its clusters and of the final root star;
 // the tree itself is built from them like any other topology.
 
+#include "core/interruption.h"
 #include "core/relation_topology.h"
 #include "core/tracks.h"
 
@@ -19,7 +20,9 @@ struct HeuristicOptions {
   double min_confidence = 0.7;       // 1 - breaks / common must exceed this
 };
 
-// A spanning tree over all tracks (n - 1 relations).
-RelationTopology HeuristicTopology(const Tracks& tracks, const HeuristicOptions& options = {});
+// A spanning tree over all tracks (n - 1 relations). Once `interruption`
+// is, the clustering stops where it is (check it afterwards).
+RelationTopology HeuristicTopology(const Tracks& tracks, const HeuristicOptions& options = {},
+                                   const Interruption& interruption = {});
 
 }  // namespace sightline::core

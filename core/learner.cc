@@ -2,17 +2,31 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <sstream>
 
 #include "core/ism_tree_builder.h"
+#include "core/learning_bounds.h"
 #include "core/tracks.h"
 
 namespace sightline::core {
 namespace {
 
-LearnResult Fail(LearnSummary summary, std::string field, std::string message) {
+LearnResult Fail(LearnSummary summary, LearnError::Reason reason, std::string field,
+                 std::string message) {
   summary.termination = "failed: " + message;
-  return {LearnError{std::move(field), std::move(message)}, std::move(summary)};
+  return {LearnError{reason, std::move(field), std::move(message)}, std::move(summary)};
+}
+
+LearnResult Cancelled(LearnSummary summary) {
+  summary.termination = "cancelled";
+  return {LearnError{LearnError::Reason::kCancelled, "", "learning was cancelled"},
+          std::move(summary)};
+}
+
+std::string Size(const Tracks& tracks) {
+  return std::to_string(tracks.objects.size()) + " objects in " +
+         std::to_string(tracks.snapshot_count) + " snapshots";
 }
 
 std::string Describe(const ObjectKey& key) {
@@ -76,19 +90,48 @@ LearnResult Learn(const std::string& category, const std::vector<Snapshot>& snap
   summary.snapshot_count = tracks.snapshot_count;
   summary.object_count = static_cast<int>(tracks.objects.size());
   if (tracks.snapshot_count < options.min_snapshots) {
-    return Fail(summary, "snapshots",
+    return Fail(summary, LearnError::Reason::kUnlearnable, "snapshots",
                 "category '" + category + "' has " + std::to_string(tracks.snapshot_count) +
                     " non-empty snapshot(s); at least " + std::to_string(options.min_snapshots) +
                     " are needed to learn how the scene varies");
   }
   if (tracks.objects.size() < 2) {
-    return Fail(summary, "snapshots",
+    return Fail(summary, LearnError::Reason::kUnlearnable, "snapshots",
                 "category '" + category + "' has " + std::to_string(tracks.objects.size()) +
                     " object(s); a scene needs at least 2 to have a relation");
   }
   const int n = static_cast<int>(tracks.objects.size());
 
   const std::vector<ObjectSymmetry> symmetry = TrackSymmetries(tracks, options.symmetries);
+  // The selection's budget bounds every strategy's search for a topology.
+  const double budget_s = options.selection.optimizer.time_budget_s;
+  const Interruption interruption(
+      options.stop, budget_s > 0
+                        ? start + std::chrono::duration_cast<Interruption::Clock::duration>(
+                                      std::chrono::duration<double>(budget_s))
+                        : Interruption::Clock::time_point::max());
+  const bool optimized = options.strategy == TopologyStrategy::kOptimized;
+  const Tracks judged = optimized ? Thinned(tracks, options.selection.max_snapshots) : Tracks{};
+  if (options.max_memory_bytes > 0) {
+    const LearningFootprint footprint = EstimateLearning(tracks, judged, options);
+    if (footprint.bytes > options.max_memory_bytes) {
+      return Fail(summary, LearnError::Reason::kOverLimit, "snapshots",
+                  "learning category '" + category + "' (" + Size(tracks) + ") with the " +
+                      ToString(options.strategy) + " topology would hold about " +
+                      FormatBytes(footprint.bytes) + " in its " + footprint.stage +
+                      ", over the learning memory limit of " +
+                      FormatBytes(options.max_memory_bytes) +
+                      "; learn it with strategy star or heuristic, or from fewer objects or "
+                      "snapshots");
+    }
+  }
+  auto out_of_time = [&](const std::string& stage) {
+    return Fail(summary, LearnError::Reason::kOutOfTime, "time_budget_s",
+                "the time budget of " + std::to_string(static_cast<int>(std::ceil(budget_s))) +
+                    " s ran out in the " + stage + " stage, before a topology was chosen, for '" +
+                    category + "' (" + Size(tracks) +
+                    "); raise time_budget_s, or learn it with strategy star or heuristic");
+  };
 
   RelationTopology topology;
   std::string termination = "converged";
@@ -98,7 +141,7 @@ LearnResult Learn(const std::string& category, const std::vector<Snapshot>& snap
       if (options.star_center) {
         center = tracks.Find(options.star_center->type, options.star_center->id);
         if (center < 0) {
-          return Fail(summary, "star_center",
+          return Fail(summary, LearnError::Reason::kInvalid, "star_center",
                       "object " + Describe(*options.star_center) + " is not in category '" +
                           category + "'");
         }
@@ -117,38 +160,41 @@ LearnResult Learn(const std::string& category, const std::vector<Snapshot>& snap
         const int b = tracks.Find(b_key.type, b_key.id);
         const std::string field = "relations[" + std::to_string(i) + "]";
         if (a < 0)
-          return Fail(summary, field + ".a",
+          return Fail(summary, LearnError::Reason::kInvalid, field + ".a",
                       "object " + Describe(a_key) + " is not in category '" + category + "'");
         if (b < 0)
-          return Fail(summary, field + ".b",
+          return Fail(summary, LearnError::Reason::kInvalid, field + ".b",
                       "object " + Describe(b_key) + " is not in category '" + category + "'");
-        if (a == b) return Fail(summary, field, "relates " + Describe(a_key) + " to itself");
+        if (a == b)
+          return Fail(summary, LearnError::Reason::kInvalid, field,
+                      "relates " + Describe(a_key) + " to itself");
         if (tracks.CoOccurrences(a, b) == 0) {
-          return Fail(summary, field,
+          return Fail(summary, LearnError::Reason::kInvalid, field,
                       Describe(a_key) + " and " + Describe(b_key) + " are never seen together");
         }
         relations.push_back({a, b});
       }
       topology = RelationTopology(n, std::move(relations));
       if (!topology.IsConnected()) {
-        return Fail(summary, "relations",
+        return Fail(summary, LearnError::Reason::kInvalid, "relations",
                     "the relations do not connect all " + std::to_string(n) +
                         " objects of category '" + category + "'");
       }
       break;
     }
     case TopologyStrategy::kHeuristic:
-      topology = HeuristicTopology(tracks, options.heuristic);
+      topology = HeuristicTopology(tracks, options.heuristic, interruption);
+      if (interruption.Stopped()) return Cancelled(summary);
+      if (interruption.Expired()) return out_of_time("heuristic clustering");
       break;
     case TopologyStrategy::kOptimized: {
-      const Tracks judged = Thinned(tracks, options.selection.max_snapshots);
       summary.selection_snapshot_count = judged.snapshot_count;
+      SelectionOptions selection = options.selection;
+      selection.interruption = interruption;
       const SelectionResult selected = SelectTopology(
-          category, judged, symmetry, options.parameters, options.selection, options.observer);
-      if (selected.termination == "cancelled") {
-        summary.termination = "cancelled";
-        return {LearnError{"", "learning was cancelled"}, std::move(summary)};
-      }
+          category, judged, symmetry, options.parameters, selection, options.observer);
+      if (selected.termination == "cancelled") return Cancelled(summary);
+      if (!selected.unfinished_stage.empty()) return out_of_time(selected.unfinished_stage);
       topology = selected.topology;
       termination = selected.termination;
       summary.optimizer = options.selection.optimizer.kind;
@@ -164,6 +210,7 @@ LearnResult Learn(const std::string& category, const std::vector<Snapshot>& snap
     }
   }
 
+  if (options.stop.stop_requested()) return Cancelled(summary);
   SceneModel model = BuildIsmTree(category, tracks, symmetry, topology, options.parameters);
   summary.relation_count = static_cast<int>(topology.relations().size());
   summary.ism_count = static_cast<int>(model.isms.size());

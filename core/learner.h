@@ -2,6 +2,7 @@
 // Learning a scene category model from demonstrations: Options in, Summary out.
 
 #include <optional>
+#include <stop_token>
 #include <string>
 #include <utility>
 #include <variant>
@@ -45,6 +46,12 @@ struct LearnOptions {
   SelectionOptions selection;
   // kOptimized reports its progress here; returning false cancels learning.
   SelectionObserver observer;
+  // Learning stops as soon as this is requested ("cancelled"), in whatever
+  // stage: a cancelled job, a server shutting down.
+  std::stop_token stop = {};
+  // Refused up front when its estimated peak (learning_bounds.h) is
+  // larger; <= 0: no limit.
+  double max_memory_bytes = 0.0;
 };
 
 struct LearnSummary {
@@ -78,6 +85,14 @@ struct LearnSummary {
 };
 
 struct LearnError {
+  enum class Reason {
+    kInvalid,      // the request is wrong: a relation, a centre
+    kUnlearnable,  // the category cannot be learned as it is: too few snapshots or objects
+    kOverLimit,    // it would not fit max_memory_bytes
+    kOutOfTime,    // the time budget ran out before a topology was chosen
+    kCancelled,    // LearnOptions::stop or the observer said so
+  };
+  Reason reason = Reason::kInvalid;
   std::string field;  // the input at fault, e.g. "relations[2].b"
   std::string message;
 };

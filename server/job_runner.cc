@@ -2,6 +2,7 @@
 
 #include <google/protobuf/util/time_util.h>
 #include <grpcpp/support/status.h>
+#include <malloc.h>
 
 #include <condition_variable>
 #include <mutex>
@@ -10,6 +11,7 @@
 #include "convert/proto_conversion.h"
 #include "convert/request_conversion.h"
 #include "core/learner.h"
+#include "core/learning_bounds.h"
 #include "storage/model_rules.h"
 
 namespace sightline::server {
@@ -17,12 +19,24 @@ namespace {
 
 using google::protobuf::util::TimeUtil;
 
-int LearnErrorCode(const std::string& field) {
-  // A category that cannot be learned as it is (too few snapshots or
-  // objects) is a precondition; a bad relation or centre is a bad argument.
-  return field == "snapshots" ? grpc::StatusCode::FAILED_PRECONDITION
-                              : grpc::StatusCode::INVALID_ARGUMENT;
+int LearnErrorCode(core::LearnError::Reason reason) {
+  switch (reason) {
+    case core::LearnError::Reason::kInvalid:
+      return grpc::StatusCode::INVALID_ARGUMENT;
+    case core::LearnError::Reason::kUnlearnable:
+      return grpc::StatusCode::FAILED_PRECONDITION;
+    case core::LearnError::Reason::kOverLimit:
+      return grpc::StatusCode::RESOURCE_EXHAUSTED;
+    case core::LearnError::Reason::kOutOfTime:
+      return grpc::StatusCode::DEADLINE_EXCEEDED;
+    case core::LearnError::Reason::kCancelled:
+      return grpc::StatusCode::CANCELLED;
+  }
+  return grpc::StatusCode::INTERNAL;
 }
+
+// How often a running job asks the store whether it was cancelled elsewhere.
+constexpr std::chrono::seconds kCancelPoll{1};
 
 }  // namespace
 
@@ -38,7 +52,43 @@ void JobRunner::Start() {
 
 void JobRunner::RequestStop() {
   stopping_ = true;
+  {
+    std::lock_guard lock(running_mutex_);
+    for (auto& [id, stop] : running_jobs_) stop.request_stop();
+  }
   Notify();
+}
+
+void JobRunner::Cancelled(const std::string& id) {
+  {
+    std::lock_guard lock(running_mutex_);
+    if (auto it = running_jobs_.find(id); it != running_jobs_.end()) it->second.request_stop();
+  }
+  Notify();
+}
+
+std::optional<std::string> JobRunner::CheckLoading(const v1::Job& job) {
+  if (options_.max_memory_bytes <= 0) return std::nullopt;
+  long long snapshots = 0;
+  long long objects = 0;
+  storage::PageRequest page{.page_size = 1000};
+  do {
+    auto listed = store_.ListDemonstrations(job.namespace_(), job.category(), page);
+    if (!listed.ok()) return std::nullopt;  // loading reports the store's trouble
+    for (const v1::Demonstration& demo : listed->items) {
+      snapshots += demo.snapshot_count();
+      objects = std::max<long long>(objects, demo.object_count());
+    }
+    page.page_token = listed->next_page_token;
+  } while (!page.page_token.empty());
+  // Every snapshot may hold every object of the largest demonstration.
+  const double bytes = core::LoadingBytes(snapshots, objects);
+  if (bytes <= options_.max_memory_bytes) return std::nullopt;
+  return "snapshots: reading the " + std::to_string(snapshots) + " snapshots of '" +
+         job.category() + "' (up to " + std::to_string(objects) +
+         " objects each) would hold about " + core::FormatBytes(bytes) +
+         ", over the learning memory limit of " + core::FormatBytes(options_.max_memory_bytes) +
+         " (" + options_.memory_flag + "); delete some of its demonstrations";
 }
 
 void JobRunner::Stop() {
@@ -112,11 +162,18 @@ void JobRunner::Run(v1::Job job) {
   log_.Info("job.started",
             {{"job", job.id()}, {"namespace", job.namespace_()}, {"category", job.category()}});
   ++running_;
+  // What the job allocated goes back to the system, not only to the heap.
   struct Finished {
     std::atomic<int>& running;
-    ~Finished() { --running; }
+    ~Finished() {
+      --running;
+      malloc_trim(0);
+    }
   } finished{running_};
   if (!Progress(job, "loading", 0.05, "reading demonstrations")) return;
+  if (const auto refusal = CheckLoading(job)) {
+    return Fail(job, grpc::StatusCode::RESOURCE_EXHAUSTED, *refusal);
+  }
   auto demos = store_.LoadCategory(job.namespace_(), job.category());
   if (!demos.ok()) {
     // The store is unreachable: leave the job to be retried after its lease.
@@ -135,13 +192,29 @@ void JobRunner::Run(v1::Job job) {
     for (const auto& snapshot : demo.snapshots()) snapshots.push_back(convert::ToCore(snapshot));
     model.add_demonstration_ids(demo.id());
   }
-  if (!Progress(job, "learning", 0.2,
-                std::to_string(snapshots.size()) + " snapshots from " +
-                    std::to_string(demos->size()) + " demonstration(s)")) {
-    return;
-  }
+  const std::string loaded = std::to_string(snapshots.size()) + " snapshots from " +
+                             std::to_string(demos->size()) + " demonstration(s)";
+  demos->clear();
+  demos->shrink_to_fit();
+  if (!Progress(job, "learning", 0.2, loaded)) return;
   core::LearnOptions options =
       convert::ToLearnOptions(job.request(), std::move(symmetries), options_.selection_threads);
+  options.max_memory_bytes = options_.max_memory_bytes;
+  std::stop_source stop;
+  {
+    std::lock_guard lock(running_mutex_);
+    running_jobs_[job.id()] = stop;
+  }
+  if (stopping_) stop.request_stop();
+  options.stop = stop.get_token();
+  struct Unregister {
+    JobRunner& runner;
+    const std::string& id;
+    ~Unregister() {
+      std::lock_guard lock(runner.running_mutex_);
+      runner.running_jobs_.erase(id);
+    }
+  } unregister{*this, job.id()};
   // Topology selection reports often; the store hears of it at most twice a
   // second. A step that reports nothing (a fixed topology of a large
   // category) may take longer than the lease, so a heartbeat renews it too;
@@ -150,13 +223,26 @@ void JobRunner::Run(v1::Job job) {
   std::mutex job_mutex;
   std::condition_variable learned_cv;
   bool learning = true;
+  // It also stops learning once the job is no longer this worker's: cancelled
+  // on another replica, or taken over.
   std::thread heartbeat([&] {
     std::unique_lock lock(job_mutex);
-    const auto interval = std::chrono::milliseconds(options_.lease) / 3;
-    while (!learned_cv.wait_for(lock, interval, [&] { return !learning; })) {
-      if (auto status = store_.UpdateJob(options_.worker_id, job, options_.lease); !status.ok()) {
-        log_.Warn("job.heartbeat_failed", {{"job", job.id()}, {"error", status.message()}});
+    const auto renew = std::chrono::duration_cast<std::chrono::milliseconds>(options_.lease) / 3;
+    auto renewed = std::chrono::steady_clock::now();
+    const auto tick = std::min<std::chrono::milliseconds>(renew, kCancelPoll);
+    while (!learned_cv.wait_for(lock, tick, [&] { return !learning; })) {
+      storage::Status status;
+      if (std::chrono::steady_clock::now() - renewed >= renew) {
+        status = store_.UpdateJob(options_.worker_id, job, options_.lease);
+        renewed = std::chrono::steady_clock::now();
+      } else if (auto current = store_.GetJob(job.namespace_(), job.id()); !current.ok()) {
+        status = current.status();
+      } else if (current->state() != v1::JOB_STATE_RUNNING) {
+        status = storage::Status(storage::Code::kFailedPrecondition, "job is no longer running");
       }
+      if (status.ok()) continue;
+      log_.Warn("job.heartbeat_failed", {{"job", job.id()}, {"error", status.message()}});
+      if (status.code() != storage::Code::kUnavailable) stop.request_stop();
     }
   });
   auto last_report = std::chrono::steady_clock::now();
@@ -184,15 +270,17 @@ void JobRunner::Run(v1::Job job) {
   }
   learned_cv.notify_one();
   heartbeat.join();
-  if (learned.summary.termination == "cancelled") {
+  if (!learned.ok() && learned.error().reason == core::LearnError::Reason::kCancelled) {
     // Cancelled by a user (the job row says so already) or stopped by
     // shutdown (Stop() puts it back in the queue): nothing to write.
     log_.Info("job.stopped", {{"job", job.id()}, {"stopping", stopping_.load()}});
     return;
   }
   if (!learned.ok()) {
-    return Fail(job, LearnErrorCode(learned.error().field),
-                learned.error().field + ": " + learned.error().message);
+    std::string message = learned.error().field + ": " + learned.error().message;
+    if (learned.error().reason == core::LearnError::Reason::kOverLimit)
+      message += " (" + options_.memory_flag + ")";
+    return Fail(job, LearnErrorCode(learned.error().reason), message);
   }
   if (!Progress(job, "writing", 0.9, learned.summary.BriefReport())) return;
 

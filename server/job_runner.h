@@ -2,13 +2,16 @@
 // Runs learning jobs. Jobs are rows in the store: Learn queues one, and a
 // worker thread of any server process sharing the store claims it under a
 // lease, learns, and writes the model and the job's success in one
-// transaction. On shutdown the worker stops at the next step boundary and
-// puts an unfinished job back in the queue, so it is resumed, never half
-// written.
+// transaction. A cancelled job, and every job on shutdown, stops inside
+// whatever loop learning is in; on shutdown an unfinished job goes back in
+// the queue, so it is resumed, never half written.
 
 #include <atomic>
 #include <condition_variable>
+#include <map>
 #include <mutex>
+#include <optional>
+#include <stop_token>
 #include <string>
 #include <thread>
 #include <vector>
@@ -29,6 +32,10 @@ class JobRunner {
     std::chrono::seconds lease{30};
     std::chrono::milliseconds poll{500};
     core::SymmetryTable symmetries;  // the server's object database
+    // A job whose estimated peak is larger is refused before it loads its
+    // demonstrations or starts a stage (core/learning_bounds.h); <= 0: none.
+    double max_memory_bytes = 0.0;
+    std::string memory_flag;  // named in the refusal
   };
 
   JobRunner(storage::ModelStore& store, ModelCache& cache, Logger& log, Options options);
@@ -44,6 +51,10 @@ class JobRunner {
 
   // A job was queued or changed here; wakes workers and watchers.
   void Notify();
+  // Job `id` was cancelled here: if a worker of this process runs it, its
+  // learning stops now (a job cancelled on another replica is seen within
+  // a second).
+  void Cancelled(const std::string& id);
 
   // Blocks until Notify() or `timeout`; returns the change counter, which
   // callers compare with the value they saw before.
@@ -64,6 +75,8 @@ class JobRunner {
   bool Progress(v1::Job& job, const std::string& stage, double fraction,
                 const std::string& message);
   void Fail(v1::Job& job, int code, const std::string& message);
+  // Why the job's category is too large to load under the limit, if it is.
+  std::optional<std::string> CheckLoading(const v1::Job& job);
 
   storage::ModelStore& store_;
   ModelCache& cache_;
@@ -77,6 +90,8 @@ class JobRunner {
   std::mutex mutex_;
   std::condition_variable changed_;
   std::vector<std::thread> workers_;
+  std::mutex running_mutex_;
+  std::map<std::string, std::stop_source> running_jobs_;  // by job id
 };
 
 }  // namespace sightline::server

@@ -91,7 +91,7 @@ grpc::Status ModelService::CancelJob(grpc::ServerContext* context,
     if (auto s = requests::ValidateId(request->id(), "id", c_.limits); !s.ok()) return s;
     auto job = c_.store.CancelJob(call.caller.space, request->id());
     if (!job.ok()) return requests::ToGrpc(job.status());
-    c_.jobs.Notify();
+    c_.jobs.Cancelled(request->id());
     *response = std::move(*job);
     return grpc::Status::OK;
   });

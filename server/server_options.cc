@@ -86,6 +86,10 @@ std::optional<int> ParseServerOptions(int argc, char** argv, ServerOptions& o) {
   app.add_option("--threads", o.threads, "threads serving RPCs")->check(CLI::Range(1, 1024));
   app.add_option("--learn-workers", o.learn_workers, "threads running learning jobs")
       ->check(CLI::Range(1, 64));
+  app.add_option("--learn-memory-mb", o.learn_memory_mb,
+                 "a learning job whose estimated peak memory is larger is refused before it "
+                 "starts (RESOURCE_EXHAUSTED); 0: no limit")
+      ->check(CLI::Range(0, 16'777'216));
   app.add_option("--selection-threads", o.selection_threads,
                  "threads one topology selection (strategy OPTIMIZED) evaluates with; default: "
                  "all cores")

@@ -30,8 +30,11 @@ struct ServerOptions {
   Logger::Format log_format = Logger::Format::kJson;
   // This process's name in job leases; empty: "<host>-<pid>".
   std::string worker_id;
-  int threads = DefaultThreads(2);            // gRPC polling threads
-  int learn_workers = 1;                      // learning jobs at once
+  int threads = DefaultThreads(2);  // gRPC polling threads
+  int learn_workers = 1;            // learning jobs at once
+  // A learning job's estimated peak memory (core/learning_bounds.h) beyond
+  // which it is refused before it starts; 0: no limit.
+  int learn_memory_mb = 2048;
   int selection_threads = DefaultThreads(1);  // per topology selection
   int nbv_threads = DefaultThreads(1);        // per next-best-view request
   // Next-best-view calls (NextView, NextBestView) planned at once, and how

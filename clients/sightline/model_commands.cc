@@ -123,6 +123,18 @@ void ShowJob(Session& session, const ModelOptions& options) {
   std::cout << (session.options.json ? ToJson(job) : FormatJob(job));
 }
 
+void CancelJob(Session& session, const ModelOptions& options) {
+  auto stub = v1::ModelService::NewStub(session.Channel());
+  grpc::ClientContext context;
+  session.SetDeadline(context);
+  v1::CancelJobRequest request;
+  request.set_id(options.job_id);
+  v1::Job job;
+  if (const auto status = stub->CancelJob(&context, request, &job); !status.ok())
+    throw RpcError(status);
+  std::cout << (session.options.json ? ToJson(job) : FormatJob(job));
+}
+
 void ListModels(Session& session, const ModelOptions& options) {
   auto stub = v1::ModelService::NewStub(session.Channel());
   v1::ListModelsResponse all;
@@ -205,9 +217,24 @@ void AddModelCommands(CLI::App& app, Session& session) {
   AddLearnArguments(*learn, options->learn);
   learn->add_flag("--no-wait", options->no_wait, "print the started job and return at once");
 
-  AddCommand(app, session, "job", "Show a learning job", options, ShowJob)
-      ->add_option("ID", options->job_id, "job id (job-…)")
-      ->required();
+  // `job ID` shows one, `job cancel ID` cancels one.
+  auto* job =
+      app.add_subcommand("job", "Show a learning job (job ID), or cancel one (job cancel ID)");
+  job->add_option("ID", options->job_id, "job id (job-…)");
+  auto* cancel = job->add_subcommand(
+      "cancel",
+      "Cancel a queued or running learning job: it stops within a second, writing nothing");
+  cancel->add_option("ID", options->job_id, "job id (job-…)")->required();
+  cancel->callback([&session, options] {
+    session.command = "job cancel";
+    session.action = [&session, options] { CancelJob(session, *options); };
+  });
+  job->callback([&session, options, cancel] {
+    if (cancel->parsed()) return;
+    if (options->job_id.empty()) throw CLI::RequiredError("ID");
+    session.command = "job";
+    session.action = [&session, options] { ShowJob(session, *options); };
+  });
 
   AddCommand(app, session, "models",
              "List the newest version of every model, or all versions of NAME", options, ListModels)

@@ -1,6 +1,8 @@
 #include "core/topology_selection/pair_recognizers.h"
 
 #include <algorithm>
+#include <string_view>
+#include <unordered_map>
 
 #include "core/ism_tree_builder.h"
 #include "core/parallel_for.h"
@@ -18,14 +20,11 @@ Tracks PairTracks(const Tracks& tracks, int a, int b) {
   return pair;
 }
 
-bool Is(const ObjectObservation& object, const Tracks::Key& key) {
-  return object.type == key.type && object.id == key.id;
-}
-
 }  // namespace
 
 PairRecognizers::PairRecognizers(const Tracks& tracks, const std::vector<ObjectSymmetry>& symmetry,
-                                 const RecognitionParameters& parameters, int threads)
+                                 const RecognitionParameters& parameters, int threads,
+                                 const Interruption& interruption)
     : objects_(tracks.objects) {
   const int n = static_cast<int>(tracks.objects.size());
   for (int a = 0; a < n; ++a) {
@@ -35,6 +34,7 @@ PairRecognizers::PairRecognizers(const Tracks& tracks, const std::vector<ObjectS
   }
   recognizers_.resize(pairs_.size());
   ParallelFor(static_cast<int>(pairs_.size()), threads, [&](int p) {
+    if (interruption.Interrupted()) return;
     const auto [a, b] = pairs_[p];
     recognizers_[p] = std::make_unique<SceneRecognizer>(
         BuildIsmTree("pair", PairTracks(tracks, a, b), {symmetry[a], symmetry[b]},
@@ -43,30 +43,42 @@ PairRecognizers::PairRecognizers(const Tracks& tracks, const std::vector<ObjectS
   });
 }
 
+std::vector<int> PairRecognizers::Slots(const std::vector<ObjectObservation>& objects) const {
+  std::vector<int> slots(objects_.size(), -1);
+  std::unordered_map<std::string_view, std::vector<int>> tracks_of_type;
+  for (size_t j = 0; j < objects_.size(); ++j)
+    tracks_of_type[objects_[j].type].push_back(static_cast<int>(j));
+  for (size_t i = 0; i < objects.size(); ++i) {
+    const auto it = tracks_of_type.find(objects[i].type);
+    if (it == tracks_of_type.end()) continue;
+    for (int j : it->second) {
+      if (objects_[j].id == objects[i].id && slots[j] < 0) slots[j] = static_cast<int>(i);
+    }
+  }
+  return slots;
+}
+
 bool PairRecognizers::Rejects(int p, const std::vector<ObjectObservation>& objects,
-                              double threshold, long long& work) const {
-  const Tracks::Key& a = objects_[pairs_[p].a];
-  const Tracks::Key& b = objects_[pairs_[p].b];
+                              const std::vector<int>& slots, double threshold,
+                              long long& work) const {
   std::vector<ObjectObservation> both;
-  for (const ObjectObservation& object : objects) {
-    if (Is(object, a) || Is(object, b)) both.push_back(object);
+  for (int track : {pairs_[p].a, pairs_[p].b}) {
+    if (slots[track] >= 0) both.push_back(objects[slots[track]]);
   }
   return !Accepts(*recognizers_[p], both, threshold, work);
 }
 
-bool PairRecognizers::AcceptsAll(const std::vector<ObjectObservation>& objects,
-                                 double threshold) const {
+bool PairRecognizers::AcceptsAll(const std::vector<ObjectObservation>& objects, double threshold,
+                                 const Interruption& interruption) const {
   const int n = static_cast<int>(objects_.size());
-  for (const Tracks::Key& key : objects_) {
-    if (std::none_of(objects.begin(), objects.end(),
-                     [&](const ObjectObservation& object) { return Is(object, key); }))
-      return false;
-  }
+  const std::vector<int> slots = Slots(objects);
+  if (std::find(slots.begin(), slots.end(), -1) != slots.end()) return false;
   // All objects are present: every pair must have been seen together.
   if (pairs_.size() != static_cast<size_t>(n) * (n - 1) / 2) return false;
   long long work = 0;
   for (size_t p = 0; p < pairs_.size(); ++p) {
-    if (Rejects(static_cast<int>(p), objects, threshold, work)) return false;
+    if (interruption.Interrupted()) return false;
+    if (Rejects(static_cast<int>(p), objects, slots, threshold, work)) return false;
   }
   return true;
 }

@@ -15,35 +15,37 @@ int Count(const std::vector<uint64_t>& bits) {
 
 }  // namespace
 
-RelationRejections::RelationRejections(const Tracks& tracks,
-                                       const std::vector<ObjectSymmetry>& symmetry,
-                                       const RecognitionParameters& parameters,
-                                       const TestSet& test_set, double confidence_threshold,
-                                       int threads)
-    : RelationRejections(PairRecognizers(tracks, symmetry, parameters, threads), test_set,
-                         confidence_threshold, threads) {}
-
 RelationRejections::RelationRejections(const PairRecognizers& pairs, const TestSet& test_set,
-                                       double confidence_threshold, int threads)
+                                       double confidence_threshold, int threads,
+                                       const Interruption& interruption)
     : object_count_(pairs.object_count()),
       invalid_count_(static_cast<int>(test_set.invalid.size())),
       valid_count_(static_cast<int>(test_set.valid.size())) {
   const int n = object_count_;
   invalid_.assign(n * n, Bits((invalid_count_ + 63) / 64, 0));
   valid_.assign(n * n, Bits((valid_count_ + 63) / 64, 0));
-  auto rejections = [&](int p, const std::vector<TestConfiguration>& configurations) {
+  auto slots_of = [&](const std::vector<TestConfiguration>& configurations) {
+    std::vector<std::vector<int>> slots;
+    for (const TestConfiguration& c : configurations) slots.push_back(pairs.Slots(c.objects));
+    return slots;
+  };
+  const std::vector<std::vector<int>> invalid_slots = slots_of(test_set.invalid);
+  const std::vector<std::vector<int>> valid_slots = slots_of(test_set.valid);
+  auto rejections = [&](int p, const std::vector<TestConfiguration>& configurations,
+                        const std::vector<std::vector<int>>& slots) {
     Bits bits((configurations.size() + 63) / 64, 0);
     long long work = 0;
-    for (size_t c = 0; c < configurations.size(); ++c) {
-      if (pairs.Rejects(p, configurations[c].objects, confidence_threshold, work))
+    for (size_t c = 0; c < configurations.size() && !interruption.Interrupted(); ++c) {
+      if (pairs.Rejects(p, configurations[c].objects, slots[c], confidence_threshold, work))
         bits[c / 64] |= uint64_t{1} << (c % 64);
     }
     return bits;
   };
   ParallelFor(static_cast<int>(pairs.pairs().size()), threads, [&](int p) {
+    if (interruption.Interrupted()) return;
     const auto [a, b] = pairs.pairs()[p];
-    invalid_[a * n + b] = rejections(p, test_set.invalid);
-    valid_[a * n + b] = rejections(p, test_set.valid);
+    invalid_[a * n + b] = rejections(p, test_set.invalid, invalid_slots);
+    valid_[a * n + b] = rejections(p, test_set.valid, valid_slots);
   });
 }
 

@@ -20,12 +20,11 @@ namespace sightline::core {
 
 class RelationRejections {
  public:
-  // Pairs never seen together reject nothing.
-  RelationRejections(const Tracks& tracks, const std::vector<ObjectSymmetry>& symmetry,
-                     const RecognitionParameters& parameters, const TestSet& test_set,
-                     double confidence_threshold, int threads);
+  // Pairs never seen together reject nothing. Incomplete once
+  // `interruption` is (check it afterwards).
   RelationRejections(const PairRecognizers& pairs, const TestSet& test_set,
-                     double confidence_threshold, int threads);
+                     double confidence_threshold, int threads,
+                     const Interruption& interruption = {});
 
   int FalsePositives(const RelationTopology& topology) const;  // invalid ones none rejects
   int FalseNegatives(const RelationTopology& topology) const;  // valid ones one rejects

@@ -42,6 +42,16 @@ TopologyEvaluator::TopologyEvaluator(std::string category, const Tracks& tracks,
                                      std::vector<ObjectSymmetry> symmetry,
                                      RecognitionParameters parameters, TestSet test_set,
                                      EvaluatorOptions options)
+    : TopologyEvaluator(
+          std::move(category), tracks, symmetry, parameters, std::move(test_set), options,
+          options.work_sample > 0
+              ? PairRecognizers(tracks, symmetry, parameters, options.threads, options.interruption)
+              : PairRecognizers(Tracks{}, {}, parameters, 1)) {}
+
+TopologyEvaluator::TopologyEvaluator(std::string category, const Tracks& tracks,
+                                     std::vector<ObjectSymmetry> symmetry,
+                                     RecognitionParameters parameters, TestSet test_set,
+                                     EvaluatorOptions options, const PairRecognizers& pairs)
     : category_(std::move(category)),
       tracks_(tracks),
       symmetry_(std::move(symmetry)),
@@ -49,8 +59,8 @@ TopologyEvaluator::TopologyEvaluator(std::string category, const Tracks& tracks,
       test_set_(std::move(test_set)),
       options_(options) {
   if (options_.work_sample > 0) {
-    rejections_.emplace(tracks_, symmetry_, parameters_, test_set_, options_.confidence_threshold,
-                        options_.threads);
+    rejections_.emplace(pairs, test_set_, options_.confidence_threshold, options_.threads,
+                        options_.interruption);
     scattered_ = ScatteredConfigurations(test_set_, options_.scattered_sample, /*seed=*/1);
   }
 }
@@ -77,6 +87,7 @@ TopologyEvaluation TopologyEvaluator::Evaluate(const RelationTopology& topology,
   TopologyEvaluation evaluation =
       rejections_ ? Predict(topology, /*check_height=*/true, false_positive_limit)
                   : Measure(topology, test_set_, /*check_height=*/true, false_positive_limit);
+  if (options_.interruption.Interrupted()) return evaluation;  // maybe cut short: not kept
   std::lock_guard lock(mutex_);
   return memo_.insert_or_assign(topology.relations(), std::move(evaluation)).first->second;
 }
@@ -126,11 +137,17 @@ TopologyEvaluation TopologyEvaluator::Predict(const RelationTopology& topology, 
   const SceneRecognizer recognizer(std::move(model), /*judging=*/true);
   std::vector<Outcome> outcomes(sample.size());
   ParallelFor(static_cast<int>(sample.size()), options_.threads, [&](int i) {
+    if (options_.interruption.Interrupted()) return;
     const double start = ThreadCpuMicroseconds();
     outcomes[i].accepted =
         Accepts(recognizer, sample[i]->objects, options_.confidence_threshold, outcomes[i].work);
     outcomes[i].us = ThreadCpuMicroseconds() - start;
   });
+  if (options_.interruption.Interrupted()) {
+    evaluation.abandoned = true;
+    evaluation.false_positives = false_positive_limit;
+    return evaluation;
+  }
   double work = 0.0;
   double us = 0.0;
   for (const Outcome& outcome : outcomes) {
@@ -165,6 +182,10 @@ TopologyEvaluation TopologyEvaluator::Measure(const RelationTopology& topology,
   std::atomic<bool> abandoned{false};
   ParallelFor(static_cast<int>(configurations.size()), options_.threads, [&](int i) {
     if (abandoned.load(std::memory_order_relaxed)) return;
+    if (options_.interruption.Interrupted()) {
+      abandoned = true;
+      return;
+    }
     Outcome& outcome = outcomes[i];
     const double start = ThreadCpuMicroseconds();
     outcome.accepted = Accepts(recognizer, configurations[i]->objects,

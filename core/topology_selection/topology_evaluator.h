@@ -11,8 +11,10 @@
 #include <string>
 #include <vector>
 
+#include "core/interruption.h"
 #include "core/relation_topology.h"
 #include "core/scene_model.h"
+#include "core/topology_selection/pair_recognizers.h"
 #include "core/topology_selection/relation_rejections.h"
 #include "core/topology_selection/test_set.h"
 #include "core/tracks.h"
@@ -52,6 +54,10 @@ struct EvaluatorOptions {
   // the scene (ScatteredConfigurations), for what the model costs on other
   // scenes' queries. Only with work_sample > 0.
   int scattered_sample = 16;
+  // Once interrupted, evaluations recognize nothing more and come back
+  // abandoned, and the rejections stay incomplete: the caller checks it
+  // and discards them.
+  Interruption interruption = {};  // "= {}" keeps GCC quiet on designated initializers
 };
 
 class TopologyEvaluator {
@@ -59,6 +65,11 @@ class TopologyEvaluator {
   TopologyEvaluator(std::string category, const Tracks& tracks,
                     std::vector<ObjectSymmetry> symmetry, RecognitionParameters parameters,
                     TestSet test_set, EvaluatorOptions options);
+  // The same, with the rejections counted by `pairs` (of the same tracks),
+  // which the caller has built already.
+  TopologyEvaluator(std::string category, const Tracks& tracks,
+                    std::vector<ObjectSymmetry> symmetry, RecognitionParameters parameters,
+                    TestSet test_set, EvaluatorOptions options, const PairRecognizers& pairs);
 
   // False positives and cost of `topology`; memoized. Thread-safe. With a
   // limit, recognition stops as soon as that many false positives are

@@ -82,48 +82,59 @@ SelectionResult SelectTopology(const std::string& category, const Tracks& tracks
   const int threads = options.evaluator.threads;
   SelectionResult result;
   SelectionProgress progress;
+  const Interruption& interruption = options.interruption;
   bool cancelled = false;
   auto report = [&](const std::string& stage, double fraction) {
     progress.stage = stage;
     progress.fraction = fraction;
-    if (observer && !observer(progress)) cancelled = true;
-    return !cancelled;
+    if ((observer && !observer(progress)) || interruption.Stopped()) cancelled = true;
+    return !cancelled && !interruption.Expired();
   };
-  auto cancel = [&] {
-    result.termination = "cancelled";
+  // Before a topology is chosen there is nothing to return.
+  auto stop = [&](const std::string& stage) {
+    if (cancelled || interruption.Stopped()) {
+      result.termination = "cancelled";
+    } else {
+      result.termination = "time budget";
+      result.unfinished_stage = stage;
+    }
     return result;
   };
 
-  if (!report("test set", 0.0)) return cancel();
+  if (!report("test set", 0.0)) return stop("test set");
   // Labelled as the complete topology would, pair by pair: its own tree
   // costs more with every object.
-  const PairRecognizers pairs(tracks, symmetry, parameters, threads);
+  const PairRecognizers pairs(tracks, symmetry, parameters, threads, interruption);
+  if (!report("test set", 0.0)) return stop("test set");
   const double threshold = options.evaluator.confidence_threshold;
   const Labeller complete = [&](const std::vector<ObjectObservation>& objects) {
-    return pairs.AcceptsAll(objects, threshold);
+    return pairs.AcceptsAll(objects, threshold, interruption);
   };
   TestSetOptions search_set = options.test_set;
   search_set.seed = options.seed;
   search_set.confidence_threshold = threshold;
+  EvaluatorOptions evaluator_options = options.evaluator;
+  evaluator_options.interruption = interruption;
   TopologyEvaluator evaluator(
       category, tracks, symmetry, parameters,
       GenerateTestSet(tracks, complete, search_set, threads,
                       [&](double f) { return report("test set", 0.15 * std::min(1.0, f)); }),
-      options.evaluator);
-  if (cancelled) return cancel();
+      evaluator_options, pairs);
+  if (!report("test set", 0.15)) return stop("test set");
   // Validation draws a set as large again; the search leaves it that time.
   const double test_set_s = clock.Elapsed();
   result.search_valid = static_cast<int>(evaluator.test_set().valid.size());
   result.search_invalid = static_cast<int>(evaluator.test_set().invalid.size());
 
-  if (!report("bounds", 0.15)) return cancel();
+  if (!report("bounds", 0.15)) return stop("bounds");
   std::vector<TopologyEvaluation> stars;
   for (int i = 0; i < n; ++i) {
     stars.push_back(evaluator.Evaluate(RelationTopology::Star(n, i)));
-    if (!report("bounds", 0.15 + 0.15 * (i + 1) / (n + 1))) return cancel();
+    if (!report("bounds", 0.15 + 0.15 * (i + 1) / (n + 1))) return stop("bounds");
   }
   const TopologyCost cost(stars, evaluator.EvaluateUnbounded(RelationTopology::Complete(n)),
                           options.weights);
+  if (!report("bounds", 0.3)) return stop("bounds");
   EvaluatorObjective objective(evaluator, cost);
 
   const RelationUniverse universe = CoOccurringPairs(tracks);
@@ -142,7 +153,7 @@ SelectionResult SelectTopology(const std::string& category, const Tracks& tracks
     // one evaluation; where groups of objects move together it is already
     // near the optimum (synthetic scenes: no false positive with n - 1
     // relations), which the search would otherwise climb to for minutes.
-    const RelationTopology heuristic = HeuristicTopology(tracks);
+    const RelationTopology heuristic = HeuristicTopology(tracks, {}, interruption);
     const bool in_universe = std::all_of(
         heuristic.relations().begin(), heuristic.relations().end(), [&](const Relation& r) {
           return std::find(universe.relations.begin(), universe.relations.end(), r) !=
@@ -162,11 +173,13 @@ SelectionResult SelectTopology(const std::string& category, const Tracks& tracks
     double previous = kInfinity;
     std::optional<RelationRejections> own;
     if (!evaluator.rejections()) {
-      own.emplace(tracks, symmetry, parameters, evaluator.test_set(),
-                  options.evaluator.confidence_threshold, threads);
+      own.emplace(pairs, evaluator.test_set(), options.evaluator.confidence_threshold, threads,
+                  interruption);
     }
     const RelationRejections& rejections = own ? *own : *evaluator.rejections();
     for (const ConstructiveStep& step : ConstructiveSequence(rejections, universe)) {
+      // Past the deadline the cheapest start so far is searched from.
+      if (!report("bounds", 0.3)) break;
       const double c = objective.Cost(step.topology, start_cost).value_or(kInfinity);
       if (c < start_cost) {
         start = step.topology;
@@ -212,24 +225,33 @@ SelectionResult SelectTopology(const std::string& category, const Tracks& tracks
     }
     return report("search", 0.3 + 0.6 * budget_fraction(step));
   };
+  if (cancelled || interruption.Stopped()) return stop("bounds");
+  if (interruption.Expired() && !objective.best()) return stop("bounds");
   result.search = Optimize(objective, universe, start, search, on_step);
   result.search_s = clock.Elapsed() - before_search;
-  if (cancelled) return cancel();
+  if (cancelled || interruption.Stopped()) return stop("search");
 
   result.topology = objective.best() ? objective.best()->topology : start;
   result.cost = objective.best_cost();
   result.on_search_set = evaluator.Evaluate(result.topology);
-  result.termination = result.search.termination;
+  result.termination = interruption.Expired() ? "time budget" : result.search.termination;
 
-  if (!report("validation", 0.9)) return cancel();
+  // Past the deadline the choice stands, unmeasured on a fresh set.
+  if (!report("validation", 0.9)) return cancelled ? stop("validation") : result;
   TestSetOptions fresh_set = search_set;
   fresh_set.seed = options.seed + 1;
   const TestSet fresh = GenerateTestSet(tracks, complete, fresh_set, threads, [&](double f) {
     return report("validation", 0.9 + 0.09 * std::min(1.0, f));
   });
-  if (cancelled) return cancel();
-  result.on_fresh_set = evaluator.EvaluateOn(result.topology, fresh);
-  if (!report("validation", 1.0)) return cancel();
+  if (cancelled) return stop("validation");
+  if (interruption.Expired()) {
+    result.termination = "time budget";
+    return result;
+  }
+  const TopologyEvaluation measured = evaluator.EvaluateOn(result.topology, fresh);
+  if (cancelled || interruption.Stopped()) return stop("validation");
+  if (!interruption.Expired()) result.on_fresh_set = measured;
+  if (!report("validation", 1.0) && cancelled) return stop("validation");
   return result;
 }
 

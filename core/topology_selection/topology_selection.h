@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/interruption.h"
 #include "core/relation_topology.h"
 #include "core/scene_model.h"
 #include "core/topology_selection/optimizer.h"
@@ -48,6 +49,10 @@ struct SelectionOptions {
   // arrangement for many frames, and the selection's cost and memory grow
   // with every frame it judges. <= 0: all.
   int max_snapshots = 500;
+  // Asked in every loop of every stage: a stop ends the selection
+  // ("cancelled"); a passed deadline ends the search with the best so far,
+  // validation unmeasured, and before the search leaves no topology.
+  Interruption interruption = {};  // "= {}" keeps GCC quiet on designated initializers
 };
 
 struct SelectionProgress {
@@ -72,7 +77,10 @@ struct SelectionResult {
   int search_valid = 0;
   int search_invalid = 0;
   double search_s = 0.0;    // wall time of the search stage alone
-  std::string termination;  // the search's, or "cancelled"
+  std::string termination;  // the search's, "cancelled", or "time budget"
+  // The stage the deadline ended before a topology was chosen; empty
+  // otherwise. `topology` is then unset.
+  std::string unfinished_stage;
 };
 
 SelectionResult SelectTopology(const std::string& category, const Tracks& tracks,

@@ -2,6 +2,7 @@
 # formats/ and convert/, as the server does.
 add_executable(core_tests
   demonstrated_places_test.cc
+  learning_bounds_test.cc
   direct_search_test.cc
   next_best_view_test.cc
   parallel_for_test.cc

@@ -201,7 +201,7 @@ TEST(TopologySelectionOnRealData, RelationsRejectAloneWhatTheirTreesRejectWithSy
       SceneRecognizer(BuildIsmTree("b", tracks, symmetry, RelationTopology::Complete(n), {})), {},
       2);
   ASSERT_GE(set.invalid.size(), 50u);
-  const RelationRejections rejections(tracks, symmetry, {}, set, 0.99, 2);
+  const RelationRejections rejections(PairRecognizers(tracks, symmetry, {}, 2), set, 0.99, 2);
   const TopologyEvaluator recognizing("b", tracks, symmetry, {}, set,
                                       {.max_tree_height = 3, .threads = 2, .work_sample = 0});
   const auto steps = ConstructiveSequence(rejections, CoOccurringPairs(tracks));

@@ -53,6 +53,7 @@ add_executable(integration_tests
   bad_input_test.cc
   fleet_test.cc
   hostile_client_test.cc
+  learning_bounds_test.cc
   http_api_test.cc
   model_lifecycle_test.cc
   topology_selection_test.cc

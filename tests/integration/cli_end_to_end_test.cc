@@ -730,8 +730,8 @@ TEST_F(CliEndToEnd, LearnOfAJobCancelledWhileItRunsExitsSix) {
       ReadFileText(err).find("sightline: learn: CANCELLED: job " + cancel.id() + " cancelled"),
       std::string::npos)
       << ReadFileText(err);
-  // The worker's run ends without writing a model, and the job stays cancelled.
-  EXPECT_TRUE(server().WaitForLog({"\"event\":\"job.abandoned\"", cancel.id()}, kJobTimeout))
+  // The worker's learning stops without writing a model, and the job stays cancelled.
+  EXPECT_TRUE(server().WaitForLog({"\"event\":\"job.stopped\"", cancel.id()}, kJobTimeout))
       << server().LogText();
   EXPECT_EQ(GetJob(cancel.id()).state(), v1::JOB_STATE_CANCELLED);
   EXPECT_EQ(Cli({"model", "slow_category"}).code(), 3);

@@ -19,13 +19,7 @@
 #include <vector>
 
 #include "tests/integration/integration_fixture.h"
-
-// gcc says __SANITIZE_ADDRESS__; clang 14 only __has_feature.
-#if defined(__has_feature)
-#define SIGHTLINE_HAS_ASAN __has_feature(address_sanitizer)
-#else
-#define SIGHTLINE_HAS_ASAN 0
-#endif
+#include "tests/support/sanitizers.h"
 
 namespace sightline::integration {
 namespace {
@@ -174,16 +168,11 @@ class Soak : public ServerTest {
 
 TEST_F(Soak, MixedTrafficFromTwoThreadsAnswersEveryCallAndKeepsMemoryFlat) {
   const auto duration = SoakDuration();
-#if defined(__SANITIZE_ADDRESS__) || SIGHTLINE_HAS_ASAN
-  // ASan holds freed memory in quarantine and keeps its own heap, so the
-  // figures say nothing here; the traffic still runs, briefly, for the
-  // sanitizers to watch.
-  const auto run_for = std::min(duration, std::chrono::seconds(20));
-  const bool check_memory = false;
-#else
-  const auto run_for = duration;
-  const bool check_memory = true;
-#endif
+  // Under ASan the memory figures say nothing; the traffic still runs,
+  // briefly, for the sanitizers to watch.
+  const auto run_for =
+      testing::kUnderAsan ? std::min(duration, std::chrono::seconds(20)) : duration;
+  const bool check_memory = !testing::kUnderAsan;
   std::mutex mutex;
   std::vector<std::string> failures;
   std::atomic<long> calls{0};

@@ -265,11 +265,12 @@ TEST_F(TopologySelection, ServerKilledMidSearchServesThePreviousModelAndResumesT
   ASSERT_EQ(LearnAndWait("groups", v1::TOPOLOGY_STRATEGY_STAR).state(), v1::JOB_STATE_SUCCEEDED);
   v1::LearnRequest request;
   request.set_category("groups");
-  request.set_time_budget_s(4);
+  // Long enough for the sanitizers to finish the stages before the search,
+  // which the budget does not let a job skip.
+  request.set_time_budget_s(15);
   request.set_max_evaluations(100000);
   const v1::Job job = Start(request);
-  // Any step of the selection will do; under the sanitizers drawing the test
-  // set alone can use up the short budget.
+  // Any step of the selection will do.
   WaitUntilIn(job.id(), {"test set", "bounds", "search"});
   EXPECT_EQ(RecognizedVersion(scene), 1);
   EXPECT_EQ(server().Kill().signal, SIGKILL);

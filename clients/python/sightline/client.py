@@ -201,6 +201,12 @@ class Client:
         return conversion.to_job(self._c.call(self._c.models.GetJob,
                                               model_pb2.GetJobRequest(id=id)))
 
+    def cancel(self, job: Union[Job, str]) -> Job:
+        """Cancels a queued or running learning job: it stops within a second, writing nothing."""
+        id = job if isinstance(job, str) else job.id
+        return conversion.to_job(self._c.call(self._c.models.CancelJob,
+                                              model_pb2.CancelJobRequest(id=id)))
+
     def wait(self, job: Union[Job, str],
              on_progress: Optional[Callable[[Job], None]] = None) -> Model:
         """Follows a learning job to its end and returns the model it wrote."""

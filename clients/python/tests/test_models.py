@@ -1,4 +1,4 @@
-"""learn (waiting with progress, or not), job, wait, models, model, delete_model."""
+"""learn (waiting with progress, or not), job, cancel, wait, models, model, delete_model."""
 
 from __future__ import annotations
 
@@ -56,6 +56,17 @@ def test_learn_without_waiting_returns_the_job(uploaded: sightline.Client):
     assert {frozenset((str(a), str(b))) for a, b in model.topology} == {
         frozenset(("Plate#1", other)) for other in
         ("Cup#1", "Knife#1", "Fork#1", "Spoon#1", "Placemat#1")}
+
+
+def test_cancel_ends_a_job_and_the_next_one_runs(uploaded: sightline.Client):
+    job = uploaded.learn("coffee_corner", time_budget=600, max_evaluations=100000, wait=False)
+    cancelled = uploaded.cancel(job)
+    assert cancelled.id == job.id and cancelled.state == "cancelled"
+    with pytest.raises(sightline.JobFailed) as failed:
+        uploaded.wait(job.id)
+    assert failed.value.job.state == "cancelled"
+    assert uploaded.job(job.id).state == "cancelled"
+    assert uploaded.learn("coffee_corner", topology="star").summary.strategy == "star"
 
 
 def test_models_model_and_delete_model(uploaded: sightline.Client):
