@@ -67,6 +67,10 @@ int UseCurrentIdentity(SSL* ssl, void* arg) {
   return 1;
 }
 
+constexpr const char* kTls12Suites =
+    "ECDHE-ECDSA-AES128-GCM-SHA256:ECDHE-ECDSA-AES256-GCM-SHA384:"
+    "ECDHE-RSA-AES128-GCM-SHA256:ECDHE-RSA-AES256-GCM-SHA384";
+
 }  // namespace
 
 std::function<bool(SSL_CTX&)> HttpsContextSetup(ServerTls& tls) {
@@ -78,7 +82,10 @@ std::function<bool(SSL_CTX&)> HttpsContextSetup(ServerTls& tls) {
   const bool mtls = tls.requires_client_cert();
   return [shared, mtls](SSL_CTX& context) {
     SSL_CTX_set_min_proto_version(&context, TLS1_2_VERSION);
-    SSL_CTX_set_options(&context, SSL_OP_NO_COMPRESSION);
+    // On TLS 1.2 the suites the gRPC port accepts: forward-secret AEAD only
+    // (every TLS 1.3 suite is).
+    if (SSL_CTX_set_cipher_list(&context, kTls12Suites) != 1) return false;
+    SSL_CTX_set_options(&context, SSL_OP_NO_COMPRESSION | SSL_OP_CIPHER_SERVER_PREFERENCE);
     SSL_CTX_set_cert_cb(&context, UseCurrentIdentity, shared.get());
     if (mtls) {
       SSL_CTX_set_verify(&context, SSL_VERIFY_PEER | SSL_VERIFY_FAIL_IF_NO_PEER_CERT, nullptr);

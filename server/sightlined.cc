@@ -15,6 +15,7 @@
 #include "formats/demonstration_file.h"
 #include "server/environment_cache.h"
 #include "server/http_gateway.h"
+#include "server/http_listener.h"
 #include "server/https_identity.h"
 #include "server/job_runner.h"
 #include "server/metered_model_store.h"
@@ -247,6 +248,10 @@ Sightlined::StartError Sightlined::Start() {
   // gRPC binds with SO_REUSEPORT by default: a second server on a taken port
   // would start and silently share its traffic instead of failing.
   builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
+  // A connection that has not finished its TLS handshake and sent its
+  // HTTP/2 preface and SETTINGS by then is closed, as on the HTTPS port.
+  builder.AddChannelArgument(GRPC_ARG_SERVER_HANDSHAKE_TIMEOUT_MS,
+                             static_cast<int>(HttpListener::Options{}.handshake_timeout.count()));
   builder.SetMaxReceiveMessageSize(o.max_message_mb * 1024 * 1024);
   // gRPC checks that limit before it inflates a compressed message, not
   // while: a 1 MB gzip body became 1 GB. Compressed requests are refused

@@ -252,6 +252,69 @@ TEST_F(Tls, HttpsPortHasTheSameCertificateClientCheckAndReload) {
   EXPECT_TRUE(Check(server->address(), Trusting(ca2_, &client1_)).ok());
 }
 
+// TLS 1.2 without forward secrecy or with CBC and SHA-1 is refused on both
+// ports; the AEAD suites with ECDHE are what either negotiates.
+TEST_F(Tls, BothPortsRefuseTls12SuitesWithoutForwardSecrecyOrAead) {
+  std::vector<std::string> args = TlsArgs();
+  args.insert(args.end(), {"--http-listen", "127.0.0.1:0"});
+  auto server = StartServer(args);
+  ASSERT_GT(server->http_port(), 0) << server->LogText();
+  auto handshake = [&](int port, const std::string& cipher) {
+    return RunProgram({"/usr/bin/env", "openssl", "s_client", "-connect",
+                       "127.0.0.1:" + std::to_string(port), "-tls1_2", "-cipher", cipher, "-alpn",
+                       "h2,http/1.1", "-CAfile", ca1_.cert.string()},
+                      dir(), Seconds(30))
+        .code();
+  };
+  for (const int port : {server->port(), server->http_port()}) {
+    for (const char* weak : {"AES128-SHA", "AES256-GCM-SHA384", "ECDHE-ECDSA-AES128-SHA"})
+      EXPECT_NE(handshake(port, weak), 0) << weak << " negotiated on port " << port;
+    EXPECT_EQ(handshake(port, "ECDHE-ECDSA-AES128-GCM-SHA256"), 0) << "port " << port;
+  }
+}
+
+// Connections that stall before their first call are closed on the gRPC
+// port, as on the HTTPS one: an idle TCP connection, half a TLS
+// ClientHello, an HTTP/2 preface without SETTINGS.
+TEST_F(Tls, TheGrpcPortClosesConnectionsStalledInTheirHandshake) {
+  auto tls = StartServer(TlsArgs());
+  fs::create_directories(dir() / "plain");
+  ServerProcess plain(
+      ServerProcess::Options{dir() / "plain", dir() / "plain" / "sightline.db", {}});
+  auto open = [](int port, const std::string& first_bytes) {
+    const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    sockaddr_in address{};
+    address.sin_family = AF_INET;
+    address.sin_port = htons(static_cast<uint16_t>(port));
+    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    EXPECT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+    if (!first_bytes.empty()) {
+      EXPECT_EQ(::send(fd, first_bytes.data(), first_bytes.size(), MSG_NOSIGNAL),
+                static_cast<ssize_t>(first_bytes.size()));
+    }
+    timeval wait{30, 0};
+    ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &wait, sizeof wait);
+    return fd;
+  };
+  // A TLS record header and the start of a ClientHello, then nothing.
+  const std::string half_hello("\x16\x03\x01\x02\x00\x01\x00\x01\xfc\x03\x03", 11);
+  const std::vector<std::pair<std::string, int>> stalled = {
+      {"idle TCP, TLS port", open(tls->port(), "")},
+      {"half a ClientHello", open(tls->port(), half_hello)},
+      {"idle TCP, plaintext port", open(plain.port(), "")},
+      {"HTTP/2 preface without SETTINGS", open(plain.port(), "PRI * HTTP/2.0\r\n\r\nSM\r\n\r\n")}};
+  for (const auto& [what, fd] : stalled) {
+    // Whatever the server sends first, then the end of the connection.
+    char buffer[512];
+    ssize_t got = 0;
+    while ((got = ::recv(fd, buffer, sizeof buffer, 0)) > 0) {
+    }
+    EXPECT_TRUE(got == 0 || errno == ECONNRESET) << what << ": still open after 30 s";
+    ::close(fd);
+  }
+  EXPECT_TRUE(Check(tls->address(), Trusting(ca1_, nullptr)).ok()) << "a good client afterwards";
+}
+
 // Idle TCP connections that never start their TLS handshake hold only
 // themselves: HTTPS health checks answer within a second meanwhile
 // (hostile clients, item 3).
