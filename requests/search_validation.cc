@@ -65,8 +65,12 @@ grpc::Status ValidatePredictedPoses(
     const std::string path = field + "[" + std::to_string(i) + "]";
     const v1::PredictedPose& p = poses[i];
     if (p.object().type().empty()) return Invalid(path + ".object.type", "must not be empty");
-    if (static_cast<int>(p.object().type().size()) > limits.max_string_length)
-      return Invalid(path + ".object.type", "too long");
+    if (auto s = ValidateText(p.object().type(), path + ".object.type", limits.max_string_length);
+        !s.ok())
+      return s;
+    if (auto s = ValidateText(p.object().id(), path + ".object.id", limits.max_string_length);
+        !s.ok())
+      return s;
     if (!p.has_pose()) return Invalid(path + ".pose", "is required");
     if (auto s = ValidatePose(p.pose(), path + ".pose"); !s.ok()) return s;
     if (!Finite(p.weight()) || p.weight() < 0.0) return Invalid(path + ".weight", "must be >= 0");

@@ -1,6 +1,7 @@
 #include "requests/validation.h"
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <utility>
 
@@ -11,19 +12,14 @@ namespace sightline::requests {
 namespace {
 
 bool Finite(double v) { return std::isfinite(v); }
+
 bool Bounded(double v) { return std::abs(v) <= kMaxCoordinate; }
 
 grpc::Status ValidateObject(const v1::ObjectObservation& o, const std::string& field,
                             const Limits& limits) {
   if (o.type().empty()) return Invalid(field + ".type", "must not be empty");
-  if (static_cast<int>(o.type().size()) > limits.max_string_length) {
-    return Invalid(field + ".type",
-                   "longer than " + std::to_string(limits.max_string_length) + " characters");
-  }
-  if (static_cast<int>(o.id().size()) > limits.max_string_length) {
-    return Invalid(field + ".id",
-                   "longer than " + std::to_string(limits.max_string_length) + " characters");
-  }
+  if (auto s = ValidateText(o.type(), field + ".type", limits.max_string_length); !s.ok()) return s;
+  if (auto s = ValidateText(o.id(), field + ".id", limits.max_string_length); !s.ok()) return s;
   if (!o.has_pose()) return Invalid(field + ".pose", "is required");
   if (auto s = ValidatePose(o.pose(), field + ".pose"); !s.ok()) return s;
   if (!Finite(o.confidence()) || o.confidence() < 0.0 || o.confidence() > 1.0) {
@@ -67,6 +63,26 @@ grpc::Status ValidateSelection(const v1::LearnRequest& request) {
 }
 
 }  // namespace
+
+grpc::Status ValidateText(const std::string& text, const std::string& field, int max_length) {
+  if (static_cast<int>(text.size()) > max_length) {
+    return Invalid(field, "longer than " + std::to_string(max_length) + " characters");
+  }
+  for (size_t i = 0; i < text.size(); ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    const bool c1 = c == 0xC2 && i + 1 < text.size() &&
+                    static_cast<unsigned char>(text[i + 1]) >= 0x80 &&
+                    static_cast<unsigned char>(text[i + 1]) <= 0x9F;
+    if (c < 0x20 || c == 0x7F || c1) {
+      char code[8];
+      std::snprintf(code, sizeof code, "U+%04X",
+                    c1 ? static_cast<unsigned char>(text[i + 1]) : static_cast<unsigned>(c));
+      return Invalid(field, std::string("contains the control character ") + code + " at byte " +
+                                std::to_string(i));
+    }
+  }
+  return grpc::Status::OK;
+}
 
 grpc::Status OverLimit(const std::string& field, long long count, const Limit& limit,
                        const std::string& what) {
@@ -169,8 +185,7 @@ grpc::Status ValidateName(const std::string& name, const std::string& field, con
 
 grpc::Status ValidateId(const std::string& id, const std::string& field, const Limits& limits) {
   if (id.empty()) return Invalid(field, "must not be empty");
-  if (static_cast<int>(id.size()) > limits.max_string_length) return Invalid(field, "too long");
-  return grpc::Status::OK;
+  return ValidateText(id, field, limits.max_string_length);
 }
 
 grpc::Status ValidateCreateToken(const v1::CreateTokenRequest& request, const Limits& limits) {
@@ -184,32 +199,27 @@ grpc::Status ValidateCreateToken(const v1::CreateTokenRequest& request, const Li
   } else if (auto s = ValidateName(request.namespace_(), "namespace", limits); !s.ok()) {
     return s;
   }
-  if (static_cast<int>(request.description().size()) > limits.max_string_length) {
-    return Invalid("description",
-                   "longer than " + std::to_string(limits.max_string_length) + " characters");
-  }
+  if (auto s = ValidateText(request.description(), "description", limits.max_string_length);
+      !s.ok())
+    return s;
   return ValidateDetectorNoise(request.detector_noise(), "detector_noise");
 }
 
 grpc::Status ValidateHeader(const v1::DemonstrationHeader& header, const Limits& limits) {
   if (auto s = ValidateName(header.category(), "header.category", limits); !s.ok()) return s;
-  if (static_cast<int>(header.idempotency_key().size()) > limits.max_name_length) {
-    return Invalid("header.idempotency_key",
-                   "longer than " + std::to_string(limits.max_name_length) + " characters");
-  }
+  if (auto s =
+          ValidateText(header.idempotency_key(), "header.idempotency_key", limits.max_name_length);
+      !s.ok())
+    return s;
   if (header.snapshot_count() < 0) return Invalid("header.snapshot_count", "must not be negative");
-  if (static_cast<int>(header.source().size()) > limits.max_source_length) {
-    return Invalid("header.source",
-                   "longer than " + std::to_string(limits.max_source_length) + " characters");
-  }
+  if (auto s = ValidateText(header.source(), "header.source", limits.max_source_length); !s.ok())
+    return s;
   for (int i = 0; i < header.object_types_size(); ++i) {
     const auto& type = header.object_types(i);
     const std::string path = "header.object_types[" + std::to_string(i) + "]";
     if (type.type().empty()) return Invalid(path + ".type", "must not be empty");
-    if (static_cast<int>(type.type().size()) > limits.max_string_length) {
-      return Invalid(path + ".type",
-                     "longer than " + std::to_string(limits.max_string_length) + " characters");
-    }
+    if (auto s = ValidateText(type.type(), path + ".type", limits.max_string_length); !s.ok())
+      return s;
     if (!v1::Symmetry_IsValid(type.symmetry()))
       return Invalid(path + ".symmetry", "not a Symmetry value");
     const auto& a = type.axis();

@@ -88,6 +88,11 @@ inline constexpr double kMaxCoordinate = 1e4;
 grpc::Status ValidatePose(const v1::Pose& pose, const std::string& field);
 
 // `field` is the path of the checked value, e.g. "objects" or "batch.snapshots[3].objects".
+// Free text (types, ids, sources, descriptions) ends up in terminals and
+// logs: at most `max_length` bytes, no C0 or C1 control character (escape
+// sequences, CR, LF) and no DEL. INVALID_ARGUMENT naming `field`.
+grpc::Status ValidateText(const std::string& text, const std::string& field, int max_length);
+
 grpc::Status ValidateObjects(
     const google::protobuf::RepeatedPtrField<v1::ObjectObservation>& objects,
     const std::string& field, const Limit& max_objects, const Limits& limits);

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <random>
 
@@ -179,6 +180,46 @@ TEST_F(BadInput, EmptyTypeIsInvalidArgumentNamingTheType) {
   EXPECT_RPC_ERROR(Upload(UploadMessages(scene), &stored), grpc::StatusCode::INVALID_ARGUMENT,
                    "snapshots[1].objects[0].type: ");
   EXPECT_TRUE(ListDemonstrations("empty_type").empty());
+}
+
+// Terminal escapes (ESC ]2; sets a window title, ESC [2J clears the
+// screen), CR/LF forging log lines, NUL and the C1 controls are refused
+// wherever free text enters: nothing stored can carry them to a terminal
+// (the CLI) or a page (the console).
+TEST_F(BadInput, ControlCharactersInTypesIdsAndSourcesAreInvalidArgumentNamingTheField) {
+  for (const std::string& bad :
+       {std::string("Cup\x1b]2;owned\x07"), std::string("Cup\x1b[2J"),
+        std::string("Cup\r\nlevel=error"), std::string("Cup\0", 4), std::string("Cup\x7f"),
+        std::string("Cup\xc2\x9b"
+                    "2J")}) {
+    v1::RecognizeRequest request = CompleteQuery();
+    request.mutable_objects(1)->set_type(bad);
+    EXPECT_RPC_ERROR(Recognize(request), grpc::StatusCode::INVALID_ARGUMENT,
+                     "objects[1].type: contains the control character");
+    request = CompleteQuery();
+    request.mutable_objects(0)->set_id(bad);
+    EXPECT_RPC_ERROR(Recognize(request), grpc::StatusCode::INVALID_ARGUMENT,
+                     "objects[0].id: contains the control character");
+  }
+  formats::DemonstrationUpload scene = SyntheticScene("escapes", 3, 2);
+  scene.snapshots[2].mutable_objects(1)->set_type("Plate\x1b[31m");
+  v1::Demonstration stored;
+  EXPECT_RPC_ERROR(Upload(UploadMessages(scene), &stored), grpc::StatusCode::INVALID_ARGUMENT,
+                   "snapshots[2].objects[1].type: contains the control character U+001B");
+  scene = SyntheticScene("escapes", 3, 2);
+  scene.header.set_source("recorded\nlevel=error forged");
+  EXPECT_RPC_ERROR(Upload(UploadMessages(scene), &stored), grpc::StatusCode::INVALID_ARGUMENT,
+                   "header.source: contains the control character U+000A");
+  EXPECT_TRUE(ListDemonstrations("escapes").empty());
+  // A query file with one: the CLI prints the refusal, and no raw escape.
+  const auto query = dir() / "escape_query.json";
+  std::ofstream(query) << R"({"objects": [{"type": "Cup\u001b]2;owned\u0007", "id": "1",
+    "position": [0, 0, 0], "orientation": [1, 0, 0, 0]}]})";
+  const CliResult refused = Cli({"recognize", query.string()});
+  EXPECT_EQ(refused.code(), 4) << refused.err;
+  EXPECT_NE(refused.err.find("control character U+001B"), std::string::npos) << refused.err;
+  EXPECT_EQ(refused.err.find('\x1b'), std::string::npos);
+  EXPECT_EQ(refused.out.find('\x1b'), std::string::npos);
 }
 
 TEST_F(BadInput, DetectorConfidenceOutsideZeroToOneIsInvalidArgument) {
