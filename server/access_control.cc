@@ -33,22 +33,30 @@ std::optional<std::string_view> BearerSecret(const grpc::ServerContext& context)
   return value.substr(kScheme.size());
 }
 
+std::string Number(double value) {
+  std::string text = std::to_string(value);
+  text.erase(text.find_last_not_of('0') + 1);
+  if (text.back() == '.') text.pop_back();
+  return text;
+}
+
 std::string RateExceeded(const std::string& token_id, const RateLimiter::Options& rate) {
-  const auto number = [](double value) {
-    std::string text = std::to_string(value);
-    text.erase(text.find_last_not_of('0') + 1);
-    if (text.back() == '.') text.pop_back();
-    return text;
-  };
-  return "rate limit: token " + token_id + " sent more than " + number(rate.per_second) +
-         " requests per second (--rate-limit; bursts of " + number(std::max(1.0, rate.burst)) +
+  return "rate limit: token " + token_id + " sent more than " + Number(rate.per_second) +
+         " requests per second (--rate-limit; bursts of " + Number(std::max(1.0, rate.burst)) +
          ", --rate-burst); retry later";
+}
+
+grpc::Status TooManyFailures(const std::string& address, const RateLimiter::Options& failures) {
+  return {grpc::StatusCode::RESOURCE_EXHAUSTED,
+          std::string(kAuthorizationPrefix) + "more than " + Number(std::max(1.0, failures.burst)) +
+              " failed tokens from " + address + " (then " + Number(failures.per_second) +
+              " a second, --auth-failure-rate, --auth-failure-burst); retry later"};
 }
 
 }  // namespace
 
 AccessControl::AccessControl(storage::ModelStore& store, Options options)
-    : store_(store), options_(options), rate_(options.rate) {}
+    : store_(store), options_(options), rate_(options.rate), failures_(options.failures) {}
 
 grpc::Status AccessControl::Check(const grpc::ServerContext& context, Caller& caller) {
   const std::string_view method = CalledMethod(context);
@@ -60,24 +68,29 @@ grpc::Status AccessControl::Check(const grpc::ServerContext& context, Caller& ca
     caller = Caller{"", v1::ROLE_ADMIN, std::string(kOpenNamespace), true, {}};
     return grpc::Status::OK;
   }
+  const std::string address = ClientAddress(context);
+  const auto now = std::chrono::steady_clock::now();
+  if (failures_.Exhausted(address, now)) return TooManyFailures(address, options_.failures);
+  auto refuse = [&](const std::string& why) {
+    failures_.Admit(address, now);
+    return Unauthenticated(std::string(kAuthorizationPrefix) + why);
+  };
   const std::optional<std::string_view> secret = BearerSecret(context);
-  if (!secret.has_value()) return Unauthenticated("authorization: no token");
+  if (!secret.has_value()) return refuse("no token");
   const std::optional<auth::PresentedSecret> presented = auth::ParseSecret(*secret);
-  if (!presented.has_value()) {
-    return Unauthenticated("authorization: not a Sightline token (\"sl_<id>_<key>\")");
-  }
+  if (!presented.has_value()) return refuse("not a Sightline token (\"sl_<id>_<key>\")");
   storage::StatusOr<v1::StoredToken> stored = Lookup(presented->id);
-  if (!stored.ok()) {
-    if (stored.status().code() == storage::Code::kNotFound) {
-      return Unauthenticated("authorization: unknown token " + presented->id);
-    }
+  if (!stored.ok() && stored.status().code() != storage::Code::kNotFound)
     return requests::ToGrpc(stored.status());
-  }
-  if (!auth::KeyMatches(presented->key, stored->salt(), stored->key_sha256())) {
-    return Unauthenticated("authorization: wrong key for token " + presented->id);
+  // An unknown id costs the same hash as a wrong key, and reads the same.
+  const bool known = stored.ok();
+  if (!auth::KeyMatches(presented->key, known ? stored->salt() : std::string(16, '\0'),
+                        known ? stored->key_sha256() : std::string(32, '\0')) ||
+      !known) {
+    return refuse("token " + presented->id + " not accepted (no such token, or the wrong key)");
   }
   const v1::Token& token = stored->token();
-  if (token.revoked()) return Unauthenticated("authorization: token " + token.id() + " is revoked");
+  if (token.revoked()) return refuse("token " + token.id() + " is revoked");
   if (!rate_.Admit(token.id(), std::chrono::steady_clock::now())) {
     return {grpc::StatusCode::RESOURCE_EXHAUSTED, RateExceeded(token.id(), options_.rate)};
   }

@@ -51,12 +51,17 @@ class AccessControl {
     // Requests per second and burst allowed to each token; none with auth off,
     // where callers have no identity.
     RateLimiter::Options rate;
+    // Failed authentications per second and burst allowed to one client
+    // address; beyond, its calls are refused before any token is looked at.
+    RateLimiter::Options failures;
   };
 
   AccessControl(storage::ModelStore& store, Options options);
 
   // Fills `caller` and returns OK if the call may go on. UNAUTHENTICATED if
-  // it has no token, a malformed, unknown or revoked one, or the wrong key;
+  // it has no token, a malformed, unknown or revoked one, or the wrong key
+  // (unknown and wrong key alike: ids cannot be told by the answer);
+  // RESOURCE_EXHAUSTED if its address failed too often;
   // PERMISSION_DENIED if the token's role may not call the call's method
   // (as RpcInterceptor tagged it; auth/access_policy.h has the roles), or if
   // a token of all namespaces calls anything but AdminService;
@@ -82,6 +87,7 @@ class AccessControl {
   storage::ModelStore& store_;
   const Options options_;
   RateLimiter rate_;
+  RateLimiter failures_;  // by client address
   std::mutex mutex_;
   std::map<std::string, Cached, std::less<>> cache_;  // guarded by mutex_
   uint64_t generation_ = 0;                           // counts Forget calls; guarded by mutex_

@@ -266,7 +266,8 @@ HttpGateway::HttpGateway(std::shared_ptr<grpc::Channel> channel, Metrics& metric
     if (auto s = requests::JsonToRequests(*method, body, counted, requests); !s.ok())
       return ReplyError(res, s);
 
-    ForwardedCall::Metadata metadata = {{kTransportMetadata, "http"}};
+    ForwardedCall::Metadata metadata = {{kTransportMetadata, "http"},
+                                        {kClientAddressMetadata, req.remote_addr}};
     if (req.has_header("Authorization"))
       metadata.emplace_back("authorization", req.get_header_value("Authorization"));
     const auto deadline = std::chrono::system_clock::now() + max_call;

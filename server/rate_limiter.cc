@@ -6,13 +6,24 @@ namespace sightline::server {
 
 RateLimiter::RateLimiter(Options options) : options_(options) {}
 
+double RateLimiter::Refilled(const Bucket& bucket,
+                             std::chrono::steady_clock::time_point now) const {
+  const double seconds = std::chrono::duration<double>(now - bucket.updated).count();
+  return std::min(std::max(1.0, options_.burst),
+                  bucket.tokens + std::max(0.0, seconds) * options_.per_second);
+}
+
+bool RateLimiter::Exhausted(std::string_view key, std::chrono::steady_clock::time_point now) {
+  if (!enabled()) return false;
+  std::lock_guard lock(mutex_);
+  const auto found = buckets_.find(key);
+  return found != buckets_.end() && Refilled(found->second, now) < 1.0;
+}
+
 bool RateLimiter::Admit(std::string_view key, std::chrono::steady_clock::time_point now) {
   if (!enabled()) return true;
   const double capacity = std::max(1.0, options_.burst);
-  const auto refilled = [&](const Bucket& bucket) {
-    const double seconds = std::chrono::duration<double>(now - bucket.updated).count();
-    return std::min(capacity, bucket.tokens + std::max(0.0, seconds) * options_.per_second);
-  };
+  const auto refilled = [&](const Bucket& bucket) { return Refilled(bucket, now); };
   std::lock_guard lock(mutex_);
   auto found = buckets_.find(key);
   if (found == buckets_.end()) {

@@ -22,6 +22,8 @@ class RateLimiter {
 
   // True if `key` may make a request at `now` (and counts it).
   bool Admit(std::string_view key, std::chrono::steady_clock::time_point now);
+  // True if Admit would refuse `key` at `now`; counts nothing.
+  bool Exhausted(std::string_view key, std::chrono::steady_clock::time_point now);
 
   bool enabled() const { return options_.per_second > 0.0; }
   const Options& options() const { return options_; }
@@ -31,6 +33,8 @@ class RateLimiter {
     double tokens;
     std::chrono::steady_clock::time_point updated;
   };
+
+  double Refilled(const Bucket& bucket, std::chrono::steady_clock::time_point now) const;
 
   // Beyond this many callers, the buckets that have refilled are dropped: a
   // full bucket is what a new caller gets anyway, so only memory is saved.

@@ -2,6 +2,9 @@
 
 #include <chrono>
 #include <map>
+#include <memory>
+#include <mutex>
+#include <string>
 
 #include "requests/status_code_name.h"
 
@@ -24,10 +27,62 @@ std::string_view ShortMethod(std::string_view method) {
   return method.substr(dot == std::string_view::npos ? 1 : dot + 1);
 }
 
+// "ipv4:10.0.0.7:51234" → "10.0.0.7", "ipv6:[::1]:51234" → "::1".
+std::string PeerAddress(const std::string& peer) {
+  std::string_view address(peer);
+  if (const size_t colon = address.find(':'); colon != std::string_view::npos)
+    address.remove_prefix(colon + 1);
+  if (address.starts_with('[')) {
+    const size_t close = address.find(']');
+    return std::string(
+        address.substr(1, close == std::string_view::npos ? address.npos : close - 1));
+  }
+  return std::string(address.substr(0, address.rfind(':')));
+}
+
+}  // namespace
+
+// Failed authentications: the first of a burst from one address is logged,
+// the rest counted into the next line logged for it.
+class AuthFailureLog {
+ public:
+  // Whether to log this one; `suppressed` is how many were left out since.
+  bool ShouldLog(const std::string& address, std::chrono::steady_clock::time_point now,
+                 int& suppressed) {
+    std::lock_guard lock(mutex_);
+    if (bursts_.size() >= kMaxAddresses) bursts_.clear();
+    Burst& burst = bursts_[address];
+    if (burst.logged.time_since_epoch().count() != 0 && now - burst.logged < kBurst) {
+      ++burst.suppressed;
+      return false;
+    }
+    suppressed = burst.suppressed;
+    burst = {now, 0};
+    return true;
+  }
+
+ private:
+  static constexpr std::chrono::seconds kBurst{10};
+  static constexpr std::size_t kMaxAddresses = 10000;
+  struct Burst {
+    std::chrono::steady_clock::time_point logged;
+    int suppressed = 0;
+  };
+  std::mutex mutex_;
+  std::map<std::string, Burst> bursts_;
+};
+
+namespace {
+
 class RpcInterceptor final : public grpc::experimental::Interceptor {
  public:
-  RpcInterceptor(Metrics& metrics, Logger& log, grpc::experimental::ServerRpcInfo* info)
-      : metrics_(metrics), log_(log), info_(info), start_(std::chrono::steady_clock::now()) {}
+  RpcInterceptor(Metrics& metrics, Logger& log, AuthFailureLog& failures,
+                 grpc::experimental::ServerRpcInfo* info)
+      : metrics_(metrics),
+        log_(log),
+        failures_(failures),
+        info_(info),
+        start_(std::chrono::steady_clock::now()) {}
 
   void Intercept(grpc::experimental::InterceptorBatchMethods* methods) override {
     if (methods->QueryInterceptionHookPoint(InterceptionHookPoints::POST_RECV_INITIAL_METADATA)) {
@@ -62,6 +117,13 @@ class RpcInterceptor final : public grpc::experimental::Interceptor {
                              {"code", code},
                              {"ms", std::chrono::duration<double, std::milli>(took).count()}};
     if (!status.ok()) fields["error"] = status.error_message();
+    if (status.error_message().starts_with(kAuthorizationPrefix)) {
+      const std::string address = ClientAddress(*info_->server_context());
+      int suppressed = 0;
+      if (!failures_.ShouldLog(address, std::chrono::steady_clock::now(), suppressed)) return;
+      fields["client"] = address;
+      if (suppressed > 0) fields["suppressed"] = suppressed;
+    }
     if (status.ok() || status.error_code() == grpc::StatusCode::NOT_FOUND ||
         status.error_code() == grpc::StatusCode::INVALID_ARGUMENT) {
       log_.Info("rpc", std::move(fields));
@@ -72,6 +134,7 @@ class RpcInterceptor final : public grpc::experimental::Interceptor {
 
   Metrics& metrics_;
   Logger& log_;
+  AuthFailureLog& failures_;
   grpc::experimental::ServerRpcInfo* info_;
   std::chrono::steady_clock::time_point start_;
 };
@@ -85,9 +148,28 @@ std::string_view CalledMethod(const grpc::ServerContext& context) {
   return {found->second.data(), found->second.size()};
 }
 
+std::string ClientAddress(const grpc::ServerContextBase& context) {
+  const std::string peer = context.peer();
+  // The in-process channel's peer has no network scheme ("unknown").
+  const bool network =
+      peer.starts_with("ipv4:") || peer.starts_with("ipv6:") || peer.starts_with("unix:");
+  if (!network) {
+    const auto& metadata = context.client_metadata();
+    if (auto it = metadata.find(kClientAddressMetadata); it != metadata.end())
+      return std::string(it->second.data(), it->second.size());
+    return "inproc";
+  }
+  return PeerAddress(peer);
+}
+
+RpcInterceptorFactory::RpcInterceptorFactory(Metrics& metrics, Logger& log)
+    : metrics_(metrics), log_(log), failures_(std::make_unique<AuthFailureLog>()) {}
+
+RpcInterceptorFactory::~RpcInterceptorFactory() = default;
+
 grpc::experimental::Interceptor* RpcInterceptorFactory::CreateServerInterceptor(
     grpc::experimental::ServerRpcInfo* info) {
-  return new RpcInterceptor(metrics_, log_, info);
+  return new RpcInterceptor(metrics_, log_, *failures_, info);
 }
 
 }  // namespace sightline::server

@@ -151,6 +151,13 @@ std::optional<int> ParseServerOptions(int argc, char** argv, ServerOptions& o) {
   app.add_option("--rate-burst", o.rate.burst,
                  "requests a token may make at once, above --rate-limit (default twice it)")
       ->check(FiniteRange(1.0, 1e9));
+  app.add_option("--auth-failure-rate", o.auth_failures.per_second,
+                 "failed authentications per second one client address may make, on average, "
+                 "before its calls are refused (RESOURCE_EXHAUSTED) without a look at their token")
+      ->check(FiniteRange(0.001, 1e9));
+  app.add_option("--auth-failure-burst", o.auth_failures.burst,
+                 "failed authentications one client address may make at once")
+      ->check(FiniteRange(1.0, 1e9));
   app.add_option("--max-call-seconds", max_call_s,
                  "longest a call may run, whatever the client's deadline (WatchJob over gRPC "
                  "excepted: it lasts the job)")

@@ -56,7 +56,10 @@ struct ServerOptions {
   // How long a verified token is trusted before the store is read again.
   std::chrono::milliseconds token_cache{1000};
   RateLimiter::Options rate{200, 400};  // per token, with auth on
-  std::chrono::seconds max_call{300};   // the longest any call may run
+  // Failed authentications per client address, with auth on: a burst of
+  // 20, then one a second.
+  RateLimiter::Options auth_failures{1, 20};
+  std::chrono::seconds max_call{300};  // the longest any call may run
   // Streaming calls (UploadDemonstration, WatchJob) open at once, over
   // both ports: each holds a thread while it lasts.
   int max_streams = 64;

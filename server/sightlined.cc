@@ -56,7 +56,7 @@ class ServiceSet {
               "--learn-memory-mb"}),
         environment_cache(metered_store, kCachedEnvironments),
         streams({o.max_streams, o.stream_idle, o.max_call}),
-        access(metered_store, {auth, o.token_cache, o.rate}),
+        access(metered_store, {auth, o.token_cache, o.rate, o.auth_failures}),
         planning({o.plan_threads, o.plan_queue, o.nbv_threads}),
         context{metered_store,
                 access,

@@ -55,7 +55,9 @@ class Access : public ServerTest {
     if (HasFatalFailure()) return;
     StopServer();
     admin_ = CreateOnStore("admin", "default");
-    StartServer({"--auth", "on", "--http-listen", "127.0.0.1:0"});
+    // These tests fail many tokens from one address on purpose; the
+    // throttle has a test of its own.
+    StartServer({"--auth", "on", "--http-listen", "127.0.0.1:0", "--auth-failure-burst", "1e6"});
   }
 
   std::string StoreUrl() const { return "sqlite://" + db_path().string(); }
@@ -124,8 +126,8 @@ TEST_F(Access, NoTokenOrABadOneIsUnauthenticatedForEveryMethod) {
   const std::vector<std::pair<std::string, std::string>> bad = {
       {"", "no token"},
       {"not-a-token", "not a Sightline token"},
-      {"sl_0000000000000000_" + std::string(64, '0'), "unknown token"},
-      {wrong_key, "wrong key"}};
+      {"sl_0000000000000000_" + std::string(64, '0'), "not accepted"},
+      {wrong_key, "not accepted"}};
   for (const pb::MethodDescriptor* method : AllMethods()) {
     for (const auto& [secret, why] : bad) {
       const grpc::Status status = Call(*method, secret);
@@ -418,6 +420,45 @@ TEST_F(Access, ATokenOverItsRateIsResourceExhaustedNamingTheLimitOverGrpcAndHttp
   EXPECT_NE(refused->body.find("RESOURCE_EXHAUSTED"), std::string::npos) << refused->body;
   // Another token has its own bucket.
   EXPECT_TRUE(Recognize(admin_).ok());
+}
+
+// Token ids cannot be enumerated by the answer, and a client address that
+// fails token after token is throttled and logged once per burst.
+TEST_F(Access, FailedTokensReadAlikeAndARunOfThemFromOneAddressIsThrottled) {
+  std::string wrong_key = admin_;
+  wrong_key.back() = wrong_key.back() == '0' ? '1' : '0';
+  const std::string unknown = "sl_0000000000000000_" + std::string(64, '0');
+  std::string for_wrong_key = Recognize(wrong_key).error_message();
+  std::string for_unknown = Recognize(unknown).error_message();
+  for_wrong_key.replace(for_wrong_key.find(IdOf(admin_)), IdOf(admin_).size(), "ID");
+  for_unknown.replace(for_unknown.find("0000000000000000"), 16, "ID");
+  EXPECT_EQ(for_wrong_key, for_unknown);
+
+  StopServer();
+  StartServer({"--auth", "on", "--http-listen", "127.0.0.1:0"});  // 20 at once, then 1 a second
+  for (int i = 0; i < 20; ++i)
+    ASSERT_EQ(Recognize(wrong_key).error_code(), grpc::StatusCode::UNAUTHENTICATED) << i;
+  const grpc::Status throttled = Recognize(wrong_key);
+  EXPECT_EQ(throttled.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << StatusText(throttled);
+  EXPECT_NE(throttled.error_message().find("--auth-failure-burst"), std::string::npos)
+      << throttled.error_message();
+  // The address is refused before any token is looked at, over HTTP too.
+  EXPECT_EQ(Recognize(admin_).error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  httplib::Client web("127.0.0.1", server().http_port());
+  const auto refused = web.Post("/v1/ModelService/ListModels",
+                                {{"Authorization", "Bearer " + admin_}}, "{}", "application/json");
+  ASSERT_TRUE(refused);
+  EXPECT_EQ(refused->status, 429) << refused->body;
+  // One failure a second comes back.
+  EXPECT_TRUE(PollUntil([&] { return Recognize(admin_).ok(); }, Seconds(5),
+                        std::chrono::milliseconds(250)));
+  // 23 refusals, logged as one line (and the next burst's first line says
+  // how many were left out).
+  int logged = 0;
+  for (const std::string& line : server().LogLines("rpc")) {
+    logged += line.find("authorization: ") != std::string::npos;
+  }
+  EXPECT_EQ(logged, 1) << server().LogText();
 }
 
 TEST_F(Access, TokensAreListedWithoutSecretsAndTheCliTakesOneFromTheEnvironment) {

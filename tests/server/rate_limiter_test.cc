@@ -71,5 +71,17 @@ TEST(RateLimiter, DroppingRefilledBucketsKeepsAnEmptiedOne) {
   EXPECT_EQ(AdmittedAt(limiter, "caller-0", later, 2), 1);  // a fresh bucket: the burst, once
 }
 
+TEST(RateLimiter, ExhaustedTellsWhatAdmitWouldSayAndCountsNothing) {
+  RateLimiter limiter({1.0, 2.0});
+  EXPECT_FALSE(limiter.Exhausted("address", kStart));  // never seen: a full bucket
+  ASSERT_TRUE(limiter.Admit("address", kStart));
+  for (int i = 0; i < 5; ++i) EXPECT_FALSE(limiter.Exhausted("address", kStart));
+  ASSERT_TRUE(limiter.Admit("address", kStart));
+  EXPECT_TRUE(limiter.Exhausted("address", kStart));
+  EXPECT_TRUE(limiter.Exhausted("address", kStart + milliseconds(999)));
+  EXPECT_FALSE(limiter.Exhausted("address", kStart + milliseconds(1000)));
+  EXPECT_FALSE(RateLimiter({0.0, 0.0}).Exhausted("address", kStart));  // no limit
+}
+
 }  // namespace
 }  // namespace sightline::server
