@@ -147,6 +147,20 @@ grpc::Status Check(const std::string& address,
   return Check(NewChannel(address, creds));
 }
 
+// A TCP connection to 127.0.0.1:port; -1 if it cannot be made.
+int ConnectLoopback(int port) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_port = htons(static_cast<uint16_t>(port));
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0) {
+    ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+
 std::string Text(const grpc::Status& status) {
   return std::to_string(status.error_code()) + " " + status.error_message();
 }
@@ -282,12 +296,8 @@ TEST_F(Tls, TheGrpcPortClosesConnectionsStalledInTheirHandshake) {
   ServerProcess plain(
       ServerProcess::Options{dir() / "plain", dir() / "plain" / "sightline.db", {}});
   auto open = [](int port, const std::string& first_bytes) {
-    const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
-    sockaddr_in address{};
-    address.sin_family = AF_INET;
-    address.sin_port = htons(static_cast<uint16_t>(port));
-    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    EXPECT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+    const int fd = ConnectLoopback(port);
+    EXPECT_GE(fd, 0);
     if (!first_bytes.empty()) {
       EXPECT_EQ(::send(fd, first_bytes.data(), first_bytes.size(), MSG_NOSIGNAL),
                 static_cast<ssize_t>(first_bytes.size()));
@@ -326,12 +336,8 @@ TEST_F(Tls, IdleSocketsOnTheHttpsPortStallNobody) {
   ASSERT_GT(port, 0) << server->LogText();
   std::vector<int> idle;
   for (int i = 0; i < 4; ++i) {
-    const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
-    sockaddr_in address{};
-    address.sin_family = AF_INET;
-    address.sin_port = htons(static_cast<uint16_t>(port));
-    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+    const int fd = ConnectLoopback(port);
+    ASSERT_GE(fd, 0);
     idle.push_back(fd);
   }
   for (int i = 0; i < 5; ++i) {
