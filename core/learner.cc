@@ -120,9 +120,12 @@ LearnResult Learn(const std::string& category, const std::vector<Snapshot>& snap
                       ToString(options.strategy) + " topology would hold about " +
                       FormatBytes(footprint.bytes) + " in its " + footprint.stage +
                       ", over the learning memory limit of " +
-                      FormatBytes(options.max_memory_bytes) +
-                      "; learn it with strategy star or heuristic, or from fewer objects or "
-                      "snapshots");
+                      FormatBytes(options.max_memory_bytes) + "; learn it " +
+                      (footprint.stage == "topology selection" ||
+                               options.strategy == TopologyStrategy::kComplete
+                           ? "with strategy star or heuristic, or "
+                           : "") +
+                      "from fewer objects or snapshots");
     }
   }
   auto out_of_time = [&](const std::string& stage) {
