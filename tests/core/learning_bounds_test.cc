@@ -118,6 +118,10 @@ TEST(LearningBounds, AStopRequestedInAnyStageEndsLearningCancelledWithoutAModel)
     std::stop_source stop;
     LearnOptions options;
     options.stop = stop.get_token();
+    // Small test sets: every stage comes soon.
+    options.selection.test_set.invalid_target = 100;
+    options.selection.test_set.valid_target = 10;
+    options.selection.test_set.max_draws = 500;
     // Asked, not answered: the stop itself must end the stage.
     options.observer = [&](const SelectionProgress& p) {
       if (p.stage == stage) stop.request_stop();
