@@ -19,6 +19,7 @@
 #include "requests/validation.h"
 #include "server/access_control.h"
 #include "server/call_budget.h"
+#include "server/calls_under_way.h"
 #include "server/environment_cache.h"
 #include "server/job_runner.h"
 #include "server/logger.h"
@@ -43,6 +44,7 @@ struct ServiceContext {
   Logger& log;
   requests::Limits limits;
   std::atomic<bool>& shutting_down;
+  CallsUnderWay& calls;  // every call Serve runs
   EnvironmentCache& environments;
   StreamGuard& streams;                   // caps and watches streaming calls
   const core::SymmetryTable& symmetries;  // of the object database
@@ -61,12 +63,17 @@ struct Call {
   const CallBudget& budget;  // --max-call-seconds and the client's deadline
 };
 
-// The start every handler shares, and the only one: the call's budget, and
+// The start every handler shares, and the only one: the call is counted
+// (a shutdown waits for it) or, once the server is shutting down, refused
+// so the client tries another replica; then the call's budget, and
 // AccessControl::Check (its refusal is the call's answer). Then `body(call)`
 // validates, converts, calls core/ or the store and converts back.
 // Logging and metrics are RpcInterceptor's.
 template <typename Body>
 grpc::Status Serve(const ServiceContext& c, const grpc::ServerContext& context, Body&& body) {
+  const CallsUnderWay::Scope counted(c.calls);
+  if (c.shutting_down)
+    return {grpc::StatusCode::UNAVAILABLE, "server shutting down; call again or another replica"};
   const CallBudget budget(context, c.max_call);
   Caller caller;
   if (grpc::Status s = c.access.Check(context, caller); !s.ok()) return s;

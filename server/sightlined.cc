@@ -31,6 +31,14 @@ namespace {
 // Prepared occupancy maps kept in memory (a 25M-cell map takes ~125 MB).
 constexpr size_t kCachedEnvironments = 8;
 
+// How long the model watch waits for the store at a time: also how long a
+// shutdown waits for the watch to end.
+constexpr std::chrono::milliseconds kModelWatchWait{100};
+
+// At shutdown, once no handler runs: how long gRPC has for the calls it has
+// received but not yet handed to one.
+constexpr std::chrono::milliseconds kCallsInQueue{200};
+
 std::string DefaultWorkerId() {
   char host[256] = {};
   gethostname(host, sizeof host - 1);
@@ -65,6 +73,7 @@ class ServiceSet {
                 log,
                 o.limits,
                 shutting_down,
+                calls,
                 environment_cache,
                 streams,
                 symmetries,
@@ -93,6 +102,7 @@ class ServiceSet {
   JobRunner jobs;
   EnvironmentCache environment_cache;
   StreamGuard streams;
+  CallsUnderWay calls;
   AccessControl access;
   PlanningPool planning;
   ServiceContext context;
@@ -352,11 +362,11 @@ Sightlined::StartError Sightlined::Start() {
 void Sightlined::WatchModels() {
   bool watching = true;
   while (!shutting_down_) {
-    auto changed = services_->store->WaitForModelChange(std::chrono::milliseconds(500));
+    auto changed = services_->store->WaitForModelChange(kModelWatchWait);
     if (!changed.ok()) {
       if (watching) log_.Warn("store.watch_failed", {{"error", changed.status().message()}});
       watching = false;
-      std::this_thread::sleep_for(std::chrono::milliseconds(500));
+      std::this_thread::sleep_for(kModelWatchWait);
       continue;
     }
     watching = true;
@@ -393,7 +403,11 @@ void Sightlined::Shutdown(std::chrono::system_clock::time_point deadline) {
     done.wait_until(deadline);
     jobs.RequestStop();
   });
-  grpc_->Shutdown(deadline);
+  // Every call under way gets the grace period; gRPC then gets a moment for
+  // the calls it has received but not yet handed to a handler (Serve refuses
+  // them), and cuts the connections of clients that are not reading theirs.
+  services_->calls.WaitIdle(deadline);
+  grpc_->Shutdown(std::min(deadline, std::chrono::system_clock::now() + kCallsInQueue));
   rpcs_done.set_value();
   stop_jobs.join();
   if (http_) http_->Stop();

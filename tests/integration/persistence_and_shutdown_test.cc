@@ -140,13 +140,24 @@ TEST_F(PersistenceAndShutdown, ModelSurvivesARestartOnTheSameSqliteFileWithTheSa
   EXPECT_EQ(second.model_version(), 2);
 }
 
-TEST_F(PersistenceAndShutdown, SigtermWithAnIdleServerExitsZeroWellWithinTheGracePeriod) {
+// Robots keep their connections open between calls, and a C++ client does
+// not read an idle one, so it does not answer the server's goodbye (gRPC's
+// GOAWAY and its ping), which gRPC waits about 5 s for: the server must not.
+// Here the fixture's channel has called (a learning job watched to its end)
+// and is left open.
+TEST_F(PersistenceAndShutdown, SigtermWithNoCallUnderWayExitsZeroAtOnceThoughClientsStayConnected) {
+  constexpr Seconds kLongGrace{60};
+  StopServer();
+  StartServer({"--shutdown-grace", std::to_string(static_cast<int>(kLongGrace.count()))});
+  UploadExamples();
+  EXPECT_EQ(LearnAndWait("breakfast_setting", v1::TOPOLOGY_STRATEGY_STAR).state(),
+            v1::JOB_STATE_SUCCEEDED);
   const auto start = std::chrono::steady_clock::now();
-  const auto status = server().Terminate(kExitTimeout);
+  const auto status = server().Terminate(kLongGrace * 2);
   ASSERT_TRUE(status.has_value()) << server().LogText();
   EXPECT_EQ(*status, ExitStatus::Code(0)) << Describe(*status) << server().LogText();
-  EXPECT_LT(Seconds(std::chrono::steady_clock::now() - start).count(), kShutdownGrace.count())
-      << "nothing was in flight, so nothing should use up the grace period";
+  EXPECT_LT(Seconds(std::chrono::steady_clock::now() - start).count(), 2.5)
+      << "nothing was in flight, so nothing should wait for the connected client";
   EXPECT_EQ(server().LogLines("shutdown.done").size(), 1u) << server().LogText();
   StartServer();
 }
