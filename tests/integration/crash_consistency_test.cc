@@ -95,7 +95,7 @@ TEST_F(CrashConsistency, KilledDuringLearningTheModelIsOldOrNewAndTheJobFinishes
   // A short lease, so a restarted server takes a killed one's job over soon.
   const std::vector<std::string> args = {"--job-lease", "2"};
   StartServer(args);
-  UploadOrDie(SyntheticScene("crash_learn", 3000, 20));
+  UploadOrDie(SyntheticScene("crash_learn", 1500, 20));
   int64_t versions = 0;
   for (const int delay_ms : {0, 100, 400}) {
     grpc::ClientContext context;

@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -18,11 +17,16 @@
 #include "tests/integration/integration_fixture.h"
 #include "tests/support/build_paths.h"
 #include "tests/support/real_data.h"
+#include "tests/support/sanitizers.h"
 
 namespace sightline::integration {
 namespace {
 
 using testing::SimProgram;
+
+// The episodes too long for the sanitizers; scripts/test runs them in its
+// optimized pass.
+constexpr const char* kInOptimizedPass = "sanitizer pass: this episode runs in the optimized pass";
 
 nlohmann::json ReadJson(const std::filesystem::path& path) {
   std::ifstream in(path);
@@ -156,6 +160,8 @@ TEST_F(SimEndToEnd, DirectCompletesTheExampleWorld) {
 // absent): asr stops by itself once the direct search has seen every
 // reachable place, well within its budget, and says what is missing.
 TEST_F(SimEndToEnd, AsrStopsByItselfAndReportsWhatIsMissingWhenASceneCannotComplete) {
+  // Every reachable place of the kitchen: 37 s under the sanitizers, 4 s optimized.
+  if (testing::kUnderAsan) GTEST_SKIP() << kInOptimizedPass;
   PrepareExampleKitchen();
   ASSERT_FALSE(HasFatalFailure());
   nlohmann::json world = ReadJson(kExampleWorld);
@@ -258,10 +264,8 @@ TEST_F(SimEndToEnd, CoverageNeedsMoreViewsThanAsr) {
 TEST_F(SimEndToEnd, DirectSeesTheCupboardsLowPlateAndCompletes) {
   SIGHTLINE_REQUIRE_REAL_DATA(data);
   // About a thousand views (230 s optimized): under the sanitizers it would
-  // outlast its timeout, so scripts/test runs it in its optimized pass.
-  if (const char* stride = std::getenv("SIGHTLINE_REAL_DATA_STRIDE");
-      stride != nullptr && std::strtol(stride, nullptr, 10) > 1)
-    GTEST_SKIP() << "sanitizer pass: this episode runs in scripts/test's optimized pass";
+  // outlast its timeout.
+  if (testing::kUnderAsan) GTEST_SKIP() << kInOptimizedPass;
   PrepareStory1Lab(data);
   ASSERT_FALSE(HasFatalFailure());
   const auto world_file = data / "worlds" / "story_1_all_in_schrank.json";
