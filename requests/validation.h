@@ -41,6 +41,9 @@ struct Limits {
   Limit max_active_sessions{1000, "--max-sessions",
                             "active search sessions of one namespace (StartSearch beyond is "
                             "refused until one ends or expires)"};
+  Limit max_unfinished_jobs{100, "--max-queued-jobs",
+                            "learning jobs of one namespace queued or running (Learn beyond is "
+                            "refused until one ends)"};
   int max_name_length = 128;
   int max_string_length = 256;
   int max_source_length = 4096;  // a demonstration's source: a file path, a note
@@ -55,7 +58,8 @@ struct Limits {
             &max_searched_views,
             &max_map_side,
             &max_map_cells,
-            &max_active_sessions};
+            &max_active_sessions,
+            &max_unfinished_jobs};
   }
 };
 

@@ -109,6 +109,9 @@ StatusOr<Page<v1::Job>> MeteredModelStore::ListJobs(std::string_view space,
                                                     const PageRequest& page) {
   return Timed("ListJobs", [&] { return store_.ListJobs(space, category, page); });
 }
+StatusOr<int64_t> MeteredModelStore::CountUnfinishedJobs(std::string_view space) {
+  return Timed("CountUnfinishedJobs", [&] { return store_.CountUnfinishedJobs(space); });
+}
 StatusOr<std::optional<v1::Job>> MeteredModelStore::ClaimJob(std::string_view worker,
                                                              std::chrono::seconds lease) {
   return Timed("ClaimJob", [&] { return store_.ClaimJob(worker, lease); });

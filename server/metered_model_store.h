@@ -38,6 +38,7 @@ class MeteredModelStore final : public storage::ModelStore {
   storage::StatusOr<storage::Page<v1::Job>> ListJobs(std::string_view space,
                                                      std::string_view category,
                                                      const storage::PageRequest& page) override;
+  storage::StatusOr<int64_t> CountUnfinishedJobs(std::string_view space) override;
   storage::StatusOr<std::optional<v1::Job>> ClaimJob(std::string_view worker,
                                                      std::chrono::seconds lease) override;
   storage::Status UpdateJob(std::string_view worker, const v1::Job& job,

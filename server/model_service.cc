@@ -32,6 +32,16 @@ grpc::Status ModelService::Learn(grpc::ServerContext* context, const v1::LearnRe
                                                          request->category() +
                                                          "' are stored; upload some first"};
     }
+    // A soft cap, as for sessions: replicas accepting jobs at the same
+    // moment may pass it by one each.
+    auto unfinished = c_.store.CountUnfinishedJobs(call.caller.space);
+    if (!unfinished.ok()) return requests::ToGrpc(unfinished.status());
+    if (const requests::Limit& cap = c_.limits.max_unfinished_jobs; *unfinished >= cap.value) {
+      return {grpc::StatusCode::RESOURCE_EXHAUSTED,
+              "job: namespace " + call.caller.space + " has " + std::to_string(*unfinished) +
+                  " learning jobs queued or running, the limit (" + std::string(cap.flag) +
+                  "); wait for one to end or cancel one (sightline job cancel ID)"};
+    }
     v1::Job job;
     job.set_category(request->category());
     *job.mutable_request() = *request;
@@ -59,12 +69,14 @@ grpc::Status ModelService::WatchJob(grpc::ServerContext* context,
                                     grpc::ServerWriter<v1::Job>* writer) {
   return Serve(c_, *context, [&](const Call& call) -> grpc::Status {
     if (auto s = requests::ValidateId(request->id(), "id", c_.limits); !s.ok()) return s;
-    // The job's time budget bounds a watch; it needs a place all the same.
+    // A watch lasts while its job changes, so it is bounded by --watch-idle-seconds
+    // and counted apart from the uploads' streams.
     grpc::Status refused;
-    const auto stream = c_.streams.Open(*context, StreamGuard::Limits::kNone, refused);
+    const auto stream = c_.watches.Open(*context, StreamGuard::Limits::kNone, refused);
     if (!stream) return refused;
     v1::Job last;
     bool sent = false;
+    auto changed_at = std::chrono::steady_clock::now();
     // Polls the store, so a job run by another process is watched the same way;
     // local progress wakes the loop at once.
     while (true) {
@@ -75,11 +87,18 @@ grpc::Status ModelService::WatchJob(grpc::ServerContext* context,
         if (!writer->Write(*job)) return {grpc::StatusCode::CANCELLED, "watcher went away"};
         last = *job;
         sent = true;
+        changed_at = std::chrono::steady_clock::now();
       }
       if (Finished(job->state())) return grpc::Status::OK;
       if (context->IsCancelled()) return {grpc::StatusCode::CANCELLED, "watch cancelled"};
       if (c_.shutting_down)
         return {grpc::StatusCode::UNAVAILABLE, "server shutting down; watch again"};
+      if (std::chrono::steady_clock::now() - changed_at >= c_.watch_idle) {
+        return {grpc::StatusCode::UNAVAILABLE, "id: job " + request->id() +
+                                                   " has not changed for " +
+                                                   std::to_string(c_.watch_idle.count()) +
+                                                   " s (--watch-idle-seconds); watch again"};
+      }
       c_.jobs.WaitForChange(seen, std::chrono::milliseconds(250));
     }
   });

@@ -59,6 +59,7 @@ std::optional<int> ParseServerOptions(int argc, char** argv, ServerOptions& o) {
   double token_cache_s = std::chrono::duration<double>(o.token_cache).count();
   int max_call_s = static_cast<int>(o.max_call.count());
   int stream_idle_s = static_cast<int>(o.stream_idle.count());
+  int watch_idle_s = static_cast<int>(o.watch_idle.count());
   std::string log_format = o.log_format == Logger::Format::kJson ? "json" : "text";
   std::string auth = o.auth == ServerOptions::Auth::kOn    ? "on"
                      : o.auth == ServerOptions::Auth::kOff ? "off"
@@ -163,12 +164,20 @@ std::optional<int> ParseServerOptions(int argc, char** argv, ServerOptions& o) {
                  "excepted: it lasts the job)")
       ->check(CLI::Range(1, 24 * 3600));
   app.add_option("--max-streams", o.max_streams,
-                 "streaming calls (UploadDemonstration, WatchJob) open at once, over both ports; "
-                 "more are refused with RESOURCE_EXHAUSTED")
+                 "upload streams (UploadDemonstration) open at once, over both ports; more are "
+                 "refused with RESOURCE_EXHAUSTED")
       ->check(CLI::Range(1, 100'000));
   app.add_option("--stream-idle-seconds", stream_idle_s,
                  "an upload stream that sends no message for this long is ended")
       ->check(CLI::Range(1, 3600));
+  app.add_option("--max-watches", o.max_watches,
+                 "WatchJob streams open at once, over both ports; more are refused with "
+                 "RESOURCE_EXHAUSTED")
+      ->check(CLI::Range(1, 100'000));
+  app.add_option("--watch-idle-seconds", watch_idle_s,
+                 "a WatchJob stream whose job has not changed for this long is ended with "
+                 "UNAVAILABLE, and the clients watch again")
+      ->check(CLI::Range(1, 24 * 3600));
   app.add_option("--http-max-connections", o.http_max_connections,
                  "HTTP connections open at once; more are answered 503 and closed")
       ->check(CLI::Range(1, 100'000));
@@ -198,6 +207,7 @@ std::optional<int> ParseServerOptions(int argc, char** argv, ServerOptions& o) {
   o.token_cache = FromSeconds<std::chrono::milliseconds>(token_cache_s);
   o.max_call = std::chrono::seconds(max_call_s);
   o.stream_idle = std::chrono::seconds(stream_idle_s);
+  o.watch_idle = std::chrono::seconds(watch_idle_s);
   o.log_format = log_format == "json" ? Logger::Format::kJson : Logger::Format::kText;
   o.auth = auth == "on"    ? ServerOptions::Auth::kOn
            : auth == "off" ? ServerOptions::Auth::kOff

@@ -65,6 +65,11 @@ struct ServerOptions {
   int max_streams = 64;
   // An upload stream that sends nothing for this long is ended.
   std::chrono::seconds stream_idle{30};
+  // WatchJob streams open at once (apart from --max-streams: a robot may
+  // watch a job for as long as it runs), and how long one lasts without a
+  // change of its job before the client is told to watch again.
+  int max_watches = 256;
+  std::chrono::seconds watch_idle{300};
   // HTTP connections open at once, in all and from one client address.
   int http_max_connections = 256;
   int http_max_connections_per_client = 32;

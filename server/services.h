@@ -46,7 +46,8 @@ struct ServiceContext {
   std::atomic<bool>& shutting_down;
   CallsUnderWay& calls;  // every call Serve runs
   EnvironmentCache& environments;
-  StreamGuard& streams;                   // caps and watches streaming calls
+  StreamGuard& streams;                   // caps and watches upload streams
+  StreamGuard& watches;                   // caps WatchJob streams
   const core::SymmetryTable& symmetries;  // of the object database
   const core::NormalTable& normals;       // of the object database
   PlanningPool& planning;                 // where next-best-view calls run
@@ -55,6 +56,8 @@ struct ServiceContext {
   std::chrono::seconds session_timeout{1800};
   std::chrono::seconds session_retention{7 * 24 * 3600};
   std::chrono::seconds max_call{300};  // the longest a call may run (CallBudget)
+  // A WatchJob stream whose job has not changed this long ends (UNAVAILABLE).
+  std::chrono::seconds watch_idle;
 };
 
 // What every handler starts from: who calls and how long the call may run.

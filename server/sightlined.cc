@@ -64,6 +64,8 @@ class ServiceSet {
               "--learn-memory-mb"}),
         environment_cache(metered_store, kCachedEnvironments),
         streams({o.max_streams, o.stream_idle, o.max_call}),
+        watches(
+            {.max_streams = o.max_watches, .what = "WatchJob streams", .flag = "--max-watches"}),
         access(metered_store, {auth, o.token_cache, o.rate, o.auth_failures}),
         planning({o.plan_threads, o.plan_queue, o.nbv_threads}),
         context{metered_store,
@@ -76,19 +78,21 @@ class ServiceSet {
                 calls,
                 environment_cache,
                 streams,
+                watches,
                 symmetries,
                 normals,
                 planning,
                 o.session_timeout,
                 o.session_retention,
-                o.max_call},
+                o.max_call,
+                o.watch_idle},
         demonstrations(context),
         models(context),
         recognition(context),
         environments(context),
         search(context),
         admin(context) {
-    AddMetricCallbacks();
+    AddMetricCallbacks(o);
   }
 
   std::array<grpc::Service*, 6> Services() {
@@ -102,6 +106,7 @@ class ServiceSet {
   JobRunner jobs;
   EnvironmentCache environment_cache;
   StreamGuard streams;
+  StreamGuard watches;
   CallsUnderWay calls;
   AccessControl access;
   PlanningPool planning;
@@ -115,8 +120,17 @@ class ServiceSet {
 
  private:
   // What /metrics reads from other parts when it is scraped.
-  void AddMetricCallbacks() {
+  void AddMetricCallbacks(const ServerOptions& o) {
     using Samples = Metrics::Samples;
+    Samples limits = {{"flag=\"--max-streams\"", double(o.max_streams)},
+                      {"flag=\"--max-watches\"", double(o.max_watches)}};
+    requests::Limits settable = o.limits;  // Settable() hands out pointers to set
+    for (const requests::Limit* limit : settable.Settable())
+      limits.push_back({"flag=\"" + std::string(limit->flag) + "\"", double(limit->value)});
+    metrics.AddCallback("sightline_limit",
+                        "The limits set by flags, each named by its flag; what they cap is "
+                        "shown beside (sightline_streams_open, sightline_jobs_unfinished, ...).",
+                        "gauge", [limits] { return limits; });
     metrics.AddCallback("sightline_model_cache_models", "Model versions loaded for recognition.",
                         "gauge", [this] {
                           return Samples{{"", double(cache.size())}};
@@ -126,9 +140,13 @@ class ServiceSet {
                         "gauge", [this] {
                           return Samples{{"", double(cache.Damaged().size())}};
                         });
-    metrics.AddCallback("sightline_streams_open", "Streaming calls open now, of --max-streams.",
+    metrics.AddCallback("sightline_streams_open", "Upload streams open now, of --max-streams.",
                         "gauge", [this] {
                           return Samples{{"", double(streams.open())}};
+                        });
+    metrics.AddCallback("sightline_watches_open", "WatchJob streams open now, of --max-watches.",
+                        "gauge", [this] {
+                          return Samples{{"", double(watches.open())}};
                         });
     metrics.AddCallback("sightline_planning_calls",
                         "Next-best-view calls planning now (running, of --plan-threads) and "
@@ -148,6 +166,13 @@ class ServiceSet {
                         "gauge", [this] {
                           auto active = metered_store.CountActiveSearches("");
                           return active.ok() ? Samples{{"", double(*active)}} : Samples{};
+                        });
+    metrics.AddCallback("sightline_jobs_unfinished",
+                        "Learning jobs queued or running in the store, of every namespace (the "
+                        "same figure on every replica of a fleet).",
+                        "gauge", [this] {
+                          auto unfinished = metered_store.CountUnfinishedJobs("");
+                          return unfinished.ok() ? Samples{{"", double(*unfinished)}} : Samples{};
                         });
     metrics.AddCallback("sightline_jobs_running", "Learning jobs this process runs now.", "gauge",
                         [this] {

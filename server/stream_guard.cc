@@ -20,8 +20,9 @@ std::unique_ptr<StreamGuard::Lease> StreamGuard::Open(const grpc::ServerContext&
   std::lock_guard lock(mutex_);
   if (static_cast<int>(open_.size()) >= options_.max_streams) {
     refused = {grpc::StatusCode::RESOURCE_EXHAUSTED,
-               "streams: " + std::to_string(options_.max_streams) +
-                   " streaming calls are open, the server's limit (--max-streams); retry later"};
+               "streams: " + std::to_string(options_.max_streams) + " " +
+                   std::string(options_.what) + " are open, the server's limit (" +
+                   std::string(options_.flag) + "); retry later"};
     return nullptr;
   }
   const auto now = Clock::now();

@@ -15,6 +15,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <string_view>
 #include <thread>
 
 namespace sightline::server {
@@ -25,6 +26,9 @@ class StreamGuard {
     int max_streams = 64;
     std::chrono::milliseconds idle{30'000};
     std::chrono::milliseconds max_call{300'000};
+    // What a refusal calls the streams and the flag that caps them.
+    std::string_view what = "streaming calls";
+    std::string_view flag = "--max-streams";
   };
   // What ends a stream besides its client.
   enum class Limits {
@@ -57,7 +61,7 @@ class StreamGuard {
   StreamGuard& operator=(const StreamGuard&) = delete;
 
   // Registers the call of `context`; null, with `refused` set to
-  // RESOURCE_EXHAUSTED naming --max-streams, when all places are taken.
+  // RESOURCE_EXHAUSTED naming Options::flag, when all places are taken.
   std::unique_ptr<Lease> Open(const grpc::ServerContext& context, Limits limits,
                               grpc::Status& refused);
 

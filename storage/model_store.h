@@ -148,11 +148,17 @@ class ModelStore {
   virtual StatusOr<Page<v1::Job>> ListJobs(std::string_view space, std::string_view category,
                                            const PageRequest& page) = 0;
 
-  // Claims the oldest QUEUED job, or a RUNNING one whose lease has expired
-  // (its worker died), for `worker`: sets it RUNNING with a lease until
-  // now + lease, started_at now and progress cleared (a taken-over job starts
-  // over). Returns nullopt when there is nothing to do. INVALID_ARGUMENT for
-  // an empty worker or a lease outside [0 s, 7 days].
+  // How many jobs of `space` are QUEUED or RUNNING; with an empty `space`,
+  // of every namespace.
+  virtual StatusOr<int64_t> CountUnfinishedJobs(std::string_view space) = 0;
+
+  // Claims a QUEUED job, or a RUNNING one whose lease has expired (its
+  // worker died), for `worker`: the oldest of the namespace whose last claim
+  // is the longest ago (namespaces take turns, so a long queue of one delays
+  // another's jobs by at most one job per worker). Sets it RUNNING with a
+  // lease until now + lease, started_at now and progress cleared (a
+  // taken-over job starts over). Returns nullopt when there is nothing to
+  // do. INVALID_ARGUMENT for an empty worker or a lease outside [0 s, 7 days].
   virtual StatusOr<std::optional<v1::Job>> ClaimJob(std::string_view worker,
                                                     std::chrono::seconds lease) = 0;
 

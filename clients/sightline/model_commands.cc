@@ -2,8 +2,10 @@
 
 #include <unistd.h>
 
+#include <chrono>
 #include <iostream>
 #include <memory>
+#include <thread>
 
 #include "clients/sightline/commands.h"
 #include "clients/sightline/dot.h"
@@ -41,31 +43,58 @@ v1::Job GetJob(Session& session, v1::ModelService::Stub& stub, const std::string
   return job;
 }
 
-// Follows the job until it ends, drawing its progress on stderr.
+// One WatchJob stream: updates `job` and draws its progress until the job
+// ends or the stream does. Returns how the stream ended and whether the
+// server sent anything.
+struct Watched {
+  grpc::Status status;
+  bool answered = false;
+};
+Watched WatchOnce(Session& session, v1::ModelService::Stub& stub, v1::Job& job,
+                  ProgressDisplay* display) {
+  grpc::ClientContext context;
+  session.SetDeadline(context, /*bounded=*/false);
+  v1::WatchJobRequest request;
+  request.set_id(job.id());
+  auto reader = stub.WatchJob(&context, request);
+  Watched watched;
+  v1::Job update;
+  while (!Finished(job.state()) && reader->Read(&update)) {
+    job = update;
+    watched.answered = true;
+    if (display != nullptr) display->Show(job.progress());
+  }
+  // The server ends the stream after the final state; do not wait for that.
+  if (Finished(job.state())) context.TryCancel();
+  watched.status = reader->Finish();
+  return watched;
+}
+
+// Follows the job until it ends, drawing its progress on stderr. A watch
+// the server ends with UNAVAILABLE (it shuts down, or the job has not
+// changed for --watch-idle-seconds) is watched again at once, and a
+// replica that does not answer is tried a few more times, a while apart.
 v1::Job WaitForJob(Session& session, v1::ModelService::Stub& stub, v1::Job job) {
+  constexpr int kUnansweredWatches = 4;  // waiting 1, 2, 4 and 8 s before each
   // With --json only a person at a terminal wants the bar.
   const bool terminal = isatty(STDERR_FILENO) == 1;
   const bool show = terminal || !session.options.json;
   ProgressDisplay display(std::cerr, terminal);
   if (show) display.Show(job.progress());
 
-  grpc::ClientContext context;
-  session.SetDeadline(context, /*bounded=*/false);
-  v1::WatchJobRequest request;
-  request.set_id(job.id());
-  auto reader = stub.WatchJob(&context, request);
-  v1::Job update;
-  while (!Finished(job.state()) && reader->Read(&update)) {
-    job = update;
-    if (show) display.Show(job.progress());
+  Watched watched;
+  for (int unanswered = 0; !Finished(job.state());) {
+    watched = WatchOnce(session, stub, job, show ? &display : nullptr);
+    if (Finished(job.state()) || watched.status.error_code() != grpc::StatusCode::UNAVAILABLE)
+      break;
+    unanswered = watched.answered ? 0 : unanswered + 1;
+    if (unanswered > kUnansweredWatches) break;
+    if (unanswered > 0) std::this_thread::sleep_for(std::chrono::seconds(1 << (unanswered - 1)));
   }
-  // The server ends the stream after the final state; do not wait for that.
-  if (Finished(job.state())) context.TryCancel();
-  const grpc::Status status = reader->Finish();
   if (show) display.Close();
   if (Finished(job.state())) return job;
-  if (!status.ok()) {
-    CommandError error = RpcError(status);
+  if (!watched.status.ok()) {
+    CommandError error = RpcError(watched.status);
     throw CommandError(error.exit_code(), error.code(),
                        "waiting for job " + job.id() + ": " + error.what());
   }

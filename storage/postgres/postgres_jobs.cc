@@ -137,6 +137,19 @@ StatusOr<Page<v1::Job>> PostgresModelStore::ListJobs(std::string_view space,
   });
 }
 
+StatusOr<int64_t> PostgresModelStore::CountUnfinishedJobs(std::string_view space) {
+  SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
+  const Params states =
+      Params().Int(int64_t{v1::JOB_STATE_QUEUED}).Int(int64_t{v1::JOB_STATE_RUNNING});
+  SIGHTLINE_ASSIGN_OR_RETURN(
+      const Result rows,
+      space.empty()
+          ? db->Exec("SELECT COUNT(*) FROM jobs WHERE state IN ($1, $2)", states)
+          : db->Exec("SELECT COUNT(*) FROM jobs WHERE state IN ($1, $2) AND namespace = $3",
+                     Params(states).Text(space)));
+  return rows.Int(0, 0);
+}
+
 StatusOr<std::optional<v1::Job>> PostgresModelStore::ClaimJob(std::string_view worker,
                                                               std::chrono::seconds lease) {
   SIGHTLINE_RETURN_IF_ERROR(CheckWorker(worker));
@@ -151,9 +164,12 @@ StatusOr<std::optional<v1::Job>> PostgresModelStore::ClaimJob(std::string_view w
     // right now is passed over, not waited for; one it has just claimed no
     // longer matches when re-checked after its commit.
     SIGHTLINE_ASSIGN_OR_RETURN(const Result rows,
-                               db->Exec("SELECT id, job, namespace FROM jobs"
-                                        " WHERE state = $1 OR (state = $2 AND lease_until_us <= $3)"
-                                        " ORDER BY seq LIMIT 1 FOR UPDATE SKIP LOCKED",
+                               db->Exec("SELECT j.id, j.job, j.namespace FROM jobs j"
+                                        " LEFT JOIN job_turns t ON t.namespace = j.namespace"
+                                        " WHERE j.state = $1"
+                                        " OR (j.state = $2 AND j.lease_until_us <= $3)"
+                                        " ORDER BY COALESCE(t.last_claim_us, 0), j.seq LIMIT 1"
+                                        " FOR UPDATE OF j SKIP LOCKED",
                                         Params()
                                             .Int(int64_t{v1::JOB_STATE_QUEUED})
                                             .Int(int64_t{v1::JOB_STATE_RUNNING})
@@ -161,6 +177,11 @@ StatusOr<std::optional<v1::Job>> PostgresModelStore::ClaimJob(std::string_view w
     if (rows.rows() == 0) return std::optional<v1::Job>();
     SIGHTLINE_ASSIGN_OR_RETURN(job, ReadJob(rows, 0));
   }
+  SIGHTLINE_RETURN_IF_ERROR(
+      db->Exec("INSERT INTO job_turns (namespace, last_claim_us) VALUES ($1, $2)"
+               " ON CONFLICT (namespace) DO UPDATE SET last_claim_us = excluded.last_claim_us",
+               Params().Text(job.namespace_()).Int(now))
+          .status());
   MarkClaimed(job, now);
   SIGHTLINE_RETURN_IF_ERROR(WriteJob(*db, job, worker, now + lease_us, now));
   SIGHTLINE_RETURN_IF_ERROR(txn.Commit());

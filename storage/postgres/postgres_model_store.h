@@ -47,6 +47,7 @@ class PostgresModelStore final : public ModelStore {
   StatusOr<v1::Job> GetJob(std::string_view space, std::string_view id) override;
   StatusOr<Page<v1::Job>> ListJobs(std::string_view space, std::string_view category,
                                    const PageRequest& page) override;
+  StatusOr<int64_t> CountUnfinishedJobs(std::string_view space) override;
   StatusOr<std::optional<v1::Job>> ClaimJob(std::string_view worker,
                                             std::chrono::seconds lease) override;
   Status UpdateJob(std::string_view worker, const v1::Job& job,

@@ -207,6 +207,14 @@ ALTER TABLE tokens ADD COLUMN angle_noise_deg REAL;   -- degrees
     {7, "active search sessions index", R"sql(
 CREATE INDEX search_sessions_by_state ON search_sessions (state, namespace);
 )sql"},
+    // When each namespace last had a job claimed: ClaimJob serves the
+    // namespace waiting longest first.
+    {8, "job turns", R"sql(
+CREATE TABLE job_turns (
+  namespace     TEXT PRIMARY KEY,
+  last_claim_us INTEGER NOT NULL
+) WITHOUT ROWID;
+)sql"},
 };
 
 StatusOr<int64_t> CurrentVersion(Connection& db) {

@@ -116,6 +116,17 @@ StatusOr<Page<v1::Job>> SqliteModelStore::ListJobs(std::string_view space,
   });
 }
 
+StatusOr<int64_t> SqliteModelStore::CountUnfinishedJobs(std::string_view space) {
+  std::lock_guard lock(mu_);
+  Statement query = db_->Prepare(
+      space.empty() ? "SELECT COUNT(*) FROM jobs WHERE state IN (?1, ?2)"
+                    : "SELECT COUNT(*) FROM jobs WHERE state IN (?1, ?2) AND namespace = ?3");
+  query.Bind(1, int64_t{v1::JOB_STATE_QUEUED}).Bind(2, int64_t{v1::JOB_STATE_RUNNING});
+  if (!space.empty()) query.Bind(3, space);
+  SIGHTLINE_ASSIGN_OR_RETURN(const bool found, query.Step());
+  return found ? query.Int(0) : 0;
+}
+
 StatusOr<std::optional<v1::Job>> SqliteModelStore::ClaimJob(std::string_view worker,
                                                             std::chrono::seconds lease) {
   SIGHTLINE_RETURN_IF_ERROR(CheckWorker(worker));
@@ -127,15 +138,23 @@ StatusOr<std::optional<v1::Job>> SqliteModelStore::ClaimJob(std::string_view wor
   v1::Job job;
   {
     Statement query = db_->Prepare(
-        "SELECT id, job, namespace FROM jobs"
-        " WHERE state = ?1 OR (state = ?2 AND lease_until_us <= ?3)"
-        " ORDER BY seq LIMIT 1");
+        "SELECT j.id, j.job, j.namespace FROM jobs j"
+        " LEFT JOIN job_turns t ON t.namespace = j.namespace"
+        " WHERE j.state = ?1 OR (j.state = ?2 AND j.lease_until_us <= ?3)"
+        " ORDER BY COALESCE(t.last_claim_us, 0), j.seq LIMIT 1");
     query.Bind(1, int64_t{v1::JOB_STATE_QUEUED})
         .Bind(2, int64_t{v1::JOB_STATE_RUNNING})
         .Bind(3, now);
     SIGHTLINE_ASSIGN_OR_RETURN(const bool found, query.Step());
     if (!found) return std::optional<v1::Job>();
     SIGHTLINE_ASSIGN_OR_RETURN(job, ReadJob(query));
+  }
+  {
+    Statement turn = db_->Prepare(
+        "INSERT INTO job_turns (namespace, last_claim_us) VALUES (?1, ?2)"
+        " ON CONFLICT (namespace) DO UPDATE SET last_claim_us = excluded.last_claim_us");
+    turn.Bind(1, job.namespace_()).Bind(2, now);
+    SIGHTLINE_RETURN_IF_ERROR(turn.Run());
   }
   MarkClaimed(job, now);
   SIGHTLINE_RETURN_IF_ERROR(WriteJobLocked(job, worker, now + lease_us, now));

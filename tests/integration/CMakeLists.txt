@@ -58,6 +58,7 @@ add_executable(integration_tests
   model_lifecycle_test.cc
   topology_selection_test.cc
   protocol_test.cc
+  quotas_test.cc
   real_data_search_test.cc
   tls_test.cc)
 target_link_libraries(integration_tests PRIVATE

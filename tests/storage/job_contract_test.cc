@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <string>
+#include <vector>
 
 #include "assertions.h"
 #include "backends.h"
@@ -93,6 +95,43 @@ TEST_P(Jobs, ClaimTakesTheOldestQueuedJobOnce) {
   EXPECT_EQ(Claim("w2").id(), second.id());
   EXPECT_TRUE(NothingToClaim("w1"));
   EXPECT_TRUE(NothingToClaim("w3"));
+}
+
+// One team's long queue does not hold another's job behind all of it: the
+// namespace whose last claim is the longest ago goes first.
+TEST_P(Jobs, NamespacesTakeTurnsAtClaims) {
+  std::vector<std::string> team_a;
+  for (const char* category : {"a1", "a2", "a3"}) {
+    StatusOr<v1::Job> job = store_->CreateJob("team-a", LearnJob(category));
+    ASSERT_TRUE(IsOk(job));
+    team_a.push_back(job->id());
+  }
+  StatusOr<v1::Job> b1 = store_->CreateJob("team-b", LearnJob("b1"));
+  StatusOr<v1::Job> b2 = store_->CreateJob("team-b", LearnJob("b2"));
+  ASSERT_TRUE(IsOk(b1) && IsOk(b2));
+  std::vector<std::string> order;
+  for (int i = 0; i < 5; ++i) order.push_back(Claim("w" + std::to_string(i)).id());
+  EXPECT_EQ(order, (std::vector<std::string>{team_a[0], b1->id(), team_a[1], b2->id(), team_a[2]}));
+  EXPECT_TRUE(NothingToClaim("w9"));
+}
+
+TEST_P(Jobs, QueuedAndRunningJobsAreCountedPerNamespace) {
+  Create("breakfast");
+  const v1::Job running = Claim("w1");
+  Create("dinner");
+  const v1::Job cancelled = Create("lunch");
+  ASSERT_TRUE(IsOk(store_->CancelJob(kDefaultNamespace, cancelled.id())));
+  ASSERT_TRUE(IsOk(store_->CreateJob("team-b", LearnJob("b1"))));
+  StatusOr<int64_t> mine = store_->CountUnfinishedJobs(kDefaultNamespace);
+  ASSERT_TRUE(IsOk(mine));
+  EXPECT_EQ(*mine, 2) << "one running, one queued; the cancelled one is finished";
+  StatusOr<int64_t> all = store_->CountUnfinishedJobs("");
+  ASSERT_TRUE(IsOk(all));
+  EXPECT_EQ(*all, 3);
+  v1::Job failed = running;
+  failed.set_state(v1::JOB_STATE_FAILED);
+  ASSERT_TRUE(IsOk(store_->UpdateJob("w1", failed, kLease)));
+  EXPECT_EQ(*store_->CountUnfinishedJobs(kDefaultNamespace), 1);
 }
 
 TEST_P(Jobs, NothingQueuedMeansNothingToClaim) { EXPECT_TRUE(NothingToClaim("w1")); }

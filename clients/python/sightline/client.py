@@ -8,11 +8,12 @@ from __future__ import annotations
 import hashlib
 import os
 import pathlib
+import time
 from typing import Any, Callable, Iterable, Literal, Mapping, Optional, Sequence, Union, overload
 
 from sightline import asr, conversion, files
 from sightline.connection import Connection
-from sightline.errors import AlreadyExists, Error, InputError, JobFailed, code_name
+from sightline.errors import AlreadyExists, Error, InputError, JobFailed, Unavailable, code_name
 from sightline.search import Search
 from sightline.values import (Demonstration, Environment, Job, Model, Prediction, SceneInstance,
                               View)
@@ -209,16 +210,34 @@ class Client:
 
     def wait(self, job: Union[Job, str],
              on_progress: Optional[Callable[[Job], None]] = None) -> Model:
-        """Follows a learning job to its end and returns the model it wrote."""
+        """Follows a learning job to its end and returns the model it wrote.
+
+        A watch the server ends with UNAVAILABLE (it shuts down, or the job
+        has not changed for its --watch-idle-seconds) is watched again at
+        once; a server that does not answer is tried four more times, 1, 2,
+        4 and 8 s apart."""
         id = job if isinstance(job, str) else job.id
         last: Optional[Job] = None
-        for message in self._c.stream(self._c.models.WatchJob, model_pb2.WatchJobRequest(id=id),
-                                      self._c.wait_timeout):
-            last = conversion.to_job(message)
-            if on_progress is not None:
-                on_progress(last)
-            if last.done:
-                break
+        unanswered = 0
+        while last is None or not last.done:
+            answered = False
+            try:
+                for message in self._c.stream(self._c.models.WatchJob,
+                                              model_pb2.WatchJobRequest(id=id),
+                                              self._c.wait_timeout):
+                    answered = True
+                    last = conversion.to_job(message)
+                    if on_progress is not None:
+                        on_progress(last)
+                    if last.done:
+                        break
+                break  # ended cleanly: done, or early
+            except Unavailable:
+                unanswered = 0 if answered else unanswered + 1
+                if unanswered > 4:
+                    raise
+                if unanswered:
+                    time.sleep(2 ** (unanswered - 1))
         if last is None or not last.done:
             last = self.job(id)  # the stream ended early: ask once more
         if last.state != "succeeded":

@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import threading
+import time
+
 import pytest
 
 import sightline
+from conftest import Server
 
 
 @pytest.fixture(scope="module")
@@ -67,6 +71,27 @@ def test_cancel_ends_a_job_and_the_next_one_runs(uploaded: sightline.Client):
     assert failed.value.job.state == "cancelled"
     assert uploaded.job(job.id).state == "cancelled"
     assert uploaded.learn("coffee_corner", topology="star").summary.strategy == "star"
+
+
+def test_wait_watches_again_when_the_server_ends_an_idle_watch(tmp_path, examples):
+    server = Server(tmp_path, "--watch-idle-seconds", "1")
+    try:
+        with server.client() as client:
+            client.upload(examples / "breakfast.json")
+            # The long job holds the only learning worker; the second waits
+            # in the queue, unchanged, so the server ends its watch each second.
+            long = client.learn("coffee_corner", time_budget=600, max_evaluations=100000,
+                                wait=False)
+            queued = client.learn("breakfast_setting", topology="star", wait=False)
+            timer = threading.Timer(2.5, client.cancel, args=(long,))
+            timer.start()
+            started = time.monotonic()
+            model = client.wait(queued)
+            timer.join()
+            assert model.name == "breakfast_setting"
+            assert time.monotonic() - started >= 2.5, "it waited for the long job to go"
+    finally:
+        server.stop()
 
 
 def test_models_model_and_delete_model(uploaded: sightline.Client):
