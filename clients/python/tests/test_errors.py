@@ -40,7 +40,9 @@ def test_failed_precondition_and_already_exists(client: sightline.Client):
 
 
 def test_deadline_exceeded(server):
-    with server.client(timeout=1e-6) as hurried:
+    # A deadline already past: gRPC rounds deadlines up to the millisecond,
+    # within which a loopback call may finish (1 µs did, once in 13 calls).
+    with server.client(timeout=-1) as hurried:
         with pytest.raises(sightline.DeadlineExceeded):
             hurried.models()
 
