@@ -117,14 +117,27 @@ storage::StatusOr<v1::StoredToken> AccessControl::Lookup(const std::string& id) 
   {
     std::lock_guard lock(mutex_);
     const auto found = cache_.find(id);
-    if (found != cache_.end() && now - found->second.fetched < options_.cache_lifetime) {
-      return found->second.token;
+    if (found != cache_.end()) {
+      // One caller at a time reads a token again; so a slow or hung store
+      // holds up one call, not every call of the robot.
+      if (now - found->second.fetched < options_.cache_lifetime || refreshing_.contains(id))
+        return found->second.token;
     }
+    refreshing_.insert(id);
     generation = generation_;
   }
   storage::StatusOr<v1::StoredToken> stored = store_.GetToken(id);
-  if (!stored.ok()) return stored;
   std::lock_guard lock(mutex_);
+  refreshing_.erase(id);
+  if (!stored.ok()) {
+    // A token verified before the store became unreachable stays good until
+    // it is back (a revocation through another replica cannot be learnt
+    // meanwhile; one through this replica has removed it from the cache).
+    if (const auto found = cache_.find(id);
+        found != cache_.end() && stored.status().code() == storage::Code::kUnavailable)
+      return found->second.token;
+    return stored;
+  }
   // A read that overlapped a revocation may predate it: answer this call
   // with it, but do not keep it.
   if (generation != generation_) return stored;

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <map>
 #include <mutex>
+#include <set>
 #include <string>
 #include <string_view>
 
@@ -81,7 +82,8 @@ class AccessControl {
     v1::StoredToken token;
     std::chrono::steady_clock::time_point fetched;
   };
-  // The stored token `id`, from the cache while it is fresh.
+  // The stored token `id`, from the cache while it is fresh; a stale one
+  // while another caller reads it again, or while the store is unreachable.
   storage::StatusOr<v1::StoredToken> Lookup(const std::string& id);
 
   storage::ModelStore& store_;
@@ -90,6 +92,7 @@ class AccessControl {
   RateLimiter failures_;  // by client address
   std::mutex mutex_;
   std::map<std::string, Cached, std::less<>> cache_;  // guarded by mutex_
+  std::set<std::string, std::less<>> refreshing_;     // ids being read; guarded by mutex_
   uint64_t generation_ = 0;                           // counts Forget calls; guarded by mutex_
 };
 

@@ -9,17 +9,31 @@ storage::StatusOr<std::map<std::string, int64_t>> ModelCache::Latest(const std::
   {
     std::lock_guard lock(mutex_);
     const auto known = latest_.find(space);
-    if (known != latest_.end() &&
-        std::chrono::steady_clock::now() - known->second.read_at < refresh_)
-      return known->second.versions;
+    if (known != latest_.end() && !known->second.invalidated) {
+      if (std::chrono::steady_clock::now() - known->second.read_at < refresh_)
+        return known->second.versions;
+      // Only one caller at a time asks the store once the interval is up;
+      // the others answer from what is known, so a slow or hung store holds
+      // up one call, not every one.
+      if (refreshing_.contains(space)) return known->second.versions;
+    }
+    refreshing_.insert(space);
     generation = generation_;
   }
   auto latest = store_.LatestModelVersions(space);
-  if (!latest.ok()) return latest.status();
   std::lock_guard lock(mutex_);
+  refreshing_.erase(space);
+  if (!latest.ok()) {
+    // The versions known answer until the store does again: recognition
+    // goes on from the models in memory.
+    if (const auto known = latest_.find(space);
+        known != latest_.end() && latest.status().code() == storage::Code::kUnavailable)
+      return known->second.versions;
+    return latest.status();
+  }
   // Current when this call began, so right for this caller; but not kept.
   if (generation != generation_ || writes_running_ > 0) return *latest;
-  latest_[space] = Newest{*latest, std::chrono::steady_clock::now()};
+  latest_[space] = Newest{*latest, std::chrono::steady_clock::now(), false};
   // Versions no longer in the store (deleted) leave the cache too.
   const auto gone = [&](const auto& entry) {
     if (entry.first.space != space) return false;
@@ -96,7 +110,7 @@ ModelCache::WriteGuard::~WriteGuard() {
   std::lock_guard lock(cache_.mutex_);
   --cache_.writes_running_;
   ++cache_.generation_;
-  cache_.latest_.clear();
+  cache_.InvalidateLatest();
   const auto written = [&](const auto& entry) {
     return entry.first.space == space_ && entry.first.name == name_;
   };
@@ -107,7 +121,11 @@ ModelCache::WriteGuard::~WriteGuard() {
 void ModelCache::Changed() {
   std::lock_guard lock(mutex_);
   ++generation_;
-  latest_.clear();
+  InvalidateLatest();
+}
+
+void ModelCache::InvalidateLatest() {
+  for (auto& [space, newest] : latest_) newest.invalidated = true;
 }
 
 std::vector<std::string> ModelCache::Damaged() const {

@@ -11,6 +11,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -37,7 +38,8 @@ class ModelCache {
   storage::StatusOr<std::shared_ptr<const Entry>> Get(const std::string& space,
                                                       const std::string& name, int64_t version);
 
-  // The newest version of every model of namespace `space`.
+  // The newest version of every model of namespace `space`; while the
+  // store is unreachable, the newest known.
   storage::StatusOr<std::map<std::string, int64_t>> Latest(const std::string& space);
 
   // Loads the newest version of every model of `space` (damaged ones are
@@ -89,11 +91,16 @@ class ModelCache {
   struct Newest {
     std::map<std::string, int64_t> versions;
     std::chrono::steady_clock::time_point read_at;
+    // A write made it out of date: the next lookup must ask the store (and
+    // only answers from it if the store is unreachable).
+    bool invalidated = false;
   };
+  void InvalidateLatest();  // needs mutex_
   Logger& log_;
   std::map<Key, std::shared_ptr<const Entry>> entries_;
   std::map<Key, std::string> damaged_;    // why each is unreadable
-  std::map<std::string, Newest> latest_;  // by namespace; cleared to invalidate
+  std::map<std::string, Newest> latest_;  // by namespace
+  std::set<std::string> refreshing_;      // namespaces whose newest versions are being read
   // Bumped when a write starts and when it ends; a read caches its answer
   // only if no write started or ended while it ran and none is running.
   uint64_t generation_ = 0;

@@ -170,6 +170,10 @@ std::optional<int> ParseServerOptions(int argc, char** argv, ServerOptions& o) {
   app.add_option("--stream-idle-seconds", stream_idle_s,
                  "an upload stream that sends no message for this long is ended")
       ->check(CLI::Range(1, 3600));
+  app.add_option("--min-free-disk-mb", o.min_free_disk_mb,
+                 "/readyz says not ready while the disk of a SQLite store has less free (MiB); "
+                 "0: not checked")
+      ->check(CLI::Range(int64_t{0}, int64_t{1} << 30));
   app.add_option("--max-watches", o.max_watches,
                  "WatchJob streams open at once, over both ports; more are refused with "
                  "RESOURCE_EXHAUSTED")

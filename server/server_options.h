@@ -69,6 +69,8 @@ struct ServerOptions {
   // watch a job for as long as it runs), and how long one lasts without a
   // change of its job before the client is told to watch again.
   int max_watches = 256;
+  // /readyz says not ready while a SQLite store's disk has less free.
+  int64_t min_free_disk_mb = 100;
   std::chrono::seconds watch_idle{300};
   // HTTP connections open at once, in all and from one client address.
   int http_max_connections = 256;

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <filesystem>
 #include <fstream>
 #include <future>
 #include <sstream>
@@ -38,6 +39,19 @@ constexpr std::chrono::milliseconds kModelWatchWait{100};
 // At shutdown, once no handler runs: how long gRPC has for the calls it has
 // received but not yet handed to one.
 constexpr std::chrono::milliseconds kCallsInQueue{200};
+
+// How often the model watch asks whether the store answers (/readyz), and
+// how long a probe may take before the store counts as not answering.
+constexpr std::chrono::milliseconds kStoreProbeInterval{1000};
+constexpr std::chrono::milliseconds kStorePatience{2000};
+
+// The directory of a sqlite:// store's file; empty for other stores.
+std::filesystem::path SqliteDirectory(const std::string& store_url) {
+  constexpr std::string_view kSqlite = "sqlite://";
+  if (!store_url.starts_with(kSqlite)) return {};
+  const std::filesystem::path file(store_url.substr(kSqlite.size()));
+  return file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
+}
 
 std::string DefaultWorkerId() {
   char host[256] = {};
@@ -200,7 +214,7 @@ class ServiceSet {
 };
 
 Sightlined::Sightlined(ServerOptions options, Logger& log)
-    : options_(std::move(options)), log_(log) {}
+    : options_(std::move(options)), log_(log), store_health_(kStorePatience) {}
 
 Sightlined::~Sightlined() { Shutdown(std::chrono::system_clock::now()); }
 
@@ -317,11 +331,11 @@ Sightlined::StartError Sightlined::Start() {
     // answers. Damaged models are named but do not make it unready: every
     // other model still answers.
     auto ready = [this] {
-      HttpGateway::Readiness readiness{
-          models_loaded_ && !shutting_down_ &&
-              services_->store->LatestModelVersions(storage::kDefaultNamespace).ok(),
-          services_->cache.Damaged()};
+      const std::optional<std::string> store_problem = store_health_.Problem();
+      HttpGateway::Readiness readiness{models_loaded_ && !shutting_down_ && !store_problem,
+                                       services_->cache.Damaged()};
       if (!models_loaded_) readiness.problems.push_back("loading the newest models");
+      if (store_problem) readiness.problems.push_back(*store_problem);
       return readiness;
     };
     HttpGateway::Options gateway;
@@ -363,6 +377,7 @@ Sightlined::StartError Sightlined::Start() {
   serving_ = true;
   services_->jobs.Start();
   grpc_->GetHealthCheckService()->SetServingStatus(true);
+  ProbeStore();  // so /readyz knows from the start
   model_watch_ = std::thread([this] { WatchModels(); });
   const std::string host = o.listen.substr(0, o.listen.rfind(':'));
   const char* tls_mode = !tls_ ? "off" : tls_->requires_client_cert() ? "mtls" : "tls";
@@ -386,7 +401,12 @@ Sightlined::StartError Sightlined::Start() {
 // as the store tells (PostgreSQL NOTIFY); --model-refresh polls besides.
 void Sightlined::WatchModels() {
   bool watching = true;
+  auto next_probe = std::chrono::steady_clock::now() + kStoreProbeInterval;
   while (!shutting_down_) {
+    if (std::chrono::steady_clock::now() >= next_probe) {
+      ProbeStore();
+      next_probe = std::chrono::steady_clock::now() + kStoreProbeInterval;
+    }
     auto changed = services_->store->WaitForModelChange(kModelWatchWait);
     if (!changed.ok()) {
       if (watching) log_.Warn("store.watch_failed", {{"error", changed.status().message()}});
@@ -397,6 +417,25 @@ void Sightlined::WatchModels() {
     watching = true;
     if (*changed) services_->cache.Changed();
   }
+}
+
+void Sightlined::ProbeStore() {
+  store_health_.ProbeStarted();
+  const auto answered = services_->store->LatestModelVersions(storage::kDefaultNamespace);
+  std::optional<std::string> problem;
+  if (!answered.ok()) {
+    problem = "the store does not answer: " + answered.status().message();
+  } else if (const auto dir = SqliteDirectory(options_.store_url);
+             !dir.empty() && options_.min_free_disk_mb > 0) {
+    std::error_code error;
+    const auto space = std::filesystem::space(dir, error);
+    const auto free_mb = static_cast<int64_t>(space.available / (1024 * 1024));
+    if (!error && free_mb < options_.min_free_disk_mb) {
+      problem = "the store's disk has " + std::to_string(free_mb) + " MiB free, less than " +
+                std::to_string(options_.min_free_disk_mb) + " (--min-free-disk-mb)";
+    }
+  }
+  store_health_.ProbeEnded(std::move(problem));
 }
 
 void Sightlined::ReloadTls() {

@@ -13,6 +13,7 @@
 #include "core/scene_object.h"
 #include "server/logger.h"
 #include "server/server_options.h"
+#include "server/store_health.h"
 
 namespace grpc {
 class Server;
@@ -64,6 +65,9 @@ class Sightlined {
   StartError CheckTls();
   StartError LoadObjectDatabase();
   void WatchModels();
+  // Asks the store whether it answers (and, for SQLite, looks at its disk)
+  // for /readyz.
+  void ProbeStore();
 
   ServerOptions options_;
   Logger& log_;
@@ -78,7 +82,8 @@ class Sightlined {
   std::atomic<bool> shutting_down_{false};
   std::atomic<bool> models_loaded_{false};
   bool serving_ = false;
-  std::thread model_watch_;
+  std::thread model_watch_;  // also probes the store
+  StoreHealth store_health_;
   int port_ = 0;
   int http_port_ = 0;
 };

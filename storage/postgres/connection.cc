@@ -1,8 +1,13 @@
 #include "storage/postgres/connection.h"
 
+#include <poll.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cstring>
 #include <iterator>
+#include <optional>
 
 #include "storage/status_macros.h"
 
@@ -120,9 +125,15 @@ StatusOr<std::unique_ptr<Connection>> Connection::Open(const std::string& connin
   // Our defaults come before the URL, so the URL (and then PG* environment
   // variables, which libpq applies to what is still unset) may override them.
   const std::string options = "-c statement_timeout=" + std::to_string(statement_timeout_ms);
+  // A connection attempt (to a hung server: the kernel accepts, nobody
+  // answers) waits no longer than a statement's answer, within libpq's
+  // 2 s minimum and 5 s.
+  const int answer_s = statement_timeout_ms > 0 ? statement_timeout_ms / 1000 + 1 : 5;
+  const std::string connect_timeout = std::to_string(std::clamp(answer_s, 2, 5));
   const char* keywords[] = {"connect_timeout", "fallback_application_name", "dbname", "options",
                             nullptr};
-  const char* values[] = {"5", "sightline", conninfo.c_str(), options.c_str(), nullptr};
+  const char* values[] = {connect_timeout.c_str(), "sightline", conninfo.c_str(), options.c_str(),
+                          nullptr};
   PGconn* conn = PQconnectdbParams(keywords, values, /*expand_dbname=*/1);
   if (conn == nullptr) return Status(Code::kUnavailable, "postgresql: out of memory");
   if (PQstatus(conn) != CONNECTION_OK) {
@@ -135,7 +146,72 @@ StatusOr<std::unique_ptr<Connection>> Connection::Open(const std::string& connin
   // to stderr by default, which would interleave with our JSON log.
   PQsetNoticeProcessor(
       conn, [](void*, const char*) {}, nullptr);
-  return std::unique_ptr<Connection>(new Connection(conn));
+  // Non-blocking, so that no send waits for a server that stopped reading.
+  if (PQsetnonblocking(conn, 1) != 0) {
+    Status error(Code::kUnavailable, "postgresql: " + Trimmed(PQerrorMessage(conn)));
+    PQfinish(conn);
+    return error;
+  }
+  const auto answer_timeout = statement_timeout_ms > 0
+                                  ? std::chrono::milliseconds(statement_timeout_ms + 1000)
+                                  : std::chrono::milliseconds(0);
+  return std::unique_ptr<Connection>(new Connection(conn, answer_timeout));
+}
+
+bool Connection::WaitFor(short events, std::chrono::steady_clock::time_point deadline) const {
+  while (true) {
+    int wait_ms = -1;
+    if (answer_timeout_.count() > 0) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+          deadline - std::chrono::steady_clock::now());
+      if (left.count() <= 0) return false;
+      wait_ms = static_cast<int>(left.count());
+    }
+    pollfd fd{.fd = PQsocket(conn_), .events = events, .revents = 0};
+    const int ready = poll(&fd, 1, wait_ms);
+    if (ready > 0) return true;
+    if (ready == 0) return false;
+    if (errno != EINTR) return true;  // the next libpq call reports the error
+  }
+}
+
+Status Connection::GiveUp(std::string_view sql) {
+  PQfinish(conn_);
+  conn_ = nullptr;
+  timed_out_ = true;
+  const std::string statement(sql.substr(0, sql.find_first_of(" \n")));
+  return Status(Code::kUnavailable, "postgresql: " + statement + ": no answer within " +
+                                        std::to_string(answer_timeout_.count()) +
+                                        " ms (--store-timeout + 1 s): the database may be hung");
+}
+
+StatusOr<Result> Connection::Await(std::string_view sql) {
+  const auto deadline = std::chrono::steady_clock::now() + answer_timeout_;
+  while (true) {
+    const int flushed = PQflush(conn_);
+    if (flushed == 0) break;
+    if (flushed < 0) return ErrorOf(nullptr, sql);
+    // Reading too, as libpq asks: the server may answer before it has read all.
+    if (!WaitFor(POLLOUT | POLLIN, deadline)) return GiveUp(sql);
+    if (PQconsumeInput(conn_) == 0) return ErrorOf(nullptr, sql);
+  }
+  std::optional<Result> answer;
+  while (true) {
+    while (PQisBusy(conn_) == 1) {
+      if (!WaitFor(POLLIN, deadline)) return GiveUp(sql);
+      if (PQconsumeInput(conn_) == 0) return ErrorOf(nullptr, sql);
+    }
+    PGresult* next = PQgetResult(conn_);
+    if (next == nullptr) break;
+    const bool kept_failed = answer && PQresultStatus(answer->raw()) != PGRES_COMMAND_OK &&
+                             PQresultStatus(answer->raw()) != PGRES_TUPLES_OK;
+    if (kept_failed)
+      PQclear(next);
+    else
+      answer.emplace(next);
+  }
+  if (!answer) return ErrorOf(nullptr, sql);
+  return std::move(*answer);
 }
 
 Status Connection::ErrorOf(const PGresult* result, std::string_view sql) const {
@@ -155,18 +231,23 @@ StatusOr<Result> Connection::Exec(std::string_view sql, const Params& params) {
   auto [it, inserted] = prepared_.try_emplace(std::string(sql), "");
   if (inserted) {
     const std::string name = "s" + std::to_string(prepared_.size());
-    Result prepared(PQprepare(conn_, name.c_str(), it->first.c_str(), 0, nullptr));
-    if (PQresultStatus(prepared.raw()) != PGRES_COMMAND_OK) {
-      Status error = ErrorOf(prepared.raw(), sql);
+    StatusOr<Result> prepared =
+        PQsendPrepare(conn_, name.c_str(), it->first.c_str(), 0, nullptr) == 1
+            ? Await(sql)
+            : StatusOr<Result>(ErrorOf(nullptr, sql));
+    if (!prepared.ok() || PQresultStatus(prepared->raw()) != PGRES_COMMAND_OK) {
+      Status error = prepared.ok() ? ErrorOf(prepared->raw(), sql) : prepared.status();
       prepared_.erase(it);
       return error;
     }
     it->second = name;
   }
   const std::vector<const char*> values = params.Values();
-  Result result(PQexecPrepared(conn_, it->second.c_str(), params.size(), values.data(),
-                               params.Lengths().data(), params.Formats().data(),
-                               /*resultFormat=*/1));
+  if (PQsendQueryPrepared(conn_, it->second.c_str(), params.size(), values.data(),
+                          params.Lengths().data(), params.Formats().data(),
+                          /*resultFormat=*/1) != 1)
+    return ErrorOf(nullptr, sql);
+  SIGHTLINE_ASSIGN_OR_RETURN(Result result, Await(sql));
   const ExecStatusType status = PQresultStatus(result.raw());
   if (status != PGRES_COMMAND_OK && status != PGRES_TUPLES_OK) {
     return ErrorOf(result.raw(), sql);
@@ -175,7 +256,8 @@ StatusOr<Result> Connection::Exec(std::string_view sql, const Params& params) {
 }
 
 Status Connection::ExecScript(const std::string& sql) {
-  Result result(PQexec(conn_, sql.c_str()));
+  if (PQsendQuery(conn_, sql.c_str()) != 1) return ErrorOf(nullptr, sql);
+  SIGHTLINE_ASSIGN_OR_RETURN(const Result result, Await(sql));
   const ExecStatusType status = PQresultStatus(result.raw());
   if (status != PGRES_COMMAND_OK && status != PGRES_TUPLES_OK) {
     return ErrorOf(result.raw(), sql);

@@ -5,6 +5,7 @@
 
 #include <libpq-fe.h>
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -63,8 +64,10 @@ class Result {
 class Connection {
  public:
   // `conninfo` is a libpq URL or key=value string; `statement_timeout_ms`
-  // bounds every statement (0: none). UNAVAILABLE if the server cannot be
-  // reached or refuses the login.
+  // bounds every statement (0: none): the server cancels it then, and this
+  // side waits a second more for the answer before it gives the connection
+  // up (a hung server, or a stopped one, never answers). UNAVAILABLE if the
+  // server cannot be reached or refuses the login.
   static StatusOr<std::unique_ptr<Connection>> Open(const std::string& conninfo,
                                                     int statement_timeout_ms);
 
@@ -78,8 +81,11 @@ class Connection {
   // Runs SQL text of one or more statements without parameters (migrations).
   Status ExecScript(const std::string& sql);
 
-  // False once the connection to the server is lost; the pool then drops it.
+  // False once the connection to the server is lost, or was given up
+  // because the server did not answer in time; the pool then drops it.
   bool Healthy() const { return PQstatus(conn_) == CONNECTION_OK; }
+  // Whether the connection was given up because the server did not answer.
+  bool TimedOut() const { return timed_out_; }
   // Healthy(), after reading what the server sent meanwhile without
   // blocking: a server that restarted closed the socket, and that is seen
   // here instead of failing the next statement.
@@ -89,10 +95,21 @@ class Connection {
   PGconn* raw() { return conn_; }
 
  private:
-  explicit Connection(PGconn* conn) : conn_(conn) {}
+  Connection(PGconn* conn, std::chrono::milliseconds answer_timeout)
+      : conn_(conn), answer_timeout_(answer_timeout) {}
   Status ErrorOf(const PGresult* result, std::string_view sql) const;
+  // After a PQsend*: sends what is queued and collects the answer, the
+  // first failed result of a script or else its last, within
+  // answer_timeout_; on timeout the connection is closed.
+  StatusOr<Result> Await(std::string_view sql);
+  // Waits until the socket is ready for `events` or `deadline`; false on
+  // timeout.
+  bool WaitFor(short events, std::chrono::steady_clock::time_point deadline) const;
+  Status GiveUp(std::string_view sql);
 
   PGconn* conn_;
+  std::chrono::milliseconds answer_timeout_;  // 0: none
+  bool timed_out_ = false;
   std::unordered_map<std::string, std::string> prepared_;  // SQL text -> statement name
 };
 

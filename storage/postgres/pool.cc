@@ -41,15 +41,19 @@ StatusOr<Pool::Lease> Pool::Acquire() {
   lock.lock();
   if (!opened.ok()) {
     --open_;
-    backoff_ = std::clamp(backoff_ * 2, options_.min_backoff, options_.max_backoff);
-    next_attempt_ = std::chrono::steady_clock::now() + backoff_;
-    last_error_ = opened.status().message();
+    BackOff(opened.status().message());
     returned_.notify_one();
     return opened.status();
   }
   backoff_ = std::chrono::milliseconds(0);
   next_attempt_ = {};
   return Lease(*this, std::move(*opened));
+}
+
+void Pool::BackOff(const std::string& error) {
+  backoff_ = std::clamp(backoff_ * 2, options_.min_backoff, options_.max_backoff);
+  next_attempt_ = std::chrono::steady_clock::now() + backoff_;
+  last_error_ = error;
 }
 
 void Pool::Return(std::unique_ptr<Connection> conn) {
@@ -60,6 +64,13 @@ void Pool::Return(std::unique_ptr<Connection> conn) {
     idle_.push_back(std::move(conn));
   } else {
     --open_;
+  }
+  // A server that did not answer one connection would not answer the idle
+  // ones either: they go, and callers fail fast until a new one is tried.
+  if (conn != nullptr && conn->TimedOut()) {
+    open_ -= static_cast<int>(idle_.size());
+    idle_.clear();
+    BackOff("postgresql: the database did not answer in time");
   }
   returned_.notify_one();
 }

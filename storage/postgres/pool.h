@@ -2,8 +2,9 @@
 // A fixed-size pool of connections to one PostgreSQL database. Connections
 // are opened on demand and dropped when they break, so a database restart
 // costs the requests in flight, not the process. While the database is
-// unreachable, callers fail fast with UNAVAILABLE: a new connection is tried
-// at most once per backoff interval (doubling up to a cap), not per request.
+// unreachable, or after it did not answer a statement in time (hung), callers
+// fail fast with UNAVAILABLE: a new connection is tried at most once per
+// backoff interval (doubling up to a cap), not per request.
 
 #include <chrono>
 #include <condition_variable>
@@ -54,6 +55,9 @@ class Pool {
 
  private:
   void Return(std::unique_ptr<Connection> conn);
+  // The next connection is tried only after a (doubling) pause; callers
+  // meanwhile fail with `error`. Needs mu_.
+  void BackOff(const std::string& error);
 
   const std::string conninfo_;
   const PoolOptions options_;

@@ -8,11 +8,13 @@
 
 #include <google/protobuf/util/message_differencer.h>
 #include <google/protobuf/util/time_util.h>
+#include <httplib.h>
 #include <signal.h>
 
 #include <algorithm>
 #include <atomic>
 #include <deque>
+#include <functional>
 #include <mutex>
 #include <set>
 #include <thread>
@@ -154,6 +156,9 @@ class Fleet : public ::testing::Test {
     return response.models_size();
   }
 
+  void ServesThroughADatabaseOutage(const std::function<bool()>& outage,
+                                    const std::function<bool()>& recovery);
+
   TempDir dir_;
   std::unique_ptr<sightline::testing::PostgresServer> postgres_;
   std::string url_;
@@ -255,59 +260,90 @@ TEST_F(Fleet, ConcurrentLearningOfOneCategoryGivesOrderedVersionsNeverATornModel
   }
 }
 
-TEST_F(Fleet, ADatabaseRestartFailsRequestsFastWhileDownAndNoReplicaNeedsARestart) {
-  Replica& a = StartReplica("replica-a", {"--model-refresh", "0.2"});
-  Replica& b = StartReplica("replica-b", {"--model-refresh", "0.2"});
+// Recognize traffic on both replicas from two threads while the database
+// goes away (`outage`) and comes back: every call is answered from the
+// models in memory, calls that need the store fail fast with UNAVAILABLE,
+// /readyz says not ready within a few seconds, and everything works again
+// afterwards without a restart of any replica.
+void Fleet::ServesThroughADatabaseOutage(const std::function<bool()>& outage,
+                                         const std::function<bool()>& recovery) {
+  const std::vector<std::string> args = {"--model-refresh", "0.2",        "--store-timeout", "1000",
+                                         "--http-listen",   "127.0.0.1:0"};
+  Replica& a = StartReplica("replica-a", args);
+  Replica& b = StartReplica("replica-b", args);
   Upload(a, Breakfast());
   v1::Job job = Learn(a, "breakfast_setting", v1::TOPOLOGY_STRATEGY_STAR);
   ASSERT_EQ(WaitForJob(a, job.id(), kJobTimeout).state(), v1::JOB_STATE_SUCCEEDED);
+  ASSERT_EQ(ServedVersion(a), 1);
+  ASSERT_EQ(ServedVersion(b), 1);
 
-  // Steady traffic on both replicas from two threads, recording each answer.
-  std::atomic<bool> stop{false};
-  std::atomic<int> ok_before{0}, unavailable{0}, other{0}, ok_after{0};
-  std::atomic<bool> restarted{false};
-  std::vector<std::string> others;
-  std::mutex others_mutex;
+  std::atomic<bool> stop{false}, down{false};
+  std::atomic<int> ok_during{0}, failed{0};
+  std::vector<std::string> failures;
+  std::mutex failures_mutex;
   std::vector<std::thread> clients;
   for (Replica* replica : {&a, &b}) {
     clients.emplace_back([&, replica] {
       while (!stop) {
         v1::RecognizeResponse response;
-        // A deadline well above a refused connection: UNAVAILABLE must come
-        // from the server failing fast, not from the client giving up.
         const grpc::Status status =
-            Recognize(*replica, "breakfast_complete", &response, Seconds(20));
-        if (status.ok()) {
-          (restarted ? ok_after : ok_before)++;
-        } else if (status.error_code() == grpc::StatusCode::UNAVAILABLE) {
-          unavailable++;
+            Recognize(*replica, "breakfast_complete", &response, Seconds(5));
+        if (status.ok() && response.instances_size() > 0) {
+          if (down) ok_during++;
         } else {
-          other++;
-          std::lock_guard lock(others_mutex);
-          others.push_back(StatusText(status));
+          failed++;
+          std::lock_guard lock(failures_mutex);
+          failures.push_back(StatusText(status));
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
       }
     });
   }
-  ASSERT_TRUE(PollUntil([&] { return ok_before > 20; }, Seconds(30)));
-  ASSERT_TRUE(postgres_->Stop());
-  ASSERT_TRUE(PollUntil([&] { return unavailable > 10; }, Seconds(30)))
-      << "requests kept succeeding while the database was down";
-  ASSERT_TRUE(postgres_->StartAgain());
-  restarted = true;
-  const bool recovered = PollUntil([&] { return ok_after > 20; }, Seconds(30));
+  const auto ready = [&](Replica& replica) {
+    httplib::Client web("127.0.0.1", replica.process->http_port());
+    web.set_read_timeout(std::chrono::seconds(3));
+    const auto answer = web.Get("/readyz");
+    return answer && answer->status == 200;
+  };
+  ASSERT_TRUE(ready(a));
+  ASSERT_TRUE(outage());
+  down = true;
+  EXPECT_TRUE(PollUntil([&] { return !ready(a) && !ready(b); }, Seconds(10)))
+      << "/readyz still says ready with the database gone";
+  {
+    grpc::ClientContext context;
+    SetDeadline(context, Seconds(20));
+    v1::ListModelsRequest request;
+    v1::ListModelsResponse response;
+    const grpc::Status status = b.models->ListModels(&context, request, &response);
+    EXPECT_EQ(status.error_code(), grpc::StatusCode::UNAVAILABLE) << StatusText(status);
+  }
+  EXPECT_TRUE(PollUntil([&] { return ok_during > 40; }, Seconds(30)))
+      << "Recognize did not keep answering from memory: " << ok_during;
+  ASSERT_TRUE(recovery());
+  down = false;
+  const bool recovered = PollUntil([&] { return ready(a) && ready(b); }, Seconds(30));
   stop = true;
   for (auto& client : clients) client.join();
-  EXPECT_TRUE(recovered) << "not serving again 30 s after the database came back";
-  EXPECT_EQ(other.load(), 0) << (others.empty() ? "" : others.front());
+  EXPECT_TRUE(recovered) << "not ready again 30 s after the database came back";
+  EXPECT_EQ(failed.load(), 0) << (failures.empty() ? "" : failures.front());
   EXPECT_TRUE(a.process->running());
   EXPECT_TRUE(b.process->running());
-  // Both replicas serve again, and learning works again too.
-  EXPECT_EQ(ServedVersion(a), 1);
-  EXPECT_EQ(ServedVersion(b), 1);
+  EXPECT_EQ(CountVersions(b, "breakfast_setting"), 1);
   job = Learn(b, "breakfast_setting", v1::TOPOLOGY_STRATEGY_STAR);
   EXPECT_EQ(WaitForJob(b, job.id(), kJobTimeout).state(), v1::JOB_STATE_SUCCEEDED);
+}
+
+TEST_F(Fleet, ADatabaseRestartIsServedThroughAndNoReplicaNeedsARestart) {
+  ServesThroughADatabaseOutage([&] { return postgres_->Stop(); },
+                               [&] { return postgres_->StartAgain(); });
+}
+
+// Stopped processes keep their sockets open and never answer: without a
+// deadline of its own every store call would wait forever.
+TEST_F(Fleet, AHungDatabaseIsServedThroughWithinTheStoreTimeout) {
+  ServesThroughADatabaseOutage([&] { return postgres_->Pause(); },
+                               [&] { return postgres_->Resume(); });
 }
 
 TEST_F(Fleet, ASqliteStoreExportedAndImportedIntoPostgresqlRecognizesEveryQueryIdentically) {

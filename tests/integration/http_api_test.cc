@@ -461,6 +461,21 @@ TEST_F(HttpApi, EveryRpcAnswersOverHttpAsOverGrpc) {
   EXPECT_NE(all_steps.find("revoked: true"), std::string::npos);
 }
 
+// A SQLite store on a disk about to fill cannot take the next upload or
+// model: the replica says so before the disk is full. No disk has a PiB free.
+TEST_F(HttpApi, ReadyzIsNotReadyWhileTheStoresDiskHasTooLittleFree) {
+  auto server = Start(dir_.path() / "s.db", {"--min-free-disk-mb", "1073741824"});
+  httplib::Client client("127.0.0.1", server->http_port());
+  auto readyz = client.Get("/readyz");
+  ASSERT_TRUE(readyz);
+  EXPECT_EQ(readyz->status, 503) << readyz->body;
+  EXPECT_NE(readyz->body.find("less than 1073741824 (--min-free-disk-mb)"), std::string::npos)
+      << readyz->body;
+  auto healthz = client.Get("/healthz");
+  ASSERT_TRUE(healthz);
+  EXPECT_EQ(healthz->status, 200) << "alive, only not ready";
+}
+
 TEST_F(HttpApi, HealthReadinessAndMetrics) {
   auto server = Start(dir_.path() / "s.db");
   httplib::Client client("127.0.0.1", server->http_port());

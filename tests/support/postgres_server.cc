@@ -713,6 +713,37 @@ bool PostgresServer::Kill(std::string* error) {
   return true;
 }
 
+bool PostgresServer::SignalAll(int signal, std::string* error) {
+  std::ifstream pid_file(dir_ / "data" / "postmaster.pid");
+  pid_t postmaster = 0;
+  if (!(pid_file >> postmaster) || postmaster <= 0) {
+    Report(error, "no postmaster.pid in " + (dir_ / "data").string());
+    return false;
+  }
+  std::vector<pid_t> pids = {postmaster};
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.empty() || !std::all_of(name.begin(), name.end(), ::isdigit)) continue;
+    std::ifstream stat(entry.path() / "stat");
+    std::string line;
+    std::getline(stat, line);
+    // pid (comm) state ppid ...: the command may hold spaces, its ')' ends it.
+    const size_t close = line.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream rest(line.substr(close + 1));
+    std::string state;
+    pid_t parent = 0;
+    if (rest >> state >> parent && parent == postmaster) pids.push_back(std::stoi(name));
+  }
+  for (const pid_t pid : pids) {
+    if (kill(pid, signal) != 0 && errno != ESRCH) {
+      Report(error, "kill " + std::to_string(pid) + ": " + std::strerror(errno));
+      return false;
+    }
+  }
+  return true;
+}
+
 bool PostgresServer::StartAgain(std::string* error) {
   std::string start_error;
   if (!StartServer(&start_error)) {

@@ -26,6 +26,7 @@
 #include <gtest/gtest.h>
 #include <sys/types.h>
 
+#include <csignal>
 #include <filesystem>
 #include <memory>
 #include <mutex>
@@ -85,6 +86,10 @@ class PostgresServer {
   // As a crash would: pg_ctl stop -m immediate (no shutdown checkpoint;
   // StartAgain recovers from the WAL).
   bool Kill(std::string* error = nullptr);
+  // SIGSTOP (SIGCONT) to the postmaster and every backend: a hung database,
+  // whose sockets stay open and never answer.
+  bool Pause(std::string* error = nullptr) { return SignalAll(SIGSTOP, error); }
+  bool Resume(std::string* error = nullptr) { return SignalAll(SIGCONT, error); }
   bool running() const { return running_; }
 
   const Timings& timings() const { return timings_; }
@@ -94,6 +99,7 @@ class PostgresServer {
  private:
   PostgresServer() = default;
   bool StartServer(std::string* error);
+  bool SignalAll(int signal, std::string* error);
   bool PgCtl(const std::vector<std::string>& args, std::string* error);
   void DisarmWatchdog();
 
