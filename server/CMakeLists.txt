@@ -5,11 +5,13 @@ target_include_directories(sightline_forwarded_call PUBLIC ${PROJECT_SOURCE_DIR}
 target_link_libraries(sightline_forwarded_call PUBLIC gRPC::grpc++ PRIVATE sightline_warnings)
 
 # The HTTP/JSON port: its sockets and time limits, its strict reading of
-# request heads, what it admits, the forwarding of API calls to the gRPC
-# server, and the web console's files (console/). A library of its own so
-# that its fuzz target need not build the whole server.
+# request heads and chunked bodies, what it admits, the forwarding of API
+# calls to the gRPC server, and the web console's files (console/). A
+# library of its own so that its fuzz target need not build the whole
+# server.
 add_library(sightline_http_gateway
   http_admission.cc
+  http_chunks.cc
   http_gateway.cc
   http_head.cc
   http_listener.cc
