@@ -1,6 +1,7 @@
 #include "server/http_gateway.h"
 
 #include <httplib.h>
+#include <strings.h>
 
 #include <algorithm>
 #include <charconv>
@@ -258,7 +259,8 @@ HttpGateway::HttpGateway(std::shared_ptr<grpc::Channel> channel, Metrics& metric
                                                    " bytes once decoded (--max-message-mb)")
                                 : grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
                                                "body: could not be read whole: cut short, too "
-                                               "slow, or not valid in its Content-Encoding"));
+                                               "slow, not valid chunked framing (CRLF line "
+                                               "ends), or not valid in its Content-Encoding"));
       res.status = too_large ? 413 : 400;
       return;
     }
@@ -364,6 +366,11 @@ void HttpGateway::ServeConnection(HttpStream& stream) {
                              {grpc::StatusCode::RESOURCE_EXHAUSTED,
                               "request: its head (request line and headers) is larger than the "
                               "server reads"});
+      case HttpStream::Head::kMalformed:
+        metrics_.CountHttp("other", 400);
+        return WriteAndClose(
+            stream, 400, "Bad Request",
+            {grpc::StatusCode::INVALID_ARGUMENT, "request: " + stream.malformed()});
       case HttpStream::Head::kRead:
         break;
     }
@@ -371,7 +378,13 @@ void HttpGateway::ServeConnection(HttpStream& stream) {
     drain_after_response = 0;
     bool client_closes = false;
     const bool last = served + 1 == kRequestsPerConnection;
-    const bool written = router_->process_request(stream, last, client_closes, nullptr);
+    const bool written =
+        router_->process_request(stream, last, client_closes, [&stream](httplib::Request& req) {
+          // Called once the head is read: a body httplib decodes as chunked
+          // (its own test of the header) is checked as it is read.
+          if (strcasecmp(req.get_header_value("Transfer-Encoding").c_str(), "chunked") == 0)
+            stream.CheckChunkFraming();
+        });
     if (drain_after_response > 0) stream.Discard(drain_after_response);
     if (!written || client_closes || close_after_response) return;
   }

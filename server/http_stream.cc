@@ -9,12 +9,26 @@
 #include <algorithm>
 #include <cerrno>
 
+#include "server/http_head.h"
+
 namespace sightline::server {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
-constexpr std::string_view kEndOfHead = "\r\n\r\n";
+// Where a head ends: after its first empty line. A line ends at LF, with
+// or without a CR before it, so that a head with bare LFs ends where a
+// lenient parser would end it, and is refused (CheckHead) rather than
+// waited on until it times out.
+size_t EndOfHead(std::string_view text, size_t from) {
+  for (size_t lf = text.find('\n', from); lf != std::string_view::npos;
+       lf = text.find('\n', lf + 1)) {
+    const std::string_view rest = text.substr(lf + 1);
+    if (rest.starts_with('\n')) return lf + 2;
+    if (rest.starts_with("\r\n")) return lf + 3;
+  }
+  return std::string_view::npos;
+}
 
 void AddressOf(const sockaddr_storage& address, std::string& ip, int& port) {
   char text[INET6_ADDRSTRLEN] = {};
@@ -38,6 +52,7 @@ HttpStream::Head HttpStream::ReadHead(std::chrono::milliseconds idle) {
   head_.erase(0, head_read_);
   head_read_ = 0;
   body_bytes_ = 0;
+  chunks_.reset();
   // Until the first byte the connection is idle; from then on the head
   // has head_timeout to arrive whole.
   auto until = Clock::now() + idle;
@@ -45,14 +60,19 @@ HttpStream::Head HttpStream::ReadHead(std::chrono::milliseconds idle) {
   if (started) until = Clock::now() + limits_.head_timeout;
   size_t searched = 0;
   while (true) {
-    const size_t end = head_.find(kEndOfHead, searched);
+    const size_t end = EndOfHead(head_, searched);
     if (end != std::string::npos) {
-      if (end + kEndOfHead.size() > limits_.max_head_bytes) return Head::kTooLarge;
+      if (end > limits_.max_head_bytes) return Head::kTooLarge;
+      if (auto reason = CheckHead(std::string_view(head_).substr(0, end))) {
+        malformed_ = std::move(*reason);
+        return Head::kMalformed;
+      }
       head_done_ = Clock::now();
       return Head::kRead;
     }
     if (head_.size() >= limits_.max_head_bytes) return Head::kTooLarge;
-    searched = head_.size() < kEndOfHead.size() ? 0 : head_.size() - kEndOfHead.size() + 1;
+    // An end may start in the last two bytes ("\n\r" of "\n\r\n").
+    searched = head_.size() < 2 ? 0 : head_.size() - 2;
     char buffer[4096];
     const size_t want = std::min(sizeof buffer, limits_.max_head_bytes - head_.size());
     const ssize_t n = Receive(buffer, want, until);
@@ -69,6 +89,7 @@ HttpStream::Head HttpStream::ReadHead(std::chrono::milliseconds idle) {
 }
 
 void HttpStream::Discard(size_t bytes) {
+  chunks_.reset();
   char buffer[16 * 1024];
   while (bytes > 0) {
     const ssize_t n = read(buffer, std::min(bytes, sizeof buffer));
@@ -86,14 +107,16 @@ bool HttpStream::is_readable() const {
 bool HttpStream::is_writable() const { return WaitFor(Wait::kWrite, Clock::now()); }
 
 ssize_t HttpStream::read(char* ptr, size_t size) {
+  ssize_t n = 0;
   if (head_read_ < head_.size()) {
-    const size_t n = std::min(size, head_.size() - head_read_);
+    n = static_cast<ssize_t>(std::min(size, head_.size() - head_read_));
     std::copy_n(head_.data() + head_read_, n, ptr);
-    head_read_ += n;
-    return static_cast<ssize_t>(n);
+    head_read_ += static_cast<size_t>(n);
+  } else {
+    n = Receive(ptr, size, std::min(BodyDeadline(), Clock::now() + limits_.io_timeout));
+    if (n > 0) body_bytes_ += static_cast<size_t>(n);
   }
-  const ssize_t n = Receive(ptr, size, std::min(BodyDeadline(), Clock::now() + limits_.io_timeout));
-  if (n > 0) body_bytes_ += static_cast<size_t>(n);
+  if (n > 0 && chunks_ && !chunks_->Feed({ptr, static_cast<size_t>(n)})) return -1;
   return n;
 }
 

@@ -8,13 +8,18 @@
 //  - its body must keep up `min_body_rate` on average after a grace of
 //    `head_timeout` (a trickle of bytes does not keep it alive);
 //  - no read or write waits longer than `io_timeout` for the peer.
+// It also refuses a head that is not strict HTTP/1.1 (CheckHead), and with
+// CheckChunkFraming fails the read that breaks a chunked body's framing.
 
 #include <httplib.h>
 #include <openssl/ssl.h>
 
 #include <chrono>
 #include <cstddef>
+#include <optional>
 #include <string>
+
+#include "server/http_chunks.h"
 
 namespace sightline::server {
 
@@ -26,7 +31,7 @@ class HttpStream final : public httplib::Stream {
     double min_body_rate = 64 * 1024;  // bytes per second, on average
     std::chrono::milliseconds io_timeout{10'000};
   };
-  enum class Head { kRead, kClosed, kTimedOut, kTooLarge };
+  enum class Head { kRead, kClosed, kTimedOut, kTooLarge, kMalformed };
 
   // `ssl` null: plain TCP. The stream neither owns nor closes `fd` or `ssl`.
   HttpStream(int fd, SSL* ssl, Limits limits);
@@ -34,8 +39,14 @@ class HttpStream final : public httplib::Stream {
   // Waits up to `idle` for the next request and reads its head into the
   // stream's buffer (httplib then reads it from there, then the body from
   // the connection). kClosed: the peer closed or sent nothing in time.
+  // kMalformed: not a strict request head, for the reason `malformed()`.
   Head ReadHead(std::chrono::milliseconds idle);
-  // Reads and drops up to `bytes` more, within the body's time limits.
+  const std::string& malformed() const { return malformed_; }
+  // From the next byte read on, the current request's body is chunked: a
+  // read that breaks its framing fails, as does every read after it.
+  void CheckChunkFraming() { chunks_.emplace(); }
+  // Reads and drops up to `bytes` more, within the body's time limits,
+  // whatever their framing.
   void Discard(size_t bytes);
 
   bool is_readable() const override;
@@ -62,6 +73,8 @@ class HttpStream final : public httplib::Stream {
   size_t head_read_ = 0;  // how much of head_ httplib has taken
   std::chrono::steady_clock::time_point head_done_;
   size_t body_bytes_ = 0;  // read from the connection after the head
+  std::string malformed_;
+  std::optional<ChunkFraming> chunks_;  // set while a chunked body is read
 };
 
 }  // namespace sightline::server

@@ -3,8 +3,9 @@
 // chunked bodies (the server's peak memory, read from /proc, must stay
 // flat), slow and idle connections, stalled and too many streams (health
 // checks and a unary Recognize must still answer within a second while the
-// attack runs), and a web page in the user's browser (cross-site POSTs,
-// DNS rebinding).
+// attack runs), a web page in the user's browser (cross-site POSTs,
+// DNS rebinding), and request smuggling (heads and chunked bodies a strict
+// proxy would frame differently from a lenient parser).
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <grpcpp/grpcpp.h>
@@ -16,9 +17,11 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include <charconv>
 #include <csignal>
 #include <fstream>
 #include <future>
+#include <regex>
 #include <thread>
 
 #include "sightline/v1/demonstration.grpc.pb.h"
@@ -86,6 +89,10 @@ class RawConnection {
   RawConnection& operator=(const RawConnection&) = delete;
 
   bool connected() const { return connected_; }
+
+  // Sends nothing more: the server reads the end of the stream after what
+  // was sent, and need not wait for more.
+  void FinishSending() { ::shutdown(fd_, SHUT_WR); }
 
   // False once the server closed, or if it stopped reading for `timeout`.
   bool Send(std::string_view bytes, Seconds timeout = Seconds(5)) {
@@ -530,6 +537,92 @@ TEST_F(HostileClient, OversizedHeadsAndUrisAreNamedForWhatTheyAre) {
     EXPECT_NE(answer.find("request line"), std::string::npos) << answer.substr(0, 300);
   }
   ExpectServingPromptly("after oversized heads");
+}
+
+// Request smuggling. Each head or chunked body below is one a lenient
+// parser frames differently from a strict proxy in front of it: a space
+// before the colon of Transfer-Encoding (TE.CL: by Content-Length the body
+// ends after the chunk size, and the chunk's data is a second request), a
+// folded line, a bare CR or bare LF in the head, a NUL in a value, two
+// Hosts or none, a chunked HTTP/1.0 body, field names and request lines
+// that are not the RFC's, and chunk lines ending in a bare LF. Behind each
+// the client pipelines a GET /healthz. Each must get one 400, naming what
+// is wrong, and the connection must close without the GET answered.
+TEST_F(HostileClient, HeadsAndChunksThatCouldSmuggleARequestAreRefused) {
+  Start();
+  const std::string host = "Host: 127.0.0.1:" + std::to_string(http_port()) + "\r\n";
+  const std::string post =
+      "POST /v1/ModelService/ListModels HTTP/1.1\r\n" + host + "Content-Type: application/json\r\n";
+  const std::string smuggled = "GET /healthz HTTP/1.1\r\n" + host + "\r\n";
+  ASSERT_GE(smuggled.size(), 16u);
+  ASSERT_LT(smuggled.size(), 256u);
+  char size[2];
+  std::to_chars(size, size + 2, smuggled.size(), 16);
+  const std::string chunk_size(size, 2);  // so that "xx\r\n" is a Content-Length of 4
+  struct Case {
+    std::string what;
+    std::string bytes;
+    std::string named;  // in the refusal
+  };
+  const std::vector<Case> cases = {
+      {"TE.CL: a space before the colon",
+       post + "Content-Length: 4\r\nTransfer-Encoding : chunked\r\n\r\n" + chunk_size + "\r\n" +
+           smuggled + "\r\n0\r\n\r\n",
+       "whitespace between the field name 'Transfer-Encoding' and its colon"},
+      {"a folded line",
+       post + "Content-Length: 2\r\nX-Note: a\r\n Transfer-Encoding: chunked\r\n\r\n{}" + smuggled,
+       "obs-fold"},
+      {"a bare CR in a value",
+       post + "Content-Length: 2\r\nX-Note: a\rTransfer-Encoding: chunked\r\n\r\n{}" + smuggled,
+       "bare CR"},
+      {"a bare LF ending a line",
+       post + "Content-Length: 2\r\nTransfer-Encoding: chunked\n\r\n{}" + smuggled, "bare LF"},
+      {"a NUL in a value",
+       post + "Content-Length: 2\r\nX-Note: a" + std::string(1, '\0') + "b\r\n\r\n{}" + smuggled,
+       "control character 0x00"},
+      {"two Hosts", post + "Host: sightline.lab\r\nContent-Length: 2\r\n\r\n{}" + smuggled,
+       "Host: 2 of them"},
+      {"no Host", "GET /healthz HTTP/1.1\r\n\r\n" + smuggled, "Host: missing"},
+      {"a chunked HTTP/1.0 body",
+       "POST /v1/ModelService/ListModels HTTP/1.0\r\n" + host +
+           "Content-Type: application/json\r\nConnection: Keep-Alive\r\n"
+           "Transfer-Encoding: chunked\r\n\r\n2\r\n{}\r\n0\r\n\r\n" +
+           smuggled,
+       "HTTP/1.0"},
+      {"a field name that is not a token",
+       post + "Content-Length: 2\r\nX(Note): a\r\n\r\n{}" + smuggled, "not a token character"},
+      {"two spaces in the request line", "GET  /healthz HTTP/1.1\r\n" + host + "\r\n" + smuggled,
+       "request line"},
+      {"a request line of two parts", "GET /healthz\r\n" + host + "\r\n" + smuggled,
+       "request line"},
+      {"HTTP/1.2", "GET /healthz HTTP/1.2\r\n" + host + "\r\n" + smuggled, "'HTTP/1.2'"},
+      {"a chunk-size line ending in a bare LF",
+       post + "Transfer-Encoding: chunked\r\n\r\n2\n{}\r\n0\r\n\r\n" + smuggled, "chunked framing"},
+      {"chunk data followed by a bare LF",
+       post + "Transfer-Encoding: chunked\r\n\r\n2\r\n{}\n" + smuggled + "0\r\n\r\n",
+       "chunked framing"},
+  };
+  const std::regex status_line(R"(HTTP/1\.1 \d{3} )");
+  for (const Case& attack : cases) {
+    RawConnection connection(http_port());
+    ASSERT_TRUE(connection.connected());
+    ASSERT_TRUE(connection.Send(attack.bytes)) << attack.what;
+    connection.FinishSending();
+    bool closed = false;
+    const std::string answer = connection.Receive(Seconds(15), &closed);
+    EXPECT_TRUE(answer.starts_with("HTTP/1.1 400 ")) << attack.what << ":\n" << answer;
+    EXPECT_NE(answer.find(attack.named), std::string::npos) << attack.what << ":\n" << answer;
+    EXPECT_EQ(std::distance(std::sregex_iterator(answer.begin(), answer.end(), status_line),
+                            std::sregex_iterator()),
+              1)
+        << attack.what << ": more than one response:\n"
+        << answer;
+    EXPECT_EQ(answer.find("\"status\":\"ok\""), std::string::npos)
+        << attack.what << ": the pipelined GET was answered:\n"
+        << answer;
+    EXPECT_TRUE(closed) << attack.what << ": the connection stayed open";
+  }
+  ExpectServingPromptly("after the smuggling attempts");
 }
 
 }  // namespace
