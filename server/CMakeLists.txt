@@ -7,7 +7,7 @@ target_link_libraries(sightline_forwarded_call PUBLIC gRPC::grpc++ PRIVATE sight
 # The HTTP/JSON port: its sockets and time limits, its strict reading of
 # request heads and chunked bodies, what it admits, the forwarding of API
 # calls to the gRPC server, and the web console's files (console/). A
-# library of its own so that its fuzz target need not build the whole
+# library of its own so that its fuzz targets need not build the whole
 # server.
 add_library(sightline_http_gateway
   http_admission.cc
