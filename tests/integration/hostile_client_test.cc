@@ -439,7 +439,10 @@ TEST_F(HostileClient, StreamsBeyondTheLimitAreRefusedNamingIt) {
     open.back()->writer = demos->UploadDemonstration(&open.back()->context, &open.back()->stored);
     ASSERT_TRUE(open.back()->writer->Write(header));
   }
-  // The server has taken all three once a fourth is refused.
+  // The server has taken all three once a fourth is refused. A fourth let
+  // in while one of the three is still on its way is a header alone, which
+  // the server refuses at once (had it waited for more, it would hold the
+  // poll for the stream idle time).
   grpc::Status refused;
   ASSERT_TRUE(PollUntil(
       [&] {
@@ -448,6 +451,7 @@ TEST_F(HostileClient, StreamsBeyondTheLimitAreRefusedNamingIt) {
         v1::Demonstration stored;
         auto writer = demos->UploadDemonstration(&context, &stored);
         writer->Write(header);
+        writer->WritesDone();
         refused = writer->Finish();
         return refused.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED;
       },
