@@ -1,8 +1,12 @@
 #include "requests/json_writer.h"
 
+#include <google/protobuf/timestamp.pb.h>
+#include <google/protobuf/util/time_util.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -17,12 +21,16 @@ namespace {
 namespace pb = google::protobuf;
 using Cpp = pb::FieldDescriptor::CppType;
 
+bool IsTimestamp(const pb::Descriptor& type) {
+  return type.full_name() == "google.protobuf.Timestamp";
+}
+
 // A type as the writer needs it, resolved once: whether it handles every
 // field of the type and of every type it reaches, and the order protobuf
 // writes the fields in. That is declaration order, but for oneof members
-// (and optional fields) other than messages: protobuf's tree of defaults
-// leaves them out, and a set one is added after the others, in the order
-// of the wire (field numbers).
+// (and optional fields) other than messages, and timestamps: protobuf's
+// tree of defaults leaves them out, and a set one is added after the
+// others, in the order of the wire (field numbers).
 struct TypeInfo {
   bool writable = true;
   std::vector<const pb::FieldDescriptor*> order;
@@ -43,7 +51,9 @@ class TypeInfos {
 
  private:
   static bool Late(const pb::FieldDescriptor& field) {
-    return field.containing_oneof() != nullptr && field.cpp_type() != Cpp::CPPTYPE_MESSAGE;
+    if (field.cpp_type() == Cpp::CPPTYPE_MESSAGE)
+      return !field.is_repeated() && IsTimestamp(*field.message_type());
+    return field.containing_oneof() != nullptr;
   }
 
   TypeInfo& Build(const pb::Descriptor& type) {
@@ -60,6 +70,7 @@ class TypeInfos {
   // True if the writer handles every field of `type` and the types it reaches.
   static bool Closed(const pb::Descriptor& type, std::set<const pb::Descriptor*>& seen) {
     if (!seen.insert(&type).second) return true;
+    if (IsTimestamp(type)) return true;
     if (type.file()->package().rfind("google.protobuf", 0) == 0 || type.extension_range_count() > 0)
       return false;
     for (int i = 0; i < type.field_count(); ++i) {
@@ -73,8 +84,7 @@ class TypeInfos {
         case Cpp::CPPTYPE_MESSAGE:
           if (!Closed(*field->message_type(), seen)) return false;
           break;
-        case Cpp::CPPTYPE_STRING:
-          if (field->type() != pb::FieldDescriptor::TYPE_STRING) return false;
+        case Cpp::CPPTYPE_STRING:  // text and bytes
           break;
         case Cpp::CPPTYPE_FLOAT:
           return false;
@@ -97,10 +107,22 @@ TypeInfos& Infos() {
 
 class Writer {
  public:
-  explicit Writer(std::string& out) : out_(out) {}
+  // `write`, if given, takes the JSON in pieces of about `piece` bytes as
+  // it grows, between the elements of repeated fields.
+  Writer(std::string& out, size_t piece = 0, const PieceWriter* write = nullptr)
+      : out_(out), piece_(piece), write_(write) {}
+
+  // Hands what is written so far to `write`; false if it refused.
+  bool Spill() {
+    if (write_ == nullptr || out_.empty()) return true;
+    if (!(*write_)(out_)) return false;
+    out_.clear();
+    return true;
+  }
 
   bool Message(const pb::Message& message) {
     const pb::Reflection& r = *message.GetReflection();
+    if (IsTimestamp(*message.GetDescriptor())) return Timestamp(message);
     out_ += '{';
     bool first = true;
     for (const pb::FieldDescriptor* f : Infos().Of(*message.GetDescriptor()).order) {
@@ -124,6 +146,7 @@ class Writer {
         for (int k = 0; k < n; ++k) {
           if (k > 0) out_ += ',';
           if (!Value(message, field, k)) return false;
+          if (out_.size() >= piece_ && !Spill()) return false;
         }
         out_ += ']';
       } else if (!Value(message, field, -1)) {
@@ -162,8 +185,14 @@ class Writer {
                                 : r.GetMessage(message, &field));
       case Cpp::CPPTYPE_STRING: {
         std::string scratch;
-        return String(repeated ? r.GetRepeatedStringReference(message, &field, index, &scratch)
-                               : r.GetStringReference(message, &field, &scratch));
+        const std::string& text =
+            repeated ? r.GetRepeatedStringReference(message, &field, index, &scratch)
+                     : r.GetStringReference(message, &field, &scratch);
+        if (field.type() == pb::FieldDescriptor::TYPE_BYTES) {
+          Base64(text);
+          return true;
+        }
+        return String(text);
       }
       case Cpp::CPPTYPE_INT32:
         Number(repeated ? r.GetRepeatedInt32(message, &field, index) : r.GetInt32(message, &field));
@@ -203,6 +232,46 @@ class Writer {
         return false;
     }
     return false;
+  }
+
+  // As protobuf writes a timestamp: RFC 3339 in UTC with 0, 3, 6 or 9
+  // digits of the second; one out of its range is left to protobuf.
+  bool Timestamp(const pb::Message& message) {
+    const pb::Reflection& r = *message.GetReflection();
+    const pb::Descriptor& type = *message.GetDescriptor();
+    pb::Timestamp timestamp;
+    timestamp.set_seconds(r.GetInt64(message, type.FindFieldByNumber(1)));
+    timestamp.set_nanos(r.GetInt32(message, type.FindFieldByNumber(2)));
+    if (timestamp.seconds() < pb::util::TimeUtil::kTimestampMinSeconds ||
+        timestamp.seconds() > pb::util::TimeUtil::kTimestampMaxSeconds || timestamp.nanos() < 0 ||
+        timestamp.nanos() > 999'999'999)
+      return false;
+    out_ += '"';
+    out_ += pb::util::TimeUtil::ToString(timestamp);
+    out_ += '"';
+    return true;
+  }
+
+  // As protobuf writes bytes: standard base64, padded.
+  void Base64(std::string_view bytes) {
+    static constexpr char kDigits[] =
+        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    out_ += '"';
+    size_t i = 0;
+    for (; i + 3 <= bytes.size(); i += 3) {
+      const uint32_t v = uint32_t(uint8_t(bytes[i])) << 16 | uint32_t(uint8_t(bytes[i + 1])) << 8 |
+                         uint8_t(bytes[i + 2]);
+      for (const int shift : {18, 12, 6, 0}) out_ += kDigits[(v >> shift) & 63];
+    }
+    if (const size_t left = bytes.size() - i; left > 0) {
+      uint32_t v = uint32_t(uint8_t(bytes[i])) << 16;
+      if (left == 2) v |= uint32_t(uint8_t(bytes[i + 1])) << 8;
+      out_ += kDigits[(v >> 18) & 63];
+      out_ += kDigits[(v >> 12) & 63];
+      out_ += left == 2 ? kDigits[(v >> 6) & 63] : '=';
+      out_ += '=';
+    }
+    out_ += '"';
   }
 
   // Printable ASCII, with the two escapes every JSON printer agrees on.
@@ -248,6 +317,8 @@ class Writer {
   }
 
   std::string& out_;
+  const size_t piece_;
+  const PieceWriter* write_;
 };
 
 }  // namespace
@@ -257,6 +328,14 @@ bool WriteJson(const pb::Message& message, std::string& json) {
   if (!Infos().Of(*message.GetDescriptor()).writable) return false;
   Writer writer(json);
   return writer.Message(message);
+}
+
+bool WriteJsonInPieces(const pb::Message& message, size_t piece, const PieceWriter& write) {
+  if (!Infos().Of(*message.GetDescriptor()).writable) return false;
+  std::string buffer;
+  buffer.reserve(piece + piece / 2);
+  Writer writer(buffer, piece, &write);
+  return writer.Message(message) && writer.Spill();
 }
 
 }  // namespace sightline::requests

@@ -10,6 +10,8 @@
 #include <algorithm>
 #include <memory>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "sightline/v1/admin.pb.h"
 #include "sightline/v1/model.pb.h"
@@ -77,8 +79,45 @@ TEST(JsonWriter, LeavesToProtobufWhatItDoesNotWriteAlike) {
   response.mutable_instances(0)->set_category("a\"b\\c");
   ASSERT_TRUE(WriteJson(response, json));
   EXPECT_EQ(json, Protobufs(response));
-  // A timestamp is a well-known type: protobuf's own.
-  EXPECT_FALSE(WriteJson(v1::Job(), json));
+  // Timestamps as protobuf writes them (digits of the second in threes); one
+  // out of its range is protobuf's to refuse.
+  v1::SceneModel model;
+  for (const int nanos : {0, 120'000'000, 120'500'000, 7}) {
+    model.mutable_created_at()->set_seconds(1'766'656'800);
+    model.mutable_created_at()->set_nanos(nanos);
+    ASSERT_TRUE(WriteJson(model, json));
+    EXPECT_EQ(json, Protobufs(model));
+  }
+  model.mutable_created_at()->set_seconds(-62'135'596'801);
+  EXPECT_FALSE(WriteJson(model, json));
+}
+
+TEST(JsonWriter, InPiecesWritesTheSameJsonAPieceAtATime) {
+  v1::RecognizeResponse response;
+  for (int i = 0; i < 200; ++i) {
+    v1::SceneInstance& instance = *response.add_instances();
+    instance.set_category("category_" + std::to_string(i));
+    instance.set_confidence(i / 200.0);
+  }
+  std::string whole;
+  ASSERT_TRUE(WriteJson(response, whole));
+  constexpr size_t kPiece = 512;
+  std::vector<std::string> pieces;
+  ASSERT_TRUE(WriteJsonInPieces(response, kPiece, [&](std::string_view piece) {
+    pieces.emplace_back(piece);
+    return true;
+  }));
+  std::string joined;
+  for (const std::string& piece : pieces) joined += piece;
+  EXPECT_EQ(joined, whole);
+  EXPECT_GT(pieces.size(), whole.size() / (2 * kPiece));
+  for (const std::string& piece : pieces) EXPECT_LT(piece.size(), 2 * kPiece);
+  // A refused piece stops it; so does what is left to protobuf's printer.
+  int taken = 0;
+  EXPECT_FALSE(WriteJsonInPieces(response, kPiece, [&](std::string_view) { return ++taken < 3; }));
+  EXPECT_EQ(taken, 3);
+  response.mutable_instances(150)->set_category("Grüße");
+  EXPECT_FALSE(WriteJsonInPieces(response, kPiece, [](std::string_view) { return true; }));
 }
 
 }  // namespace
