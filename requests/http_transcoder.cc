@@ -215,17 +215,28 @@ grpc::Status JsonToRequests(const pb::MethodDescriptor& method, std::string_view
   return grpc::Status::OK;
 }
 
-grpc::Status ResponseToJson(const pb::MethodDescriptor& method, std::string_view response,
-                            std::string& json) {
-  std::unique_ptr<pb::Message> message = NewMessage(*method.output_type());
+grpc::Status ParseResponse(const pb::MethodDescriptor& method, std::string_view response,
+                           std::unique_ptr<pb::Message>& message) {
+  message = NewMessage(*method.output_type());
   if (!message->ParseFromArray(response.data(), static_cast<int>(response.size()))) {
     return {grpc::StatusCode::INTERNAL, "the server's answer could not be decoded"};
   }
-  if (WriteJson(*message, json)) return grpc::Status::OK;
+  return grpc::Status::OK;
+}
+
+grpc::Status ResponseToJson(const pb::MethodDescriptor& method, std::string_view response,
+                            std::string& json) {
+  std::unique_ptr<pb::Message> message;
+  if (auto s = ParseResponse(method, response, message); !s.ok()) return s;
+  return MessageToJson(*message, json);
+}
+
+grpc::Status MessageToJson(const pb::Message& message, std::string& json) {
+  if (WriteJson(message, json)) return grpc::Status::OK;
   pb::util::JsonPrintOptions options;
   options.always_print_primitive_fields = true;
   json.clear();
-  const auto printed = pb::util::MessageToJsonString(*message, &json, options);
+  const auto printed = pb::util::MessageToJsonString(message, &json, options);
   if (!printed.ok()) {
     return {grpc::StatusCode::INTERNAL,
             "the server's answer could not be written as JSON: " + std::string(printed.message())};

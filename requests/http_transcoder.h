@@ -7,6 +7,7 @@
 #include <google/protobuf/descriptor.h>
 #include <grpcpp/support/status.h>
 
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
@@ -36,6 +37,15 @@ grpc::Status JsonToRequests(const google::protobuf::MethodDescriptor& method, st
 // One serialized response message as JSON (every field, default or not).
 grpc::Status ResponseToJson(const google::protobuf::MethodDescriptor& method,
                             std::string_view response, std::string& json);
+
+// One serialized response message, parsed (INTERNAL if it does not decode),
+// and a message as JSON, as ResponseToJson writes it. For an answer too
+// large to hold as JSON too, WriteJsonInPieces (requests/json_writer.h)
+// writes the parsed message piece by piece.
+grpc::Status ParseResponse(const google::protobuf::MethodDescriptor& method,
+                           std::string_view response,
+                           std::unique_ptr<google::protobuf::Message>& message);
+grpc::Status MessageToJson(const google::protobuf::Message& message, std::string& json);
 
 // The HTTP status of a gRPC code (google.rpc's mapping: 400, 401, 403, 404,
 // 409, 429, 499, 500, 501, 503, 504).

@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "requests/http_transcoder.h"
+#include "requests/json_writer.h"
 #include "server/console_assets.h"
 #include "server/forwarded_call.h"
 #include "server/http_admission.h"
@@ -26,6 +27,11 @@ constexpr char kJsonLines[] = "application/x-ndjson";
 constexpr char kApiPath[] = R"(/v1/[^/]+/[^/]+)";
 constexpr char kConsolePath[] = R"(/|/console/.*)";
 constexpr size_t kRequestsPerConnection = 1000;
+// An answer this large (serialized) is written as JSON while it is
+// serialized, in pieces, rather than held whole as JSON as well: a
+// demonstration with its snapshots is hundreds of MB.
+constexpr size_t kWholeAnswerBytes = 1 << 20;
+constexpr size_t kJsonPiece = 64 << 10;
 // How long a connection may wait for its first request, and between two.
 constexpr std::chrono::milliseconds kFirstRequestWait{10'000};
 constexpr std::chrono::milliseconds kKeepAlive{5'000};
@@ -103,6 +109,30 @@ void SendAsIs(httplib::Response& res, std::string_view body, const std::string& 
                            [body, owner](size_t offset, size_t length, httplib::DataSink& sink) {
                              return sink.write(body.data() + offset, length);
                            });
+}
+
+// A large answer as JSON, written piece by piece as it is serialized from
+// the parsed message (the serialized one is let go first), so the JSON is
+// never held whole. What the piecewise writer leaves to protobuf's printer
+// (found by a dry run, before anything is sent) is printed whole.
+void SendInPieces(httplib::Response& res, const pb::MethodDescriptor& method, std::string answer) {
+  std::unique_ptr<pb::Message> parsed;
+  if (auto s = requests::ParseResponse(method, answer, parsed); !s.ok()) return ReplyError(res, s);
+  std::string().swap(answer);
+  std::shared_ptr<const pb::Message> message(std::move(parsed));
+  if (!requests::WriteJsonInPieces(*message, kJsonPiece, [](std::string_view) { return true; })) {
+    auto json = std::make_shared<std::string>();
+    if (auto s = requests::MessageToJson(*message, *json); !s.ok()) return ReplyError(res, s);
+    return SendAsIs(res, *json, kJson, json);
+  }
+  res.set_chunked_content_provider(kJson, [message](size_t, httplib::DataSink& sink) {
+    const bool written =
+        requests::WriteJsonInPieces(*message, kJsonPiece, [&](std::string_view piece) {
+          return sink.is_writable() && sink.write(piece.data(), piece.size());
+        });
+    if (written) sink.done();
+    return written;
+  });
 }
 
 // The console's page at /, its files under /console/. The page runs only
@@ -279,6 +309,7 @@ HttpGateway::HttpGateway(std::shared_ptr<grpc::Channel> channel, Metrics& metric
                                 requests.front(), answer);
           !s.ok())
         return ReplyError(res, s);
+      if (answer.size() >= kWholeAnswerBytes) return SendInPieces(res, *method, std::move(answer));
       auto json = std::make_shared<std::string>();
       if (auto s = requests::ResponseToJson(*method, answer, *json); !s.ok())
         return ReplyError(res, s);

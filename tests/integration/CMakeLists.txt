@@ -72,10 +72,10 @@ gtest_discover_tests(integration_tests
   DISCOVERY_TIMEOUT 120
   PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS integration)
 
-# The soak in a binary of its own: its memory check means nothing under
-# ASan, so scripts/test also builds and runs it optimized (label
-# `optimized`), without the rest.
-add_executable(soak_tests soak_test.cc)
+# The soak and the answers' memory in a binary of their own: their memory
+# checks mean nothing under ASan, so scripts/test also builds and runs it
+# optimized (label `optimized`), without the rest.
+add_executable(soak_tests soak_test.cc answer_memory_test.cc)
 target_link_libraries(soak_tests PRIVATE
   integration_fixture PkgConfig::HTTPLIB GTest::gtest_main sightline_warnings)
 gtest_discover_tests(soak_tests

@@ -27,6 +27,7 @@
 #include "sightline/v1/demonstration.grpc.pb.h"
 #include "sightline/v1/recognition.grpc.pb.h"
 #include "tests/integration/integration_fixture.h"
+#include "tests/integration/peak_memory.h"
 
 namespace sightline::integration {
 namespace {
@@ -34,21 +35,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 constexpr Seconds kPromptly{1};  // what health checks and Recognize must meet under attack
-
-// The process's peak resident memory (VmHWM) in MiB.
-double PeakRssMib(pid_t pid) {
-  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
-  for (std::string line; std::getline(status, line);) {
-    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
-  }
-  ADD_FAILURE() << "no VmHWM in /proc/" << pid << "/status";
-  return 0;
-}
-
-// Starts the peak over at the current RSS (Linux: clear_refs 5).
-void ResetPeakRss(pid_t pid) {
-  std::ofstream("/proc/" + std::to_string(pid) + "/clear_refs") << "5";
-}
 
 // `megabytes` of zeros, gzip-compressed (about a thousandth of the size).
 std::string GzipOfZeros(size_t megabytes) {
