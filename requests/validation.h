@@ -41,6 +41,9 @@ struct Limits {
   Limit max_active_sessions{1000, "--max-sessions",
                             "active search sessions of one namespace (StartSearch beyond is "
                             "refused until one ends or expires)"};
+  Limit environment_versions{5, "--environment-versions",
+                             "versions kept of each environment (PutEnvironment deletes older "
+                             "ones, but not one an active search session was started on)"};
   Limit max_unfinished_jobs{100, "--max-queued-jobs",
                             "learning jobs of one namespace queued or running (Learn beyond is "
                             "refused until one ends)"};
@@ -59,7 +62,8 @@ struct Limits {
             &max_map_side,
             &max_map_cells,
             &max_active_sessions,
-            &max_unfinished_jobs};
+            &max_unfinished_jobs,
+            &environment_versions};
   }
 };
 

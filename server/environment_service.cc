@@ -1,3 +1,6 @@
+#include <algorithm>
+#include <limits>
+
 #include "requests/grpc_status.h"
 #include "requests/search_validation.h"
 #include "server/services.h"
@@ -20,6 +23,15 @@ grpc::Status EnvironmentService::PutEnvironment(grpc::ServerContext* context,
     *clean.mutable_map() = environment.map();
     auto stored = c_.store.PutEnvironment(call.caller.space, clean);
     if (!stored.ok()) return requests::ToGrpc(stored.status());
+    // Each version is a whole map (up to hundreds of MB): older ones go. The
+    // new version is stored whatever happens to the old.
+    const int keep = static_cast<int>(
+        std::min<long long>(c_.limits.environment_versions.value, std::numeric_limits<int>::max()));
+    if (auto pruned = c_.store.PruneEnvironment(call.caller.space, environment.name(), keep);
+        !pruned.ok()) {
+      c_.log.Warn("environment.prune_failed",
+                  {{"environment", environment.name()}, {"error", pruned.status().message()}});
+    }
     *response = std::move(*stored);
     return grpc::Status::OK;
   });

@@ -144,6 +144,10 @@ StatusOr<Page<v1::Environment>> MeteredModelStore::ListEnvironments(std::string_
                                                                     const PageRequest& page) {
   return Timed("ListEnvironments", [&] { return store_.ListEnvironments(space, page); });
 }
+StatusOr<int> MeteredModelStore::PruneEnvironment(std::string_view space, std::string_view name,
+                                                  int keep) {
+  return Timed("PruneEnvironment", [&] { return store_.PruneEnvironment(space, name, keep); });
+}
 StatusOr<int> MeteredModelStore::DeleteEnvironment(std::string_view space, std::string_view name,
                                                    int64_t version) {
   return Timed("DeleteEnvironment", [&] { return store_.DeleteEnvironment(space, name, version); });

@@ -55,6 +55,8 @@ class MeteredModelStore final : public storage::ModelStore {
       std::string_view space, const storage::PageRequest& page) override;
   storage::StatusOr<int> DeleteEnvironment(std::string_view space, std::string_view name,
                                            int64_t version) override;
+  storage::StatusOr<int> PruneEnvironment(std::string_view space, std::string_view name,
+                                          int keep) override;
   storage::StatusOr<v1::SearchSession> CreateSearch(std::string_view space,
                                                     const v1::SearchSession& session) override;
   storage::StatusOr<v1::SearchSession> GetSearch(std::string_view space,

@@ -212,6 +212,12 @@ class ModelStore {
   virtual StatusOr<int> DeleteEnvironment(std::string_view space, std::string_view name,
                                           int64_t version) = 0;
 
+  // Deletes the versions of environment `name` older than its newest `keep`
+  // (at least 1), but not one an ACTIVE search session was started on;
+  // returns how many went.
+  virtual StatusOr<int> PruneEnvironment(std::string_view space, std::string_view name,
+                                         int keep) = 0;
+
   // --- Search sessions --------------------------------------------------
   // Stores `session` (its state as given) as a new session and returns it
   // with id (random, unguessable), revision 1, created_at and updated_at

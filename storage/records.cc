@@ -104,6 +104,12 @@ Status CheckName(std::string_view field, std::string_view name) {
 
 Status CheckNamespace(std::string_view space) { return CheckName("namespace", space); }
 
+Status CheckKeep(int keep) {
+  if (keep >= 1) return Status::Ok();
+  return Status(Code::kInvalidArgument,
+                "keep: at least one version must be kept, got " + std::to_string(keep));
+}
+
 Status CheckVersion(int64_t version) {
   if (version >= 0) return Status::Ok();
   return Status(Code::kInvalidArgument,

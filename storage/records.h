@@ -58,6 +58,8 @@ int64_t TimestampToMicros(const google::protobuf::Timestamp& timestamp);
 // or "version" otherwise.
 Status CheckName(std::string_view field, std::string_view name);
 Status CheckVersion(int64_t version);
+// INVALID_ARGUMENT unless at least one version is to be kept.
+Status CheckKeep(int keep);
 // INVALID_ARGUMENT for an empty namespace.
 Status CheckNamespace(std::string_view space);
 

@@ -163,6 +163,13 @@ CREATE TABLE job_turns (
   last_claim_us BIGINT NOT NULL
 );
 )sql"},
+    // The environment version a session was started on, so pruning old
+    // versions keeps those of active sessions. NULL for sessions started
+    // before: their versions are not kept for them.
+    {7, "search session environments", R"sql(
+ALTER TABLE search_sessions ADD COLUMN environment TEXT;
+ALTER TABLE search_sessions ADD COLUMN environment_version BIGINT;
+)sql"},
 };
 
 }  // namespace

@@ -132,6 +132,23 @@ StatusOr<int> PostgresModelStore::DeleteEnvironment(std::string_view space, std:
   return deleted.Affected();
 }
 
+StatusOr<int> PostgresModelStore::PruneEnvironment(std::string_view space, std::string_view name,
+                                                   int keep) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckNamespace(space));
+  SIGHTLINE_RETURN_IF_ERROR(CheckKeep(keep));
+  SIGHTLINE_ASSIGN_OR_RETURN(Pool::Lease db, pool_.Acquire());
+  SIGHTLINE_ASSIGN_OR_RETURN(
+      const Result deleted,
+      db->Exec("DELETE FROM environments WHERE namespace = $1 AND name = $2"
+               " AND version NOT IN (SELECT version FROM environments"
+               "  WHERE namespace = $1 AND name = $2 ORDER BY version DESC LIMIT $3)"
+               " AND version NOT IN (SELECT environment_version FROM search_sessions"
+               "  WHERE namespace = $1 AND state = $4 AND environment = $2"
+               "  AND environment_version IS NOT NULL)",
+               Params().Text(space).Text(name).Int(keep).Int(int64_t{v1::SEARCH_ACTIVE})));
+  return deleted.Affected();
+}
+
 #undef ENVIRONMENT_COLUMNS
 
 }  // namespace sightline::storage::postgres

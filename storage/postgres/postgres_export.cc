@@ -207,7 +207,8 @@ Status InsertRecord(Connection& db, const v1::StoreRecord& record) {
       return db
           .Exec(
               "INSERT INTO search_sessions (id, namespace, revision, state, created_at_us,"
-              " updated_at_us, body) VALUES ($1, $2, $3, $4, $5, $6, $7)",
+              " updated_at_us, body, environment, environment_version)"
+              " VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9)",
               Params()
                   .Text(session.id())
                   .Text(session.namespace_())
@@ -215,7 +216,9 @@ Status InsertRecord(Connection& db, const v1::StoreRecord& record) {
                   .Int(int64_t{session.state()})
                   .Int(TimestampToMicros(session.created_at()))
                   .Int(TimestampToMicros(session.updated_at()))
-                  .Bytes(body))
+                  .Bytes(body)
+                  .Text(session.environment())
+                  .Int(session.environment_version()))
           .status();
     }
     case v1::StoreRecord::kToken:

@@ -59,14 +59,17 @@ StatusOr<v1::SearchSession> PostgresModelStore::CreateSearch(std::string_view sp
   // One statement: a transaction of its own.
   SIGHTLINE_RETURN_IF_ERROR(
       db->Exec("INSERT INTO search_sessions (id, namespace, revision, state, created_at_us,"
-               " updated_at_us, body) VALUES ($1, $2, $3, $4, $5, $5, $6)",
+               " updated_at_us, body, environment, environment_version)"
+               " VALUES ($1, $2, $3, $4, $5, $5, $6, $7, $8)",
                Params()
                    .Text(stored.id())
                    .Text(space)
                    .Int(stored.revision())
                    .Int(int64_t{stored.state()})
                    .Int(now)
-                   .Bytes(body))
+                   .Bytes(body)
+                   .Text(stored.environment())
+                   .Int(stored.environment_version()))
           .status());
   return stored;
 }

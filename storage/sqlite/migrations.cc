@@ -215,6 +215,13 @@ CREATE TABLE job_turns (
   last_claim_us INTEGER NOT NULL
 ) WITHOUT ROWID;
 )sql"},
+    // The environment version a session was started on, so pruning old
+    // versions keeps those of active sessions. NULL for sessions started
+    // before: their versions are not kept for them.
+    {9, "search session environments", R"sql(
+ALTER TABLE search_sessions ADD COLUMN environment TEXT;
+ALTER TABLE search_sessions ADD COLUMN environment_version INTEGER;
+)sql"},
 };
 
 StatusOr<int64_t> CurrentVersion(Connection& db) {

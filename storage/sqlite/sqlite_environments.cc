@@ -126,6 +126,23 @@ StatusOr<int> SqliteModelStore::DeleteEnvironment(std::string_view space, std::s
   return deleted;
 }
 
+StatusOr<int> SqliteModelStore::PruneEnvironment(std::string_view space, std::string_view name,
+                                                 int keep) {
+  SIGHTLINE_RETURN_IF_ERROR(CheckNamespace(space));
+  SIGHTLINE_RETURN_IF_ERROR(CheckKeep(keep));
+  std::lock_guard lock(mu_);
+  Statement remove = db_->Prepare(
+      "DELETE FROM environments WHERE namespace = ?1 AND name = ?2"
+      " AND version NOT IN (SELECT version FROM environments"
+      "  WHERE namespace = ?1 AND name = ?2 ORDER BY version DESC LIMIT ?3)"
+      " AND version NOT IN (SELECT environment_version FROM search_sessions"
+      "  WHERE namespace = ?1 AND state = ?4 AND environment = ?2"
+      "  AND environment_version IS NOT NULL)");
+  remove.Bind(1, space).Bind(2, name).Bind(3, int64_t{keep}).Bind(4, int64_t{v1::SEARCH_ACTIVE});
+  SIGHTLINE_RETURN_IF_ERROR(remove.Run());
+  return db_->Changes();
+}
+
 #undef ENVIRONMENT_COLUMNS
 
 }  // namespace sightline::storage::sqlite

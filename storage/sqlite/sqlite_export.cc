@@ -241,16 +241,17 @@ Status InsertEnvironment(Connection& db, const v1::Environment& environment) {
 Status InsertSearch(Connection& db, const v1::SearchSession& session) {
   SIGHTLINE_ASSIGN_OR_RETURN(const std::string body, SearchBodyOf(session));
   Statement insert = db.Prepare(
-      "INSERT INTO search_sessions"
-      " (id, revision, state, created_at_us, updated_at_us, body, namespace)"
-      " VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)");
+      "INSERT INTO search_sessions (id, revision, state, created_at_us, updated_at_us, body,"
+      " namespace, environment, environment_version) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
   insert.Bind(1, session.id())
       .Bind(2, session.revision())
       .Bind(3, int64_t{session.state()})
       .Bind(4, TimestampToMicros(session.created_at()))
       .Bind(5, TimestampToMicros(session.updated_at()))
       .BindBlob(6, body)
-      .Bind(7, ImportedNamespace(session.namespace_()));
+      .Bind(7, ImportedNamespace(session.namespace_()))
+      .Bind(8, session.environment())
+      .Bind(9, session.environment_version());
   return insert.Run();
 }
 

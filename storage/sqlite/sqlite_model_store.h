@@ -64,6 +64,8 @@ class SqliteModelStore final : public ModelStore {
                                                    const PageRequest& page) override;
   StatusOr<int> DeleteEnvironment(std::string_view space, std::string_view name,
                                   int64_t version) override;
+  StatusOr<int> PruneEnvironment(std::string_view space, std::string_view name,
+                                 int keep) override;
 
   StatusOr<v1::SearchSession> CreateSearch(std::string_view space,
                                            const v1::SearchSession& session) override;

@@ -49,15 +49,16 @@ StatusOr<v1::SearchSession> SqliteModelStore::CreateSearch(std::string_view spac
   Transaction txn(*db_);
   SIGHTLINE_RETURN_IF_ERROR(txn.Begin());
   Statement insert = db_->Prepare(
-      "INSERT INTO search_sessions"
-      " (id, revision, state, created_at_us, updated_at_us, body, namespace)"
-      " VALUES (?1, ?2, ?3, ?4, ?4, ?5, ?6)");
+      "INSERT INTO search_sessions (id, revision, state, created_at_us, updated_at_us, body,"
+      " namespace, environment, environment_version) VALUES (?1, ?2, ?3, ?4, ?4, ?5, ?6, ?7, ?8)");
   insert.Bind(1, stored.id())
       .Bind(2, stored.revision())
       .Bind(3, int64_t{stored.state()})
       .Bind(4, now)
       .BindBlob(5, body)
-      .Bind(6, space);
+      .Bind(6, space)
+      .Bind(7, stored.environment())
+      .Bind(8, stored.environment_version());
   SIGHTLINE_RETURN_IF_ERROR(insert.Run());
   SIGHTLINE_RETURN_IF_ERROR(txn.Commit());
   return stored;

@@ -732,6 +732,49 @@ TEST_F(ActiveSearch, AnIdleSessionExpires) {
   EXPECT_EQ(expired.state(), v1::SEARCH_EXPIRED);
 }
 
+// Every PutEnvironment stores a whole map: beyond --environment-versions
+// the oldest go, but not the one a session in progress plans on, which
+// still plans until it ends.
+TEST_F(ActiveSearch, OldEnvironmentVersionsGoButNotOneASessionPlansOn) {
+  StopServer();
+  StartServer({"--environment-versions", "2"});
+  Connect();
+  v1::SearchSession session;
+  ASSERT_TRUE(Start(StartRequest({"Cup"}), &session).ok());
+  ASSERT_EQ(session.environment_version(), 1);
+  v1::PutEnvironmentRequest put;
+  put.mutable_environment()->set_name("room");
+  *put.mutable_environment()->mutable_map() = Room();
+  for (int version = 2; version <= 4; ++version) {
+    v1::Environment stored;
+    ASSERT_TRUE(PutEnvironment(put, &stored).ok());
+    ASSERT_EQ(stored.version(), version);
+  }
+  const auto kept = [&] {
+    std::vector<int64_t> versions;
+    for (int64_t version = 1; version <= 5; ++version) {
+      grpc::ClientContext context;
+      SetDeadline(context);
+      v1::GetEnvironmentRequest request;
+      request.set_name("room");
+      request.set_version(version);
+      v1::Environment found;
+      if (environments_->GetEnvironment(&context, request, &found).ok())
+        versions.push_back(version);
+    }
+    return versions;
+  };
+  EXPECT_EQ(kept(), (std::vector<int64_t>{1, 3, 4}));
+  v1::NextBestViewResponse view;
+  EXPECT_TRUE(Next(session.id(), &view).ok()) << "the session's map went";
+
+  v1::SearchSession ended;
+  ASSERT_TRUE(End(session.id(), &ended).ok());
+  v1::Environment fifth;
+  ASSERT_TRUE(PutEnvironment(put, &fifth).ok());
+  EXPECT_EQ(kept(), (std::vector<int64_t>{4, 5}));
+}
+
 // A robot fleet (or a client in a loop) cannot fill the store with active
 // sessions: beyond --max-sessions StartSearch is refused naming the flag,
 // an ended session frees its place, and /metrics counts the active ones.

@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include "assertions.h"
 #include "backends.h"
 #include "storage/records.h"
@@ -42,6 +44,43 @@ TEST_P(Environments, VersionsCountUpPerName) {
   EXPECT_EQ(Put(Environment("lab", 2)).version(), 2);
   EXPECT_EQ(Put(Environment("kitchen", 3)).version(), 1);
   EXPECT_EQ(Put(Environment("lab", 4)).version(), 3);
+}
+
+// Older versions go, but not one an active session was started on; once
+// that session ends, it goes too. Other names and namespaces are untouched.
+TEST_P(Environments, PruneKeepsTheNewestAndThoseOfActiveSessions) {
+  for (int i = 1; i <= 4; ++i) Put(Environment("lab", i));
+  Put(Environment("kitchen", 9));
+  ASSERT_TRUE(IsOk(store_->PutEnvironment("team-b", Environment("lab", 5))));
+  v1::SearchSession session = Search(1);
+  session.set_state(v1::SEARCH_ACTIVE);
+  session.set_environment("lab");
+  session.set_environment_version(1);
+  StatusOr<v1::SearchSession> active = store_->CreateSearch(kDefaultNamespace, session);
+  ASSERT_TRUE(IsOk(active));
+
+  StatusOr<int> pruned = store_->PruneEnvironment(kDefaultNamespace, "lab", 2);
+  ASSERT_TRUE(IsOk(pruned));
+  EXPECT_EQ(*pruned, 1) << "version 2: 3 and 4 are the newest, 1 is the session's";
+  const auto versions = [&] {
+    std::vector<int64_t> found;
+    for (int64_t v = 1; v <= 4; ++v)
+      if (store_->GetEnvironment(kDefaultNamespace, "lab", v, false).ok()) found.push_back(v);
+    return found;
+  };
+  EXPECT_EQ(versions(), (std::vector<int64_t>{1, 3, 4}));
+
+  v1::SearchSession ended = *active;
+  ended.set_state(v1::SEARCH_ENDED);
+  ASSERT_TRUE(IsOk(store_->UpdateSearch(kDefaultNamespace, ended)));
+  pruned = store_->PruneEnvironment(kDefaultNamespace, "lab", 2);
+  ASSERT_TRUE(IsOk(pruned));
+  EXPECT_EQ(*pruned, 1);
+  EXPECT_EQ(versions(), (std::vector<int64_t>{3, 4}));
+  EXPECT_EQ(Newest("kitchen"), 1);
+  EXPECT_TRUE(IsOk(store_->GetEnvironment("team-b", "lab", 1, false)));
+  EXPECT_TRUE(
+      HasCode(store_->PruneEnvironment(kDefaultNamespace, "lab", 0), Code::kInvalidArgument));
 }
 
 TEST_P(Environments, PutSetsVersionCreatedAtAndChecksumAndClearsCells) {
