@@ -47,9 +47,8 @@ constexpr std::chrono::milliseconds kStorePatience{2000};
 
 // The directory of a sqlite:// store's file; empty for other stores.
 std::filesystem::path SqliteDirectory(const std::string& store_url) {
-  constexpr std::string_view kSqlite = "sqlite://";
-  if (!store_url.starts_with(kSqlite)) return {};
-  const std::filesystem::path file(store_url.substr(kSqlite.size()));
+  const std::filesystem::path file = storage::SqliteFile(store_url);
+  if (file.empty()) return {};
   return file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
 }
 

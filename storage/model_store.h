@@ -319,4 +319,8 @@ StatusOr<std::unique_ptr<ModelStore>> OpenModelStore(std::string_view url,
 // error messages, which must never carry database credentials.
 std::string RedactedStoreUrl(std::string_view url);
 
+// The database file of a sqlite:// URL (as given: absolute or relative);
+// empty for any other URL.
+std::string SqliteFile(std::string_view url);
+
 }  // namespace sightline::storage

@@ -19,12 +19,16 @@ std::string RedactedStoreUrl(std::string_view url) {
   return redacted.replace(authority, at - authority, "***");
 }
 
+std::string SqliteFile(std::string_view url) {
+  constexpr std::string_view kSqlite = "sqlite://";
+  // sqlite:///abs/path.db leaves "/abs/path.db"; sqlite://rel.db leaves "rel.db".
+  return url.starts_with(kSqlite) ? std::string(url.substr(kSqlite.size())) : std::string();
+}
+
 StatusOr<std::unique_ptr<ModelStore>> OpenModelStore(std::string_view url,
                                                      const StoreOptions& options) {
-  constexpr std::string_view kSqlite = "sqlite://";
-  if (url.starts_with(kSqlite)) {
-    // sqlite:///abs/path.db leaves "/abs/path.db"; sqlite://rel.db leaves "rel.db".
-    const std::string path(url.substr(kSqlite.size()));
+  if (url.starts_with("sqlite://")) {
+    const std::string path = SqliteFile(url);
     if (path.empty()) {
       return Status(Code::kInvalidArgument, "store URL '" + std::string(url) +
                                                 "': no database file (sqlite:///path/file.db)");

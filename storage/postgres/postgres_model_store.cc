@@ -24,7 +24,10 @@ StatusOr<bool> PostgresModelStore::WaitForModelChange(std::chrono::milliseconds 
   std::lock_guard lock(listener_mu_);
   if (listener_ == nullptr || !listener_->Healthy()) {
     listener_.reset();
-    SIGHTLINE_ASSIGN_OR_RETURN(listener_, Connection::Open(conninfo_, 0));
+    // Under the statements' deadline too: a hung database must not hold the
+    // caller (the server's model watch, which also probes the store).
+    SIGHTLINE_ASSIGN_OR_RETURN(listener_,
+                               Connection::Open(conninfo_, pool_.options().statement_timeout_ms));
     SIGHTLINE_RETURN_IF_ERROR(listener_->ExecScript(std::string("LISTEN ") + kModelsChannel));
     // Whatever happened while nobody listened is unknown: say "changed".
     return true;
