@@ -42,9 +42,3 @@ target_link_libraries(learning_scale_bench PRIVATE sightline_bench_data CLI11::C
 add_executable(learning_bounds_bench learning_bounds_bench.cc)
 target_link_libraries(learning_bounds_bench PRIVATE
   sightline_core sightline_server CLI11::CLI11 sightline_warnings)
-
-# Every benchmark, for scripts/test, which builds them in its optimized pass.
-get_directory_property(bench_targets BUILDSYSTEM_TARGETS)
-list(REMOVE_ITEM bench_targets sightline_bench_data)
-add_custom_target(sightline_benchmarks)
-add_dependencies(sightline_benchmarks ${bench_targets})
